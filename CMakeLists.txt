@@ -1,0 +1,51 @@
+cmake_minimum_required(VERSION 3.25)
+# C is enabled because find_package(HDF5 COMPONENTS C) needs it.
+project(graspmap VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(GRASPMAP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(GRASPMAP_BUILD_TESTS "Build the test suite" ON)
+option(GRASPMAP_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+
+include(cmake/Dependencies.cmake)
+include(cmake/GraspmapModule.cmake)
+
+if(GRASPMAP_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+  add_compile_definitions(GRASPMAP_SANITIZED_BUILD=1)
+endif()
+
+# The library, one module per folder; each links only the modules below it.
+add_subdirectory(src/core)
+add_subdirectory(src/mesh)
+foreach(module wrench kinematics hand planner graspmap capability bench)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${module}/CMakeLists.txt)
+    add_subdirectory(src/${module})
+  endif()
+endforeach()
+
+# Umbrella target: everything the library has been built with.
+add_library(graspmap_all INTERFACE)
+target_link_libraries(graspmap_all INTERFACE ${GRASPMAP_MODULE_TARGETS})
+
+add_subdirectory(src/cli)
+
+if(GRASPMAP_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(GRASPMAP_BUILD_BENCHMARKS AND NOT GRASPMAP_SANITIZE)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,29 @@
+# graspmap_add_module(NAME SOURCES src... DEPENDS targets...)
+# Defines the static library graspmap_NAME with the public include dir and warnings,
+# and records it in GRASPMAP_MODULE_TARGETS for the umbrella target.
+set(GRASPMAP_MODULE_TARGETS "" CACHE INTERNAL "")
+set(GRASPMAP_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wconversion
+    -Wno-sign-conversion)
+
+function(graspmap_add_module name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS" ${ARGN})
+  set(target graspmap_${name})
+  add_library(${target} STATIC ${ARG_SOURCES})
+  add_library(graspmap::${name} ALIAS ${target})
+  target_include_directories(${target} PUBLIC ${PROJECT_SOURCE_DIR}/include)
+  target_link_libraries(${target} PUBLIC ${ARG_DEPENDS})
+  target_compile_options(${target} PRIVATE ${GRASPMAP_WARNINGS})
+  set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  set(GRASPMAP_MODULE_TARGETS ${GRASPMAP_MODULE_TARGETS} ${target} CACHE INTERNAL "")
+endfunction()
+
+# graspmap_add_test(NAME SOURCES src... LIBS targets...)
+# One GoogleTest binary per module; every TEST becomes its own CTest test.
+function(graspmap_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} graspmap_test_support GTest::gtest_main)
+  target_compile_options(${name} PRIVATE ${GRASPMAP_WARNINGS})
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT 900)
+endfunction()

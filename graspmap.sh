@@ -1,0 +1,72 @@
+#!/usr/bin/env bash
+# graspmap set-up, build, demo and tests on Debian 12. See README.md.
+#   ./graspmap.sh demo    install what is missing, build, run the demo on built-in defaults
+#   ./graspmap.sh test    install what is missing, build, run the tests (normal and ASan+UBSan)
+#   ./graspmap.sh deps | build | bench
+set -euo pipefail
+cd "$(dirname "$0")"
+
+PACKAGES=(cmake ninja-build g++ pkg-config
+  libeigen3-dev libassimp-dev nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev
+  libbenchmark-dev libqhull-dev libfcl-dev liburdfdom-dev liborocos-kdl-dev libhdf5-dev)
+JOBS=${GRASPMAP_JOBS:-$(nproc)}
+
+log() { echo "graspmap.sh: $*" >&2; }
+
+deps() {
+  local missing=()
+  for p in "${PACKAGES[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  if ((${#missing[@]})); then
+    log "installing ${missing[*]}"
+    local sudo=()
+    [ "$(id -u)" -eq 0 ] || sudo=(sudo)
+    "${sudo[@]}" apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+  fi
+}
+
+configure_and_build() {  # dir, extra cmake args...
+  local dir=$1
+  shift
+  cmake -S . -B "$dir" -G Ninja "$@" >/dev/null
+  cmake --build "$dir" -j "$JOBS"
+}
+
+build() { configure_and_build build -DCMAKE_BUILD_TYPE=Release; }
+
+run_tests() {  # dir
+  (cd "$1" && ctest --output-on-failure -j "$JOBS" --timeout 1500)
+}
+
+demo() {
+  local cli=build/bin/graspmap
+  mkdir -p out
+  log "built-in objects and their properties:"
+  for name in $($cli object list | tr -d '[]",' ); do
+    $cli object make "$name" --out "out/$name.ply"
+    $cli object info "out/$name.ply"
+  done
+  log "meshes written to out/*.ply"
+}
+
+case "${1:-}" in
+  deps) deps ;;
+  build) deps; build ;;
+  demo) deps; build; demo ;;
+  test)
+    deps
+    build
+    run_tests build
+    log "sanitizer build (AddressSanitizer + UndefinedBehaviorSanitizer)"
+    configure_and_build build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGRASPMAP_SANITIZE=ON \
+      -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1"
+    ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 run_tests build-asan
+    ;;
+  bench) deps; build; shift; build/bin/graspmap_bench "$@" ;;
+  *)
+    echo "usage: $0 demo|test|deps|build|bench" >&2
+    exit 2
+    ;;
+esac

@@ -1,0 +1,22 @@
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <string_view>
+
+namespace graspmap {
+
+/// Writes a file atomically: `write` fills a temporary file in the same directory, which is then
+/// flushed and renamed over `path`. A crash or an exception leaves either the old file or the new
+/// one, never a half-written file. Throws FileError when the target cannot be written.
+void write_file_atomically(const std::filesystem::path& path,
+                           const std::function<void(const std::filesystem::path& temp)>& write);
+
+/// Convenience: atomically writes `contents` to `path`.
+void write_text_atomically(const std::filesystem::path& path, std::string_view contents);
+
+/// Reads a whole file; FileError when it is missing or unreadable.
+std::string read_file(const std::filesystem::path& path);
+
+}  // namespace graspmap

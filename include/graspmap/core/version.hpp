@@ -1,0 +1,8 @@
+#pragma once
+
+namespace graspmap {
+
+/// The library version (semantic versioning).
+const char* version();
+
+}  // namespace graspmap

@@ -1,0 +1,7 @@
+# The CLI is a thin layer: every file here only parses options and calls the library.
+# Each module adds its subcommands in <module>_commands.cpp, registered from main.cpp.
+file(GLOB GRASPMAP_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(graspmap_cli ${GRASPMAP_CLI_SOURCES})
+set_target_properties(graspmap_cli PROPERTIES OUTPUT_NAME graspmap)
+target_link_libraries(graspmap_cli PRIVATE graspmap_all CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_options(graspmap_cli PRIVATE ${GRASPMAP_WARNINGS})

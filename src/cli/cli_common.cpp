@@ -1,0 +1,60 @@
+#include "cli_common.hpp"
+
+#include <cstdio>
+#include <iostream>
+
+#include "graspmap/core/atomic_file.hpp"
+#include "graspmap/core/error.hpp"
+
+namespace graspmap::cli {
+
+void ObjectOptions::add_to(CLI::App& command, bool positional) {
+  if (positional)
+    command.add_option("object", object, "mesh file (OBJ, STL, PLY, OFF, glTF) or built-in name")
+        ->required();
+  else
+    command.add_option("--object", object, "mesh file (OBJ, STL, PLY, OFF, glTF) or built-in name")
+        ->required();
+  command.add_option("--units", units, "units of the mesh file: m, cm or mm")
+      ->check(CLI::IsMember({"m", "cm", "mm"}));
+  command.add_option("--scale", scale, "factor from the file's units to metres")
+      ->check(CLI::PositiveNumber);
+  command.add_option("--resolution", resolution,
+                     "segments around the circumference of a built-in object (8-512)")
+      ->check(CLI::Range(8, 512));
+}
+
+LoadedMesh ObjectOptions::load() const {
+  LoadOptions options;
+  if (!units.empty() && scale > 0.0)
+    throw InputError("give either --units or --scale, not both");
+  if (!units.empty()) options.scale = unit_scale(units);
+  if (scale > 0.0) options.scale = scale;
+  LoadedMesh loaded = load_object(object, options, resolution);
+  if (loaded.repairs.any()) note(loaded.source + ": cleaned: " + repairs_to_json(loaded.repairs).dump());
+  return loaded;
+}
+
+void print_json(const nlohmann::json& value) {
+  std::cout << value.dump() << '\n';
+  std::cout.flush();
+}
+
+void write_json(const std::string& path, const nlohmann::json& value) {
+  if (path == "-") {
+    print_json(value);
+    return;
+  }
+  write_text_atomically(path, value.dump(2) + "\n");
+}
+
+nlohmann::json repairs_to_json(const RepairReport& repairs) {
+  return {{"merged_vertices", repairs.merged_vertices},
+          {"degenerate_faces", repairs.degenerate_faces},
+          {"duplicate_faces", repairs.duplicate_faces},
+          {"unreferenced_vertices", repairs.unreferenced_vertices}};
+}
+
+void note(const std::string& message) { std::cerr << message << '\n'; }
+
+}  // namespace graspmap::cli

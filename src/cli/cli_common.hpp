@@ -1,0 +1,39 @@
+#pragma once
+
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "graspmap/mesh/mesh_io.hpp"
+
+namespace graspmap::cli {
+
+/// Options that choose and scale an object: --object plus --units/--scale.
+struct ObjectOptions {
+  std::string object;
+  std::string units;
+  double scale = 0.0;  ///< 0 = not given
+  int resolution = 0;
+  /// Adds the options to `command`; `positional` makes the object a positional argument.
+  void add_to(CLI::App& command, bool positional);
+  /// Loads the object (built-in or file) and reports repairs on stderr.
+  LoadedMesh load() const;
+};
+
+/// Writes one JSON value as a line on stdout.
+void print_json(const nlohmann::json& value);
+
+/// Writes JSON to `path` atomically, or to stdout when path is "-".
+void write_json(const std::string& path, const nlohmann::json& value);
+
+/// The "repairs" object of object info and of load reports.
+nlohmann::json repairs_to_json(const RepairReport& repairs);
+
+/// A message for a person on stderr.
+void note(const std::string& message);
+
+// Each module's subcommands are registered by one function, defined in its own file.
+void register_object_commands(CLI::App& app);
+
+}  // namespace graspmap::cli

@@ -1,0 +1,32 @@
+// The graspmap command: a thin layer that parses arguments, calls the library and prints JSON.
+#include <exception>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "cli_common.hpp"
+#include "graspmap/core/error.hpp"
+#include "graspmap/core/version.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"graspmap: multi-fingered grasp planning with object-specific grasp maps and "
+               "capability maps"};
+  app.set_version_flag("--version", graspmap::version());
+  app.require_subcommand(1);
+  app.fallthrough(false);
+
+  graspmap::cli::register_object_commands(app);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const graspmap::Error& e) {
+    std::cerr << "graspmap: error: " << e.what() << '\n';
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "graspmap: internal error: " << e.what() << '\n';
+    return 3;
+  }
+  return 0;
+}

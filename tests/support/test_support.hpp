@@ -1,0 +1,41 @@
+#pragma once
+
+#include <cstddef>
+#include <filesystem>
+#include <string>
+
+namespace graspmap::test {
+
+/// The read-only third-party data folder (../shared/data beside the checkout, or
+/// $GRASPMAP_SHARED_DATA). Tests that need it call require_shared_data(), which skips when the
+/// folder is absent on a developer machine but fails when the CI variable is set.
+std::filesystem::path shared_data_dir();
+/// Returns shared_data_dir() / relative, or an empty path when the data is missing outside CI.
+/// Inside CI (CI is set) a missing file is a test failure, never a skip.
+std::filesystem::path require_shared_data(const std::string& relative);
+
+/// A fresh, empty temporary directory for one test, removed at process exit.
+std::filesystem::path temp_dir(const std::string& name);
+
+/// True in the sanitizer build, where large statistical checks take smaller counts.
+constexpr bool kSanitized =
+#ifdef GRASPMAP_SANITIZED_BUILD
+    true;
+#else
+    false;
+#endif
+
+/// `full` in the normal build, `full / divisor` (at least 1) under the sanitizers.
+constexpr std::size_t scaled_count(std::size_t full, std::size_t divisor = 20) {
+  return kSanitized ? (full / divisor > 0 ? full / divisor : 1) : full;
+}
+
+/// The project's root (for data/ shipped with the project).
+std::filesystem::path project_dir();
+
+}  // namespace graspmap::test
+
+/// Skips the test when the shared data is missing on a developer machine; fails in CI.
+#define GRASPMAP_REQUIRE_SHARED(var, relative)                                      \
+  const std::filesystem::path var = ::graspmap::test::require_shared_data(relative); \
+  if (var.empty()) GTEST_SKIP() << "shared data missing: " << relative
