@@ -19,19 +19,20 @@ void ObjectOptions::add_to(CLI::App& command, bool positional) {
       ->check(CLI::IsMember({"m", "cm", "mm"}));
   command.add_option("--scale", scale, "factor from the file's units to metres")
       ->check(CLI::PositiveNumber);
-  command.add_option("--resolution", resolution,
-                     "segments around the circumference of a built-in object (8-512)")
+  command
+      .add_option("--resolution", resolution,
+                  "segments around the circumference of a built-in object (8-512)")
       ->check(CLI::Range(8, 512));
 }
 
 LoadedMesh ObjectOptions::load() const {
   LoadOptions options;
-  if (!units.empty() && scale > 0.0)
-    throw InputError("give either --units or --scale, not both");
+  if (!units.empty() && scale > 0.0) throw InputError("give either --units or --scale, not both");
   if (!units.empty()) options.scale = unit_scale(units);
   if (scale > 0.0) options.scale = scale;
   LoadedMesh loaded = load_object(object, options, resolution);
-  if (loaded.repairs.any()) note(loaded.source + ": cleaned: " + repairs_to_json(loaded.repairs).dump());
+  if (loaded.repairs.any())
+    note(loaded.source + ": cleaned: " + repairs_to_json(loaded.repairs).dump());
   return loaded;
 }
 
@@ -55,6 +56,8 @@ nlohmann::json repairs_to_json(const RepairReport& repairs) {
           {"unreferenced_vertices", repairs.unreferenced_vertices}};
 }
 
-void note(const std::string& message) { std::cerr << message << '\n'; }
+void note(const std::string& message) {
+  std::cerr << message << '\n';
+}
 
 }  // namespace graspmap::cli

@@ -9,8 +9,9 @@
 #include "graspmap/core/version.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App app{"graspmap: multi-fingered grasp planning with object-specific grasp maps and "
-               "capability maps"};
+  CLI::App app{
+      "graspmap: multi-fingered grasp planning with object-specific grasp maps and "
+      "capability maps"};
   app.set_version_flag("--version", graspmap::version());
   app.require_subcommand(1);
   app.fallthrough(false);

@@ -11,7 +11,8 @@ namespace graspmap {
 AliasTable::AliasTable(std::span<const double> weights) {
   const std::size_t n = weights.size();
   if (n == 0) throw InputError("alias table: no weights");
-  if (n > std::numeric_limits<std::uint32_t>::max()) throw InputError("alias table: too many weights");
+  if (n > std::numeric_limits<std::uint32_t>::max())
+    throw InputError("alias table: too many weights");
   double total = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     if (!std::isfinite(weights[i]) || weights[i] < 0.0)

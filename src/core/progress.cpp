@@ -26,9 +26,13 @@ ProgressBar::ProgressBar(std::string label, std::uint64_t total, bool enabled)
 ProgressBar::ProgressBar(std::string label, std::uint64_t total)
     : ProgressBar(std::move(label), total, stderr_is_terminal()) {}
 
-ProgressBar::~ProgressBar() { finish(); }
+ProgressBar::~ProgressBar() {
+  finish();
+}
 
-bool ProgressBar::stderr_is_terminal() { return isatty(STDERR_FILENO) == 1; }
+bool ProgressBar::stderr_is_terminal() {
+  return isatty(STDERR_FILENO) == 1;
+}
 
 void ProgressBar::advance(std::uint64_t n) {
   const std::uint64_t done = done_.fetch_add(n, std::memory_order_relaxed) + n;
@@ -61,8 +65,7 @@ void ProgressBar::draw(std::uint64_t done, bool final) {
   std::string bar(static_cast<std::size_t>(filled), '#');
   bar.resize(kWidth, '.');
   const double rate = elapsed > 0.0 ? static_cast<double>(done) / elapsed : 0.0;
-  const double left =
-      rate > 0.0 && done < total_ ? static_cast<double>(total_ - done) / rate : 0.0;
+  const double left = rate > 0.0 && done < total_ ? static_cast<double>(total_ - done) / rate : 0.0;
   std::fprintf(stderr, "\r%s [%s] %llu/%llu %5.1f%% %s elapsed, %s left   ", label_.c_str(),
                bar.c_str(), static_cast<unsigned long long>(done),
                static_cast<unsigned long long>(total_), 100.0 * fraction,

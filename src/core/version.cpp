@@ -2,6 +2,8 @@
 
 namespace graspmap {
 
-const char* version() { return GRASPMAP_VERSION_STRING; }
+const char* version() {
+  return GRASPMAP_VERSION_STRING;
+}
 
 }  // namespace graspmap

@@ -11,7 +11,9 @@ namespace graspmap::test {
 
 namespace fs = std::filesystem;
 
-fs::path project_dir() { return fs::path(GRASPMAP_SOURCE_DIR); }
+fs::path project_dir() {
+  return fs::path(GRASPMAP_SOURCE_DIR);
+}
 
 fs::path shared_data_dir() {
   if (const char* env = std::getenv("GRASPMAP_SHARED_DATA")) return fs::path(env);
@@ -45,8 +47,10 @@ TempDirs& temp_dirs() {
 fs::path temp_dir(const std::string& name) {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
   std::string unique = name;
-  if (info != nullptr) unique = std::string(info->test_suite_name()) + "." + info->name() + "." + name;
-  const fs::path dir = fs::temp_directory_path() / ("graspmap-test-" + std::to_string(::getpid())) / unique;
+  if (info != nullptr)
+    unique = std::string(info->test_suite_name()) + "." + info->name() + "." + name;
+  const fs::path dir =
+      fs::temp_directory_path() / ("graspmap-test-" + std::to_string(::getpid())) / unique;
   std::error_code ec;
   fs::remove_all(dir, ec);
   fs::create_directories(dir);

@@ -36,6 +36,6 @@ std::filesystem::path project_dir();
 }  // namespace graspmap::test
 
 /// Skips the test when the shared data is missing on a developer machine; fails in CI.
-#define GRASPMAP_REQUIRE_SHARED(var, relative)                                      \
+#define GRASPMAP_REQUIRE_SHARED(var, relative)                                       \
   const std::filesystem::path var = ::graspmap::test::require_shared_data(relative); \
   if (var.empty()) GTEST_SKIP() << "shared data missing: " << relative

@@ -4,6 +4,10 @@
 
 namespace graspmap {
 
+namespace detail {
+__extension__ typedef unsigned __int128 Uint128;  // GCC/Clang extension, for Lemire's method
+}
+
 /// Deterministic pseudo-random stream (xoshiro256** seeded through SplitMix64).
 ///
 /// The library never uses std::random_device or std:: distributions, whose output differs between
@@ -44,12 +48,12 @@ class Rng {
 
   /// Uniform integer in [0, n), n > 0, without modulo bias (Lemire's method).
   std::uint64_t below(std::uint64_t n) {
-    unsigned __int128 m = static_cast<unsigned __int128>(next()) * n;
+    detail::Uint128 m = static_cast<detail::Uint128>(next()) * n;
     auto low = static_cast<std::uint64_t>(m);
     if (low < n) {
       const std::uint64_t threshold = (0 - n) % n;
       while (low < threshold) {
-        m = static_cast<unsigned __int128>(next()) * n;
+        m = static_cast<detail::Uint128>(next()) * n;
         low = static_cast<std::uint64_t>(m);
       }
     }

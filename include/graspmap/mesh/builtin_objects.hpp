@@ -19,7 +19,8 @@ bool is_builtin_object(const std::string& name);
 ///  - martini: 17 cm tall, bowl 11 cm wide with a 2 mm wall open to the top
 ///                                                parts: bowl_outer, bowl_inner, rim, stem, foot
 ///  - mug: 8 cm diameter, 9.5 cm tall, 5 mm wall, open interior, handle
-///                                     parts: outer_wall, inner_wall, rim, bottom, inner_bottom, handle
+///                                     parts: outer_wall, inner_wall, rim, bottom, inner_bottom,
+///                                     handle
 ///  - primitive: the paper's Fig. 3 object, a 6 cm cube, a cylinder and a cone along z
 ///                                                                    parts: cube, cylinder, cone
 /// Throws InputError on an unknown name or a resolution outside [8, 512].

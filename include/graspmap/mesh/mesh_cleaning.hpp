@@ -27,7 +27,8 @@ struct CleanOptions {
 };
 
 /// Merges duplicate vertices, drops degenerate and duplicate faces and unreferenced vertices.
-/// Part labels follow their faces. Throws InputError when no face survives ("all faces degenerate").
+/// Part labels follow their faces. Throws InputError when no face survives ("all faces
+/// degenerate").
 TriangleMesh clean_mesh(const TriangleMesh& mesh, RepairReport& report,
                         const CleanOptions& options = {});
 

@@ -40,8 +40,8 @@ LoadedMesh load_object(const std::string& name_or_path, const LoadOptions& optio
 
 /// Per-face data written to PLY files so MeshLab and Blender can show it.
 struct FaceAttributes {
-  std::vector<std::array<std::uint8_t, 3>> colors;                      ///< empty or one per face
-  std::vector<std::pair<std::string, std::vector<double>>> scalars;     ///< name, one per face
+  std::vector<std::array<std::uint8_t, 3>> colors;                   ///< empty or one per face
+  std::vector<std::pair<std::string, std::vector<double>>> scalars;  ///< name, one per face
 };
 
 /// Writes OBJ, STL (binary) or PLY (binary little-endian; with face colours and scalar properties

@@ -26,7 +26,8 @@ class TriangleMesh {
   /// Throws InputError on an empty mesh, a face index out of range or a non-finite coordinate.
   /// `face_parts`, when given, has one entry per face indexing into `part_names`.
   TriangleMesh(std::vector<Eigen::Vector3d> vertices, std::vector<Face> faces,
-               std::vector<std::uint16_t> face_parts = {}, std::vector<std::string> part_names = {});
+               std::vector<std::uint16_t> face_parts = {},
+               std::vector<std::string> part_names = {});
 
   std::size_t num_vertices() const { return vertices_.size(); }
   std::size_t num_faces() const { return faces_.size(); }
@@ -96,5 +97,9 @@ class TriangleMesh {
   bool closed_ = false;
   bool consistently_oriented_ = false;
 };
+
+/// Extents of the mesh along its principal axes (the eigenvectors of the area-weighted covariance
+/// of the surface), largest first: extents[0] is the object's length whatever its orientation.
+Eigen::Vector3d principal_extents(const TriangleMesh& mesh);
 
 }  // namespace graspmap
