@@ -52,8 +52,7 @@ class IkSolver {
   /// nothing when the solver finds none. `seed`, if given, is the preferred configuration (the
   /// analytic solver returns the solution closest to it on its arm-angle circle; the numeric
   /// solver starts from it). Does not allocate.
-  virtual std::optional<JointVector> solve(const Eigen::Isometry3d& tip_in_base,
-                                           IkScratch& scratch,
+  virtual std::optional<JointVector> solve(const Eigen::Isometry3d& tip_in_base, IkScratch& scratch,
                                            const JointVector* seed = nullptr) const = 0;
 
   /// Whether solve() would find a solution; may be much faster than solve().

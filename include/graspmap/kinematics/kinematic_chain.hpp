@@ -22,8 +22,7 @@ inline constexpr int kMaxChainDof = 16;
 using JointVector = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxChainDof, 1>;
 /// Geometric Jacobian (6 x dof): rows 0-2 the tip origin's linear velocity, rows 3-5 the angular
 /// velocity, both in the base frame.
-using ChainJacobian =
-    Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::ColMajor, 6, kMaxChainDof>;
+using ChainJacobian = Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::ColMajor, 6, kMaxChainDof>;
 
 /// A serial chain of a KinematicModel from a base link to a tip link (e.g. an arm's flange or a
 /// finger's tip). Its variables are the movable joints on the path that are not mimic joints;
@@ -101,7 +100,7 @@ class KinematicChain {
   std::vector<std::size_t> variable_joints_;
   std::vector<Segment> segments_;
   Eigen::Isometry3d after_ = Eigen::Isometry3d::Identity();  ///< last movable joint -> tip
-  std::vector<PathJoint> path_joints_;                        ///< all joints, base to tip
+  std::vector<PathJoint> path_joints_;                       ///< all joints, base to tip
   std::vector<std::string> path_link_names_;
   JointVector lower_;
   JointVector upper_;

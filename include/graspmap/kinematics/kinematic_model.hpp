@@ -19,8 +19,8 @@ struct CollisionShape {
   Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  ///< shape frame in the link frame
   Eigen::Vector3d box_size = Eigen::Vector3d::Zero();        ///< Box: full edge lengths
   double radius = 0.0;                                       ///< Cylinder, Sphere
-  double length = 0.0;                ///< Cylinder: along the shape's z axis, centred
-  std::filesystem::path mesh_file;    ///< Mesh: resolved absolute path (exists)
+  double length = 0.0;              ///< Cylinder: along the shape's z axis, centred
+  std::filesystem::path mesh_file;  ///< Mesh: resolved absolute path (exists)
   Eigen::Vector3d mesh_scale = Eigen::Vector3d::Ones();  ///< Mesh: per-axis scale
 };
 
@@ -75,7 +75,8 @@ class KinematicModel {
   /// Loads a URDF file. Throws FileError for a missing or unreadable file, malformed XML, an
   /// invalid tree (several roots, a loop, a joint naming an unknown link), unresolvable
   /// package:// paths or missing collision mesh files; the message names the file and problem.
-  static KinematicModel load(const std::filesystem::path& urdf_file, const UrdfOptions& options = {});
+  static KinematicModel load(const std::filesystem::path& urdf_file,
+                             const UrdfOptions& options = {});
 
   /// Parses URDF text; `source_name` names it in errors, relative mesh paths and package
   /// searches start from `base_dir`.

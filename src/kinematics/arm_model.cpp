@@ -1,0 +1,42 @@
+#include "graspmap/kinematics/arm_model.hpp"
+
+#include "graspmap/core/error.hpp"
+
+namespace graspmap {
+namespace detail {
+extern const char* const kDefaultArmUrdf;  // generated from data/arms/iiwa14.urdf
+}  // namespace detail
+
+ArmModel ArmModel::load(const std::filesystem::path& urdf_file, std::string_view base_link,
+                        std::string_view tip_link) {
+  UrdfOptions options;
+  options.require_collision_meshes = false;
+  auto model = std::make_shared<const KinematicModel>(KinematicModel::load(urdf_file, options));
+  return ArmModel(KinematicChain(model, base_link, tip_link));
+}
+
+const std::string& ArmModel::default_arm_urdf() {
+  static const std::string text(detail::kDefaultArmUrdf);
+  return text;
+}
+
+ArmModel ArmModel::default_arm() {
+  auto model = std::make_shared<const KinematicModel>(KinematicModel::from_urdf_string(
+      default_arm_urdf(), "data/arms/iiwa14.urdf (built in)", std::filesystem::path(".")));
+  return ArmModel(KinematicChain(model, kDefaultBaseLink, kDefaultTipLink));
+}
+
+ArmModel::ArmModel(const KinematicChain& chain)
+    : chain_(std::make_shared<const KinematicChain>(chain)),
+      numeric_(std::make_shared<const NumericIkSolver>(chain)) {
+  if (SrsIkSolver::analyse(chain, &why_not_analytic_)) {
+    analytic_ = std::make_shared<const SrsIkSolver>(chain);
+  }
+}
+
+const IkSolver& ArmModel::solver() const {
+  if (analytic_) return *analytic_;
+  return *numeric_;
+}
+
+}  // namespace graspmap

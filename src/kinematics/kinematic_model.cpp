@@ -1,0 +1,401 @@
+#include "graspmap/kinematics/kinematic_model.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <mutex>
+#include <sstream>
+
+#include <console_bridge/console.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include "graspmap/core/error.hpp"
+
+namespace graspmap {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// Collects urdfdom's console_bridge messages while one parse runs, so that the FileError can
+/// carry urdfdom's own explanation instead of it going to stderr. console_bridge's handler is
+/// process-global, hence the mutex.
+class UrdfdomMessageCapture : public console_bridge::OutputHandler {
+ public:
+  UrdfdomMessageCapture() : lock_(mutex()) { console_bridge::useOutputHandler(this); }
+  ~UrdfdomMessageCapture() override { console_bridge::restorePreviousOutputHandler(); }
+  UrdfdomMessageCapture(const UrdfdomMessageCapture&) = delete;
+  UrdfdomMessageCapture& operator=(const UrdfdomMessageCapture&) = delete;
+
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR) {
+      if (!errors_.empty()) errors_ += "; ";
+      errors_ += text;
+    }
+  }
+  const std::string& errors() const { return errors_; }
+
+ private:
+  static std::mutex& mutex() {
+    static std::mutex m;
+    return m;
+  }
+  std::lock_guard<std::mutex> lock_;
+  std::string errors_;
+};
+
+Eigen::Isometry3d to_isometry(const urdf::Pose& pose) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  const Eigen::Quaterniond q(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z);
+  t.linear() = q.normalized().toRotationMatrix();
+  t.translation() = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
+  return t;
+}
+
+bool finite(const Eigen::Vector3d& v) {
+  return v.allFinite();
+}
+
+/// The name in a package.xml (<name>...</name>), or empty.
+std::string package_xml_name(const fs::path& package_xml) {
+  std::ifstream in(package_xml);
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string s = text.str();
+  const auto open = s.find("<name>");
+  if (open == std::string::npos) return {};
+  const auto begin = open + 6;
+  const auto close = s.find("</name>", begin);
+  if (close == std::string::npos) return {};
+  std::string name = s.substr(begin, close - begin);
+  const auto first = name.find_first_not_of(" \t\r\n");
+  const auto last = name.find_last_not_of(" \t\r\n");
+  return first == std::string::npos ? std::string() : name.substr(first, last - first + 1);
+}
+
+bool is_package_folder(const fs::path& folder, const std::string& package) {
+  std::error_code ec;
+  const fs::path package_xml = folder / "package.xml";
+  if (fs::is_regular_file(package_xml, ec)) {
+    const std::string declared = package_xml_name(package_xml);
+    if (declared == package) return true;
+    if (!declared.empty()) return false;
+  }
+  return folder.filename() == package &&
+         (fs::is_regular_file(package_xml, ec) || fs::is_regular_file(folder / "manifest.xml", ec));
+}
+
+std::optional<fs::path> find_package_folder(const fs::path& start, const std::string& package) {
+  std::error_code ec;
+  fs::path folder = fs::absolute(start, ec);
+  while (true) {
+    if (is_package_folder(folder, package)) return folder;
+    if (is_package_folder(folder / package, package)) return folder / package;
+    if (!folder.has_parent_path() || folder.parent_path() == folder) return std::nullopt;
+    folder = folder.parent_path();
+  }
+}
+
+class MeshResolver {
+ public:
+  MeshResolver(std::string source, fs::path base_dir)
+      : source_(std::move(source)), base_dir_(std::move(base_dir)) {}
+
+  fs::path resolve(const std::string& uri, const std::string& link) const {
+    constexpr std::string_view kPackage = "package://";
+    constexpr std::string_view kFile = "file://";
+    if (uri.rfind(kPackage, 0) == 0) {
+      const std::string rest = uri.substr(kPackage.size());
+      const auto slash = rest.find('/');
+      if (slash == std::string::npos || slash == 0) {
+        throw FileError(source_, "link '" + link + "': malformed mesh URI '" + uri + "'");
+      }
+      const std::string package = rest.substr(0, slash);
+      const auto folder = find_package_folder(base_dir_, package);
+      if (!folder) {
+        throw FileError(source_, "link '" + link + "': cannot resolve '" + uri +
+                                     "': no package.xml or manifest.xml of package '" + package +
+                                     "' found in or above " + base_dir_.string());
+      }
+      return (*folder / rest.substr(slash + 1)).lexically_normal();
+    }
+    if (uri.rfind(kFile, 0) == 0) return fs::path(uri.substr(kFile.size())).lexically_normal();
+    const fs::path path(uri);
+    return (path.is_absolute() ? path : base_dir_ / path).lexically_normal();
+  }
+
+ private:
+  std::string source_;
+  fs::path base_dir_;
+};
+
+CollisionShape convert_collision(const urdf::Collision& collision, const std::string& link,
+                                 const MeshResolver& resolver, const std::string& source,
+                                 const UrdfOptions& options) {
+  CollisionShape shape;
+  shape.origin = to_isometry(collision.origin);
+  const urdf::Geometry* geometry = collision.geometry.get();
+  if (geometry == nullptr)
+    throw FileError(source, "link '" + link + "': collision without geometry");
+  switch (geometry->type) {
+    case urdf::Geometry::BOX: {
+      const auto& box = static_cast<const urdf::Box&>(*geometry);
+      shape.kind = CollisionShape::Kind::Box;
+      shape.box_size = Eigen::Vector3d(box.dim.x, box.dim.y, box.dim.z);
+      if (!finite(shape.box_size) || (shape.box_size.array() < 0).any()) {
+        throw FileError(source, "link '" + link + "': box with a negative or invalid size");
+      }
+      break;
+    }
+    case urdf::Geometry::CYLINDER: {
+      const auto& cylinder = static_cast<const urdf::Cylinder&>(*geometry);
+      shape.kind = CollisionShape::Kind::Cylinder;
+      shape.radius = cylinder.radius;
+      shape.length = cylinder.length;
+      if (!(shape.radius >= 0) || !(shape.length >= 0)) {
+        throw FileError(source, "link '" + link + "': cylinder with a negative or invalid size");
+      }
+      break;
+    }
+    case urdf::Geometry::SPHERE: {
+      shape.kind = CollisionShape::Kind::Sphere;
+      shape.radius = static_cast<const urdf::Sphere&>(*geometry).radius;
+      if (!(shape.radius >= 0)) {
+        throw FileError(source, "link '" + link + "': sphere with a negative or invalid radius");
+      }
+      break;
+    }
+    case urdf::Geometry::MESH: {
+      const auto& mesh = static_cast<const urdf::Mesh&>(*geometry);
+      shape.kind = CollisionShape::Kind::Mesh;
+      shape.mesh_scale = Eigen::Vector3d(mesh.scale.x, mesh.scale.y, mesh.scale.z);
+      shape.mesh_file = resolver.resolve(mesh.filename, link);
+      std::error_code ec;
+      if (options.require_collision_meshes && !fs::is_regular_file(shape.mesh_file, ec)) {
+        throw FileError(source, "link '" + link + "': collision mesh file not found: " +
+                                    shape.mesh_file.string() + " (from '" + mesh.filename + "')");
+      }
+      break;
+    }
+  }
+  return shape;
+}
+
+JointType convert_type(const urdf::Joint& joint, const std::string& source) {
+  switch (joint.type) {
+    case urdf::Joint::REVOLUTE:
+      return JointType::Revolute;
+    case urdf::Joint::CONTINUOUS:
+      return JointType::Continuous;
+    case urdf::Joint::PRISMATIC:
+      return JointType::Prismatic;
+    case urdf::Joint::FIXED:
+      return JointType::Fixed;
+    default:
+      throw FileError(source, "joint '" + joint.name +
+                                  "': only revolute, continuous, prismatic and fixed joints are "
+                                  "supported (floating and planar are not)");
+  }
+}
+
+}  // namespace
+
+Eigen::Isometry3d joint_motion(JointType type, const Eigen::Vector3d& axis, double q) {
+  Eigen::Isometry3d motion = Eigen::Isometry3d::Identity();
+  if (type == JointType::Revolute || type == JointType::Continuous) {
+    motion.linear() = Eigen::AngleAxisd(q, axis).toRotationMatrix();
+  } else if (type == JointType::Prismatic) {
+    motion.translation() = q * axis;
+  }
+  return motion;
+}
+
+KinematicModel KinematicModel::load(const std::filesystem::path& urdf_file,
+                                    const UrdfOptions& options) {
+  std::error_code ec;
+  if (!fs::exists(urdf_file, ec)) throw FileError(urdf_file.string(), "file not found");
+  if (!fs::is_regular_file(urdf_file, ec)) throw FileError(urdf_file.string(), "not a file");
+  std::ifstream in(urdf_file, std::ios::binary);
+  if (!in) throw FileError(urdf_file.string(), "cannot open for reading");
+  std::stringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw FileError(urdf_file.string(), "read error");
+  const fs::path base_dir = fs::absolute(urdf_file, ec).parent_path();
+  return from_urdf_string(text.str(), urdf_file.string(), base_dir, options);
+}
+
+KinematicModel KinematicModel::from_urdf_string(const std::string& xml,
+                                                const std::string& source_name,
+                                                const std::filesystem::path& base_dir,
+                                                const UrdfOptions& options) {
+  if (xml.find_first_not_of(" \t\r\n") == std::string::npos) {
+    throw FileError(source_name, "empty URDF");
+  }
+  urdf::ModelInterfaceSharedPtr parsed;
+  std::string urdfdom_errors;
+  {
+    UrdfdomMessageCapture capture;
+    parsed = urdf::parseURDF(xml);
+    urdfdom_errors = capture.errors();
+  }
+  if (!parsed) {
+    throw FileError(
+        source_name,
+        "invalid URDF (malformed XML, a loop, several roots or a joint "
+        "naming an unknown link): " +
+            (urdfdom_errors.empty() ? std::string("urdfdom gave no reason") : urdfdom_errors));
+  }
+  if (!parsed->getRoot()) throw FileError(source_name, "invalid URDF: no root link");
+
+  KinematicModel model;
+  model.name_ = parsed->getName();
+  model.source_ = source_name;
+  const MeshResolver resolver(source_name, base_dir);
+
+  // Depth-first from the root: parents get smaller indices than children, and every link is
+  // reached exactly once (urdfdom has already refused loops and links with two parents). Links
+  // unreachable from the root cannot exist in a tree urdfdom accepted, but are checked below.
+  std::vector<urdf::LinkConstSharedPtr> stack{parsed->getRoot()};
+  while (!stack.empty()) {
+    const urdf::LinkConstSharedPtr link = stack.back();
+    stack.pop_back();
+    const std::size_t link_index = model.links_.size();
+    Link out;
+    out.name = link->name;
+    if (link->parent_joint) {
+      const auto joint_index = model.find_joint(link->parent_joint->name);
+      if (!joint_index) throw FileError(source_name, "internal: joint order");
+      out.parent_joint = *joint_index;
+      model.joints_[*joint_index].child_link = link_index;
+    }
+    for (const auto& collision : link->collision_array) {
+      if (collision) {
+        out.collision.push_back(
+            convert_collision(*collision, link->name, resolver, source_name, options));
+      }
+    }
+    model.links_.push_back(std::move(out));
+    std::vector<urdf::LinkConstSharedPtr> children;
+    for (const auto& child_joint : link->child_joints) {
+      const urdf::Joint& uj = *child_joint;
+      Joint joint;
+      joint.name = uj.name;
+      joint.type = convert_type(uj, source_name);
+      joint.parent_link = link_index;
+      joint.origin = to_isometry(uj.parent_to_joint_origin_transform);
+      if (joint.movable()) {
+        const Eigen::Vector3d axis(uj.axis.x, uj.axis.y, uj.axis.z);
+        if (!finite(axis) || axis.norm() < 1e-12) {
+          throw FileError(source_name, "joint '" + uj.name + "': zero or invalid axis");
+        }
+        joint.axis = axis.normalized();
+      }
+      if (joint.type == JointType::Continuous) {
+        joint.lower = -std::numeric_limits<double>::infinity();
+        joint.upper = std::numeric_limits<double>::infinity();
+      } else if (joint.movable()) {
+        if (!uj.limits) throw FileError(source_name, "joint '" + uj.name + "': no <limit>");
+        joint.lower = uj.limits->lower;
+        joint.upper = uj.limits->upper;
+        if (!std::isfinite(joint.lower) || !std::isfinite(joint.upper) ||
+            joint.lower > joint.upper) {
+          throw FileError(source_name, "joint '" + uj.name + "': invalid limits (lower > upper)");
+        }
+      }
+      model.joints_.push_back(std::move(joint));
+      model.topological_joints_.push_back(model.joints_.size() - 1);
+      children.push_back(parsed->getLink(uj.child_link_name));
+      if (!children.back()) {
+        throw FileError(source_name, "joint '" + uj.name + "' names unknown child link '" +
+                                         uj.child_link_name + "'");
+      }
+    }
+    // Reversed onto the stack, so children are visited in urdfdom's order.
+    stack.insert(stack.end(), children.rbegin(), children.rend());
+  }
+  if (model.links_.size() != parsed->links_.size()) {
+    throw FileError(source_name, "invalid URDF: some links are not connected to the root '" +
+                                     parsed->getRoot()->name + "'");
+  }
+  // Mimic references resolve only after every joint has an index.
+  for (const auto& [name, uj] : parsed->joints_) {
+    if (!uj->mimic) continue;
+    const std::size_t index = *model.find_joint(name);
+    const auto master = model.find_joint(uj->mimic->joint_name);
+    if (!master) {
+      throw FileError(source_name,
+                      "joint '" + name + "' mimics unknown joint '" + uj->mimic->joint_name + "'");
+    }
+    if (!model.joints_[*master].movable() || model.joints_[*master].mimic || *master == index) {
+      throw FileError(source_name, "joint '" + name + "' mimics '" + uj->mimic->joint_name +
+                                       "', which is fixed, itself or a mimic joint");
+    }
+    model.joints_[index].mimic = JointMimic{*master, uj->mimic->multiplier, uj->mimic->offset};
+  }
+  return model;
+}
+
+std::optional<std::size_t> KinematicModel::find_link(std::string_view name) const {
+  for (std::size_t i = 0; i < links_.size(); ++i) {
+    if (links_[i].name == name) return i;
+  }
+  return std::nullopt;
+}
+
+std::optional<std::size_t> KinematicModel::find_joint(std::string_view name) const {
+  for (std::size_t i = 0; i < joints_.size(); ++i) {
+    if (joints_[i].name == name) return i;
+  }
+  return std::nullopt;
+}
+
+std::size_t KinematicModel::link_index(std::string_view name) const {
+  if (const auto index = find_link(name)) return *index;
+  std::string known;
+  for (const auto& link : links_) known += (known.empty() ? "" : ", ") + link.name;
+  throw InputError(source_ + ": unknown link '" + std::string(name) + "' (links: " + known + ")");
+}
+
+std::size_t KinematicModel::joint_index(std::string_view name) const {
+  if (const auto index = find_joint(name)) return *index;
+  std::string known;
+  for (const auto& joint : joints_) known += (known.empty() ? "" : ", ") + joint.name;
+  throw InputError(source_ + ": unknown joint '" + std::string(name) + "' (joints: " + known + ")");
+}
+
+std::vector<std::size_t> KinematicModel::joint_path(std::size_t base_link,
+                                                    std::size_t tip_link) const {
+  std::vector<std::size_t> path;
+  std::size_t link = tip_link;
+  while (link != base_link) {
+    const auto& parent = links_.at(link).parent_joint;
+    if (!parent) {
+      throw InputError(source_ + ": link '" + links_.at(tip_link).name + "' is not below link '" +
+                       links_.at(base_link).name + "'");
+    }
+    path.push_back(*parent);
+    link = joints_[*parent].parent_link;
+  }
+  return {path.rbegin(), path.rend()};
+}
+
+void KinematicModel::link_frames(const Eigen::VectorXd& positions,
+                                 std::vector<Eigen::Isometry3d>& link_in_root) const {
+  if (positions.size() != static_cast<Eigen::Index>(joints_.size())) {
+    throw InputError("link_frames: " + std::to_string(positions.size()) + " positions for " +
+                     std::to_string(joints_.size()) + " joints");
+  }
+  link_in_root.resize(links_.size());
+  link_in_root[root_link_] = Eigen::Isometry3d::Identity();
+  for (const std::size_t j : topological_joints_) {
+    const Joint& joint = joints_[j];
+    double q = positions[static_cast<Eigen::Index>(j)];
+    if (joint.mimic) {
+      q = joint.mimic->multiplier * positions[static_cast<Eigen::Index>(joint.mimic->master)] +
+          joint.mimic->offset;
+    }
+    link_in_root[joint.child_link] =
+        link_in_root[joint.parent_link] * joint.origin * joint_motion(joint.type, joint.axis, q);
+  }
+}
+
+}  // namespace graspmap

@@ -1,0 +1,516 @@
+#include "graspmap/kinematics/srs_ik_solver.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "graspmap/core/error.hpp"
+
+namespace graspmap {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+
+double wrap_angle(double a) {
+  a = std::fmod(a + kPi, kTwoPi);
+  if (a < 0) a += kTwoPi;
+  return a - kPi;
+}
+
+Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d k;
+  k << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return k;
+}
+
+Eigen::Matrix3d rot_y(double a) {
+  return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitY()).matrix();
+}
+Eigen::Matrix3d rot_z(double a) {
+  return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).matrix();
+}
+
+/// A rotation matrix that is a sinusoid of the arm angle: M(psi) = A sin psi + B cos psi + C.
+struct SinusoidMatrix {
+  Eigen::Matrix3d a, b, c;
+  double at(int r, int col, double s, double co) const {
+    return a(r, col) * s + b(r, col) * co + c(r, col);
+  }
+  Eigen::Matrix3d at(double psi) const { return a * std::sin(psi) + b * std::cos(psi) + c; }
+};
+
+/// A scalar sinusoid of psi: a sin psi + b cos psi + c.
+struct Sinusoid {
+  double a = 0, b = 0, c = 0;
+  double at(double s, double co) const { return a * s + b * co + c; }
+};
+
+Sinusoid entry(const SinusoidMatrix& m, int r, int col, double sign = 1.0) {
+  return {sign * m.a(r, col), sign * m.b(r, col), sign * m.c(r, col)};
+}
+
+/// Up to 4 sorted roots in [-pi, pi).
+struct Roots {
+  std::array<double, 8> value{};
+  int count = 0;
+  /// Adds the roots of a sin psi + b cos psi + c = 0 (none when the sinusoid is constant).
+  void add_zeros_of(const Sinusoid& f) {
+    const double r = std::hypot(f.a, f.b);
+    if (r < 1e-14) return;
+    const double x = -f.c / r;
+    if (x < -1.0 || x > 1.0) return;
+    const double phi = std::atan2(f.a, f.b);
+    const double delta = std::acos(x);
+    value[static_cast<std::size_t>(count++)] = wrap_angle(phi + delta);
+    value[static_cast<std::size_t>(count++)] = wrap_angle(phi - delta);
+  }
+  void sort() { std::sort(value.begin(), value.begin() + count); }
+};
+
+/// Appends [lo, hi] to `set`, merging with the last interval when they touch.
+void append(ArmAngleSet& set, double lo, double hi) {
+  if (set.count > 0 && lo <= set.intervals[static_cast<std::size_t>(set.count - 1)].hi) {
+    auto& last = set.intervals[static_cast<std::size_t>(set.count - 1)];
+    last.hi = std::max(last.hi, hi);
+    return;
+  }
+  if (set.count < ArmAngleSet::kMaxIntervals) {
+    set.intervals[static_cast<std::size_t>(set.count++)] = {lo, hi};
+  }
+}
+
+ArmAngleSet full_circle() {
+  ArmAngleSet set;
+  set.count = 1;
+  set.intervals[0] = {-kPi, kPi};
+  return set;
+}
+
+/// The arcs between consecutive roots on which `feasible(psi)` holds at the arc's midpoint.
+/// Feasibility can only change at a root, so this is the exact feasible set.
+template <class Feasible>
+ArmAngleSet feasible_arcs(Roots& roots, const Feasible& feasible) {
+  ArmAngleSet set;
+  if (roots.count == 0) return feasible(0.0) ? full_circle() : set;
+  roots.sort();
+  const int n = roots.count;
+  const auto root = [&](int i) { return roots.value[static_cast<std::size_t>(i)]; };
+  // The arc across +-pi, from the last root to the first, is split at -pi/pi.
+  const double wrap_mid = wrap_angle(0.5 * (root(n - 1) + root(0) + kTwoPi));
+  const bool wrap_ok = feasible(wrap_mid);
+  if (wrap_ok) append(set, -kPi, root(0));
+  for (int i = 0; i + 1 < n; ++i) {
+    if (root(i + 1) - root(i) <= 0.0) continue;
+    if (feasible(0.5 * (root(i) + root(i + 1)))) append(set, root(i), root(i + 1));
+  }
+  if (wrap_ok) append(set, root(n - 1), kPi);
+  return set;
+}
+
+ArmAngleSet intersect(const ArmAngleSet& x, const ArmAngleSet& y) {
+  ArmAngleSet out;
+  int i = 0, j = 0;
+  while (i < x.count && j < y.count) {
+    const auto& a = x.intervals[static_cast<std::size_t>(i)];
+    const auto& b = y.intervals[static_cast<std::size_t>(j)];
+    const double lo = std::max(a.lo, b.lo);
+    const double hi = std::min(a.hi, b.hi);
+    if (lo <= hi && out.count < ArmAngleSet::kMaxIntervals) {
+      out.intervals[static_cast<std::size_t>(out.count++)] = {lo, hi};
+    }
+    if (a.hi < b.hi) {
+      ++i;
+    } else {
+      ++j;
+    }
+  }
+  return out;
+}
+
+bool full_range(double lo, double hi) {
+  return lo <= -kPi && hi >= kPi;
+}
+
+/// Feasible arm angles of a joint angle atan2(sign * num(psi), sign * den(psi)) in [lo, hi].
+ArmAngleSet tangent_joint_set(const Sinusoid& num, const Sinusoid& den, double sign, double lo,
+                              double hi) {
+  if (full_range(lo, hi)) return full_circle();
+  Roots roots;
+  // angle = L (or L + pi) exactly where num cos L - den sin L = 0; points where num = den = 0
+  // (the group's singularity, where the angle jumps) are among these roots as well.
+  for (const double limit : {lo, hi}) {
+    const double cl = std::cos(limit), sl = std::sin(limit);
+    roots.add_zeros_of({num.a * cl - den.a * sl, num.b * cl - den.b * sl, num.c * cl - den.c * sl});
+  }
+  return feasible_arcs(roots, [&](double psi) {
+    const double s = std::sin(psi), c = std::cos(psi);
+    const double angle = std::atan2(sign * num.at(s, c), sign * den.at(s, c));
+    return angle >= lo && angle <= hi;
+  });
+}
+
+/// The cosine range [x_lo, x_hi] such that sign * acos(x) lies in [lo, hi]; empty if x_lo > x_hi.
+std::pair<double, double> cosine_range(double sign, double lo, double hi) {
+  // sign * acos(x) in [lo, hi]  <=>  acos(x) in [max(0, sign lo or -hi), ...].
+  const double a_lo = sign > 0 ? std::max(0.0, lo) : std::max(0.0, -hi);
+  const double a_hi = sign > 0 ? std::min(kPi, hi) : std::min(kPi, -lo);
+  if (a_lo > a_hi) return {1.0, -1.0};
+  return {std::cos(a_hi), std::cos(a_lo)};
+}
+
+/// Feasible arm angles of a joint angle sign * acos(x(psi)) in [lo, hi].
+ArmAngleSet cosine_joint_set(const Sinusoid& x, double sign, double lo, double hi) {
+  const auto [x_lo, x_hi] = cosine_range(sign, lo, hi);
+  if (x_lo > x_hi) return {};
+  Roots roots;
+  roots.add_zeros_of({x.a, x.b, x.c - x_lo});
+  roots.add_zeros_of({x.a, x.b, x.c - x_hi});
+  return feasible_arcs(roots, [&](double psi) {
+    const double value = x.at(std::sin(psi), std::cos(psi));
+    return value >= x_lo && value <= x_hi;
+  });
+}
+
+/// The frames one target fixes before the arm angle is chosen.
+struct WristTarget {
+  Eigen::Matrix3d r07;  ///< wrist frame orientation in C
+  Eigen::Vector3d p;    ///< wrist centre in C (shoulder at the origin)
+  double cos_elbow = 0;
+};
+
+/// Everything that depends on the target and the elbow sign but not on psi.
+struct ElbowBranch {
+  double c4 = 0;
+  SinusoidMatrix shoulder;    ///< R03(psi)
+  SinusoidMatrix wrist;       ///< R47(psi)
+  Eigen::Matrix3d reference;  ///< R03 at psi = 0 (joint 3 at zero)
+  Eigen::Vector3d u;          ///< unit shoulder-wrist direction
+};
+
+WristTarget wrist_target(const SrsGeometry& g, const Eigen::Isometry3d& tip_in_base) {
+  const Eigen::Isometry3d wrist =
+      g.base_to_shoulder.inverse() * tip_in_base * g.wrist_to_tip.inverse();
+  WristTarget t;
+  t.r07 = wrist.linear();
+  t.p = wrist.translation();
+  const double l1 = g.upper_arm, l2 = g.forearm;
+  t.cos_elbow = (t.p.squaredNorm() - l1 * l1 - l2 * l2) / (2.0 * l1 * l2);
+  return t;
+}
+
+ElbowBranch elbow_branch(const SrsGeometry& g, const WristTarget& t, double elbow_sign) {
+  ElbowBranch b;
+  b.c4 = elbow_sign * std::acos(std::clamp(t.cos_elbow, -1.0, 1.0));
+  const double l1 = g.upper_arm, l2 = g.forearm;
+  // With joint 3 at zero, Rz(t1) Ry(t2) must carry v (the wrist in frame 3) onto p.
+  const Eigen::Vector3d v(l2 * std::sin(b.c4), 0.0, l1 + l2 * std::cos(b.c4));
+  const double rho = std::hypot(t.p.x(), t.p.y());
+  const double t1 = rho > 1e-12 ? std::atan2(t.p.y(), t.p.x()) : 0.0;
+  const double t2 = std::atan2(rho, t.p.z()) - std::atan2(v.x(), v.z());
+  b.reference = rot_z(t1) * rot_y(t2);
+  const double d = t.p.norm();
+  b.u = d > 1e-12 ? Eigen::Vector3d(t.p / d) : Eigen::Vector3d::UnitZ();
+  // Rotating the reference about u by psi keeps the wrist at p (Rodrigues' formula).
+  const Eigen::Matrix3d k = skew(b.u);
+  b.shoulder.a = k * b.reference;
+  b.shoulder.b = -k * k * b.reference;
+  b.shoulder.c = (Eigen::Matrix3d::Identity() + k * k) * b.reference;
+  const Eigen::Matrix3d r34t = rot_y(b.c4).transpose();
+  b.wrist.a = r34t * b.shoulder.a.transpose() * t.r07;
+  b.wrist.b = r34t * b.shoulder.b.transpose() * t.r07;
+  b.wrist.c = r34t * b.shoulder.c.transpose() * t.r07;
+  return b;
+}
+
+bool reachable_elbow(double cos_elbow) {
+  return cos_elbow >= -1.0 && cos_elbow <= 1.0;
+}
+
+/// Feasible psi of one spherical group (joints first, first+1, first+2 of the canonical angles,
+/// as Rz Ry Rz of `m`) for middle-joint sign `sign`.
+ArmAngleSet group_set(const SinusoidMatrix& m, double sign, const SrsGeometry& g, int first) {
+  const auto f = static_cast<std::size_t>(first);
+  ArmAngleSet set = cosine_joint_set(entry(m, 2, 2), sign, g.lower[f + 1], g.upper[f + 1]);
+  if (set.count == 0) return set;
+  set = intersect(set,
+                  tangent_joint_set(entry(m, 1, 2), entry(m, 0, 2), sign, g.lower[f], g.upper[f]));
+  if (set.count == 0) return set;
+  return intersect(set, tangent_joint_set(entry(m, 2, 1), entry(m, 2, 0, -1.0), sign,
+                                          g.lower[f + 2], g.upper[f + 2]));
+}
+
+bool elbow_within_limits(const SrsGeometry& g, double c4) {
+  return c4 >= g.lower[3] && c4 <= g.upper[3];
+}
+
+/// Rz(a) Ry(b) Rz(c) = r with b = sign * acos(r22).
+void decompose_zyz(const Eigen::Matrix3d& r, double sign, double& a, double& b, double& c) {
+  b = sign * std::acos(std::clamp(r(2, 2), -1.0, 1.0));
+  a = std::atan2(sign * r(1, 2), sign * r(0, 2));
+  c = std::atan2(sign * r(2, 1), -sign * r(2, 0));
+}
+
+double elbow_sign_of(int configuration) {
+  return (configuration & 1) ? -1.0 : 1.0;
+}
+double shoulder_sign_of(int configuration) {
+  return (configuration & 2) ? -1.0 : 1.0;
+}
+double wrist_sign_of(int configuration) {
+  return (configuration & 4) ? -1.0 : 1.0;
+}
+
+/// The arm angle of a rotation r ~ R_psi * reference about u (exact when r maps v onto p).
+double arm_angle_between(const Eigen::Matrix3d& r03, const ElbowBranch& b) {
+  const Eigen::Matrix3d r = r03 * b.reference.transpose();
+  const Eigen::Vector3d vee(r(2, 1) - r(1, 2), r(0, 2) - r(2, 0), r(1, 0) - r(0, 1));
+  return std::atan2(0.5 * b.u.dot(vee), 0.5 * (r.trace() - 1.0));
+}
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
+double ArmAngleSet::measure() const {
+  double total = 0.0;
+  for (int i = 0; i < count; ++i) {
+    total += intervals[static_cast<std::size_t>(i)].hi - intervals[static_cast<std::size_t>(i)].lo;
+  }
+  return total;
+}
+
+std::optional<SrsGeometry> SrsIkSolver::analyse(const KinematicChain& chain, std::string* why_not,
+                                                double tolerance) {
+  const auto refuse = [&](const std::string& reason) -> std::optional<SrsGeometry> {
+    if (why_not != nullptr) *why_not = reason;
+    return std::nullopt;
+  };
+  if (chain.dof() != 7)
+    return refuse("the chain has " + std::to_string(chain.dof()) + " joints, an SRS arm has 7");
+  const KinematicModel& model = chain.model();
+  const std::vector<std::size_t> path =
+      model.joint_path(model.link_index(chain.base_link()), model.link_index(chain.tip_link()));
+  // Joint screws at q = 0: axis direction and a point on the axis, in the base frame.
+  std::array<Eigen::Vector3d, 7> w, p;
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  int k = 0;
+  for (const std::size_t j : path) {
+    const Joint& joint = model.joints()[j];
+    t = t * joint.origin;
+    if (!joint.movable()) continue;
+    if (joint.mimic) return refuse("joint '" + joint.name + "' is a mimic joint");
+    if (joint.type == JointType::Prismatic) {
+      return refuse("joint '" + joint.name + "' is prismatic");
+    }
+    w[static_cast<std::size_t>(k)] = t.linear() * joint.axis;
+    p[static_cast<std::size_t>(k)] = t.translation();
+    ++k;
+  }
+  const Eigen::Vector3d z = w[0];
+  if (std::abs(z.dot(w[1])) > tolerance) return refuse("joint 2 is not perpendicular to joint 1");
+  const Eigen::Vector3d y = (w[1] - z.dot(w[1]) * z).normalized();
+  const Eigen::Vector3d x = y.cross(z);
+  SrsGeometry g;
+  for (const int i : {2, 4, 6}) {
+    if (w[static_cast<std::size_t>(i)].cross(z).norm() > tolerance) {
+      return refuse("at q = 0, joint " + std::to_string(i + 1) +
+                    " is not parallel to joint 1 (the arm must be straight at zero)");
+    }
+    g.axis_sign[static_cast<std::size_t>(i)] = w[static_cast<std::size_t>(i)].dot(z) > 0 ? 1 : -1;
+  }
+  for (const int i : {1, 3, 5}) {
+    if (w[static_cast<std::size_t>(i)].cross(y).norm() > tolerance) {
+      return refuse("at q = 0, joint " + std::to_string(i + 1) + " is not parallel to joint 2");
+    }
+    g.axis_sign[static_cast<std::size_t>(i)] = w[static_cast<std::size_t>(i)].dot(y) > 0 ? 1 : -1;
+  }
+  // Joint 1's axis is the line S + s z. Joint 2's axis (direction y) meets it iff the offset
+  // between the two lines has no x component; the shoulder S is the meeting point.
+  const Eigen::Vector3d d12 = p[1] - p[0];
+  if (std::abs(d12.dot(x)) > tolerance) {
+    return refuse("joint 2's axis misses joint 1's axis by " + fmt(std::abs(d12.dot(x))) +
+                  " m (no spherical shoulder)");
+  }
+  const Eigen::Vector3d shoulder = p[0] + d12.dot(z) * z;
+  const auto off_line = [&](const Eigen::Vector3d& point) {
+    const Eigen::Vector3d r = point - shoulder;
+    return (r - r.dot(z) * z).norm();
+  };
+  for (const int i : {2, 4, 6}) {
+    const double miss = off_line(p[static_cast<std::size_t>(i)]);
+    if (miss > tolerance) {
+      return refuse("joint " + std::to_string(i + 1) + "'s axis is " + fmt(miss) +
+                    " m off joint 1's axis (offsets must be zero)");
+    }
+  }
+  for (const int i : {3, 5}) {
+    const double miss = std::abs((p[static_cast<std::size_t>(i)] - shoulder).dot(x));
+    if (miss > tolerance) {
+      return refuse("joint " + std::to_string(i + 1) + "'s axis misses joint 1's axis by " +
+                    fmt(miss) + " m");
+    }
+  }
+  const double elbow = (p[3] - shoulder).dot(z);
+  const double wrist = (p[5] - shoulder).dot(z);
+  g.upper_arm = elbow;
+  g.forearm = wrist - elbow;
+  if (g.upper_arm <= tolerance || g.forearm <= tolerance) {
+    return refuse("the elbow must lie between shoulder and wrist along joint 1's axis");
+  }
+  g.base_to_shoulder = Eigen::Isometry3d::Identity();
+  g.base_to_shoulder.linear().col(0) = x;
+  g.base_to_shoulder.linear().col(1) = y;
+  g.base_to_shoulder.linear().col(2) = z;
+  g.base_to_shoulder.translation() = shoulder;
+  Eigen::Isometry3d straight = Eigen::Isometry3d::Identity();
+  straight.translation().z() = g.upper_arm + g.forearm;
+  g.wrist_to_tip = (g.base_to_shoulder * straight).inverse() * chain.forward(chain.zero());
+
+  for (int i = 0; i < 7; ++i) {
+    const auto u = static_cast<std::size_t>(i);
+    double lo = chain.lower()[i], hi = chain.upper()[i];
+    if (!(hi - lo < kTwoPi)) {
+      lo = -kPi;
+      hi = kPi;
+    } else if (lo < -kPi - 1e-12 || hi > kPi + 1e-12) {
+      return refuse("joint " + std::to_string(i + 1) +
+                    " has limits beyond [-pi, pi] that are not a full turn");
+    }
+    g.lower[u] = g.axis_sign[u] > 0 ? lo : -hi;
+    g.upper[u] = g.axis_sign[u] > 0 ? hi : -lo;
+  }
+  return g;
+}
+
+SrsIkSolver::SrsIkSolver(const KinematicChain& chain, IkTolerance tolerance)
+    : chain_(chain), tolerance_(tolerance) {
+  std::string why_not;
+  const auto geometry = analyse(chain_, &why_not);
+  if (!geometry) {
+    throw InputError(chain_.model().source() + ": chain " + chain_.base_link() + " -> " +
+                     chain_.tip_link() + " is not a 7-DOF SRS arm: " + why_not);
+  }
+  geometry_ = *geometry;
+}
+
+bool SrsIkSolver::reachable(const Eigen::Isometry3d& tip_in_base, IkScratch&) const {
+  const WristTarget target = wrist_target(geometry_, tip_in_base);
+  if (!reachable_elbow(target.cos_elbow) || target.p.norm() < 1e-12) return false;
+  for (const double elbow_sign : {1.0, -1.0}) {
+    const double c4 = elbow_sign * std::acos(target.cos_elbow);
+    if (!elbow_within_limits(geometry_, c4)) continue;
+    const ElbowBranch branch = elbow_branch(geometry_, target, elbow_sign);
+    std::array<ArmAngleSet, 2> wrist_sets;
+    std::array<bool, 2> wrist_done{false, false};
+    for (const double shoulder_sign : {1.0, -1.0}) {
+      const ArmAngleSet shoulder = group_set(branch.shoulder, shoulder_sign, geometry_, 0);
+      if (shoulder.count == 0) continue;
+      for (int w = 0; w < 2; ++w) {
+        const auto wi = static_cast<std::size_t>(w);
+        if (!wrist_done[wi]) {
+          wrist_sets[wi] = group_set(branch.wrist, w == 0 ? 1.0 : -1.0, geometry_, 4);
+          wrist_done[wi] = true;
+        }
+        if (intersect(shoulder, wrist_sets[wi]).count > 0) return true;
+      }
+    }
+  }
+  return false;
+}
+
+int SrsIkSolver::feasible_arm_angles(const Eigen::Isometry3d& tip_in_base,
+                                     std::array<ArmAngleSet, 8>& sets) const {
+  for (auto& set : sets) set.count = 0;
+  const WristTarget target = wrist_target(geometry_, tip_in_base);
+  if (!reachable_elbow(target.cos_elbow) || target.p.norm() < 1e-12) return 0;
+  int non_empty = 0;
+  for (int e = 0; e < 2; ++e) {
+    const double elbow_sign = elbow_sign_of(e);
+    if (!elbow_within_limits(geometry_, elbow_sign * std::acos(target.cos_elbow))) continue;
+    const ElbowBranch branch = elbow_branch(geometry_, target, elbow_sign);
+    std::array<ArmAngleSet, 2> shoulder, wrist;
+    for (int s = 0; s < 2; ++s) {
+      shoulder[static_cast<std::size_t>(s)] =
+          group_set(branch.shoulder, s == 0 ? 1.0 : -1.0, geometry_, 0);
+      wrist[static_cast<std::size_t>(s)] =
+          group_set(branch.wrist, s == 0 ? 1.0 : -1.0, geometry_, 4);
+    }
+    for (int s = 0; s < 2; ++s) {
+      for (int w = 0; w < 2; ++w) {
+        const int configuration = e | (s << 1) | (w << 2);
+        auto& set = sets[static_cast<std::size_t>(configuration)];
+        set = intersect(shoulder[static_cast<std::size_t>(s)], wrist[static_cast<std::size_t>(w)]);
+        if (set.count > 0) ++non_empty;
+      }
+    }
+  }
+  return non_empty;
+}
+
+std::optional<JointVector> SrsIkSolver::joints_at(const Eigen::Isometry3d& tip_in_base,
+                                                  int configuration, double psi) const {
+  const WristTarget target = wrist_target(geometry_, tip_in_base);
+  if (!reachable_elbow(target.cos_elbow)) return std::nullopt;
+  const ElbowBranch branch = elbow_branch(geometry_, target, elbow_sign_of(configuration));
+  std::array<double, 7> c{};
+  decompose_zyz(branch.shoulder.at(psi), shoulder_sign_of(configuration), c[0], c[1], c[2]);
+  c[3] = branch.c4;
+  decompose_zyz(branch.wrist.at(psi), wrist_sign_of(configuration), c[4], c[5], c[6]);
+  JointVector q(7);
+  for (int i = 0; i < 7; ++i) {
+    q[i] = geometry_.axis_sign[static_cast<std::size_t>(i)] * c[static_cast<std::size_t>(i)];
+  }
+  return q;
+}
+
+double SrsIkSolver::arm_angle(const JointVector& q) const {
+  const WristTarget target = wrist_target(geometry_, chain_.forward(q));
+  const double c4 = geometry_.axis_sign[3] * q[3];
+  const ElbowBranch branch = elbow_branch(geometry_, target, c4 < 0 ? -1.0 : 1.0);
+  const auto c = [&](int i) { return geometry_.axis_sign[static_cast<std::size_t>(i)] * q[i]; };
+  const Eigen::Matrix3d r03 = rot_z(c(0)) * rot_y(c(1)) * rot_z(c(2));
+  return arm_angle_between(r03, branch);
+}
+
+std::optional<JointVector> SrsIkSolver::solve(const Eigen::Isometry3d& tip_in_base, IkScratch&,
+                                              const JointVector* seed) const {
+  std::array<ArmAngleSet, 8> sets;
+  if (feasible_arm_angles(tip_in_base, sets) == 0) return std::nullopt;
+  // Candidates: each interval's midpoint, and with a seed, the seed's arm angle moved into each
+  // interval. Points a hair inside the interval keep rounding from putting a joint past a limit.
+  double seed_psi = 0.0;
+  if (seed != nullptr) seed_psi = arm_angle(*seed);
+  std::optional<JointVector> best;
+  double best_score = 0.0;
+  for (int configuration = 0; configuration < 8; ++configuration) {
+    const ArmAngleSet& set = sets[static_cast<std::size_t>(configuration)];
+    for (int i = 0; i < set.count; ++i) {
+      const ArmAngleInterval& interval = set.intervals[static_cast<std::size_t>(i)];
+      const double width = interval.hi - interval.lo;
+      const double margin = std::min(1e-9, 0.25 * width);
+      std::array<double, 2> psis{0.5 * (interval.lo + interval.hi),
+                                 std::clamp(seed_psi, interval.lo + margin, interval.hi - margin)};
+      for (int c = 0; c < (seed != nullptr ? 2 : 1); ++c) {
+        const auto q = joints_at(tip_in_base, configuration, psis[static_cast<std::size_t>(c)]);
+        if (!q || !chain_.within_limits(*q)) continue;
+        const FrameError error = frame_error(chain_.forward(*q), tip_in_base);
+        if (error.position > tolerance_.position || error.angle > tolerance_.orientation) continue;
+        // Without a seed prefer the widest interval, with one the nearest joint vector.
+        const double score = seed != nullptr ? (*q - *seed).squaredNorm() : -width;
+        if (!best || score < best_score) {
+          best = q;
+          best_score = score;
+        }
+      }
+    }
+  }
+  return best;
+}
+
+}  // namespace graspmap
