@@ -67,7 +67,9 @@ class CapabilityMap {
   CapabilityAnswer query(const Eigen::Isometry3d& tip_in_base) const;
 
   /// The voxel containing `position` (-1 outside), and its reachability index (0 outside).
-  std::int64_t voxel_at(const Eigen::Vector3d& position) const { return header_.grid.locate(position); }
+  std::int64_t voxel_at(const Eigen::Vector3d& position) const {
+    return header_.grid.locate(position);
+  }
   double reachability_index_at(const Eigen::Vector3d& position) const;
   /// The voxel of the highest reachability index (ties: nearest the reach centre, then lowest
   /// index): a definition of "the centre of the reachable workspace". -1 for an empty map.

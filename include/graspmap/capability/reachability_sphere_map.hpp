@@ -61,7 +61,8 @@ class ReachabilitySphereMap {
 
   bool point_reachable(std::size_t voxel, int point) const {
     return (bits_[voxel * words_per_voxel_ + static_cast<std::size_t>(point) / 64] >>
-            (static_cast<unsigned>(point) % 64)) & 1u;
+            (static_cast<unsigned>(point) % 64)) &
+           1u;
   }
   std::span<const std::uint64_t> bitset(std::size_t voxel) const {
     return {bits_.data() + voxel * words_per_voxel_, words_per_voxel_};

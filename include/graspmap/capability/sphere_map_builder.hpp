@@ -59,7 +59,8 @@ struct BuildReport {
 /// Builds the reachability sphere map of `oracle`, multithreaded over voxels. The result depends
 /// only on the oracle and the settings, never on the thread count, the batch order or on
 /// interruptions and resumption.
-ReachabilitySphereMap build_sphere_map(const ReachabilityOracle& oracle, const MapSettings& settings,
+ReachabilitySphereMap build_sphere_map(const ReachabilityOracle& oracle,
+                                       const MapSettings& settings,
                                        const BuildOptions& options = {},
                                        BuildReport* report = nullptr);
 

@@ -46,8 +46,8 @@ class VoxelGrid {
     // The negated comparisons also reject NaN.
     if (!(fx >= 0.0 && fy >= 0.0 && fz >= 0.0 && fx < dims_[0] && fy < dims_[1] && fz < dims_[2]))
       return -1;
-    return static_cast<std::int64_t>(index({static_cast<int>(fx), static_cast<int>(fy),
-                                            static_cast<int>(fz)}));
+    return static_cast<std::int64_t>(
+        index({static_cast<int>(fx), static_cast<int>(fy), static_cast<int>(fz)}));
   }
 
   bool operator==(const VoxelGrid& other) const {

@@ -1,0 +1,192 @@
+#include "graspmap/capability/sphere_map_builder.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <condition_variable>
+#include <exception>
+#include <mutex>
+#include <thread>
+
+#include "graspmap/capability/map_file.hpp"
+#include "graspmap/capability/sphere_sampling.hpp"
+#include "graspmap/core/error.hpp"
+#include "graspmap/core/progress.hpp"
+#include "graspmap/core/timing.hpp"
+
+namespace graspmap {
+
+VoxelSampler::VoxelSampler(const MapHeader& header)
+    : radius_(0.5 * header.grid.edge()),
+      reach_(header.reach),
+      rolls_(header.rolls),
+      directions_(golden_spiral_directions(header.points)) {
+  rotations_.reserve(directions_.size() * static_cast<std::size_t>(rolls_));
+  for (const auto& z : directions_)
+    for (const auto& rotation : tcp_rotations(z, rolls_)) rotations_.push_back(rotation);
+}
+
+bool VoxelSampler::outside_reach(const Eigen::Vector3d& voxel_center) const {
+  return (voxel_center - reach_.center).norm() - radius_ > reach_.radius;
+}
+
+std::uint64_t VoxelSampler::sample(const ReachabilityOracle& oracle,
+                                   const Eigen::Vector3d& voxel_center,
+                                   std::span<std::uint64_t> bits) const {
+  std::fill(bits.begin(), bits.end(), 0);
+  std::uint64_t calls = 0;
+  const double reach_squared = reach_.radius * reach_.radius;
+  Eigen::Isometry3d tip = Eigen::Isometry3d::Identity();
+  for (std::size_t i = 0; i < directions_.size(); ++i) {
+    tip.translation() = voxel_center - radius_ * directions_[i];
+    if ((tip.translation() - reach_.center).squaredNorm() > reach_squared) continue;
+    for (int k = 0; k < rolls_; ++k) {
+      tip.linear() = rotations_[i * static_cast<std::size_t>(rolls_) + static_cast<std::size_t>(k)];
+      ++calls;
+      if (oracle.reachable(tip)) {
+        bits[i / 64] |= std::uint64_t{1} << (i % 64);
+        break;
+      }
+    }
+  }
+  return calls;
+}
+
+int resolve_thread_count(int requested) {
+  if (requested < 0) throw InputError("thread count must not be negative");
+  if (requested > 0) return std::min(requested, 256);
+  return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+}
+
+namespace {
+
+/// Loads a checkpoint that matches `header`; a missing, broken or mismatched one yields an empty
+/// map (the build then starts from zero; the checkpoint is derived data, never precious).
+ReachabilitySphereMap resume_or_start(const MapHeader& header, const std::filesystem::path& path) {
+  ReachabilitySphereMap fresh(header);
+  std::error_code ec;
+  if (path.empty() || !std::filesystem::exists(path, ec)) return fresh;
+  try {
+    ReachabilitySphereMap saved = load_sphere_map(path, /*allow_incomplete=*/true);
+    const std::string difference = header.difference(saved.header());
+    if (difference.empty()) return saved;
+    std::fprintf(stderr, "graspmap: checkpoint %s is for other parameters (%s); starting afresh\n",
+                 path.c_str(), difference.c_str());
+  } catch (const Error& e) {
+    std::fprintf(stderr, "graspmap: cannot resume from checkpoint (%s); starting afresh\n",
+                 e.what());
+  }
+  return fresh;
+}
+
+}  // namespace
+
+ReachabilitySphereMap build_sphere_map(const ReachabilityOracle& oracle,
+                                       const MapSettings& settings, const BuildOptions& options,
+                                       BuildReport* report) {
+  Stopwatch clock;
+  BuildReport local;
+  const MapHeader header = MapHeader::for_oracle(oracle, settings);
+  ReachabilitySphereMap map = resume_or_start(header, options.checkpoint);
+  local.resumed_voxels = map.count(ReachabilitySphereMap::Status::sampled);
+
+  const VoxelSampler sampler(header);
+  std::vector<std::size_t> todo;
+  for (std::size_t v = 0; v < map.grid().size(); ++v) {
+    if (map.status(v) != ReachabilitySphereMap::Status::pending) continue;
+    if (sampler.outside_reach(map.grid().center(v)))
+      map.set_outside_reach(v);
+    else
+      todo.push_back(v);
+  }
+  local.skipped_voxels = map.count(ReachabilitySphereMap::Status::outside_reach);
+
+  // Batches of consecutive voxels: large enough to amortise the lock, small enough to balance
+  // the two ends of the cube (cheap, mostly unreachable) against the middle.
+  constexpr std::size_t kBatch = 8;
+  const std::size_t batches = (todo.size() + kBatch - 1) / kBatch;
+  const int threads = std::min<int>(resolve_thread_count(options.threads),
+                                    static_cast<int>(std::max<std::size_t>(batches, 1)));
+  ProgressBar progress("capability map", todo.size(), options.progress);
+
+  std::atomic<std::size_t> next_batch{0};
+  std::atomic<bool> stop{false};
+  std::atomic<std::uint64_t> calls{0};
+  std::mutex mutex;  // guards map, done and first_error
+  std::condition_variable finished;
+  std::size_t done = 0;
+  int running = threads;
+  std::exception_ptr first_error;
+
+  auto worker = [&] {
+    const std::size_t words = map.words_per_voxel();
+    std::vector<std::uint64_t> bits(kBatch * words);
+    try {
+      while (!stop.load(std::memory_order_relaxed)) {
+        const std::size_t batch = next_batch.fetch_add(1);
+        if (batch >= batches) break;
+        const std::size_t begin = batch * kBatch;
+        const std::size_t end = std::min(begin + kBatch, todo.size());
+        std::uint64_t batch_calls = 0;
+        for (std::size_t t = begin; t < end; ++t)
+          batch_calls += sampler.sample(oracle, map.grid().center(todo[t]),
+                                        std::span(bits).subspan((t - begin) * words, words));
+        calls.fetch_add(batch_calls, std::memory_order_relaxed);
+        {
+          std::lock_guard<std::mutex> lock(mutex);
+          for (std::size_t t = begin; t < end; ++t)
+            map.set_sampled(
+                todo[t], std::span<const std::uint64_t>(bits).subspan((t - begin) * words, words));
+          done += end - begin;
+          if (options.stop_requested && options.stop_requested(done)) stop = true;
+        }
+        progress.advance(end - begin);
+      }
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (!first_error) first_error = std::current_exception();
+      stop = true;
+    }
+    std::lock_guard<std::mutex> lock(mutex);
+    --running;
+    finished.notify_all();
+  };
+
+  std::vector<std::thread> pool;
+  pool.reserve(static_cast<std::size_t>(threads));
+  for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
+
+  // The calling thread writes checkpoints: HDF5 is only ever called from here.
+  auto write_checkpoint = [&](std::unique_lock<std::mutex>& lock) {
+    ReachabilitySphereMap snapshot = map;
+    lock.unlock();
+    save_checkpoint(options.checkpoint, snapshot);
+    ++local.checkpoints_written;
+    lock.lock();
+  };
+  try {
+    std::unique_lock<std::mutex> lock(mutex);
+    while (running > 0) {
+      const auto interval =
+          std::chrono::duration<double>(std::max(options.checkpoint_seconds, 0.01));
+      if (finished.wait_for(lock, interval, [&] { return running == 0; })) break;
+      if (!options.checkpoint.empty()) write_checkpoint(lock);
+    }
+    if (!first_error && !options.checkpoint.empty() && !map.complete()) write_checkpoint(lock);
+  } catch (...) {
+    stop = true;
+    for (auto& thread : pool) thread.join();
+    throw;
+  }
+  for (auto& thread : pool) thread.join();
+  if (first_error) std::rethrow_exception(first_error);
+  progress.finish();
+
+  local.sampled_voxels = map.count(ReachabilitySphereMap::Status::sampled) - local.resumed_voxels;
+  local.oracle_calls = calls.load();
+  local.interrupted = !map.complete();
+  local.seconds = clock.seconds();
+  if (report) *report = local;
+  return map;
+}
+
+}  // namespace graspmap

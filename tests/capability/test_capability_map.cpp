@@ -1,0 +1,267 @@
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <numbers>
+
+#include "capability_fixtures.hpp"
+#include "graspmap/capability/capability_map.hpp"
+#include "graspmap/capability/map_evaluation.hpp"
+#include "graspmap/capability/map_file.hpp"
+#include "graspmap/capability/sphere_map_builder.hpp"
+#include "graspmap/capability/sphere_sampling.hpp"
+#include "graspmap/core/error.hpp"
+#include "test_support.hpp"
+
+namespace graspmap {
+namespace {
+
+MapSettings coarse_settings() {
+  MapSettings settings;
+  settings.voxel_edge = 0.1;
+  settings.points = 100;
+  settings.rolls = 4;
+  return settings;
+}
+
+TEST(SphereMapBuilder, GridEnclosesTheReachAndSkipsOnlyVoxelsOutsideIt) {
+  const auto oracle = test::tilted_cone_oracle();
+  BuildReport report;
+  const ReachabilitySphereMap map = build_sphere_map(oracle, coarse_settings(), {}, &report);
+  ASSERT_TRUE(map.complete());
+  const VoxelGrid& grid = map.grid();
+  // Reach 0.45 + one voxel of margin = 0.55 half-width: 1.1 / 0.1 = 11 voxels per axis.
+  EXPECT_EQ(grid.dims(), (std::array<int, 3>{11, 11, 11}));
+  EXPECT_NEAR((grid.origin() - (oracle.reach().center - Eigen::Vector3d::Constant(0.55))).norm(),
+              0.0, 1e-12);
+  std::size_t outside = 0;
+  for (std::size_t v = 0; v < grid.size(); ++v) {
+    // A voxel's sphere (radius 0.05) misses the reach ball iff |c - centre| - 0.05 > 0.45.
+    const bool misses = (grid.center(v) - oracle.reach().center).norm() > 0.5;
+    outside += misses;
+    EXPECT_EQ(map.status(v) == ReachabilitySphereMap::Status::outside_reach, misses) << v;
+    if (misses) {
+      EXPECT_EQ(map.reachable_count(v), 0);
+    }
+  }
+  EXPECT_EQ(report.skipped_voxels, outside);
+  EXPECT_EQ(report.sampled_voxels + outside, grid.size());
+  EXPECT_GT(outside, 0u);
+}
+
+TEST(SphereMapBuilder, VoxelsInsideTheReachHoldTheOraclesCone) {
+  const auto oracle = test::tilted_cone_oracle();
+  const ReachabilitySphereMap map = build_sphere_map(oracle, coarse_settings());
+  const Eigen::Vector3d axis = Eigen::Vector3d(0.3, -0.2, 1.0).normalized();
+  std::size_t checked = 0;
+  for (std::size_t v = 0; v < map.grid().size(); ++v) {
+    if ((map.grid().center(v) - oracle.reach().center).norm() + 0.05 > 0.45) continue;
+    for (int i = 0; i < map.points(); ++i)
+      EXPECT_EQ(map.point_reachable(v, i), map.directions()[static_cast<std::size_t>(i)].dot(
+                                               axis) >= std::cos(60.0 * std::numbers::pi / 180))
+          << v << " " << i;
+    ++checked;
+  }
+  EXPECT_GT(checked, 100u);
+}
+
+TEST(SphereMapBuilder, ResultDoesNotDependOnTheThreadCount) {
+  const auto oracle = test::tilted_cone_oracle();
+  BuildOptions one;
+  one.threads = 1;
+  BuildOptions three;
+  three.threads = 3;
+  EXPECT_TRUE(build_sphere_map(oracle, coarse_settings(), one) ==
+              build_sphere_map(oracle, coarse_settings(), three));
+}
+
+TEST(SphereMapBuilder, ResumedBuildEqualsUninterruptedBuild) {
+  const auto oracle = test::tilted_cone_oracle();
+  const auto dir = test::temp_dir("resume");
+  BuildReport full_report;
+  const ReachabilitySphereMap uninterrupted =
+      build_sphere_map(oracle, coarse_settings(), {}, &full_report);
+
+  // First run: stopped after about a third of the voxels, as a killed build would be; it leaves
+  // its checkpoint behind.
+  BuildOptions options;
+  options.threads = 2;
+  options.checkpoint = dir / "arm.h5.checkpoint";
+  options.stop_requested = [&](std::size_t done) { return done >= full_report.sampled_voxels / 3; };
+  BuildReport first;
+  const ReachabilitySphereMap partial =
+      build_sphere_map(oracle, coarse_settings(), options, &first);
+  EXPECT_TRUE(first.interrupted);
+  EXPECT_FALSE(partial.complete());
+  ASSERT_TRUE(std::filesystem::exists(options.checkpoint));
+  EXPECT_THROW(CapabilityMap::fit(partial), InputError);
+
+  // Second run: resumes from the checkpoint and samples only what is left.
+  options.stop_requested = nullptr;
+  BuildReport second;
+  const ReachabilitySphereMap resumed =
+      build_sphere_map(oracle, coarse_settings(), options, &second);
+  EXPECT_FALSE(second.interrupted);
+  EXPECT_GE(second.resumed_voxels, full_report.sampled_voxels / 3);
+  EXPECT_EQ(second.resumed_voxels + second.sampled_voxels, full_report.sampled_voxels);
+  EXPECT_LT(second.oracle_calls, full_report.oracle_calls);
+  EXPECT_TRUE(resumed == uninterrupted);
+}
+
+TEST(SphereMapBuilder, CheckpointOfOtherParametersIsNotResumed) {
+  const auto oracle = test::tilted_cone_oracle();
+  const auto dir = test::temp_dir("stale");
+  BuildOptions options;
+  options.checkpoint = dir / "arm.h5.checkpoint";
+  options.stop_requested = [](std::size_t done) { return done >= 20; };
+  build_sphere_map(oracle, coarse_settings(), options);
+  MapSettings other = coarse_settings();
+  other.points = 64;
+  options.stop_requested = nullptr;
+  BuildReport report;
+  const auto map = build_sphere_map(oracle, other, options, &report);
+  EXPECT_EQ(report.resumed_voxels, 0u);
+  EXPECT_TRUE(map == build_sphere_map(oracle, other));
+}
+
+class CapabilityMapTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    spheres_ =
+        new ReachabilitySphereMap(build_sphere_map(test::tilted_cone_oracle(), coarse_settings()));
+    map_ = new CapabilityMap(CapabilityMap::fit(*spheres_));
+  }
+  static void TearDownTestSuite() {
+    delete map_;
+    delete spheres_;
+  }
+  static ReachabilitySphereMap* spheres_;
+  static CapabilityMap* map_;
+};
+ReachabilitySphereMap* CapabilityMapTest::spheres_ = nullptr;
+CapabilityMap* CapabilityMapTest::map_ = nullptr;
+
+TEST_F(CapabilityMapTest, InnerVoxelsAreTheExactCone) {
+  const Eigen::Vector3d axis = Eigen::Vector3d(0.3, -0.2, 1.0).normalized();
+  const auto oracle = test::tilted_cone_oracle();
+  for (std::size_t v = 0; v < map_->size(); ++v) {
+    if ((map_->grid().center(v) - oracle.reach().center).norm() + 0.05 > 0.45) continue;
+    EXPECT_EQ(map_->shape(v).kind, ShapeKind::cone);
+    EXPECT_EQ(map_->sfe(v), 0.0f);
+    EXPECT_LT(std::acos(map_->shape(v).axis.dot(axis)), 6.0 * std::numbers::pi / 180);
+    EXPECT_NEAR(map_->reachability_index(v), spheres_->reachability_index(v), 1e-4);
+  }
+  // Index D = 100 R / n, here for n = 100 the count itself.
+  const std::int64_t best = map_->most_reachable_voxel();
+  ASSERT_GE(best, 0);
+  EXPECT_EQ(map_->reachability_index(static_cast<std::size_t>(best)),
+            static_cast<float>(spheres_->reachable_count(static_cast<std::size_t>(best))));
+  EXPECT_GE(map_->mean_sfe(), 0.0);
+  EXPECT_GT(map_->nonempty_voxels(), 0u);
+}
+
+TEST_F(CapabilityMapTest, SampleFramesGetTheirOwnAnswer) {
+  // A frame exactly at a sphere point of voxel v (z towards the centre) is looked up in v, so on
+  // voxels fitted with SFE 0 the map answers what the sphere map recorded for that point.
+  std::size_t checked = 0;
+  for (std::size_t v = 0; v < map_->size(); ++v) {
+    if (map_->shape(v).kind == ShapeKind::empty || map_->sfe(v) != 0.0f) continue;
+    for (int i = 0; i < spheres_->points(); i += 7) {
+      const Eigen::Vector3d& z = spheres_->directions()[static_cast<std::size_t>(i)];
+      Eigen::Isometry3d tip = Eigen::Isometry3d::Identity();
+      tip.linear() = tcp_rotations(z, 4)[1];
+      tip.translation() = map_->grid().center(v) - 0.05 * z;
+      const CapabilityAnswer answer = map_->query(tip);
+      EXPECT_EQ(answer.voxel, static_cast<std::int64_t>(v));
+      EXPECT_EQ(answer.reachable, spheres_->point_reachable(v, i));
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 1000u);
+}
+
+TEST_F(CapabilityMapTest, FastQueryAgreesWithBruteForce) {
+  // Brute force: find the voxel by testing every voxel's bounds, then the shape's own
+  // angle-based membership test (acos, in double) instead of the flattened float cells.
+  const VoxelGrid& grid = map_->grid();
+  Rng rng(5);
+  const std::size_t samples = test::scaled_count(20000);
+  std::size_t reachable = 0;
+  for (std::size_t s = 0; s < samples; ++s) {
+    Eigen::Isometry3d tip = Eigen::Isometry3d::Identity();
+    for (int c = 0; c < 3; ++c)
+      tip.translation()[c] =
+          grid.origin()[c] - 0.05 + (grid.dims()[c] * grid.edge() + 0.1) * rng.uniform();
+    tip.linear() = random_rotation(rng);
+    const Eigen::Vector3d z = tip.linear().col(2);
+    const Eigen::Vector3d lookup = tip.translation() + 0.05 * z;
+    bool expected = false;
+    for (std::size_t v = 0; v < grid.size(); ++v) {
+      const Eigen::Vector3d low = grid.center(v) - Eigen::Vector3d::Constant(0.05);
+      if ((lookup.array() >= low.array()).all() && (lookup.array() < (low.array() + 0.1)).all()) {
+        expected = map_->shape(v).contains(z);
+        break;
+      }
+    }
+    EXPECT_EQ(map_->reachable(tip), expected) << s;
+    reachable += expected;
+  }
+  EXPECT_GT(reachable, samples / 20);
+}
+
+TEST_F(CapabilityMapTest, HandQueryAppliesTheMountTransform) {
+  Eigen::Isometry3d flange_in_hand = Eigen::Isometry3d::Identity();
+  flange_in_hand.translate(Eigen::Vector3d(0.0, 0.02, -0.11));
+  flange_in_hand.rotate(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()));
+  const HandReachabilityQuery query(*map_, flange_in_hand);
+  Rng rng(9);
+  for (int s = 0; s < 2000; ++s) {
+    Eigen::Isometry3d hand = Eigen::Isometry3d::Identity();
+    hand.translation() =
+        test::tilted_cone_oracle().reach().center +
+        0.4 * Eigen::Vector3d(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+    hand.linear() = random_rotation(rng);
+    // The flange frame by explicit composition: R = R_h R_f, p = p_h + R_h p_f.
+    Eigen::Isometry3d flange = Eigen::Isometry3d::Identity();
+    flange.linear() = hand.linear() * flange_in_hand.linear();
+    flange.translation() = hand.translation() + hand.linear() * flange_in_hand.translation();
+    EXPECT_EQ(query.reachable(hand), map_->reachable(flange));
+  }
+}
+
+TEST_F(CapabilityMapTest, EvaluationCountsAreConsistentAndDeterministic) {
+  const auto oracle = test::tilted_cone_oracle();
+  const MapEvaluation one = evaluate_map(*map_, oracle, test::scaled_count(50000), 42, 1);
+  const MapEvaluation two = evaluate_map(*map_, oracle, test::scaled_count(50000), 42, 2);
+  EXPECT_EQ(one.cube.samples, test::scaled_count(50000));
+  EXPECT_EQ(one.cube.agree + one.cube.false_positives + one.cube.false_negatives, one.cube.samples);
+  EXPECT_EQ(one.cube.agree, two.cube.agree);
+  EXPECT_EQ(one.cube.false_positives, two.cube.false_positives);
+  EXPECT_EQ(one.reach_sphere.samples, two.reach_sphere.samples);
+  // The cone oracle is what the map represents: errors only at the ball's rim and at the cone's
+  // sampled edge, so agreement is far above chance.
+  EXPECT_GT(one.cube.agreement(), 0.9);
+  EXPECT_GT(one.cube.ik_reachable, 0u);
+  // Ball volume / cube volume = (4/3) pi 0.45^3 / 1.1^3 = 0.287.
+  EXPECT_NEAR(static_cast<double>(one.reach_sphere.samples) / static_cast<double>(one.cube.samples),
+              0.287, 0.02);
+}
+
+TEST(RandomRotation, UniformOverSO3) {
+  // For uniform rotations the z-axis is uniform on the sphere: E[z_z] = 0, E[z_z^2] = 1/3.
+  Rng rng(1);
+  double sum = 0.0;
+  double sum_squares = 0.0;
+  const int n = static_cast<int>(test::scaled_count(200000));
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Matrix3d r = random_rotation(rng);
+    ASSERT_NEAR(r.determinant(), 1.0, 1e-9);
+    sum += r(2, 2);
+    sum_squares += r(2, 2) * r(2, 2);
+  }
+  EXPECT_NEAR(sum / n, 0.0, 5.0 / std::sqrt(3.0 * n));
+  EXPECT_NEAR(sum_squares / n, 1.0 / 3.0, 5.0 * 0.3 / std::sqrt(n));
+}
+
+}  // namespace
+}  // namespace graspmap

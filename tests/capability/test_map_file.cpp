@@ -1,0 +1,161 @@
+#include <gtest/gtest.h>
+
+#include <hdf5.h>
+
+#include <fstream>
+
+#include "capability_fixtures.hpp"
+#include "graspmap/capability/map_file.hpp"
+#include "graspmap/capability/sphere_map_builder.hpp"
+#include "graspmap/core/atomic_file.hpp"
+#include "graspmap/core/error.hpp"
+#include "test_support.hpp"
+
+namespace graspmap {
+namespace {
+
+namespace fs = std::filesystem;
+
+class MapFileTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    MapSettings settings;
+    settings.voxel_edge = 0.1;
+    settings.points = 70;  // not a multiple of 8 or 64: exercises the partial last byte and word
+    settings.rolls = 2;
+    spheres_ = new ReachabilitySphereMap(build_sphere_map(test::tilted_cone_oracle(), settings));
+    map_ = new CapabilityMap(CapabilityMap::fit(*spheres_));
+  }
+  static void TearDownTestSuite() {
+    delete map_;
+    delete spheres_;
+  }
+  fs::path saved(const std::string& name) {
+    const fs::path path = test::temp_dir("maps") / name;
+    save_capability_file(path, *spheres_, *map_);
+    return path;
+  }
+  /// Expects a FileError whose message contains `words`.
+  static void expect_refused(const fs::path& path, const std::string& words) {
+    try {
+      load_capability_map(path);
+      ADD_FAILURE() << "loaded a broken file: " << path;
+    } catch (const FileError& e) {
+      EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+    }
+  }
+  static ReachabilitySphereMap* spheres_;
+  static CapabilityMap* map_;
+};
+ReachabilitySphereMap* MapFileTest::spheres_ = nullptr;
+CapabilityMap* MapFileTest::map_ = nullptr;
+
+TEST_F(MapFileTest, RoundTripKeepsEverything) {
+  const fs::path path = saved("arm.h5");
+  const ReachabilitySphereMap spheres = load_sphere_map(path);
+  EXPECT_TRUE(spheres == *spheres_);
+  const CapabilityMap map = load_capability_map(path);
+  EXPECT_TRUE(map.header().difference(map_->header()).empty())
+      << map.header().difference(map_->header());
+  EXPECT_EQ(map.header().reach.radius, map_->header().reach.radius);
+  ASSERT_EQ(map.size(), map_->size());
+  for (std::size_t v = 0; v < map.size(); ++v) {
+    EXPECT_EQ(map.shape(v).kind, map_->shape(v).kind);
+    EXPECT_EQ(map.shape(v).axis, map_->shape(v).axis);
+    EXPECT_EQ(map.shape(v).angle, map_->shape(v).angle);
+    EXPECT_EQ(map.sfe(v), map_->sfe(v));
+    EXPECT_EQ(map.reachability_index(v), map_->reachability_index(v));
+  }
+  EXPECT_EQ(map.mean_sfe(), map_->mean_sfe());
+  // No temporary file is left beside the target.
+  std::size_t files = 0;
+  for (const auto& entry : fs::directory_iterator(path.parent_path()))
+    files += entry.is_regular_file();
+  EXPECT_EQ(files, 1u);
+}
+
+TEST_F(MapFileTest, CheckpointIsNotAMap) {
+  const fs::path path = test::temp_dir("maps") / "partial.h5";
+  save_checkpoint(path, *spheres_);
+  expect_refused(path, "checkpoint");
+  EXPECT_TRUE(load_sphere_map(path, true) == *spheres_);
+}
+
+TEST_F(MapFileTest, MissingAndNonHdf5FilesAreRefused) {
+  const fs::path dir = test::temp_dir("bad");
+  expect_refused(dir / "none.h5", "no such file");
+  write_text_atomically(dir / "text.h5", "this is not an HDF5 file\n");
+  expect_refused(dir / "text.h5", "not an HDF5 file");
+  expect_refused(dir, "directory");
+  write_text_atomically(dir / "empty.h5", "");
+  expect_refused(dir / "empty.h5", "not an HDF5 file");
+}
+
+TEST_F(MapFileTest, TruncatedFilesAreRefused) {
+  const fs::path path = saved("arm.h5");
+  const std::string bytes = read_file(path);
+  for (double keep : {0.9, 0.5, 0.1}) {
+    const fs::path cut = path.parent_path() / ("cut" + std::to_string(keep) + ".h5");
+    const auto length = static_cast<std::size_t>(keep * static_cast<double>(bytes.size()));
+    write_text_atomically(cut, std::string_view(bytes).substr(0, length));
+    EXPECT_THROW(load_capability_map(cut), FileError) << keep;
+  }
+}
+
+/// The file offset of a contiguous dataset's raw data.
+haddr_t data_offset(const fs::path& path, const char* dataset) {
+  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  const hid_t set = H5Dopen2(file, dataset, H5P_DEFAULT);
+  const haddr_t offset = H5Dget_offset(set);
+  H5Dclose(set);
+  H5Fclose(file);
+  return offset;
+}
+
+TEST_F(MapFileTest, FlippedDataBytesAreDetected) {
+  for (const char* dataset : {"reachability", "shape_axis", "sfe", "voxel_status"}) {
+    const fs::path path = saved(std::string(dataset) + ".h5");
+    const haddr_t offset = data_offset(path, dataset);
+    ASSERT_NE(offset, HADDR_UNDEF);
+    std::string bytes = read_file(path);
+    bytes[offset + 5] = static_cast<char>(bytes[offset + 5] ^ 0x10);
+    write_text_atomically(path, bytes);
+    expect_refused(path, "corrupted");
+  }
+}
+
+/// Rewrites one integer attribute of a saved map with the HDF5 API (a file made by another tool).
+void overwrite_int_attribute(const fs::path& path, const char* name, int value) {
+  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  const hid_t attribute = H5Aopen(file, name, H5P_DEFAULT);
+  H5Awrite(attribute, H5T_NATIVE_INT, &value);
+  H5Aclose(attribute);
+  H5Fclose(file);
+}
+
+TEST_F(MapFileTest, OtherFormatVersionsAndInconsistentParametersAreRefused) {
+  const fs::path newer = saved("newer.h5");
+  overwrite_int_attribute(newer, "format_version", 2);
+  expect_refused(newer, "format version 2");
+  const fs::path points = saved("points.h5");
+  overwrite_int_attribute(points, "points", 71);
+  expect_refused(points, "sphere_directions has the wrong shape");
+  const fs::path rolls = saved("rolls.h5");
+  overwrite_int_attribute(rolls, "rolls", 0);
+  expect_refused(rolls, "rolls");
+}
+
+TEST_F(MapFileTest, MapOfAnotherArmIsRefused) {
+  const fs::path path = saved("arm.h5");
+  const CapabilityMap map = load_capability_map(path);
+  OracleDescription other = test::tilted_cone_oracle().description();
+  EXPECT_NO_THROW(require_same_arm(path, map.header(), other));
+  other.model_hash = "0123456789abcdef";
+  EXPECT_THROW(require_same_arm(path, map.header(), other), FileError);
+  other = test::tilted_cone_oracle().description();
+  other.tip_link = "wrist";
+  EXPECT_THROW(require_same_arm(path, map.header(), other), FileError);
+}
+
+}  // namespace
+}  // namespace graspmap
