@@ -10,7 +10,7 @@ extern const char* const kDefaultArmUrdf;  // generated from data/arms/iiwa14.ur
 ArmModel ArmModel::load(const std::filesystem::path& urdf_file, std::string_view base_link,
                         std::string_view tip_link) {
   UrdfOptions options;
-  options.require_collision_meshes = false;
+  options.require_meshes = false;
   auto model = std::make_shared<const KinematicModel>(KinematicModel::load(urdf_file, options));
   return ArmModel(KinematicChain(model, base_link, tip_link));
 }
@@ -31,6 +31,11 @@ ArmModel::ArmModel(const KinematicChain& chain)
       numeric_(std::make_shared<const NumericIkSolver>(chain)) {
   if (SrsIkSolver::analyse(chain, &why_not_analytic_)) {
     analytic_ = std::make_shared<const SrsIkSolver>(chain);
+    const SrsGeometry& g = analytic_->geometry();
+    reach_center_ = g.base_to_shoulder.translation();
+    reach_radius_ = g.upper_arm + g.forearm + g.wrist_to_tip.translation().norm();
+  } else {
+    reach_radius_ = chain.reach_bound();
   }
 }
 

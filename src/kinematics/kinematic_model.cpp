@@ -128,18 +128,21 @@ class MeshResolver {
   fs::path base_dir_;
 };
 
-CollisionShape convert_collision(const urdf::Collision& collision, const std::string& link,
-                                 const MeshResolver& resolver, const std::string& source,
-                                 const UrdfOptions& options) {
-  CollisionShape shape;
-  shape.origin = to_isometry(collision.origin);
-  const urdf::Geometry* geometry = collision.geometry.get();
-  if (geometry == nullptr)
-    throw FileError(source, "link '" + link + "': collision without geometry");
+/// A <collision> or <visual> element (`what` names it in errors).
+template <class Element>
+LinkShape convert_shape(const Element& element, const char* what, const std::string& link,
+                        const MeshResolver& resolver, const std::string& source,
+                        const UrdfOptions& options) {
+  LinkShape shape;
+  shape.origin = to_isometry(element.origin);
+  const urdf::Geometry* geometry = element.geometry.get();
+  if (geometry == nullptr) {
+    throw FileError(source, "link '" + link + "': " + what + " without geometry");
+  }
   switch (geometry->type) {
     case urdf::Geometry::BOX: {
       const auto& box = static_cast<const urdf::Box&>(*geometry);
-      shape.kind = CollisionShape::Kind::Box;
+      shape.kind = LinkShape::Kind::Box;
       shape.box_size = Eigen::Vector3d(box.dim.x, box.dim.y, box.dim.z);
       if (!finite(shape.box_size) || (shape.box_size.array() < 0).any()) {
         throw FileError(source, "link '" + link + "': box with a negative or invalid size");
@@ -148,7 +151,7 @@ CollisionShape convert_collision(const urdf::Collision& collision, const std::st
     }
     case urdf::Geometry::CYLINDER: {
       const auto& cylinder = static_cast<const urdf::Cylinder&>(*geometry);
-      shape.kind = CollisionShape::Kind::Cylinder;
+      shape.kind = LinkShape::Kind::Cylinder;
       shape.radius = cylinder.radius;
       shape.length = cylinder.length;
       if (!(shape.radius >= 0) || !(shape.length >= 0)) {
@@ -157,7 +160,7 @@ CollisionShape convert_collision(const urdf::Collision& collision, const std::st
       break;
     }
     case urdf::Geometry::SPHERE: {
-      shape.kind = CollisionShape::Kind::Sphere;
+      shape.kind = LinkShape::Kind::Sphere;
       shape.radius = static_cast<const urdf::Sphere&>(*geometry).radius;
       if (!(shape.radius >= 0)) {
         throw FileError(source, "link '" + link + "': sphere with a negative or invalid radius");
@@ -166,12 +169,12 @@ CollisionShape convert_collision(const urdf::Collision& collision, const std::st
     }
     case urdf::Geometry::MESH: {
       const auto& mesh = static_cast<const urdf::Mesh&>(*geometry);
-      shape.kind = CollisionShape::Kind::Mesh;
+      shape.kind = LinkShape::Kind::Mesh;
       shape.mesh_scale = Eigen::Vector3d(mesh.scale.x, mesh.scale.y, mesh.scale.z);
       shape.mesh_file = resolver.resolve(mesh.filename, link);
       std::error_code ec;
-      if (options.require_collision_meshes && !fs::is_regular_file(shape.mesh_file, ec)) {
-        throw FileError(source, "link '" + link + "': collision mesh file not found: " +
+      if (options.require_meshes && !fs::is_regular_file(shape.mesh_file, ec)) {
+        throw FileError(source, "link '" + link + "': " + what + " mesh file not found: " +
                                     shape.mesh_file.string() + " (from '" + mesh.filename + "')");
       }
       break;
@@ -270,7 +273,13 @@ KinematicModel KinematicModel::from_urdf_string(const std::string& xml,
     for (const auto& collision : link->collision_array) {
       if (collision) {
         out.collision.push_back(
-            convert_collision(*collision, link->name, resolver, source_name, options));
+            convert_shape(*collision, "collision", link->name, resolver, source_name, options));
+      }
+    }
+    for (const auto& visual : link->visual_array) {
+      if (visual && visual->geometry) {
+        out.visual.push_back(
+            convert_shape(*visual, "visual", link->name, resolver, source_name, options));
       }
     }
     model.links_.push_back(std::move(out));

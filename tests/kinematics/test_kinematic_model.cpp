@@ -43,7 +43,7 @@ TEST(KinematicModel, CollisionGeometryIsKept) {
   const KinematicModel& model = arm.model();
   const Link& link4 = model.links()[model.link_index("link_4")];
   ASSERT_EQ(link4.collision.size(), 1u);
-  EXPECT_EQ(link4.collision[0].kind, CollisionShape::Kind::Cylinder);
+  EXPECT_EQ(link4.collision[0].kind, LinkShape::Kind::Cylinder);
   EXPECT_GT(link4.collision[0].radius, 0.0);
   EXPECT_GT(link4.collision[0].length, 0.0);
 }
@@ -65,7 +65,7 @@ TEST(KinematicModel, RealIiwaUrdfAgreesWithDefaultArm) {
   // Its collision meshes resolved through package://kuka_lbr_iiwa_support/ to existing files.
   const Link& link1 = real_model->links()[real_model->link_index("link_1")];
   ASSERT_EQ(link1.collision.size(), 1u);
-  EXPECT_EQ(link1.collision[0].kind, CollisionShape::Kind::Mesh);
+  EXPECT_EQ(link1.collision[0].kind, LinkShape::Kind::Mesh);
   EXPECT_TRUE(std::filesystem::is_regular_file(link1.collision[0].mesh_file));
   EXPECT_EQ(link1.collision[0].mesh_file.filename(), "link_1.stl");
 

@@ -5,6 +5,8 @@
 #include <string>
 #include <string_view>
 
+#include <Eigen/Core>
+
 #include "graspmap/kinematics/ik_solver.hpp"
 #include "graspmap/kinematics/kinematic_chain.hpp"
 #include "graspmap/kinematics/kinematic_model.hpp"
@@ -40,11 +42,20 @@ class ArmModel {
   const SrsIkSolver* analytic_solver() const { return analytic_.get(); }
   const std::string& analytic_unavailable_reason() const { return why_not_analytic_; }
 
+  /// A ball (in the base frame) containing every reachable tip position. For SRS arms: centred at
+  /// the shoulder, radius upper arm + forearm + |wrist -> tip offset| (exact reach of the tip
+  /// origin when the offset is along the last axis); otherwise centred at the base origin with
+  /// radius chain().reach_bound().
+  const Eigen::Vector3d& reach_center() const { return reach_center_; }
+  double reach_radius() const { return reach_radius_; }
+
  private:
   std::shared_ptr<const KinematicChain> chain_;
   std::shared_ptr<const SrsIkSolver> analytic_;
   std::shared_ptr<const NumericIkSolver> numeric_;
   std::string why_not_analytic_;
+  Eigen::Vector3d reach_center_ = Eigen::Vector3d::Zero();
+  double reach_radius_ = 0.0;
 };
 
 }  // namespace graspmap

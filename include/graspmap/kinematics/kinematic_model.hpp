@@ -12,8 +12,8 @@
 
 namespace graspmap {
 
-/// One collision primitive of a link, in the link frame (URDF <collision>).
-struct CollisionShape {
+/// One geometric primitive of a link, in the link frame (a URDF <collision> or <visual>).
+struct LinkShape {
   enum class Kind { Box, Cylinder, Sphere, Mesh };
   Kind kind = Kind::Box;
   Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  ///< shape frame in the link frame
@@ -52,14 +52,15 @@ struct Link {
   std::string name;
   std::optional<std::size_t> parent_joint;  ///< empty for the root
   std::vector<std::size_t> child_joints;
-  std::vector<CollisionShape> collision;
+  std::vector<LinkShape> collision;
+  std::vector<LinkShape> visual;
 };
 
 /// What the URDF loader checks beyond the XML itself.
 struct UrdfOptions {
-  /// Every collision mesh must resolve to an existing file (else FileError). Off only for
-  /// callers that never touch geometry and must load a URDF whose meshes are elsewhere.
-  bool require_collision_meshes = true;
+  /// Every collision and visual mesh must resolve to an existing file (else FileError). Off only
+  /// for callers that never touch geometry and must load a URDF whose meshes are elsewhere.
+  bool require_meshes = true;
 };
 
 /// An immutable robot description from URDF (parsed with urdfdom): links, joints, their tree and
@@ -74,7 +75,7 @@ class KinematicModel {
  public:
   /// Loads a URDF file. Throws FileError for a missing or unreadable file, malformed XML, an
   /// invalid tree (several roots, a loop, a joint naming an unknown link), unresolvable
-  /// package:// paths or missing collision mesh files; the message names the file and problem.
+  /// package:// paths or missing mesh files; the message names the file and problem.
   static KinematicModel load(const std::filesystem::path& urdf_file,
                              const UrdfOptions& options = {});
 

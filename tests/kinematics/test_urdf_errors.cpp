@@ -1,0 +1,163 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "graspmap/core/error.hpp"
+#include "graspmap/kinematics/kinematic_chain.hpp"
+#include "graspmap/kinematics/kinematic_model.hpp"
+#include "test_support.hpp"
+
+namespace graspmap {
+namespace {
+
+namespace fs = std::filesystem;
+
+void write(const fs::path& path, const std::string& text) {
+  fs::create_directories(path.parent_path());
+  std::ofstream(path) << text;
+}
+
+/// The message of the FileError that loading `path` throws (fails the test if none is thrown).
+std::string load_error(const fs::path& path) {
+  try {
+    KinematicModel::load(path);
+  } catch (const FileError& error) {
+    EXPECT_EQ(error.path(), path.string());
+    return error.what();
+  }
+  ADD_FAILURE() << "no FileError for " << path;
+  return {};
+}
+
+const char* const kTwoLinks = R"(<robot name="r">
+  <link name="a"/>
+  <link name="b"><collision><geometry>MESH</geometry></collision></link>
+  <joint name="j" type="revolute"><parent link="a"/><child link="b"/>
+    <axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+</robot>)";
+
+std::string with_mesh(const std::string& mesh) {
+  std::string text = kTwoLinks;
+  text.replace(text.find("MESH"), 4,
+               "<mesh filename=\"" + mesh + "\" scale=\"0.001 0.001 0.001\"/>");
+  return text;
+}
+
+TEST(UrdfErrors, MissingFile) {
+  const fs::path path = test::temp_dir("urdf_missing") / "nothing.urdf";
+  EXPECT_NE(load_error(path).find("file not found"), std::string::npos);
+}
+
+TEST(UrdfErrors, EmptyAndMalformedXml) {
+  const fs::path dir = test::temp_dir("urdf_malformed");
+  write(dir / "empty.urdf", "");
+  EXPECT_NE(load_error(dir / "empty.urdf").find("empty"), std::string::npos);
+  write(dir / "truncated.urdf", "<robot name=\"r\"><link name=\"a\"><visual>");
+  EXPECT_NE(load_error(dir / "truncated.urdf").find("invalid URDF"), std::string::npos);
+  write(dir / "not_xml.urdf", "this is not xml at all {");
+  EXPECT_NE(load_error(dir / "not_xml.urdf").find("invalid URDF"), std::string::npos);
+}
+
+TEST(UrdfErrors, LoopAndUnknownLinks) {
+  const fs::path dir = test::temp_dir("urdf_tree");
+  // a -> b -> a: no link is without a parent, so there is no root.
+  write(dir / "loop.urdf", R"(<robot name="r"><link name="a"/><link name="b"/>
+    <joint name="j1" type="fixed"><parent link="a"/><child link="b"/></joint>
+    <joint name="j2" type="fixed"><parent link="b"/><child link="a"/></joint></robot>)");
+  const std::string loop = load_error(dir / "loop.urdf");
+  EXPECT_NE(loop.find("invalid URDF"), std::string::npos) << loop;
+  EXPECT_NE(loop.find("root"), std::string::npos) << loop;
+
+  write(dir / "unknown.urdf", R"(<robot name="r"><link name="a"/>
+    <joint name="j1" type="fixed"><parent link="a"/><child link="ghost"/></joint></robot>)");
+  const std::string unknown = load_error(dir / "unknown.urdf");
+  EXPECT_NE(unknown.find("ghost"), std::string::npos) << unknown;
+
+  write(dir / "two_parents.urdf", R"(<robot name="r"><link name="a"/><link name="b"/>
+    <link name="c"/>
+    <joint name="j1" type="fixed"><parent link="a"/><child link="c"/></joint>
+    <joint name="j2" type="fixed"><parent link="b"/><child link="c"/></joint></robot>)");
+  EXPECT_NE(load_error(dir / "two_parents.urdf").find("invalid URDF"), std::string::npos);
+
+  write(dir / "no_limits.urdf", R"(<robot name="r"><link name="a"/><link name="b"/>
+    <joint name="j" type="revolute"><parent link="a"/><child link="b"/></joint></robot>)");
+  EXPECT_NE(load_error(dir / "no_limits.urdf").find("j"), std::string::npos);
+}
+
+TEST(UrdfErrors, MissingMeshFileAndUnknownPackage) {
+  const fs::path dir = test::temp_dir("urdf_meshes");
+  write(dir / "pkg" / "package.xml", "<package format=\"2\"><name>my_robot</name></package>");
+  write(dir / "pkg" / "urdf" / "robot.urdf", with_mesh("package://my_robot/meshes/b.stl"));
+  const std::string missing = load_error(dir / "pkg" / "urdf" / "robot.urdf");
+  EXPECT_NE(missing.find("collision mesh file not found"), std::string::npos) << missing;
+  EXPECT_NE(missing.find((dir / "pkg" / "meshes" / "b.stl").string()), std::string::npos)
+      << missing;
+
+  write(dir / "pkg" / "urdf" / "other.urdf", with_mesh("package://no_such_package/b.stl"));
+  const std::string unknown = load_error(dir / "pkg" / "urdf" / "other.urdf");
+  EXPECT_NE(unknown.find("no_such_package"), std::string::npos) << unknown;
+
+  write(dir / "pkg" / "urdf" / "relative.urdf", with_mesh("../meshes/missing.stl"));
+  EXPECT_NE(load_error(dir / "pkg" / "urdf" / "relative.urdf").find("missing.stl"),
+            std::string::npos);
+}
+
+TEST(UrdfMeshes, PackagePathsResolveByPackageXmlManifestOrSibling) {
+  const fs::path dir = test::temp_dir("urdf_packages");
+  // package.xml declares the name; the folder is named differently.
+  write(dir / "checkout" / "package.xml", "<package><name>\n  arm_pkg </name></package>");
+  write(dir / "checkout" / "meshes" / "b.stl", "solid b\nendsolid b\n");
+  write(dir / "checkout" / "urdf" / "arm.urdf", with_mesh("package://arm_pkg/meshes/b.stl"));
+  const KinematicModel arm = KinematicModel::load(dir / "checkout" / "urdf" / "arm.urdf");
+  const LinkShape& shape = arm.links()[arm.link_index("b")].collision.at(0);
+  EXPECT_EQ(shape.kind, LinkShape::Kind::Mesh);
+  EXPECT_EQ(shape.mesh_file, (dir / "checkout" / "meshes" / "b.stl").lexically_normal());
+  EXPECT_EQ(shape.mesh_scale, Eigen::Vector3d(0.001, 0.001, 0.001));
+
+  // rosbuild manifest.xml: the folder name is the package name (as the Allegro hand's).
+  write(dir / "hand_description" / "manifest.xml", "<package></package>");
+  write(dir / "hand_description" / "meshes" / "b.stl", "solid b\nendsolid b\n");
+  write(dir / "hand_description" / "hand.urdf",
+        with_mesh("package://hand_description/meshes/b.stl"));
+  const KinematicModel hand = KinematicModel::load(dir / "hand_description" / "hand.urdf");
+  EXPECT_TRUE(fs::is_regular_file(hand.links()[1].collision.at(0).mesh_file));
+
+  // A URDF outside the package finds it as a sibling folder of one of its ancestors.
+  write(dir / "robots" / "combined.urdf", with_mesh("package://hand_description/meshes/b.stl"));
+  write(dir / "robots" / "../hand_description/meshes/b.stl", "solid b\nendsolid b\n");
+  const KinematicModel combined = KinematicModel::load(dir / "robots" / "combined.urdf");
+  EXPECT_EQ(combined.links()[1].collision.at(0).mesh_file,
+            (dir / "hand_description" / "meshes" / "b.stl").lexically_normal());
+}
+
+TEST(UrdfErrors, MeshesNotRequiredWhenAskedSo) {
+  const fs::path dir = test::temp_dir("urdf_no_meshes");
+  write(dir / "robot.urdf", with_mesh("meshes/absent.stl"));
+  UrdfOptions options;
+  options.require_meshes = false;
+  const KinematicModel model = KinematicModel::load(dir / "robot.urdf", options);
+  EXPECT_EQ(model.joints().size(), 1u);
+}
+
+TEST(ChainErrors, UnknownLinksAndWrongDirection) {
+  const fs::path dir = test::temp_dir("chain_errors");
+  write(dir / "meshes" / "b.stl", "solid b\nendsolid b\n");
+  write(dir / "robot.urdf", with_mesh("meshes/b.stl"));
+  auto model = std::make_shared<const KinematicModel>(KinematicModel::load(dir / "robot.urdf"));
+  try {
+    KinematicChain(model, "a", "nope");
+    ADD_FAILURE() << "no error for an unknown tip link";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("unknown link 'nope'"), std::string::npos);
+    EXPECT_NE(std::string(error.what()).find("links: a, b"), std::string::npos) << error.what();
+  }
+  EXPECT_THROW(KinematicChain(model, "b", "a"), InputError);
+  const KinematicChain chain(model, "a", "b");
+  EXPECT_EQ(chain.dof(), 1);
+  EXPECT_EQ(chain.variable_names(), std::vector<std::string>{"j"});
+}
+
+}  // namespace
+}  // namespace graspmap
