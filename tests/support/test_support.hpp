@@ -3,6 +3,7 @@
 #include <cstddef>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace graspmap::test {
 
@@ -32,6 +33,19 @@ constexpr std::size_t scaled_count(std::size_t full, std::size_t divisor = 20) {
 
 /// The project's root (for data/ shipped with the project).
 std::filesystem::path project_dir();
+
+/// What a command printed and how it ended.
+struct CommandResult {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+/// Runs build/bin/graspmap with the arguments (each shell-quoted), no standard input.
+CommandResult run_cli(const std::vector<std::string>& args);
+
+/// Writes bytes to a file (for tests that make broken input files).
+void write_bytes(const std::filesystem::path& path, const std::string& bytes);
 
 }  // namespace graspmap::test
 

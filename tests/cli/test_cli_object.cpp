@@ -1,0 +1,87 @@
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "bad_inputs.hpp"
+#include "graspmap/mesh/builtin_objects.hpp"
+#include "test_support.hpp"
+
+namespace graspmap {
+namespace {
+
+TEST(CliObject, ListMakeInfo) {
+  const auto list = test::run_cli({"object", "list"});
+  ASSERT_EQ(list.exit_code, 0) << list.err;
+  EXPECT_EQ(nlohmann::json::parse(list.out).get<std::vector<std::string>>(),
+            builtin_object_names());
+
+  const auto dir = test::temp_dir("cli");
+  for (const std::string& name : builtin_object_names()) {
+    SCOPED_TRACE(name);
+    const std::string file = (dir / (name + ".stl")).string();
+    const auto made = test::run_cli({"object", "make", name, "--out", file});
+    ASSERT_EQ(made.exit_code, 0) << made.err;
+    const auto info = test::run_cli({"object", "info", file});
+    ASSERT_EQ(info.exit_code, 0) << info.err;
+    const auto json = nlohmann::json::parse(info.out);
+    EXPECT_TRUE(json["closed"].get<bool>());
+    EXPECT_EQ(json["triangles"].get<std::size_t>(), make_builtin_object(name).num_faces());
+    for (const char* key :
+         {"vertices", "area", "volume", "center", "rho", "bbox_min", "bbox_max", "repairs"})
+      EXPECT_TRUE(json.contains(key)) << key;
+  }
+}
+
+TEST(CliObject, InfoOnBuiltinAndUnits) {
+  const auto mm = test::run_cli({"object", "info", "sphere"});
+  ASSERT_EQ(mm.exit_code, 0) << mm.err;
+  EXPECT_NEAR(nlohmann::json::parse(mm.out)["rho"].get<double>(), 0.04, 1e-9);
+  const auto file = (test::temp_dir("cli") / "sphere.obj").string();
+  ASSERT_EQ(test::run_cli({"object", "make", "sphere", "--out", file}).exit_code, 0);
+  // Read as millimetres, the 4 cm sphere is a 40 micrometre one.
+  const auto scaled = test::run_cli({"object", "info", file, "--units", "mm"});
+  ASSERT_EQ(scaled.exit_code, 0) << scaled.err;
+  EXPECT_NEAR(nlohmann::json::parse(scaled.out)["rho"].get<double>(), 0.04e-3,
+              1e-10);  // Assimp reads 32-bit floats
+  EXPECT_NE(test::run_cli({"object", "info", file, "--units", "furlong"}).exit_code, 0);
+  EXPECT_NE(test::run_cli({"object", "info", file, "--scale", "-2"}).exit_code, 0);
+  EXPECT_NE(test::run_cli({"object", "info", file, "--units", "cm", "--scale", "2"}).exit_code, 0);
+}
+
+TEST(CliObject, YcbBananaLength) {
+  GRASPMAP_REQUIRE_SHARED(path, "objects/ycb_011_banana/textured.obj");
+  const auto info = test::run_cli({"object", "info", path.string(), "--units", "cm"});
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  const double length = nlohmann::json::parse(info.out)["length"].get<double>();
+  EXPECT_GT(length, 0.18);
+  EXPECT_LT(length, 0.20);
+}
+
+TEST(CliObject, BadFilesExitNonZeroWithOneLineNamingTheFile) {
+  for (const auto& bad : test::make_bad_inputs(test::temp_dir("bad"))) {
+    SCOPED_TRACE(bad.file);
+    const auto result = test::run_cli({"object", "info", bad.file});
+    EXPECT_EQ(result.exit_code, 1) << result.err;
+    EXPECT_TRUE(result.out.empty());
+    EXPECT_EQ(result.err.rfind("graspmap: error: " + bad.file, 0), 0u) << result.err;
+    EXPECT_EQ(std::count(result.err.begin(), result.err.end(), '\n'), 1) << result.err;
+  }
+}
+
+TEST(CliObject, HelpAndVersion) {
+  EXPECT_EQ(test::run_cli({"--version"}).exit_code, 0);
+  for (const auto& args : std::vector<std::vector<std::string>>{{"--help"},
+                                                                {"object", "--help"},
+                                                                {"object", "info", "--help"},
+                                                                {"object", "make", "--help"},
+                                                                {"object", "list", "--help"}}) {
+    const auto result = test::run_cli(args);
+    EXPECT_EQ(result.exit_code, 0);
+    EXPECT_NE(result.out.find("Usage"), std::string::npos);
+  }
+  EXPECT_NE(test::run_cli({"object", "make", "teapot", "--out", "x.obj"}).exit_code, 0);
+  EXPECT_NE(test::run_cli({}).exit_code, 0);
+}
+
+}  // namespace
+}  // namespace graspmap

@@ -1,0 +1,129 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "graspmap/core/error.hpp"
+#include "graspmap/mesh/builtin_objects.hpp"
+#include "graspmap/mesh/mesh_cleaning.hpp"
+#include "mesh_fixtures.hpp"
+
+namespace graspmap {
+namespace {
+
+TEST(TriangleMesh, UnitCubeMatchesClosedForm) {
+  const TriangleMesh cube = test::unit_cube();
+  EXPECT_DOUBLE_EQ(cube.total_area(), 6.0);
+  EXPECT_NEAR(cube.volume(), 1.0, 1e-15);
+  EXPECT_TRUE(cube.closed());
+  EXPECT_TRUE(cube.consistently_oriented());
+  EXPECT_TRUE(cube.center_is_volume_centroid());
+  EXPECT_LT((cube.center() - Eigen::Vector3d(0.5, 0.5, 0.5)).norm(), 1e-15);
+  EXPECT_NEAR(cube.rho(), std::sqrt(3.0) / 2.0, 1e-15);  // half the space diagonal
+  // Outward normals: the face (0,2,1) lies in z = 0, so its normal is -z.
+  EXPECT_LT((cube.normal(0) - Eigen::Vector3d(0, 0, -1)).norm(), 1e-15);
+  for (std::size_t f = 0; f < cube.num_faces(); ++f) {
+    const Eigen::Vector3d outward = cube.face_centroid(f) - cube.center();
+    EXPECT_GT(cube.normal(f).dot(outward), 0.0) << "face " << f;
+    EXPECT_DOUBLE_EQ(cube.area(f), 0.5);
+  }
+}
+
+TEST(TriangleMesh, OpenMeshUsesAreaCentroid) {
+  const TriangleMesh cube = test::unit_cube();
+  std::vector<Face> faces(cube.faces().begin() + 2, cube.faces().end());  // drop the bottom
+  const TriangleMesh open(cube.vertices(), faces);
+  EXPECT_FALSE(open.closed());
+  EXPECT_FALSE(open.center_is_volume_centroid());
+  // Five unit squares: the centroids of the four sides are at z = 0.5, the top's at z = 1,
+  // so the area centroid is at z = (4 * 0.5 + 1) / 5 = 0.6.
+  EXPECT_NEAR(open.center().z(), 0.6, 1e-15);
+  EXPECT_NEAR(open.center().x(), 0.5, 1e-15);
+}
+
+TEST(TriangleMesh, FlippedFaceBreaksOrientation) {
+  const TriangleMesh cube = test::unit_cube();
+  std::vector<Face> faces = cube.faces();
+  std::swap(faces[3][1], faces[3][2]);
+  const TriangleMesh flipped(cube.vertices(), faces);
+  EXPECT_TRUE(flipped.closed());
+  EXPECT_FALSE(flipped.consistently_oriented());
+}
+
+TEST(TriangleMesh, IcosphereApproachesTheSphere) {
+  // An inscribed icosphere of 5120 faces: its area and volume lie below 4 pi r^2 and
+  // 4/3 pi r^3 by less than 1 % (the chordal error of edges ~ r/10 is about 0.3 %).
+  const TriangleMesh sphere = make_builtin_object("sphere");
+  const double r = 0.04;
+  EXPECT_LT(sphere.total_area(), 4 * std::numbers::pi * r * r);
+  EXPECT_GT(sphere.total_area(), 0.99 * 4 * std::numbers::pi * r * r);
+  EXPECT_LT(sphere.volume(), 4.0 / 3.0 * std::numbers::pi * r * r * r);
+  EXPECT_GT(sphere.volume(), 0.99 * 4.0 / 3.0 * std::numbers::pi * r * r * r);
+  EXPECT_LT(sphere.center().norm(), 1e-12);
+  EXPECT_NEAR(sphere.rho(), r, 1e-12);
+}
+
+TEST(TriangleMesh, RigidTransformMovesCentreKeepsVolume) {
+  const TriangleMesh cube = test::unit_cube();
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.rotate(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()));
+  t.pretranslate(Eigen::Vector3d(5, -1, 2));
+  const TriangleMesh moved = cube.transformed(t);
+  EXPECT_NEAR(moved.volume(), 1.0, 1e-12);
+  EXPECT_LT((moved.center() - t * cube.center()).norm(), 1e-12);
+  EXPECT_LT((moved.normal(0) - t.linear() * cube.normal(0)).norm(), 1e-12);
+  Eigen::Isometry3d mirror = Eigen::Isometry3d::Identity();
+  mirror.linear().diagonal() << -1, 1, 1;
+  EXPECT_THROW(cube.transformed(mirror), InputError);
+}
+
+TEST(TriangleMesh, PointOnFaceIsUniform) {
+  // The mean of uniform points on a triangle is its centroid; with 40000 samples the standard
+  // error per coordinate is below 0.3 / sqrt(40000) = 1.5e-3.
+  const TriangleMesh cube = test::unit_cube();
+  Rng rng(2);
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  const int n = 40000;
+  for (int i = 0; i < n; ++i) sum += cube.sample_point(4, rng);
+  EXPECT_LT((sum / n - cube.face_centroid(4)).norm(), 8e-3);
+}
+
+TEST(TriangleMesh, ContentHashIdentifiesGeometry) {
+  const TriangleMesh cube = test::unit_cube();
+  EXPECT_EQ(cube.content_hash(), test::unit_cube().content_hash());
+  std::vector<Eigen::Vector3d> v = cube.vertices();
+  v[6].z() += 1e-9;
+  EXPECT_NE(TriangleMesh(v, cube.faces()).content_hash(), cube.content_hash());
+}
+
+TEST(TriangleMesh, RejectsInvalidConstruction) {
+  EXPECT_THROW(TriangleMesh({}, {}), InputError);
+  EXPECT_THROW(TriangleMesh({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 1, 3}}), InputError);
+  EXPECT_THROW(TriangleMesh({{0, 0, 0}, {1, NAN, 0}, {0, 1, 0}}, {{0, 1, 2}}), InputError);
+}
+
+TEST(MeshCleaning, MergesDropsAndReports) {
+  // Two triangles sharing an edge, stored STL-style (6 corner vertices), plus one unused vertex,
+  // one zero-area face and one duplicate face.
+  std::vector<Eigen::Vector3d> v = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 0, 0},
+                                    {1, 1, 0}, {0, 1, 0}, {5, 5, 5}, {2, 0, 0}};
+  std::vector<Face> f = {{0, 1, 2}, {3, 4, 5}, {0, 1, 7}, {2, 0, 1}};
+  RepairReport report;
+  const TriangleMesh cleaned = clean_mesh(TriangleMesh(v, f), report);
+  EXPECT_EQ(report.merged_vertices, 2u);
+  EXPECT_EQ(report.degenerate_faces, 1u);  // (0, 1, 7) is collinear
+  EXPECT_EQ(report.duplicate_faces, 1u);
+  EXPECT_EQ(report.unreferenced_vertices, 2u);  // (5,5,5) and, after dropping, (2,0,0)
+  EXPECT_EQ(cleaned.num_vertices(), 4u);
+  EXPECT_EQ(cleaned.num_faces(), 2u);
+  EXPECT_DOUBLE_EQ(cleaned.total_area(), 1.0);
+}
+
+TEST(MeshCleaning, AllDegenerateIsAnError) {
+  std::vector<Eigen::Vector3d> v = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}};
+  RepairReport report;
+  EXPECT_THROW(clean_mesh(TriangleMesh(v, {{0, 1, 2}, {0, 0, 1}}), report), InputError);
+}
+
+}  // namespace
+}  // namespace graspmap
