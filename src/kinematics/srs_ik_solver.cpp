@@ -424,33 +424,68 @@ bool SrsIkSolver::reachable(const Eigen::Isometry3d& tip_in_base, IkScratch&) co
   return false;
 }
 
-int SrsIkSolver::feasible_arm_angles(const Eigen::Isometry3d& tip_in_base,
-                                     std::array<ArmAngleSet, 8>& sets) const {
-  for (auto& set : sets) set.count = 0;
-  const WristTarget target = wrist_target(geometry_, tip_in_base);
-  if (!reachable_elbow(target.cos_elbow) || target.p.norm() < 1e-12) return 0;
+namespace {
+
+/// The 8 configurations' feasible sets and the two elbow branches they came from.
+struct FeasibleSets {
+  std::array<ArmAngleSet, 8> sets;
+  std::array<ElbowBranch, 2> branches;
+  std::array<bool, 2> branch_valid{false, false};
   int non_empty = 0;
+};
+
+void compute_feasible_sets(const SrsGeometry& g, const Eigen::Isometry3d& tip_in_base,
+                           FeasibleSets& out) {
+  for (auto& set : out.sets) set.count = 0;
+  out.branch_valid = {false, false};
+  out.non_empty = 0;
+  const WristTarget target = wrist_target(g, tip_in_base);
+  if (!reachable_elbow(target.cos_elbow) || target.p.norm() < 1e-12) return;
   for (int e = 0; e < 2; ++e) {
     const double elbow_sign = elbow_sign_of(e);
-    if (!elbow_within_limits(geometry_, elbow_sign * std::acos(target.cos_elbow))) continue;
-    const ElbowBranch branch = elbow_branch(geometry_, target, elbow_sign);
+    if (!elbow_within_limits(g, elbow_sign * std::acos(target.cos_elbow))) continue;
+    const auto ei = static_cast<std::size_t>(e);
+    out.branches[ei] = elbow_branch(g, target, elbow_sign);
+    out.branch_valid[ei] = true;
     std::array<ArmAngleSet, 2> shoulder, wrist;
     for (int s = 0; s < 2; ++s) {
       shoulder[static_cast<std::size_t>(s)] =
-          group_set(branch.shoulder, s == 0 ? 1.0 : -1.0, geometry_, 0);
+          group_set(out.branches[ei].shoulder, s == 0 ? 1.0 : -1.0, g, 0);
       wrist[static_cast<std::size_t>(s)] =
-          group_set(branch.wrist, s == 0 ? 1.0 : -1.0, geometry_, 4);
+          group_set(out.branches[ei].wrist, s == 0 ? 1.0 : -1.0, g, 4);
     }
     for (int s = 0; s < 2; ++s) {
       for (int w = 0; w < 2; ++w) {
         const int configuration = e | (s << 1) | (w << 2);
-        auto& set = sets[static_cast<std::size_t>(configuration)];
+        auto& set = out.sets[static_cast<std::size_t>(configuration)];
         set = intersect(shoulder[static_cast<std::size_t>(s)], wrist[static_cast<std::size_t>(w)]);
-        if (set.count > 0) ++non_empty;
+        if (set.count > 0) ++out.non_empty;
       }
     }
   }
-  return non_empty;
+}
+
+JointVector joints_of(const SrsGeometry& g, const ElbowBranch& branch, int configuration,
+                      double psi) {
+  std::array<double, 7> c{};
+  decompose_zyz(branch.shoulder.at(psi), shoulder_sign_of(configuration), c[0], c[1], c[2]);
+  c[3] = branch.c4;
+  decompose_zyz(branch.wrist.at(psi), wrist_sign_of(configuration), c[4], c[5], c[6]);
+  JointVector q(7);
+  for (int i = 0; i < 7; ++i) {
+    q[i] = g.axis_sign[static_cast<std::size_t>(i)] * c[static_cast<std::size_t>(i)];
+  }
+  return q;
+}
+
+}  // namespace
+
+int SrsIkSolver::feasible_arm_angles(const Eigen::Isometry3d& tip_in_base,
+                                     std::array<ArmAngleSet, 8>& sets) const {
+  FeasibleSets feasible;
+  compute_feasible_sets(geometry_, tip_in_base, feasible);
+  sets = feasible.sets;
+  return feasible.non_empty;
 }
 
 std::optional<JointVector> SrsIkSolver::joints_at(const Eigen::Isometry3d& tip_in_base,
@@ -458,15 +493,7 @@ std::optional<JointVector> SrsIkSolver::joints_at(const Eigen::Isometry3d& tip_i
   const WristTarget target = wrist_target(geometry_, tip_in_base);
   if (!reachable_elbow(target.cos_elbow)) return std::nullopt;
   const ElbowBranch branch = elbow_branch(geometry_, target, elbow_sign_of(configuration));
-  std::array<double, 7> c{};
-  decompose_zyz(branch.shoulder.at(psi), shoulder_sign_of(configuration), c[0], c[1], c[2]);
-  c[3] = branch.c4;
-  decompose_zyz(branch.wrist.at(psi), wrist_sign_of(configuration), c[4], c[5], c[6]);
-  JointVector q(7);
-  for (int i = 0; i < 7; ++i) {
-    q[i] = geometry_.axis_sign[static_cast<std::size_t>(i)] * c[static_cast<std::size_t>(i)];
-  }
-  return q;
+  return joints_of(geometry_, branch, configuration, psi);
 }
 
 double SrsIkSolver::arm_angle(const JointVector& q) const {
@@ -480,37 +507,55 @@ double SrsIkSolver::arm_angle(const JointVector& q) const {
 
 std::optional<JointVector> SrsIkSolver::solve(const Eigen::Isometry3d& tip_in_base, IkScratch&,
                                               const JointVector* seed) const {
-  std::array<ArmAngleSet, 8> sets;
-  if (feasible_arm_angles(tip_in_base, sets) == 0) return std::nullopt;
-  // Candidates: each interval's midpoint, and with a seed, the seed's arm angle moved into each
-  // interval. Points a hair inside the interval keep rounding from putting a joint past a limit.
-  double seed_psi = 0.0;
-  if (seed != nullptr) seed_psi = arm_angle(*seed);
-  std::optional<JointVector> best;
-  double best_score = 0.0;
+  FeasibleSets feasible;
+  compute_feasible_sets(geometry_, tip_in_base, feasible);
+  if (feasible.non_empty == 0) return std::nullopt;
+  // Candidates: each interval's midpoint (scored by the interval's width: the widest is
+  // farthest from the limits along psi), and with a seed, the seed's arm angle moved into each
+  // interval (scored by the distance to the seed). A point a hair inside the interval keeps
+  // rounding from putting a joint past a limit.
+  struct Candidate {
+    int configuration;
+    double psi;
+    double score;
+  };
+  constexpr int kMaxCandidates = 8 * ArmAngleSet::kMaxIntervals * 2;
+  std::array<Candidate, kMaxCandidates> candidates;
+  int count = 0;
+  const double seed_psi = seed != nullptr ? arm_angle(*seed) : 0.0;
   for (int configuration = 0; configuration < 8; ++configuration) {
-    const ArmAngleSet& set = sets[static_cast<std::size_t>(configuration)];
+    const ArmAngleSet& set = feasible.sets[static_cast<std::size_t>(configuration)];
+    const ElbowBranch& branch = feasible.branches[static_cast<std::size_t>(configuration & 1)];
     for (int i = 0; i < set.count; ++i) {
       const ArmAngleInterval& interval = set.intervals[static_cast<std::size_t>(i)];
       const double width = interval.hi - interval.lo;
+      const double middle = 0.5 * (interval.lo + interval.hi);
+      if (seed == nullptr) {
+        candidates[static_cast<std::size_t>(count++)] = {configuration, middle, -width};
+        continue;
+      }
       const double margin = std::min(1e-9, 0.25 * width);
-      std::array<double, 2> psis{0.5 * (interval.lo + interval.hi),
-                                 std::clamp(seed_psi, interval.lo + margin, interval.hi - margin)};
-      for (int c = 0; c < (seed != nullptr ? 2 : 1); ++c) {
-        const auto q = joints_at(tip_in_base, configuration, psis[static_cast<std::size_t>(c)]);
-        if (!q || !chain_.within_limits(*q)) continue;
-        const FrameError error = frame_error(chain_.forward(*q), tip_in_base);
-        if (error.position > tolerance_.position || error.angle > tolerance_.orientation) continue;
-        // Without a seed prefer the widest interval, with one the nearest joint vector.
-        const double score = seed != nullptr ? (*q - *seed).squaredNorm() : -width;
-        if (!best || score < best_score) {
-          best = q;
-          best_score = score;
-        }
+      for (const double psi :
+           {middle, std::clamp(seed_psi, interval.lo + margin, interval.hi - margin)}) {
+        const double distance = (joints_of(geometry_, branch, configuration, psi) - *seed).norm();
+        candidates[static_cast<std::size_t>(count++)] = {configuration, psi, distance};
       }
     }
   }
-  return best;
+  std::sort(candidates.begin(), candidates.begin() + count,
+            [](const Candidate& a, const Candidate& b) { return a.score < b.score; });
+  // Every answer is checked by forward kinematics; a candidate that fails (rounding at a limit)
+  // gives way to the next.
+  for (int i = 0; i < count; ++i) {
+    const Candidate& c = candidates[static_cast<std::size_t>(i)];
+    const JointVector q =
+        joints_of(geometry_, feasible.branches[static_cast<std::size_t>(c.configuration & 1)],
+                  c.configuration, c.psi);
+    if (!chain_.within_limits(q)) continue;
+    const FrameError error = frame_error(chain_.forward(q), tip_in_base);
+    if (error.position <= tolerance_.position && error.angle <= tolerance_.orientation) return q;
+  }
+  return std::nullopt;
 }
 
 }  // namespace graspmap

@@ -1,3 +1,3 @@
 graspmap_add_test(test_kinematics
-  SOURCES test_kinematic_model.cpp test_srs_ik.cpp test_urdf_errors.cpp test_chain.cpp
+  SOURCES test_kinematic_model.cpp test_srs_ik.cpp test_urdf_errors.cpp test_chain.cpp test_numeric_ik.cpp
   LIBS graspmap::kinematics)
