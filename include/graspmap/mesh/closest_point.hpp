@@ -1,0 +1,52 @@
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "graspmap/mesh/triangle_mesh.hpp"
+
+namespace graspmap {
+
+/// The point of triangle (a, b, c) nearest to p (exact; Ericson, Real-Time Collision
+/// Detection 5.1.5).
+Eigen::Vector3d closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                                          const Eigen::Vector3d& b, const Eigen::Vector3d& c);
+
+struct SurfacePoint {
+  Eigen::Vector3d point;
+  std::size_t face = 0;
+  double distance = 0.0;  ///< from the query point
+};
+
+/// Exact nearest-point queries on a mesh's surface, accelerated by a uniform grid of faces built
+/// once. Immutable and thread-safe; the mesh must outlive it.
+class SurfaceLocator {
+ public:
+  explicit SurfaceLocator(const TriangleMesh& mesh);
+
+  /// The nearest surface point to p (ties broken by the lower face index).
+  SurfacePoint closest(const Eigen::Vector3d& p) const;
+  /// The nearest surface point if it is within `radius` of p, else nothing (cheaper).
+  std::optional<SurfacePoint> closest_within(const Eigen::Vector3d& p, double radius) const;
+
+  const TriangleMesh& mesh() const { return *mesh_; }
+
+ private:
+  std::optional<SurfacePoint> search(const Eigen::Vector3d& p, double radius) const;
+  std::int64_t cell_index(std::int64_t x, std::int64_t y, std::int64_t z) const {
+    return (z * dims_[1] + y) * dims_[0] + x;
+  }
+
+  const TriangleMesh* mesh_;
+  Eigen::Vector3d origin_;
+  double cell_ = 1.0;
+  std::int64_t dims_[3] = {1, 1, 1};
+  std::vector<std::uint32_t>
+      cell_start_;  ///< CSR layout: faces of cell i at [start[i], start[i+1])
+  std::vector<std::uint32_t> cell_faces_;
+};
+
+}  // namespace graspmap

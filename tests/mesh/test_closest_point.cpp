@@ -1,0 +1,68 @@
+#include <gtest/gtest.h>
+
+#include <limits>
+
+#include "graspmap/mesh/builtin_objects.hpp"
+#include "graspmap/mesh/closest_point.hpp"
+#include "mesh_fixtures.hpp"
+
+namespace graspmap {
+namespace {
+
+TEST(ClosestPoint, TriangleRegions) {
+  const Eigen::Vector3d a(0, 0, 0), b(1, 0, 0), c(0, 1, 0);
+  // Above the interior: the orthogonal projection.
+  EXPECT_TRUE(
+      closest_point_on_triangle({0.2, 0.3, 5}, a, b, c).isApprox(Eigen::Vector3d(0.2, 0.3, 0)));
+  // Beyond a vertex: the vertex.
+  EXPECT_TRUE(closest_point_on_triangle({-1, -1, 1}, a, b, c).isApprox(a));
+  EXPECT_TRUE(closest_point_on_triangle({3, -0.5, 0}, a, b, c).isApprox(b));
+  // Beyond the hypotenuse x + y = 1: the foot on it, (1,1,0) -> (0.5, 0.5, 0).
+  EXPECT_TRUE(closest_point_on_triangle({1, 1, 0}, a, b, c).isApprox(Eigen::Vector3d(0.5, 0.5, 0)));
+  // Beyond edge ab (y < 0, 0 < x < 1): the foot (x, 0, 0).
+  EXPECT_TRUE(
+      closest_point_on_triangle({0.4, -2, 1}, a, b, c).isApprox(Eigen::Vector3d(0.4, 0, 0)));
+}
+
+TEST(ClosestPoint, LocatorAgreesWithBruteForce) {
+  for (const char* name : {"mug", "banana"}) {
+    SCOPED_TRACE(name);
+    const TriangleMesh mesh = make_builtin_object(name);
+    const SurfaceLocator locator(mesh);
+    Rng rng(17);
+    const Eigen::AlignedBox3d box = mesh.bounds();
+    for (int i = 0; i < 300; ++i) {
+      // Points in a box 50 % larger than the object's, so some lie far outside.
+      Eigen::Vector3d p;
+      for (int k = 0; k < 3; ++k)
+        p[k] =
+            rng.uniform(box.min()[k] - 0.5 * box.sizes()[k], box.max()[k] + 0.5 * box.sizes()[k]);
+      double best = std::numeric_limits<double>::infinity();
+      for (std::size_t f = 0; f < mesh.num_faces(); ++f)
+        best = std::min(best, (closest_point_on_triangle(p, mesh.corner(f, 0), mesh.corner(f, 1),
+                                                         mesh.corner(f, 2)) -
+                               p)
+                                  .norm());
+      const SurfacePoint found = locator.closest(p);
+      ASSERT_NEAR(found.distance, best, 1e-15);
+      EXPECT_NEAR((found.point - p).norm(), best, 1e-15);
+      const auto within = locator.closest_within(p, 0.01);
+      EXPECT_EQ(within.has_value(), best <= 0.01);
+    }
+  }
+}
+
+TEST(ClosestPoint, PointOnSurfaceFindsItsFace) {
+  const TriangleMesh mesh = make_builtin_object("sphere");
+  const SurfaceLocator locator(mesh);
+  Rng rng(3);
+  for (int i = 0; i < 100; ++i) {
+    const std::size_t f = rng.below(mesh.num_faces());
+    const Eigen::Vector3d p = mesh.sample_point(f, rng);
+    const SurfacePoint found = locator.closest(p);
+    EXPECT_LT(found.distance, 1e-15);
+  }
+}
+
+}  // namespace
+}  // namespace graspmap
