@@ -1,0 +1,64 @@
+#pragma once
+
+#include <memory>
+
+#include "graspmap/hand/hand_configuration.hpp"
+#include "graspmap/hand/hand_model.hpp"
+#include "graspmap/mesh/triangle_mesh.hpp"
+
+namespace graspmap {
+
+/// Per-thread working memory of HandObjectCollision (link frames, FCL request/result buffers).
+class CollisionScratch {
+ public:
+  CollisionScratch();
+  ~CollisionScratch();
+  CollisionScratch(CollisionScratch&&) noexcept;
+  CollisionScratch& operator=(CollisionScratch&&) noexcept;
+
+  struct Data;
+  Data& data() { return *data_; }
+
+ private:
+  std::unique_ptr<Data> data_;
+};
+
+struct CollisionOptions {
+  /// Radius of each finger's excused contact patch around its contact point, as a multiple of
+  /// the fingertip sphere radius (see HandObjectCollision).
+  double patch_radius_factor = 1.0;
+};
+
+/// Hand-object collision with FCL: the object as an OBBRSS bounding-volume hierarchy built once,
+/// every hand link's geometry (the descriptor picks URDF collision or visual geometry) as FCL
+/// primitives or OBBRSS meshes. Immutable and shared between threads.
+///
+/// Fingertip exclusion rule: a shape of a finger's tip link may touch the object only inside
+/// that finger's contact patch, the ball of radius patch_radius_factor * fingertip radius around
+/// the configuration's fingertip point; the contact sphere itself is part of the tip link. An
+/// intersection of a tip-link shape is a collision as soon as one intersection point FCL reports
+/// (up to a few hundred per shape) lies outside the patch. Shapes of every other link (palm,
+/// proximal and middle links) are a collision whenever they intersect the object.
+class HandObjectCollision {
+ public:
+  HandObjectCollision(std::shared_ptr<const HandModel> hand, const TriangleMesh& object,
+                      CollisionOptions options = {});
+  ~HandObjectCollision();
+  HandObjectCollision(HandObjectCollision&&) noexcept;
+  HandObjectCollision& operator=(HandObjectCollision&&) noexcept;
+
+  /// True if any hand link (palm and finger links, collision geometry) intersects the object,
+  /// except each finger's fingertip contact patch near its contact (rule above).
+  bool in_collision(const HandConfiguration& configuration, CollisionScratch& scratch) const;
+
+  /// Number of hand shapes checked per call.
+  std::size_t num_shapes() const;
+
+  struct Impl;
+
+ private:
+  std::shared_ptr<const HandModel> hand_;
+  std::unique_ptr<const Impl> impl_;
+};
+
+}  // namespace graspmap

@@ -1,0 +1,118 @@
+#pragma once
+
+#include <cstddef>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "graspmap/core/random.hpp"
+#include "graspmap/hand/hand_model.hpp"
+#include "graspmap/kinematics/kinematic_chain.hpp"
+#include "graspmap/wrench/contact.hpp"
+
+namespace graspmap {
+
+/// A hand pose and finger joint angles that put every fingertip on its contact.
+struct HandConfiguration {
+  Eigen::Isometry3d palm_in_object = Eigen::Isometry3d::Identity();
+  std::vector<JointVector> finger_joints;         ///< one per finger, chain order
+  std::vector<Eigen::Vector3d> fingertip_points;  ///< contact points of the fingertip spheres, object frame
+  double max_position_error = 0.0;                ///< m, worst fingertip-to-contact distance
+  double max_direction_error = 0.0;               ///< rad beyond the friction cone (0 if inside)
+  /// Joint values by joint name (all movable joints incl. mimic), for output, in URDF joint order.
+  std::vector<std::pair<std::string, double>> named_joints(const HandModel& hand) const;
+  /// Joint positions indexed like hand.model().joints() (mimic joints filled in, fixed ones 0),
+  /// the input KinematicModel::link_frames takes.
+  void model_positions(const HandModel& hand, Eigen::VectorXd& positions) const;
+};
+
+/// Where fingertip sphere `finger` touches when its centre is at `center` and the contact's
+/// outward normal is `normal`: centre - radius * normal.
+Eigen::Vector3d fingertip_contact_point(const FingertipGeometry& tip, const Eigen::Vector3d& center,
+                                        const Eigen::Vector3d& normal);
+
+struct ConfiguratorOptions {
+  double position_tolerance = 0.002;  ///< m (issue default 2 mm)
+  double mu = 0.5;  ///< the pad's push direction must lie within the friction cone atan(mu)
+  int max_iterations = 50;  ///< Levenberg-Marquardt iterations per start
+  int starts = 4;           ///< start poses tried (from the posture library)
+  /// The refinement aims this far (rad) inside the friction cone, so converged solutions are
+  /// strictly inside it; acceptance itself uses the cone.
+  double direction_margin = 0.03;
+  /// Postures sampled at construction (deterministic: fixed seed); more = better start poses.
+  int library_size = 4096;
+  std::uint64_t library_seed = 0x68616e64;  ///< "hand"
+  /// estimate_palm_pose gives up when the best aligned posture's fingertip centres are farther
+  /// than this (m, RMS) from the contacts' sphere centres. Generous: it is a cheap estimate.
+  double estimate_tolerance = 0.03;
+  /// Throws InputError for values out of range.
+  void validate() const;
+};
+
+class PostureLibrary;
+
+/// Per-thread working memory of HandConfigurator (matrices, FK buffers). Reusable across calls
+/// and movable; sized on first use, after which configure() does not allocate.
+class ConfiguratorScratch {
+ public:
+  ConfiguratorScratch();
+  ~ConfiguratorScratch();
+  ConfiguratorScratch(ConfiguratorScratch&&) noexcept;
+  ConfiguratorScratch& operator=(ConfiguratorScratch&&) noexcept;
+
+  struct Data;
+  Data& data() { return *data_; }
+
+ private:
+  std::unique_ptr<Data> data_;
+};
+
+/// Finds a palm pose and finger joints for one contact per finger: start poses from a posture
+/// library (nearest pose-invariant signature, then a rigid Kabsch/Umeyama alignment), refined by
+/// Levenberg-Marquardt over the 6-D palm pose plus all finger joints, joint limits by projection.
+/// Immutable after construction (the library is built there) and shared between threads.
+class HandConfigurator {
+ public:
+  HandConfigurator(std::shared_ptr<const HandModel> hand, ConfiguratorOptions options = {});
+  ~HandConfigurator();
+  HandConfigurator(HandConfigurator&&) noexcept;
+  HandConfigurator& operator=(HandConfigurator&&) noexcept;
+
+  const HandModel& hand() const { return *hand_; }
+  const ConfiguratorOptions& options() const { return options_; }
+
+  /// contacts[i] is for finger i (contacts.size() == num_fingers(), else InputError), object
+  /// frame, outward normals. Returns a configuration with every fingertip within
+  /// position_tolerance of its contact, the pads within the friction cone and the joints within
+  /// limits, or nothing. `rng` perturbs the extra starts when the library's nearest postures
+  /// are exhausted.
+  std::optional<HandConfiguration> configure(std::span<const Contact> contacts,
+                                             ConfiguratorScratch& scratch, Rng& rng) const;
+
+  /// Cheap early palm-pose estimate from the contacts alone (the best posture-library
+  /// alignment), used by the capability-map prefilter before quality evaluation. Nothing when
+  /// no posture aligns within options().estimate_tolerance.
+  std::optional<Eigen::Isometry3d> estimate_palm_pose(std::span<const Contact> contacts,
+                                                      ConfiguratorScratch& scratch) const;
+
+  /// Number of postures in the library.
+  std::size_t library_size() const;
+
+ private:
+  std::shared_ptr<const HandModel> hand_;
+  ConfiguratorOptions options_;
+  std::unique_ptr<const PostureLibrary> library_;
+};
+
+/// Rigid transform T minimising sum |T * source_k - target_k|^2 (Kabsch; no scaling, no
+/// reflection). Fixed-size and allocation-free; `count` points, at most `source.size()`.
+Eigen::Isometry3d rigid_alignment(std::span<const Eigen::Vector3d> source,
+                                  std::span<const Eigen::Vector3d> target);
+
+}  // namespace graspmap
