@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   app.fallthrough(false);
 
   graspmap::cli::register_object_commands(app);
+  graspmap::cli::register_capability_commands(app);
 
   try {
     app.parse(argc, argv);

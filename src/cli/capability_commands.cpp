@@ -1,0 +1,338 @@
+// graspmap capmap build | info | query | eval | export
+#include <atomic>
+#include <cmath>
+#include <csignal>
+#include <memory>
+#include <numbers>
+
+#include "cli_common.hpp"
+#include "graspmap/capability/arm_reachability_oracle.hpp"
+#include "graspmap/capability/capability_map.hpp"
+#include "graspmap/capability/glyph_export.hpp"
+#include "graspmap/capability/map_evaluation.hpp"
+#include "graspmap/capability/map_file.hpp"
+#include "graspmap/capability/sphere_map_builder.hpp"
+#include "graspmap/core/error.hpp"
+#include "graspmap/core/pose.hpp"
+#include "graspmap/core/progress.hpp"
+#include "graspmap/core/timing.hpp"
+
+namespace graspmap::cli {
+
+namespace {
+
+/// --arm default|URDF --base LINK --tip LINK
+struct ArmOptions {
+  std::string arm = "default";
+  std::string base;
+  std::string tip;
+
+  void add_to(CLI::App& command, bool from_map) {
+    command.add_option("--arm", arm,
+                       from_map ? "arm to check against: default or a URDF file (default: the "
+                                  "arm the map was built for)"
+                                : "arm: default (the shipped iiwa 14) or a URDF file");
+    command.add_option("--base", base, "base link of the arm chain (URDF arms)");
+    command.add_option("--tip", tip, "tip link (flange) of the arm chain (URDF arms)");
+  }
+
+  ArmReachabilityOracle oracle() const {
+    if (arm == "default") {
+      if ((!base.empty() && base != ArmModel::kDefaultBaseLink) ||
+          (!tip.empty() && tip != ArmModel::kDefaultTipLink))
+        throw InputError("--base and --tip choose links of a URDF arm; the default arm is " +
+                         std::string(ArmModel::kDefaultBaseLink) + " -> " +
+                         std::string(ArmModel::kDefaultTipLink));
+      return ArmReachabilityOracle(ArmModel::default_arm(), "default");
+    }
+    if (base.empty() || tip.empty())
+      throw InputError("a URDF arm needs --base LINK and --tip LINK");
+    return ArmReachabilityOracle(ArmModel::load(arm, base, tip), arm);
+  }
+};
+
+nlohmann::json vector_json(const Eigen::Vector3d& v) {
+  return {v.x(), v.y(), v.z()};
+}
+
+nlohmann::json shape_counts(const CapabilityMap& map) {
+  nlohmann::json counts = nlohmann::json::object();
+  for (ShapeKind kind : {ShapeKind::empty, ShapeKind::sphere, ShapeKind::cone, ShapeKind::cylinder,
+                         ShapeKind::band}) {
+    std::size_t n = 0;
+    for (const Shape& shape : map.shapes()) n += shape.kind == kind;
+    counts[shape_name(kind)] = n;
+  }
+  return counts;
+}
+
+nlohmann::json header_json(const MapHeader& header) {
+  return {{"arm", header.arm.arm},
+          {"base_link", header.arm.base_link},
+          {"tip_link", header.arm.tip_link},
+          {"arm_model_hash", header.arm.model_hash},
+          {"solver", header.arm.solver},
+          {"voxel_size", header.grid.edge()},
+          {"points", header.points},
+          {"rolls", header.rolls},
+          {"grid_origin", vector_json(header.grid.origin())},
+          {"grid_dims", header.grid.dims()},
+          {"voxels", header.grid.size()},
+          {"reach_center", vector_json(header.reach.center)},
+          {"reach_radius", header.reach.radius},
+          {"tcp_convention", header.tcp_convention}};
+}
+
+nlohmann::json counts_json(const AgreementCounts& counts) {
+  return {{"samples", counts.samples},
+          {"agreement", counts.agreement()},
+          {"false_positives", counts.false_positive_rate()},
+          {"false_negatives", counts.false_negative_rate()},
+          {"ik_reachable", counts.fraction(counts.ik_reachable)}};
+}
+
+/// The arm a map is checked against: --arm if given, else the one recorded in the map.
+ArmReachabilityOracle oracle_for_map(const ArmOptions& options, const std::string& path,
+                                     const MapHeader& header) {
+  ArmOptions chosen = options;
+  if (chosen.arm.empty()) {
+    chosen.arm = header.arm.arm;
+    if (chosen.arm != "default") {
+      if (chosen.base.empty()) chosen.base = header.arm.base_link;
+      if (chosen.tip.empty()) chosen.tip = header.arm.tip_link;
+    }
+  }
+  ArmReachabilityOracle oracle = chosen.oracle();
+  require_same_arm(path, header, oracle.description());
+  return oracle;
+}
+
+std::atomic<bool> g_stop_requested{false};
+extern "C" void request_stop(int) {
+  g_stop_requested = true;
+}
+
+/// Stops a build cleanly on Ctrl-C or SIGTERM (a last checkpoint is written); restores the
+/// previous handlers when it goes.
+class StopOnSignal {
+ public:
+  StopOnSignal() {
+    g_stop_requested = false;
+    previous_int_ = std::signal(SIGINT, request_stop);
+    previous_term_ = std::signal(SIGTERM, request_stop);
+  }
+  ~StopOnSignal() {
+    std::signal(SIGINT, previous_int_);
+    std::signal(SIGTERM, previous_term_);
+  }
+  StopOnSignal(const StopOnSignal&) = delete;
+  StopOnSignal& operator=(const StopOnSignal&) = delete;
+
+ private:
+  void (*previous_int_)(int);
+  void (*previous_term_)(int);
+};
+
+void register_build(CLI::App& capmap) {
+  struct Args {
+    ArmOptions arm;
+    MapSettings settings;
+    int threads = 0;
+    double checkpoint_seconds = 30.0;
+    bool progress = false;
+    std::string out;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* build = capmap.add_subcommand(
+      "build", "build the capability map of an arm (resumes from OUT.checkpoint if present)");
+  args->arm.add_to(*build, false);
+  build->add_option("--voxel", args->settings.voxel_edge, "voxel edge in metres (default 0.05)");
+  build->add_option("--points", args->settings.points,
+                    "points per reachability sphere (default 200)");
+  build->add_option("--rolls", args->settings.rolls,
+                    "TCP rotations about the approach axis (default 8)");
+  build->add_option("--threads", args->threads, "build threads (default: all cores)");
+  build
+      ->add_option("--checkpoint-seconds", args->checkpoint_seconds,
+                   "seconds between checkpoints (default 30)")
+      ->check(CLI::PositiveNumber);
+  build->add_flag("--progress", args->progress,
+                  "draw the progress bar even when stderr is not a terminal");
+  build->add_option("--out", args->out, "output map file (HDF5)")->required();
+  build->callback([args] {
+    args->settings.validate();
+    const ArmReachabilityOracle oracle = args->arm.oracle();
+    BuildOptions options;
+    options.threads = args->threads;
+    options.checkpoint = args->out + ".checkpoint";
+    options.checkpoint_seconds = args->checkpoint_seconds;
+    options.progress = args->progress || ProgressBar::stderr_is_terminal();
+    options.stop_requested = [](std::size_t) { return g_stop_requested.load(); };
+    BuildReport report;
+    ReachabilitySphereMap spheres;
+    {
+      const StopOnSignal stop_on_signal;
+      spheres = build_sphere_map(oracle, args->settings, options, &report);
+    }
+    if (report.interrupted)
+      throw Error("build interrupted; progress saved in " + options.checkpoint.string() +
+                  ", rerun the same command to resume");
+    Stopwatch fit_clock;
+    const CapabilityMap map = CapabilityMap::fit(spheres, args->threads);
+    const double fit_seconds = fit_clock.seconds();
+    save_capability_file(args->out, spheres, map);
+    std::error_code ec;
+    std::filesystem::remove(options.checkpoint, ec);
+    print_json({{"out", args->out},
+                {"arm", header_json(map.header())},
+                {"voxels_sampled", report.sampled_voxels},
+                {"voxels_resumed", report.resumed_voxels},
+                {"voxels_outside_reach", report.skipped_voxels},
+                {"ik_calls", report.oracle_calls},
+                {"threads", resolve_thread_count(args->threads)},
+                {"sampling_seconds", report.seconds},
+                {"fitting_seconds", fit_seconds},
+                {"mean_sfe", map.mean_sfe()},
+                {"nonempty_voxels", map.nonempty_voxels()},
+                {"shapes", shape_counts(map)}});
+  });
+}
+
+void register_info(CLI::App& capmap) {
+  auto path = std::make_shared<std::string>();
+  CLI::App* info = capmap.add_subcommand("info", "describe a capability map file");
+  info->add_option("map", *path, "capability map (HDF5)")->required();
+  info->callback([path] {
+    const CapabilityMap map = load_capability_map(*path);
+    nlohmann::json out = header_json(map.header());
+    out["file"] = *path;
+    out["mean_sfe"] = map.mean_sfe();
+    out["nonempty_voxels"] = map.nonempty_voxels();
+    out["shapes"] = shape_counts(map);
+    const std::int64_t best = map.most_reachable_voxel();
+    if (best >= 0) {
+      const auto v = static_cast<std::size_t>(best);
+      out["most_reachable_voxel"] = {{"voxel", best},
+                                     {"center", vector_json(map.grid().center(v))},
+                                     {"reachability_index", map.reachability_index(v)}};
+    }
+    print_json(out);
+  });
+}
+
+void register_query(CLI::App& capmap) {
+  struct Args {
+    std::string path;
+    std::vector<double> pose;
+    std::vector<double> flange_in_hand;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* query = capmap.add_subcommand("query", "is a frame reachable according to the map?");
+  query->add_option("map", args->path, "capability map (HDF5)")->required();
+  query
+      ->add_option("--pose", args->pose,
+                   "frame in the arm's base frame: x y z qx qy qz qw (the flange frame, or the "
+                   "hand frame with --flange-in-hand)")
+      ->expected(7)
+      ->required();
+  query
+      ->add_option("--flange-in-hand", args->flange_in_hand,
+                   "fixed pose of the arm's flange in the hand frame: x y z qx qy qz qw")
+      ->expected(7);
+  query->callback([args] {
+    const CapabilityMap map = load_capability_map(args->path);
+    Eigen::Isometry3d flange_in_hand = Eigen::Isometry3d::Identity();
+    if (!args->flange_in_hand.empty()) flange_in_hand = pose_from_xyz_quat(args->flange_in_hand);
+    const HandReachabilityQuery hand_query(map, flange_in_hand);
+    const CapabilityAnswer answer = hand_query.query(pose_from_xyz_quat(args->pose));
+    nlohmann::json out = {{"reachable", answer.reachable}, {"voxel", answer.voxel}};
+    if (answer.voxel >= 0) {
+      const auto v = static_cast<std::size_t>(answer.voxel);
+      const Shape& shape = map.shape(v);
+      out["voxel_center"] = vector_json(map.grid().center(v));
+      out["shape"] = {{"type", shape_name(shape.kind)},
+                      {"axis", vector_json(shape.axis)},
+                      {"angle_deg", shape.angle * 180.0 / std::numbers::pi}};
+      out["cosine"] = answer.cosine;
+      out["reachability_index"] = map.reachability_index(v);
+      out["sfe"] = map.sfe(v);
+    } else {
+      out["shape"] = {{"type", "outside the map"}};
+    }
+    print_json(out);
+  });
+}
+
+void register_eval(CLI::App& capmap) {
+  struct Args {
+    std::string path;
+    ArmOptions arm;
+    std::uint64_t samples = 1000000;
+    std::uint64_t seed = 1;
+    int threads = 0;
+  };
+  auto args = std::make_shared<Args>();
+  args->arm.arm.clear();
+  CLI::App* eval = capmap.add_subcommand(
+      "eval", "agreement of the map with exact IK over random frames in the map's cube");
+  eval->add_option("map", args->path, "capability map (HDF5)")->required();
+  args->arm.add_to(*eval, true);
+  eval->add_option("--samples", args->samples, "random frames (default 1000000)")
+      ->check(CLI::PositiveNumber);
+  eval->add_option("--seed", args->seed, "random seed (default 1)");
+  eval->add_option("--threads", args->threads, "threads (default: all cores)");
+  eval->callback([args] {
+    const CapabilityMap map = load_capability_map(args->path);
+    const ArmReachabilityOracle oracle = oracle_for_map(args->arm, args->path, map.header());
+    const MapEvaluation result =
+        evaluate_map(map, oracle, args->samples, args->seed, args->threads);
+    print_json({{"map", args->path},
+                {"solver", std::string(oracle.solver().name())},
+                {"solver_exact", oracle.solver().exact()},
+                {"voxel_size", map.grid().edge()},
+                {"seed", args->seed},
+                {"cube", counts_json(result.cube)},
+                {"inside_reach_sphere", counts_json(result.reach_sphere)},
+                {"seconds", result.seconds}});
+  });
+}
+
+void register_export(CLI::App& capmap) {
+  struct Args {
+    std::string path, what = "shapes", out;
+    bool cubes = false;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* exporter = capmap.add_subcommand(
+      "export", "write the map as a PLY mesh: one glyph per voxel (paper Fig. 5 and 7)");
+  exporter->add_option("map", args->path, "capability map (HDF5)")->required();
+  exporter->add_option("--what", args->what, "colour by: shapes, sfe or index (default shapes)")
+      ->check(CLI::IsMember({"shapes", "sfe", "index"}));
+  exporter->add_flag("--cubes", args->cubes, "a cube per voxel instead of its shape (Fig. 7)");
+  exporter->add_option("--out", args->out, "output mesh (.ply keeps the colours)")->required();
+  exporter->callback([args] {
+    const CapabilityMap map = load_capability_map(args->path);
+    GlyphOptions options;
+    options.colouring = glyph_colouring_from_name(args->what);
+    options.cubes = args->cubes;
+    FaceAttributes attributes;
+    const TriangleMesh mesh = capability_glyphs(map, options, attributes);
+    save_mesh(mesh, args->out, attributes);
+    print_json(
+        {{"out", args->out}, {"triangles", mesh.num_faces()}, {"voxels", map.nonempty_voxels()}});
+  });
+}
+
+}  // namespace
+
+void register_capability_commands(CLI::App& app) {
+  CLI::App* capmap = app.add_subcommand("capmap", "capability maps of robot arms");
+  capmap->require_subcommand(1);
+  register_build(*capmap);
+  register_info(*capmap);
+  register_query(*capmap);
+  register_eval(*capmap);
+  register_export(*capmap);
+}
+
+}  // namespace graspmap::cli
