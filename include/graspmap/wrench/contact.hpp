@@ -4,6 +4,7 @@
 #include <span>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 namespace graspmap {
 

@@ -15,9 +15,10 @@ struct OwsOptions {
   std::uint64_t seed = 1;     ///< seed of the sampling stream
 };
 
-/// The object wrench space (Borst et al. 2004): the convex hull of the wrenches of unit-normal-force
-/// friction pyramids at points covering the whole surface. It depends only on the object (and
-/// the friction model), so it is built once and shared read-only by every evaluation and thread.
+/// The object wrench space (Borst et al. 2004): the convex hull of the wrenches of
+/// unit-normal-force friction pyramids at points covering the whole surface. It depends only on the
+/// object (and the friction model), so it is built once and shared read-only by every evaluation
+/// and thread.
 ///
 /// Only the hull vertices are kept; support() answers h_OWS(u) = max over vertices of u . v,
 /// exactly, using a cluster bound to skip most vertices.

@@ -15,7 +15,8 @@ using Wrench = Eigen::Matrix<double, 6, 1>;
 /// Where torques are taken and how they are scaled: w = [f ; (p - c) x f / rho].
 struct TorqueReference {
   Eigen::Vector3d center = Eigen::Vector3d::Zero();  ///< c, the object's volume centroid
-  double rho = 1.0;  ///< largest distance from c to a vertex; makes torques commensurate with forces
+  double rho =
+      1.0;  ///< largest distance from c to a vertex; makes torques commensurate with forces
 
   static TorqueReference of(const TriangleMesh& mesh) { return {mesh.center(), mesh.rho()}; }
 };

@@ -1,0 +1,107 @@
+#pragma once
+
+#include <limits>
+#include <memory>
+#include <span>
+#include <string>
+#include <string_view>
+
+#include "graspmap/mesh/triangle_mesh.hpp"
+#include "graspmap/wrench/contact.hpp"
+#include "graspmap/wrench/object_wrench_space.hpp"
+#include "graspmap/wrench/wrench_set.hpp"
+
+namespace graspmap {
+
+/// "Strictly inside": the origin is strictly inside the grasp wrench space, and the grasp is force
+/// closure, exactly when epsilon > kInteriorTolerance. Wrenches have unit normal force and torques
+/// scaled by rho, so every coordinate is O(1) and an absolute tolerance is meaningful. Both
+/// backends decide with this one constant; a grasp whose wrenches all lie within
+/// kInteriorTolerance of a hyperplane (e.g. any two-contact grasp, whose wrenches span only 5
+/// dimensions) is not force closure and has epsilon = ows = volume = 0.
+inline constexpr double kInteriorTolerance = 1e-9;
+
+/// Which measures to compute; force closure is always decided. Unrequested measures cost nothing
+/// and are reported as NaN.
+struct Metrics {
+  bool epsilon = true;
+  bool ows = false;
+  bool volume = false;
+  /// Parses a comma-separated list of "epsilon", "ows", "volume" (InputError otherwise).
+  static Metrics parse(std::string_view list);
+};
+
+enum class QualityBackend {
+  Fast,   ///< prefilter, expanding polytope near the origin (no full hull); volume via Qhull
+  Qhull,  ///< reference: the full hull from Qhull, every facet scanned
+};
+/// "fast" or "qhull" (InputError otherwise).
+QualityBackend parse_backend(std::string_view name);
+std::string to_string(QualityBackend backend);
+
+struct QualityOptions {
+  FrictionModel friction;
+  QualityBackend backend = QualityBackend::Fast;
+  Metrics metrics;
+  /// Reject with the cone-angle test (prefilter.hpp) before the exact test. Conservative, so it
+  /// never changes a result; it only saves time.
+  bool prefilter = true;
+};
+
+struct QualityResult {
+  static constexpr double kNotComputed = std::numeric_limits<double>::quiet_NaN();
+  bool force_closure = false;
+  double epsilon =
+      kNotComputed;              ///< distance from the origin to the nearest GWS facet, 0 if not FC
+  double ows = kNotComputed;     ///< largest k with k * OWS inside the GWS, 0 if not FC
+  double volume = kNotComputed;  ///< 6-D volume of the GWS (0 when it is flat)
+  bool prefilter_rejected = false;
+};
+
+class QualityWorkspace;
+
+/// Evaluates grasps on one object: an immutable model (friction, torque reference, OWS, backend,
+/// metrics) that many threads share, each with its own QualityWorkspace.
+class QualityEvaluator {
+ public:
+  /// `ows` is required when options.metrics.ows is set (InputError otherwise).
+  QualityEvaluator(const TorqueReference& reference, const QualityOptions& options,
+                   std::shared_ptr<const ObjectWrenchSpace> ows = nullptr);
+  /// Builds the OWS of `mesh` (with options.friction) when the OWS measure is requested.
+  static QualityEvaluator for_object(const TriangleMesh& mesh, const QualityOptions& options,
+                                     const OwsOptions& ows_options = {});
+
+  /// Quality of one grasp; contacts are on the object, in its frame, with outward normals.
+  /// Allocates nothing once `workspace` has seen a grasp of this size (Fast backend).
+  QualityResult evaluate(std::span<const Contact> contacts, QualityWorkspace& workspace) const;
+
+  const QualityOptions& options() const { return options_; }
+  const TorqueReference& reference() const { return reference_; }
+  const std::shared_ptr<const ObjectWrenchSpace>& object_wrench_space() const { return ows_; }
+
+ private:
+  TorqueReference reference_;
+  QualityOptions options_;
+  std::shared_ptr<const ObjectWrenchSpace> ows_;
+};
+
+/// Per-thread scratch memory of QualityEvaluator::evaluate; reuse one per thread.
+class QualityWorkspace {
+ public:
+  QualityWorkspace();
+  ~QualityWorkspace();
+  QualityWorkspace(QualityWorkspace&&) noexcept;
+  QualityWorkspace& operator=(QualityWorkspace&&) noexcept;
+
+  /// Grasps on which the fast backend met a numerical breakdown and used the reference instead
+  /// (expected to stay 0; tests check it).
+  std::size_t fast_backend_fallbacks() const;
+
+  struct Scratch;
+  Scratch& scratch() { return *scratch_; }
+
+ private:
+  std::unique_ptr<Scratch> scratch_;
+};
+
+}  // namespace graspmap

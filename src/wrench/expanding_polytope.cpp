@@ -1,0 +1,245 @@
+#include "expanding_polytope.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <Eigen/LU>
+
+#include "graspmap/wrench/quality.hpp"
+
+namespace graspmap::detail {
+namespace {
+
+// A point is beyond a facet when it is farther than this (times the largest wrench norm) from the
+// facet's plane; rounding in the planes of O(1) wrenches is far smaller, so exactly coplanar
+// points (all edges of one contact lie in a 2-flat) are never "seen" by their own facets.
+constexpr double kCoplanarTolerance = 1e-12;
+// A facet whose support point is within kCoplanarTolerance * scale + kRelativeGap * distance of
+// its plane lies on the hull: the measure is then exact to kRelativeGap relative.
+constexpr double kRelativeGap = 1e-10;
+
+}  // namespace
+
+double ExpandingPolytope::termination_gap(double distance) const {
+  return kCoplanarTolerance * scale_ + kRelativeGap * std::abs(distance);
+}
+
+int ExpandingPolytope::allocate_facet() {
+  if (!free_.empty()) {
+    const int f = free_.back();
+    free_.pop_back();
+    return f;
+  }
+  facets_.emplace_back();
+  facets_.back().generation = 0;
+  facets_.back().visible_stamp = 0;
+  facets_.back().hidden_stamp = 0;
+  return static_cast<int>(facets_.size()) - 1;
+}
+
+bool ExpandingPolytope::compute_plane(Facet& facet) const {
+  Eigen::Matrix<double, 6, 6> m;
+  for (int i = 0; i < 6; ++i) m.row(i) = (points_[facet.vertex[i]] - interior_).transpose();
+  const Eigen::PartialPivLU<Eigen::Matrix<double, 6, 6>> lu(m);
+  const Wrench a = lu.solve(Wrench::Ones());
+  const double length = a.norm();
+  if (!std::isfinite(length) || length == 0.0) return false;
+  facet.normal = a / length;
+  facet.distance = 1.0 / length + facet.normal.dot(interior_);
+  facet.has_ows_support = false;
+  facet.alive = true;
+  return true;
+}
+
+void ExpandingPolytope::push(int f) {
+  const Facet& facet = facets_[f];
+  double key = facet.distance;
+  bool exact = true;
+  if (order_ == Order::OwsRatio) {
+    // The bound on h_OWS gives a lower bound on the ratio; refined when the facet comes up.
+    key = facet.distance / ows_->support_bound(facet.normal);
+    exact = false;
+  }
+  queue_.push_back({key, f, facet.generation, exact});
+  std::push_heap(queue_.begin(), queue_.end());
+}
+
+int ExpandingPolytope::pop_nearest() {
+  while (!queue_.empty()) {
+    std::pop_heap(queue_.begin(), queue_.end());
+    const QueueEntry entry = queue_.back();
+    queue_.pop_back();
+    Facet& facet = facets_[entry.facet];
+    if (!facet.alive || facet.generation != entry.generation) continue;
+    if (entry.exact) return entry.facet;
+    facet.ows_support = ows_->support(facet.normal);
+    facet.has_ows_support = true;
+    queue_.push_back({facet.distance / facet.ows_support, entry.facet, entry.generation, true});
+    std::push_heap(queue_.begin(), queue_.end());
+  }
+  return -1;
+}
+
+void ExpandingPolytope::rebuild_queue(Order order) {
+  order_ = order;
+  queue_.clear();
+  for (int f = 0; f < static_cast<int>(facets_.size()); ++f)
+    if (facets_[f].alive) push(f);
+}
+
+void ExpandingPolytope::reset(std::span<const Wrench> points, const AffineSimplex& start) {
+  points_ = points;
+  facets_.clear();
+  free_.clear();
+  queue_.clear();
+  in_polytope_.assign(points.size(), 0);
+  scale_ = 0.0;
+  for (const Wrench& p : points) scale_ = std::max(scale_, p.norm());
+  interior_.setZero();
+  for (int i : start.indices) interior_ += points[i];
+  interior_ /= 7.0;
+  // Facet i of the simplex omits vertex i; across its vertex j it meets facet j.
+  for (int i = 0; i < 7; ++i) {
+    const int f = allocate_facet();
+    Facet& facet = facets_[f];
+    int slot = 0;
+    for (int j = 0; j < 7; ++j) {
+      if (j == i) continue;
+      facet.vertex[slot] = start.indices[j];
+      facet.neighbor[slot] = j;
+      ++slot;
+    }
+    in_polytope_[start.indices[i]] = 1;
+  }
+}
+
+bool ExpandingPolytope::add_point(int p, int seed) {
+  const Wrench& point = points_[p];
+  ++stamp_;
+  visible_.clear();
+  horizon_.clear();
+  facets_[seed].visible_stamp = stamp_;
+  visible_.push_back(seed);
+  for (std::size_t q = 0; q < visible_.size(); ++q) {
+    const int f = visible_[q];
+    for (int k = 0; k < 6; ++k) {
+      const int g = facets_[f].neighbor[k];
+      Facet& neighbor = facets_[g];
+      if (neighbor.visible_stamp == stamp_) continue;
+      if (neighbor.hidden_stamp != stamp_) {
+        if (neighbor.normal.dot(point) - neighbor.distance > kCoplanarTolerance * scale_) {
+          neighbor.visible_stamp = stamp_;
+          visible_.push_back(g);
+          continue;
+        }
+        neighbor.hidden_stamp = stamp_;
+      }
+      horizon_.push_back({f, k});
+    }
+  }
+
+  // Cone the horizon to the point: each horizon ridge plus p is a new facet, with p in the slot
+  // of the vertex the ridge omits.
+  created_.clear();
+  for (const HorizonRidge& ridge : horizon_) {
+    const int f = allocate_facet();  // may move facets_: index, never hold references across it
+    Facet& created = facets_[f];
+    const Facet& old = facets_[ridge.facet];
+    created.vertex = old.vertex;
+    created.vertex[ridge.slot] = p;
+    created.neighbor.fill(-1);
+    const int outside = old.neighbor[ridge.slot];
+    created.neighbor[ridge.slot] = outside;
+    for (int& n : facets_[outside].neighbor)
+      if (n == ridge.facet) n = f;
+    if (!compute_plane(created)) return false;
+    created_.push_back(f);
+  }
+
+  // New facets meet each other across ridges that contain p: match them by their other four
+  // vertices.
+  ridges_.clear();
+  for (std::size_t i = 0; i < created_.size(); ++i) {
+    const int f = created_[i];
+    const Facet& facet = facets_[f];
+    const int apex = horizon_[i].slot;
+    for (int s = 0; s < 6; ++s) {
+      if (s == apex) continue;
+      std::array<std::uint16_t, 4> ids{};
+      int n = 0;
+      for (int t = 0; t < 6; ++t)
+        if (t != s && t != apex) ids[n++] = static_cast<std::uint16_t>(facet.vertex[t]);
+      std::sort(ids.begin(), ids.end());
+      const std::uint64_t key = (std::uint64_t{ids[0]} << 48) | (std::uint64_t{ids[1]} << 32) |
+                                (std::uint64_t{ids[2]} << 16) | std::uint64_t{ids[3]};
+      ridges_.push_back({key, f, s});
+    }
+  }
+  std::sort(ridges_.begin(), ridges_.end());
+  for (std::size_t i = 0; i < ridges_.size(); i += 2) {
+    if (i + 1 >= ridges_.size() || ridges_[i].key != ridges_[i + 1].key) return false;
+    if (i + 2 < ridges_.size() && ridges_[i + 2].key == ridges_[i].key) return false;
+    facets_[ridges_[i].facet].neighbor[ridges_[i].slot] = ridges_[i + 1].facet;
+    facets_[ridges_[i + 1].facet].neighbor[ridges_[i + 1].slot] = ridges_[i].facet;
+  }
+
+  for (const int f : visible_) {
+    facets_[f].alive = false;
+    ++facets_[f].generation;
+    free_.push_back(f);
+  }
+  for (const int f : created_) push(f);
+  in_polytope_[p] = 1;
+  return true;
+}
+
+int ExpandingPolytope::expand(bool stop_early, double stop_above) {
+  for (;;) {
+    const int f = pop_nearest();
+    if (f < 0) return -1;
+    const Facet& facet = facets_[f];
+    if (stop_early && facet.distance > stop_above) return f;
+    int farthest = 0;
+    double support = -std::numeric_limits<double>::infinity();
+    for (int i = 0; i < static_cast<int>(points_.size()); ++i) {
+      const double h = facet.normal.dot(points_[i]);
+      if (h > support) support = h, farthest = i;
+    }
+    if (support - facet.distance <= termination_gap(facet.distance)) return f;
+    // A support point already in P beyond one of its facets means P lost convexity to rounding.
+    if (in_polytope_[farthest]) return -1;
+    if (!add_point(farthest, f)) return -1;
+  }
+}
+
+PolytopeResult ExpandingPolytope::solve(std::span<const Wrench> points, const AffineSimplex& start,
+                                        const PolytopeQuery& query) {
+  PolytopeResult result;
+  if (points.size() > 65535) return {.ok = false};  // ridge keys hold 16-bit indices
+  reset(points, start);
+  for (Facet& facet : facets_)
+    if (!compute_plane(facet)) return {.ok = false};
+  rebuild_queue(Order::Distance);
+
+  // Force closure (and epsilon): nearest facet by distance. Deciding force closure alone may stop
+  // as soon as every facet of P is beyond the tolerance, since P lies inside G.
+  const bool decide_only = !query.epsilon;
+  const int nearest = expand(decide_only, kInteriorTolerance);
+  if (nearest < 0) return {.ok = false};
+  const double distance = facets_[nearest].distance;
+  result.force_closure = distance > kInteriorTolerance;
+  if (!result.force_closure) return result;
+  if (query.epsilon) result.epsilon = distance;
+
+  if (query.ows != nullptr) {
+    ows_ = query.ows;
+    rebuild_queue(Order::OwsRatio);
+    const int limiting = expand(false, 0.0);
+    if (limiting < 0) return {.ok = false};
+    result.ows = facets_[limiting].distance / facets_[limiting].ows_support;
+  }
+  return result;
+}
+
+}  // namespace graspmap::detail

@@ -1,0 +1,108 @@
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "affine_simplex.hpp"
+#include "graspmap/wrench/object_wrench_space.hpp"
+#include "graspmap/wrench/wrench_set.hpp"
+
+namespace graspmap::detail {
+
+struct PolytopeQuery {
+  bool epsilon = true;
+  const ObjectWrenchSpace* ows = nullptr;  ///< the OWS measure is computed when set
+};
+
+struct PolytopeResult {
+  bool ok = true;  ///< false on a numerical breakdown: the caller uses the reference instead
+  bool force_closure = false;
+  double epsilon = 0.0;
+  double ows = 0.0;
+};
+
+/// The fast backend: an expanding polytope (after Zheng 2013's EPA-style algorithm) that builds
+/// only the facets of the grasp wrench space nearest the origin.
+///
+/// A polytope P inside the GWS G, with simplicial facets, starts as the greedy 7-point simplex.
+/// Each step takes the facet with the smallest key (signed distance d from the origin while
+/// deciding force closure and computing epsilon; d / h_OWS(normal) for the OWS measure), finds
+/// the primitive wrench farthest along its normal (the support point of G) and, unless that point
+/// is on the facet's plane (the facet then lies on a facet of G), adds it: the facets that see it
+/// are removed and the horizon is coned to it. Because P is inside G, the first chosen facet that
+/// lies on G gives the exact minimum over G's facets. At most one point is added per step.
+///
+/// Facet planes solve (v_i - c) . a = 1 for an interior point c of the starting simplex, so they
+/// are oriented without a vertex order. All storage is reused between calls: after the first few
+/// grasps of a given size, solve() allocates nothing.
+class ExpandingPolytope {
+ public:
+  PolytopeResult solve(std::span<const Wrench> points, const AffineSimplex& start,
+                       const PolytopeQuery& query);
+
+ private:
+  struct Facet {
+    std::array<int, 6> vertex;    ///< indices into the points
+    std::array<int, 6> neighbor;  ///< neighbor[k] shares every vertex but vertex[k]
+    Wrench normal;                ///< unit, outward
+    double distance;              ///< plane normal . x = distance; > 0 when the origin is inside
+    double ows_support;           ///< h_OWS(normal), once computed
+    bool has_ows_support;
+    bool alive;
+    std::uint32_t generation;
+    std::uint32_t visible_stamp;
+    std::uint32_t hidden_stamp;
+  };
+  struct QueueEntry {
+    double key;
+    int facet;
+    std::uint32_t generation;
+    bool exact;  ///< key is final (else a lower bound to be refined)
+    bool operator<(const QueueEntry& other) const { return key > other.key; }  // min-heap
+  };
+  struct HorizonRidge {
+    int facet;  ///< visible facet
+    int slot;   ///< its neighbor across this slot is hidden
+  };
+  struct RidgeKey {
+    std::uint64_t key;
+    int facet;
+    int slot;
+    bool operator<(const RidgeKey& other) const { return key < other.key; }
+  };
+  enum class Order { Distance, OwsRatio };
+
+  void reset(std::span<const Wrench> points, const AffineSimplex& start);
+  int allocate_facet();
+  bool compute_plane(Facet& facet) const;
+  void push(int facet);
+  /// Pops the facet with the smallest exact key; -1 when the queue is empty.
+  int pop_nearest();
+  void rebuild_queue(Order order);
+  /// Adds point `p`, seen by facet `seed`; false on a topological or numerical breakdown.
+  bool add_point(int p, int seed);
+  /// Expands until the nearest facet (in the current order) lies on the hull of all points.
+  /// Returns that facet, or -1 on breakdown. With `stop_above` the loop stops early as soon as
+  /// the nearest distance exceeds it.
+  int expand(bool stop_early, double stop_above);
+  double termination_gap(double distance) const;
+
+  std::span<const Wrench> points_;
+  const ObjectWrenchSpace* ows_ = nullptr;
+  Order order_ = Order::Distance;
+  Wrench interior_;
+  double scale_ = 1.0;
+  std::uint32_t stamp_ = 0;
+  std::vector<Facet> facets_;
+  std::vector<int> free_;
+  std::vector<QueueEntry> queue_;
+  std::vector<int> visible_;
+  std::vector<HorizonRidge> horizon_;
+  std::vector<int> created_;
+  std::vector<RidgeKey> ridges_;
+  std::vector<char> in_polytope_;
+};
+
+}  // namespace graspmap::detail
