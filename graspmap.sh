@@ -44,7 +44,7 @@ demo() {
   local cli=build/bin/graspmap
   mkdir -p out
   log "built-in objects and their properties:"
-  for name in $($cli object list | tr -d '[]",' ); do
+  for name in $($cli object list | tr -d '[]"' | tr ',' ' '); do
     $cli object make "$name" --out "out/$name.ply"
     $cli object info "out/$name.ply"
   done

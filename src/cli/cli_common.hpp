@@ -21,6 +21,11 @@ struct ObjectOptions {
   LoadedMesh load() const;
 };
 
+/// Thrown by a command to end with a specific exit status after it has reported why.
+struct ExitStatus {
+  int code;
+};
+
 /// Writes one JSON value as a line on stdout.
 void print_json(const nlohmann::json& value);
 

@@ -23,6 +23,8 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
+  } catch (const graspmap::cli::ExitStatus& status) {
+    return status.code;
   } catch (const graspmap::Error& e) {
     std::cerr << "graspmap: error: " << e.what() << '\n';
     return 1;
