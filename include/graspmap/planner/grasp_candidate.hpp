@@ -1,0 +1,46 @@
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "graspmap/hand/hand_configuration.hpp"
+#include "graspmap/wrench/contact.hpp"
+#include "graspmap/wrench/quality.hpp"
+
+namespace graspmap {
+
+/// The grasp under test while it moves through the pipeline: per-thread scratch, reused for every
+/// attempt. Stages fill in what they compute; later stages read what earlier ones left.
+struct GraspCandidate {
+  std::vector<Contact> contacts;  ///< contacts[i] is for finger i
+  QualityResult nominal;          ///< of the sampled contacts
+  double quality = 0.0;           ///< the planner's metric of `nominal` (OWS measure or epsilon)
+  double robust_quality = 0.0;    ///< minimum of the metric over the perturbed contact sets
+  std::optional<Eigen::Isometry3d> palm_estimate;  ///< cheap early hand pose, if a stage made one
+  std::optional<HandConfiguration> hand;           ///< palm pose and finger joints
+};
+
+/// One stage's share of the work: candidates in, candidates passed, time spent.
+struct StageCount {
+  std::string stage;
+  std::uint64_t in = 0;
+  std::uint64_t out = 0;
+  double seconds = 0.0;
+};
+
+/// An accepted grasp: force closure, robust, configured and collision free.
+struct Grasp {
+  std::uint64_t attempt = 0;  ///< index of the attempt that produced it (its random stream)
+  std::vector<Contact> contacts;  ///< contacts[i] is touched by finger i
+  double quality = 0.0;
+  double robust_quality = 0.0;
+  HandConfiguration hand;
+  /// The attempts since the previous accepted grasp (exclusive) up to this one, per stage.
+  std::vector<StageCount> funnel;
+};
+
+}  // namespace graspmap

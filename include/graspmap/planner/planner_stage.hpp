@@ -1,0 +1,31 @@
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "graspmap/core/random.hpp"
+#include "graspmap/planner/grasp_candidate.hpp"
+
+namespace graspmap {
+
+/// Per-thread scratch memory of one stage (its "data" in the model/data split).
+class StageScratch {
+ public:
+  virtual ~StageScratch() = default;
+};
+
+/// One step of the generate-and-test pipeline. A stage is an immutable model shared by all
+/// threads; everything it mutates lives in the candidate or in its own StageScratch, which the
+/// planner creates once per thread with make_scratch(). Stages draw randomness only from the
+/// attempt's stream, so results do not depend on the thread that runs them.
+class PlannerStage {
+ public:
+  virtual ~PlannerStage() = default;
+  /// Short name for the funnel, e.g. "quality".
+  virtual std::string name() const = 0;
+  virtual std::unique_ptr<StageScratch> make_scratch() const { return nullptr; }
+  /// Updates the candidate; false rejects it (later stages do not see it).
+  virtual bool process(GraspCandidate& candidate, StageScratch* scratch, Rng& rng) const = 0;
+};
+
+}  // namespace graspmap

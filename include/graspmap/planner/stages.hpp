@@ -1,0 +1,125 @@
+#pragma once
+
+// The planner's standard stages, in the order of the paper's section 2.1.
+
+#include <memory>
+
+#include "graspmap/hand/hand_collision.hpp"
+#include "graspmap/hand/hand_configuration.hpp"
+#include "graspmap/hand/hand_model.hpp"
+#include "graspmap/mesh/closest_point.hpp"
+#include "graspmap/mesh/face_sampler.hpp"
+#include "graspmap/planner/planner_stage.hpp"
+#include "graspmap/wrench/quality.hpp"
+
+namespace graspmap {
+
+/// 1. Contact generation: per finger a face from the sampler (uniform per face in the paper's
+/// original planner, the grasp-map sampler later) and a uniform point on it. Always passes.
+class ContactGenerationStage final : public PlannerStage {
+ public:
+  ContactGenerationStage(std::shared_ptr<const TriangleMesh> mesh,
+                         std::shared_ptr<const FaceSampler> sampler, std::size_t fingers);
+  std::string name() const override { return "contact_generation"; }
+  bool process(GraspCandidate& candidate, StageScratch*, Rng& rng) const override;
+
+ private:
+  std::shared_ptr<const TriangleMesh> mesh_;
+  std::shared_ptr<const FaceSampler> sampler_;
+  std::size_t fingers_;
+};
+
+/// 2a. The cone-angle test of Borst et al. (2003): necessary for force closure, so it never
+/// rejects a force-closure grasp.
+class ConeAnglePrefilterStage final : public PlannerStage {
+ public:
+  explicit ConeAnglePrefilterStage(double mu) : mu_(mu) {}
+  std::string name() const override { return "prefilter_cone"; }
+  bool process(GraspCandidate& candidate, StageScratch*, Rng&) const override;
+
+ private:
+  double mu_;
+};
+
+/// 2b. Gripper constraints from the hand model: every pair of contacts must lie within the
+/// hand's bounds on that pair of fingertips' distance. The bounds are true bounds, so no grasp
+/// the hand could reach is rejected.
+class FingertipSpanPrefilterStage final : public PlannerStage {
+ public:
+  explicit FingertipSpanPrefilterStage(std::shared_ptr<const HandModel> hand) : hand_(std::move(hand)) {}
+  std::string name() const override { return "prefilter_span"; }
+  bool process(GraspCandidate& candidate, StageScratch*, Rng&) const override;
+
+ private:
+  std::shared_ptr<const HandModel> hand_;
+};
+
+enum class QualityMetric { Ows, Epsilon };
+QualityMetric parse_quality_metric(const std::string& name);  ///< "ows" or "epsilon"
+std::string to_string(QualityMetric metric);
+
+/// 3a. Exact force closure and the grasp's quality (the OWS measure or epsilon).
+class QualityStage final : public PlannerStage {
+ public:
+  QualityStage(std::shared_ptr<const QualityEvaluator> evaluator, QualityMetric metric)
+      : evaluator_(std::move(evaluator)), metric_(metric) {}
+  std::string name() const override { return "quality"; }
+  std::unique_ptr<StageScratch> make_scratch() const override;
+  bool process(GraspCandidate& candidate, StageScratch* scratch, Rng&) const override;
+
+ private:
+  std::shared_ptr<const QualityEvaluator> evaluator_;
+  QualityMetric metric_;
+};
+
+struct RobustnessOptions {
+  double radius = 0.003;  ///< each contact moves up to this far along the surface (m)
+  int samples = 4;        ///< perturbed contact sets tried
+};
+
+/// 3b. Robustness: the grasp must stay force closure when every contact moves to a random point
+/// of the surface within `radius` (a uniform offset in the contact's tangent disc, projected back
+/// onto the surface). The robust quality is the minimum over the nominal and perturbed sets.
+class RobustnessStage final : public PlannerStage {
+ public:
+  RobustnessStage(std::shared_ptr<const QualityEvaluator> evaluator,
+                  std::shared_ptr<const SurfaceLocator> locator, QualityMetric metric,
+                  RobustnessOptions options);
+  std::string name() const override { return "robustness"; }
+  std::unique_ptr<StageScratch> make_scratch() const override;
+  bool process(GraspCandidate& candidate, StageScratch* scratch, Rng& rng) const override;
+
+ private:
+  std::shared_ptr<const QualityEvaluator> evaluator_;
+  std::shared_ptr<const SurfaceLocator> locator_;
+  QualityMetric metric_;
+  RobustnessOptions options_;
+};
+
+/// 4. Hand configuration: palm pose and finger joints that put each fingertip on its contact.
+class HandConfigurationStage final : public PlannerStage {
+ public:
+  explicit HandConfigurationStage(std::shared_ptr<const HandConfigurator> configurator)
+      : configurator_(std::move(configurator)) {}
+  std::string name() const override { return "hand_configuration"; }
+  std::unique_ptr<StageScratch> make_scratch() const override;
+  bool process(GraspCandidate& candidate, StageScratch* scratch, Rng& rng) const override;
+
+ private:
+  std::shared_ptr<const HandConfigurator> configurator_;
+};
+
+/// 5. Collision of the whole configured hand with the object (fingertip contact patches excepted).
+class CollisionStage final : public PlannerStage {
+ public:
+  explicit CollisionStage(std::shared_ptr<const HandObjectCollision> collision)
+      : collision_(std::move(collision)) {}
+  std::string name() const override { return "collision"; }
+  std::unique_ptr<StageScratch> make_scratch() const override;
+  bool process(GraspCandidate& candidate, StageScratch* scratch, Rng&) const override;
+
+ private:
+  std::shared_ptr<const HandObjectCollision> collision_;
+};
+
+}  // namespace graspmap

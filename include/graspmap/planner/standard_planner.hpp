@@ -1,0 +1,49 @@
+#pragma once
+
+#include <memory>
+
+#include "graspmap/hand/hand_collision.hpp"
+#include "graspmap/hand/hand_configuration.hpp"
+#include "graspmap/hand/hand_model.hpp"
+#include "graspmap/mesh/closest_point.hpp"
+#include "graspmap/mesh/face_sampler.hpp"
+#include "graspmap/planner/grasp_planner.hpp"
+#include "graspmap/planner/stages.hpp"
+#include "graspmap/wrench/object_wrench_space.hpp"
+#include "graspmap/wrench/quality.hpp"
+
+namespace graspmap {
+
+/// Everything the paper's planner (section 2.1) is built from. Defaults are the paper's.
+struct PlannerSetup {
+  FrictionModel friction;                 ///< mu 0.5, 8-edge pyramids
+  QualityMetric metric = QualityMetric::Ows;
+  QualityBackend backend = QualityBackend::Fast;
+  OwsOptions ows;                         ///< 500 surface samples
+  RobustnessOptions robustness;           ///< 3 mm, 4 samples
+  ConfiguratorOptions configurator;       ///< 2 mm tolerance
+  bool collision_check = true;
+};
+
+/// The immutable per-object, per-hand models the stages share (built once, reused by many
+/// plans, e.g. the original and the grasp-map planner in one benchmark run).
+struct PlanningContext {
+  std::shared_ptr<const TriangleMesh> mesh;
+  std::shared_ptr<const HandModel> hand;
+  PlannerSetup setup;
+  std::shared_ptr<const QualityEvaluator> evaluator;
+  std::shared_ptr<const SurfaceLocator> locator;
+  std::shared_ptr<const HandConfigurator> configurator;
+  std::shared_ptr<const HandObjectCollision> collision;
+
+  /// Builds the OWS, the surface locator, the posture library and the collision BVH.
+  static PlanningContext create(std::shared_ptr<const TriangleMesh> mesh,
+                                std::shared_ptr<const HandModel> hand, const PlannerSetup& setup);
+};
+
+/// The standard pipeline: contact generation from `sampler` (uniform per face when null), the
+/// cone and fingertip-span prefilters, quality, robustness, hand configuration and collision.
+std::vector<std::shared_ptr<const PlannerStage>> standard_stages(
+    const PlanningContext& context, std::shared_ptr<const FaceSampler> sampler = nullptr);
+
+}  // namespace graspmap

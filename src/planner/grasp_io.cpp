@@ -1,0 +1,54 @@
+#include "graspmap/planner/grasp_io.hpp"
+
+#include "graspmap/core/pose.hpp"
+
+namespace graspmap {
+
+namespace {
+nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+}  // namespace
+
+nlohmann::json funnel_to_json(const std::vector<StageCount>& funnel) {
+  nlohmann::json stages = nlohmann::json::array();
+  for (const StageCount& s : funnel)
+    stages.push_back({{"stage", s.stage}, {"in", s.in}, {"out", s.out}, {"seconds", s.seconds}});
+  return stages;
+}
+
+nlohmann::json grasp_to_json(const Grasp& grasp, const HandModel& hand) {
+  nlohmann::json points = nlohmann::json::array(), normals = nlohmann::json::array(),
+                 faces = nlohmann::json::array(), fingers = nlohmann::json::array();
+  for (std::size_t i = 0; i < grasp.contacts.size(); ++i) {
+    points.push_back(vec(grasp.contacts[i].point));
+    normals.push_back(vec(grasp.contacts[i].normal));
+    faces.push_back(grasp.contacts[i].face);
+    fingers.push_back(i < hand.num_fingers() ? hand.fingers()[i].name : std::string("?"));
+  }
+  nlohmann::json joints = nlohmann::json::object();
+  for (const auto& [name, value] : grasp.hand.named_joints(hand)) joints[name] = value;
+  const auto pose = pose_to_xyz_quat(grasp.hand.palm_in_object);
+  return {{"attempt", grasp.attempt},
+          {"points", points},
+          {"normals", normals},
+          {"faces", faces},
+          {"fingers", fingers},
+          {"palm_pose", pose},
+          {"joints", joints},
+          {"quality", grasp.quality},
+          {"robust_quality", grasp.robust_quality},
+          {"max_fingertip_error", grasp.hand.max_position_error},
+          {"funnel", funnel_to_json(grasp.funnel)}};
+}
+
+nlohmann::json plan_stats_to_json(const PlanResult& result) {
+  return {{"grasps", result.grasps.size()},
+          {"seconds", result.seconds},
+          {"time_per_grasp_ms", result.grasps.empty() ? nlohmann::json(nullptr)
+                                                      : nlohmann::json(result.time_per_grasp_ms())},
+          {"mean_quality", result.mean_quality()},
+          {"attempts", result.attempts},
+          {"exhausted", result.exhausted},
+          {"funnel", funnel_to_json(result.funnel)}};
+}
+
+}  // namespace graspmap

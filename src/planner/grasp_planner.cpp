@@ -1,0 +1,181 @@
+#include "graspmap/planner/grasp_planner.hpp"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <thread>
+
+#include "graspmap/core/error.hpp"
+#include "graspmap/core/parallel_for.hpp"
+#include "graspmap/core/timing.hpp"
+
+namespace graspmap {
+
+namespace {
+
+constexpr std::size_t kMaxStages = 16;
+constexpr std::uint64_t kAttemptsPerTask = 16;
+
+// What happened to one attempt: how many stages it passed and the time it spent in each.
+struct AttemptRecord {
+  std::uint8_t passed = 0;
+  std::array<float, kMaxStages> seconds{};
+};
+
+// Per-thread state, reused across rounds.
+struct Worker {
+  GraspCandidate candidate;
+  std::vector<std::unique_ptr<StageScratch>> scratch;
+  std::vector<Grasp> accepted;
+};
+
+// Attempts in the next round: enough to finish at the observed acceptance rate, bounded so that
+// progress is reported and little work is wasted past the last grasp needed. It depends only on
+// earlier rounds' results, never on the thread count, which keeps the output deterministic.
+std::uint64_t next_round_size(std::uint64_t attempts, std::size_t accepted, std::size_t wanted) {
+  constexpr std::uint64_t kMin = 64, kMax = 1 << 15;
+  if (attempts == 0) return kMin;
+  const std::size_t missing = wanted - accepted;
+  if (accepted == 0) return std::min<std::uint64_t>(kMax, 2 * attempts);
+  const double rate = static_cast<double>(accepted) / static_cast<double>(attempts);
+  const double needed = 1.1 * static_cast<double>(missing) / rate;
+  return std::clamp<std::uint64_t>(static_cast<std::uint64_t>(std::ceil(needed)), kMin, kMax);
+}
+
+}  // namespace
+
+double PlanResult::time_per_grasp_ms() const {
+  return grasps.empty() ? std::numeric_limits<double>::infinity()
+                        : 1000.0 * seconds / static_cast<double>(grasps.size());
+}
+
+double PlanResult::mean_quality() const {
+  if (grasps.empty()) return 0.0;
+  double sum = 0.0;
+  for (const Grasp& g : grasps) sum += g.quality;
+  return sum / static_cast<double>(grasps.size());
+}
+
+GraspPlanner::GraspPlanner(std::vector<std::shared_ptr<const PlannerStage>> stages)
+    : stages_(std::move(stages)) {
+  if (stages_.empty()) throw InputError("a planner needs at least a contact-generation stage");
+  if (stages_.size() > kMaxStages)
+    throw InputError("a planner has at most " + std::to_string(kMaxStages) + " stages");
+  for (const auto& stage : stages_)
+    if (!stage) throw InputError("a planner stage is missing");
+}
+
+PlanResult GraspPlanner::plan(const PlannerOptions& options) const {
+  if (options.count == 0) throw InputError("the number of grasps must be at least 1");
+  const std::uint64_t max_attempts =
+      options.max_attempts > 0 ? options.max_attempts
+                               : std::max<std::uint64_t>(200000, 20000 * options.count);
+  const int threads =
+      options.threads > 0 ? options.threads
+                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const Stopwatch clock;
+  const std::size_t num_stages = stages_.size();
+
+  std::vector<Worker> workers(static_cast<std::size_t>(threads));
+  for (Worker& worker : workers)
+    for (const auto& stage : stages_) worker.scratch.push_back(stage->make_scratch());
+
+  PlanResult result;
+  result.funnel.resize(num_stages);
+  for (std::size_t s = 0; s < num_stages; ++s) result.funnel[s].stage = stages_[s]->name();
+  std::vector<AttemptRecord> records;
+  // Funnel counts since the last accepted grasp, for the per-grasp funnel.
+  std::vector<StageCount> since_last(result.funnel);
+
+  std::uint64_t begin = 0;
+  while (result.grasps.size() < options.count && begin < max_attempts) {
+    const std::uint64_t size = std::min(
+        next_round_size(begin, result.grasps.size(), options.count), max_attempts - begin);
+    records.assign(size, AttemptRecord{});
+    const std::size_t tasks = (size + kAttemptsPerTask - 1) / kAttemptsPerTask;
+    parallel_for(tasks, threads, [&](std::size_t task, std::size_t thread) {
+      Worker& worker = workers[thread];
+      const std::uint64_t first = task * kAttemptsPerTask;
+      const std::uint64_t last = std::min(size, first + kAttemptsPerTask);
+      for (std::uint64_t local = first; local < last; ++local) {
+        const std::uint64_t attempt = begin + local;
+        Rng rng = Rng::stream(options.seed, attempt);
+        AttemptRecord& record = records[local];
+        auto previous = std::chrono::steady_clock::now();
+        std::size_t s = 0;
+        for (; s < num_stages; ++s) {
+          const bool passed =
+              stages_[s]->process(worker.candidate, worker.scratch[s].get(), rng);
+          const auto now = std::chrono::steady_clock::now();
+          record.seconds[s] = std::chrono::duration<float>(now - previous).count();
+          previous = now;
+          if (!passed) break;
+        }
+        record.passed = static_cast<std::uint8_t>(s);
+        if (s == num_stages) {
+          const GraspCandidate& c = worker.candidate;
+          Grasp grasp;
+          grasp.attempt = attempt;
+          grasp.contacts = c.contacts;
+          grasp.quality = c.quality;
+          grasp.robust_quality = c.robust_quality;
+          if (c.hand) grasp.hand = *c.hand;
+          worker.accepted.push_back(std::move(grasp));
+        }
+      }
+    });
+
+    std::vector<Grasp> round;
+    for (Worker& worker : workers) {
+      std::move(worker.accepted.begin(), worker.accepted.end(), std::back_inserter(round));
+      worker.accepted.clear();
+    }
+    std::sort(round.begin(), round.end(),
+              [](const Grasp& a, const Grasp& b) { return a.attempt < b.attempt; });
+    const std::size_t take = std::min(round.size(), options.count - result.grasps.size());
+    // Count attempts up to the last grasp taken when the request is complete, else all.
+    const std::uint64_t counted =
+        result.grasps.size() + take == options.count ? round[take - 1].attempt - begin + 1 : size;
+    std::size_t next_grasp = 0;
+    for (std::uint64_t local = 0; local < counted; ++local) {
+      const AttemptRecord& record = records[local];
+      // Stages before `passed` let the attempt through; stage `passed` (if any) rejected it.
+      const std::size_t entered = std::min<std::size_t>(record.passed + 1, num_stages);
+      for (std::size_t s = 0; s < entered; ++s) {
+        StageCount& stage = since_last[s];
+        ++stage.in;
+        stage.seconds += record.seconds[s];
+        if (s < record.passed) ++stage.out;
+      }
+      if (record.passed == num_stages) {
+        if (next_grasp < take) {
+          Grasp& grasp = round[next_grasp++];
+          grasp.funnel = since_last;
+          result.grasps.push_back(std::move(grasp));
+        }
+        for (std::size_t s = 0; s < num_stages; ++s) {
+          result.funnel[s].in += since_last[s].in;
+          result.funnel[s].out += since_last[s].out;
+          result.funnel[s].seconds += since_last[s].seconds;
+          since_last[s].in = since_last[s].out = 0;
+          since_last[s].seconds = 0.0;
+        }
+      }
+    }
+    result.attempts = begin + counted;
+    begin += size;
+    if (options.on_progress) options.on_progress(result.grasps.size(), begin);
+  }
+  // Attempts after the last accepted grasp (when the request was not met).
+  for (std::size_t s = 0; s < num_stages; ++s) {
+    result.funnel[s].in += since_last[s].in;
+    result.funnel[s].out += since_last[s].out;
+    result.funnel[s].seconds += since_last[s].seconds;
+  }
+  result.exhausted = result.grasps.size() < options.count;
+  result.seconds = clock.seconds();
+  return result;
+}
+
+}  // namespace graspmap

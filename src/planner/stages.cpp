@@ -1,0 +1,170 @@
+#include "graspmap/planner/stages.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include "graspmap/core/error.hpp"
+#include "graspmap/wrench/prefilter.hpp"
+
+namespace graspmap {
+
+ContactGenerationStage::ContactGenerationStage(std::shared_ptr<const TriangleMesh> mesh,
+                                               std::shared_ptr<const FaceSampler> sampler,
+                                               std::size_t fingers)
+    : mesh_(std::move(mesh)), sampler_(std::move(sampler)), fingers_(fingers) {
+  if (!mesh_ || !sampler_) throw InputError("contact generation needs a mesh and a face sampler");
+  if (sampler_->num_faces() != mesh_->num_faces())
+    throw InputError("the face sampler was made for another mesh (" +
+                     std::to_string(sampler_->num_faces()) + " faces, the mesh has " +
+                     std::to_string(mesh_->num_faces()) + ")");
+  if (fingers_ == 0) throw InputError("a grasp needs at least one finger");
+}
+
+bool ContactGenerationStage::process(GraspCandidate& candidate, StageScratch*, Rng& rng) const {
+  candidate.contacts.resize(fingers_);
+  candidate.palm_estimate.reset();
+  candidate.hand.reset();
+  for (Contact& contact : candidate.contacts) {
+    contact.face = sampler_->sample(rng);
+    contact.point = mesh_->sample_point(contact.face, rng);
+    contact.normal = mesh_->normal(contact.face);
+  }
+  return true;
+}
+
+bool ConeAnglePrefilterStage::process(GraspCandidate& candidate, StageScratch*, Rng&) const {
+  return passes_cone_angle_test(candidate.contacts, mu_);
+}
+
+bool FingertipSpanPrefilterStage::process(GraspCandidate& candidate, StageScratch*, Rng&) const {
+  const auto& contacts = candidate.contacts;
+  for (std::size_t i = 0; i < contacts.size(); ++i)
+    for (std::size_t j = i + 1; j < contacts.size(); ++j) {
+      const double d = (contacts[i].point - contacts[j].point).norm();
+      if (d > hand_->max_pair_distance(i, j) || d < hand_->min_pair_distance(i, j)) return false;
+    }
+  return true;
+}
+
+QualityMetric parse_quality_metric(const std::string& name) {
+  if (name == "ows") return QualityMetric::Ows;
+  if (name == "epsilon") return QualityMetric::Epsilon;
+  throw InputError("unknown quality metric '" + name + "' (use ows or epsilon)");
+}
+
+std::string to_string(QualityMetric metric) {
+  return metric == QualityMetric::Ows ? "ows" : "epsilon";
+}
+
+namespace {
+
+struct QualityScratch final : StageScratch {
+  QualityWorkspace workspace;
+  std::vector<Contact> perturbed;
+};
+
+double metric_value(const QualityResult& result, QualityMetric metric) {
+  return metric == QualityMetric::Ows ? result.ows : result.epsilon;
+}
+
+void require_metric(const QualityEvaluator& evaluator, QualityMetric metric) {
+  const Metrics& metrics = evaluator.options().metrics;
+  if ((metric == QualityMetric::Ows && !metrics.ows) ||
+      (metric == QualityMetric::Epsilon && !metrics.epsilon))
+    throw InputError("the quality evaluator does not compute the planner's metric " +
+                     to_string(metric));
+}
+
+}  // namespace
+
+std::unique_ptr<StageScratch> QualityStage::make_scratch() const {
+  require_metric(*evaluator_, metric_);
+  return std::make_unique<QualityScratch>();
+}
+
+bool QualityStage::process(GraspCandidate& candidate, StageScratch* scratch, Rng&) const {
+  auto& workspace = static_cast<QualityScratch*>(scratch)->workspace;
+  candidate.nominal = evaluator_->evaluate(candidate.contacts, workspace);
+  if (!candidate.nominal.force_closure) return false;
+  candidate.quality = metric_value(candidate.nominal, metric_);
+  candidate.robust_quality = candidate.quality;
+  return true;
+}
+
+RobustnessStage::RobustnessStage(std::shared_ptr<const QualityEvaluator> evaluator,
+                                 std::shared_ptr<const SurfaceLocator> locator,
+                                 QualityMetric metric, RobustnessOptions options)
+    : evaluator_(std::move(evaluator)),
+      locator_(std::move(locator)),
+      metric_(metric),
+      options_(options) {
+  if (!(options_.radius >= 0.0) || !std::isfinite(options_.radius))
+    throw InputError("the robustness radius must be a finite number >= 0");
+  if (options_.samples < 0) throw InputError("robustness samples must be >= 0");
+}
+
+std::unique_ptr<StageScratch> RobustnessStage::make_scratch() const {
+  require_metric(*evaluator_, metric_);
+  return std::make_unique<QualityScratch>();
+}
+
+bool RobustnessStage::process(GraspCandidate& candidate, StageScratch* scratch, Rng& rng) const {
+  auto& state = *static_cast<QualityScratch*>(scratch);
+  const TriangleMesh& mesh = locator_->mesh();
+  double robust = candidate.quality;
+  for (int s = 0; s < options_.samples; ++s) {
+    state.perturbed = candidate.contacts;
+    for (Contact& contact : state.perturbed) {
+      // Uniform in the tangent disc of radius r, then back onto the surface (the nearest surface
+      // point to the offset point, which on a flat patch is the offset point itself).
+      const Eigen::Vector3d& n = contact.normal;
+      const Eigen::Vector3d t1 = n.unitOrthogonal();
+      const Eigen::Vector3d t2 = n.cross(t1);
+      const double angle = 2.0 * std::numbers::pi * rng.uniform();
+      const double length = options_.radius * std::sqrt(rng.uniform());
+      const Eigen::Vector3d moved =
+          contact.point + length * (std::cos(angle) * t1 + std::sin(angle) * t2);
+      const SurfacePoint surface = locator_->closest(moved);
+      contact.point = surface.point;
+      contact.face = surface.face;
+      contact.normal = mesh.normal(surface.face);
+    }
+    const QualityResult result = evaluator_->evaluate(state.perturbed, state.workspace);
+    if (!result.force_closure) return false;
+    robust = std::min(robust, metric_value(result, metric_));
+  }
+  candidate.robust_quality = robust;
+  return true;
+}
+
+namespace {
+struct ConfigurationScratch final : StageScratch {
+  ConfiguratorScratch scratch;
+};
+struct CollisionStageScratch final : StageScratch {
+  CollisionScratch scratch;
+};
+}  // namespace
+
+std::unique_ptr<StageScratch> HandConfigurationStage::make_scratch() const {
+  return std::make_unique<ConfigurationScratch>();
+}
+
+bool HandConfigurationStage::process(GraspCandidate& candidate, StageScratch* scratch,
+                                     Rng& rng) const {
+  candidate.hand = configurator_->configure(
+      candidate.contacts, static_cast<ConfigurationScratch*>(scratch)->scratch, rng);
+  return candidate.hand.has_value();
+}
+
+std::unique_ptr<StageScratch> CollisionStage::make_scratch() const {
+  return std::make_unique<CollisionStageScratch>();
+}
+
+bool CollisionStage::process(GraspCandidate& candidate, StageScratch* scratch, Rng&) const {
+  if (!candidate.hand) throw Error("the collision stage needs a configured hand before it");
+  return !collision_->in_collision(*candidate.hand,
+                                   static_cast<CollisionStageScratch*>(scratch)->scratch);
+}
+
+}  // namespace graspmap

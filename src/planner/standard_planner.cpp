@@ -1,0 +1,49 @@
+#include "graspmap/planner/standard_planner.hpp"
+
+#include "graspmap/core/error.hpp"
+
+namespace graspmap {
+
+PlanningContext PlanningContext::create(std::shared_ptr<const TriangleMesh> mesh,
+                                        std::shared_ptr<const HandModel> hand,
+                                        const PlannerSetup& setup) {
+  if (!mesh || !hand) throw InputError("planning needs an object mesh and a hand");
+  setup.friction.validate();
+  PlanningContext context;
+  context.mesh = mesh;
+  context.hand = hand;
+  context.setup = setup;
+  QualityOptions quality;
+  quality.friction = setup.friction;
+  quality.backend = setup.backend;
+  quality.metrics.epsilon = setup.metric == QualityMetric::Epsilon;
+  quality.metrics.ows = setup.metric == QualityMetric::Ows;
+  context.evaluator = std::make_shared<const QualityEvaluator>(
+      QualityEvaluator::for_object(*mesh, quality, setup.ows));
+  context.locator = std::make_shared<const SurfaceLocator>(*mesh);
+  ConfiguratorOptions configurator = setup.configurator;
+  configurator.mu = setup.friction.mu;
+  context.configurator = std::make_shared<const HandConfigurator>(hand, configurator);
+  if (setup.collision_check)
+    context.collision = std::make_shared<const HandObjectCollision>(hand, *mesh);
+  return context;
+}
+
+std::vector<std::shared_ptr<const PlannerStage>> standard_stages(
+    const PlanningContext& context, std::shared_ptr<const FaceSampler> sampler) {
+  if (!sampler) sampler = std::make_shared<const UniformFaceSampler>(*context.mesh);
+  const QualityMetric metric = context.setup.metric;
+  std::vector<std::shared_ptr<const PlannerStage>> stages = {
+      std::make_shared<ContactGenerationStage>(context.mesh, std::move(sampler),
+                                               context.hand->num_fingers()),
+      std::make_shared<ConeAnglePrefilterStage>(context.setup.friction.mu),
+      std::make_shared<FingertipSpanPrefilterStage>(context.hand),
+      std::make_shared<QualityStage>(context.evaluator, metric),
+      std::make_shared<RobustnessStage>(context.evaluator, context.locator, metric,
+                                        context.setup.robustness),
+      std::make_shared<HandConfigurationStage>(context.configurator)};
+  if (context.collision) stages.push_back(std::make_shared<CollisionStage>(context.collision));
+  return stages;
+}
+
+}  // namespace graspmap
