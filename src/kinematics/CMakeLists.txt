@@ -1,5 +1,7 @@
 # URDF parsing with urdfdom (not kdl_parser, whose CMake config needs ROS 2's ament).
 find_package(urdfdom REQUIRED)
+# TinyXML (v1), which urdfdom itself parses with, for the checks made before urdfdom runs.
+find_library(GRASPMAP_TINYXML_LIBRARY tinyxml REQUIRED)
 
 # The default arm is compiled in from data/arms/iiwa14.urdf, so the library needs no data path.
 set(default_arm_urdf ${PROJECT_SOURCE_DIR}/data/arms/iiwa14.urdf)
@@ -10,5 +12,5 @@ configure_file(default_arm_urdf.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_arm_u
 graspmap_add_module(kinematics
   SOURCES kinematic_model.cpp kinematic_chain.cpp ik_solver.cpp srs_ik_solver.cpp
           numeric_ik_solver.cpp arm_model.cpp ${CMAKE_CURRENT_BINARY_DIR}/default_arm_urdf.cpp
-  DEPENDS graspmap::core Eigen3::Eigen ${urdfdom_LIBRARIES})
+  DEPENDS graspmap::core Eigen3::Eigen ${urdfdom_LIBRARIES} ${GRASPMAP_TINYXML_LIBRARY})
 target_include_directories(graspmap_kinematics PRIVATE ${urdfdom_INCLUDE_DIRS})

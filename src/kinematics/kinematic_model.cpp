@@ -6,7 +6,11 @@
 #include <mutex>
 #include <sstream>
 
+#include <map>
+#include <set>
+
 #include <console_bridge/console.h>
+#include <tinyxml.h>
 #include <urdf_parser/urdf_parser.h>
 
 #include "graspmap/core/error.hpp"
@@ -183,6 +187,68 @@ LinkShape convert_shape(const Element& element, const char* what, const std::str
   return shape;
 }
 
+/// Checks the XML and the link tree before urdfdom sees them: clearer messages (line numbers,
+/// the names involved), and urdfdom 3.0 leaks its half-built model on a tree with a loop.
+void check_xml_tree(const std::string& xml, const std::string& source) {
+  TiXmlDocument document;
+  document.Parse(xml.c_str());
+  if (document.Error()) {
+    throw FileError(source, "malformed XML at line " + std::to_string(document.ErrorRow()) +
+                                ", column " + std::to_string(document.ErrorCol()) + ": " +
+                                document.ErrorDesc());
+  }
+  const TiXmlElement* robot = document.RootElement();
+  if (robot == nullptr || std::string(robot->Value()) != "robot") {
+    throw FileError(source, "not a URDF: the root element is not <robot>");
+  }
+  std::set<std::string> links;
+  for (const TiXmlElement* link = robot->FirstChildElement("link"); link != nullptr;
+       link = link->NextSiblingElement("link")) {
+    const char* name = link->Attribute("name");
+    if (name == nullptr) throw FileError(source, "a <link> without a name");
+    if (!links.insert(name).second)
+      throw FileError(source, "link '" + std::string(name) + "' defined twice");
+  }
+  if (links.empty()) throw FileError(source, "the URDF has no links");
+  std::map<std::string, std::string> parent_of;  // child link -> parent link
+  for (const TiXmlElement* joint = robot->FirstChildElement("joint"); joint != nullptr;
+       joint = joint->NextSiblingElement("joint")) {
+    const char* name_attribute = joint->Attribute("name");
+    const std::string name = name_attribute != nullptr ? name_attribute : "";
+    const auto link_of = [&](const char* tag) {
+      const TiXmlElement* element = joint->FirstChildElement(tag);
+      const char* link = element != nullptr ? element->Attribute("link") : nullptr;
+      if (link == nullptr)
+        throw FileError(source, "joint '" + name + "' has no <" + tag + " link=...>");
+      if (links.count(link) == 0) {
+        throw FileError(source,
+                        "joint '" + name + "' names unknown " + tag + " link '" + link + "'");
+      }
+      return std::string(link);
+    };
+    const std::string parent = link_of("parent");
+    const std::string child = link_of("child");
+    const auto [it, inserted] = parent_of.emplace(child, parent);
+    if (!inserted) {
+      throw FileError(source, "link '" + child + "' has two parents ('" + it->second + "' and '" +
+                                  parent + "', joint '" + name + "'): not a tree");
+    }
+  }
+  for (const std::string& start : links) {
+    std::string link = start;
+    for (std::size_t steps = 0; parent_of.count(link) != 0; ++steps) {
+      if (steps > links.size()) {
+        throw FileError(source, "the joints form a loop through link '" + start + "': not a tree");
+      }
+      link = parent_of.at(link);
+    }
+  }
+  if (links.size() - parent_of.size() != 1) {
+    throw FileError(source, "the URDF has " + std::to_string(links.size() - parent_of.size()) +
+                                " root links (links without a parent joint), a tree has one");
+  }
+}
+
 JointType convert_type(const urdf::Joint& joint, const std::string& source) {
   switch (joint.type) {
     case urdf::Joint::REVOLUTE:
@@ -233,6 +299,7 @@ KinematicModel KinematicModel::from_urdf_string(const std::string& xml,
   if (xml.find_first_not_of(" \t\r\n") == std::string::npos) {
     throw FileError(source_name, "empty URDF");
   }
+  check_xml_tree(xml, source_name);
   urdf::ModelInterfaceSharedPtr parsed;
   std::string urdfdom_errors;
   {
@@ -241,11 +308,9 @@ KinematicModel KinematicModel::from_urdf_string(const std::string& xml,
     urdfdom_errors = capture.errors();
   }
   if (!parsed) {
-    throw FileError(
-        source_name,
-        "invalid URDF (malformed XML, a loop, several roots or a joint "
-        "naming an unknown link): " +
-            (urdfdom_errors.empty() ? std::string("urdfdom gave no reason") : urdfdom_errors));
+    throw FileError(source_name, "invalid URDF: " + (urdfdom_errors.empty()
+                                                         ? std::string("urdfdom gave no reason")
+                                                         : urdfdom_errors));
   }
   if (!parsed->getRoot()) throw FileError(source_name, "invalid URDF: no root link");
 

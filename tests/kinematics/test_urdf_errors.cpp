@@ -54,10 +54,19 @@ TEST(UrdfErrors, EmptyAndMalformedXml) {
   const fs::path dir = test::temp_dir("urdf_malformed");
   write(dir / "empty.urdf", "");
   EXPECT_NE(load_error(dir / "empty.urdf").find("empty"), std::string::npos);
-  write(dir / "truncated.urdf", "<robot name=\"r\"><link name=\"a\"><visual>");
-  EXPECT_NE(load_error(dir / "truncated.urdf").find("invalid URDF"), std::string::npos);
+  write(dir / "truncated.urdf", "<robot name=\"r\">\n<link name=\"a\"><visual>");
+  const std::string truncated = load_error(dir / "truncated.urdf");
+  EXPECT_NE(truncated.find("malformed XML at line"), std::string::npos) << truncated;
   write(dir / "not_xml.urdf", "this is not xml at all {");
-  EXPECT_NE(load_error(dir / "not_xml.urdf").find("invalid URDF"), std::string::npos);
+  EXPECT_NE(load_error(dir / "not_xml.urdf").find("malformed XML"), std::string::npos);
+  write(dir / "not_urdf.urdf", "<scene><link name=\"a\"/></scene>");
+  EXPECT_NE(load_error(dir / "not_urdf.urdf").find("not a URDF"), std::string::npos);
+  // Well-formed XML that urdfdom itself refuses: a limit that is not a number.
+  write(dir / "bad_limit.urdf", R"(<robot name="r"><link name="a"/><link name="b"/>
+    <joint name="j" type="revolute"><parent link="a"/><child link="b"/>
+    <limit lower="abc" upper="1" effort="1" velocity="1"/></joint></robot>)");
+  const std::string bad_limit = load_error(dir / "bad_limit.urdf");
+  EXPECT_NE(bad_limit.find("invalid URDF"), std::string::npos) << bad_limit;
 }
 
 TEST(UrdfErrors, LoopAndUnknownLinks) {
@@ -67,19 +76,22 @@ TEST(UrdfErrors, LoopAndUnknownLinks) {
     <joint name="j1" type="fixed"><parent link="a"/><child link="b"/></joint>
     <joint name="j2" type="fixed"><parent link="b"/><child link="a"/></joint></robot>)");
   const std::string loop = load_error(dir / "loop.urdf");
-  EXPECT_NE(loop.find("invalid URDF"), std::string::npos) << loop;
-  EXPECT_NE(loop.find("root"), std::string::npos) << loop;
+  EXPECT_NE(loop.find("loop"), std::string::npos) << loop;
 
   write(dir / "unknown.urdf", R"(<robot name="r"><link name="a"/>
     <joint name="j1" type="fixed"><parent link="a"/><child link="ghost"/></joint></robot>)");
   const std::string unknown = load_error(dir / "unknown.urdf");
-  EXPECT_NE(unknown.find("ghost"), std::string::npos) << unknown;
+  EXPECT_NE(unknown.find("unknown child link 'ghost'"), std::string::npos) << unknown;
 
   write(dir / "two_parents.urdf", R"(<robot name="r"><link name="a"/><link name="b"/>
     <link name="c"/>
     <joint name="j1" type="fixed"><parent link="a"/><child link="c"/></joint>
     <joint name="j2" type="fixed"><parent link="b"/><child link="c"/></joint></robot>)");
-  EXPECT_NE(load_error(dir / "two_parents.urdf").find("invalid URDF"), std::string::npos);
+  const std::string two = load_error(dir / "two_parents.urdf");
+  EXPECT_NE(two.find("link 'c' has two parents"), std::string::npos) << two;
+
+  write(dir / "two_roots.urdf", R"(<robot name="r"><link name="a"/><link name="b"/></robot>)");
+  EXPECT_NE(load_error(dir / "two_roots.urdf").find("2 root links"), std::string::npos);
 
   write(dir / "no_limits.urdf", R"(<robot name="r"><link name="a"/><link name="b"/>
     <joint name="j" type="revolute"><parent link="a"/><child link="b"/></joint></robot>)");
