@@ -5,7 +5,9 @@
 namespace graspmap {
 
 namespace {
-nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+nlohmann::json vec(const Eigen::Vector3d& v) {
+  return {v.x(), v.y(), v.z()};
+}
 }  // namespace
 
 nlohmann::json funnel_to_json(const std::vector<StageCount>& funnel) {

@@ -68,11 +68,11 @@ GraspPlanner::GraspPlanner(std::vector<std::shared_ptr<const PlannerStage>> stag
 
 PlanResult GraspPlanner::plan(const PlannerOptions& options) const {
   if (options.count == 0) throw InputError("the number of grasps must be at least 1");
-  const std::uint64_t max_attempts =
-      options.max_attempts > 0 ? options.max_attempts
-                               : std::max<std::uint64_t>(200000, 20000 * options.count);
-  const int threads =
-      options.threads > 0 ? options.threads
+  const std::uint64_t max_attempts = options.max_attempts > 0
+                                         ? options.max_attempts
+                                         : std::max<std::uint64_t>(200000, 20000 * options.count);
+  const int threads = options.threads > 0
+                          ? options.threads
                           : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const Stopwatch clock;
   const std::size_t num_stages = stages_.size();
@@ -90,8 +90,8 @@ PlanResult GraspPlanner::plan(const PlannerOptions& options) const {
 
   std::uint64_t begin = 0;
   while (result.grasps.size() < options.count && begin < max_attempts) {
-    const std::uint64_t size = std::min(
-        next_round_size(begin, result.grasps.size(), options.count), max_attempts - begin);
+    const std::uint64_t size =
+        std::min(next_round_size(begin, result.grasps.size(), options.count), max_attempts - begin);
     records.assign(size, AttemptRecord{});
     const std::size_t tasks = (size + kAttemptsPerTask - 1) / kAttemptsPerTask;
     parallel_for(tasks, threads, [&](std::size_t task, std::size_t thread) {
@@ -105,8 +105,7 @@ PlanResult GraspPlanner::plan(const PlannerOptions& options) const {
         auto previous = std::chrono::steady_clock::now();
         std::size_t s = 0;
         for (; s < num_stages; ++s) {
-          const bool passed =
-              stages_[s]->process(worker.candidate, worker.scratch[s].get(), rng);
+          const bool passed = stages_[s]->process(worker.candidate, worker.scratch[s].get(), rng);
           const auto now = std::chrono::steady_clock::now();
           record.seconds[s] = std::chrono::duration<float>(now - previous).count();
           previous = now;

@@ -34,7 +34,7 @@ struct StageCount {
 
 /// An accepted grasp: force closure, robust, configured and collision free.
 struct Grasp {
-  std::uint64_t attempt = 0;  ///< index of the attempt that produced it (its random stream)
+  std::uint64_t attempt = 0;      ///< index of the attempt that produced it (its random stream)
   std::vector<Contact> contacts;  ///< contacts[i] is touched by finger i
   double quality = 0.0;
   double robust_quality = 0.0;

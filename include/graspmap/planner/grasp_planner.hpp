@@ -11,10 +11,10 @@
 namespace graspmap {
 
 struct PlannerOptions {
-  std::size_t count = 10;           ///< grasps wanted
-  std::uint64_t seed = 1;           ///< attempt k draws from Rng::stream(seed, k)
-  int threads = 0;                  ///< 0 = all cores
-  std::uint64_t max_attempts = 0;   ///< 0 = max(200000, 20000 * count)
+  std::size_t count = 10;          ///< grasps wanted
+  std::uint64_t seed = 1;          ///< attempt k draws from Rng::stream(seed, k)
+  int threads = 0;                 ///< 0 = all cores
+  std::uint64_t max_attempts = 0;  ///< 0 = max(200000, 20000 * count)
   /// Called from the planning thread with (grasps found so far, attempts made) after each round.
   std::function<void(std::size_t, std::uint64_t)> on_progress;
 };

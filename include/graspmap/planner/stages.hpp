@@ -46,7 +46,8 @@ class ConeAnglePrefilterStage final : public PlannerStage {
 /// the hand could reach is rejected.
 class FingertipSpanPrefilterStage final : public PlannerStage {
  public:
-  explicit FingertipSpanPrefilterStage(std::shared_ptr<const HandModel> hand) : hand_(std::move(hand)) {}
+  explicit FingertipSpanPrefilterStage(std::shared_ptr<const HandModel> hand)
+      : hand_(std::move(hand)) {}
   std::string name() const override { return "prefilter_span"; }
   bool process(GraspCandidate& candidate, StageScratch*, Rng&) const override;
 

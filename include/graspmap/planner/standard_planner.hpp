@@ -16,12 +16,12 @@ namespace graspmap {
 
 /// Everything the paper's planner (section 2.1) is built from. Defaults are the paper's.
 struct PlannerSetup {
-  FrictionModel friction;                 ///< mu 0.5, 8-edge pyramids
+  FrictionModel friction;  ///< mu 0.5, 8-edge pyramids
   QualityMetric metric = QualityMetric::Ows;
   QualityBackend backend = QualityBackend::Fast;
-  OwsOptions ows;                         ///< 500 surface samples
-  RobustnessOptions robustness;           ///< 3 mm, 4 samples
-  ConfiguratorOptions configurator;       ///< 2 mm tolerance
+  OwsOptions ows;                    ///< 500 surface samples
+  RobustnessOptions robustness;      ///< 3 mm, 4 samples
+  ConfiguratorOptions configurator;  ///< 2 mm tolerance
   bool collision_check = true;
 };
 

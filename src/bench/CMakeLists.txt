@@ -1,0 +1,7 @@
+# The paper's experiments as library code, shared by the CLI's `graspmap bench` and the tests.
+if(NOT TARGET graspmap_planner)
+  return()
+endif()
+graspmap_add_module(bench
+  SOURCES paper_figures.cpp planner_benchmark.cpp
+  DEPENDS graspmap::planner)

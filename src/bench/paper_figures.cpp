@@ -1,0 +1,29 @@
+#include "graspmap/bench/paper_figures.hpp"
+
+#include <map>
+
+namespace graspmap {
+
+bool paper_table1(const std::string& object, PaperFigures& figures) {
+  static const std::map<std::string, PaperFigures> table = {{"sphere", {22, 0.59, 26, 0.575}},
+                                                            {"banana", {17, 0.09, 24, 0.098}},
+                                                            {"martini", {75, 0.085, 35, 0.1}},
+                                                            {"mug", {119, 0.127, 21, 0.164}}};
+  const auto it = table.find(object);
+  if (it == table.end()) return false;
+  figures = it->second;
+  return true;
+}
+
+bool paper_table2(const std::string& object, PaperFigures& figures) {
+  static const std::map<std::string, PaperFigures> table = {{"sphere", {120, 0.58, 95, 0.576}},
+                                                            {"banana", {91, 0.067, 94, 0.074}},
+                                                            {"martini", {306, 0.075, 158, 0.084}},
+                                                            {"mug", {395, 0.130, 68, 0.157}}};
+  const auto it = table.find(object);
+  if (it == table.end()) return false;
+  figures = it->second;
+  return true;
+}
+
+}  // namespace graspmap

@@ -1,0 +1,94 @@
+#include "graspmap/bench/planner_benchmark.hpp"
+
+#include <cstdio>
+#include <sstream>
+
+#include "graspmap/bench/paper_figures.hpp"
+#include "graspmap/core/timing.hpp"
+#include "graspmap/mesh/mesh_io.hpp"
+#include "graspmap/planner/grasp_io.hpp"
+
+namespace graspmap {
+
+std::vector<PlannerBenchmarkRow> run_planner_benchmark(const PlannerBenchmarkOptions& options) {
+  const auto hand = HandModel::load_named(options.hand);
+  std::vector<PlannerBenchmarkRow> rows;
+  for (const std::string& object : options.objects) {
+    const Stopwatch setup_clock;
+    auto mesh = std::make_shared<const TriangleMesh>(load_object(object).mesh);
+    const PlanningContext context = PlanningContext::create(mesh, hand, options.setup);
+    const double setup_seconds = setup_clock.seconds();
+    const GraspPlanner planner(standard_stages(context));
+    for (int threads : options.threads) {
+      PlannerOptions plan;
+      plan.count = options.grasps;
+      plan.seed = options.seed;
+      plan.threads = threads;
+      PlannerBenchmarkRow row;
+      row.object = object;
+      row.threads = threads;
+      row.setup_seconds = setup_seconds;
+      row.result = planner.plan(plan);
+      PaperFigures paper{};
+      if (paper_table1(object, paper)) {
+        row.paper_ms = paper.original_ms;
+        row.paper_quality = paper.original_quality;
+      }
+      if (options.on_row) {
+        char line[200];
+        std::snprintf(line, sizeof line,
+                      "%s, %d thread(s): %zu grasps, %.3f ms per grasp, mean quality %.4f",
+                      object.c_str(), threads, row.result.grasps.size(),
+                      row.result.time_per_grasp_ms(), row.result.mean_quality());
+        options.on_row(line);
+      }
+      rows.push_back(std::move(row));
+    }
+  }
+  return rows;
+}
+
+std::string planner_benchmark_markdown(const std::vector<PlannerBenchmarkRow>& rows) {
+  std::ostringstream out;
+  char line[400];
+  out << "| object | threads | grasps | ms per grasp | mean quality | attempts | setup s | "
+         "paper ms | paper quality | faster than paper |\n"
+      << "|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& row : rows) {
+    const double ms = row.result.time_per_grasp_ms();
+    std::snprintf(
+        line, sizeof line, "| %s | %d | %zu | %.3f | %.4f | %llu | %.2f | %.0f | %.3f | %.0fx |\n",
+        row.object.c_str(), row.threads, row.result.grasps.size(), ms, row.result.mean_quality(),
+        static_cast<unsigned long long>(row.result.attempts), row.setup_seconds, row.paper_ms,
+        row.paper_quality, row.paper_ms > 0 && ms > 0 ? row.paper_ms / ms : 0.0);
+    out << line;
+  }
+  for (const auto& row : rows) {
+    out << "\nFunnel, " << row.object << ", " << row.threads << " thread(s):\n\n"
+        << "| stage | in | out | passed | seconds |\n|---|---|---|---|---|\n";
+    for (const StageCount& s : row.result.funnel) {
+      std::snprintf(line, sizeof line, "| %s | %llu | %llu | %.2f %% | %.3f |\n", s.stage.c_str(),
+                    static_cast<unsigned long long>(s.in), static_cast<unsigned long long>(s.out),
+                    s.in ? 100.0 * static_cast<double>(s.out) / static_cast<double>(s.in) : 0.0,
+                    s.seconds);
+      out << line;
+    }
+  }
+  return out.str();
+}
+
+nlohmann::json planner_benchmark_json(const std::vector<PlannerBenchmarkRow>& rows) {
+  nlohmann::json json = nlohmann::json::array();
+  for (const auto& row : rows) {
+    nlohmann::json entry = plan_stats_to_json(row.result);
+    entry["object"] = row.object;
+    entry["threads"] = row.threads;
+    entry["setup_seconds"] = row.setup_seconds;
+    entry["paper_ms"] = row.paper_ms;
+    entry["paper_quality"] = row.paper_quality;
+    json.push_back(entry);
+  }
+  return json;
+}
+
+}  // namespace graspmap

@@ -1,0 +1,165 @@
+#include <gtest/gtest.h>
+
+#include "grasp_verifier.hpp"
+#include "graspmap/core/error.hpp"
+#include "graspmap/mesh/builtin_objects.hpp"
+#include "graspmap/planner/grasp_io.hpp"
+#include "graspmap/planner/standard_planner.hpp"
+#include "test_support.hpp"
+
+namespace graspmap {
+namespace {
+
+std::shared_ptr<const TriangleMesh> builtin(const std::string& name) {
+  return std::make_shared<const TriangleMesh>(make_builtin_object(name));
+}
+
+QualityEvaluator reference_evaluator(const PlanningContext& context) {
+  // The Qhull backend with the planner's own OWS (the OWS is a model input, not a result).
+  QualityOptions options;
+  options.friction = context.setup.friction;
+  options.backend = QualityBackend::Qhull;
+  options.metrics.ows = true;
+  options.prefilter = false;
+  return QualityEvaluator(context.evaluator->reference(), options,
+                          context.evaluator->object_wrench_space());
+}
+
+void plan_and_verify(const std::string& object, const std::string& hand_name, std::size_t count) {
+  const auto mesh = builtin(object);
+  const auto hand = HandModel::load_named(hand_name);
+  const PlanningContext context = PlanningContext::create(mesh, hand, PlannerSetup{});
+  const GraspPlanner planner(standard_stages(context));
+  PlannerOptions options;
+  options.count = count;
+  options.seed = 7;
+  options.threads = 2;
+  const PlanResult result = planner.plan(options);
+  ASSERT_EQ(result.grasps.size(), count) << "attempts " << result.attempts;
+  EXPECT_FALSE(result.exhausted);
+  const QualityEvaluator reference = reference_evaluator(context);
+  for (const Grasp& grasp : result.grasps) {
+    SCOPED_TRACE("attempt " + std::to_string(grasp.attempt));
+    test::verify_grasp(grasp, *mesh, *hand, reference, *context.locator, {});
+  }
+  // The funnel is a chain: each stage passes on what the next one receives.
+  ASSERT_EQ(result.funnel.size(), planner.stages().size());
+  EXPECT_EQ(result.funnel.front().in, result.attempts);
+  for (std::size_t s = 0; s + 1 < result.funnel.size(); ++s)
+    EXPECT_EQ(result.funnel[s].out, result.funnel[s + 1].in) << result.funnel[s].stage;
+  EXPECT_EQ(result.funnel.back().out, count);
+  // Per-grasp funnels add up to the whole funnel (the request was met, so nothing is left over).
+  std::uint64_t first_stage = 0;
+  for (const Grasp& grasp : result.grasps) first_stage += grasp.funnel.front().in;
+  EXPECT_EQ(first_stage, result.attempts);
+}
+
+TEST(Planner, MugWithDefaultHandPassesReverification) {
+  plan_and_verify("mug", "default", test::scaled_count(12, 4));
+}
+
+TEST(Planner, SphereAndMartiniWithDefaultHand) {
+  plan_and_verify("sphere", "default", test::scaled_count(6, 3));
+  plan_and_verify("martini", "default", test::scaled_count(4, 2));
+}
+
+TEST(Planner, MugWithAllegroHand) {
+  GRASPMAP_REQUIRE_SHARED(
+      urdf, "hands/allegro/allegro_hand_description/allegro_hand_description_right.urdf");
+  plan_and_verify("mug", "allegro", test::scaled_count(4, 2));
+}
+
+TEST(Planner, SameSeedSameGraspsForAnyThreadCount) {
+  const auto mesh = builtin("mug");
+  const auto hand = HandModel::load_default();
+  const PlanningContext context = PlanningContext::create(mesh, hand, PlannerSetup{});
+  const GraspPlanner planner(standard_stages(context));
+  PlannerOptions options;
+  options.count = test::scaled_count(8, 4);
+  options.seed = 3;
+  std::vector<std::string> outputs;
+  for (int threads : {1, 2, 3}) {
+    options.threads = threads;
+    const PlanResult result = planner.plan(options);
+    std::string lines;
+    for (const Grasp& g : result.grasps) lines += grasp_to_json(g, *hand).dump() + "\n";
+    for (std::size_t s = 0; s < result.funnel.size(); ++s)
+      lines +=
+          std::to_string(result.funnel[s].in) + "/" + std::to_string(result.funnel[s].out) + " ";
+    outputs.push_back(lines);
+  }
+  EXPECT_EQ(outputs[0], outputs[1]);
+  EXPECT_EQ(outputs[0], outputs[2]);
+  options.seed = 4;
+  options.threads = 2;
+  EXPECT_NE(grasp_to_json(planner.plan(options).grasps.front(), *hand).dump(),
+            outputs[0].substr(0, outputs[0].find('\n')));
+}
+
+TEST(Planner, ObjectFarLargerThanTheHandGivesNoGraspAfterBoundedAttempts) {
+  // The 4 cm sphere scaled 25 times (radius 1 m): no two points of it that admit force closure
+  // are within the hand's span.
+  const TriangleMesh small = make_builtin_object("sphere");
+  std::vector<Eigen::Vector3d> v = small.vertices();
+  for (auto& p : v) p *= 25.0;
+  const auto mesh = std::make_shared<const TriangleMesh>(v, small.faces());
+  const PlanningContext context =
+      PlanningContext::create(mesh, HandModel::load_default(), PlannerSetup{});
+  const GraspPlanner planner(standard_stages(context));
+  PlannerOptions options;
+  options.count = 3;
+  options.max_attempts = 5000;
+  const PlanResult result = planner.plan(options);
+  EXPECT_TRUE(result.grasps.empty());
+  EXPECT_TRUE(result.exhausted);
+  EXPECT_EQ(result.attempts, 5000u);
+  EXPECT_EQ(result.funnel.front().in, 5000u);
+}
+
+// A stage injected into the pipeline: rejects every candidate whose first contact lies in the
+// upper half of the object.
+class LowerHalfOnly final : public PlannerStage {
+ public:
+  explicit LowerHalfOnly(double z) : z_(z) {}
+  std::string name() const override { return "lower_half"; }
+  bool process(GraspCandidate& c, StageScratch*, Rng&) const override {
+    return c.contacts.front().point.z() < z_;
+  }
+
+ private:
+  double z_;
+};
+
+TEST(Planner, StagesAreComposable) {
+  const auto mesh = builtin("mug");
+  const PlanningContext context =
+      PlanningContext::create(mesh, HandModel::load_default(), PlannerSetup{});
+  auto stages = standard_stages(context);
+  const double middle = mesh->bounds().center().z();
+  stages.insert(stages.begin() + 1, std::make_shared<LowerHalfOnly>(middle));
+  const GraspPlanner planner(stages);
+  PlannerOptions options;
+  options.count = test::scaled_count(4, 2);
+  const PlanResult result = planner.plan(options);
+  ASSERT_EQ(result.grasps.size(), options.count);
+  for (const Grasp& g : result.grasps) EXPECT_LT(g.contacts.front().point.z(), middle);
+  EXPECT_EQ(result.funnel[1].stage, "lower_half");
+  EXPECT_LT(result.funnel[1].out, result.funnel[1].in);
+}
+
+TEST(Planner, RejectsBadOptions) {
+  const auto mesh = builtin("sphere");
+  const PlanningContext context =
+      PlanningContext::create(mesh, HandModel::load_default(), PlannerSetup{});
+  const GraspPlanner planner(standard_stages(context));
+  PlannerOptions options;
+  options.count = 0;
+  EXPECT_THROW(planner.plan(options), InputError);
+  EXPECT_THROW(GraspPlanner({}), InputError);
+  PlannerSetup bad;
+  bad.friction.mu = -1;
+  EXPECT_THROW(PlanningContext::create(mesh, HandModel::load_default(), bad), InputError);
+}
+
+}  // namespace
+}  // namespace graspmap
