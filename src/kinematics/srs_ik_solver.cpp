@@ -14,9 +14,10 @@ constexpr double kPi = std::numbers::pi;
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
 double wrap_angle(double a) {
-  a = std::fmod(a + kPi, kTwoPi);
-  if (a < 0) a += kTwoPi;
-  return a - kPi;
+  // Arguments here are within a few turns of zero, so a loop beats fmod.
+  while (a >= kPi) a -= kTwoPi;
+  while (a < -kPi) a += kTwoPi;
+  return a;
 }
 
 Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
@@ -57,7 +58,7 @@ struct Roots {
   int count = 0;
   /// Adds the roots of a sin psi + b cos psi + c = 0 (none when the sinusoid is constant).
   void add_zeros_of(const Sinusoid& f) {
-    const double r = std::hypot(f.a, f.b);
+    const double r = std::sqrt(f.a * f.a + f.b * f.b);  // no overflow risk: |a|, |b| <= 3
     if (r < 1e-14) return;
     const double x = -f.c / r;
     if (x < -1.0 || x > 1.0) return;
@@ -88,25 +89,41 @@ ArmAngleSet full_circle() {
   return set;
 }
 
-/// The arcs between consecutive roots on which `feasible(psi)` holds at the arc's midpoint.
-/// Feasibility can only change at a root, so this is the exact feasible set.
+/// Feasible sets for the two signs of a spherical group's middle joint: [0] for +1, [1] for -1.
+/// Both come from the same roots, since flipping the sign only turns the outer joints by pi.
+using SignedSets = std::array<ArmAngleSet, 2>;
+
+/// The arcs between consecutive roots on which `feasible(psi)` (one flag per sign) holds at the
+/// arc's midpoint. Feasibility can only change at a root, so this is the exact feasible set.
 template <class Feasible>
-ArmAngleSet feasible_arcs(Roots& roots, const Feasible& feasible) {
-  ArmAngleSet set;
-  if (roots.count == 0) return feasible(0.0) ? full_circle() : set;
+SignedSets feasible_arcs(Roots& roots, const Feasible& feasible) {
+  SignedSets sets;
+  if (roots.count == 0) {
+    const std::array<bool, 2> ok = feasible(0.0);
+    for (std::size_t k = 0; k < 2; ++k) {
+      if (ok[k]) sets[k] = full_circle();
+    }
+    return sets;
+  }
   roots.sort();
   const int n = roots.count;
   const auto root = [&](int i) { return roots.value[static_cast<std::size_t>(i)]; };
   // The arc across +-pi, from the last root to the first, is split at -pi/pi.
-  const double wrap_mid = wrap_angle(0.5 * (root(n - 1) + root(0) + kTwoPi));
-  const bool wrap_ok = feasible(wrap_mid);
-  if (wrap_ok) append(set, -kPi, root(0));
+  const std::array<bool, 2> wrap_ok = feasible(wrap_angle(0.5 * (root(n - 1) + root(0) + kTwoPi)));
+  for (std::size_t k = 0; k < 2; ++k) {
+    if (wrap_ok[k]) append(sets[k], -kPi, root(0));
+  }
   for (int i = 0; i + 1 < n; ++i) {
     if (root(i + 1) - root(i) <= 0.0) continue;
-    if (feasible(0.5 * (root(i) + root(i + 1)))) append(set, root(i), root(i + 1));
+    const std::array<bool, 2> ok = feasible(0.5 * (root(i) + root(i + 1)));
+    for (std::size_t k = 0; k < 2; ++k) {
+      if (ok[k]) append(sets[k], root(i), root(i + 1));
+    }
   }
-  if (wrap_ok) append(set, root(n - 1), kPi);
-  return set;
+  for (std::size_t k = 0; k < 2; ++k) {
+    if (wrap_ok[k]) append(sets[k], root(n - 1), kPi);
+  }
+  return sets;
 }
 
 ArmAngleSet intersect(const ArmAngleSet& x, const ArmAngleSet& y) {
@@ -133,43 +150,53 @@ bool full_range(double lo, double hi) {
   return lo <= -kPi && hi >= kPi;
 }
 
-/// Feasible arm angles of a joint angle atan2(sign * num(psi), sign * den(psi)) in [lo, hi].
-ArmAngleSet tangent_joint_set(const Sinusoid& num, const Sinusoid& den, double sign, double lo,
-                              double hi) {
-  if (full_range(lo, hi)) return full_circle();
+/// Feasible arm angles of a joint angle atan2(sign * num(psi), sign * den(psi)) in its limits,
+/// for sign = +1 and -1.
+SignedSets tangent_joint_sets(const Sinusoid& num, const Sinusoid& den, const SrsGeometry& g,
+                              std::size_t joint) {
+  const double lo = g.lower[joint], hi = g.upper[joint];
+  if (full_range(lo, hi)) return {full_circle(), full_circle()};
   Roots roots;
   // angle = L (or L + pi) exactly where num cos L - den sin L = 0; points where num = den = 0
   // (the group's singularity, where the angle jumps) are among these roots as well.
-  for (const double limit : {lo, hi}) {
-    const double cl = std::cos(limit), sl = std::sin(limit);
+  for (const bool upper : {false, true}) {
+    const double cl = upper ? g.cos_upper[joint] : g.cos_lower[joint];
+    const double sl = upper ? g.sin_upper[joint] : g.sin_lower[joint];
     roots.add_zeros_of({num.a * cl - den.a * sl, num.b * cl - den.b * sl, num.c * cl - den.c * sl});
   }
   return feasible_arcs(roots, [&](double psi) {
     const double s = std::sin(psi), c = std::cos(psi);
-    const double angle = std::atan2(sign * num.at(s, c), sign * den.at(s, c));
-    return angle >= lo && angle <= hi;
+    const double angle = std::atan2(num.at(s, c), den.at(s, c));
+    const double flipped = angle > 0 ? angle - kPi : angle + kPi;  // atan2(-y, -x)
+    return std::array<bool, 2>{angle >= lo && angle <= hi, flipped >= lo && flipped <= hi};
   });
 }
 
 /// The cosine range [x_lo, x_hi] such that sign * acos(x) lies in [lo, hi]; empty if x_lo > x_hi.
 std::pair<double, double> cosine_range(double sign, double lo, double hi) {
-  // sign * acos(x) in [lo, hi]  <=>  acos(x) in [max(0, sign lo or -hi), ...].
   const double a_lo = sign > 0 ? std::max(0.0, lo) : std::max(0.0, -hi);
   const double a_hi = sign > 0 ? std::min(kPi, hi) : std::min(kPi, -lo);
   if (a_lo > a_hi) return {1.0, -1.0};
   return {std::cos(a_hi), std::cos(a_lo)};
 }
 
-/// Feasible arm angles of a joint angle sign * acos(x(psi)) in [lo, hi].
-ArmAngleSet cosine_joint_set(const Sinusoid& x, double sign, double lo, double hi) {
-  const auto [x_lo, x_hi] = cosine_range(sign, lo, hi);
-  if (x_lo > x_hi) return {};
+/// Feasible arm angles of a joint angle sign * acos(x(psi)) in [lo, hi], for sign = +1 and -1.
+SignedSets cosine_joint_sets(const Sinusoid& x, double lo, double hi) {
+  const auto plus = cosine_range(1.0, lo, hi);
+  const auto minus = cosine_range(-1.0, lo, hi);
   Roots roots;
-  roots.add_zeros_of({x.a, x.b, x.c - x_lo});
-  roots.add_zeros_of({x.a, x.b, x.c - x_hi});
+  for (const double bound : {plus.first, plus.second}) {
+    if (plus.first <= plus.second) roots.add_zeros_of({x.a, x.b, x.c - bound});
+  }
+  if (minus != plus) {
+    for (const double bound : {minus.first, minus.second}) {
+      if (minus.first <= minus.second) roots.add_zeros_of({x.a, x.b, x.c - bound});
+    }
+  }
   return feasible_arcs(roots, [&](double psi) {
     const double value = x.at(std::sin(psi), std::cos(psi));
-    return value >= x_lo && value <= x_hi;
+    return std::array<bool, 2>{value >= plus.first && value <= plus.second,
+                               value >= minus.first && value <= minus.second};
   });
 }
 
@@ -206,7 +233,7 @@ ElbowBranch elbow_branch(const SrsGeometry& g, const WristTarget& t, double elbo
   const double l1 = g.upper_arm, l2 = g.forearm;
   // With joint 3 at zero, Rz(t1) Ry(t2) must carry v (the wrist in frame 3) onto p.
   const Eigen::Vector3d v(l2 * std::sin(b.c4), 0.0, l1 + l2 * std::cos(b.c4));
-  const double rho = std::hypot(t.p.x(), t.p.y());
+  const double rho = std::sqrt(t.p.x() * t.p.x() + t.p.y() * t.p.y());
   const double t1 = rho > 1e-12 ? std::atan2(t.p.y(), t.p.x()) : 0.0;
   const double t2 = std::atan2(rho, t.p.z()) - std::atan2(v.x(), v.z());
   b.reference = rot_z(t1) * rot_y(t2);
@@ -228,17 +255,21 @@ bool reachable_elbow(double cos_elbow) {
   return cos_elbow >= -1.0 && cos_elbow <= 1.0;
 }
 
-/// Feasible psi of one spherical group (joints first, first+1, first+2 of the canonical angles,
-/// as Rz Ry Rz of `m`) for middle-joint sign `sign`.
-ArmAngleSet group_set(const SinusoidMatrix& m, double sign, const SrsGeometry& g, int first) {
+/// Feasible psi of one spherical group (canonical joints first..first+2, Rz Ry Rz of `m`) for
+/// both signs of its middle joint.
+SignedSets group_sets(const SinusoidMatrix& m, const SrsGeometry& g, int first) {
   const auto f = static_cast<std::size_t>(first);
-  ArmAngleSet set = cosine_joint_set(entry(m, 2, 2), sign, g.lower[f + 1], g.upper[f + 1]);
-  if (set.count == 0) return set;
-  set = intersect(set,
-                  tangent_joint_set(entry(m, 1, 2), entry(m, 0, 2), sign, g.lower[f], g.upper[f]));
-  if (set.count == 0) return set;
-  return intersect(set, tangent_joint_set(entry(m, 2, 1), entry(m, 2, 0, -1.0), sign,
-                                          g.lower[f + 2], g.upper[f + 2]));
+  const auto empty = [](const SignedSets& sets) {
+    return sets[0].count == 0 && sets[1].count == 0;
+  };
+  SignedSets sets = cosine_joint_sets(entry(m, 2, 2), g.lower[f + 1], g.upper[f + 1]);
+  if (empty(sets)) return sets;
+  const SignedSets outer_first = tangent_joint_sets(entry(m, 1, 2), entry(m, 0, 2), g, f);
+  for (std::size_t k = 0; k < 2; ++k) sets[k] = intersect(sets[k], outer_first[k]);
+  if (empty(sets)) return sets;
+  const SignedSets outer_last = tangent_joint_sets(entry(m, 2, 1), entry(m, 2, 0, -1.0), g, f + 2);
+  for (std::size_t k = 0; k < 2; ++k) sets[k] = intersect(sets[k], outer_last[k]);
+  return sets;
 }
 
 bool elbow_within_limits(const SrsGeometry& g, double c4) {
@@ -384,6 +415,10 @@ std::optional<SrsGeometry> SrsIkSolver::analyse(const KinematicChain& chain, std
     }
     g.lower[u] = g.axis_sign[u] > 0 ? lo : -hi;
     g.upper[u] = g.axis_sign[u] > 0 ? hi : -lo;
+    g.cos_lower[u] = std::cos(g.lower[u]);
+    g.sin_lower[u] = std::sin(g.lower[u]);
+    g.cos_upper[u] = std::cos(g.upper[u]);
+    g.sin_upper[u] = std::sin(g.upper[u]);
   }
   return g;
 }
@@ -406,18 +441,12 @@ bool SrsIkSolver::reachable(const Eigen::Isometry3d& tip_in_base, IkScratch&) co
     const double c4 = elbow_sign * std::acos(target.cos_elbow);
     if (!elbow_within_limits(geometry_, c4)) continue;
     const ElbowBranch branch = elbow_branch(geometry_, target, elbow_sign);
-    std::array<ArmAngleSet, 2> wrist_sets;
-    std::array<bool, 2> wrist_done{false, false};
-    for (const double shoulder_sign : {1.0, -1.0}) {
-      const ArmAngleSet shoulder = group_set(branch.shoulder, shoulder_sign, geometry_, 0);
-      if (shoulder.count == 0) continue;
-      for (int w = 0; w < 2; ++w) {
-        const auto wi = static_cast<std::size_t>(w);
-        if (!wrist_done[wi]) {
-          wrist_sets[wi] = group_set(branch.wrist, w == 0 ? 1.0 : -1.0, geometry_, 4);
-          wrist_done[wi] = true;
-        }
-        if (intersect(shoulder, wrist_sets[wi]).count > 0) return true;
+    const SignedSets shoulder = group_sets(branch.shoulder, geometry_, 0);
+    if (shoulder[0].count == 0 && shoulder[1].count == 0) continue;
+    const SignedSets wrist = group_sets(branch.wrist, geometry_, 4);
+    for (const auto& s : shoulder) {
+      for (const auto& w : wrist) {
+        if (s.count > 0 && w.count > 0 && intersect(s, w).count > 0) return true;
       }
     }
   }
@@ -447,13 +476,8 @@ void compute_feasible_sets(const SrsGeometry& g, const Eigen::Isometry3d& tip_in
     const auto ei = static_cast<std::size_t>(e);
     out.branches[ei] = elbow_branch(g, target, elbow_sign);
     out.branch_valid[ei] = true;
-    std::array<ArmAngleSet, 2> shoulder, wrist;
-    for (int s = 0; s < 2; ++s) {
-      shoulder[static_cast<std::size_t>(s)] =
-          group_set(out.branches[ei].shoulder, s == 0 ? 1.0 : -1.0, g, 0);
-      wrist[static_cast<std::size_t>(s)] =
-          group_set(out.branches[ei].wrist, s == 0 ? 1.0 : -1.0, g, 4);
-    }
+    const SignedSets shoulder = group_sets(out.branches[ei].shoulder, g, 0);
+    const SignedSets wrist = group_sets(out.branches[ei].wrist, g, 4);
     for (int s = 0; s < 2; ++s) {
       for (int w = 0; w < 2; ++w) {
         const int configuration = e | (s << 1) | (w << 2);

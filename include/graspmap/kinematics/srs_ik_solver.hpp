@@ -28,6 +28,8 @@ struct SrsGeometry {
   /// Limits of the canonical angles c_i (signs applied; continuous joints -pi..pi).
   std::array<double, 7> lower{};
   std::array<double, 7> upper{};
+  /// cos and sin of lower and upper (derived, kept to save trigonometry per query).
+  std::array<double, 7> cos_lower{}, sin_lower{}, cos_upper{}, sin_upper{};
 };
 
 /// An interval of arm angles psi (rad, lo <= hi, within [-pi, pi]).
