@@ -1,0 +1,34 @@
+#pragma once
+
+#include <filesystem>
+
+#include "graspmap/graspmap/grasp_map.hpp"
+#include "graspmap/mesh/triangle_mesh.hpp"
+
+namespace graspmap {
+
+/// Version of the grasp-map HDF5 layout this build writes and reads.
+inline constexpr int kGraspMapFormatVersion = 1;
+
+/// Writes the map as HDF5, atomically (a crash leaves the old file or the new one).
+///
+/// Layout (h5py: `f = h5py.File(path)`): a 512-byte HDF5 user block holds a text seal (format
+/// name, `format_version`, file size and an FNV-1a 64 hash of every later byte) that loading
+/// checks before HDF5 parses the file; HDF5 readers skip it. Root attributes `format` = "graspmap
+/// grasp map", `format_version` (int32), `mesh_hash` (uint64, TriangleMesh::content_hash),
+/// `num_faces`, `hand_name`, `hand_fingerprint` (uint64), `mu`, `friction_edges` (int32), `metric`,
+/// `grasps`, `candidates`, `attempts` (uint64), `quality_scale` (2^32); datasets `runs/seed` and
+/// `runs/attempts` (uint64, one per run) and, one value per face, `faces/frequency`,
+/// `faces/candidates` (uint64), `faces/min_quality`, `faces/max_quality`, `faces/mean_quality`
+/// (float64) and `faces/quality_sum_fixed` (int64; the exact sum of round(quality * 2^32)).
+/// Per-face datasets carry Fletcher-32 checksums.
+void save_grasp_map(const GraspMap& map, const std::filesystem::path& path);
+
+/// Reads a map; FileError (naming the file) when it is missing, not a grasp map, of another
+/// format version, truncated, corrupted or inconsistent.
+GraspMap load_grasp_map(const std::filesystem::path& path);
+
+/// Reads a map and checks that it belongs to `mesh` (FileError otherwise).
+GraspMap load_grasp_map(const std::filesystem::path& path, const TriangleMesh& mesh);
+
+}  // namespace graspmap

@@ -1,0 +1,77 @@
+#pragma once
+
+#include <cstddef>
+#include <filesystem>
+#include <memory>
+#include <vector>
+
+#include "graspmap/graspmap/grasp_map.hpp"
+#include "graspmap/mesh/face_sampler.hpp"
+#include "graspmap/mesh/triangle_mesh.hpp"
+
+namespace graspmap {
+
+/// How a face's grasp frequency enters the sampler's features.
+enum class FrequencyFeature {
+  /// Grasps the face took part in. The planner's original sampler draws faces uniformly, so this
+  /// estimates the face's chance of yielding a grasp when it is drawn: what a face sampler needs.
+  Absolute,
+  /// Grasps per unit area: the density on the surface (what the mug test compares); it favours
+  /// small faces, since with uniform face sampling small faces are hit as often as large ones.
+  PerUnitArea,
+};
+
+/// The biased distribution of section 2.3 in the Boltzmann form of Zucker, Kuffner and Bagnell:
+/// p(face) = (1 - floor) * exp(theta . f(face)) / Z + floor / faces.
+struct GraspMapSamplerOptions {
+  /// Weight of the face's maximum quality, normalised to [0, 1] by the largest over the mesh.
+  double theta_max_quality = 4.0;
+  /// Weight of the face's frequency, normalised to [0, 1] by the largest over the mesh.
+  double theta_frequency = 4.0;
+  /// Weight of the face's mean quality (normalised the same way); 0 leaves it out.
+  double theta_mean_quality = 0.0;
+  FrequencyFeature frequency_feature = FrequencyFeature::Absolute;
+  /// Probability mass spread uniformly over all faces so that no face has zero chance (the
+  /// planner stays complete), in [0, 1].
+  double floor = 0.05;
+  /// Features are averaged (area-weighted) over the faces within this many vertex-sharing rings
+  /// before normalising; 0 = no smoothing. For meshes with many more faces than grasps.
+  int smoothing_rings = 0;
+
+  /// InputError on a non-finite theta, a floor outside [0, 1] or negative rings.
+  void validate() const;
+};
+
+/// The normalised features f(face) of GraspMapSamplerOptions, each in [0, 1].
+struct FaceFeatures {
+  std::vector<double> max_quality;
+  std::vector<double> frequency;
+  std::vector<double> mean_quality;
+};
+FaceFeatures face_features(const GraspMap& map, const TriangleMesh& mesh,
+                           const GraspMapSamplerOptions& options);
+
+/// Area-weighted mean of `values` over each face's `rings`-ring neighbourhood (faces sharing a
+/// vertex with the previous ring), the face itself included.
+std::vector<double> smooth_over_rings(const TriangleMesh& mesh, const std::vector<double>& values,
+                                      int rings);
+
+/// The probabilities p(face) of GraspMapSamplerOptions (sum 1, each >= floor / faces).
+std::vector<double> grasp_map_probabilities(const GraspMap& map, const TriangleMesh& mesh,
+                                            const GraspMapSamplerOptions& options = {});
+
+/// Draws faces from grasp_map_probabilities in O(1) per draw (alias method, built once).
+/// Immutable and shareable between threads like every FaceSampler.
+class GraspMapSampler final : public WeightedFaceSampler {
+ public:
+  /// InputError when the map belongs to another mesh or the options are invalid.
+  GraspMapSampler(const GraspMap& map, const TriangleMesh& mesh,
+                  const GraspMapSamplerOptions& options = {});
+};
+
+/// Loads a map file and builds its sampler for `mesh` (FileError when the map is of another mesh).
+std::shared_ptr<const GraspMapSampler> load_grasp_map_sampler(
+    const std::filesystem::path& map_file, const TriangleMesh& mesh,
+    const GraspMapSamplerOptions& options = {});
+
+}  // namespace graspmap

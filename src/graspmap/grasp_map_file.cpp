@@ -1,0 +1,241 @@
+#include "graspmap/graspmap/grasp_map_file.hpp"
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "graspmap/core/atomic_file.hpp"
+#include "graspmap/core/error.hpp"
+#include "hdf5_file.hpp"
+
+namespace graspmap {
+
+namespace {
+
+constexpr const char* kFormatName = "graspmap grasp map";
+
+// The file is sealed: HDF5 leaves the first kSealBytes (a "user block") to us, and we write there
+// the format name, version, file size and an FNV-1a hash of every byte after the block. Loading
+// checks the seal before HDF5 parses anything, because HDF5 itself neither detects damage to
+// most of its structures nor survives all of it (a flipped byte in a B-tree can crash it).
+// HDF5 readers (h5py, h5dump) skip the user block. `head -c 512 map.h5` shows the seal.
+constexpr std::size_t kSealBytes = 512;
+
+std::uint64_t fnv1a(std::string_view bytes) {
+  std::uint64_t hash = 0xcbf29ce484222325ULL;
+  for (const char c : bytes) {
+    hash ^= static_cast<unsigned char>(c);
+    hash *= 0x100000001b3ULL;
+  }
+  return hash;
+}
+
+std::string hex(std::uint64_t value) {
+  char buffer[17];
+  std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(value));
+  return buffer;
+}
+
+std::string seal_text(std::size_t file_bytes, std::uint64_t hash) {
+  return std::string(kFormatName) + "\nformat_version " + std::to_string(kGraspMapFormatVersion) +
+         "\nbytes " + std::to_string(file_bytes) + "\nfnv1a64 " + hex(hash) + "\n";
+}
+
+void write_seal(const std::filesystem::path& path, const std::filesystem::path& temp) {
+  std::string bytes = read_file(temp);
+  if (bytes.size() < kSealBytes) throw FileError(path.string(), "HDF5 wrote no user block");
+  std::string seal = seal_text(bytes.size(), fnv1a(std::string_view(bytes).substr(kSealBytes)));
+  seal.resize(kSealBytes, '\0');
+  std::fstream file(temp, std::ios::in | std::ios::out | std::ios::binary);
+  file.write(seal.data(), static_cast<std::streamsize>(seal.size()));
+  file.flush();
+  if (!file) throw FileError(path.string(), "cannot write the file's seal");
+}
+
+void check_seal(const std::filesystem::path& path) {
+  const std::string where = path.string();
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw FileError(where, "no such file");
+  if (std::filesystem::is_directory(path, ec))
+    throw FileError(where, "is a directory, not a grasp map");
+  const std::string bytes = read_file(path);
+  const std::string seal = bytes.substr(0, std::min(kSealBytes, bytes.size()));
+  std::istringstream in(seal.substr(0, seal.find('\0')));
+  std::string name, version_key, size_key, hash_key, hash;
+  int version = 0;
+  std::size_t size = 0;
+  std::getline(in, name);
+  if (name != kFormatName)
+    throw FileError(where, bytes.empty() ? "empty file, not a grasp map"
+                                         : "not a graspmap grasp map (no grasp-map header)");
+  in >> version_key >> version >> size_key >> size >> hash_key >> hash;
+  if (!in || version_key != "format_version" || size_key != "bytes" || hash_key != "fnv1a64")
+    throw FileError(where, "damaged grasp-map header");
+  if (version != kGraspMapFormatVersion)
+    throw FileError(where, "grasp map format version " + std::to_string(version) +
+                               ", this graspmap reads " + std::to_string(kGraspMapFormatVersion));
+  if (bytes.size() != size)
+    throw FileError(where, "truncated or extended file: " + std::to_string(bytes.size()) +
+                               " bytes, the header says " + std::to_string(size));
+  if (bytes.size() < kSealBytes || hex(fnv1a(std::string_view(bytes).substr(kSealBytes))) != hash)
+    throw FileError(where, "corrupted file (checksum mismatch)");
+}
+
+/// The map's data as the file lays it out.
+struct StoredMap {
+  std::uint64_t mesh_hash = 0;
+  std::uint64_t num_faces = 0;
+  GraspMapParameters parameters;
+  std::uint64_t grasps = 0;
+  std::uint64_t candidates = 0;
+  std::uint64_t attempts = 0;
+  std::vector<std::uint64_t> run_seeds;
+  std::vector<std::uint64_t> run_attempts;
+  std::vector<std::uint64_t> frequency;
+  std::vector<std::uint64_t> face_candidates;
+  std::vector<double> min_quality;
+  std::vector<double> max_quality;
+  std::vector<std::int64_t> quality_sum_fixed;
+};
+
+StoredMap stored_from(const GraspMap& map) {
+  StoredMap stored;
+  stored.mesh_hash = map.mesh_hash();
+  stored.num_faces = map.num_faces();
+  stored.parameters = map.parameters();
+  stored.grasps = map.grasps();
+  stored.candidates = map.candidates();
+  stored.attempts = map.attempts();
+  for (const GraspMapRun& run : map.runs()) {
+    stored.run_seeds.push_back(run.seed);
+    stored.run_attempts.push_back(run.attempts);
+  }
+  stored.frequency = map.frequency();
+  stored.face_candidates = map.face_candidates();
+  stored.min_quality = map.min_quality();
+  stored.max_quality = map.max_quality();
+  stored.quality_sum_fixed = map.quality_sum_fixed();
+  return stored;
+}
+
+void write_map(const StoredMap& stored, const std::vector<double>& mean_quality,
+               const std::filesystem::path& path, const std::filesystem::path& temp) {
+  hdf5::Writer out(path, temp, kSealBytes);
+  out.string_attribute("format", kFormatName);
+  out.attribute<std::int32_t>("format_version", kGraspMapFormatVersion);
+  out.attribute<std::uint64_t>("mesh_hash", stored.mesh_hash);
+  out.attribute<std::uint64_t>("num_faces", stored.num_faces);
+  out.string_attribute("hand_name", stored.parameters.hand_name);
+  out.attribute<std::uint64_t>("hand_fingerprint", stored.parameters.hand_fingerprint);
+  out.attribute<double>("mu", stored.parameters.mu);
+  out.attribute<std::int32_t>("friction_edges", stored.parameters.friction_edges);
+  out.string_attribute("metric", stored.parameters.metric);
+  out.attribute<std::uint64_t>("grasps", stored.grasps);
+  out.attribute<std::uint64_t>("candidates", stored.candidates);
+  out.attribute<std::uint64_t>("attempts", stored.attempts);
+  out.attribute<double>("quality_scale", GraspMap::kQualityScale);
+  out.group("runs");
+  out.dataset("runs/seed", stored.run_seeds);
+  out.dataset("runs/attempts", stored.run_attempts);
+  out.group("faces");
+  out.dataset("faces/frequency", stored.frequency);
+  out.dataset("faces/candidates", stored.face_candidates);
+  out.dataset("faces/min_quality", stored.min_quality);
+  out.dataset("faces/max_quality", stored.max_quality);
+  out.dataset("faces/mean_quality", mean_quality);
+  out.dataset("faces/quality_sum_fixed", stored.quality_sum_fixed);
+  out.close();
+}
+
+StoredMap read_map(const hdf5::Reader& in) {
+  if (!in.has_attribute("format"))
+    in.fail("not a graspmap grasp map (no format attribute; truncated or corrupted file?)");
+  const std::string format = in.string_attribute("format");
+  if (format != kFormatName) in.fail("not a graspmap grasp map (format '" + format + "')");
+  const std::int32_t version = in.attribute<std::int32_t>("format_version");
+  if (version != kGraspMapFormatVersion)
+    in.fail("grasp map format version " + std::to_string(version) + ", this graspmap reads " +
+            std::to_string(kGraspMapFormatVersion));
+  StoredMap stored;
+  stored.mesh_hash = in.attribute<std::uint64_t>("mesh_hash");
+  stored.num_faces = in.attribute<std::uint64_t>("num_faces");
+  stored.parameters.hand_name = in.string_attribute("hand_name");
+  stored.parameters.hand_fingerprint = in.attribute<std::uint64_t>("hand_fingerprint");
+  stored.parameters.mu = in.attribute<double>("mu");
+  stored.parameters.friction_edges = in.attribute<std::int32_t>("friction_edges");
+  stored.parameters.metric = in.string_attribute("metric");
+  stored.grasps = in.attribute<std::uint64_t>("grasps");
+  stored.candidates = in.attribute<std::uint64_t>("candidates");
+  stored.attempts = in.attribute<std::uint64_t>("attempts");
+  if (in.attribute<double>("quality_scale") != GraspMap::kQualityScale)
+    in.fail("unexpected quality_scale (this graspmap sums qualities in units of 2^-32)");
+  stored.run_seeds = in.dataset<std::uint64_t>("runs/seed");
+  stored.run_attempts = in.dataset<std::uint64_t>("runs/attempts");
+  stored.frequency = in.dataset<std::uint64_t>("faces/frequency");
+  stored.face_candidates = in.dataset<std::uint64_t>("faces/candidates");
+  stored.min_quality = in.dataset<double>("faces/min_quality");
+  stored.max_quality = in.dataset<double>("faces/max_quality");
+  stored.quality_sum_fixed = in.dataset<std::int64_t>("faces/quality_sum_fixed");
+  return stored;
+}
+
+GraspMap map_from(const StoredMap& stored, const hdf5::Reader& in) {
+  if (stored.num_faces == 0) in.fail("a grasp map of zero faces");
+  if (stored.run_seeds.size() != stored.run_attempts.size())
+    in.fail("runs/seed and runs/attempts differ in length");
+  std::vector<GraspMapRun> runs;
+  std::uint64_t attempts = 0;
+  for (std::size_t i = 0; i < stored.run_seeds.size(); ++i) {
+    runs.push_back({stored.run_seeds[i], stored.run_attempts[i]});
+    attempts += stored.run_attempts[i];
+  }
+  if (attempts != stored.attempts) in.fail("attempts differ from the sum over the runs");
+  try {
+    GraspMap map(stored.num_faces, stored.mesh_hash, stored.parameters);
+    map.restore(stored.grasps, stored.candidates, std::move(runs), stored.frequency,
+                stored.face_candidates, stored.min_quality, stored.max_quality,
+                stored.quality_sum_fixed);
+    return map;
+  } catch (const FileError&) {
+    throw;
+  } catch (const InputError& e) {
+    in.fail(std::string("inconsistent grasp map: ") + e.what());
+  }
+}
+
+}  // namespace
+
+void save_grasp_map(const GraspMap& map, const std::filesystem::path& path) {
+  if (map.num_faces() == 0) throw InputError("cannot save an empty grasp map");
+  const StoredMap stored = stored_from(map);
+  const std::vector<double> mean_quality = map.mean_quality();
+  write_file_atomically(path, [&](const std::filesystem::path& temp) {
+    {
+      const auto held = hdf5::lock();
+      write_map(stored, mean_quality, path, temp);
+    }
+    write_seal(path, temp);
+  });
+}
+
+GraspMap load_grasp_map(const std::filesystem::path& path) {
+  check_seal(path);
+  const auto held = hdf5::lock();
+  const hdf5::Reader in(path);
+  return map_from(read_map(in), in);
+}
+
+GraspMap load_grasp_map(const std::filesystem::path& path, const TriangleMesh& mesh) {
+  GraspMap map = load_grasp_map(path);
+  try {
+    map.check_mesh(mesh);
+  } catch (const InputError& e) {
+    throw FileError(path.string(), e.what());
+  }
+  return map;
+}
+
+}  // namespace graspmap

@@ -1,0 +1,135 @@
+#include "graspmap/graspmap/grasp_map_sampler.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "graspmap/core/error.hpp"
+#include "graspmap/graspmap/grasp_map_file.hpp"
+
+namespace graspmap {
+
+namespace {
+
+/// Divides by the largest value so features lie in [0, 1]; all zero stays all zero.
+void normalise(std::vector<double>& values) {
+  const double largest = values.empty() ? 0.0 : *std::max_element(values.begin(), values.end());
+  if (largest <= 0.0) return;
+  for (double& v : values) v /= largest;
+}
+
+/// The faces around each vertex, in compressed rows.
+struct VertexFaces {
+  std::vector<std::size_t> begin;  ///< per vertex, plus one past the end
+  std::vector<std::size_t> faces;
+
+  explicit VertexFaces(const TriangleMesh& mesh) : begin(mesh.num_vertices() + 1, 0) {
+    for (const Face& face : mesh.faces())
+      for (std::uint32_t v : face) ++begin[v + 1];
+    for (std::size_t v = 0; v < mesh.num_vertices(); ++v) begin[v + 1] += begin[v];
+    faces.resize(begin.back());
+    std::vector<std::size_t> next(begin.begin(), begin.end() - 1);
+    for (std::size_t f = 0; f < mesh.num_faces(); ++f)
+      for (std::uint32_t v : mesh.face(f)) faces[next[v]++] = f;
+  }
+};
+
+}  // namespace
+
+void GraspMapSamplerOptions::validate() const {
+  if (!std::isfinite(theta_max_quality) || !std::isfinite(theta_frequency) ||
+      !std::isfinite(theta_mean_quality))
+    throw InputError("grasp-map sampler weights (theta) must be finite");
+  if (!(floor >= 0.0 && floor <= 1.0))
+    throw InputError("the grasp-map sampler's floor probability must be in [0, 1], got " +
+                     std::to_string(floor));
+  if (smoothing_rings < 0 || smoothing_rings > 64)
+    throw InputError("smoothing rings must be in [0, 64], got " + std::to_string(smoothing_rings));
+}
+
+std::vector<double> smooth_over_rings(const TriangleMesh& mesh, const std::vector<double>& values,
+                                      int rings) {
+  if (values.size() != mesh.num_faces()) throw InputError("smoothing needs one value per face");
+  if (rings <= 0) return values;
+  const VertexFaces around(mesh);
+  std::vector<std::size_t> seen(mesh.num_faces(), SIZE_MAX);  // the face whose ring saw it
+  std::vector<std::size_t> region, frontier, next;
+  std::vector<double> smoothed(values.size());
+  for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
+    region.assign(1, f);
+    frontier.assign(1, f);
+    seen[f] = f;
+    for (int ring = 0; ring < rings && !frontier.empty(); ++ring) {
+      next.clear();
+      for (std::size_t g : frontier)
+        for (std::uint32_t v : mesh.face(g))
+          for (std::size_t k = around.begin[v]; k < around.begin[v + 1]; ++k) {
+            const std::size_t h = around.faces[k];
+            if (seen[h] == f) continue;
+            seen[h] = f;
+            next.push_back(h);
+          }
+      region.insert(region.end(), next.begin(), next.end());
+      frontier.swap(next);
+    }
+    double weighted = 0.0, area = 0.0;
+    for (std::size_t g : region) {
+      weighted += mesh.area(g) * values[g];
+      area += mesh.area(g);
+    }
+    smoothed[f] = area > 0.0 ? weighted / area : values[f];
+  }
+  return smoothed;
+}
+
+FaceFeatures face_features(const GraspMap& map, const TriangleMesh& mesh,
+                           const GraspMapSamplerOptions& options) {
+  options.validate();
+  map.check_mesh(mesh);
+  const std::size_t n = map.num_faces();
+  FaceFeatures features;
+  features.max_quality = map.max_quality();
+  features.mean_quality = map.mean_quality();
+  features.frequency.resize(n);
+  for (std::size_t f = 0; f < n; ++f) {
+    const auto count = static_cast<double>(map.frequency()[f]);
+    const bool per_area = options.frequency_feature == FrequencyFeature::PerUnitArea;
+    features.frequency[f] = per_area ? (mesh.area(f) > 0.0 ? count / mesh.area(f) : 0.0) : count;
+  }
+  for (std::vector<double>* feature :
+       {&features.max_quality, &features.frequency, &features.mean_quality}) {
+    *feature = smooth_over_rings(mesh, *feature, options.smoothing_rings);
+    normalise(*feature);
+  }
+  return features;
+}
+
+std::vector<double> grasp_map_probabilities(const GraspMap& map, const TriangleMesh& mesh,
+                                            const GraspMapSamplerOptions& options) {
+  const FaceFeatures features = face_features(map, mesh, options);
+  const std::size_t n = map.num_faces();
+  std::vector<double> logits(n);
+  for (std::size_t f = 0; f < n; ++f)
+    logits[f] = options.theta_max_quality * features.max_quality[f] +
+                options.theta_frequency * features.frequency[f] +
+                options.theta_mean_quality * features.mean_quality[f];
+  // Subtracting the largest logit keeps exp() in range whatever theta is.
+  const double top = *std::max_element(logits.begin(), logits.end());
+  double total = 0.0;
+  for (double& logit : logits) total += logit = std::exp(logit - top);
+  const double uniform = options.floor / static_cast<double>(n);
+  for (double& p : logits) p = (1.0 - options.floor) * p / total + uniform;
+  return logits;
+}
+
+GraspMapSampler::GraspMapSampler(const GraspMap& map, const TriangleMesh& mesh,
+                                 const GraspMapSamplerOptions& options)
+    : WeightedFaceSampler(grasp_map_probabilities(map, mesh, options)) {}
+
+std::shared_ptr<const GraspMapSampler> load_grasp_map_sampler(
+    const std::filesystem::path& map_file, const TriangleMesh& mesh,
+    const GraspMapSamplerOptions& options) {
+  const GraspMap map = load_grasp_map(map_file, mesh);
+  return std::make_shared<const GraspMapSampler>(map, mesh, options);
+}
+
+}  // namespace graspmap

@@ -1,0 +1,173 @@
+#include "graspmap/graspmap/grasp_map_file.hpp"
+
+#include <gtest/gtest.h>
+
+#include <hdf5.h>
+
+#include "graspmap/core/atomic_file.hpp"
+#include "graspmap/core/error.hpp"
+#include "graspmap_fixtures.hpp"
+#include "test_support.hpp"
+
+namespace graspmap {
+namespace {
+
+namespace fs = std::filesystem;
+
+class GraspMapFileTest : public ::testing::Test {
+ protected:
+  GraspMapFileTest() : mesh_(test::grid_mesh(5)), map_(test::random_map(mesh_, 500, 3)) {
+    GraspMap more = test::random_map(mesh_, 200, 4);
+    map_.merge(more);  // two runs
+  }
+  fs::path saved(const std::string& name) const {
+    const fs::path path = test::temp_dir("grasp-maps") / name;
+    save_grasp_map(map_, path);
+    return path;
+  }
+  /// Expects a FileError naming the file whose message contains `words`.
+  static void expect_refused(const fs::path& path, const std::string& words) {
+    try {
+      load_grasp_map(path);
+      ADD_FAILURE() << "loaded a broken file: " << path;
+    } catch (const FileError& e) {
+      EXPECT_NE(std::string(e.what()).find(path.string()), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+    }
+  }
+  TriangleMesh mesh_;
+  GraspMap map_;
+};
+
+TEST_F(GraspMapFileTest, RoundTripIsExact) {
+  const fs::path path = saved("map.h5");
+  const GraspMap loaded = load_grasp_map(path, mesh_);
+  EXPECT_TRUE(loaded == map_);
+  EXPECT_EQ(loaded.runs().size(), 2u);
+  EXPECT_EQ(loaded.mean_quality(), map_.mean_quality());
+  // Saving the loaded map again gives the same bytes' meaning: it loads equal once more.
+  const fs::path again = test::temp_dir("grasp-maps") / "again.h5";
+  save_grasp_map(loaded, again);
+  EXPECT_TRUE(load_grasp_map(again) == map_);
+}
+
+TEST_F(GraspMapFileTest, DerivedMeanQualityIsStoredForReaders) {
+  const fs::path path = saved("mean.h5");
+  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(file, 0);
+  const hid_t set = H5Dopen2(file, "faces/mean_quality", H5P_DEFAULT);
+  ASSERT_GE(set, 0);
+  std::vector<double> mean(map_.num_faces());
+  ASSERT_GE(H5Dread(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, mean.data()), 0);
+  H5Dclose(set);
+  H5Fclose(file);
+  EXPECT_EQ(mean, map_.mean_quality());
+}
+
+TEST_F(GraspMapFileTest, RefusesTheWrongMesh) {
+  const fs::path path = saved("mesh.h5");
+  try {
+    load_grasp_map(path, test::grid_mesh(5, 0.2));
+    FAIL() << "loaded a map against another mesh";
+  } catch (const FileError& e) {
+    EXPECT_NE(std::string(e.what()).find("another mesh"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(load_grasp_map(path, test::grid_mesh(4)), FileError);
+}
+
+TEST_F(GraspMapFileTest, RefusesTruncatedFiles) {
+  const fs::path path = saved("whole.h5");
+  const std::string bytes = read_file(path);
+  ASSERT_GT(bytes.size(), 1000u);
+  for (double fraction : {0.0, 0.01, 0.1, 0.3, 0.5, 0.7, 0.9, 0.99}) {
+    const fs::path cut = test::temp_dir("grasp-maps") / "cut.h5";
+    const auto size = static_cast<std::size_t>(fraction * static_cast<double>(bytes.size()));
+    test::write_bytes(cut, bytes.substr(0, size));
+    EXPECT_THROW(load_grasp_map(cut), FileError) << "kept " << size << " bytes";
+  }
+  const fs::path cut = test::temp_dir("grasp-maps") / "last.h5";
+  test::write_bytes(cut, bytes.substr(0, bytes.size() - 1));
+  EXPECT_THROW(load_grasp_map(cut), FileError);
+}
+
+// Every flipped byte is either detected or lands in bytes the file does not use: a damaged file
+// never loads as a different map.
+TEST_F(GraspMapFileTest, CorruptedBytesAreDetectedNeverMisread) {
+  const fs::path path = saved("flip.h5");
+  const std::string bytes = read_file(path);
+  // About 150 flips (writing each broken copy dominates the time), at an odd stride so they
+  // land at every alignment.
+  const std::size_t stride = bytes.size() / test::scaled_count(150, 5) | 1;
+  std::size_t detected = 0, tried = 0;
+  const fs::path broken = test::temp_dir("grasp-maps") / "broken.h5";
+  for (std::size_t offset = 0; offset < bytes.size(); offset += stride) {
+    std::string copy = bytes;
+    copy[offset] = static_cast<char>(copy[offset] ^ 0x5a);
+    test::write_bytes(broken, copy);
+    ++tried;
+    try {
+      const GraspMap loaded = load_grasp_map(broken);
+      EXPECT_TRUE(loaded == map_) << "a flip at byte " << offset << " changed the map silently";
+    } catch (const FileError&) {
+      ++detected;
+    }
+  }
+  // Only the seal's padding is unchecked: everything after the first 512 bytes is hashed.
+  EXPECT_GE(detected, tried - 512 / stride - 1) << detected << " of " << tried;
+}
+
+TEST_F(GraspMapFileTest, RefusesAnotherFormatVersion) {
+  const fs::path path = saved("version.h5");
+  std::string bytes = read_file(path);
+  const std::string key = "format_version 1\n";
+  const std::size_t at = bytes.find(key);
+  ASSERT_LT(at, 512u);
+  bytes[at + key.size() - 2] = '2';
+  test::write_bytes(path, bytes);
+  expect_refused(path, "format version 2, this graspmap reads 1");
+}
+
+// A file edited after writing (here its mu attribute, through HDF5 itself) no longer matches its
+// seal: refused rather than used with parameters it was not built with.
+TEST_F(GraspMapFileTest, RefusesAFileModifiedAfterWriting) {
+  const fs::path path = saved("edited.h5");
+  {
+    const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(file, 0);
+    const hid_t attribute = H5Aopen(file, "mu", H5P_DEFAULT);
+    ASSERT_GE(attribute, 0);
+    const double mu = 0.9;
+    ASSERT_GE(H5Awrite(attribute, H5T_NATIVE_DOUBLE, &mu), 0);
+    H5Aclose(attribute);
+    H5Fclose(file);
+  }
+  expect_refused(path, "checksum mismatch");
+  std::string bytes = read_file(saved("extended.h5"));
+  test::write_bytes(path, bytes + "tail");
+  expect_refused(path, "truncated or extended");
+}
+
+TEST_F(GraspMapFileTest, RefusesFilesThatAreNotGraspMaps) {
+  const fs::path dir = test::temp_dir("grasp-maps");
+  expect_refused(dir / "missing.h5", "no such file");
+  expect_refused(dir, "is a directory");
+  test::write_bytes(dir / "text.h5", "not hdf5 at all\n");
+  expect_refused(dir / "text.h5", "not a graspmap grasp map");
+  test::write_bytes(dir / "empty.h5", "");
+  expect_refused(dir / "empty.h5", "empty file");
+  // A valid HDF5 file of something else.
+  const fs::path other = dir / "other.h5";
+  const hid_t file = H5Fcreate(other.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  ASSERT_GE(file, 0);
+  H5Fclose(file);
+  expect_refused(other, "not a graspmap grasp map");
+}
+
+TEST_F(GraspMapFileTest, SavingIntoAMissingDirectoryFailsCleanly) {
+  const fs::path path = test::temp_dir("grasp-maps") / "no" / "such" / "dir" / "map.h5";
+  EXPECT_THROW(save_grasp_map(map_, path), FileError);
+  EXPECT_FALSE(fs::exists(path));
+}
+
+}  // namespace
+}  // namespace graspmap
