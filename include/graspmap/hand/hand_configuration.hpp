@@ -21,10 +21,11 @@ namespace graspmap {
 /// A hand pose and finger joint angles that put every fingertip on its contact.
 struct HandConfiguration {
   Eigen::Isometry3d palm_in_object = Eigen::Isometry3d::Identity();
-  std::vector<JointVector> finger_joints;         ///< one per finger, chain order
-  std::vector<Eigen::Vector3d> fingertip_points;  ///< contact points of the fingertip spheres, object frame
-  double max_position_error = 0.0;                ///< m, worst fingertip-to-contact distance
-  double max_direction_error = 0.0;               ///< rad beyond the friction cone (0 if inside)
+  std::vector<JointVector> finger_joints;  ///< one per finger, chain order
+  std::vector<Eigen::Vector3d>
+      fingertip_points;              ///< contact points of the fingertip spheres, object frame
+  double max_position_error = 0.0;   ///< m, worst fingertip-to-contact distance
+  double max_direction_error = 0.0;  ///< rad beyond the friction cone (0 if inside)
   /// Joint values by joint name (all movable joints incl. mimic), for output, in URDF joint order.
   std::vector<std::pair<std::string, double>> named_joints(const HandModel& hand) const;
   /// Joint positions indexed like hand.model().joints() (mimic joints filled in, fixed ones 0),
@@ -39,9 +40,11 @@ Eigen::Vector3d fingertip_contact_point(const FingertipGeometry& tip, const Eige
 
 struct ConfiguratorOptions {
   double position_tolerance = 0.002;  ///< m (issue default 2 mm)
-  double mu = 0.5;  ///< the pad's push direction must lie within the friction cone atan(mu)
+  double mu = 0.5;          ///< the pad's push direction must lie within the friction cone atan(mu)
   int max_iterations = 50;  ///< Levenberg-Marquardt iterations per start
-  int starts = 4;           ///< start poses tried (from the posture library)
+  /// Start poses tried (from the posture library): 8 configures 98 % of known-feasible contact
+  /// sets with the default hand, 4 only 90 % (tests/hand, 400 synthetic grasps).
+  int starts = 8;
   /// The refinement aims this far (rad) inside the friction cone, so converged solutions are
   /// strictly inside it; acceptance itself uses the cone.
   double direction_margin = 0.03;
@@ -55,7 +58,9 @@ struct ConfiguratorOptions {
   void validate() const;
 };
 
+namespace hand_detail {
 class PostureLibrary;
+}
 
 /// Per-thread working memory of HandConfigurator (matrices, FK buffers). Reusable across calls
 /// and movable; sized on first use, after which configure() does not allocate.
@@ -107,7 +112,7 @@ class HandConfigurator {
  private:
   std::shared_ptr<const HandModel> hand_;
   ConfiguratorOptions options_;
-  std::unique_ptr<const PostureLibrary> library_;
+  std::unique_ptr<const hand_detail::PostureLibrary> library_;
 };
 
 /// Rigid transform T minimising sum |T * source_k - target_k|^2 (Kabsch; no scaling, no

@@ -21,8 +21,9 @@ namespace graspmap {
 /// direction and -n is at most atan(mu).
 struct FingertipGeometry {
   Eigen::Vector3d center = Eigen::Vector3d::Zero();  ///< fingertip sphere centre, tip-link frame
-  double radius = 0.0;                                ///< contact sphere radius (m)
-  Eigen::Vector3d pointing = Eigen::Vector3d::UnitZ();  ///< unit direction the pad pushes, tip frame
+  double radius = 0.0;                               ///< contact sphere radius (m)
+  Eigen::Vector3d pointing =
+      Eigen::Vector3d::UnitZ();  ///< unit direction the pad pushes, tip frame
 };
 
 struct Finger {

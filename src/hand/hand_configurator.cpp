@@ -1,0 +1,437 @@
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Cholesky>
+#include <Eigen/SVD>
+
+#include "graspmap/core/error.hpp"
+#include "graspmap/hand/hand_configuration.hpp"
+#include "posture_library.hpp"
+
+namespace graspmap {
+
+using hand_detail::kAlignmentLever;
+
+namespace {
+/// Per finger: 3 position residuals and 1 friction-cone residual.
+constexpr int kRowsPerFinger = 4;
+/// Radians of pad-direction error that weigh like one metre of position error. 1 rad ~ 2 cm.
+constexpr double kDirectionWeight = 0.02;
+/// The refinement stops early once every fingertip is this fraction of the tolerance away.
+constexpr double kTargetFraction = 0.5;
+constexpr int kMaxStarts = 32;
+}  // namespace
+
+void ConfiguratorOptions::validate() const {
+  auto require = [](bool ok, const char* what) {
+    if (!ok) throw InputError(std::string("hand configurator: ") + what);
+  };
+  require(std::isfinite(position_tolerance) && position_tolerance > 0.0,
+          "position_tolerance must be > 0");
+  require(std::isfinite(mu) && mu >= 0.0, "mu must be >= 0");
+  require(max_iterations >= 1 && max_iterations <= 10000, "max_iterations must be in [1, 10000]");
+  require(starts >= 1 && starts <= kMaxStarts, "starts must be in [1, 32]");
+  require(std::isfinite(direction_margin) && direction_margin >= 0.0,
+          "direction_margin must be >= 0");
+  require(library_size >= 1 && library_size <= 1'000'000, "library_size must be in [1, 1000000]");
+  require(std::isfinite(estimate_tolerance) && estimate_tolerance > 0.0,
+          "estimate_tolerance must be > 0");
+}
+
+Eigen::Vector3d fingertip_contact_point(const FingertipGeometry& tip, const Eigen::Vector3d& center,
+                                        const Eigen::Vector3d& normal) {
+  return center - tip.radius * normal;
+}
+
+Eigen::Isometry3d rigid_alignment(std::span<const Eigen::Vector3d> source,
+                                  std::span<const Eigen::Vector3d> target) {
+  const std::size_t n = std::min(source.size(), target.size());
+  Eigen::Vector3d source_mean = Eigen::Vector3d::Zero();
+  Eigen::Vector3d target_mean = Eigen::Vector3d::Zero();
+  for (std::size_t k = 0; k < n; ++k) {
+    source_mean += source[k];
+    target_mean += target[k];
+  }
+  source_mean /= static_cast<double>(n);
+  target_mean /= static_cast<double>(n);
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  for (std::size_t k = 0; k < n; ++k)
+    covariance += (target[k] - target_mean) * (source[k] - source_mean).transpose();
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(covariance,
+                                              Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Vector3d signs = Eigen::Vector3d::Ones();
+  // A reflection would fit better for degenerate sets; a hand cannot mirror itself.
+  if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0.0) signs[2] = -1.0;
+  Eigen::Isometry3d result = Eigen::Isometry3d::Identity();
+  result.linear() = svd.matrixU() * signs.asDiagonal() * svd.matrixV().transpose();
+  result.translation() = target_mean - result.linear() * source_mean;
+  return result;
+}
+
+struct ConfiguratorScratch::Data {
+  std::vector<Eigen::Vector3d> targets;  ///< sphere-centre targets, object frame
+  std::vector<Eigen::Vector3d> pushes;   ///< inward normals (the wanted pad directions)
+  std::vector<double> signature;
+  std::array<std::size_t, kMaxStarts> best{};
+  std::array<double, kMaxStarts> best_distance{};
+  std::vector<Eigen::Vector3d> source_points;
+  std::vector<Eigen::Vector3d> target_points;
+  Eigen::VectorXd q;
+  Eigen::VectorXd q_trial;
+  Eigen::MatrixXd jacobian;
+  Eigen::VectorXd residual;
+  Eigen::MatrixXd normal_matrix;
+  Eigen::MatrixXd damped;
+  Eigen::VectorXd gradient;
+  Eigen::VectorXd step;
+  Eigen::LDLT<Eigen::MatrixXd> solver;
+  std::vector<Eigen::Vector3d> centers;  ///< current sphere centres, object frame
+  std::vector<Eigen::Vector3d> pads;     ///< current pad directions, object frame
+};
+
+ConfiguratorScratch::ConfiguratorScratch() : data_(std::make_unique<Data>()) {}
+ConfiguratorScratch::~ConfiguratorScratch() = default;
+ConfiguratorScratch::ConfiguratorScratch(ConfiguratorScratch&&) noexcept = default;
+ConfiguratorScratch& ConfiguratorScratch::operator=(ConfiguratorScratch&&) noexcept = default;
+
+namespace {
+
+/// The refinement problem of one configure() call: targets, weights and the hand.
+class Refinement {
+ public:
+  Refinement(const HandModel& hand, const ConfiguratorOptions& options,
+             ConfiguratorScratch::Data& s)
+      : hand_(hand), options_(options), s_(s) {
+    cone_ = std::atan(options.mu);
+    aim_ = std::max(0.0, cone_ - options.direction_margin);
+    fingers_ = hand.num_fingers();
+    dof_ = hand.total_finger_dof();
+    const int rows = kRowsPerFinger * static_cast<int>(fingers_);
+    const int cols = 6 + dof_;
+    s_.jacobian.resize(rows, cols);
+    s_.residual.resize(rows);
+    s_.normal_matrix.resize(cols, cols);
+    s_.damped.resize(cols, cols);
+    s_.gradient.resize(cols);
+    s_.step.resize(cols);
+    s_.q_trial.resize(dof_);
+    s_.centers.resize(fingers_);
+    s_.pads.resize(fingers_);
+  }
+
+  /// Evaluates residuals (and the Jacobian when asked) at (palm, q); returns the cost 0.5 |r|^2.
+  double evaluate(const Eigen::Isometry3d& palm, const Eigen::VectorXd& q, bool with_jacobian) {
+    int offset = 0;
+    ChainJacobian chain_jacobian;
+    for (std::size_t f = 0; f < fingers_; ++f) {
+      const Finger& finger = hand_.fingers()[f];
+      const int dof = finger.chain.dof();
+      const JointVector qf = q.segment(offset, dof);
+      Eigen::Isometry3d tip;
+      if (with_jacobian)
+        finger.chain.jacobian(qf, chain_jacobian, &tip);
+      else
+        tip = finger.chain.forward(qf);
+      const Eigen::Vector3d center_palm = tip * finger.tip.center;
+      const Eigen::Vector3d center = palm * center_palm;
+      const Eigen::Vector3d pad = palm.linear() * (tip.linear() * finger.tip.pointing);
+      s_.centers[f] = center;
+      s_.pads[f] = pad;
+      const int row = kRowsPerFinger * static_cast<int>(f);
+      s_.residual.segment<3>(row) = center - s_.targets[f];
+
+      const Eigen::Vector3d& push = s_.pushes[f];
+      const Eigen::Vector3d axis = pad.cross(push);
+      const double angle = std::atan2(axis.norm(), pad.dot(push));
+      const bool beyond = angle > aim_;
+      s_.residual[row + 3] = beyond ? kDirectionWeight * (angle - aim_) : 0.0;
+
+      if (!with_jacobian) {
+        offset += dof;
+        continue;
+      }
+      auto J = s_.jacobian.middleRows(row, kRowsPerFinger);
+      J.setZero();
+      // Palm twist (v, w) applied on the left in the object frame: dx = v + w x x.
+      J.block<3, 3>(0, 0).setIdentity();
+      J.block<3, 3>(0, 3) = -skew(center);
+      // Finger joints: centre velocity in the palm frame, then rotated into the object frame.
+      const Eigen::Vector3d lever = center_palm - tip.translation();
+      for (int v = 0; v < dof; ++v) {
+        const Eigen::Vector3d linear = chain_jacobian.block<3, 1>(0, v);
+        const Eigen::Vector3d angular = chain_jacobian.block<3, 1>(3, v);
+        J.block<3, 1>(0, 6 + offset + v) = palm.linear() * (linear + angular.cross(lever));
+        if (beyond) {
+          // d angle = -(pad x push) . w / sin(angle) for a rotation w of the pad.
+          const Eigen::Vector3d w = palm.linear() * angular;
+          J(3, 6 + offset + v) = -kDirectionWeight * axis.dot(w) / axis.norm();
+        }
+      }
+      if (beyond) J.block<1, 3>(3, 3) = -kDirectionWeight * axis.transpose() / axis.norm();
+      offset += dof;
+    }
+    return 0.5 * s_.residual.squaredNorm();
+  }
+
+  /// Worst position error (m) and worst angle beyond the friction cone (rad) of the last evaluate.
+  void errors(double& position, double& direction) const {
+    position = 0.0;
+    direction = 0.0;
+    for (std::size_t f = 0; f < fingers_; ++f) {
+      position = std::max(position, (s_.centers[f] - s_.targets[f]).norm());
+      const double angle =
+          std::atan2(s_.pads[f].cross(s_.pushes[f]).norm(), s_.pads[f].dot(s_.pushes[f]));
+      direction = std::max(direction, angle - cone_);
+    }
+  }
+
+  /// Levenberg-Marquardt from (palm, q); the joint limits are kept by projection (clamping).
+  void solve(Eigen::Isometry3d& palm, Eigen::VectorXd& q) {
+    double lambda = 1e-3;
+    double cost = evaluate(palm, q, true);
+    for (int iteration = 0; iteration < options_.max_iterations; ++iteration) {
+      if (converged()) return;
+      s_.normal_matrix.noalias() = s_.jacobian.transpose() * s_.jacobian;
+      s_.gradient.noalias() = s_.jacobian.transpose() * s_.residual;
+      bool improved = false;
+      while (!improved && lambda < 1e10) {
+        // Marquardt's scaling: damping proportional to the diagonal (palm angles, palm
+        // translations and joint angles have different units), plus a floor for zero columns.
+        s_.damped = s_.normal_matrix;
+        s_.damped.diagonal().array() += lambda * (s_.normal_matrix.diagonal().array() + 1e-9);
+        s_.solver.compute(s_.damped);
+        s_.step = -s_.gradient;
+        s_.solver.solveInPlace(s_.step);
+
+        const Eigen::Isometry3d palm_trial = apply_twist(palm);
+        int offset = 0;
+        for (const Finger& finger : hand_.fingers()) {
+          const int dof = finger.chain.dof();
+          for (int v = 0; v < dof; ++v)
+            s_.q_trial[offset + v] = std::clamp(q[offset + v] + s_.step[6 + offset + v],
+                                                finger.chain.lower()[v], finger.chain.upper()[v]);
+          offset += dof;
+        }
+        const double trial_cost = evaluate(palm_trial, s_.q_trial, false);
+        if (trial_cost < cost) {
+          palm = palm_trial;
+          q = s_.q_trial;
+          lambda = std::max(lambda / 3.0, 1e-9);
+          improved = true;
+        } else {
+          lambda *= 4.0;
+        }
+      }
+      if (!improved) break;  // no descent direction left: a local minimum
+      cost = evaluate(palm, q, true);
+    }
+    evaluate(palm, q, false);
+  }
+
+ private:
+  bool converged() const {
+    double position = 0.0, direction = 0.0;
+    errors(position, direction);
+    return position <= kTargetFraction * options_.position_tolerance && direction <= 0.0;
+  }
+
+  Eigen::Isometry3d apply_twist(const Eigen::Isometry3d& palm) const {
+    const Eigen::Vector3d v = s_.step.segment<3>(0);
+    const Eigen::Vector3d w = s_.step.segment<3>(3);
+    Eigen::Isometry3d delta = Eigen::Isometry3d::Identity();
+    const double angle = w.norm();
+    if (angle > 1e-12) delta.linear() = Eigen::AngleAxisd(angle, w / angle).toRotationMatrix();
+    delta.translation() = v;
+    Eigen::Isometry3d result = delta * palm;
+    // Keep the rotation orthonormal over many small updates.
+    result.linear() = Eigen::Quaterniond(result.linear()).normalized().toRotationMatrix();
+    return result;
+  }
+
+  static Eigen::Matrix3d skew(const Eigen::Vector3d& x) {
+    Eigen::Matrix3d m;
+    m << 0, -x.z(), x.y(), x.z(), 0, -x.x(), -x.y(), x.x(), 0;
+    return m;
+  }
+
+  const HandModel& hand_;
+  const ConfiguratorOptions& options_;
+  ConfiguratorScratch::Data& s_;
+  double cone_ = 0.0;
+  double aim_ = 0.0;
+  std::size_t fingers_ = 0;
+  int dof_ = 0;
+};
+
+}  // namespace
+
+HandConfigurator::HandConfigurator(std::shared_ptr<const HandModel> hand,
+                                   ConfiguratorOptions options)
+    : hand_(std::move(hand)), options_(options) {
+  if (!hand_) throw InputError("hand configurator: no hand model");
+  options_.validate();
+  if (hand_->num_fingers() < 2)
+    throw InputError("hand configurator: the hand needs at least two fingers");
+  library_ = std::make_unique<const hand_detail::PostureLibrary>(
+      *hand_, static_cast<std::size_t>(options_.library_size), options_.library_seed);
+}
+
+HandConfigurator::~HandConfigurator() = default;
+HandConfigurator::HandConfigurator(HandConfigurator&&) noexcept = default;
+HandConfigurator& HandConfigurator::operator=(HandConfigurator&&) noexcept = default;
+
+std::size_t HandConfigurator::library_size() const {
+  return library_->size();
+}
+
+namespace {
+
+/// Fills the targets (sphere centres), pushes and signature for `contacts`; false when a pair of
+/// contacts is outside the hand's conservative pair-distance bounds (no configuration exists).
+bool prepare(const HandModel& hand, std::span<const Contact> contacts,
+             ConfiguratorScratch::Data& s) {
+  const std::size_t n = hand.num_fingers();
+  if (contacts.size() != n)
+    throw InputError("hand configurator: " + std::to_string(contacts.size()) + " contacts for " +
+                     std::to_string(n) + " fingers");
+  s.targets.resize(n);
+  s.pushes.resize(n);
+  s.signature.resize(hand_detail::signature_size(n));
+  for (std::size_t f = 0; f < n; ++f) {
+    const Eigen::Vector3d& normal = contacts[f].normal;
+    if (!contacts[f].point.allFinite() || !normal.allFinite() ||
+        std::abs(normal.norm() - 1.0) > 1e-6)
+      throw InputError("hand configurator: contact " + std::to_string(f) +
+                       " needs a finite point and a unit outward normal");
+    s.targets[f] = contacts[f].point + hand.fingers()[f].tip.radius * normal;
+    s.pushes[f] = -normal;
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j) {
+      const double d = (contacts[i].point - contacts[j].point).norm();
+      if (d > hand.max_pair_distance(i, j) || d < hand.min_pair_distance(i, j)) return false;
+    }
+  hand_detail::fingertip_signature(s.targets, s.pushes, s.signature);
+  return true;
+}
+
+/// Palm pose that best aligns posture k's fingertips (centres and pad directions) to the targets.
+Eigen::Isometry3d align(const hand_detail::PostureLibrary& library, std::size_t k,
+                        ConfiguratorScratch::Data& s) {
+  const std::size_t n = library.fingers();
+  s.source_points.resize(2 * n);
+  s.target_points.resize(2 * n);
+  const auto centers = library.centers(k);
+  const auto pads = library.pad_directions(k);
+  for (std::size_t f = 0; f < n; ++f) {
+    s.source_points[2 * f] = centers[f];
+    s.source_points[2 * f + 1] = centers[f] + kAlignmentLever * pads[f];
+    s.target_points[2 * f] = s.targets[f];
+    s.target_points[2 * f + 1] = s.targets[f] + kAlignmentLever * s.pushes[f];
+  }
+  return rigid_alignment(s.source_points, s.target_points);
+}
+
+double centre_rms(const hand_detail::PostureLibrary& library, std::size_t k,
+                  const Eigen::Isometry3d& palm, const ConfiguratorScratch::Data& s) {
+  const auto centers = library.centers(k);
+  double sum = 0.0;
+  for (std::size_t f = 0; f < library.fingers(); ++f)
+    sum += (palm * centers[f] - s.targets[f]).squaredNorm();
+  return std::sqrt(sum / static_cast<double>(library.fingers()));
+}
+
+}  // namespace
+
+std::optional<Eigen::Isometry3d> HandConfigurator::estimate_palm_pose(
+    std::span<const Contact> contacts, ConfiguratorScratch& scratch) const {
+  ConfiguratorScratch::Data& s = scratch.data();
+  if (!prepare(*hand_, contacts, s)) return std::nullopt;
+  const std::size_t count =
+      std::min<std::size_t>(static_cast<std::size_t>(options_.starts), library_->size());
+  library_->nearest(s.signature, {s.best.data(), count}, {s.best_distance.data(), count});
+  std::optional<Eigen::Isometry3d> best;
+  double best_rms = options_.estimate_tolerance;
+  for (std::size_t b = 0; b < count; ++b) {
+    const Eigen::Isometry3d palm = align(*library_, s.best[b], s);
+    const double rms = centre_rms(*library_, s.best[b], palm, s);
+    if (rms <= best_rms) {
+      best_rms = rms;
+      best = palm;
+    }
+  }
+  return best;
+}
+
+std::optional<HandConfiguration> HandConfigurator::configure(std::span<const Contact> contacts,
+                                                             ConfiguratorScratch& scratch,
+                                                             Rng& rng) const {
+  ConfiguratorScratch::Data& s = scratch.data();
+  if (!prepare(*hand_, contacts, s)) return std::nullopt;
+  const auto starts =
+      std::min<std::size_t>(static_cast<std::size_t>(options_.starts), library_->size());
+  // Most starts come from the nearest signatures; the last quarter are random postures, which
+  // escape the signature's blind spots (it ignores where the contacts sit relative to the palm).
+  const std::size_t random_starts = starts >= 4 ? starts / 4 : 0;
+  const std::size_t nearest = starts - random_starts;
+  library_->nearest(s.signature, {s.best.data(), nearest}, {s.best_distance.data(), nearest});
+  for (std::size_t b = nearest; b < starts; ++b) s.best[b] = rng.below(library_->size());
+
+  Refinement refinement(*hand_, options_, s);
+  s.q.resize(hand_->total_finger_dof());
+  for (std::size_t b = 0; b < starts; ++b) {
+    const std::size_t k = s.best[b];
+    Eigen::Isometry3d palm = align(*library_, k, s);
+    const auto joints = library_->joints(k);
+    for (int v = 0; v < s.q.size(); ++v) s.q[v] = joints[static_cast<std::size_t>(v)];
+    refinement.solve(palm, s.q);
+    double position = 0.0, direction = 0.0;
+    refinement.errors(position, direction);
+    if (position > options_.position_tolerance || direction > 0.0) continue;
+
+    HandConfiguration result;
+    result.palm_in_object = palm;
+    result.max_position_error = position;
+    result.max_direction_error = std::max(0.0, direction);
+    int offset = 0;
+    for (std::size_t f = 0; f < hand_->num_fingers(); ++f) {
+      const Finger& finger = hand_->fingers()[f];
+      result.finger_joints.emplace_back(s.q.segment(offset, finger.chain.dof()));
+      result.fingertip_points.push_back(
+          fingertip_contact_point(finger.tip, s.centers[f], contacts[f].normal));
+      offset += finger.chain.dof();
+    }
+    return result;
+  }
+  return std::nullopt;
+}
+
+void HandConfiguration::model_positions(const HandModel& hand, Eigen::VectorXd& positions) const {
+  const KinematicModel& model = hand.model();
+  positions.setZero(static_cast<Eigen::Index>(model.joints().size()));
+  for (std::size_t f = 0; f < hand.num_fingers() && f < finger_joints.size(); ++f) {
+    const auto& variables = hand.fingers()[f].chain.variable_joints();
+    for (std::size_t v = 0; v < variables.size(); ++v)
+      positions[static_cast<Eigen::Index>(variables[v])] =
+          finger_joints[f][static_cast<Eigen::Index>(v)];
+  }
+  for (std::size_t j = 0; j < model.joints().size(); ++j)
+    if (const auto& mimic = model.joints()[j].mimic)
+      positions[static_cast<Eigen::Index>(j)] =
+          mimic->multiplier * positions[static_cast<Eigen::Index>(mimic->master)] + mimic->offset;
+}
+
+std::vector<std::pair<std::string, double>> HandConfiguration::named_joints(
+    const HandModel& hand) const {
+  Eigen::VectorXd positions;
+  model_positions(hand, positions);
+  std::vector<std::pair<std::string, double>> named;
+  for (std::size_t j = 0; j < hand.model().joints().size(); ++j)
+    if (hand.model().joints()[j].movable())
+      named.emplace_back(hand.model().joints()[j].name, positions[static_cast<Eigen::Index>(j)]);
+  return named;
+}
+
+}  // namespace graspmap

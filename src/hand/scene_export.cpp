@@ -1,0 +1,192 @@
+#include "graspmap/hand/scene_export.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include "graspmap/core/error.hpp"
+#include "graspmap/mesh/mesh_io.hpp"
+#include "link_geometry.hpp"
+
+namespace graspmap {
+
+namespace {
+
+/// Appends triangles to one growing vertex/face list, tagging each face with a part.
+class MeshCollector {
+ public:
+  void add(const std::vector<Eigen::Vector3d>& vertices, const std::vector<Face>& faces,
+           const Eigen::Isometry3d& pose, std::uint16_t part) {
+    const auto base = static_cast<std::uint32_t>(vertices_.size());
+    for (const auto& v : vertices) vertices_.push_back(pose * v);
+    for (const Face& f : faces) {
+      faces_.push_back({base + f[0], base + f[1], base + f[2]});
+      parts_.push_back(part);
+    }
+  }
+  void add(const TriangleMesh& mesh, const Eigen::Isometry3d& pose, std::uint16_t part) {
+    add(mesh.vertices(), mesh.faces(), pose, part);
+  }
+  /// A new part; `group` is the grasp it belongs to (-1 for the object), for colouring.
+  std::uint16_t new_part(std::string name, int group) {
+    if (names_.size() >= 65535) throw InputError("scene export: too many parts (at most 65535)");
+    names_.push_back(std::move(name));
+    groups_.push_back(group);
+    return static_cast<std::uint16_t>(names_.size() - 1);
+  }
+  int group(std::uint16_t part) const { return groups_[part]; }
+  TriangleMesh build() { return TriangleMesh(vertices_, faces_, parts_, names_); }
+  const std::vector<std::uint16_t>& parts() const { return parts_; }
+
+ private:
+  std::vector<Eigen::Vector3d> vertices_;
+  std::vector<Face> faces_;
+  std::vector<std::uint16_t> parts_;
+  std::vector<std::string> names_;
+  std::vector<int> groups_;
+};
+
+struct Tessellation {
+  std::vector<Eigen::Vector3d> vertices;
+  std::vector<Face> faces;
+};
+
+Tessellation box(const Eigen::Vector3d& size) {
+  Tessellation t;
+  for (int i = 0; i < 8; ++i)
+    t.vertices.emplace_back(0.5 * size.x() * ((i & 1) ? 1 : -1),
+                            0.5 * size.y() * ((i & 2) ? 1 : -1),
+                            0.5 * size.z() * ((i & 4) ? 1 : -1));
+  // Two counter-clockwise (seen from outside) triangles per side.
+  t.faces = {{0, 2, 3}, {0, 3, 1}, {4, 5, 7}, {4, 7, 6}, {0, 1, 5}, {0, 5, 4},
+             {2, 6, 7}, {2, 7, 3}, {0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}};
+  return t;
+}
+
+constexpr int kSegments = 16;
+
+Tessellation cylinder(double radius, double length) {
+  Tessellation t;
+  const double h = 0.5 * length;
+  for (int i = 0; i < kSegments; ++i) {
+    const double a = 2.0 * std::numbers::pi * i / kSegments;
+    t.vertices.emplace_back(radius * std::cos(a), radius * std::sin(a), -h);
+    t.vertices.emplace_back(radius * std::cos(a), radius * std::sin(a), h);
+  }
+  const auto bottom = static_cast<std::uint32_t>(t.vertices.size());
+  t.vertices.emplace_back(0, 0, -h);
+  t.vertices.emplace_back(0, 0, h);
+  for (std::uint32_t i = 0; i < kSegments; ++i) {
+    const std::uint32_t j = (i + 1) % kSegments;
+    t.faces.push_back({2 * i, 2 * j, 2 * j + 1});
+    t.faces.push_back({2 * i, 2 * j + 1, 2 * i + 1});
+    t.faces.push_back({bottom, 2 * j, 2 * i});
+    t.faces.push_back({bottom + 1, 2 * i + 1, 2 * j + 1});
+  }
+  return t;
+}
+
+Tessellation sphere(double radius) {
+  Tessellation t;
+  constexpr int kRings = 8;
+  t.vertices.emplace_back(0, 0, -radius);
+  for (int r = 1; r < kRings; ++r) {
+    const double polar = std::numbers::pi * r / kRings;
+    for (int i = 0; i < kSegments; ++i) {
+      const double a = 2.0 * std::numbers::pi * i / kSegments;
+      t.vertices.emplace_back(radius * std::sin(polar) * std::cos(a),
+                              radius * std::sin(polar) * std::sin(a), -radius * std::cos(polar));
+    }
+  }
+  t.vertices.emplace_back(0, 0, radius);
+  auto ring = [](int r, int i) {
+    return static_cast<std::uint32_t>(1 + (r - 1) * kSegments + (i % kSegments));
+  };
+  const auto top = static_cast<std::uint32_t>(t.vertices.size() - 1);
+  for (int i = 0; i < kSegments; ++i) {
+    t.faces.push_back({0, ring(1, i + 1), ring(1, i)});
+    for (int r = 1; r + 1 < kRings; ++r) {
+      t.faces.push_back({ring(r, i), ring(r, i + 1), ring(r + 1, i + 1)});
+      t.faces.push_back({ring(r, i), ring(r + 1, i + 1), ring(r + 1, i)});
+    }
+    t.faces.push_back({top, ring(kRings - 1, i), ring(kRings - 1, i + 1)});
+  }
+  return t;
+}
+
+void add_hand(MeshCollector& out, const HandModel& hand, const HandConfiguration& configuration,
+              const std::string& prefix, int group) {
+  Eigen::VectorXd positions;
+  configuration.model_positions(hand, positions);
+  std::vector<Eigen::Isometry3d> frames;
+  hand.model().link_frames(positions, frames);
+  const Eigen::Isometry3d palm_inverse = frames[hand.palm_link()].inverse();
+  for (std::size_t link = 0; link < hand.model().links().size(); ++link) {
+    const auto& shapes = hand_detail::link_shapes(hand, link);
+    if (shapes.empty()) continue;
+    const std::uint16_t part = out.new_part(prefix + hand.model().links()[link].name, group);
+    const Eigen::Isometry3d link_pose = configuration.palm_in_object * palm_inverse * frames[link];
+    for (const LinkShape& s : shapes) {
+      const Eigen::Isometry3d pose = link_pose * s.origin;
+      Tessellation t;
+      switch (s.kind) {
+        case LinkShape::Kind::Box:
+          t = box(s.box_size);
+          break;
+        case LinkShape::Kind::Cylinder:
+          t = cylinder(s.radius, s.length);
+          break;
+        case LinkShape::Kind::Sphere:
+          t = sphere(s.radius);
+          break;
+        case LinkShape::Kind::Mesh: {
+          const LoadedMesh loaded = load_mesh(s.mesh_file);
+          for (const auto& v : loaded.mesh.vertices())
+            t.vertices.push_back(v.cwiseProduct(s.mesh_scale));
+          t.faces = loaded.mesh.faces();
+          break;
+        }
+      }
+      out.add(t.vertices, t.faces, pose, part);
+    }
+  }
+}
+
+}  // namespace
+
+TriangleMesh hand_mesh(const HandModel& hand, const HandConfiguration& configuration) {
+  MeshCollector out;
+  add_hand(out, hand, configuration, "", 0);
+  return out.build();
+}
+
+void export_scene(const std::filesystem::path& path, const TriangleMesh& object,
+                  const HandModel& hand, std::span<const HandConfiguration> grasps) {
+  if (path.extension() != ".ply")
+    throw InputError("scene export: " + path.string() +
+                     " must be a .ply file (it keeps parts and colours)");
+  MeshCollector out;
+  out.add(object, Eigen::Isometry3d::Identity(), out.new_part("object", -1));
+  for (std::size_t g = 0; g < grasps.size(); ++g)
+    add_hand(out, hand, grasps[g], "grasp" + std::to_string(g) + "/", static_cast<int>(g));
+  // Colour: the object grey, each grasp's hand one hue (golden-angle steps around the wheel).
+  const TriangleMesh scene = out.build();
+  FaceAttributes attributes;
+  attributes.colors.reserve(scene.num_faces());
+  for (std::size_t f = 0; f < scene.num_faces(); ++f) {
+    const int g = out.group(scene.face_part(f));
+    if (g < 0) {
+      attributes.colors.push_back({170, 170, 170});
+      continue;
+    }
+    const double hue = std::fmod(0.618033988749895 * g, 1.0) * 6.0;
+    const double x = 1.0 - std::abs(std::fmod(hue, 2.0) - 1.0);
+    const int sector = static_cast<int>(hue);
+    const double rgb[6][3] = {{1, x, 0}, {x, 1, 0}, {0, 1, x}, {0, x, 1}, {x, 0, 1}, {1, 0, x}};
+    attributes.colors.push_back({static_cast<std::uint8_t>(40 + 200 * rgb[sector][0]),
+                                 static_cast<std::uint8_t>(40 + 200 * rgb[sector][1]),
+                                 static_cast<std::uint8_t>(40 + 200 * rgb[sector][2])});
+  }
+  save_mesh(scene, path, attributes);
+}
+
+}  // namespace graspmap

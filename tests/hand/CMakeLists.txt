@@ -1,0 +1,3 @@
+graspmap_add_test(test_hand
+  SOURCES test_hand_model.cpp test_hand_configurator.cpp
+  LIBS graspmap::hand)
