@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
 
   graspmap::cli::register_object_commands(app);
   graspmap::cli::register_capability_commands(app);
+  graspmap::cli::register_kinematics_commands(app);
 
   try {
     app.parse(argc, argv);
