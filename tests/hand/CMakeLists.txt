@@ -1,3 +1,3 @@
 graspmap_add_test(test_hand
-  SOURCES test_hand_model.cpp test_hand_configurator.cpp
+  SOURCES test_hand_model.cpp test_hand_configurator.cpp test_hand_collision.cpp
   LIBS graspmap::hand)
