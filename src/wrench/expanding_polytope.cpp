@@ -52,6 +52,26 @@ bool ExpandingPolytope::compute_plane(Facet& facet) const {
   return true;
 }
 
+bool ExpandingPolytope::plane_from_pencil(Facet& created, const Facet& visible, const Facet& hidden,
+                                          const Wrench& p) const {
+  // Both planes contain the ridge; a combination with weights that put p on it, positive so the
+  // result stays outward: alpha (n_v . x - d_v) + beta (n_h . x - d_h) = 0 at x = p.
+  const double alpha = hidden.distance - hidden.normal.dot(p);
+  const double beta = visible.normal.dot(p) - visible.distance;
+  const Wrench normal = alpha * visible.normal + beta * hidden.normal;
+  const double length = normal.norm();
+  if (!(beta > 0.0) || !(length > 0.0)) return false;
+  created.normal = normal / length;
+  created.distance = (alpha * visible.distance + beta * hidden.distance) / length;
+  const double tolerance = 1e-14 * scale_;
+  for (const int v : created.vertex)
+    if (std::abs(created.normal.dot(points_[v]) - created.distance) > tolerance) return false;
+  if (!(created.normal.dot(interior_) < created.distance)) return false;
+  created.has_ows_support = false;
+  created.alive = true;
+  return true;
+}
+
 void ExpandingPolytope::push(int f) {
   const Facet& facet = facets_[f];
   double key = facet.distance;
@@ -120,6 +140,7 @@ bool ExpandingPolytope::add_point(int p, int seed) {
   visible_.clear();
   horizon_.clear();
   facets_[seed].visible_stamp = stamp_;
+  facets_[seed].cone.fill(-1);
   visible_.push_back(seed);
   for (std::size_t q = 0; q < visible_.size(); ++q) {
     const int f = visible_[q];
@@ -130,6 +151,7 @@ bool ExpandingPolytope::add_point(int p, int seed) {
       if (neighbor.hidden_stamp != stamp_) {
         if (neighbor.normal.dot(point) - neighbor.distance > kCoplanarTolerance * scale_) {
           neighbor.visible_stamp = stamp_;
+          neighbor.cone.fill(-1);
           visible_.push_back(g);
           continue;
         }
@@ -153,35 +175,29 @@ bool ExpandingPolytope::add_point(int p, int seed) {
     created.neighbor[ridge.slot] = outside;
     for (int& n : facets_[outside].neighbor)
       if (n == ridge.facet) n = f;
-    if (!compute_plane(created)) return false;
+    if (!plane_from_pencil(created, old, facets_[outside], point)) {
+      ++statistics_.planes_by_lu;
+      if (!compute_plane(created)) return false;
+    }
+    facets_[ridge.facet].cone[ridge.slot] = f;
     created_.push_back(f);
   }
+  statistics_.facets_created += created_.size();
 
   // New facets meet each other across ridges that contain p: match them by their other four
   // vertices.
-  ridges_.clear();
+  // New facets meet each other across ridges through p.
   for (std::size_t i = 0; i < created_.size(); ++i) {
     const int f = created_[i];
-    const Facet& facet = facets_[f];
-    const int apex = horizon_[i].slot;
+    const HorizonRidge& ridge = horizon_[i];
     for (int s = 0; s < 6; ++s) {
-      if (s == apex) continue;
-      std::array<std::uint16_t, 4> ids{};
-      int n = 0;
-      for (int t = 0; t < 6; ++t)
-        if (t != s && t != apex) ids[n++] = static_cast<std::uint16_t>(facet.vertex[t]);
-      std::sort(ids.begin(), ids.end());
-      const std::uint64_t key = (std::uint64_t{ids[0]} << 48) | (std::uint64_t{ids[1]} << 32) |
-                                (std::uint64_t{ids[2]} << 16) | std::uint64_t{ids[3]};
-      ridges_.push_back({key, f, s});
+      if (s == ridge.slot || facets_[f].neighbor[s] >= 0) continue;
+      const auto [other, back] = find_cone_neighbor(ridge.facet, ridge.slot, s);
+      if (other < 0 || back < 0 || other == f) return false;
+      if (facets_[other].neighbor[back] >= 0 && facets_[other].neighbor[back] != f) return false;
+      facets_[f].neighbor[s] = other;
+      facets_[other].neighbor[back] = f;
     }
-  }
-  std::sort(ridges_.begin(), ridges_.end());
-  for (std::size_t i = 0; i < ridges_.size(); i += 2) {
-    if (i + 1 >= ridges_.size() || ridges_[i].key != ridges_[i + 1].key) return false;
-    if (i + 2 < ridges_.size() && ridges_[i + 2].key == ridges_[i].key) return false;
-    facets_[ridges_[i].facet].neighbor[ridges_[i].slot] = ridges_[i + 1].facet;
-    facets_[ridges_[i + 1].facet].neighbor[ridges_[i + 1].slot] = ridges_[i].facet;
   }
 
   for (const int f : visible_) {
@@ -191,7 +207,40 @@ bool ExpandingPolytope::add_point(int p, int seed) {
   }
   for (const int f : created_) push(f);
   in_polytope_[p] = 1;
+  ++statistics_.points_added;
   return true;
+}
+
+std::pair<int, int> ExpandingPolytope::find_cone_neighbor(int base, int slot, int omit) const {
+  // Q = base minus {slot, omit}. Facet c holds Q, the vertex `keep` and one more; we leave c
+  // across its ridge Q + keep (opposite the other vertex) into n = Q + keep + x, then leave n
+  // opposite keep, and so on around Q, until the facet across is hidden: that ridge is on the
+  // horizon, and the new facet on it holds Q, keep and p.
+  int c = base;
+  int leave = omit;
+  int keep = facets_[base].vertex[slot];
+  for (std::size_t steps = 0; steps <= visible_.size(); ++steps) {
+    const Facet& current = facets_[c];
+    const int n = current.neighbor[leave];
+    if (facets_[n].visible_stamp != stamp_) {
+      const int created = current.cone[leave];
+      if (created < 0) return {-1, -1};
+      const auto& vertex = facets_[created].vertex;
+      const auto at = std::find(vertex.begin(), vertex.end(), keep);
+      return {created, at == vertex.end() ? -1 : static_cast<int>(at - vertex.begin())};
+    }
+    const Facet& next = facets_[n];
+    int x_slot = -1, keep_slot = -1;
+    for (int t = 0; t < 6; ++t) {
+      if (next.neighbor[t] == c) x_slot = t;
+      if (next.vertex[t] == keep) keep_slot = t;
+    }
+    if (x_slot < 0 || keep_slot < 0) return {-1, -1};
+    c = n;
+    leave = keep_slot;
+    keep = next.vertex[x_slot];
+  }
+  return {-1, -1};
 }
 
 int ExpandingPolytope::expand(bool stop_early, double stop_above) {
@@ -216,7 +265,7 @@ int ExpandingPolytope::expand(bool stop_early, double stop_above) {
 PolytopeResult ExpandingPolytope::solve(std::span<const Wrench> points, const AffineSimplex& start,
                                         const PolytopeQuery& query) {
   PolytopeResult result;
-  if (points.size() > 65535) return {.ok = false};  // ridge keys hold 16-bit indices
+  ++statistics_.solves;
   reset(points, start);
   for (Facet& facet : facets_)
     if (!compute_plane(facet)) return {.ok = false};

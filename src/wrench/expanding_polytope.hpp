@@ -3,6 +3,7 @@
 #include <array>
 #include <cstdint>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "affine_simplex.hpp"
@@ -14,6 +15,14 @@ namespace graspmap::detail {
 struct PolytopeQuery {
   bool epsilon = true;
   const ObjectWrenchSpace* ows = nullptr;  ///< the OWS measure is computed when set
+};
+
+/// Work done, summed over calls (for benchmarks and the planner's counters).
+struct PolytopeStatistics {
+  std::size_t solves = 0;
+  std::size_t points_added = 0;
+  std::size_t facets_created = 0;
+  std::size_t planes_by_lu = 0;  ///< facet planes the cheap pencil update could not give exactly
 };
 
 struct PolytopeResult {
@@ -39,6 +48,7 @@ struct PolytopeResult {
 /// grasps of a given size, solve() allocates nothing.
 class ExpandingPolytope {
  public:
+  const PolytopeStatistics& statistics() const { return statistics_; }
   PolytopeResult solve(std::span<const Wrench> points, const AffineSimplex& start,
                        const PolytopeQuery& query);
 
@@ -46,6 +56,7 @@ class ExpandingPolytope {
   struct Facet {
     std::array<int, 6> vertex;    ///< indices into the points
     std::array<int, 6> neighbor;  ///< neighbor[k] shares every vertex but vertex[k]
+    std::array<int, 6> cone;      ///< while visible: the new facet on horizon ridge k, or -1
     Wrench normal;                ///< unit, outward
     double distance;              ///< plane normal . x = distance; > 0 when the origin is inside
     double ows_support;           ///< h_OWS(normal), once computed
@@ -66,23 +77,26 @@ class ExpandingPolytope {
     int facet;  ///< visible facet
     int slot;   ///< its neighbor across this slot is hidden
   };
-  struct RidgeKey {
-    std::uint64_t key;
-    int facet;
-    int slot;
-    bool operator<(const RidgeKey& other) const { return key < other.key; }
-  };
   enum class Order { Distance, OwsRatio };
 
   void reset(std::span<const Wrench> points, const AffineSimplex& start);
   int allocate_facet();
   bool compute_plane(Facet& facet) const;
+  /// The plane through horizon ridge `ridge` and point p from the planes of the ridge's two
+  /// facets (they span the pencil of hyperplanes through the ridge); false if it misses a vertex.
+  bool plane_from_pencil(Facet& created, const Facet& visible, const Facet& hidden,
+                         const Wrench& p) const;
   void push(int facet);
   /// Pops the facet with the smallest exact key; -1 when the queue is empty.
   int pop_nearest();
   void rebuild_queue(Order order);
   /// Adds point `p`, seen by facet `seed`; false on a topological or numerical breakdown.
   bool add_point(int p, int seed);
+  /// The new facet across the ridge of new facet `created` (built on horizon ridge `slot` of
+  /// visible facet `base`) that omits base.vertex[omit]: found by walking around the subridge
+  /// base.vertex minus {slot, omit} through the visible facets to the horizon.
+  /// Returns that facet and the slot of the shared ridge in it, or {-1, -1}.
+  std::pair<int, int> find_cone_neighbor(int base, int slot, int omit) const;
   /// Expands until the nearest facet (in the current order) lies on the hull of all points.
   /// Returns that facet, or -1 on breakdown. With `stop_above` the loop stops early as soon as
   /// the nearest distance exceeds it.
@@ -101,7 +115,7 @@ class ExpandingPolytope {
   std::vector<int> visible_;
   std::vector<HorizonRidge> horizon_;
   std::vector<int> created_;
-  std::vector<RidgeKey> ridges_;
+  PolytopeStatistics statistics_;
   std::vector<char> in_polytope_;
 };
 

@@ -6,11 +6,11 @@
 #include <limits>
 
 #include "affine_simplex.hpp"
+#include "expanding_polytope.hpp"
 #include "graspmap/core/error.hpp"
 #include "graspmap/core/random.hpp"
 #include "graspmap/wrench/contact_sampling.hpp"
 #include "graspmap/wrench/quality.hpp"
-#include "qhull_hull.hpp"
 
 namespace graspmap {
 namespace {
@@ -25,28 +25,25 @@ ObjectWrenchSpace ObjectWrenchSpace::build(const TriangleMesh& mesh, const Frict
   const std::vector<Contact> contacts = random_contacts(mesh, options.samples, rng);
   std::vector<Wrench> wrenches;
   primitive_wrenches(contacts, friction, TorqueReference::of(mesh), wrenches);
-  return ObjectWrenchSpace(wrenches);
+  return ObjectWrenchSpace(std::move(wrenches));
 }
 
-ObjectWrenchSpace::ObjectWrenchSpace(const std::vector<Wrench>& points) {
+ObjectWrenchSpace::ObjectWrenchSpace(std::vector<Wrench> wrenches)
+    : wrenches_(std::move(wrenches)) {
   std::vector<Wrench> residuals;
-  if (detail::greedy_affine_simplex(points, residuals).flatness <= kInteriorTolerance)
+  const detail::AffineSimplex start = detail::greedy_affine_simplex(wrenches_, residuals);
+  if (start.flatness <= kInteriorTolerance)
     throw InputError("the object wrench space is flat (its wrenches do not span 6-D)");
-  const detail::Hull hull = detail::qhull_hull(points, {.facets = true, .vertices = true});
-  double largest_offset = -std::numeric_limits<double>::infinity();
-  for (const detail::HullFacet& f : hull.facets)
-    largest_offset = std::max(largest_offset, f.offset);
-  if (largest_offset >= -kInteriorTolerance)
+  // The OWS measure divides by h_OWS, which must be positive in every direction.
+  detail::ExpandingPolytope polytope;
+  const detail::PolytopeResult inside = polytope.solve(wrenches_, start, {.epsilon = false});
+  if (!inside.ok) throw Error("object wrench space: numerical breakdown testing the origin");
+  if (!inside.force_closure)
     throw InputError(
         "the origin is not strictly inside the object wrench space (is the surface open?)");
-  vertices_.reserve(hull.vertices.size());
-  for (int id : hull.vertices) vertices_.push_back(points[id]);
-  std::sort(vertices_.begin(), vertices_.end(), [](const Wrench& a, const Wrench& b) {
-    return std::lexicographical_compare(a.data(), a.data() + 6, b.data(), b.data() + 6);
-  });
-  for (const Wrench& v : vertices_) {
-    max_force_ = std::max(max_force_, v.head<3>().norm());
-    max_torque_ = std::max(max_torque_, v.tail<3>().norm());
+  for (const Wrench& w : wrenches_) {
+    max_force_ = std::max(max_force_, w.head<3>().norm());
+    max_torque_ = std::max(max_torque_, w.tail<3>().norm());
   }
   build_clusters();
 }
@@ -54,15 +51,15 @@ ObjectWrenchSpace::ObjectWrenchSpace(const std::vector<Wrench>& points) {
 // Farthest-point seeds, nearest-seed assignment, vertices reordered by cluster; each cluster
 // keeps its centroid and the largest distance of a member from it.
 void ObjectWrenchSpace::build_clusters() {
-  const std::size_t n = vertices_.size();
+  const std::size_t n = wrenches_.size();
   const std::size_t k =
       std::min<std::size_t>({kMaxClusters, n, static_cast<std::size_t>(std::ceil(std::sqrt(n)))});
   std::vector<std::size_t> seeds{0};
   std::vector<double> distance(n, std::numeric_limits<double>::infinity());
   while (seeds.size() < k) {
-    const Wrench& last = vertices_[seeds.back()];
+    const Wrench& last = wrenches_[seeds.back()];
     for (std::size_t i = 0; i < n; ++i)
-      distance[i] = std::min(distance[i], (vertices_[i] - last).squaredNorm());
+      distance[i] = std::min(distance[i], (wrenches_[i] - last).squaredNorm());
     seeds.push_back(static_cast<std::size_t>(std::max_element(distance.begin(), distance.end()) -
                                              distance.begin()));
   }
@@ -70,7 +67,7 @@ void ObjectWrenchSpace::build_clusters() {
   for (std::size_t i = 0; i < n; ++i) {
     double best = std::numeric_limits<double>::infinity();
     for (std::size_t c = 0; c < k; ++c) {
-      const double d = (vertices_[i] - vertices_[seeds[c]]).squaredNorm();
+      const double d = (wrenches_[i] - wrenches_[seeds[c]]).squaredNorm();
       if (d < best) best = d, owner[i] = c;
     }
   }
@@ -80,7 +77,7 @@ void ObjectWrenchSpace::build_clusters() {
   for (std::size_t c = 0; c < k; ++c) {
     Cluster cluster{Wrench::Zero(), 0.0, ordered.size(), ordered.size()};
     for (std::size_t i = 0; i < n; ++i)
-      if (owner[i] == c) ordered.push_back(vertices_[i]);
+      if (owner[i] == c) ordered.push_back(wrenches_[i]);
     cluster.end = ordered.size();
     if (cluster.end == cluster.begin) continue;
     for (std::size_t i = cluster.begin; i < cluster.end; ++i) cluster.center += ordered[i];
@@ -91,7 +88,7 @@ void ObjectWrenchSpace::build_clusters() {
     cluster.radius = cluster.radius * (1.0 + 1e-12) + 1e-15;
     clusters_.push_back(cluster);
   }
-  vertices_ = std::move(ordered);
+  wrenches_ = std::move(ordered);
 }
 
 double ObjectWrenchSpace::support(const Wrench& u) const {
@@ -107,7 +104,7 @@ double ObjectWrenchSpace::support(const Wrench& u) const {
   double best = -std::numeric_limits<double>::infinity();
   auto scan = [&](const Cluster& cluster) {
     for (std::size_t i = cluster.begin; i < cluster.end; ++i)
-      best = std::max(best, u.dot(vertices_[i]));
+      best = std::max(best, u.dot(wrenches_[i]));
   };
   scan(clusters_[first]);
   for (std::size_t c = 0; c < clusters_.size(); ++c)
@@ -117,7 +114,7 @@ double ObjectWrenchSpace::support(const Wrench& u) const {
 
 double ObjectWrenchSpace::support_brute_force(const Wrench& u) const {
   double best = -std::numeric_limits<double>::infinity();
-  for (const Wrench& v : vertices_) best = std::max(best, u.dot(v));
+  for (const Wrench& w : wrenches_) best = std::max(best, u.dot(w));
   return best;
 }
 

@@ -79,9 +79,10 @@ Hull qhull_hull(std::span<const Wrench> points, const HullRequest& request) {
   MessageStream messages;
   QhullSession session(messages.file());
   qhT* qh = session.get();
-  // 'Qt': triangulated output; no 'QJ' (joggle moves epsilon, see DESIGN.md); 'Pp': no
-  // precision warnings on the message stream.
-  char options[] = "qhull Qt Pp";
+  // Qhull's defaults (merged facets, exact pre-merges 'Qx' in 6-D): robust on the coplanar
+  // wrenches of flat faces, where 'Q0' fails. No 'QJ' (joggle moves epsilon, see DESIGN.md) and
+  // no 'Qt' (twice as slow; merged facets give the same planes). 'Pp': no precision warnings.
+  char options[] = "qhull Pp";
   auto* coordinates = const_cast<coordT*>(points.data()->data());
   const int exitcode = qh_new_qhull(qh, 6, static_cast<int>(points.size()), coordinates, False,
                                     options, messages.file(), messages.file());

@@ -25,8 +25,8 @@ struct Hull {
   double volume = 0.0;
 };
 
-/// The 6-D convex hull of `points` by Qhull's reentrant C API, without joggle (default merging of
-/// coplanar facets, 'Qt' triangulated output). Each call has its own qhT, so calls on different
+/// The 6-D convex hull of `points` by Qhull's reentrant C API, without joggle (Qhull's default
+/// merging of coplanar facets). Each call has its own qhT, so calls on different
 /// threads are independent. Qhull's longjmp error exits are caught inside this function and its
 /// messages captured; a failure throws graspmap::Error with Qhull's message. The points must
 /// span 6-D (check with greedy_affine_simplex first).

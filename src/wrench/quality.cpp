@@ -22,8 +22,12 @@ QualityWorkspace::QualityWorkspace() : scratch_(std::make_unique<Scratch>()) {}
 QualityWorkspace::~QualityWorkspace() = default;
 QualityWorkspace::QualityWorkspace(QualityWorkspace&&) noexcept = default;
 QualityWorkspace& QualityWorkspace::operator=(QualityWorkspace&&) noexcept = default;
-std::size_t QualityWorkspace::fast_backend_fallbacks() const {
-  return scratch_->fallbacks;
+FastBackendStatistics QualityWorkspace::statistics() const {
+  const detail::PolytopeStatistics& polytope = scratch_->polytope.statistics();
+  return {.polytopes = polytope.solves,
+          .fallbacks = scratch_->fallbacks,
+          .points_added = polytope.points_added,
+          .facets_created = polytope.facets_created};
 }
 
 Metrics Metrics::parse(std::string_view list) {

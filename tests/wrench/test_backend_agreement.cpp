@@ -5,11 +5,14 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
 
 #include "graspmap/core/random.hpp"
 #include "graspmap/mesh/builtin_objects.hpp"
 #include "graspmap/wrench/contact_sampling.hpp"
-#include "graspmap/wrench/prefilter.hpp"
 #include "graspmap/wrench/quality.hpp"
 #include "test_support.hpp"
 
@@ -22,51 +25,67 @@ double relative_difference(double a, double b) {
 }
 
 struct Tally {
-  std::size_t grasps = 0, force_closure = 0, prefilter_rejected = 0;
+  std::size_t grasps = 0, force_closure = 0, prefilter_rejected = 0, fallbacks = 0;
   double worst_epsilon = 0.0, worst_ows = 0.0, smallest_epsilon = 1.0;
+  std::vector<std::string> mismatches;
+  void merge(const Tally& other) {
+    grasps += other.grasps;
+    force_closure += other.force_closure;
+    prefilter_rejected += other.prefilter_rejected;
+    fallbacks += other.fallbacks;
+    worst_epsilon = std::max(worst_epsilon, other.worst_epsilon);
+    worst_ows = std::max(worst_ows, other.worst_ows);
+    smallest_epsilon = std::min(smallest_epsilon, other.smallest_epsilon);
+    mismatches.insert(mismatches.end(), other.mismatches.begin(), other.mismatches.end());
+  }
 };
 
-// 100,000 grasps of 2 to 5 contacts (a fifth on each object). The OWS has fewer samples than the
-// default so that the reference's scan of every hull facet against every OWS vertex stays fast;
-// the algorithms do not depend on the sample count.
-TEST(BackendAgreement, FastMatchesQhullOnRandomGrasps) {
-  const std::size_t total = test::scaled_count(100000, 50);
-  const auto& names = builtin_object_names();
-  const FrictionModel friction{.mu = 0.5, .edges = 8};
+struct ObjectModels {
+  std::string name;
+  TriangleMesh mesh;
+  std::shared_ptr<const ObjectWrenchSpace> ows;
+};
+
+// Compares both backends on grasps `first, first + stride, ...` of `count` per object: grasp i
+// on object o has 2 + (i mod 4) contacts drawn from Rng::stream(seed + o, i).
+Tally compare(const std::vector<ObjectModels>& objects, const FrictionModel& friction,
+              std::size_t count, std::size_t first, std::size_t stride, std::uint64_t seed) {
   Tally tally;
-  std::size_t fallbacks = 0;
-  for (std::size_t object = 0; object < names.size(); ++object) {
-    const TriangleMesh mesh = make_builtin_object(names[object]);
-    auto ows = std::make_shared<const ObjectWrenchSpace>(
-        ObjectWrenchSpace::build(mesh, friction, {.samples = 60, .seed = 7}));
-    const Metrics metrics{.epsilon = true, .ows = true, .volume = false};
-    const QualityEvaluator fast(TorqueReference::of(mesh),
-                                {.friction = friction,
-                                 .backend = QualityBackend::Fast,
-                                 .metrics = metrics,
-                                 .prefilter = true},
-                                ows);
-    const QualityEvaluator reference(TorqueReference::of(mesh),
+  const Metrics metrics{.epsilon = true, .ows = true, .volume = false};
+  for (std::size_t o = 0; o < objects.size(); ++o) {
+    const ObjectModels& object = objects[o];
+    const QualityEvaluator fast(
+        TorqueReference::of(object.mesh),
+        {.friction = friction, .backend = QualityBackend::Fast, .metrics = metrics}, object.ows);
+    const QualityEvaluator reference(TorqueReference::of(object.mesh),
                                      {.friction = friction,
                                       .backend = QualityBackend::Qhull,
                                       .metrics = metrics,
                                       .prefilter = false},
-                                     ows);
+                                     object.ows);
     QualityWorkspace fast_workspace, reference_workspace;
-    const std::size_t count = total / names.size();
-    for (std::size_t i = 0; i < count; ++i) {
-      Rng rng = Rng::stream(1234 + object, i);
-      const std::size_t n = 2 + rng.below(4);
-      const std::vector<Contact> contacts = random_contacts(mesh, n, rng);
+    for (std::size_t i = first; i < count; i += stride) {
+      Rng rng = Rng::stream(seed + o, i);
+      const std::size_t n = 2 + i % 4;
+      const std::vector<Contact> contacts = random_contacts(object.mesh, n, rng);
       const QualityResult a = fast.evaluate(contacts, fast_workspace);
       const QualityResult b = reference.evaluate(contacts, reference_workspace);
       ++tally.grasps;
-      ASSERT_EQ(a.force_closure, b.force_closure) << names[object] << " grasp " << i << " (" << n
-                                                  << " contacts): reference epsilon " << b.epsilon;
       if (a.prefilter_rejected) ++tally.prefilter_rejected;
+      std::ostringstream where;
+      where << object.name << " grasp " << i << " (" << n << " contacts, " << friction.edges
+            << " edges): ";
+      if (a.force_closure != b.force_closure) {
+        where << "force closure " << a.force_closure << " vs reference " << b.force_closure
+              << " (reference epsilon " << b.epsilon << ")";
+        tally.mismatches.push_back(where.str());
+        continue;
+      }
       if (!b.force_closure) {
-        EXPECT_EQ(a.epsilon, 0.0);
-        EXPECT_EQ(a.ows, 0.0);
+        if (a.epsilon != 0.0 || a.ows != 0.0 || b.epsilon != 0.0 || b.ows != 0.0) {
+          where << "not force closure but epsilon/ows nonzero";
+          tally.mismatches.push_back(where.str());
+        }
         continue;
       }
       ++tally.force_closure;
@@ -75,20 +94,63 @@ TEST(BackendAgreement, FastMatchesQhullOnRandomGrasps) {
       tally.worst_epsilon = std::max(tally.worst_epsilon, de);
       tally.worst_ows = std::max(tally.worst_ows, dk);
       tally.smallest_epsilon = std::min(tally.smallest_epsilon, b.epsilon);
-      EXPECT_LE(de, 1e-6) << names[object] << " grasp " << i << ": epsilon " << a.epsilon << " vs "
-                          << b.epsilon;
-      EXPECT_LE(dk, 1e-6) << names[object] << " grasp " << i << ": ows " << a.ows << " vs "
-                          << b.ows;
+      if (de > 1e-6 || dk > 1e-6 || !(a.epsilon > 0.0) || !(a.ows > 0.0)) {
+        where << "epsilon " << a.epsilon << " vs " << b.epsilon << ", ows " << a.ows << " vs "
+              << b.ows;
+        tally.mismatches.push_back(where.str());
+      }
     }
-    fallbacks += fast_workspace.fast_backend_fallbacks();
+    tally.fallbacks += fast_workspace.statistics().fallbacks;
   }
+  return tally;
+}
+
+// `total` grasps spread over the built-in objects, on two threads (each with its own
+// workspaces, sharing the immutable evaluators' models).
+void check_agreement(const FrictionModel& friction, std::size_t total, std::uint64_t seed) {
+  // The OWS has fewer samples than the default so that the reference's scan of every hull facet
+  // against every OWS vertex stays fast; neither algorithm depends on the sample count.
+  std::vector<ObjectModels> objects;
+  for (const std::string& name : builtin_object_names()) {
+    TriangleMesh mesh = make_builtin_object(name);
+    auto ows = std::make_shared<const ObjectWrenchSpace>(
+        ObjectWrenchSpace::build(mesh, friction, {.samples = 60, .seed = seed}));
+    objects.push_back({name, std::move(mesh), std::move(ows)});
+  }
+  const std::size_t per_object = total / objects.size();
+  constexpr std::size_t kThreads = 2;
+  std::vector<Tally> tallies(kThreads);
+  std::vector<std::thread> threads;
+  for (std::size_t t = 0; t < kThreads; ++t)
+    threads.emplace_back(
+        [&, t] { tallies[t] = compare(objects, friction, per_object, t, kThreads, seed); });
+  for (auto& thread : threads) thread.join();
+  Tally tally;
+  for (const Tally& t : tallies) tally.merge(t);
+
   std::printf(
-      "%zu grasps, %zu force closure, %zu rejected by the prefilter, %zu fast-backend fallbacks;"
-      " worst relative difference: epsilon %.3g, ows %.3g; smallest epsilon %.3g\n",
-      tally.grasps, tally.force_closure, tally.prefilter_rejected, fallbacks, tally.worst_epsilon,
-      tally.worst_ows, tally.smallest_epsilon);
-  EXPECT_GT(tally.force_closure, tally.grasps / 50) << "too few force-closure grasps to compare";
-  EXPECT_EQ(fallbacks, 0u);
+      "%zu edges: %zu grasps, %zu force closure, %zu rejected by the prefilter, %zu fast-backend "
+      "fallbacks; worst relative difference: epsilon %.3g, ows %.3g; smallest epsilon %.3g\n",
+      static_cast<std::size_t>(friction.edges), tally.grasps, tally.force_closure,
+      tally.prefilter_rejected, tally.fallbacks, tally.worst_epsilon, tally.worst_ows,
+      tally.smallest_epsilon);
+  EXPECT_EQ(tally.grasps, per_object * objects.size());
+  for (std::size_t i = 0; i < std::min<std::size_t>(tally.mismatches.size(), 20); ++i)
+    ADD_FAILURE() << tally.mismatches[i];
+  EXPECT_TRUE(tally.mismatches.empty()) << tally.mismatches.size() << " mismatches";
+  EXPECT_GT(tally.force_closure, tally.grasps / 20) << "too few force-closure grasps to compare";
+  EXPECT_EQ(tally.fallbacks, 0u);
+}
+
+// 100,000 grasps of 2-5 contacts with 4-edge pyramids (a Qhull hull of at most 20 wrenches costs
+// about 1 ms here, so the reference stays affordable)...
+TEST(BackendAgreement, FastMatchesQhullOn100kRandomGraspsWith4Edges) {
+  check_agreement({.mu = 0.5, .edges = 4}, test::scaled_count(100000, 50), 1234);
+}
+
+// ...and 10,000 with the default 8-edge pyramids (about 4 ms per reference hull).
+TEST(BackendAgreement, FastMatchesQhullOn10kRandomGraspsWith8Edges) {
+  check_agreement({.mu = 0.5, .edges = 8}, test::scaled_count(10000, 50), 4321);
 }
 
 }  // namespace

@@ -60,6 +60,14 @@ struct QualityResult {
 
 class QualityWorkspace;
 
+/// Work done by the fast backend, summed over the evaluations of one workspace.
+struct FastBackendStatistics {
+  std::size_t polytopes = 0;       ///< grasps that reached the expanding polytope
+  std::size_t fallbacks = 0;       ///< numerical breakdowns handed to the reference (expected 0)
+  std::size_t points_added = 0;    ///< wrenches added to polytopes
+  std::size_t facets_created = 0;  ///< facets built by those additions
+};
+
 /// Evaluates grasps on one object: an immutable model (friction, torque reference, OWS, backend,
 /// metrics) that many threads share, each with its own QualityWorkspace.
 class QualityEvaluator {
@@ -93,9 +101,8 @@ class QualityWorkspace {
   QualityWorkspace(QualityWorkspace&&) noexcept;
   QualityWorkspace& operator=(QualityWorkspace&&) noexcept;
 
-  /// Grasps on which the fast backend met a numerical breakdown and used the reference instead
-  /// (expected to stay 0; tests check it).
-  std::size_t fast_backend_fallbacks() const;
+  /// What the fast backend did with this workspace so far.
+  FastBackendStatistics statistics() const;
 
   struct Scratch;
   Scratch& scratch() { return *scratch_; }

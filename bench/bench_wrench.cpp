@@ -1,0 +1,106 @@
+// Grasp quality evaluations per second: fast backend vs the Qhull reference, on random 4-contact
+// 8-edge grasps of the mug and the sphere (the paper's planner evaluates thousands per plan).
+//   build/bin/bench_wrench
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "graspmap/core/random.hpp"
+#include "graspmap/mesh/builtin_objects.hpp"
+#include "graspmap/wrench/contact_sampling.hpp"
+#include "graspmap/wrench/prefilter.hpp"
+#include "graspmap/wrench/quality.hpp"
+
+namespace graspmap {
+namespace {
+
+constexpr std::size_t kGrasps = 1024;
+const FrictionModel kFriction{.mu = 0.5, .edges = 8};
+
+struct Fixture {
+  TriangleMesh mesh;
+  std::shared_ptr<const ObjectWrenchSpace> ows;
+  std::vector<std::vector<Contact>> grasps;
+};
+
+// Built once per object and shared by every benchmark: the OWS has the default 500 samples.
+const Fixture& fixture(const std::string& object) {
+  static std::map<std::string, Fixture> fixtures;
+  auto it = fixtures.find(object);
+  if (it != fixtures.end()) return it->second;
+  Fixture f;
+  f.mesh = make_builtin_object(object);
+  f.ows = std::make_shared<const ObjectWrenchSpace>(ObjectWrenchSpace::build(f.mesh, kFriction));
+  for (std::size_t i = 0; i < kGrasps; ++i) {
+    Rng rng = Rng::stream(2026, i);
+    f.grasps.push_back(random_contacts(f.mesh, 4, rng));
+  }
+  return fixtures.emplace(object, std::move(f)).first->second;
+}
+
+void quality(benchmark::State& state, const std::string& object, QualityBackend backend,
+             Metrics metrics) {
+  const Fixture& f = fixture(object);
+  const QualityEvaluator evaluator(TorqueReference::of(f.mesh),
+                                   {.friction = kFriction, .backend = backend, .metrics = metrics},
+                                   f.ows);
+  QualityWorkspace workspace;
+  std::size_t i = 0, force_closure = 0, evaluations = 0;
+  for (auto _ : state) {
+    const QualityResult r = evaluator.evaluate(f.grasps[i], workspace);
+    benchmark::DoNotOptimize(r);
+    force_closure += r.force_closure;
+    ++evaluations;
+    i = (i + 1) % kGrasps;
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(evaluations));
+  state.counters["force_closure"] =
+      benchmark::Counter(static_cast<double>(force_closure) / static_cast<double>(evaluations));
+  if (backend == QualityBackend::Fast) {
+    const FastBackendStatistics work = workspace.statistics();
+    const auto polytopes = static_cast<double>(std::max<std::size_t>(work.polytopes, 1));
+    state.counters["points_added"] = static_cast<double>(work.points_added) / polytopes;
+    state.counters["facets_created"] = static_cast<double>(work.facets_created) / polytopes;
+  }
+}
+
+void prefilter(benchmark::State& state, const std::string& object) {
+  const Fixture& f = fixture(object);
+  std::size_t i = 0, rejected = 0, evaluations = 0;
+  for (auto _ : state) {
+    const bool keep = passes_cone_angle_test(f.grasps[i], kFriction.mu);
+    benchmark::DoNotOptimize(keep);
+    rejected += !keep;
+    ++evaluations;
+    i = (i + 1) % kGrasps;
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(evaluations));
+  state.counters["rejected"] =
+      benchmark::Counter(static_cast<double>(rejected) / static_cast<double>(evaluations));
+}
+
+const Metrics kEpsilon{.epsilon = true, .ows = false, .volume = false};
+const Metrics kOws{.epsilon = false, .ows = true, .volume = false};
+
+int register_all() {
+  for (const std::string object : {"mug", "sphere"}) {
+    for (const auto& [metric_name, metrics] : {std::pair{"epsilon", kEpsilon}, {"ows", kOws}}) {
+      for (const auto backend : {QualityBackend::Fast, QualityBackend::Qhull}) {
+        const std::string name = "quality/" + object + "/" + metric_name + "/" + to_string(backend);
+        benchmark::RegisterBenchmark(name.c_str(), quality, object, backend, metrics);
+      }
+    }
+    benchmark::RegisterBenchmark(("prefilter/" + object).c_str(), prefilter, object);
+  }
+  return 0;
+}
+const int registered = register_all();
+
+}  // namespace
+}  // namespace graspmap
+
+BENCHMARK_MAIN();
