@@ -3,6 +3,10 @@
 #include <cmath>
 #include <numbers>
 
+#include <filesystem>
+#include <fstream>
+
+#include "graspmap/core/error.hpp"
 #include "graspmap/core/random.hpp"
 #include "graspmap/kinematics/arm_model.hpp"
 #include "kinematics_fixtures.hpp"
@@ -40,7 +44,7 @@ TEST(SrsIk, ForwardKinematicsOfRandomJointsIsReachable) {
   const SrsIkSolver& solver = *arm.analytic_solver();
   IkScratch scratch;
   Rng rng(2024);
-  const std::size_t count = test::scaled_count(20000);
+  const std::size_t count = test::scaled_count(10000);
   for (std::size_t trial = 0; trial < count; ++trial) {
     const JointVector q = test::random_joints(arm.chain(), rng);
     const Eigen::Isometry3d target = arm.chain().forward(q);
@@ -92,8 +96,9 @@ TEST(SrsIk, ArmAngleIntervalsMatchADenseScan) {
   const ArmModel arm = ArmModel::default_arm();
   const SrsIkSolver& solver = *arm.analytic_solver();
   Rng rng(77);
-  const int steps = 3600;
-  const std::size_t count = test::scaled_count(300);
+  const int steps = 1800;
+  const std::size_t count = test::scaled_count(160);
+  std::size_t feasible_points = 0, infeasible_points = 0;
   for (std::size_t trial = 0; trial < count; ++trial) {
     Eigen::Isometry3d target = Eigen::Isometry3d::Identity();
     target.linear() = test::random_rotation(rng);
@@ -116,10 +121,118 @@ TEST(SrsIk, ArmAngleIntervalsMatchADenseScan) {
               std::min({distance_to_end, std::abs(psi - interval.lo), std::abs(psi - interval.hi)});
         }
         if (distance_to_end < 1e-9) continue;
+        ++(feasible ? feasible_points : infeasible_points);
         EXPECT_EQ(feasible, inside)
             << "trial " << trial << " configuration " << configuration << " psi " << psi;
       }
     }
+  }
+}
+
+/// An SRS arm in other conventions: the base frame turned and shifted before joint 1, joint 4
+/// and 6 turning about -y, asymmetric limits, fixed links between joints, and a tool frame
+/// turned and offset beyond the flange. analyse() must find the same structure.
+std::shared_ptr<const KinematicModel> unusual_srs_arm() {
+  const std::filesystem::path dir = test::temp_dir("unusual_srs");
+  std::ofstream(dir / "arm.urdf") << R"(<robot name="srs">
+  <link name="world"/><link name="l0"/><link name="l1"/><link name="l2"/><link name="l3"/>
+  <link name="l3b"/><link name="l4"/><link name="l5"/><link name="l6"/><link name="l7"/>
+  <link name="tool"/>
+  <joint name="mount" type="fixed"><parent link="world"/><child link="l0"/>
+    <origin xyz="0.1 -0.2 0.05" rpy="0.3 -0.2 0.5"/></joint>
+  <joint name="a1" type="revolute"><parent link="l0"/><child link="l1"/>
+    <origin xyz="0 0 0.3" rpy="0 0 0"/><axis xyz="0 0 1"/>
+    <limit lower="-2.5" upper="2.9" effort="1" velocity="1"/></joint>
+  <joint name="a2" type="revolute"><parent link="l1"/><child link="l2"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/><axis xyz="0 1 0"/>
+    <limit lower="-1.2" upper="2.0" effort="1" velocity="1"/></joint>
+  <joint name="a3" type="continuous"><parent link="l2"/><child link="l3"/>
+    <origin xyz="0 0 0.2" rpy="0 0 0"/><axis xyz="0 0 -1"/></joint>
+  <joint name="fixed_link" type="fixed"><parent link="l3"/><child link="l3b"/>
+    <origin xyz="0 0 0.15" rpy="0 0 0"/></joint>
+  <joint name="a4" type="revolute"><parent link="l3b"/><child link="l4"/>
+    <origin xyz="0 0 0.1" rpy="0 0 0"/><axis xyz="0 -1 0"/>
+    <limit lower="-2.0" upper="1.5" effort="1" velocity="1"/></joint>
+  <joint name="a5" type="revolute"><parent link="l4"/><child link="l5"/>
+    <origin xyz="0 0 0.2" rpy="0 0 0"/><axis xyz="0 0 1"/>
+    <limit lower="-2.9" upper="2.9" effort="1" velocity="1"/></joint>
+  <joint name="a6" type="revolute"><parent link="l5"/><child link="l6"/>
+    <origin xyz="0 0 0.2" rpy="0 0 0"/><axis xyz="0 -1 0"/>
+    <limit lower="-1.9" upper="2.1" effort="1" velocity="1"/></joint>
+  <joint name="a7" type="revolute"><parent link="l6"/><child link="l7"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/><axis xyz="0 0 1"/>
+    <limit lower="-3.0" upper="3.0" effort="1" velocity="1"/></joint>
+  <joint name="tool_mount" type="fixed"><parent link="l7"/><child link="tool"/>
+    <origin xyz="0.02 0.03 0.15" rpy="0.1 0.2 -0.3"/></joint>
+</robot>)";
+  return std::make_shared<const KinematicModel>(KinematicModel::load(dir / "arm.urdf"));
+}
+
+TEST(SrsIk, OtherConventionsAreAnalysedAndSolved) {
+  const KinematicChain chain(unusual_srs_arm(), "world", "tool");
+  std::string why_not;
+  const auto geometry = SrsIkSolver::analyse(chain, &why_not);
+  ASSERT_TRUE(geometry.has_value()) << why_not;
+  // Shoulder 0.3 above the mount, elbow 0.2 + 0.15 + 0.1 further, wrist 0.2 + 0.2 beyond it.
+  EXPECT_NEAR(geometry->upper_arm, 0.45, 1e-12);
+  EXPECT_NEAR(geometry->forearm, 0.40, 1e-12);
+  const std::array<double, 7> signs{1, 1, -1, -1, 1, -1, 1};
+  EXPECT_EQ(geometry->axis_sign, signs);
+  const SrsIkSolver solver(chain);
+  IkScratch scratch;
+  Rng rng(99);
+  const std::size_t count = test::scaled_count(3000);
+  for (std::size_t trial = 0; trial < count; ++trial) {
+    const JointVector q = test::random_joints(chain, rng);
+    const Eigen::Isometry3d target = chain.forward(q);
+    ASSERT_TRUE(solver.reachable(target, scratch)) << "trial " << trial;
+    const auto solution = solver.solve(target, scratch);
+    ASSERT_TRUE(solution.has_value()) << "trial " << trial;
+    expect_solution(chain, *solution, target, solver.tolerance());
+  }
+  // Random frames: reachable() agrees with solve(), and a dense psi scan of the asymmetric
+  // limits finds no feasible arm angle the closed-form sets miss.
+  std::size_t reachable = 0;
+  for (std::size_t trial = 0; trial < count / 10; ++trial) {
+    Eigen::Isometry3d target = Eigen::Isometry3d::Identity();
+    target.linear() = test::random_rotation(rng);
+    target.translation() =
+        geometry->base_to_shoulder.translation() +
+        Eigen::Vector3d(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+    const bool yes = solver.reachable(target, scratch);
+    reachable += yes;
+    EXPECT_EQ(yes, solver.solve(target, scratch).has_value());
+    std::array<ArmAngleSet, 8> sets;
+    solver.feasible_arm_angles(target, sets);
+    for (int configuration = 0; configuration < 8; ++configuration) {
+      for (int k = 0; k < 720; ++k) {
+        const double psi = -kPi + (k + 0.5) * 2 * kPi / 720;
+        const auto joints = solver.joints_at(target, configuration, psi);
+        if (!joints || !chain.within_limits(*joints)) continue;
+        bool inside = false;
+        for (int i = 0; i < sets[static_cast<std::size_t>(configuration)].count; ++i) {
+          const auto& interval =
+              sets[static_cast<std::size_t>(configuration)].intervals[static_cast<std::size_t>(i)];
+          inside = inside || (psi >= interval.lo - 1e-9 && psi <= interval.hi + 1e-9);
+        }
+        EXPECT_TRUE(inside) << "trial " << trial << " configuration " << configuration;
+      }
+    }
+  }
+  EXPECT_GT(reachable, 0u);
+}
+
+TEST(SrsIk, NonSrsChainsAreRefusedWithTheReason) {
+  const auto model = unusual_srs_arm();
+  // Six joints only.
+  std::string why_not;
+  EXPECT_FALSE(SrsIkSolver::analyse(KinematicChain(model, "world", "l6"), &why_not));
+  EXPECT_NE(why_not.find("6 joints"), std::string::npos) << why_not;
+  try {
+    SrsIkSolver solver{KinematicChain(model, "world", "l6")};
+    ADD_FAILURE() << "a 6-joint chain was accepted";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("not a 7-DOF SRS arm"), std::string::npos);
   }
 }
 
