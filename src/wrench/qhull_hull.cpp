@@ -75,23 +75,29 @@ class QhullSession {
 
 }  // namespace
 
-Hull qhull_hull(std::span<const Wrench> points, const HullRequest& request) {
+namespace {
+
+// One attempt with the given options; false (and the message) when Qhull gives up.
+bool try_qhull_hull(std::span<const Wrench> points, const HullRequest& request,
+                    const char* qhull_options, Hull& hull, std::string& message) {
   MessageStream messages;
   QhullSession session(messages.file());
   qhT* qh = session.get();
-  // Qhull's defaults (merged facets, exact pre-merges 'Qx' in 6-D): robust on the coplanar
-  // wrenches of flat faces, where 'Q0' fails. No 'QJ' (joggle moves epsilon, see DESIGN.md) and
-  // no 'Qt' (twice as slow; merged facets give the same planes). 'Pp': no precision warnings.
-  char options[] = "qhull Pp";
+  char options[64];
+  std::snprintf(options, sizeof options, "%s", qhull_options);
   auto* coordinates = const_cast<coordT*>(points.data()->data());
   const int exitcode = qh_new_qhull(qh, 6, static_cast<int>(points.size()), coordinates, False,
                                     options, messages.file(), messages.file());
-  if (exitcode != 0)
-    throw Error("qhull failed (exit code " + std::to_string(exitcode) + "): " + messages.text());
-  Hull hull;
+  if (exitcode != 0) {
+    message = "exit code " + std::to_string(exitcode) + ": " + messages.text();
+    return false;
+  }
+  hull = Hull{};
   if (request.volume) {
-    if (compute_area_volume(qh) != 0)
-      throw Error("qhull failed computing the hull volume: " + messages.text());
+    if (compute_area_volume(qh) != 0) {
+      message = "computing the volume: " + messages.text();
+      return false;
+    }
     hull.volume = qh->totvol;
   }
   facetT* facet;
@@ -111,7 +117,23 @@ Hull qhull_hull(std::span<const Wrench> points, const HullRequest& request) {
       hull.vertices.push_back(qh_pointid(qh, vertex->point));
     }
   }
-  return hull;
+  return true;
+}
+
+}  // namespace
+
+Hull qhull_hull(std::span<const Wrench> points, const HullRequest& request) {
+  // Qhull's defaults (merged facets, exact pre-merges 'Qx' in 6-D) are robust on the coplanar
+  // wrenches of flat faces, where 'Q0' fails. Very thin sets (pyramids with mu ~ 1e-8) can end in
+  // a "wide merge due to dupridge" topology error; Qhull's advice is 'Q12', which allows it, then
+  // 'Q14' (merge pinched vertices). No 'QJ' (joggle moves epsilon, see DESIGN.md) and no 'Qt'
+  // (twice as slow; merged facets have the same planes). 'Pp': no precision warnings.
+  static constexpr const char* kAttempts[] = {"qhull Pp", "qhull Q12 Pp", "qhull Q12 Q14 Pp"};
+  Hull hull;
+  std::string message;
+  for (const char* options : kAttempts)
+    if (try_qhull_hull(points, request, options, hull, message)) return hull;
+  throw Error("qhull failed (" + message + ")");
 }
 
 }  // namespace graspmap::detail
