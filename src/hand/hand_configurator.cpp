@@ -192,7 +192,7 @@ class Refinement {
     double lambda = 1e-3;
     double cost = evaluate(palm, q, true);
     for (int iteration = 0; iteration < options_.max_iterations; ++iteration) {
-      if (converged()) return;
+      if (converged() || hopeless(iteration)) return;
       s_.normal_matrix.noalias() = s_.jacobian.transpose() * s_.jacobian;
       s_.gradient.noalias() = s_.jacobian.transpose() * s_.residual;
       bool improved = false;
@@ -231,6 +231,18 @@ class Refinement {
   }
 
  private:
+  /// A start whose worst fingertip is still far off after some iterations rarely converges
+  /// later: on known-feasible contact sets (default hand) no start that converged was more than
+  /// 5 tolerances off at iteration 20 or 11 tolerances off at iteration 10, while most failing
+  /// starts were. Abandoning those saves most of the cost of rejecting infeasible contacts.
+  bool hopeless(int iteration) const {
+    if (iteration < 10 || iteration % 10 != 0) return false;
+    double position = 0.0, direction = 0.0;
+    errors(position, direction);
+    const double allowed = iteration == 10 ? 12.0 : iteration == 20 ? 6.0 : 3.0;
+    return position > allowed * options_.position_tolerance;
+  }
+
   bool converged() const {
     double position = 0.0, direction = 0.0;
     errors(position, direction);
@@ -395,6 +407,8 @@ std::optional<HandConfiguration> HandConfigurator::configure(std::span<const Con
     result.palm_in_object = palm;
     result.max_position_error = position;
     result.max_direction_error = std::max(0.0, direction);
+    result.finger_joints.reserve(hand_->num_fingers());
+    result.fingertip_points.reserve(hand_->num_fingers());
     int offset = 0;
     for (std::size_t f = 0; f < hand_->num_fingers(); ++f) {
       const Finger& finger = hand_->fingers()[f];

@@ -95,8 +95,9 @@ class HandConfigurator {
   /// contacts[i] is for finger i (contacts.size() == num_fingers(), else InputError), object
   /// frame, outward normals. Returns a configuration with every fingertip within
   /// position_tolerance of its contact, the pads within the friction cone and the joints within
-  /// limits, or nothing. `rng` perturbs the extra starts when the library's nearest postures
-  /// are exhausted.
+  /// limits, or nothing. Of options().starts starts, a quarter (rounded down) are library
+  /// postures drawn with `rng` (they escape the signature's blind spots), the rest the nearest
+  /// signatures. Allocates only the returned configuration once `scratch` is warm.
   std::optional<HandConfiguration> configure(std::span<const Contact> contacts,
                                              ConfiguratorScratch& scratch, Rng& rng) const;
 
