@@ -6,7 +6,7 @@
 
 #include "graspmap/capability/sphere_map_builder.hpp"
 #include "graspmap/core/error.hpp"
-#include "parallel_for.hpp"
+#include "graspmap/core/parallel_for.hpp"
 
 namespace graspmap {
 
@@ -18,19 +18,18 @@ CapabilityMap CapabilityMap::fit(const ReachabilitySphereMap& spheres, int threa
   std::vector<float> index(voxels, 0.0f);
   std::vector<float> sfe(voxels, 0.0f);
   constexpr std::size_t kBatch = 64;
-  detail::parallel_for((voxels + kBatch - 1) / kBatch, resolve_thread_count(threads),
-                       [&](std::size_t batch, std::size_t) {
-                         const std::size_t end = std::min(voxels, (batch + 1) * kBatch);
-                         for (std::size_t v = batch * kBatch; v < end; ++v) {
-                           if (spheres.status(v) != ReachabilitySphereMap::Status::sampled)
-                             continue;
-                           const auto mask = spheres.reachable_mask(v);
-                           const ShapeFit fitted = fit_shape(spheres.directions(), mask);
-                           shapes[v] = fitted.shape;
-                           sfe[v] = static_cast<float>(fitted.sfe);
-                           index[v] = static_cast<float>(spheres.reachability_index(v));
-                         }
-                       });
+  parallel_for((voxels + kBatch - 1) / kBatch, resolve_thread_count(threads),
+               [&](std::size_t batch, std::size_t) {
+                 const std::size_t end = std::min(voxels, (batch + 1) * kBatch);
+                 for (std::size_t v = batch * kBatch; v < end; ++v) {
+                   if (spheres.status(v) != ReachabilitySphereMap::Status::sampled) continue;
+                   const auto mask = spheres.reachable_mask(v);
+                   const ShapeFit fitted = fit_shape(spheres.directions(), mask);
+                   shapes[v] = fitted.shape;
+                   sfe[v] = static_cast<float>(fitted.sfe);
+                   index[v] = static_cast<float>(spheres.reachability_index(v));
+                 }
+               });
   return CapabilityMap(spheres.header(), std::move(shapes), std::move(index), std::move(sfe));
 }
 

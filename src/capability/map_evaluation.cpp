@@ -6,8 +6,8 @@
 
 #include "graspmap/capability/sphere_map_builder.hpp"
 #include "graspmap/core/error.hpp"
+#include "graspmap/core/parallel_for.hpp"
 #include "graspmap/core/timing.hpp"
-#include "parallel_for.hpp"
 
 namespace graspmap {
 
@@ -49,7 +49,7 @@ MapEvaluation evaluate_map(const CapabilityMap& map, const ReachabilityOracle& o
   constexpr std::uint64_t kChunk = 4096;
   const std::uint64_t chunks = (samples + kChunk - 1) / kChunk;
   std::vector<MapEvaluation> partial(static_cast<std::size_t>(chunks));
-  detail::parallel_for(chunks, resolve_thread_count(threads), [&](std::size_t chunk, std::size_t) {
+  parallel_for(chunks, resolve_thread_count(threads), [&](std::size_t chunk, std::size_t) {
     Rng rng = Rng::stream(seed, chunk);
     MapEvaluation& result = partial[chunk];
     const std::uint64_t end = std::min<std::uint64_t>(samples, (chunk + 1) * kChunk);

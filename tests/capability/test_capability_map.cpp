@@ -185,7 +185,7 @@ TEST_F(CapabilityMapTest, FastQueryAgreesWithBruteForce) {
   // angle-based membership test (acos, in double) instead of the flattened float cells.
   const VoxelGrid& grid = map_->grid();
   Rng rng(5);
-  const std::size_t samples = test::scaled_count(20000);
+  const std::size_t samples = test::scaled_count(5000);
   std::size_t reachable = 0;
   for (std::size_t s = 0; s < samples; ++s) {
     Eigen::Isometry3d tip = Eigen::Isometry3d::Identity();

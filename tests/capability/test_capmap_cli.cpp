@@ -1,0 +1,125 @@
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "graspmap/capability/map_file.hpp"
+#include "test_support.hpp"
+
+namespace graspmap {
+namespace {
+
+namespace fs = std::filesystem;
+using test::run_cli;
+
+/// A small map of the default arm, fast enough for a test (30 cm voxels, 20 points, 1 roll).
+fs::path tiny_map(const fs::path& dir) {
+  const fs::path path = dir / "tiny.h5";
+  const auto result = run_cli({"capmap", "build", "--voxel", "0.3", "--points", "20", "--rolls",
+                               "1", "--out", path.string()});
+  EXPECT_EQ(result.exit_code, 0) << result.err;
+  return path;
+}
+
+TEST(CapmapCli, BuildInfoQueryEvalExport) {
+  const fs::path dir = test::temp_dir("cli");
+  const fs::path map = tiny_map(dir);
+  EXPECT_FALSE(fs::exists(map.string() + ".checkpoint"));
+
+  const auto info = run_cli({"capmap", "info", map.string()});
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  const auto header = nlohmann::json::parse(info.out);
+  EXPECT_EQ(header["points"], 20);
+  EXPECT_EQ(header["solver"], "srs-analytic");
+  EXPECT_GT(header["nonempty_voxels"].get<int>(), 0);
+
+  // A frame inside the workspace lands in a voxel; one 5 m away is outside the map: unreachable.
+  const auto query =
+      run_cli({"capmap", "query", map.string(), "--pose", "0.4", "0", "0.5", "0", "0", "0", "1"});
+  ASSERT_EQ(query.exit_code, 0) << query.err;
+  const auto answer = nlohmann::json::parse(query.out);
+  EXPECT_TRUE(answer.contains("reachable"));
+  EXPECT_GE(answer["voxel"].get<int>(), 0);
+  const auto outside =
+      run_cli({"capmap", "query", map.string(), "--pose", "5", "0", "0", "0", "0", "0", "1"});
+  ASSERT_EQ(outside.exit_code, 0) << outside.err;
+  EXPECT_EQ(nlohmann::json::parse(outside.out)["reachable"], false);
+
+  const auto eval = run_cli({"capmap", "eval", map.string(), "--samples", "3000"});
+  ASSERT_EQ(eval.exit_code, 0) << eval.err;
+  const auto figures = nlohmann::json::parse(eval.out);
+  const double agreement = figures["cube"]["agreement"];
+  const double fp = figures["cube"]["false_positives"];
+  const double fn = figures["cube"]["false_negatives"];
+  EXPECT_NEAR(agreement + fp + fn, 1.0, 1e-12);
+  EXPECT_GT(agreement, 0.8);
+
+  const auto exported = run_cli(
+      {"capmap", "export", map.string(), "--what", "sfe", "--out", (dir / "sfe.ply").string()});
+  ASSERT_EQ(exported.exit_code, 0) << exported.err;
+  EXPECT_GT(fs::file_size(dir / "sfe.ply"), 1000u);
+}
+
+TEST(CapmapCli, BadInputIsAClearError) {
+  const fs::path dir = test::temp_dir("cli-bad");
+  test::write_bytes(dir / "broken.h5", "\x89HDF\r\n\x1a\n garbage");
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"capmap", "info", (dir / "broken.h5").string()},
+        std::vector<std::string>{"capmap", "info", (dir / "missing.h5").string()},
+        std::vector<std::string>{"capmap", "build", "--voxel", "0", "--out",
+                                 (dir / "x.h5").string()},
+        std::vector<std::string>{"capmap", "build", "--arm", (dir / "none.urdf").string(), "--out",
+                                 (dir / "x.h5").string()},
+        std::vector<std::string>{"capmap", "build", "--arm", "default", "--tip", "link_3", "--out",
+                                 (dir / "x.h5").string()}}) {
+    const auto result = run_cli(args);
+    EXPECT_EQ(result.exit_code, 1) << args[1] << " " << args[2] << ": " << result.err;
+    EXPECT_NE(result.err.find("graspmap: error:"), std::string::npos) << result.err;
+  }
+  const fs::path map = tiny_map(dir);
+  const auto bad_pose =
+      run_cli({"capmap", "query", map.string(), "--pose", "0", "0", "0", "0", "0", "0", "0"});
+  EXPECT_EQ(bad_pose.exit_code, 1) << bad_pose.err;
+}
+
+TEST(CapmapCli, KilledBuildResumesFromItsCheckpoint) {
+  // A real kill -9 (no chance to clean up) after the first checkpoint; the rerun of the same
+  // command resumes and must give the same map as a build that was never interrupted.
+  const fs::path dir = test::temp_dir("cli-kill");
+  // Large enough that the build outlasts its first checkpoint (0.05 s), small enough to be quick.
+  const std::vector<std::string> settings = {"--voxel", "0.15", "--points",  "60",
+                                             "--rolls", "8",    "--threads", "1"};
+  auto build_args = [&](const fs::path& out) {
+    std::vector<std::string> args = {"capmap", "build"};
+    args.insert(args.end(), settings.begin(), settings.end());
+    args.insert(args.end(), {"--checkpoint-seconds", "0.05", "--out", out.string()});
+    return args;
+  };
+  const fs::path killed = dir / "killed.h5";
+  std::string command = "'" + std::string(GRASPMAP_CLI_PATH) + "'";
+  for (const auto& a : build_args(killed)) command += " '" + a + "'";
+  command = "(" + command + " >/dev/null 2>&1 & pid=$!; i=0; while [ ! -f '" + killed.string() +
+            ".checkpoint' ] && [ $i -lt 600 ]; do sleep 0.01; i=$((i+1)); done; kill -9 $pid; wait "
+            "$pid) 2>/dev/null";
+  std::system(command.c_str());
+  ASSERT_TRUE(fs::exists(killed.string() + ".checkpoint")) << "no checkpoint was written";
+  ASSERT_FALSE(fs::exists(killed)) << "the build finished before it could be killed";
+
+  const auto resumed = run_cli(build_args(killed));
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_GT(nlohmann::json::parse(resumed.out)["voxels_resumed"].get<int>(), 0);
+  EXPECT_FALSE(fs::exists(killed.string() + ".checkpoint"));
+
+  const fs::path whole = dir / "whole.h5";
+  ASSERT_EQ(run_cli(build_args(whole)).exit_code, 0);
+  EXPECT_TRUE(load_sphere_map(killed) == load_sphere_map(whole));
+  const CapabilityMap a = load_capability_map(killed);
+  const CapabilityMap b = load_capability_map(whole);
+  EXPECT_EQ(a.sfes(), b.sfes());
+  EXPECT_EQ(a.mean_sfe(), b.mean_sfe());
+}
+
+}  // namespace
+}  // namespace graspmap
