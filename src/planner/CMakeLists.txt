@@ -1,7 +1,7 @@
-if(NOT TARGET graspmap_hand OR NOT TARGET graspmap_wrench)
+if(NOT TARGET graspmap_hand OR NOT TARGET graspmap_wrench OR NOT TARGET graspmap_capability)
   message(STATUS "planner: skipped until the hand and wrench modules exist")
   return()
 endif()
 graspmap_add_module(planner
-  SOURCES stages.cpp grasp_planner.cpp standard_planner.cpp grasp_io.cpp
-  DEPENDS graspmap::wrench graspmap::hand nlohmann_json::nlohmann_json)
+  SOURCES stages.cpp grasp_planner.cpp standard_planner.cpp grasp_io.cpp reachability_stages.cpp
+  DEPENDS graspmap::wrench graspmap::hand graspmap::capability nlohmann_json::nlohmann_json)

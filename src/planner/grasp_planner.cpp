@@ -120,6 +120,7 @@ PlanResult GraspPlanner::plan(const PlannerOptions& options) const {
           grasp.quality = c.quality;
           grasp.robust_quality = c.robust_quality;
           if (c.hand) grasp.hand = *c.hand;
+          grasp.arm_joints = c.arm_joints;
           worker.accepted.push_back(std::move(grasp));
         }
       }

@@ -24,6 +24,7 @@ bool ContactGenerationStage::process(GraspCandidate& candidate, StageScratch*, R
   candidate.contacts.resize(fingers_);
   candidate.palm_estimate.reset();
   candidate.hand.reset();
+  candidate.arm_joints.reset();
   for (Contact& contact : candidate.contacts) {
     contact.face = sampler_->sample(rng);
     contact.point = mesh_->sample_point(contact.face, rng);

@@ -22,6 +22,7 @@ struct GraspCandidate {
   double robust_quality = 0.0;    ///< minimum of the metric over the perturbed contact sets
   std::optional<Eigen::Isometry3d> palm_estimate;  ///< cheap early hand pose, if a stage made one
   std::optional<HandConfiguration> hand;           ///< palm pose and finger joints
+  std::optional<JointVector> arm_joints;           ///< when an arm stage verified the grasp
 };
 
 /// One stage's share of the work: candidates in, candidates passed, time spent.
@@ -39,6 +40,7 @@ struct Grasp {
   double quality = 0.0;
   double robust_quality = 0.0;
   HandConfiguration hand;
+  std::optional<JointVector> arm_joints;  ///< arm joint angles, when planned for an arm
   /// The attempts since the previous accepted grasp (exclusive) up to this one, per stage.
   std::vector<StageCount> funnel;
 };
