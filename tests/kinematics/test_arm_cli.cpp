@@ -1,0 +1,76 @@
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "graspmap/kinematics/arm_model.hpp"
+#include "test_support.hpp"
+
+namespace graspmap {
+namespace {
+
+TEST(ArmCli, InfoFkIk) {
+  const auto info = test::run_cli({"arm", "info"});
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  const auto json = nlohmann::json::parse(info.out);
+  EXPECT_EQ(json["dof"], 7);
+  EXPECT_EQ(json["solver"], "srs-analytic");
+  EXPECT_NEAR(json["srs"]["upper_arm"].get<double>(), 0.42, 1e-12);
+
+  // Elbow at 90 deg: flange at (0.526, 0, 0.78), see DefaultArmHasTheIiwaParameters.
+  const auto fk =
+      test::run_cli({"arm", "fk", "--joints", "0", "0", "0", "1.5707963267948966", "0", "0", "0"});
+  ASSERT_EQ(fk.exit_code, 0) << fk.err;
+  const auto pose = nlohmann::json::parse(fk.out);
+  EXPECT_NEAR(pose["position"][0].get<double>(), 0.526, 1e-9);
+  EXPECT_NEAR(pose["position"][2].get<double>(), 0.78, 1e-9);
+
+  // IK of that pose: a solution whose FK (checked here through the library) is the pose.
+  std::vector<std::string> args{"arm", "ik", "--pose"};
+  for (const auto& v : pose["position"]) args.push_back(std::to_string(v.get<double>()));
+  for (const auto& v : pose["quaternion_xyzw"]) args.push_back(std::to_string(v.get<double>()));
+  const auto ik = test::run_cli(args);
+  ASSERT_EQ(ik.exit_code, 0) << ik.err;
+  const auto solution = nlohmann::json::parse(ik.out);
+  ASSERT_TRUE(solution["reachable"].get<bool>());
+  const ArmModel arm = ArmModel::default_arm();
+  JointVector q(7);
+  for (int i = 0; i < 7; ++i) {
+    q[i] = solution["joints"][arm.chain().variable_names()[static_cast<std::size_t>(i)]];
+  }
+  EXPECT_LT((arm.chain().forward(q).translation() - Eigen::Vector3d(0.526, 0, 0.78)).norm(), 1e-5);
+  EXPECT_FALSE(solution["feasible_arm_angles"].empty());
+
+  const auto far = test::run_cli({"arm", "ik", "--pose", "3", "0", "0", "0", "0", "0", "1"});
+  ASSERT_EQ(far.exit_code, 0) << far.err;
+  EXPECT_FALSE(nlohmann::json::parse(far.out)["reachable"].get<bool>());
+}
+
+TEST(ArmCli, BadInputIsAClearError) {
+  const auto dir = test::temp_dir("arm_cli");
+  test::write_bytes(dir / "broken.urdf", "<robot name=\"r\">\n<link name=\"a\">\n");
+  const auto broken = test::run_cli(
+      {"arm", "info", "--arm", (dir / "broken.urdf").string(), "--base", "a", "--tip", "a"});
+  EXPECT_EQ(broken.exit_code, 1);
+  EXPECT_NE(broken.err.find("graspmap: error: "), std::string::npos) << broken.err;
+  EXPECT_NE(broken.err.find("malformed XML"), std::string::npos) << broken.err;
+
+  const auto missing = test::run_cli(
+      {"arm", "info", "--arm", (dir / "none.urdf").string(), "--base", "a", "--tip", "b"});
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_NE(missing.err.find("file not found"), std::string::npos) << missing.err;
+
+  const auto no_links = test::run_cli({"arm", "info", "--arm", (dir / "broken.urdf").string()});
+  EXPECT_EQ(no_links.exit_code, 1);
+  EXPECT_NE(no_links.err.find("--base LINK and --tip LINK"), std::string::npos) << no_links.err;
+
+  const auto wrong_count = test::run_cli({"arm", "fk", "--joints", "1", "2"});
+  EXPECT_EQ(wrong_count.exit_code, 1);
+  EXPECT_NE(wrong_count.err.find("needs 7 values"), std::string::npos) << wrong_count.err;
+
+  const auto bad_solver = test::run_cli(
+      {"arm", "ik", "--pose", "0.5", "0", "0.5", "0", "0", "0", "1", "--solver", "magic"});
+  EXPECT_EQ(bad_solver.exit_code, 1);
+}
+
+}  // namespace
+}  // namespace graspmap
