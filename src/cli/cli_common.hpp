@@ -40,7 +40,11 @@ void note(const std::string& message);
 
 // Each module's subcommands are registered by one function, defined in its own file.
 void register_object_commands(CLI::App& app);
+void register_wrench_commands(CLI::App& app);
+void register_planner_commands(CLI::App& app);
+void register_bench_commands(CLI::App& app);
 void register_capability_commands(CLI::App& app);
+void register_graspmap_commands(CLI::App& app);
 void register_kinematics_commands(CLI::App& app);
 
 }  // namespace graspmap::cli

@@ -17,7 +17,11 @@ int main(int argc, char** argv) {
   app.fallthrough(false);
 
   graspmap::cli::register_object_commands(app);
+  graspmap::cli::register_wrench_commands(app);
+  graspmap::cli::register_planner_commands(app);
+  graspmap::cli::register_bench_commands(app);
   graspmap::cli::register_capability_commands(app);
+  graspmap::cli::register_graspmap_commands(app);
   graspmap::cli::register_kinematics_commands(app);
 
   try {
