@@ -1,6 +1,7 @@
 #include "graspmap/capability/shape_fit.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -194,6 +195,8 @@ ShapeFit refine_axis(ShapeFit fit, std::span<const Eigen::Vector3d> directions,
 
 }  // namespace
 
+constexpr double kRefineMargin = 3;
+
 ShapeFit fit_shape(std::span<const Eigen::Vector3d> directions,
                    std::span<const std::uint8_t> reachable) {
   check_sizes(directions, reachable);
@@ -204,16 +207,25 @@ ShapeFit fit_shape(std::span<const Eigen::Vector3d> directions,
   if (reached == directions.size()) return best;
 
   const std::vector<Eigen::Vector3d> axes = candidate_axes(directions, reachable);
-  for (ShapeKind kind : {ShapeKind::cone, ShapeKind::cylinder, ShapeKind::band}) {
-    ShapeFit best_of_kind{Shape{kind}, 1e300};
+  std::array<ShapeFit, 3> of_kind;
+  const std::array<ShapeKind, 3> kinds = {ShapeKind::cone, ShapeKind::cylinder, ShapeKind::band};
+  double least = 1e300;
+  for (std::size_t k = 0; k < kinds.size(); ++k) {
+    of_kind[k] = ShapeFit{Shape{kinds[k]}, 1e300};
     // Axes come in +- pairs; only the cone tells the two signs apart.
-    const std::size_t stride = kind == ShapeKind::cone ? 1 : 2;
+    const std::size_t stride = kinds[k] == ShapeKind::cone ? 1 : 2;
     for (std::size_t a = 0; a < axes.size(); a += stride) {
-      const ShapeFit fit = fit_about_axis(kind, axes[a], directions, reachable);
-      if (fit.sfe < best_of_kind.sfe) best_of_kind = fit;
+      const ShapeFit fit = fit_about_axis(kinds[k], axes[a], directions, reachable);
+      if (fit.sfe < of_kind[k].sfe) of_kind[k] = fit;
     }
-    best_of_kind = refine_axis(best_of_kind, directions, reachable);
-    if (best_of_kind.sfe < best.sfe) best = best_of_kind;
+    least = std::min(least, of_kind[k].sfe);
+  }
+  // The local search costs most of the time; it is spent only on kinds that start close to the
+  // best (it lowers SFE by a few points, not by tens).
+  for (std::size_t k = 0; k < kinds.size(); ++k) {
+    if (of_kind[k].sfe > least + kRefineMargin) continue;
+    const ShapeFit refined = refine_axis(of_kind[k], directions, reachable);
+    if (refined.sfe < best.sfe) best = refined;
   }
   return best;
 }

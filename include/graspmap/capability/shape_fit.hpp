@@ -50,7 +50,8 @@ std::vector<Eigen::Vector3d> candidate_axes(std::span<const Eigen::Vector3d> dir
                                             std::span<const std::uint8_t> reachable);
 
 /// The best shape for one voxel: sphere, and cone, cylinder and band about each candidate axis,
-/// the best axis of each kind then refined by a local search on the sphere; lowest SFE wins.
+/// the best axis of each kind that starts within 10 SFE points of the best then refined by a local
+/// search on the sphere; lowest SFE wins.
 ShapeFit fit_shape(std::span<const Eigen::Vector3d> directions,
                    std::span<const std::uint8_t> reachable);
 
