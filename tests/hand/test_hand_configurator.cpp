@@ -81,6 +81,34 @@ TEST(HandConfigurator, AllegroConfiguresSyntheticContacts) {
   synthetic_round_trip(HandModel::load_named("allegro"), test::scaled_count(200, 10), 0.95);
 }
 
+TEST(HandConfigurator, DefaultHandGraspsSpheresBetweenThumbAndFingers) {
+  // A thumb contact on a sphere and three finger contacts within 1 rad of the antipode (in
+  // random order around it, so some sets would need crossed fingers): the default hand must
+  // configure a fair share of these (about 40 % measured for 2-6 cm radii), each verified.
+  const auto hand = HandModel::load_default();
+  const ConfiguratorOptions options;
+  const HandConfigurator configurator(hand, options);
+  ConfiguratorScratch scratch;
+  Rng rng(7);
+  const std::size_t trials = test::scaled_count(100, 10);
+  std::size_t found = 0;
+  for (std::size_t t = 0; t < trials; ++t) {
+    const double radius = 0.02 + 0.04 * rng.uniform();
+    const Eigen::Vector3d d =
+        Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal()).normalized();
+    std::vector<Contact> contacts = {Contact{radius * d, d, 0}};
+    for (int f = 1; f < 4; ++f) {
+      const Eigen::Vector3d e = test::tilted(-d, rng.uniform(0.0, 1.0), rng);
+      contacts.push_back(Contact{radius * e, e, 0});
+    }
+    if (const auto c = configurator.configure(contacts, scratch, rng)) {
+      ++found;
+      verify(*hand, *c, contacts, options);
+    }
+  }
+  EXPECT_GE(found, trials / 5) << found << " of " << trials;
+}
+
 TEST(HandConfigurator, RejectsContactsTooFarApart) {
   const auto hand = HandModel::load_default();
   const HandConfigurator configurator(hand);
@@ -196,12 +224,18 @@ TEST(HandConfigurator, PalmEstimateAlignsTheLibraryPosture) {
     const auto palm = configurator.estimate_palm_pose(g.contacts, scratch);
     if (!palm) continue;
     ++estimated;
-    // A rigid pose whose palm is near the true one. Not exact: the same contacts admit other
-    // palm poses (redundant fingers), and the library posture is only the nearest sample. The
-    // knuckles are within 0.11 m of their fingertips, so a palm farther than the hand's size
-    // (0.25 m) from the true one would be a wrong estimate.
+    // A rigid pose under which every contact's sphere-centre target is within reach: the
+    // aligned posture's centres lie in the fingers' reach balls (centre e_f, radius
+    // reach_radius - tip radius) and the targets within sqrt(F) * RMS <= 2 * estimate_tolerance
+    // of them.
     EXPECT_NEAR(palm->linear().determinant(), 1.0, 1e-9);
-    EXPECT_LT((palm->translation() - g.palm.translation()).norm(), 0.25);
+    for (std::size_t f = 0; f < hand->num_fingers(); ++f) {
+      const Finger& finger = hand->fingers()[f];
+      const Eigen::Vector3d target = g.contacts[f].point + finger.tip.radius * g.contacts[f].normal;
+      EXPECT_LE((palm->inverse() * target - hand->reach_center(f)).norm(),
+                hand->reach_radius(f) - finger.tip.radius +
+                    2.0 * configurator.options().estimate_tolerance);
+    }
     errors.push_back((palm->translation() - g.palm.translation()).norm());
   }
   EXPECT_GE(estimated, trials * 9 / 10);

@@ -1,7 +1,7 @@
 <?xml version="1.0"?>
 <!-- graspmap's default hand: a four-finger hand after the public facts of the DLR Hand II
      (Butterfass et al., ICRA 2001): four identical fingers with four joints and three degrees of
-     freedom each (2-DOF knuckle: abduction +-20 deg, flexion -5..90 deg; middle joint 0..100 deg;
+     freedom each (2-DOF knuckle: abduction +-30 deg, flexion -5..90 deg; middle joint 0..100 deg;
      distal joint coupled 1:1 to the middle one), a thumb mounted opposite the other three, finger
      length 55 + 30 + 20 mm to the fingertip sphere centre plus its 9 mm radius (about 11 cm).
      Collision geometry of boxes, cylinders and spheres only.
@@ -11,8 +11,8 @@
   <link name="palm">
     <collision><origin xyz="-0.015 0 0.052"/><geometry><box size="0.030 0.095 0.104"/></geometry></collision>
   </link>
-  <!-- index: abduction and flexion meet in one knuckle (a 2-DOF base joint, as in the DLR Hand II);
-       the distal joint is coupled 1:1 to the middle joint (mimic). -->
+  <!-- index, middle, ring: abduction and flexion meet in one knuckle (a 2-DOF base joint, as in
+       the DLR Hand II); the distal joint is coupled 1:1 to the middle joint (mimic). -->
   <link name="index_knuckle">
     <collision><geometry><sphere radius="0.010"/></geometry></collision>
   </link>
@@ -20,7 +20,7 @@
     <parent link="palm"/><child link="index_knuckle"/>
     <origin xyz="-0.012 0.032 0.104" rpy="0 0 0"/>
     <axis xyz="1 0 0"/>
-    <limit lower="-0.349" upper="0.349" effort="5" velocity="2"/>
+    <limit lower="-0.524" upper="0.524" effort="5" velocity="2"/>
   </joint>
   <link name="index_proximal">
     <collision><origin xyz="0 0 0.0275"/><geometry><cylinder radius="0.009" length="0.055"/></geometry></collision>
@@ -52,8 +52,6 @@
     <mimic joint="index_middle_flexion" multiplier="1.0" offset="0.0"/>
   </joint>
 
-  <!-- middle: abduction and flexion meet in one knuckle (a 2-DOF base joint, as in the DLR Hand II);
-       the distal joint is coupled 1:1 to the middle joint (mimic). -->
   <link name="middle_knuckle">
     <collision><geometry><sphere radius="0.010"/></geometry></collision>
   </link>
@@ -61,7 +59,7 @@
     <parent link="palm"/><child link="middle_knuckle"/>
     <origin xyz="-0.012 0.0 0.104" rpy="0 0 0"/>
     <axis xyz="1 0 0"/>
-    <limit lower="-0.349" upper="0.349" effort="5" velocity="2"/>
+    <limit lower="-0.524" upper="0.524" effort="5" velocity="2"/>
   </joint>
   <link name="middle_proximal">
     <collision><origin xyz="0 0 0.0275"/><geometry><cylinder radius="0.009" length="0.055"/></geometry></collision>
@@ -93,8 +91,6 @@
     <mimic joint="middle_middle_flexion" multiplier="1.0" offset="0.0"/>
   </joint>
 
-  <!-- ring: abduction and flexion meet in one knuckle (a 2-DOF base joint, as in the DLR Hand II);
-       the distal joint is coupled 1:1 to the middle joint (mimic). -->
   <link name="ring_knuckle">
     <collision><geometry><sphere radius="0.010"/></geometry></collision>
   </link>
@@ -102,7 +98,7 @@
     <parent link="palm"/><child link="ring_knuckle"/>
     <origin xyz="-0.012 -0.032 0.104" rpy="0 0 0"/>
     <axis xyz="1 0 0"/>
-    <limit lower="-0.349" upper="0.349" effort="5" velocity="2"/>
+    <limit lower="-0.524" upper="0.524" effort="5" velocity="2"/>
   </joint>
   <link name="ring_proximal">
     <collision><origin xyz="0 0 0.0275"/><geometry><cylinder radius="0.009" length="0.055"/></geometry></collision>
@@ -134,16 +130,18 @@
     <mimic joint="ring_middle_flexion" multiplier="1.0" offset="0.0"/>
   </joint>
 
-  <!-- thumb: abduction and flexion meet in one knuckle (a 2-DOF base joint, as in the DLR Hand II);
-       the distal joint is coupled 1:1 to the middle joint (mimic). -->
+  <!-- thumb: the same finger module on the palm's front face near its thumb-side edge, pointing
+       out of the palm and a little up (frame z = (0.9, -0.1, 0.3) normalised), its pad facing up
+       towards the flexed fingers; abduction +-46 deg stands in for the DLR Hand II's extra palm
+       joint that swings the thumb into opposition. -->
   <link name="thumb_knuckle">
     <collision><geometry><sphere radius="0.010"/></geometry></collision>
   </link>
   <joint name="thumb_abduction" type="revolute">
     <parent link="palm"/><child link="thumb_knuckle"/>
-    <origin xyz="0.010 0.035 0.030" rpy="0 -0.968983 2.863293"/>
+    <origin xyz="0.010 0.045 0.045" rpy="0.000000 -1.250882 3.030935"/>
     <axis xyz="1 0 0"/>
-    <limit lower="-0.524" upper="0.524" effort="5" velocity="2"/>
+    <limit lower="-0.800" upper="0.800" effort="5" velocity="2"/>
   </joint>
   <link name="thumb_proximal">
     <collision><origin xyz="0 0 0.0275"/><geometry><cylinder radius="0.009" length="0.055"/></geometry></collision>
