@@ -107,6 +107,14 @@ TEST(UrdfErrors, MissingMeshFileAndUnknownPackage) {
   EXPECT_NE(missing.find((dir / "pkg" / "meshes" / "b.stl").string()), std::string::npos)
       << missing;
 
+  // Visual meshes are checked too (the Allegro hand's meshes are visual only).
+  std::string visual = with_mesh("package://my_robot/meshes/b.stl");
+  visual.replace(visual.find("<collision>"), 11, "<visual>");
+  visual.replace(visual.find("</collision>"), 12, "</visual>");
+  write(dir / "pkg" / "urdf" / "visual.urdf", visual);
+  const std::string missing_visual = load_error(dir / "pkg" / "urdf" / "visual.urdf");
+  EXPECT_NE(missing_visual.find("visual mesh file not found"), std::string::npos) << missing_visual;
+
   write(dir / "pkg" / "urdf" / "other.urdf", with_mesh("package://no_such_package/b.stl"));
   const std::string unknown = load_error(dir / "pkg" / "urdf" / "other.urdf");
   EXPECT_NE(unknown.find("no_such_package"), std::string::npos) << unknown;
