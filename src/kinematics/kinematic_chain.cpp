@@ -35,6 +35,14 @@ class Fnv1a {
   std::uint64_t hash_ = 0xcbf29ce484222325ULL;
 };
 
+/// Joint vectors of the wrong size would read unset entries of the inline storage.
+void check_size(const JointVector& q, int dof) {
+  if (q.size() != dof) {
+    throw InputError("joint vector of size " + std::to_string(q.size()) + " for a chain of " +
+                     std::to_string(dof) + " joints");
+  }
+}
+
 bool is_rotation(JointType type) {
   return type == JointType::Revolute || type == JointType::Continuous;
 }
@@ -163,6 +171,7 @@ JointVector KinematicChain::clamp_to_limits(const JointVector& q) const {
 }
 
 Eigen::Isometry3d KinematicChain::forward(const JointVector& q) const {
+  check_size(q, dof());
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
   for (const Segment& s : segments_) {
     const double value = s.multiplier * q[s.variable] + s.offset;
@@ -173,6 +182,7 @@ Eigen::Isometry3d KinematicChain::forward(const JointVector& q) const {
 
 void KinematicChain::forward_links(const JointVector& q,
                                    std::vector<Eigen::Isometry3d>& frames) const {
+  check_size(q, dof());
   frames.resize(path_joints_.size() + 1);
   frames[0] = Eigen::Isometry3d::Identity();
   const auto& joints = model_->joints();
@@ -187,6 +197,7 @@ void KinematicChain::forward_links(const JointVector& q,
 
 void KinematicChain::jacobian(const JointVector& q, ChainJacobian& jac,
                               Eigen::Isometry3d* tip) const {
+  check_size(q, dof());
   std::array<Eigen::Vector3d, kMaxSegments> axis_in_base;
   std::array<Eigen::Vector3d, kMaxSegments> origin_in_base;
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();

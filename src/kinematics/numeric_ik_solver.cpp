@@ -113,7 +113,11 @@ std::optional<JointVector> NumericIkSolver::solve(const Eigen::Isometry3d& tip_i
                                                   const JointVector* seed) const {
   const int n = chain_.dof();
   JointVector q(n);
-  if (seed != nullptr && seed->size() == n) {
+  if (seed != nullptr && seed->size() != n) {
+    throw InputError("IK seed of size " + std::to_string(seed->size()) + " for a chain of " +
+                     std::to_string(n) + " joints");
+  }
+  if (seed != nullptr) {
     q = chain_.clamp_to_limits(*seed);
   } else {
     q = 0.5 * (sample_lower_ + sample_upper_);

@@ -521,6 +521,7 @@ std::optional<JointVector> SrsIkSolver::joints_at(const Eigen::Isometry3d& tip_i
 }
 
 double SrsIkSolver::arm_angle(const JointVector& q) const {
+  if (q.size() != 7) throw InputError("arm_angle: a 7-joint vector is needed");
   const WristTarget target = wrist_target(geometry_, chain_.forward(q));
   const double c4 = geometry_.axis_sign[3] * q[3];
   const ElbowBranch branch = elbow_branch(geometry_, target, c4 < 0 ? -1.0 : 1.0);
@@ -531,6 +532,9 @@ double SrsIkSolver::arm_angle(const JointVector& q) const {
 
 std::optional<JointVector> SrsIkSolver::solve(const Eigen::Isometry3d& tip_in_base, IkScratch&,
                                               const JointVector* seed) const {
+  if (seed != nullptr && seed->size() != 7) {
+    throw InputError("IK seed of size " + std::to_string(seed->size()) + " for a 7-joint arm");
+  }
   FeasibleSets feasible;
   compute_feasible_sets(geometry_, tip_in_base, feasible);
   if (feasible.non_empty == 0) return std::nullopt;

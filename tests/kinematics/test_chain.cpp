@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "graspmap/core/error.hpp"
 #include "graspmap/core/random.hpp"
 #include "graspmap/kinematics/arm_model.hpp"
 #include "graspmap/kinematics/kinematic_chain.hpp"
@@ -134,6 +135,14 @@ TEST(KinematicChain, LimitsAndClamping) {
   EXPECT_FALSE(arm.chain().within_limits(q));
   EXPECT_DOUBLE_EQ(arm.chain().clamp_to_limits(q)[1], arm.chain().upper()[1]);
   EXPECT_FALSE(arm.chain().within_limits(JointVector::Zero(6)));  // wrong size
+  EXPECT_THROW(arm.chain().forward(JointVector::Zero(6)), InputError);
+  ChainJacobian jac;
+  EXPECT_THROW(arm.chain().jacobian(JointVector::Zero(8), jac), InputError);
+  IkScratch scratch;
+  const JointVector short_seed = JointVector::Zero(3);
+  const Eigen::Isometry3d target = arm.chain().forward(arm.chain().zero());
+  EXPECT_THROW(arm.analytic_solver()->solve(target, scratch, &short_seed), InputError);
+  EXPECT_THROW(arm.numeric_solver().solve(target, scratch, &short_seed), InputError);
 }
 
 // The Allegro hand (the hand module's real hand) loads through manifest.xml package paths.

@@ -51,7 +51,7 @@ class IkSolver {
   /// A joint vector within the limits whose tip frame is `tip_in_base` (within tolerance()), or
   /// nothing when the solver finds none. `seed`, if given, is the preferred configuration (the
   /// analytic solver returns the solution closest to it on its arm-angle circle; the numeric
-  /// solver starts from it). Does not allocate.
+  /// solver starts from it); a seed of the wrong size is an InputError. Does not allocate.
   virtual std::optional<JointVector> solve(const Eigen::Isometry3d& tip_in_base, IkScratch& scratch,
                                            const JointVector* seed = nullptr) const = 0;
 

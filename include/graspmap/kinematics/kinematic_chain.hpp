@@ -53,7 +53,8 @@ class KinematicChain {
   bool within_limits(const JointVector& q, double tolerance = 0.0) const;
   JointVector clamp_to_limits(const JointVector& q) const;
 
-  /// Tip frame in the base frame.
+  /// Tip frame in the base frame. forward, forward_links and jacobian throw InputError for a
+  /// joint vector whose size is not dof().
   Eigen::Isometry3d forward(const JointVector& q) const;
   /// Frames of every link on the path in the base frame: [0] = base link, back() = tip link;
   /// `frames` is resized and overwritten (reuse it to avoid allocation).
