@@ -107,6 +107,13 @@ KinematicChain::KinematicChain(std::shared_ptr<const KinematicModel> model,
     segment.variable = entry.variable;
     segment.multiplier = entry.multiplier;
     segment.offset = entry.offset;
+    for (int k = 0; k < 3; ++k) {
+      if (std::abs(std::abs(joint.axis[k]) - 1.0) < 1e-15) {
+        segment.principal_axis = k;
+        segment.principal_sign = joint.axis[k] > 0 ? 1.0 : -1.0;
+      }
+    }
+    segment.before_is_translation = pending.linear().isIdentity(0.0);
     segments_.push_back(segment);
     reach_bound_ += pending.translation().norm();
     if (joint.type == JointType::Prismatic && !joint.mimic) {
@@ -170,12 +177,35 @@ JointVector KinematicChain::clamp_to_limits(const JointVector& q) const {
   return out;
 }
 
+void KinematicChain::apply_before(Eigen::Isometry3d& t, const Segment& s) {
+  t.translation() += t.linear() * s.before.translation();
+  if (!s.before_is_translation) t.linear() = t.linear() * s.before.linear();
+}
+
+void KinematicChain::apply_motion(Eigen::Isometry3d& t, const Segment& s, double value) {
+  if (s.type == JointType::Prismatic) {
+    t.translation() += value * (t.linear() * s.axis);
+    return;
+  }
+  if (s.principal_axis < 0) {
+    t.linear() = t.linear() * Eigen::AngleAxisd(value, s.axis).toRotationMatrix();
+    return;
+  }
+  // Right-multiplying by a rotation about axis k mixes the two other columns.
+  const double c = std::cos(value), sn = s.principal_sign * std::sin(value);
+  const int i = (s.principal_axis + 1) % 3, j = (s.principal_axis + 2) % 3;
+  const Eigen::Vector3d ci = t.linear().col(i), cj = t.linear().col(j);
+  t.linear().col(i) = c * ci + sn * cj;
+  t.linear().col(j) = c * cj - sn * ci;
+}
+
 Eigen::Isometry3d KinematicChain::forward(const JointVector& q) const {
   check_size(q, dof());
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
   for (const Segment& s : segments_) {
     const double value = s.multiplier * q[s.variable] + s.offset;
-    t = t * s.before * joint_motion(s.type, s.axis, value);
+    apply_before(t, s);
+    apply_motion(t, s, value);
   }
   return t * after_;
 }
@@ -203,10 +233,10 @@ void KinematicChain::jacobian(const JointVector& q, ChainJacobian& jac,
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
   for (std::size_t i = 0; i < segments_.size(); ++i) {
     const Segment& s = segments_[i];
-    t = t * s.before;
+    apply_before(t, s);
     axis_in_base[i] = t.linear() * s.axis;
     origin_in_base[i] = t.translation();
-    t = t * joint_motion(s.type, s.axis, s.multiplier * q[s.variable] + s.offset);
+    apply_motion(t, s, s.multiplier * q[s.variable] + s.offset);
   }
   t = t * after_;
   const Eigen::Vector3d p = t.translation();

@@ -116,6 +116,39 @@ TEST(KinematicChain, JacobianMatchesFiniteDifferences) {
   }
 }
 
+// The chain's specialised FK (principal axes, folded fixed transforms) against the whole-tree FK,
+// which composes origin * AngleAxis(q, axis) joint by joint: two independent code paths.
+TEST(KinematicChain, ForwardAgreesWithWholeTreeFrames) {
+  const ArmModel arm = ArmModel::default_arm();
+  const auto mimic = mimic_robot();
+  std::vector<KinematicChain> chains{arm.chain(), KinematicChain(mimic, "base", "tool"),
+                                     KinematicChain(mimic, "base", "side")};
+  const fs::path allegro =
+      test::shared_data_dir() /
+      "hands/allegro/allegro_hand_description/allegro_hand_description_right.urdf";
+  if (fs::exists(allegro)) {
+    chains.emplace_back(std::make_shared<const KinematicModel>(KinematicModel::load(allegro)),
+                        "base_link", "link_15.0_tip");
+  }
+  Rng rng(21);
+  std::vector<Eigen::Isometry3d> frames;
+  for (const KinematicChain& chain : chains) {
+    const KinematicModel& model = chain.model();
+    for (int trial = 0; trial < 200; ++trial) {
+      const JointVector q = test::random_joints(chain, rng);
+      Eigen::VectorXd all = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(model.joints().size()));
+      for (int i = 0; i < chain.dof(); ++i) {
+        all[static_cast<Eigen::Index>(chain.variable_joints()[static_cast<std::size_t>(i)])] = q[i];
+      }
+      model.link_frames(all, frames);
+      const Eigen::Isometry3d base = frames[model.link_index(chain.base_link())];
+      const Eigen::Isometry3d expected =
+          base.inverse() * frames[model.link_index(chain.tip_link())];
+      EXPECT_LT((chain.forward(q).matrix() - expected.matrix()).norm(), 1e-12) << chain.tip_link();
+    }
+  }
+}
+
 TEST(KinematicChain, FingerprintChangesWithTheModel) {
   const auto model = mimic_robot();
   const KinematicChain a(model, "base", "tool");

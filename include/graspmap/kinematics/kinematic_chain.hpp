@@ -85,7 +85,14 @@ class KinematicChain {
     int variable = 0;  ///< index into q
     double multiplier = 1.0;
     double offset = 0.0;
+    int principal_axis = -1;            ///< 0, 1, 2 when axis is +-x, +-y, +-z; else -1
+    double principal_sign = 1.0;        ///< the sign of that axis
+    bool before_is_translation = true;  ///< `before` has no rotation
   };
+  /// t = t * segment.before, and t = t * motion(value): the FK steps, specialised for the
+  /// common cases (pure translations, rotations about a principal axis).
+  static void apply_before(Eigen::Isometry3d& t, const Segment& s);
+  static void apply_motion(Eigen::Isometry3d& t, const Segment& s, double value);
   /// One joint of the path (fixed ones included), for forward_links.
   struct PathJoint {
     std::size_t joint = 0;
