@@ -164,11 +164,16 @@ SignedSets tangent_joint_sets(const Sinusoid& num, const Sinusoid& den, const Sr
     const double sl = upper ? g.sin_upper[joint] : g.sin_lower[joint];
     roots.add_zeros_of({num.a * cl - den.a * sl, num.b * cl - den.b * sl, num.c * cl - den.c * sl});
   }
+  // atan2(y, x) lies in [lo, hi] (width < 2 pi) iff the point turned back by the range's middle
+  // m has a polar angle of at most the half width w: x cos m + y sin m >= |(x, y)| cos w. The
+  // flipped sign, atan2(-y, -x), is the same test of the opposite point.
+  const double cm = g.cos_middle[joint], sm = g.sin_middle[joint], cw = g.cos_half_width[joint];
   return feasible_arcs(roots, [&](double psi) {
     const double s = std::sin(psi), c = std::cos(psi);
-    const double angle = std::atan2(num.at(s, c), den.at(s, c));
-    const double flipped = angle > 0 ? angle - kPi : angle + kPi;  // atan2(-y, -x)
-    return std::array<bool, 2>{angle >= lo && angle <= hi, flipped >= lo && flipped <= hi};
+    const double y = num.at(s, c), x = den.at(s, c);
+    const double along = x * cm + y * sm;
+    const double bound = std::sqrt(x * x + y * y) * cw;
+    return std::array<bool, 2>{along >= bound, -along >= bound};
   });
 }
 
@@ -419,6 +424,9 @@ std::optional<SrsGeometry> SrsIkSolver::analyse(const KinematicChain& chain, std
     g.sin_lower[u] = std::sin(g.lower[u]);
     g.cos_upper[u] = std::cos(g.upper[u]);
     g.sin_upper[u] = std::sin(g.upper[u]);
+    g.cos_middle[u] = std::cos(0.5 * (g.lower[u] + g.upper[u]));
+    g.sin_middle[u] = std::sin(0.5 * (g.lower[u] + g.upper[u]));
+    g.cos_half_width[u] = std::cos(0.5 * (g.upper[u] - g.lower[u]));
   }
   return g;
 }

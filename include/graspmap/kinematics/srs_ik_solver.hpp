@@ -28,8 +28,10 @@ struct SrsGeometry {
   /// Limits of the canonical angles c_i (signs applied; continuous joints -pi..pi).
   std::array<double, 7> lower{};
   std::array<double, 7> upper{};
-  /// cos and sin of lower and upper (derived, kept to save trigonometry per query).
+  /// Derived from the limits to save trigonometry per query: cos and sin of lower and upper, of
+  /// the range's middle, and cos of its half width.
   std::array<double, 7> cos_lower{}, sin_lower{}, cos_upper{}, sin_upper{};
+  std::array<double, 7> cos_middle{}, sin_middle{}, cos_half_width{};
 };
 
 /// An interval of arm angles psi (rad, lo <= hi, within [-pi, pi]).
