@@ -5,23 +5,10 @@
 namespace graspmap {
 
 namespace {
-struct EstimateScratch final : StageScratch {
-  ConfiguratorScratch scratch;
-};
 struct ArmScratch final : StageScratch {
   IkScratch ik;
 };
 }  // namespace
-
-std::unique_ptr<StageScratch> PalmEstimateStage::make_scratch() const {
-  return std::make_unique<EstimateScratch>();
-}
-
-bool PalmEstimateStage::process(GraspCandidate& candidate, StageScratch* scratch, Rng&) const {
-  candidate.palm_estimate = configurator_->estimate_palm_pose(
-      candidate.contacts, static_cast<EstimateScratch*>(scratch)->scratch);
-  return candidate.palm_estimate.has_value();
-}
 
 CapabilityFilterStage::CapabilityFilterStage(std::shared_ptr<const CapabilityMap> map,
                                              ArmScene scene, std::shared_ptr<const HandModel> hand)

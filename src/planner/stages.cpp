@@ -1,7 +1,9 @@
 #include "graspmap/planner/stages.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <numeric>
 
 #include "graspmap/core/error.hpp"
 #include "graspmap/wrench/prefilter.hpp"
@@ -141,11 +143,59 @@ bool RobustnessStage::process(GraspCandidate& candidate, StageScratch* scratch, 
 namespace {
 struct ConfigurationScratch final : StageScratch {
   ConfiguratorScratch scratch;
+  std::vector<Contact> assigned;
 };
 struct CollisionStageScratch final : StageScratch {
   CollisionScratch scratch;
 };
+
+void assign(const std::vector<Contact>& drawn, const std::vector<std::size_t>& order,
+            std::vector<Contact>& assigned) {
+  assigned.resize(order.size());
+  for (std::size_t finger = 0; finger < order.size(); ++finger)
+    assigned[finger] = drawn[order[finger]];
+}
 }  // namespace
+
+std::vector<std::vector<std::size_t>> finger_assignments(std::size_t fingers,
+                                                         const FingerAssignment& options) {
+  std::vector<std::size_t> order(fingers);
+  std::iota(order.begin(), order.end(), 0);
+  std::vector<std::vector<std::size_t>> all = {order};
+  if (!options.search || fingers > options.max_search_fingers) return all;
+  while (std::next_permutation(order.begin(), order.end())) all.push_back(order);
+  return all;
+}
+
+PalmEstimateStage::PalmEstimateStage(std::shared_ptr<const HandConfigurator> configurator,
+                                     FingerAssignment options)
+    : configurator_(std::move(configurator)),
+      assignments_(finger_assignments(configurator_->hand().num_fingers(), options)) {}
+
+std::unique_ptr<StageScratch> PalmEstimateStage::make_scratch() const {
+  return std::make_unique<ConfigurationScratch>();
+}
+
+bool PalmEstimateStage::process(GraspCandidate& candidate, StageScratch* scratch, Rng&) const {
+  auto& state = *static_cast<ConfigurationScratch*>(scratch);
+  for (const auto& order : assignments_) {
+    assign(candidate.contacts, order, state.assigned);
+    candidate.palm_estimate = configurator_->estimate_palm_pose(state.assigned, state.scratch);
+    if (candidate.palm_estimate) {
+      candidate.contacts.swap(state.assigned);
+      return true;
+    }
+  }
+  return false;
+}
+
+HandConfigurationStage::HandConfigurationStage(std::shared_ptr<const HandConfigurator> configurator,
+                                               FingerAssignment options)
+    : configurator_(std::move(configurator)),
+      options_(options),
+      assignments_(finger_assignments(configurator_->hand().num_fingers(), options)) {
+  if (options_.max_configurations < 1) throw InputError("max_configurations must be at least 1");
+}
 
 std::unique_ptr<StageScratch> HandConfigurationStage::make_scratch() const {
   return std::make_unique<ConfigurationScratch>();
@@ -153,9 +203,25 @@ std::unique_ptr<StageScratch> HandConfigurationStage::make_scratch() const {
 
 bool HandConfigurationStage::process(GraspCandidate& candidate, StageScratch* scratch,
                                      Rng& rng) const {
-  candidate.hand = configurator_->configure(
-      candidate.contacts, static_cast<ConfigurationScratch*>(scratch)->scratch, rng);
-  return candidate.hand.has_value();
+  auto& state = *static_cast<ConfigurationScratch*>(scratch);
+  if (candidate.palm_estimate) {  // assigned by PalmEstimateStage
+    candidate.hand = configurator_->configure(candidate.contacts, state.scratch, rng);
+    return candidate.hand.has_value();
+  }
+  int configurations = 0;
+  for (const auto& order : assignments_) {
+    assign(candidate.contacts, order, state.assigned);
+    if (assignments_.size() > 1 &&
+        !configurator_->estimate_palm_pose(state.assigned, state.scratch))
+      continue;
+    candidate.hand = configurator_->configure(state.assigned, state.scratch, rng);
+    if (candidate.hand) {
+      candidate.contacts.swap(state.assigned);
+      return true;
+    }
+    if (++configurations >= options_.max_configurations) break;
+  }
+  return false;
 }
 
 std::unique_ptr<StageScratch> CollisionStage::make_scratch() const {

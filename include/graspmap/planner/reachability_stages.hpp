@@ -8,7 +8,7 @@
 #include "graspmap/capability/capability_map.hpp"
 #include "graspmap/hand/hand_configuration.hpp"
 #include "graspmap/kinematics/arm_model.hpp"
-#include "graspmap/planner/planner_stage.hpp"
+#include "graspmap/planner/stages.hpp"
 
 namespace graspmap {
 
@@ -24,20 +24,6 @@ struct ArmScene {
                                    const HandModel& hand) const {
     return object_in_base * palm_in_object * hand.mount_in_palm() * flange_in_mount;
   }
-};
-
-/// A cheap palm pose from the contacts alone (the best aligned posture of the hand's posture
-/// library), for the capability filter. Rejects candidates that no posture comes near.
-class PalmEstimateStage final : public PlannerStage {
- public:
-  explicit PalmEstimateStage(std::shared_ptr<const HandConfigurator> configurator)
-      : configurator_(std::move(configurator)) {}
-  std::string name() const override { return "palm_estimate"; }
-  std::unique_ptr<StageScratch> make_scratch() const override;
-  bool process(GraspCandidate& candidate, StageScratch* scratch, Rng&) const override;
-
- private:
-  std::shared_ptr<const HandConfigurator> configurator_;
 };
 
 /// The capability-map test of the estimated palm pose (after PalmEstimateStage). It only filters:

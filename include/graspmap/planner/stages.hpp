@@ -97,17 +97,53 @@ class RobustnessStage final : public PlannerStage {
   RobustnessOptions options_;
 };
 
-/// 4. Hand configuration: palm pose and finger joints that put each fingertip on its contact.
+/// How contacts are assigned to fingers. The contacts are drawn one per finger, but which finger
+/// touches which contact is the hand configuration's choice (the paper's step 4).
+struct FingerAssignment {
+  /// Try other assignments than "contact i to finger i" (every permutation for hands of up to
+  /// `max_search_fingers` fingers; larger hands keep the drawn order).
+  bool search = true;
+  std::size_t max_search_fingers = 4;
+  /// Full configurations tried per candidate, on the first assignments whose cheap palm estimate
+  /// succeeds (HandConfigurator::estimate_palm_pose).
+  int max_configurations = 2;
+};
+
+/// The assignments to try, as permutations `order` meaning "finger i touches contact order[i]",
+/// the drawn order first.
+std::vector<std::vector<std::size_t>> finger_assignments(std::size_t fingers,
+                                                         const FingerAssignment& options);
+
+/// Early palm-pose estimate (for the capability filter, issue 7): the first assignment whose
+/// posture-library estimate exists; reorders the contacts to it. Rejects when none does.
+class PalmEstimateStage final : public PlannerStage {
+ public:
+  PalmEstimateStage(std::shared_ptr<const HandConfigurator> configurator, FingerAssignment options);
+  std::string name() const override { return "palm_estimate"; }
+  std::unique_ptr<StageScratch> make_scratch() const override;
+  bool process(GraspCandidate& candidate, StageScratch* scratch, Rng&) const override;
+
+ private:
+  std::shared_ptr<const HandConfigurator> configurator_;
+  std::vector<std::vector<std::size_t>> assignments_;
+};
+
+/// 4. Hand configuration: assigns contacts to fingers and finds the palm pose and finger joints
+/// that put each fingertip on its contact. After a PalmEstimateStage the contacts are already
+/// assigned; otherwise assignments are tried in order, each gated by the cheap palm estimate,
+/// with at most max_configurations full configurations.
 class HandConfigurationStage final : public PlannerStage {
  public:
-  explicit HandConfigurationStage(std::shared_ptr<const HandConfigurator> configurator)
-      : configurator_(std::move(configurator)) {}
+  HandConfigurationStage(std::shared_ptr<const HandConfigurator> configurator,
+                         FingerAssignment options = {});
   std::string name() const override { return "hand_configuration"; }
   std::unique_ptr<StageScratch> make_scratch() const override;
   bool process(GraspCandidate& candidate, StageScratch* scratch, Rng& rng) const override;
 
  private:
   std::shared_ptr<const HandConfigurator> configurator_;
+  FingerAssignment options_;
+  std::vector<std::vector<std::size_t>> assignments_;
 };
 
 /// 5. Collision of the whole configured hand with the object (fingertip contact patches excepted).

@@ -22,6 +22,7 @@ struct PlannerSetup {
   OwsOptions ows;                    ///< 500 surface samples
   RobustnessOptions robustness;      ///< 3 mm, 4 samples
   ConfiguratorOptions configurator;  ///< 2 mm tolerance
+  FingerAssignment assignment;       ///< which finger touches which contact
   bool collision_check = true;
 };
 
