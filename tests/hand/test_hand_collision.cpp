@@ -1,9 +1,11 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <thread>
 
 #include "graspmap/core/error.hpp"
 #include "graspmap/hand/hand_collision.hpp"
@@ -107,6 +109,36 @@ TEST(HandCollision, AllegroMeshLinksCollide) {
   // The palm mesh around the origin cuts the sphere; 1 m away nothing does.
   EXPECT_TRUE(collision.in_collision(straight_hand(*hand, Eigen::Isometry3d::Identity()), scratch));
   EXPECT_FALSE(collision.in_collision(straight_hand(*hand, translation(1.0, 0, 0)), scratch));
+}
+
+TEST(HandCollision, SharedModelsGiveTheSameAnswersFromTwoThreads) {
+  // One configurator and one collision model shared read-only, one scratch per thread: the
+  // answers match a single-threaded pass exactly.
+  const auto hand = HandModel::load_default();
+  const HandConfigurator configurator(hand);
+  const HandObjectCollision collision(hand, make_builtin_object("mug"));
+  Rng rng(12);
+  std::vector<std::vector<Contact>> sets;
+  for (int k = 0; k < 40; ++k) sets.push_back(test::synthetic_grasp(*hand, rng, 0.3).contacts);
+  auto run = [&](std::size_t begin, std::size_t step, std::vector<int>& out) {
+    ConfiguratorScratch scratch;
+    CollisionScratch collision_scratch;
+    for (std::size_t k = begin; k < sets.size(); k += step) {
+      Rng stream = Rng::stream(3, k);
+      const auto c = configurator.configure(sets[k], scratch, stream);
+      out[k] = !c ? -1 : collision.in_collision(*c, collision_scratch) ? 1 : 0;
+    }
+  };
+  std::vector<int> single(sets.size()), threaded(sets.size());
+  run(0, 1, single);
+  std::thread first([&] { run(0, 2, threaded); });
+  std::thread second([&] { run(1, 2, threaded); });
+  first.join();
+  second.join();
+  EXPECT_EQ(single, threaded);
+  EXPECT_GT(
+      std::count(single.begin(), single.end(), 0) + std::count(single.begin(), single.end(), 1),
+      30);
 }
 
 /// Part indices of a PLY written by save_mesh (binary: double x/y/z, uchar 3 + 3 int32,

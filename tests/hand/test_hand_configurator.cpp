@@ -143,7 +143,7 @@ TEST(HandConfigurator, RejectsPadsOutsideTheFrictionCone) {
   const HandConfigurator configurator(hand, options);
   ConfiguratorScratch scratch;
   Rng rng(77);
-  for (int t = 0; t < 20; ++t) {
+  for (std::size_t t = 0; t < test::scaled_count(20, 4); ++t) {
     test::SyntheticGrasp g = test::synthetic_grasp(*hand, rng, 0.0);
     for (std::size_t f = 0; f < g.contacts.size(); ++f) {
       const Eigen::Vector3d center =
