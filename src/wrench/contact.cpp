@@ -12,8 +12,8 @@ void FrictionModel::validate() const {
   if (!std::isfinite(mu) || mu < 0.0)
     throw InputError("friction coefficient mu must be a finite number >= 0, got " +
                      std::to_string(mu));
-  if (edges < 3)
-    throw InputError("a friction pyramid needs at least 3 edges, got " + std::to_string(edges));
+  if (edges < 3 || edges > 1024)
+    throw InputError("a friction pyramid needs 3 to 1024 edges, got " + std::to_string(edges));
 }
 
 void tangent_basis(const Eigen::Vector3d& inward_normal, Eigen::Vector3d& t1, Eigen::Vector3d& t2) {

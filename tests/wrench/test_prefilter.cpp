@@ -48,9 +48,10 @@ TEST(Prefilter, NeverRejectsAForceClosureGrasp) {
   std::size_t grasps = 0, rejected = 0, force_closure = 0;
   for (std::size_t o = 0; o < names.size(); ++o) {
     const TriangleMesh mesh = make_builtin_object(names[o]);
-    const QualityEvaluator exact(
-        TorqueReference::of(mesh),
-        {.metrics = {.epsilon = false, .ows = false, .volume = false}, .prefilter = false});
+    const QualityEvaluator exact(TorqueReference::of(mesh),
+                                 {.friction = {},
+                                  .metrics = {.epsilon = false, .ows = false, .volume = false},
+                                  .prefilter = false});
     QualityWorkspace workspace;
     for (std::size_t i = 0; i < total / names.size(); ++i) {
       Rng rng = Rng::stream(99 + o, i);
@@ -60,11 +61,14 @@ TEST(Prefilter, NeverRejectsAForceClosureGrasp) {
       ++grasps;
       rejected += !kept;
       force_closure += closure;
-      if (closure) ASSERT_TRUE(kept) << names[o] << " grasp " << i;
+      if (closure) {
+        ASSERT_TRUE(kept) << names[o] << " grasp " << i;
+      }
     }
   }
   std::printf("prefilter: %zu grasps, %zu force closure, %zu rejected (%.1f %%)\n", grasps,
-              force_closure, rejected, 100.0 * static_cast<double>(rejected) / grasps);
+              force_closure, rejected,
+              100.0 * static_cast<double>(rejected) / static_cast<double>(grasps));
   EXPECT_GT(rejected, grasps / 10) << "the prefilter should reject a fair share";
   EXPECT_GT(force_closure, grasps / 20);
 }

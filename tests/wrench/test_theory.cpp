@@ -282,7 +282,9 @@ TEST(Theory, NearDegenerateGraspsGetTheDocumentedDecision) {
     for (const QualityBackend backend : kBackends) {
       const QualityResult r = evaluate(contacts, reference, {.mu = mu, .edges = 4}, backend);
       EXPECT_EQ(r.force_closure, expected) << "mu " << mu << " " << to_string(backend);
-      if (expected) EXPECT_NEAR(r.epsilon, mu / std::sqrt(3.0), 1e-6 * mu);
+      if (expected) {
+        EXPECT_NEAR(r.epsilon, mu / std::sqrt(3.0), 1e-6 * mu);
+      }
     }
   }
   // A third contact a distance delta from one of an antipodal pair makes the wrench set barely
@@ -302,8 +304,12 @@ TEST(Theory, NearDegenerateGraspsGetTheDocumentedDecision) {
     EXPECT_EQ(a.force_closure, b.force_closure) << delta;
     EXPECT_NEAR(a.epsilon, b.epsilon, 1e-6 * b.epsilon) << delta;
     EXPECT_LE(b.epsilon, std::sqrt(1.25) * delta / reference.rho * (1 + 1e-9)) << delta;
-    if (delta < kInteriorTolerance) EXPECT_FALSE(b.force_closure) << delta;
-    if (delta >= 1e-6) EXPECT_TRUE(b.force_closure) << delta;
+    if (delta < kInteriorTolerance) {
+      EXPECT_FALSE(b.force_closure) << delta;
+    }
+    if (delta >= 1e-6) {
+      EXPECT_TRUE(b.force_closure) << delta;
+    }
   }
 }
 

@@ -18,8 +18,8 @@ struct Contact {
 /// Coulomb friction linearised as an m-edge pyramid inscribed in the cone.
 struct FrictionModel {
   double mu = 0.5;  ///< friction coefficient, >= 0
-  int edges = 8;    ///< pyramid edges m, >= 3
-  /// Throws InputError when mu is negative or not finite or edges < 3.
+  int edges = 8;    ///< pyramid edges m, 3 to 1024
+  /// Throws InputError when mu is negative or not finite or edges is outside [3, 1024].
   void validate() const;
 };
 

@@ -1,0 +1,164 @@
+// graspmap quality: force closure and quality measures of grasps read from a JSON file.
+#include <cmath>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cli_common.hpp"
+#include "graspmap/core/atomic_file.hpp"
+#include "graspmap/core/error.hpp"
+#include "graspmap/mesh/closest_point.hpp"
+#include "graspmap/wrench/quality.hpp"
+
+namespace graspmap::cli {
+
+namespace {
+
+// A contact point may lie this far from the mesh (relative to the object's radius rho): enough
+// for points rounded in a file or picked on a finer model of the same object, small enough to
+// catch points in the wrong units or frame.
+constexpr double kSurfaceTolerance = 0.01;
+
+struct QualityArgs {
+  ObjectOptions object;
+  std::string contacts;
+  double mu = 0.5;
+  int edges = 8;
+  std::string backend = "fast";
+  std::string metrics = "epsilon,ows";
+  std::size_t ows_samples = 500;
+  std::uint64_t seed = 1;
+};
+
+std::string where(const std::string& path, std::size_t grasp) {
+  return path + ": grasp " + std::to_string(grasp);
+}
+
+Eigen::Vector3d read_vector(const nlohmann::json& value, const std::string& context) {
+  if (!value.is_array() || value.size() != 3)
+    throw InputError(context + " is not an array of 3 numbers");
+  Eigen::Vector3d v;
+  for (int k = 0; k < 3; ++k) {
+    if (!value[k].is_number()) throw InputError(context + " is not an array of 3 numbers");
+    v[k] = value[k].get<double>();
+    if (!std::isfinite(v[k])) throw InputError(context + " has a non-finite coordinate");
+  }
+  return v;
+}
+
+// The points' units are the mesh file's (--units/--scale); built-in objects are in metres.
+double point_scale(const QualityArgs& args, const LoadedMesh& loaded) {
+  if (loaded.source.rfind("builtin:", 0) == 0) return 1.0;
+  if (!args.object.units.empty()) return unit_scale(args.object.units);
+  return args.object.scale > 0.0 ? args.object.scale : 1.0;
+}
+
+// Reads and checks every grasp before any is evaluated, so bad input never leaves partial output.
+std::vector<std::vector<Contact>> read_grasps(const std::string& path, const TriangleMesh& mesh,
+                                              double scale) {
+  nlohmann::json document;
+  try {
+    document = nlohmann::json::parse(read_file(path));
+  } catch (const nlohmann::json::exception& e) {  // syntax errors and number overflow
+    throw FileError(path, std::string("malformed JSON: ") + e.what());
+  }
+  if (!document.is_object() || !document.contains("grasps") || !document["grasps"].is_array())
+    throw FileError(path, "expected an object {\"grasps\": [...]}");
+  const SurfaceLocator locator(mesh);
+  const double tolerance = kSurfaceTolerance * mesh.rho();
+  std::vector<std::vector<Contact>> grasps;
+  for (std::size_t g = 0; g < document["grasps"].size(); ++g) {
+    const nlohmann::json& grasp = document["grasps"][g];
+    if (!grasp.is_object() || !grasp.contains("points") || !grasp["points"].is_array())
+      throw InputError(where(path, g) + ": expected an object with \"points\": [[x,y,z], ...]");
+    const nlohmann::json& points = grasp["points"];
+    const bool has_normals = grasp.contains("normals");
+    if (has_normals && (!grasp["normals"].is_array() || grasp["normals"].size() != points.size()))
+      throw InputError(where(path, g) +
+                       ": \"normals\" must be an array with one normal per point (" +
+                       std::to_string(points.size()) + " points)");
+    std::vector<Contact> contacts;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const std::string context = where(path, g) + ", point " + std::to_string(i);
+      const Eigen::Vector3d p = scale * read_vector(points[i], context);
+      const SurfacePoint nearest = locator.closest(p);
+      if (nearest.distance > tolerance) {
+        std::ostringstream message;
+        message << context << " is " << nearest.distance << " m from the surface (more than "
+                << kSurfaceTolerance * 100 << "% of the object's radius, " << tolerance
+                << " m); wrong units or frame?";
+        throw InputError(message.str());
+      }
+      Contact contact{nearest.point, mesh.normal(nearest.face), nearest.face};
+      if (has_normals) {
+        const Eigen::Vector3d n =
+            read_vector(grasp["normals"][i], where(path, g) + ", normal " + std::to_string(i));
+        if (!(n.norm() > 1e-12)) throw InputError(context + ": the normal has zero length");
+        contact.point = p;
+        contact.normal = n.normalized();
+      }
+      contacts.push_back(contact);
+    }
+    grasps.push_back(std::move(contacts));
+  }
+  return grasps;
+}
+
+nlohmann::json result_json(const QualityResult& r, const Metrics& metrics) {
+  nlohmann::json line = {{"force_closure", r.force_closure}};
+  if (metrics.epsilon) line["epsilon"] = r.epsilon;
+  if (metrics.ows) line["ows"] = r.ows;
+  if (metrics.volume) line["volume"] = r.volume;
+  return line;
+}
+
+void run_quality(const QualityArgs& args) {
+  const FrictionModel friction{.mu = args.mu, .edges = args.edges};
+  friction.validate();
+  const QualityOptions options{.friction = friction,
+                               .backend = parse_backend(args.backend),
+                               .metrics = Metrics::parse(args.metrics)};
+  const LoadedMesh loaded = args.object.load();
+  const auto grasps = read_grasps(args.contacts, loaded.mesh, point_scale(args, loaded));
+  const QualityEvaluator evaluator = QualityEvaluator::for_object(
+      loaded.mesh, options, {.samples = args.ows_samples, .seed = args.seed});
+  note("quality: " + std::to_string(grasps.size()) + " grasps on " + loaded.source + " (" +
+       args.backend + " backend)");
+  QualityWorkspace workspace;
+  for (const auto& contacts : grasps)
+    print_json(result_json(evaluator.evaluate(contacts, workspace), options.metrics));
+}
+
+}  // namespace
+
+void register_wrench_commands(CLI::App& app) {
+  auto args = std::make_shared<QualityArgs>();
+  CLI::App* quality = app.add_subcommand(
+      "quality",
+      "force closure, epsilon, OWS measure and GWS volume of grasps from a JSON file; prints one "
+      "JSON line per grasp");
+  args->object.add_to(*quality, false);
+  quality
+      ->add_option("--contacts", args->contacts,
+                   "JSON file {\"grasps\": [{\"points\": [[x,y,z], ...], \"normals\": [[x,y,z], "
+                   "...]}, ...]}; points in the mesh's units, outward normals optional (taken from "
+                   "the nearest face when missing)")
+      ->required();
+  quality->add_option("--mu", args->mu, "friction coefficient (>= 0)")->capture_default_str();
+  quality->add_option("--edges", args->edges, "edges of the friction pyramid (>= 3)")
+      ->capture_default_str();
+  quality->add_option("--backend", args->backend, "fast or qhull (the reference)")
+      ->capture_default_str();
+  quality
+      ->add_option("--metrics", args->metrics,
+                   "comma-separated measures: epsilon, ows, volume (force_closure is always given)")
+      ->capture_default_str();
+  quality->add_option("--ows-samples", args->ows_samples, "surface samples of the OWS")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000000));
+  quality->add_option("--seed", args->seed, "seed of the OWS samples")->capture_default_str();
+  quality->callback([args] { run_quality(*args); });
+}
+
+}  // namespace graspmap::cli
