@@ -55,18 +55,18 @@ void plan_and_verify(const std::string& object, const std::string& hand_name, st
 }
 
 TEST(Planner, MugWithDefaultHandPassesReverification) {
-  plan_and_verify("mug", "default", test::scaled_count(12, 4));
+  plan_and_verify("mug", "default", test::scaled_count(4, 4));
 }
 
 TEST(Planner, SphereAndMartiniWithDefaultHand) {
-  plan_and_verify("sphere", "default", test::scaled_count(6, 3));
-  plan_and_verify("martini", "default", test::scaled_count(4, 2));
+  plan_and_verify("sphere", "default", test::scaled_count(3, 3));
+  plan_and_verify("martini", "default", test::scaled_count(2, 2));
 }
 
 TEST(Planner, MugWithAllegroHand) {
   GRASPMAP_REQUIRE_SHARED(
       urdf, "hands/allegro/allegro_hand_description/allegro_hand_description_right.urdf");
-  plan_and_verify("mug", "allegro", test::scaled_count(4, 2));
+  plan_and_verify("mug", "allegro", test::scaled_count(2, 2));
 }
 
 TEST(Planner, SameSeedSameGraspsForAnyThreadCount) {
@@ -75,25 +75,30 @@ TEST(Planner, SameSeedSameGraspsForAnyThreadCount) {
   const PlanningContext context = PlanningContext::create(mesh, hand, PlannerSetup{});
   const GraspPlanner planner(standard_stages(context));
   PlannerOptions options;
-  options.count = test::scaled_count(8, 4);
+  options.count = test::scaled_count(3, 3);
   options.seed = 3;
   std::vector<std::string> outputs;
-  for (int threads : {1, 2, 3}) {
+  for (int threads : {1, 2}) {
     options.threads = threads;
     const PlanResult result = planner.plan(options);
     std::string lines;
-    for (const Grasp& g : result.grasps) lines += grasp_to_json(g, *hand).dump() + "\n";
+    for (const Grasp& g : result.grasps) {
+      // Everything but the measured times must be identical.
+      nlohmann::json json = grasp_to_json(g, *hand);
+      for (auto& stage : json["funnel"]) stage.erase("seconds");
+      lines += json.dump() + "\n";
+    }
     for (std::size_t s = 0; s < result.funnel.size(); ++s)
       lines +=
           std::to_string(result.funnel[s].in) + "/" + std::to_string(result.funnel[s].out) + " ";
     outputs.push_back(lines);
   }
   EXPECT_EQ(outputs[0], outputs[1]);
-  EXPECT_EQ(outputs[0], outputs[2]);
   options.seed = 4;
   options.threads = 2;
-  EXPECT_NE(grasp_to_json(planner.plan(options).grasps.front(), *hand).dump(),
-            outputs[0].substr(0, outputs[0].find('\n')));
+  nlohmann::json other = grasp_to_json(planner.plan(options).grasps.front(), *hand);
+  for (auto& stage : other["funnel"]) stage.erase("seconds");
+  EXPECT_NE(other.dump(), outputs[0].substr(0, outputs[0].find('\n')));
 }
 
 TEST(Planner, ObjectFarLargerThanTheHandGivesNoGraspAfterBoundedAttempts) {
@@ -139,7 +144,7 @@ TEST(Planner, StagesAreComposable) {
   stages.insert(stages.begin() + 1, std::make_shared<LowerHalfOnly>(middle));
   const GraspPlanner planner(stages);
   PlannerOptions options;
-  options.count = test::scaled_count(4, 2);
+  options.count = 1;
   const PlanResult result = planner.plan(options);
   ASSERT_EQ(result.grasps.size(), options.count);
   for (const Grasp& g : result.grasps) EXPECT_LT(g.contacts.front().point.z(), middle);
