@@ -49,6 +49,11 @@ demo() {
     $cli object info "out/$name.ply"
   done
   log "meshes written to out/*.ply"
+  log "planning 5 grasps on the mug with the default hand:"
+  $cli plan --object mug --count 5 --seed 1 --out out/mug_grasps.jsonl \
+    --stats out/mug_plan_stats.json --export-scene out/mug_grasps_scene.ply
+  cat out/mug_plan_stats.json
+  log "grasps in out/mug_grasps.jsonl, the hand on the mug in out/mug_grasps_scene.ply"
 }
 
 case "${1:-}" in
