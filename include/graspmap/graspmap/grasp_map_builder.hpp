@@ -1,0 +1,39 @@
+#pragma once
+
+// Building grasp maps by running the planner (the only part of the module that needs it).
+
+#include <cstdint>
+#include <functional>
+
+#include "graspmap/graspmap/grasp_map.hpp"
+#include "graspmap/planner/grasp_planner.hpp"
+#include "graspmap/planner/standard_planner.hpp"
+
+namespace graspmap {
+
+struct GraspMapBuildOptions {
+  std::size_t grasps = 20000;      ///< accepted grasps folded into the map (the paper's n)
+  std::uint64_t seed = 1;          ///< the planner's seed; a map holds each seed once
+  int threads = 0;                 ///< 0 = all cores; the map does not depend on it
+  std::uint64_t max_attempts = 0;  ///< 0 = the planner's default
+  /// (grasps found, attempts made), from the planning thread (PlannerOptions::on_progress).
+  std::function<void(std::size_t, std::uint64_t)> on_progress;
+};
+
+/// The parameters that tie a map to the planner set-up it was built with.
+GraspMapParameters grasp_map_parameters(const PlanningContext& context);
+
+/// Folds one planner run into `map`: every accepted grasp (the faces of its contacts and its
+/// quality), the run's seed and attempts, and the candidates drawn per face. The candidates are
+/// re-drawn by replaying the planner's first stage (contact generation) on the stream of each
+/// attempt the run counted (Rng::stream(seed, attempt), as GraspPlanner documents), so the
+/// planner needs no counting hook and the counts do not depend on the thread count. The replay
+/// is checked against the accepted grasps' faces (Error if the stage is not deterministic).
+void add_plan_result(GraspMap& map, const PlanResult& result, const GraspPlanner& planner,
+                     std::uint64_t seed, int threads = 0);
+
+/// Runs the standard planner with uniform face sampling (the paper's original planner) and
+/// returns the map of its grasps. `exhausted` plans (fewer grasps than asked) still give a map.
+GraspMap build_grasp_map(const PlanningContext& context, const GraspMapBuildOptions& options);
+
+}  // namespace graspmap

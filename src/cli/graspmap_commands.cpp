@@ -1,0 +1,313 @@
+// graspmap map build | info | export | merge
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <sstream>
+
+#include "cli_common.hpp"
+#include "graspmap/core/error.hpp"
+#include "graspmap/core/progress.hpp"
+#include "graspmap/graspmap/grasp_map.hpp"
+#include "graspmap/graspmap/grasp_map_file.hpp"
+#include "graspmap/graspmap/grasp_map_sampler.hpp"
+#include "graspmap/mesh/mesh_io.hpp"
+#include "graspmap_cli.hpp"
+#ifdef GRASPMAP_HAVE_MAP_BUILDER
+#include "graspmap/graspmap/grasp_map_builder.hpp"
+#include "graspmap/hand/hand_model.hpp"
+#endif
+
+namespace graspmap::cli {
+
+void SamplerArgs::add_to(CLI::App& command) {
+  command
+      .add_option("--theta-quality", options.theta_max_quality,
+                  "grasp-map sampler: weight of the face's maximum quality")
+      ->capture_default_str();
+  command
+      .add_option("--theta-frequency", options.theta_frequency,
+                  "grasp-map sampler: weight of the face's grasp frequency")
+      ->capture_default_str();
+  command
+      .add_option("--theta-mean", options.theta_mean_quality,
+                  "grasp-map sampler: weight of the face's mean quality")
+      ->capture_default_str();
+  command
+      .add_option("--frequency-feature", frequency_feature,
+                  "grasp-map sampler: frequency as absolute counts or per unit area")
+      ->check(CLI::IsMember({"absolute", "per-area"}))
+      ->capture_default_str();
+  command
+      .add_option("--floor", options.floor,
+                  "grasp-map sampler: probability spread uniformly over all faces")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  command
+      .add_option("--smoothing", options.smoothing_rings,
+                  "grasp-map sampler: average the features over this many rings of faces")
+      ->check(CLI::Range(0, 64))
+      ->capture_default_str();
+}
+
+GraspMapSamplerOptions SamplerArgs::resolved() const {
+  GraspMapSamplerOptions resolved_options = options;
+  resolved_options.frequency_feature =
+      frequency_feature == "per-area" ? FrequencyFeature::PerUnitArea : FrequencyFeature::Absolute;
+  resolved_options.validate();
+  return resolved_options;
+}
+
+namespace {
+
+std::string hex(std::uint64_t value) {
+  std::ostringstream out;
+  out << std::hex << value;
+  return out.str();
+}
+
+nlohmann::json map_info(const GraspMap& map) {
+  const auto& frequency = map.frequency();
+  const std::uint64_t most = *std::max_element(frequency.begin(), frequency.end());
+  const auto with_candidates =
+      std::count_if(map.face_candidates().begin(), map.face_candidates().end(),
+                    [](std::uint64_t n) { return n > 0; });
+  const GraspMapParameters& p = map.parameters();
+  nlohmann::json runs = nlohmann::json::array();
+  for (const GraspMapRun& run : map.runs())
+    runs.push_back({{"seed", run.seed}, {"attempts", run.attempts}});
+  return {{"format_version", kGraspMapFormatVersion},
+          {"faces", map.num_faces()},
+          {"grasps", map.grasps()},
+          {"candidates", map.candidates()},
+          {"attempts", map.attempts()},
+          {"coverage", map.coverage()},
+          {"candidate_coverage",
+           static_cast<double>(with_candidates) / static_cast<double>(map.num_faces())},
+          {"max_face_frequency", most},
+          {"max_quality", *std::max_element(map.max_quality().begin(), map.max_quality().end())},
+          {"mesh_hash", hex(map.mesh_hash())},
+          {"parameters",
+           {{"hand", p.hand_name},
+            {"hand_fingerprint", hex(p.hand_fingerprint)},
+            {"mu", p.mu},
+            {"friction_edges", p.friction_edges},
+            {"metric", p.metric}}},
+          {"runs", runs}};
+}
+
+/// Per labelled part of the mesh: grasps and candidates per unit area and the part's success
+/// ratio (the paper's observation on the mug: handle and inside rarely take part in grasps).
+nlohmann::json part_statistics(const GraspMap& map, const TriangleMesh& mesh) {
+  nlohmann::json parts = nlohmann::json::object();
+  for (std::size_t p = 0; p < mesh.part_names().size(); ++p) {
+    double area = 0.0, grasps = 0.0, candidates = 0.0;
+    std::size_t faces = 0;
+    for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
+      if (mesh.face_part(f) != p) continue;
+      ++faces;
+      area += mesh.area(f);
+      grasps += static_cast<double>(map.frequency()[f]);
+      candidates += static_cast<double>(map.face_candidates()[f]);
+    }
+    if (faces == 0) continue;
+    parts[mesh.part_names()[p]] = {{"faces", faces},
+                                   {"area", area},
+                                   {"grasp_contacts", grasps},
+                                   {"grasps_per_m2", grasps / area},
+                                   {"candidates_per_m2", candidates / area},
+                                   {"success_ratio", candidates > 0 ? grasps / candidates : 0.0}};
+  }
+  return parts;
+}
+
+struct InfoArgs {
+  std::string map;
+  ObjectOptions object;
+};
+
+void run_info(const InfoArgs& args) {
+  if (args.object.object.empty()) {
+    print_json(map_info(load_grasp_map(args.map)));
+    return;
+  }
+  const LoadedMesh loaded = args.object.load();
+  const GraspMap map = load_grasp_map(args.map, loaded.mesh);
+  nlohmann::json info = map_info(map);
+  info["parts"] = part_statistics(map, loaded.mesh);
+  print_json(info);
+}
+
+struct ExportArgs {
+  std::string map;
+  ObjectOptions object;
+  std::string attribute = "frequency";
+  std::string out;
+  SamplerArgs sampler;
+};
+
+std::vector<double> attribute_values(const GraspMap& map, const TriangleMesh& mesh,
+                                     const ExportArgs& args) {
+  if (args.attribute == "frequency") return {map.frequency().begin(), map.frequency().end()};
+  if (args.attribute == "mean") return map.mean_quality();
+  if (args.attribute == "max") return map.max_quality();
+  if (args.attribute == "min") return map.min_quality();
+  return grasp_map_probabilities(map, mesh, args.sampler.resolved());
+}
+
+/// Grey per face as in the paper's Fig. 3: dark = low, light = high (0 .. the largest value).
+std::vector<std::array<std::uint8_t, 3>> grey_colors(const std::vector<double>& values) {
+  const double top = *std::max_element(values.begin(), values.end());
+  std::vector<std::array<std::uint8_t, 3>> colors;
+  colors.reserve(values.size());
+  for (double value : values) {
+    const double level = top > 0.0 ? std::clamp(value / top, 0.0, 1.0) : 0.0;
+    const auto grey = static_cast<std::uint8_t>(std::lround(40.0 + 215.0 * level));
+    colors.push_back({grey, grey, grey});
+  }
+  return colors;
+}
+
+void run_export(const ExportArgs& args) {
+  const LoadedMesh loaded = args.object.load();
+  const GraspMap map = load_grasp_map(args.map, loaded.mesh);
+  const std::vector<double> values = attribute_values(map, loaded.mesh, args);
+  FaceAttributes attributes;
+  attributes.colors = grey_colors(values);
+  const std::string property = args.attribute == "frequency" || args.attribute == "probability"
+                                   ? args.attribute
+                                   : args.attribute + "_quality";
+  attributes.scalars.emplace_back(property, values);
+  save_mesh(loaded.mesh, args.out, attributes);
+  note("wrote " + args.out + " (" + std::to_string(values.size()) + " faces, face property " +
+       property + ")");
+}
+
+#ifdef GRASPMAP_HAVE_MAP_BUILDER
+struct BuildArgs {
+  ObjectOptions object;
+  std::string hand = "default";
+  std::size_t grasps = 20000;
+  std::uint64_t seed = 1;
+  int threads = 0;
+  std::string metric = "ows";
+  double mu = 0.5;
+  int edges = 8;
+  std::uint64_t max_attempts = 0;
+  std::string out;
+};
+
+void run_build(const BuildArgs& args) {
+  auto mesh = std::make_shared<const TriangleMesh>(args.object.load().mesh);
+  PlannerSetup setup;
+  setup.friction = {args.mu, args.edges};
+  setup.metric = parse_quality_metric(args.metric);
+  const PlanningContext context =
+      PlanningContext::create(mesh, HandModel::load_named(args.hand), setup);
+  GraspMapBuildOptions options;
+  options.grasps = args.grasps;
+  options.seed = args.seed;
+  options.threads = args.threads;
+  options.max_attempts = args.max_attempts;
+  ProgressBar progress("grasp map", args.grasps);
+  options.on_progress = [&](std::size_t found, std::uint64_t) { progress.set(found); };
+  const GraspMap map = build_grasp_map(context, options);
+  progress.finish();
+  save_grasp_map(map, args.out);
+  if (map.grasps() < args.grasps)
+    note("graspmap: only " + std::to_string(map.grasps()) + " of " + std::to_string(args.grasps) +
+         " grasps within --max-attempts; the map holds those");
+  print_json(map_info(map));
+}
+
+void add_build_command(CLI::App& map_command) {
+  auto args = std::make_shared<BuildArgs>();
+  CLI::App* build = map_command.add_subcommand(
+      "build", "plan grasps with the original (uniform) planner and store their grasp map");
+  args->object.add_to(*build, false);
+  build->add_option("--grasps", args->grasps, "accepted grasps folded into the map")
+      ->check(CLI::Range(1, 100000000))
+      ->capture_default_str();
+  build->add_option("--hand", args->hand, "default, allegro, or a hand descriptor JSON file")
+      ->capture_default_str();
+  build->add_option("--seed", args->seed, "planner seed (a map holds each seed once)")
+      ->capture_default_str();
+  build->add_option("--threads", args->threads, "worker threads (0 = all cores)")
+      ->check(CLI::Range(0, 1024))
+      ->capture_default_str();
+  build->add_option("--metric", args->metric, "grasp quality: ows or epsilon")
+      ->check(CLI::IsMember({"ows", "epsilon"}))
+      ->capture_default_str();
+  build->add_option("--mu", args->mu, "friction coefficient")->capture_default_str();
+  build->add_option("--edges", args->edges, "friction pyramid edges")->capture_default_str();
+  build
+      ->add_option("--max-attempts", args->max_attempts,
+                   "give up after this many attempts (0 = the planner's default)")
+      ->capture_default_str();
+  build->add_option("--out", args->out, "grasp map file (HDF5)")->required();
+  build->callback([args] { run_build(*args); });
+}
+#endif
+
+}  // namespace
+
+void register_graspmap_commands(CLI::App& app) {
+  CLI::App* map = app.add_subcommand("map", "object-specific grasp maps (per-face statistics)");
+  map->require_subcommand(1);
+
+#ifdef GRASPMAP_HAVE_MAP_BUILDER
+  add_build_command(*map);
+#endif
+
+  auto info_args = std::make_shared<InfoArgs>();
+  CLI::App* info = map->add_subcommand(
+      "info",
+      "print a grasp map's summary as JSON (faces, grasps, coverage, parameters; per part with "
+      "--object)");
+  info->add_option("map", info_args->map, "grasp map file (HDF5)")->required();
+  info->add_option("--object", info_args->object.object,
+                   "the map's object: adds statistics per labelled part");
+  info->add_option("--resolution", info_args->object.resolution,
+                   "segments around the circumference of a built-in object (8-512)")
+      ->check(CLI::Range(8, 512));
+  info->callback([info_args] { run_info(*info_args); });
+
+  auto export_args = std::make_shared<ExportArgs>();
+  CLI::App* exporter = map->add_subcommand(
+      "export", "write the object as PLY with one grasp-map attribute per face (grey and value)");
+  exporter->add_option("map", export_args->map, "grasp map file (HDF5)")->required();
+  export_args->object.add_to(*exporter, false);
+  exporter->add_option("--attribute", export_args->attribute, "per-face value shown")
+      ->check(CLI::IsMember({"frequency", "mean", "max", "min", "probability"}))
+      ->capture_default_str();
+  exporter->add_option("--out", export_args->out, "output PLY file")->required();
+  export_args->sampler.add_to(*exporter);
+  exporter->callback([export_args] { run_export(*export_args); });
+
+  struct MergeArgs {
+    std::vector<std::string> maps;
+    std::string out;
+  };
+  auto merge_args = std::make_shared<MergeArgs>();
+  CLI::App* merge = map->add_subcommand(
+      "merge", "merge grasp maps of the same object and parameters built with different seeds");
+  merge->add_option("maps", merge_args->maps, "grasp map files (HDF5)")
+      ->required()
+      ->expected(2, -1);
+  merge->add_option("--out", merge_args->out, "merged grasp map file")->required();
+  merge->callback([merge_args] {
+    GraspMap merged = load_grasp_map(merge_args->maps.front());
+    for (std::size_t i = 1; i < merge_args->maps.size(); ++i) {
+      try {
+        merged.merge(load_grasp_map(merge_args->maps[i]));
+      } catch (const FileError&) {
+        throw;
+      } catch (const InputError& e) {
+        throw FileError(merge_args->maps[i], e.what());
+      }
+    }
+    save_grasp_map(merged, merge_args->out);
+    print_json(map_info(merged));
+  });
+}
+
+}  // namespace graspmap::cli

@@ -1,0 +1,159 @@
+// Grasp maps built by running the planner (compiled only when the planner module exists).
+#include "graspmap/graspmap/grasp_map_builder.hpp"
+
+#include <gtest/gtest.h>
+
+#include <iostream>
+#include <set>
+
+#include "graspmap/core/error.hpp"
+#include "graspmap/graspmap/grasp_map_sampler.hpp"
+#include "graspmap/hand/hand_model.hpp"
+#include "graspmap/mesh/builtin_objects.hpp"
+#include "test_support.hpp"
+
+namespace graspmap {
+namespace {
+
+/// Counts the faces it hands out, per candidate of `fingers` consecutive draws (valid with one
+/// planner thread, where draws come in attempt order): the candidate counts by a path independent
+/// of the builder's replay.
+class RecordingSampler final : public FaceSampler {
+ public:
+  RecordingSampler(std::size_t faces, std::size_t fingers)
+      : uniform_(faces), fingers_(fingers), counts_(faces, 0) {}
+  std::size_t sample(Rng& rng) const override {
+    const std::size_t face = uniform_.sample(rng);
+    current_.insert(face);
+    if (++drawn_ % fingers_ == 0) {
+      for (std::size_t f : current_) ++counts_[f];
+      current_.clear();
+    }
+    return face;
+  }
+  double probability(std::size_t face) const override { return uniform_.probability(face); }
+  std::size_t num_faces() const override { return uniform_.num_faces(); }
+  const std::vector<std::uint64_t>& counts() const { return counts_; }
+
+ private:
+  UniformFaceSampler uniform_;
+  std::size_t fingers_;
+  // Test instrumentation: mutable state in a const sampler, so one thread only.
+  mutable std::set<std::size_t> current_;
+  mutable std::uint64_t drawn_ = 0;
+  mutable std::vector<std::uint64_t> counts_;
+};
+
+class GraspMapBuilderTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    auto mesh = std::make_shared<const TriangleMesh>(make_builtin_object("mug"));
+    context_ = new PlanningContext(PlanningContext::create(mesh, HandModel::load_default(), {}));
+  }
+  static void TearDownTestSuite() { delete context_; }
+  static PlanningContext* context_;
+};
+PlanningContext* GraspMapBuilderTest::context_ = nullptr;
+
+TEST_F(GraspMapBuilderTest, CandidateCountsMatchAnIndependentRecording) {
+  const TriangleMesh& mesh = *context_->mesh;
+  const std::size_t fingers = context_->hand->num_fingers();
+  auto recorder = std::make_shared<const RecordingSampler>(mesh.num_faces(), fingers);
+  const GraspPlanner planner(standard_stages(*context_, recorder));
+  PlannerOptions options;
+  options.count = 1000000;  // never reached: the run stops at exactly max_attempts
+  options.max_attempts = test::scaled_count(3000, 10);
+  options.threads = 1;
+  options.seed = 5;
+  const PlanResult result = planner.plan(options);
+  ASSERT_EQ(result.attempts, options.max_attempts);
+
+  GraspMap map(mesh, grasp_map_parameters(*context_));
+  add_plan_result(map, result, planner, options.seed, 2);
+  EXPECT_EQ(map.candidates(), result.attempts);
+  EXPECT_EQ(map.face_candidates(), recorder->counts());
+  EXPECT_EQ(map.grasps(), result.grasps.size());
+  ASSERT_EQ(map.runs().size(), 1u);
+  EXPECT_EQ(map.runs()[0].attempts, result.attempts);
+  for (std::size_t f = 0; f < mesh.num_faces(); ++f)
+    EXPECT_LE(map.frequency()[f], map.face_candidates()[f]);
+}
+
+// The map depends on the seed only, not on the threads; two seeds' maps merge into the map of
+// both runs added to one map. On the sphere, whose grasps are cheapest to find, with few grasps
+// (each costs the full pipeline).
+TEST(GraspMapBuilder, DeterministicAndMergeable) {
+  auto mesh = std::make_shared<const TriangleMesh>(make_builtin_object("sphere", 16));
+  const PlanningContext context = PlanningContext::create(mesh, HandModel::load_default(), {});
+  const GraspPlanner planner(standard_stages(context));
+  const auto plan = [&](std::uint64_t seed, int threads) {
+    PlannerOptions options;
+    options.count = 2;
+    options.seed = seed;
+    options.threads = threads;
+    return planner.plan(options);
+  };
+  const auto map_of = [&](const PlanResult& result, std::uint64_t seed) {
+    GraspMap map(*mesh, grasp_map_parameters(context));
+    add_plan_result(map, result, planner, seed, 2);
+    return map;
+  };
+  const PlanResult first = plan(11, 1);
+  const PlanResult second = plan(12, 2);
+  const GraspMap one_thread = map_of(first, 11);
+  EXPECT_TRUE(one_thread == map_of(plan(11, 2), 11));
+  EXPECT_EQ(one_thread.grasps(), 2u);
+
+  GraspMapBuildOptions options;
+  options.grasps = 2;
+  options.seed = 12;
+  options.threads = 2;
+  const GraspMap built = build_grasp_map(context, options);
+  EXPECT_TRUE(built == map_of(second, 12));
+
+  GraspMap merged = one_thread;
+  merged.merge(built);
+  GraspMap direct(*mesh, grasp_map_parameters(context));
+  add_plan_result(direct, second, planner, 12);
+  add_plan_result(direct, first, planner, 11);
+  EXPECT_TRUE(direct == merged);
+  EXPECT_EQ(merged.grasps(), 4u);
+  EXPECT_EQ(merged.attempts(), first.attempts + second.attempts);
+  EXPECT_THROW(merged.merge(one_thread), InputError);  // seed 11 again
+  EXPECT_THROW(add_plan_result(direct, first, planner, 11), InputError);
+}
+
+// The paper's observation (section 2.4): on the coffee mug the handle and the inner surface
+// rarely take part in grasps; the outer wall does. Compared per unit area (sum of frequencies
+// over a part's faces / its area), so parts of different size are comparable.
+TEST_F(GraspMapBuilderTest, MugHandleAndInsideAreRarelyGrasped) {
+  const TriangleMesh& mesh = *context_->mesh;
+  GraspMapBuildOptions options;
+  options.grasps = test::scaled_count(10, 5);
+  options.seed = 3;
+  const GraspMap map = build_grasp_map(*context_, options);
+  const auto density = [&](const std::vector<std::string>& parts) {
+    double grasps = 0.0, area = 0.0;
+    for (const std::string& name : parts) {
+      const int part = mesh.part_index(name);
+      EXPECT_GE(part, 0) << name;
+      for (std::size_t f = 0; f < mesh.num_faces(); ++f)
+        if (mesh.face_part(f) == part) {
+          grasps += static_cast<double>(map.frequency()[f]);
+          area += mesh.area(f);
+        }
+    }
+    return grasps / area;
+  };
+  const double outer = density({"outer_wall"});
+  const double handle = density({"handle"});
+  const double inside = density({"inner_wall", "inner_bottom"});
+  std::cerr << "mug grasps per m^2: outer wall " << outer << ", handle " << handle << ", inside "
+            << inside << " (" << map.grasps() << " grasps)\n";
+  EXPECT_GT(outer, 0.0);
+  EXPECT_LT(handle, 0.5 * outer);
+  EXPECT_LT(inside, 0.5 * outer);
+}
+
+}  // namespace
+}  // namespace graspmap
