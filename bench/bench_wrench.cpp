@@ -18,7 +18,8 @@
 namespace graspmap {
 namespace {
 
-constexpr std::size_t kGrasps = 1024;
+// Every iteration evaluates the same batch of grasps, so both backends see the same ones.
+constexpr std::size_t kGrasps = 128;
 const FrictionModel kFriction{.mu = 0.5, .edges = 8};
 
 struct Fixture {
@@ -49,13 +50,14 @@ void quality(benchmark::State& state, const std::string& object, QualityBackend 
                                    {.friction = kFriction, .backend = backend, .metrics = metrics},
                                    f.ows);
   QualityWorkspace workspace;
-  std::size_t i = 0, force_closure = 0, evaluations = 0;
+  std::size_t force_closure = 0, evaluations = 0;
   for (auto _ : state) {
-    const QualityResult r = evaluator.evaluate(f.grasps[i], workspace);
-    benchmark::DoNotOptimize(r);
-    force_closure += r.force_closure;
-    ++evaluations;
-    i = (i + 1) % kGrasps;
+    for (const auto& grasp : f.grasps) {
+      const QualityResult r = evaluator.evaluate(grasp, workspace);
+      benchmark::DoNotOptimize(r);
+      force_closure += r.force_closure;
+      ++evaluations;
+    }
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(evaluations));
   state.counters["force_closure"] =
