@@ -19,8 +19,9 @@ struct LinkShape {
   Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  ///< shape frame in the link frame
   Eigen::Vector3d box_size = Eigen::Vector3d::Zero();        ///< Box: full edge lengths
   double radius = 0.0;                                       ///< Cylinder, Sphere
-  double length = 0.0;              ///< Cylinder: along the shape's z axis, centred
-  std::filesystem::path mesh_file;  ///< Mesh: resolved absolute path (exists)
+  double length = 0.0;  ///< Cylinder: along the shape's z axis, centred
+  std::filesystem::path
+      mesh_file;  ///< Mesh: resolved path (checked to exist unless require_meshes is off)
   Eigen::Vector3d mesh_scale = Eigen::Vector3d::Ones();  ///< Mesh: per-axis scale
 };
 
