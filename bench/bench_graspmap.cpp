@@ -117,8 +117,7 @@ int theta_sweep(const std::string& object, std::size_t map_grasps, std::size_t g
   std::cerr << object << ": map of " << map.grasps() << " grasps, coverage " << map.coverage()
             << "\n";
   std::vector<Row> rows = {plan_with(context, nullptr, grasps, threads, "uniform")};
-  const std::vector<std::pair<double, double>> thetas = {{0, 2}, {0, 4}, {2, 0}, {4, 0}, {2, 2},
-                                                         {4, 4}, {8, 8}, {4, 8}, {8, 4}};
+  const std::vector<std::pair<double, double>> thetas = {{0, 4}, {4, 0}, {2, 2}, {4, 4}, {8, 8}};
   for (const auto& [quality, frequency] : thetas) {
     GraspMapSamplerOptions options;
     options.theta_max_quality = quality;

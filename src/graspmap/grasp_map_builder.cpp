@@ -19,6 +19,14 @@ std::vector<std::size_t> faces_of(const std::vector<Contact>& contacts) {
   return faces;
 }
 
+/// The faces in increasing order: later stages may assign the contacts to other fingers, so a
+/// grasp's contacts are a permutation of the generated ones.
+std::vector<std::size_t> sorted_faces_of(const std::vector<Contact>& contacts) {
+  std::vector<std::size_t> faces = faces_of(contacts);
+  std::sort(faces.begin(), faces.end());
+  return faces;
+}
+
 }  // namespace
 
 GraspMapParameters grasp_map_parameters(const PlanningContext& context) {
@@ -53,12 +61,12 @@ void add_plan_result(GraspMap& map, const PlanResult& result, const GraspPlanner
     for (std::uint64_t attempt = first; attempt < last; ++attempt) {
       Rng rng = Rng::stream(seed, attempt);
       generation.process(candidate, scratch[thread].get(), rng);
-      const std::vector<std::size_t> faces = faces_of(candidate.contacts);
+      const std::vector<std::size_t> faces = sorted_faces_of(candidate.contacts);
       partial[thread].add_candidate(faces);
       const auto at = std::lower_bound(accepted.begin(), accepted.end(), attempt);
       if (at != accepted.end() && *at == attempt &&
-          faces !=
-              faces_of(result.grasps[static_cast<std::size_t>(at - accepted.begin())].contacts))
+          faces != sorted_faces_of(
+                       result.grasps[static_cast<std::size_t>(at - accepted.begin())].contacts))
         throw Error("replaying attempt " + std::to_string(attempt) +
                     " drew other faces than the planner did: the first stage is not a "
                     "deterministic contact generator");

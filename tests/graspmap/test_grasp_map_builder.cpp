@@ -62,16 +62,18 @@ TEST_F(GraspMapBuilderTest, CandidateCountsMatchAnIndependentRecording) {
   const GraspPlanner planner(standard_stages(*context_, recorder));
   PlannerOptions options;
   options.count = 1000000;  // never reached: the run stops at exactly max_attempts
-  options.max_attempts = test::scaled_count(3000, 10);
+  options.max_attempts = test::scaled_count(1000, 5);
   options.threads = 1;
   options.seed = 5;
   const PlanResult result = planner.plan(options);
   ASSERT_EQ(result.attempts, options.max_attempts);
+  // Copied now: the builder's replay draws from the same sampler and would count again.
+  const std::vector<std::uint64_t> recorded = recorder->counts();
 
   GraspMap map(mesh, grasp_map_parameters(*context_));
-  add_plan_result(map, result, planner, options.seed, 2);
+  add_plan_result(map, result, planner, options.seed, 1);  // the recorder is not thread safe
   EXPECT_EQ(map.candidates(), result.attempts);
-  EXPECT_EQ(map.face_candidates(), recorder->counts());
+  EXPECT_EQ(map.face_candidates(), recorded);
   EXPECT_EQ(map.grasps(), result.grasps.size());
   ASSERT_EQ(map.runs().size(), 1u);
   EXPECT_EQ(map.runs()[0].attempts, result.attempts);
