@@ -428,6 +428,10 @@ LoadedFile read_map(const std::filesystem::path& path, bool allow_incomplete) {
             .norm() > 1e-12)
       in.fail("sphere_directions are not the golden-spiral points this format uses");
 
+  // A hostile header could declare a huge grid backed by no data; 1 cm voxels need 8 M.
+  constexpr std::size_t kMaxVoxels = std::size_t{64} << 20;
+  if (header.grid.size() > kMaxVoxels)
+    in.fail("voxel grid of " + std::to_string(header.grid.size()) + " voxels is too large");
   const auto voxels = static_cast<hsize_t>(header.grid.size());
   loaded.spheres.bytes_per_voxel = (static_cast<std::size_t>(header.points) + 7) / 8;
   loaded.spheres.status = in.dataset<std::uint8_t>("voxel_status", {voxels});

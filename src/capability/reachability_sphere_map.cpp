@@ -1,5 +1,6 @@
 #include "graspmap/capability/reachability_sphere_map.hpp"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <sstream>
@@ -102,12 +103,17 @@ void ReachabilitySphereMap::restore(std::vector<std::uint8_t> status,
   for (auto s : status)
     if (s > static_cast<std::uint8_t>(Status::outside_reach))
       throw InputError("invalid voxel status " + std::to_string(s));
-  // Bits past the last point must be clear, else counts would be wrong.
+  // Bits past the last point must be clear, else counts would be wrong; voxels not sampled have
+  // no reachable point.
   const std::size_t used_in_last = static_cast<std::size_t>(header_.points) % 64;
-  if (used_in_last != 0)
-    for (std::size_t v = 0; v < status.size(); ++v)
-      if (bits[v * words_per_voxel_ + words_per_voxel_ - 1] >> used_in_last)
-        throw InputError("reachability bits set beyond the last sphere point");
+  for (std::size_t v = 0; v < status.size(); ++v) {
+    const std::uint64_t* words = bits.data() + v * words_per_voxel_;
+    if (used_in_last != 0 && (words[words_per_voxel_ - 1] >> used_in_last) != 0)
+      throw InputError("reachability bits set beyond the last sphere point");
+    if (status[v] != static_cast<std::uint8_t>(Status::sampled) &&
+        std::any_of(words, words + words_per_voxel_, [](std::uint64_t w) { return w != 0; }))
+      throw InputError("voxel " + std::to_string(v) + " was not sampled but has reachable points");
+  }
   status_ = std::move(status);
   bits_ = std::move(bits);
 }

@@ -145,6 +145,33 @@ TEST_F(MapFileTest, OtherFormatVersionsAndInconsistentParametersAreRefused) {
   expect_refused(rolls, "rolls");
 }
 
+TEST_F(MapFileTest, HugeDeclaredGridIsRefusedBeforeAllocating) {
+  // grid_dims 4000^3 = 64 G voxels: refused from the header alone.
+  const fs::path path = saved("huge.h5");
+  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  const hid_t attribute = H5Aopen(file, "grid_dims", H5P_DEFAULT);
+  const int dims[3] = {4000, 4000, 4000};
+  H5Awrite(attribute, H5T_NATIVE_INT, dims);
+  H5Aclose(attribute);
+  H5Fclose(file);
+  expect_refused(path, "too large");
+}
+
+TEST(SphereMapRestore, RefusesBitsOfVoxelsThatWereNotSampled) {
+  MapHeader header;
+  header.grid = VoxelGrid(Eigen::Vector3d::Zero(), 0.1, {1, 1, 2});
+  header.points = 70;
+  header.rolls = 1;
+  ReachabilitySphereMap map(header);
+  // Two words per voxel; voxel 1 is outside the reach yet claims point 3.
+  EXPECT_THROW(map.restore({1, 2}, {1, 0, 8, 0}), InputError);
+  // Point 70 (bit 6 of the second word) does not exist.
+  EXPECT_THROW(map.restore({1, 1}, {0, std::uint64_t{1} << 6, 0, 0}), InputError);
+  map.restore({1, 1}, {1, std::uint64_t{1} << 5, 0, 0});
+  EXPECT_EQ(map.reachable_count(0), 2);
+  EXPECT_TRUE(map.point_reachable(0, 69));
+}
+
 TEST_F(MapFileTest, MapOfAnotherArmIsRefused) {
   const fs::path path = saved("arm.h5");
   const CapabilityMap map = load_capability_map(path);
