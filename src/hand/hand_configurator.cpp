@@ -48,6 +48,7 @@ Eigen::Vector3d fingertip_contact_point(const FingertipGeometry& tip, const Eige
 Eigen::Isometry3d rigid_alignment(std::span<const Eigen::Vector3d> source,
                                   std::span<const Eigen::Vector3d> target) {
   const std::size_t n = std::min(source.size(), target.size());
+  if (n == 0) return Eigen::Isometry3d::Identity();
   Eigen::Vector3d source_mean = Eigen::Vector3d::Zero();
   Eigen::Vector3d target_mean = Eigen::Vector3d::Zero();
   for (std::size_t k = 0; k < n; ++k) {
@@ -380,6 +381,12 @@ std::optional<Eigen::Isometry3d> HandConfigurator::estimate_palm_pose(
 std::optional<HandConfiguration> HandConfigurator::configure(std::span<const Contact> contacts,
                                                              ConfiguratorScratch& scratch,
                                                              Rng& rng) const {
+  return configure(contacts, scratch, rng, {});
+}
+
+std::optional<HandConfiguration> HandConfigurator::configure(
+    std::span<const Contact> contacts, ConfiguratorScratch& scratch, Rng& rng,
+    const std::function<bool(const HandConfiguration&)>& accept) const {
   ConfiguratorScratch::Data& s = scratch.data();
   if (!prepare(*hand_, contacts, s)) return std::nullopt;
   const auto starts =
@@ -417,6 +424,7 @@ std::optional<HandConfiguration> HandConfigurator::configure(std::span<const Con
           fingertip_contact_point(finger.tip, s.centers[f], contacts[f].normal));
       offset += finger.chain.dof();
     }
+    if (accept && !accept(result)) continue;
     return result;
   }
   return std::nullopt;

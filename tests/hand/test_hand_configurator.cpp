@@ -109,6 +109,37 @@ TEST(HandConfigurator, DefaultHandGraspsSpheresBetweenThumbAndFingers) {
   EXPECT_GE(found, trials / 5) << found << " of " << trials;
 }
 
+TEST(HandConfigurator, AcceptCallbackMovesOnToTheNextStart) {
+  const auto hand = HandModel::load_default();
+  const ConfiguratorOptions options;
+  const HandConfigurator configurator(hand, options);
+  ConfiguratorScratch scratch;
+  Rng rng(21);
+  int with_second = 0;
+  for (int t = 0; t < 20; ++t) {
+    const auto g = test::synthetic_grasp(*hand, rng, 0.2);
+    // Refusing everything: nothing comes back, after at most `starts` proposals.
+    int calls = 0;
+    Rng r1 = Rng::stream(5, static_cast<std::uint64_t>(t));
+    EXPECT_FALSE(configurator.configure(g.contacts, scratch, r1, [&](const HandConfiguration&) {
+      ++calls;
+      return false;
+    }));
+    EXPECT_LE(calls, options.starts);
+    // Refusing only the first proposal: the answer is a later start's, itself verified.
+    if (calls < 2) continue;
+    ++with_second;
+    int seen = 0;
+    Rng r2 = Rng::stream(5, static_cast<std::uint64_t>(t));
+    const auto second = configurator.configure(
+        g.contacts, scratch, r2, [&](const HandConfiguration&) { return ++seen == 2; });
+    ASSERT_TRUE(second);
+    EXPECT_EQ(seen, 2);
+    verify(*hand, *second, g.contacts, options);
+  }
+  EXPECT_GT(with_second, 5);
+}
+
 TEST(HandConfigurator, RejectsContactsTooFarApart) {
   const auto hand = HandModel::load_default();
   const HandConfigurator configurator(hand);

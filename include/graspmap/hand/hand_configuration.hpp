@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <span>
@@ -101,6 +102,13 @@ class HandConfigurator {
   std::optional<HandConfiguration> configure(std::span<const Contact> contacts,
                                              ConfiguratorScratch& scratch, Rng& rng) const;
 
+  /// Like configure(), but a converged configuration is returned only if `accept` approves it
+  /// (e.g. a collision check); otherwise the remaining starts go on, so a second, different
+  /// solution can replace one that collides. `accept` is called at most options().starts times.
+  std::optional<HandConfiguration> configure(
+      std::span<const Contact> contacts, ConfiguratorScratch& scratch, Rng& rng,
+      const std::function<bool(const HandConfiguration&)>& accept) const;
+
   /// Cheap early palm-pose estimate from the contacts alone (the best posture-library
   /// alignment), used by the capability-map prefilter before quality evaluation. Nothing when
   /// no posture aligns within options().estimate_tolerance.
@@ -116,8 +124,9 @@ class HandConfigurator {
   std::unique_ptr<const hand_detail::PostureLibrary> library_;
 };
 
-/// Rigid transform T minimising sum |T * source_k - target_k|^2 (Kabsch; no scaling, no
-/// reflection). Fixed-size and allocation-free; `count` points, at most `source.size()`.
+/// Rigid transform T minimising sum_k |T * source_k - target_k|^2 over the first
+/// min(source.size(), target.size()) pairs (Kabsch; no scaling, never a reflection).
+/// Fixed-size and allocation-free.
 Eigen::Isometry3d rigid_alignment(std::span<const Eigen::Vector3d> source,
                                   std::span<const Eigen::Vector3d> target);
 
