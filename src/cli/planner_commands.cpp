@@ -32,6 +32,8 @@ struct PlanArgs {
   double robust_radius = 0.003;
   int robust_samples = 4;
   double tolerance = 0.002;
+  double estimate_tolerance = 0.03;
+  int configurations = 2;
   bool no_collision = false;
   std::string out;
   std::string stats;
@@ -51,6 +53,8 @@ void run_plan(const PlanArgs& args) {
   setup.backend = parse_backend(args.backend);
   setup.robustness = {args.robust_radius, args.robust_samples};
   setup.configurator.position_tolerance = args.tolerance;
+  setup.configurator.estimate_tolerance = args.estimate_tolerance;
+  setup.assignment.max_configurations = args.configurations;
   setup.collision_check = !args.no_collision;
   const PlanningContext context = PlanningContext::create(mesh, hand, setup);
   const GraspPlanner planner(standard_stages(context));
@@ -125,6 +129,15 @@ void register_planner_commands(CLI::App& app) {
       ->capture_default_str();
   plan->add_option("--tolerance", args->tolerance, "fingertip-to-contact tolerance (m)")
       ->check(CLI::Range(1e-6, 0.05))
+      ->capture_default_str();
+  plan->add_option("--estimate-tolerance", args->estimate_tolerance,
+                   "skip the hand configuration when no posture of the hand's library aligns "
+                   "with the contacts within this RMS distance (m)")
+      ->check(CLI::Range(1e-4, 1.0))
+      ->capture_default_str();
+  plan->add_option("--configurations", args->configurations,
+                   "finger assignments configured in full per candidate")
+      ->check(CLI::Range(1, 24))
       ->capture_default_str();
   plan->add_flag("--no-collision", args->no_collision, "skip the hand-object collision check");
   plan->add_option("--out", args->out, "grasps as JSON Lines (default: stdout)");
