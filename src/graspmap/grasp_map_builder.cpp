@@ -39,6 +39,13 @@ GraspMapParameters grasp_map_parameters(const PlanningContext& context) {
   return parameters;
 }
 
+void check_grasp_map_context(const GraspMap& map, const PlanningContext& context) {
+  map.check_mesh(*context.mesh);
+  if (const std::string why = map.parameters().difference(grasp_map_parameters(context));
+      !why.empty())
+    throw InputError("the grasp map was built with other planner parameters: " + why);
+}
+
 void add_plan_result(GraspMap& map, const PlanResult& result, const GraspPlanner& planner,
                      std::uint64_t seed, int threads) {
   const PlannerStage& generation = *planner.stages().front();

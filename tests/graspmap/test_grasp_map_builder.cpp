@@ -81,6 +81,21 @@ TEST_F(GraspMapBuilderTest, CandidateCountsMatchAnIndependentRecording) {
     EXPECT_LE(map.frequency()[f], map.face_candidates()[f]);
 }
 
+TEST_F(GraspMapBuilderTest, RefusesAMapOfOtherParameters) {
+  GraspMap map(*context_->mesh, grasp_map_parameters(*context_));
+  EXPECT_NO_THROW(check_grasp_map_context(map, *context_));
+  GraspMapParameters other = grasp_map_parameters(*context_);
+  other.mu = 0.3;
+  EXPECT_THROW(check_grasp_map_context(GraspMap(*context_->mesh, other), *context_), InputError);
+  other = grasp_map_parameters(*context_);
+  other.hand_name = "allegro";
+  EXPECT_THROW(check_grasp_map_context(GraspMap(*context_->mesh, other), *context_), InputError);
+  const TriangleMesh sphere = make_builtin_object("sphere");
+  EXPECT_THROW(
+      check_grasp_map_context(GraspMap(sphere, grasp_map_parameters(*context_)), *context_),
+      InputError);
+}
+
 // The map depends on the seed only, not on the threads; two seeds' maps merge into the map of
 // both runs added to one map. On the sphere, whose grasps are cheapest to find, with few grasps
 // (each costs the full pipeline).
@@ -126,35 +141,46 @@ TEST(GraspMapBuilder, DeterministicAndMergeable) {
 }
 
 // The paper's observation (section 2.4): on the coffee mug the handle and the inner surface
-// rarely take part in grasps; the outer wall does. Compared per unit area (sum of frequencies
-// over a part's faces / its area), so parts of different size are comparable.
+// rarely take part in grasps; the outer wall does. Per unit area (sum of frequencies over a
+// part's faces / its area) for the inside; for the handle also per candidate (frequency /
+// candidates), since its small triangles are drawn about three times as often per unit area as
+// the wall's under uniform face sampling, which inflates its per-area count.
 TEST_F(GraspMapBuilderTest, MugHandleAndInsideAreRarelyGrasped) {
   const TriangleMesh& mesh = *context_->mesh;
   GraspMapBuildOptions options;
   options.grasps = test::scaled_count(10, 5);
   options.seed = 3;
   const GraspMap map = build_grasp_map(*context_, options);
-  const auto density = [&](const std::vector<std::string>& parts) {
-    double grasps = 0.0, area = 0.0;
+  struct PartStatistics {
+    double per_area = 0.0;
+    double per_candidate = 0.0;
+  };
+  const auto statistics = [&](const std::vector<std::string>& parts) {
+    double grasps = 0.0, candidates = 0.0, area = 0.0;
     for (const std::string& name : parts) {
       const int part = mesh.part_index(name);
       EXPECT_GE(part, 0) << name;
       for (std::size_t f = 0; f < mesh.num_faces(); ++f)
         if (mesh.face_part(f) == part) {
           grasps += static_cast<double>(map.frequency()[f]);
+          candidates += static_cast<double>(map.face_candidates()[f]);
           area += mesh.area(f);
         }
     }
-    return grasps / area;
+    return PartStatistics{grasps / area, grasps / candidates};
   };
-  const double outer = density({"outer_wall"});
-  const double handle = density({"handle"});
-  const double inside = density({"inner_wall", "inner_bottom"});
-  std::cerr << "mug grasps per m^2: outer wall " << outer << ", handle " << handle << ", inside "
-            << inside << " (" << map.grasps() << " grasps)\n";
-  EXPECT_GT(outer, 0.0);
-  EXPECT_LT(handle, 0.5 * outer);
-  EXPECT_LT(inside, 0.5 * outer);
+  const PartStatistics outer = statistics({"outer_wall"});
+  const PartStatistics handle = statistics({"handle"});
+  const PartStatistics inside = statistics({"inner_wall", "inner_bottom"});
+  std::cerr << "mug (" << map.grasps() << " grasps): grasps per m^2 / per candidate: outer wall "
+            << outer.per_area << " / " << outer.per_candidate << ", handle " << handle.per_area
+            << " / " << handle.per_candidate << ", inside " << inside.per_area << " / "
+            << inside.per_candidate << "\n";
+  EXPECT_GT(outer.per_area, 0.0);
+  EXPECT_LT(inside.per_area, 0.5 * outer.per_area);
+  EXPECT_LT(handle.per_area, outer.per_area);
+  EXPECT_LT(handle.per_candidate, 0.5 * outer.per_candidate);
+  EXPECT_LT(inside.per_candidate, 0.5 * outer.per_candidate);
 }
 
 }  // namespace

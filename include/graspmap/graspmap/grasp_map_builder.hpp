@@ -23,6 +23,10 @@ struct GraspMapBuildOptions {
 /// The parameters that tie a map to the planner set-up it was built with.
 GraspMapParameters grasp_map_parameters(const PlanningContext& context);
 
+/// InputError unless `map` was built for this context's mesh and with its parameters (hand,
+/// friction, metric): for `plan --map`, so a map of another hand is not used by mistake.
+void check_grasp_map_context(const GraspMap& map, const PlanningContext& context);
+
 /// Folds one planner run into `map`: every accepted grasp (the faces of its contacts and its
 /// quality), the run's seed and attempts, and the candidates drawn per face. The candidates are
 /// re-drawn by replaying the planner's first stage (contact generation) on the stream of each
