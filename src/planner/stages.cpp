@@ -144,6 +144,7 @@ namespace {
 struct ConfigurationScratch final : StageScratch {
   ConfiguratorScratch scratch;
   std::vector<Contact> assigned;
+  CollisionScratch collision;
 };
 struct CollisionStageScratch final : StageScratch {
   CollisionScratch scratch;
@@ -190,9 +191,11 @@ bool PalmEstimateStage::process(GraspCandidate& candidate, StageScratch* scratch
 }
 
 HandConfigurationStage::HandConfigurationStage(std::shared_ptr<const HandConfigurator> configurator,
-                                               FingerAssignment options)
+                                               FingerAssignment options,
+                                               std::shared_ptr<const HandObjectCollision> collision)
     : configurator_(std::move(configurator)),
       options_(options),
+      collision_(std::move(collision)),
       assignments_(finger_assignments(configurator_->hand().num_fingers(), options)) {
   if (options_.max_configurations < 1) throw InputError("max_configurations must be at least 1");
 }
@@ -201,11 +204,21 @@ std::unique_ptr<StageScratch> HandConfigurationStage::make_scratch() const {
   return std::make_unique<ConfigurationScratch>();
 }
 
+std::optional<HandConfiguration> HandConfigurationStage::configure(
+    std::span<const Contact> contacts, StageScratch* scratch, Rng& rng) const {
+  auto& state = *static_cast<ConfigurationScratch*>(scratch);
+  if (!collision_) return configurator_->configure(contacts, state.scratch, rng);
+  return configurator_->configure(
+      contacts, state.scratch, rng, [&](const HandConfiguration& configuration) {
+        return !collision_->in_collision(configuration, state.collision);
+      });
+}
+
 bool HandConfigurationStage::process(GraspCandidate& candidate, StageScratch* scratch,
                                      Rng& rng) const {
   auto& state = *static_cast<ConfigurationScratch*>(scratch);
   if (candidate.palm_estimate) {  // assigned by PalmEstimateStage
-    candidate.hand = configurator_->configure(candidate.contacts, state.scratch, rng);
+    candidate.hand = configure(candidate.contacts, scratch, rng);
     return candidate.hand.has_value();
   }
   int configurations = 0;
@@ -214,7 +227,7 @@ bool HandConfigurationStage::process(GraspCandidate& candidate, StageScratch* sc
     if (assignments_.size() > 1 &&
         !configurator_->estimate_palm_pose(state.assigned, state.scratch))
       continue;
-    candidate.hand = configurator_->configure(state.assigned, state.scratch, rng);
+    candidate.hand = configure(state.assigned, scratch, rng);
     if (candidate.hand) {
       candidate.contacts.swap(state.assigned);
       return true;

@@ -41,7 +41,8 @@ std::vector<std::shared_ptr<const PlannerStage>> standard_stages(
       std::make_shared<QualityStage>(context.evaluator, metric),
       std::make_shared<RobustnessStage>(context.evaluator, context.locator, metric,
                                         context.setup.robustness),
-      std::make_shared<HandConfigurationStage>(context.configurator, context.setup.assignment)};
+      std::make_shared<HandConfigurationStage>(context.configurator, context.setup.assignment,
+                                               context.collision)};
   if (context.collision) stages.push_back(std::make_shared<CollisionStage>(context.collision));
   return stages;
 }

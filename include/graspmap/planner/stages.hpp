@@ -131,18 +131,24 @@ class PalmEstimateStage final : public PlannerStage {
 /// 4. Hand configuration: assigns contacts to fingers and finds the palm pose and finger joints
 /// that put each fingertip on its contact. After a PalmEstimateStage the contacts are already
 /// assigned; otherwise assignments are tried in order, each gated by the cheap palm estimate,
-/// with at most max_configurations full configurations.
+/// with at most max_configurations full configurations. With a collision model, a configuration
+/// that collides makes the configurator go on to its next start instead of giving up.
 class HandConfigurationStage final : public PlannerStage {
  public:
   HandConfigurationStage(std::shared_ptr<const HandConfigurator> configurator,
-                         FingerAssignment options = {});
+                         FingerAssignment options = {},
+                         std::shared_ptr<const HandObjectCollision> collision = nullptr);
   std::string name() const override { return "hand_configuration"; }
   std::unique_ptr<StageScratch> make_scratch() const override;
   bool process(GraspCandidate& candidate, StageScratch* scratch, Rng& rng) const override;
 
  private:
+  std::optional<HandConfiguration> configure(std::span<const Contact> contacts,
+                                             StageScratch* scratch, Rng& rng) const;
+
   std::shared_ptr<const HandConfigurator> configurator_;
   FingerAssignment options_;
+  std::shared_ptr<const HandObjectCollision> collision_;
   std::vector<std::vector<std::size_t>> assignments_;
 };
 
