@@ -90,23 +90,23 @@ ReachabilitySphereMap build_sphere_map(const ReachabilityOracle& oracle,
   local.resumed_voxels = map.count(ReachabilitySphereMap::Status::sampled);
 
   const VoxelSampler sampler(header);
-  std::vector<std::size_t> todo;
+  std::vector<std::size_t> pending_voxels;
   for (std::size_t v = 0; v < map.grid().size(); ++v) {
     if (map.status(v) != ReachabilitySphereMap::Status::pending) continue;
     if (sampler.outside_reach(map.grid().center(v)))
       map.set_outside_reach(v);
     else
-      todo.push_back(v);
+      pending_voxels.push_back(v);
   }
   local.skipped_voxels = map.count(ReachabilitySphereMap::Status::outside_reach);
 
   // Batches of consecutive voxels: large enough to amortise the lock, small enough to balance
   // the two ends of the cube (cheap, mostly unreachable) against the middle.
   constexpr std::size_t kBatch = 8;
-  const std::size_t batches = (todo.size() + kBatch - 1) / kBatch;
+  const std::size_t batches = (pending_voxels.size() + kBatch - 1) / kBatch;
   const int threads = std::min<int>(resolve_thread_count(options.threads),
                                     static_cast<int>(std::max<std::size_t>(batches, 1)));
-  ProgressBar progress("capability map", todo.size(), options.progress);
+  ProgressBar progress("capability map", pending_voxels.size(), options.progress);
 
   std::atomic<std::size_t> next_batch{0};
   std::atomic<bool> stop{false};
@@ -125,17 +125,17 @@ ReachabilitySphereMap build_sphere_map(const ReachabilityOracle& oracle,
         const std::size_t batch = next_batch.fetch_add(1);
         if (batch >= batches) break;
         const std::size_t begin = batch * kBatch;
-        const std::size_t end = std::min(begin + kBatch, todo.size());
+        const std::size_t end = std::min(begin + kBatch, pending_voxels.size());
         std::uint64_t batch_calls = 0;
         for (std::size_t t = begin; t < end; ++t)
-          batch_calls += sampler.sample(oracle, map.grid().center(todo[t]),
+          batch_calls += sampler.sample(oracle, map.grid().center(pending_voxels[t]),
                                         std::span(bits).subspan((t - begin) * words, words));
         calls.fetch_add(batch_calls, std::memory_order_relaxed);
         {
           std::lock_guard<std::mutex> lock(mutex);
           for (std::size_t t = begin; t < end; ++t)
             map.set_sampled(
-                todo[t], std::span<const std::uint64_t>(bits).subspan((t - begin) * words, words));
+                pending_voxels[t], std::span<const std::uint64_t>(bits).subspan((t - begin) * words, words));
           done += end - begin;
           if (options.stop_requested && options.stop_requested(done)) stop = true;
         }
