@@ -6,6 +6,13 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# ccache only speeds up rebuilds (graspmap.sh points its base directory at the source tree, so
+# clones in other folders share the cache); the build is the same without it.
+find_program(GRASPMAP_CCACHE ccache)
+if(GRASPMAP_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_C_COMPILER_LAUNCHER ${GRASPMAP_CCACHE})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${GRASPMAP_CCACHE})
+endif()
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()

@@ -6,10 +6,12 @@
 set -euo pipefail
 cd "$(dirname "$0")"
 
-PACKAGES=(cmake ninja-build g++ pkg-config
+PACKAGES=(cmake ninja-build g++ pkg-config ccache
   libeigen3-dev libassimp-dev nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev
   libbenchmark-dev libqhull-dev libfcl-dev liburdfdom-dev liborocos-kdl-dev libhdf5-dev)
 JOBS=${GRASPMAP_JOBS:-$(nproc)}
+# Let clones of the project in different folders share ccache entries.
+export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=1
 
 log() { echo "graspmap.sh: $*" >&2; }
 
