@@ -7,6 +7,7 @@
 #include <string_view>
 #include <vector>
 
+#include "fnv1a.hpp"
 #include "graspmap/core/atomic_file.hpp"
 #include "graspmap/core/error.hpp"
 #include "hdf5_file.hpp"
@@ -24,14 +25,7 @@ constexpr const char* kFormatName = "graspmap grasp map";
 // HDF5 readers (h5py, h5dump) skip the user block. `head -c 512 map.h5` shows the seal.
 constexpr std::size_t kSealBytes = 512;
 
-std::uint64_t fnv1a(std::string_view bytes) {
-  std::uint64_t hash = 0xcbf29ce484222325ULL;
-  for (const char c : bytes) {
-    hash ^= static_cast<unsigned char>(c);
-    hash *= 0x100000001b3ULL;
-  }
-  return hash;
-}
+using graspmap_detail::fnv1a;
 
 std::string hex(std::uint64_t value) {
   char buffer[17];

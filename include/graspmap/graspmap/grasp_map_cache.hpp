@@ -1,0 +1,54 @@
+#pragma once
+
+// A folder of grasp maps keyed by what they depend on, so benchmarks (Table 1, Table 2) build a
+// map once and reuse it in later runs.
+
+#include <filesystem>
+#include <string>
+
+#include "graspmap/graspmap/grasp_map.hpp"
+#include "graspmap/graspmap/grasp_map_builder.hpp"
+#include "graspmap/planner/standard_planner.hpp"
+
+namespace graspmap {
+
+/// The cache folder the benchmarks use when none is given (relative to the working directory),
+/// shared by `bench table1` and `bench table2` so each map is built once for both.
+inline constexpr const char* kDefaultGraspMapCacheDir = "graspmap-cache";
+
+/// What cached_grasp_map did.
+struct GraspMapCacheInfo {
+  std::filesystem::path file;  ///< the cache file (reused or written)
+  bool built = false;          ///< true: the map was built (and stored); false: loaded
+  /// Why an existing cache file was not used ("corrupted file ...", "holds seed 2, not 1"); empty
+  /// when the file was reused or did not exist.
+  std::string rebuild_reason;
+  double build_seconds = 0.0;  ///< wall time of the build (0 when reused)
+};
+
+/// The text the cache is keyed by: the mesh (content hash, faces), the map parameters (hand and
+/// its fingerprint, friction, metric) and every other planner setting that changes which grasps
+/// the original planner accepts (backend, OWS samples, robustness, configurator tolerances and
+/// starts, finger assignment, collision check), the map's grasp count, seed and attempt limit.
+/// Not the thread count: maps do not depend on it. Not the planner's code either: clear the
+/// cache after changing the planner.
+std::string grasp_map_cache_key(const PlanningContext& context,
+                                const GraspMapBuildOptions& options);
+
+/// `cache_dir / LABEL-HASH.h5`, HASH = FNV-1a 64 of grasp_map_cache_key (hex); LABEL (e.g. the
+/// object's name) is only for people, with characters other than [A-Za-z0-9._-] replaced.
+std::filesystem::path grasp_map_cache_path(const PlanningContext& context,
+                                           const GraspMapBuildOptions& options,
+                                           const std::filesystem::path& cache_dir,
+                                           const std::string& label = "map");
+
+/// The original planner's grasp map of `context` for `options` (grasps, seed, max_attempts; the
+/// progress callback is called while building): loaded from grasp_map_cache_path when that file
+/// holds exactly this map (same mesh and parameters, one run with this seed, at most the asked
+/// grasps), else built with build_grasp_map and written there atomically (a damaged, truncated
+/// or stale file is rebuilt and replaced). Creates `cache_dir`; FileError when it cannot.
+GraspMap cached_grasp_map(const PlanningContext& context, const GraspMapBuildOptions& options,
+                          const std::filesystem::path& cache_dir, const std::string& label = "map",
+                          GraspMapCacheInfo* info = nullptr);
+
+}  // namespace graspmap

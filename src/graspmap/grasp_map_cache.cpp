@@ -1,0 +1,107 @@
+#include "graspmap/graspmap/grasp_map_cache.hpp"
+
+#include <cstdio>
+#include <sstream>
+
+#include "fnv1a.hpp"
+#include "graspmap/core/error.hpp"
+#include "graspmap/core/timing.hpp"
+#include "graspmap/graspmap/grasp_map_file.hpp"
+
+namespace graspmap {
+
+namespace {
+
+/// Why `map` is not the map `options` asks for, empty when it is.
+std::string mismatch(const GraspMap& map, const PlanningContext& context,
+                     const GraspMapBuildOptions& options) {
+  try {
+    check_grasp_map_context(map, context);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  if (map.runs().size() != 1)
+    return "holds " + std::to_string(map.runs().size()) + " runs, not one";
+  if (map.runs().front().seed != options.seed)
+    return "holds seed " + std::to_string(map.runs().front().seed) + ", not " +
+           std::to_string(options.seed);
+  // Fewer grasps than asked is a run that hit its attempt limit: the same run again.
+  if (map.grasps() > options.grasps)
+    return "holds " + std::to_string(map.grasps()) + " grasps, not " +
+           std::to_string(options.grasps);
+  return {};
+}
+
+}  // namespace
+
+std::string grasp_map_cache_key(const PlanningContext& context,
+                                const GraspMapBuildOptions& options) {
+  const PlannerSetup& s = context.setup;
+  const GraspMapParameters p = grasp_map_parameters(context);
+  std::ostringstream key;
+  // Full precision: two settings that print alike must be alike.
+  key.precision(17);
+  key << "graspmap grasp-map cache 1\nmesh " << context.mesh->content_hash() << ' '
+      << context.mesh->num_faces() << "\nhand " << p.hand_name << ' ' << p.hand_fingerprint
+      << "\nfriction " << p.mu << ' ' << p.friction_edges << "\nmetric " << p.metric << "\nbackend "
+      << to_string(s.backend) << "\nows " << s.ows.samples << ' ' << s.ows.seed << "\nrobustness "
+      << s.robustness.radius << ' ' << s.robustness.samples << "\nconfigurator "
+      << s.configurator.position_tolerance << ' ' << s.configurator.mu << ' '
+      << s.configurator.max_iterations << ' ' << s.configurator.starts << ' '
+      << s.configurator.direction_margin << ' ' << s.configurator.library_size << ' '
+      << s.configurator.library_seed << ' ' << s.configurator.estimate_tolerance << "\nassignment "
+      << s.assignment.search << ' ' << s.assignment.max_search_fingers << ' '
+      << s.assignment.max_configurations << "\ncollision " << s.collision_check << "\ngrasps "
+      << options.grasps << "\nseed " << options.seed << "\nmax_attempts " << options.max_attempts
+      << '\n';
+  return key.str();
+}
+
+std::filesystem::path grasp_map_cache_path(const PlanningContext& context,
+                                           const GraspMapBuildOptions& options,
+                                           const std::filesystem::path& cache_dir,
+                                           const std::string& label) {
+  std::string name = label.empty() ? "map" : label;
+  for (char& c : name) {
+    const bool plain = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                       c == '.' || c == '_' || c == '-';
+    if (!plain) c = '_';
+  }
+  char hash[17];
+  std::snprintf(hash, sizeof hash, "%016llx",
+                static_cast<unsigned long long>(
+                    graspmap_detail::fnv1a(grasp_map_cache_key(context, options))));
+  return cache_dir / (name + "-" + hash + ".h5");
+}
+
+GraspMap cached_grasp_map(const PlanningContext& context, const GraspMapBuildOptions& options,
+                          const std::filesystem::path& cache_dir, const std::string& label,
+                          GraspMapCacheInfo* info) {
+  GraspMapCacheInfo local;
+  GraspMapCacheInfo& outcome = info ? *info : local;
+  outcome = {};
+  std::error_code ec;
+  std::filesystem::create_directories(cache_dir, ec);
+  if (ec || !std::filesystem::is_directory(cache_dir))
+    throw FileError(cache_dir.string(), "cannot create the grasp-map cache folder" +
+                                            (ec ? ": " + ec.message() : std::string()));
+  outcome.file = grasp_map_cache_path(context, options, cache_dir, label);
+  if (std::filesystem::exists(outcome.file, ec)) {
+    try {
+      GraspMap map = load_grasp_map(outcome.file);
+      outcome.rebuild_reason = mismatch(map, context, options);
+      if (outcome.rebuild_reason.empty()) return map;
+    } catch (const Error& e) {
+      // A damaged or truncated file (an interrupted copy, a full disk) is rebuilt, not fatal.
+      outcome.rebuild_reason = e.what();
+    }
+  }
+  const Stopwatch clock;
+  GraspMap map = build_grasp_map(context, options);
+  outcome.build_seconds = clock.seconds();
+  outcome.built = true;
+  save_grasp_map(map, outcome.file);
+  return map;
+}
+
+}  // namespace graspmap
