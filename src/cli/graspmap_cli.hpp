@@ -5,7 +5,11 @@
 
 #include <CLI/CLI.hpp>
 
+#include <memory>
+#include <string>
+
 #include "graspmap/graspmap/grasp_map_sampler.hpp"
+#include "graspmap/planner/standard_planner.hpp"
 
 namespace graspmap::cli {
 
@@ -16,6 +20,17 @@ struct SamplerArgs {
   void add_to(CLI::App& command);
   /// The options with --frequency-feature applied (validated).
   GraspMapSamplerOptions resolved() const;
+};
+
+/// `plan --map MAP.h5` and the sampler options that shape the map's distribution.
+struct PlanMapArgs {
+  std::string map;
+  SamplerArgs sampler;
+  void add_to(CLI::App& command);
+  /// The grasp-map sampler of --map for the planner of `context`, null without --map.
+  /// FileError naming the map when it is unreadable or was built for another mesh or other
+  /// planner parameters (hand, friction, metric): its statistics would mislead the planner.
+  std::shared_ptr<const FaceSampler> face_sampler(const PlanningContext& context) const;
 };
 
 }  // namespace graspmap::cli

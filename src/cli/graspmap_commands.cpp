@@ -219,6 +219,28 @@ void run_build(const BuildArgs& args) {
   print_json(map_info(map));
 }
 
+}  // namespace
+
+void PlanMapArgs::add_to(CLI::App& command) {
+  command.add_option("--map", map,
+                     "grasp map (HDF5, `map build`) of this object and planner set-up: draw "
+                     "contact faces from its biased distribution instead of uniformly");
+  sampler.add_to(command);
+}
+
+std::shared_ptr<const FaceSampler> PlanMapArgs::face_sampler(const PlanningContext& context) const {
+  if (map.empty()) return nullptr;
+  const GraspMap loaded = load_grasp_map(map, *context.mesh);
+  try {
+    check_grasp_map_context(loaded, context);
+  } catch (const InputError& e) {
+    throw FileError(map, e.what());
+  }
+  return std::make_shared<const GraspMapSampler>(loaded, *context.mesh, sampler.resolved());
+}
+
+namespace {
+
 void add_build_command(CLI::App& map_command) {
   auto args = std::make_shared<BuildArgs>();
   CLI::App* build = map_command.add_subcommand(

@@ -10,6 +10,7 @@
 #include "graspmap/hand/scene_export.hpp"
 #include "graspmap/planner/grasp_io.hpp"
 #include "graspmap/planner/standard_planner.hpp"
+#include "graspmap_cli.hpp"
 
 namespace graspmap::cli {
 
@@ -39,6 +40,7 @@ struct PlanArgs {
   std::string stats;
   std::string export_scene;
   std::size_t export_count = 3;
+  PlanMapArgs map;
 };
 
 void run_plan(const PlanArgs& args) {
@@ -57,7 +59,7 @@ void run_plan(const PlanArgs& args) {
   setup.assignment.max_configurations = args.configurations;
   setup.collision_check = !args.no_collision;
   const PlanningContext context = PlanningContext::create(mesh, hand, setup);
-  const GraspPlanner planner(standard_stages(context));
+  const GraspPlanner planner(standard_stages(context, args.map.face_sampler(context)));
 
   PlannerOptions options;
   options.count = args.count;
@@ -146,6 +148,7 @@ void register_planner_commands(CLI::App& app) {
                    "PLY with the object and the hand in the first grasps' configurations");
   plan->add_option("--export-count", args->export_count, "grasps shown by --export-scene")
       ->capture_default_str();
+  args->map.add_to(*plan);
   plan->callback([args] { run_plan(*args); });
 }
 

@@ -13,6 +13,7 @@
 #include "graspmap/mesh/closest_point.hpp"
 #include "graspmap/mesh/mesh_io.hpp"
 #include "graspmap/planner/grasp_planner.hpp"
+#include "graspmap/planner/standard_planner.hpp"
 #include "graspmap/wrench/quality.hpp"
 
 namespace graspmap::test {
@@ -83,6 +84,18 @@ inline std::vector<Eigen::Vector3d> shape_surface_points(const LinkShape& shape)
     }
   }
   return points;
+}
+
+/// The Qhull backend with the planner's own OWS (the OWS is a model input, not a result): the
+/// reference the planner's fast quality is checked against.
+inline QualityEvaluator reference_evaluator(const PlanningContext& context) {
+  QualityOptions options;
+  options.friction = context.setup.friction;
+  options.backend = QualityBackend::Qhull;
+  options.metrics.ows = true;
+  options.prefilter = false;
+  return QualityEvaluator(context.evaluator->reference(), options,
+                          context.evaluator->object_wrench_space());
 }
 
 struct VerificationOptions {

@@ -14,17 +14,6 @@ std::shared_ptr<const TriangleMesh> builtin(const std::string& name) {
   return std::make_shared<const TriangleMesh>(make_builtin_object(name));
 }
 
-QualityEvaluator reference_evaluator(const PlanningContext& context) {
-  // The Qhull backend with the planner's own OWS (the OWS is a model input, not a result).
-  QualityOptions options;
-  options.friction = context.setup.friction;
-  options.backend = QualityBackend::Qhull;
-  options.metrics.ows = true;
-  options.prefilter = false;
-  return QualityEvaluator(context.evaluator->reference(), options,
-                          context.evaluator->object_wrench_space());
-}
-
 void plan_and_verify(const std::string& object, const std::string& hand_name, std::size_t count) {
   const auto mesh = builtin(object);
   const auto hand = HandModel::load_named(hand_name);
@@ -37,7 +26,7 @@ void plan_and_verify(const std::string& object, const std::string& hand_name, st
   const PlanResult result = planner.plan(options);
   ASSERT_EQ(result.grasps.size(), count) << "attempts " << result.attempts;
   EXPECT_FALSE(result.exhausted);
-  const QualityEvaluator reference = reference_evaluator(context);
+  const QualityEvaluator reference = test::reference_evaluator(context);
   for (const Grasp& grasp : result.grasps) {
     SCOPED_TRACE("attempt " + std::to_string(grasp.attempt));
     test::verify_grasp(grasp, *mesh, *hand, reference, *context.locator, {});
