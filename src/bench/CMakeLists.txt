@@ -3,5 +3,5 @@ if(NOT TARGET graspmap_planner)
   return()
 endif()
 graspmap_add_module(bench
-  SOURCES paper_figures.cpp planner_benchmark.cpp
-  DEPENDS graspmap::planner)
+  SOURCES paper_figures.cpp planner_benchmark.cpp table1_benchmark.cpp
+  DEPENDS graspmap::planner graspmap::graspmap)

@@ -5,6 +5,7 @@
 #include "cli_common.hpp"
 #include "graspmap/bench/planner_benchmark.hpp"
 #include "graspmap/core/error.hpp"
+#include "graspmap_cli.hpp"
 
 namespace graspmap::cli {
 
@@ -24,6 +25,7 @@ struct PlannerBenchArgs {
 void register_bench_commands(CLI::App& app) {
   CLI::App* bench = app.add_subcommand("bench", "the paper's experiments as benchmarks");
   bench->require_subcommand(1);
+  register_table1_command(*bench);
 
   auto args = std::make_shared<PlannerBenchArgs>();
   CLI::App* planner = bench->add_subcommand(

@@ -1,0 +1,211 @@
+#include "graspmap/bench/table1_benchmark.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "graspmap/core/error.hpp"
+#include "graspmap/mesh/mesh_io.hpp"
+#include "graspmap/planner/grasp_io.hpp"
+
+namespace graspmap {
+
+namespace {
+
+/// numerator / denominator, 0 unless both are positive and finite (a planner without grasps has
+/// an infinite time per grasp and no quality).
+double ratio(double numerator, double denominator) {
+  const bool valid = numerator > 0.0 && denominator > 0.0 && std::isfinite(numerator) &&
+                     std::isfinite(denominator);
+  return valid ? numerator / denominator : 0.0;
+}
+
+double attempts_per_grasp(const PlanResult& result) {
+  return result.grasps.empty()
+             ? 0.0
+             : static_cast<double>(result.attempts) / static_cast<double>(result.grasps.size());
+}
+
+PlanResult run_planner(const PlanningContext& context, std::shared_ptr<const FaceSampler> sampler,
+                       const Table1Options& options, const std::string& task) {
+  const GraspPlanner planner(standard_stages(context, std::move(sampler)));
+  PlannerOptions plan;
+  plan.count = options.grasps;
+  plan.seed = options.seed + 1;
+  plan.threads = options.threads;
+  if (options.on_progress)
+    plan.on_progress = [&](std::size_t found, std::uint64_t) {
+      options.on_progress(task, found, options.grasps);
+    };
+  return planner.plan(plan);
+}
+
+std::string result_line(const std::string& what, const PlanResult& result) {
+  char line[240];
+  std::snprintf(line, sizeof line,
+                "%s: %zu grasps in %llu attempts, %.2f ms per grasp, mean quality %.4f%s",
+                what.c_str(), result.grasps.size(),
+                static_cast<unsigned long long>(result.attempts), result.time_per_grasp_ms(),
+                result.mean_quality(), result.exhausted ? " (attempt limit reached)" : "");
+  return line;
+}
+
+}  // namespace
+
+double Table1Row::speedup() const {
+  return ratio(original.time_per_grasp_ms(), with_map.time_per_grasp_ms());
+}
+double Table1Row::quality_ratio() const {
+  return ratio(with_map.mean_quality(), original.mean_quality());
+}
+double Table1Row::attempt_ratio() const {
+  return ratio(attempts_per_grasp(original), attempts_per_grasp(with_map));
+}
+
+std::vector<Table1Row> run_table1_benchmark(const Table1Options& options) {
+  if (options.grasps == 0 || options.map_grasps == 0)
+    throw InputError("Table 1 needs at least one grasp per map and per planner");
+  options.sampler.validate();
+  const auto hand = HandModel::load_named(options.hand);
+  const auto note = [&](const std::string& line) {
+    if (options.on_note) options.on_note(line);
+  };
+  std::vector<Table1Row> rows;
+  for (const std::string& object : options.objects) {
+    auto mesh = std::make_shared<const TriangleMesh>(load_object(object).mesh);
+    const PlanningContext context = PlanningContext::create(mesh, hand, options.setup);
+    Table1Row row;
+    row.object = object;
+    row.faces = mesh->num_faces();
+
+    GraspMapBuildOptions build;
+    build.grasps = options.map_grasps;
+    build.seed = options.seed;
+    build.threads = options.threads;
+    const std::string map_task = object + ": grasp map";
+    if (options.on_progress)
+      build.on_progress = [&](std::size_t found, std::uint64_t) {
+        options.on_progress(map_task, found, options.map_grasps);
+      };
+    // The file's name, not its folders, labels the cache file of an object given as a mesh file.
+    const std::string label = std::filesystem::path(object).stem().string();
+    const std::filesystem::path file =
+        grasp_map_cache_path(context, build, options.cache_dir, label);
+    note(object + ": grasp map " + file.string() + " (" + std::to_string(options.map_grasps) +
+         " grasps, seed " + std::to_string(options.seed) + ")");
+    const GraspMap map = cached_grasp_map(context, build, options.cache_dir, label, &row.map_file);
+    if (!row.map_file.rebuild_reason.empty())
+      note(object + ": rebuilt the cached map: " + row.map_file.rebuild_reason);
+    char built[64];
+    std::snprintf(built, sizeof built, ": built the map in %.1f s", row.map_file.build_seconds);
+    note(object + (row.map_file.built ? built : ": reused the cached map"));
+    row.map_grasps = map.grasps();
+    row.map_attempts = map.attempts();
+    row.map_coverage = map.coverage();
+
+    row.original = run_planner(context, nullptr, options, object + ": original");
+    note(result_line(object + ", original planner", row.original));
+    row.with_map =
+        run_planner(context, std::make_shared<const GraspMapSampler>(map, *mesh, options.sampler),
+                    options, object + ": grasp map planner");
+    note(result_line(object + ", grasp-map planner", row.with_map));
+    row.has_paper = paper_table1(object, row.paper);
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+std::string table1_markdown(const std::vector<Table1Row>& rows, const Table1Options& options) {
+  std::ostringstream out;
+  char line[512];
+  out << "Table 1: " << options.grasps << " grasps per planner and object, maps of "
+      << options.map_grasps << " grasps (seed " << options.seed << "; planners seed "
+      << options.seed + 1 << "), " << options.threads << " thread(s), hand " << options.hand
+      << ".\n\n"
+      << "| object | original ms/grasp | original quality | grasp map ms/grasp | grasp map "
+         "quality | speed-up | quality ratio | paper: original ms, quality | paper: grasp map "
+         "ms, quality | paper speed-up | paper quality ratio |\n"
+      << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const Table1Row& row : rows) {
+    std::snprintf(line, sizeof line, "| %s | %.2f | %.4f | %.2f | %.4f | %.2fx | %.3f |",
+                  row.object.c_str(), row.original.time_per_grasp_ms(), row.original.mean_quality(),
+                  row.with_map.time_per_grasp_ms(), row.with_map.mean_quality(), row.speedup(),
+                  row.quality_ratio());
+    out << line;
+    if (row.has_paper) {
+      const PaperFigures& p = row.paper;
+      std::snprintf(line, sizeof line, " %.0f, %.3f | %.0f, %.3f | %.2fx | %.3f |\n", p.original_ms,
+                    p.original_quality, p.improved_ms, p.improved_quality,
+                    ratio(p.original_ms, p.improved_ms),
+                    ratio(p.improved_quality, p.original_quality));
+      out << line;
+    } else {
+      out << " | | | |\n";
+    }
+  }
+  out << "\n| object | faces | map grasps | map attempts | map coverage | map | original "
+         "attempts/grasp | grasp map attempts/grasp | attempt ratio |\n"
+      << "|---|---|---|---|---|---|---|---|---|\n";
+  for (const Table1Row& row : rows) {
+    std::snprintf(line, sizeof line,
+                  "| %s | %zu | %llu | %llu | %.3f | %s | %.1f | %.1f | %.2fx |\n",
+                  row.object.c_str(), row.faces, static_cast<unsigned long long>(row.map_grasps),
+                  static_cast<unsigned long long>(row.map_attempts), row.map_coverage,
+                  row.map_file.built ? "built" : "cached", attempts_per_grasp(row.original),
+                  attempts_per_grasp(row.with_map), row.attempt_ratio());
+    out << line;
+  }
+  return out.str();
+}
+
+nlohmann::json table1_json(const std::vector<Table1Row>& rows, const Table1Options& options) {
+  const GraspMapSamplerOptions& s = options.sampler;
+  nlohmann::json json = {
+      {"options",
+       {{"objects", options.objects},
+        {"hand", options.hand},
+        {"map_grasps", options.map_grasps},
+        {"grasps", options.grasps},
+        {"map_seed", options.seed},
+        {"planner_seed", options.seed + 1},
+        {"threads", options.threads},
+        {"cache_dir", options.cache_dir.string()},
+        {"sampler",
+         {{"theta_max_quality", s.theta_max_quality},
+          {"theta_frequency", s.theta_frequency},
+          {"theta_mean_quality", s.theta_mean_quality},
+          {"frequency_feature",
+           s.frequency_feature == FrequencyFeature::PerUnitArea ? "per-area" : "absolute"},
+          {"floor", s.floor},
+          {"smoothing_rings", s.smoothing_rings}}}}},
+      {"rows", nlohmann::json::array()}};
+  for (const Table1Row& row : rows) {
+    nlohmann::json entry = {{"object", row.object},
+                            {"faces", row.faces},
+                            {"map",
+                             {{"file", row.map_file.file.string()},
+                              {"built", row.map_file.built},
+                              {"rebuild_reason", row.map_file.rebuild_reason},
+                              {"build_seconds", row.map_file.build_seconds},
+                              {"grasps", row.map_grasps},
+                              {"attempts", row.map_attempts},
+                              {"coverage", row.map_coverage}}},
+                            {"original", plan_stats_to_json(row.original)},
+                            {"grasp_map", plan_stats_to_json(row.with_map)},
+                            {"speedup", row.speedup()},
+                            {"quality_ratio", row.quality_ratio()},
+                            {"attempt_ratio", row.attempt_ratio()}};
+    if (row.has_paper)
+      entry["paper"] = {
+          {"original_ms", row.paper.original_ms},
+          {"original_quality", row.paper.original_quality},
+          {"grasp_map_ms", row.paper.improved_ms},
+          {"grasp_map_quality", row.paper.improved_quality},
+          {"speedup", ratio(row.paper.original_ms, row.paper.improved_ms)},
+          {"quality_ratio", ratio(row.paper.improved_quality, row.paper.original_quality)}};
+    json["rows"].push_back(entry);
+  }
+  return json;
+}
+
+}  // namespace graspmap

@@ -1,0 +1,90 @@
+// graspmap bench table1: the paper's Table 1 (original vs grasp-map planner).
+#include <memory>
+
+#include "cli_common.hpp"
+#include "graspmap/bench/table1_benchmark.hpp"
+#include "graspmap/core/progress.hpp"
+#include "graspmap_cli.hpp"
+
+namespace graspmap::cli {
+
+namespace {
+
+struct Table1Args {
+  Table1Options options;
+  std::string cache_dir = kDefaultGraspMapCacheDir;
+  std::string out;
+  SamplerArgs sampler;
+};
+
+/// One progress bar per task (a map build, a planner run), replaced when the task changes.
+class TaskProgress {
+ public:
+  void update(const std::string& task, std::size_t done, std::size_t total) {
+    if (task != task_) {
+      if (bar_) bar_->finish();
+      bar_ = std::make_unique<ProgressBar>(task, total);
+      task_ = task;
+    }
+    bar_->set(done);
+  }
+  void finish() {
+    if (bar_) bar_->finish();
+    bar_.reset();
+    task_.clear();
+  }
+
+ private:
+  std::string task_;
+  std::unique_ptr<ProgressBar> bar_;
+};
+
+void run_table1(Table1Args& args) {
+  Table1Options options = args.options;
+  options.cache_dir = args.cache_dir;
+  options.sampler = args.sampler.resolved();
+  TaskProgress progress;
+  options.on_progress = [&](const std::string& task, std::size_t done, std::size_t total) {
+    progress.update(task, done, total);
+  };
+  options.on_note = [&](const std::string& line) {
+    progress.finish();
+    note(line);
+  };
+  const std::vector<Table1Row> rows = run_table1_benchmark(options);
+  progress.finish();
+  std::cout << table1_markdown(rows, options) << std::flush;
+  if (!args.out.empty()) write_json(args.out, table1_json(rows, options));
+}
+
+}  // namespace
+
+void register_table1_command(CLI::App& bench) {
+  auto args = std::make_shared<Table1Args>();
+  Table1Options& o = args->options;
+  CLI::App* table1 = bench.add_subcommand(
+      "table1",
+      "the paper's Table 1: time per grasp and mean quality of the original and the grasp-map "
+      "planner per object, maps built once and cached");
+  table1->add_option("--objects", o.objects, "objects (built-in names or mesh files)")
+      ->capture_default_str();
+  table1->add_option("--hand", o.hand, "default, allegro or a descriptor")->capture_default_str();
+  table1->add_option("--map-grasps", o.map_grasps, "original-planner grasps per grasp map")
+      ->check(CLI::Range(1, 100000000))
+      ->capture_default_str();
+  table1->add_option("--grasps", o.grasps, "grasps measured per object and planner")
+      ->check(CLI::Range(1, 10000000))
+      ->capture_default_str();
+  table1->add_option("--seed", o.seed, "map seed; the measured planners use seed + 1")
+      ->capture_default_str();
+  table1->add_option("--threads", o.threads, "worker threads")
+      ->check(CLI::Range(1, 1024))
+      ->capture_default_str();
+  table1->add_option("--cache-dir", args->cache_dir, "folder of cached grasp maps")
+      ->capture_default_str();
+  table1->add_option("--out", args->out, "write the results as JSON to this file");
+  args->sampler.add_to(*table1);
+  table1->callback([args] { run_table1(*args); });
+}
+
+}  // namespace graspmap::cli
