@@ -4,4 +4,5 @@ if(NOT TARGET graspmap_planner)
 endif()
 graspmap_add_module(bench
   SOURCES paper_figures.cpp planner_benchmark.cpp table1_benchmark.cpp
+          reachability_benchmark.cpp
   DEPENDS graspmap::planner graspmap::graspmap)

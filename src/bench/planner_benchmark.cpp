@@ -65,14 +65,7 @@ std::string planner_benchmark_markdown(const std::vector<PlannerBenchmarkRow>& r
   }
   for (const auto& row : rows) {
     out << "\nFunnel, " << row.object << ", " << row.threads << " thread(s):\n\n"
-        << "| stage | in | out | passed | seconds |\n|---|---|---|---|---|\n";
-    for (const StageCount& s : row.result.funnel) {
-      std::snprintf(line, sizeof line, "| %s | %llu | %llu | %.2f %% | %.3f |\n", s.stage.c_str(),
-                    static_cast<unsigned long long>(s.in), static_cast<unsigned long long>(s.out),
-                    s.in ? 100.0 * static_cast<double>(s.out) / static_cast<double>(s.in) : 0.0,
-                    s.seconds);
-      out << line;
-    }
+        << funnel_to_markdown(row.result.funnel);
   }
   return out.str();
 }

@@ -26,13 +26,15 @@ void register_bench_commands(CLI::App& app) {
   CLI::App* bench = app.add_subcommand("bench", "the paper's experiments as benchmarks");
   bench->require_subcommand(1);
   register_table1_command(*bench);
+  register_reachability_bench_commands(*bench);
 
   auto args = std::make_shared<PlannerBenchArgs>();
   CLI::App* planner = bench->add_subcommand(
       "planner", "the original planner on the paper's objects: time per grasp, quality, funnel");
   planner->add_option("--objects", args->objects, "objects (built-in names or mesh files)")
       ->capture_default_str();
-  planner->add_option("--hand", args->hand, "default, allegro or a descriptor")->capture_default_str();
+  planner->add_option("--hand", args->hand, "default, allegro or a descriptor")
+      ->capture_default_str();
   planner->add_option("--grasps", args->grasps, "grasps per object and thread count")
       ->check(CLI::Range(1, 1000000))
       ->capture_default_str();

@@ -43,6 +43,8 @@ void register_object_commands(CLI::App& app);
 void register_wrench_commands(CLI::App& app);
 void register_planner_commands(CLI::App& app);
 void register_bench_commands(CLI::App& app);
+/// bench table2 and bench sweep, added to the `bench` subcommand by register_bench_commands.
+void register_reachability_bench_commands(CLI::App& bench);
 void register_capability_commands(CLI::App& app);
 void register_graspmap_commands(CLI::App& app);
 void register_kinematics_commands(CLI::App& app);

@@ -3,6 +3,7 @@
 #include <sstream>
 #include <thread>
 
+#include "arm_scene_options.hpp"
 #include "cli_common.hpp"
 #include "graspmap/core/atomic_file.hpp"
 #include "graspmap/core/error.hpp"
@@ -41,6 +42,7 @@ struct PlanArgs {
   std::string export_scene;
   std::size_t export_count = 3;
   PlanMapArgs map;
+  ArmSceneOptions arm_scene;
 };
 
 void run_plan(const PlanArgs& args) {
@@ -58,8 +60,12 @@ void run_plan(const PlanArgs& args) {
   setup.configurator.estimate_tolerance = args.estimate_tolerance;
   setup.assignment.max_configurations = args.configurations;
   setup.collision_check = !args.no_collision;
+  const std::optional<LoadedArmScene> arm_scene = args.arm_scene.load();
   const PlanningContext context = PlanningContext::create(mesh, hand, setup);
-  const GraspPlanner planner(standard_stages(context, args.map.face_sampler(context)));
+  const auto sampler = args.map.face_sampler(context);
+  const GraspPlanner planner(
+      arm_scene ? reachable_stages(context, sampler, arm_scene->scene, arm_scene->capability)
+                : standard_stages(context, sampler));
 
   PlannerOptions options;
   options.count = args.count;
@@ -72,7 +78,10 @@ void run_plan(const PlanArgs& args) {
   progress.finish();
 
   std::ostringstream lines;
-  for (const Grasp& grasp : result.grasps) lines << grasp_to_json(grasp, *hand).dump() << '\n';
+  for (const Grasp& grasp : result.grasps)
+    lines
+        << grasp_to_json(grasp, *hand, arm_scene ? &arm_scene->scene.arm->chain() : nullptr).dump()
+        << '\n';
   if (args.out.empty() || args.out == "-")
     std::cout << lines.str() << std::flush;
   else
@@ -89,9 +98,16 @@ void run_plan(const PlanArgs& args) {
           << result.attempts << " attempts, " << result.seconds << " s";
   if (!result.grasps.empty()) summary << " (" << result.time_per_grasp_ms() << " ms per grasp)";
   note(summary.str());
+  if (result.exhausted && arm_scene && result.grasps.empty()) {
+    note("graspmap: no reachable grasp in " + std::to_string(result.attempts) +
+         " attempts (--max-attempts): the object at --object-pose is likely out of the arm's "
+         "reach");
+    throw ExitStatus(kExitIncomplete);
+  }
   if (result.exhausted) {
-    note("graspmap: no more attempts (--max-attempts): the hand may be unable to grasp this "
-         "object, or raise --max-attempts");
+    note(
+        "graspmap: no more attempts (--max-attempts): the hand may be unable to grasp this "
+        "object, or raise --max-attempts");
     throw ExitStatus(kExitIncomplete);
   }
 }
@@ -105,7 +121,8 @@ void register_planner_commands(CLI::App& app) {
   args->object.add_to(*plan, false);
   plan->add_option("--hand", args->hand, "default, allegro, or a hand descriptor JSON file")
       ->capture_default_str();
-  plan->add_option("--count", args->count, "grasps to find")->check(CLI::Range(1, 10000000))
+  plan->add_option("--count", args->count, "grasps to find")
+      ->check(CLI::Range(1, 10000000))
       ->capture_default_str();
   plan->add_option("--seed", args->seed, "random seed")->capture_default_str();
   plan->add_option("--threads", args->threads, "worker threads (0 = all cores)")
@@ -141,6 +158,7 @@ void register_planner_commands(CLI::App& app) {
                    "finger assignments configured in full per candidate")
       ->check(CLI::Range(1, 24))
       ->capture_default_str();
+  args->arm_scene.add_to(*plan);
   plan->add_flag("--no-collision", args->no_collision, "skip the hand-object collision check");
   plan->add_option("--out", args->out, "grasps as JSON Lines (default: stdout)");
   plan->add_option("--stats", args->stats, "timing, mean quality and the stage funnel as JSON");

@@ -1,5 +1,7 @@
 #include "graspmap/planner/grasp_io.hpp"
 
+#include <cstdio>
+
 #include "graspmap/core/pose.hpp"
 
 namespace graspmap {
@@ -17,7 +19,20 @@ nlohmann::json funnel_to_json(const std::vector<StageCount>& funnel) {
   return stages;
 }
 
-nlohmann::json grasp_to_json(const Grasp& grasp, const HandModel& hand) {
+std::string funnel_to_markdown(const std::vector<StageCount>& funnel) {
+  std::string out = "| stage | in | out | passed | seconds |\n|---|---|---|---|---|\n";
+  char line[300];
+  for (const StageCount& s : funnel) {
+    std::snprintf(line, sizeof line, "| %s | %llu | %llu | %.2f %% | %.3f |\n", s.stage.c_str(),
+                  static_cast<unsigned long long>(s.in), static_cast<unsigned long long>(s.out),
+                  s.in ? 100.0 * static_cast<double>(s.out) / static_cast<double>(s.in) : 0.0,
+                  s.seconds);
+    out += line;
+  }
+  return out;
+}
+
+nlohmann::json grasp_to_json(const Grasp& grasp, const HandModel& hand, const KinematicChain* arm) {
   nlohmann::json points = nlohmann::json::array(), normals = nlohmann::json::array(),
                  faces = nlohmann::json::array(), fingers = nlohmann::json::array();
   for (std::size_t i = 0; i < grasp.contacts.size(); ++i) {
@@ -29,17 +44,26 @@ nlohmann::json grasp_to_json(const Grasp& grasp, const HandModel& hand) {
   nlohmann::json joints = nlohmann::json::object();
   for (const auto& [name, value] : grasp.hand.named_joints(hand)) joints[name] = value;
   const auto pose = pose_to_xyz_quat(grasp.hand.palm_in_object);
-  return {{"attempt", grasp.attempt},
-          {"points", points},
-          {"normals", normals},
-          {"faces", faces},
-          {"fingers", fingers},
-          {"palm_pose", pose},
-          {"joints", joints},
-          {"quality", grasp.quality},
-          {"robust_quality", grasp.robust_quality},
-          {"max_fingertip_error", grasp.hand.max_position_error},
-          {"funnel", funnel_to_json(grasp.funnel)}};
+  nlohmann::json out = {{"attempt", grasp.attempt},
+                        {"points", points},
+                        {"normals", normals},
+                        {"faces", faces},
+                        {"fingers", fingers},
+                        {"palm_pose", pose},
+                        {"joints", joints},
+                        {"quality", grasp.quality},
+                        {"robust_quality", grasp.robust_quality},
+                        {"max_fingertip_error", grasp.hand.max_position_error},
+                        {"funnel", funnel_to_json(grasp.funnel)}};
+  if (arm && grasp.arm_joints) {
+    nlohmann::json arm_joints = nlohmann::json::object();
+    const auto names = arm->variable_names();
+    for (int i = 0; i < arm->dof(); ++i)
+      arm_joints[names[static_cast<std::size_t>(i)]] = (*grasp.arm_joints)[i];
+    out["arm_joints"] = arm_joints;
+    out["flange_pose"] = pose_to_xyz_quat(arm->forward(*grasp.arm_joints));
+  }
+  return out;
 }
 
 nlohmann::json plan_stats_to_json(const PlanResult& result) {

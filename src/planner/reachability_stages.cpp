@@ -1,5 +1,9 @@
 #include "graspmap/planner/reachability_stages.hpp"
 
+#include <algorithm>
+
+#include "graspmap/capability/arm_reachability_oracle.hpp"
+#include "graspmap/capability/map_file.hpp"
 #include "graspmap/core/error.hpp"
 
 namespace graspmap {
@@ -8,18 +12,40 @@ namespace {
 struct ArmScratch final : StageScratch {
   IkScratch ik;
 };
+struct EstimateScratch final : StageScratch {
+  ConfiguratorScratch configurator;
+  std::vector<Contact> assigned;
+};
 }  // namespace
 
 CapabilityFilterStage::CapabilityFilterStage(std::shared_ptr<const CapabilityMap> map,
-                                             ArmScene scene, std::shared_ptr<const HandModel> hand)
-    : map_(std::move(map)), scene_(std::move(scene)), hand_(std::move(hand)) {
-  if (!map_ || !hand_) throw InputError("the capability filter needs a capability map and a hand");
+                                             ArmScene scene,
+                                             std::shared_ptr<const HandConfigurator> configurator,
+                                             FingerAssignment assignment)
+    : map_(std::move(map)), scene_(std::move(scene)), configurator_(std::move(configurator)) {
+  if (!map_ || !configurator_)
+    throw InputError("the capability filter needs a capability map and a hand configurator");
+  assignments_ = finger_assignments(configurator_->hand().num_fingers(), assignment);
 }
 
-bool CapabilityFilterStage::process(GraspCandidate& candidate, StageScratch*, Rng&) const {
-  if (!candidate.palm_estimate)
-    throw Error("the capability filter needs a palm estimate stage before it");
-  return map_->reachable(scene_.flange_in_base(*candidate.palm_estimate, *hand_));
+std::unique_ptr<StageScratch> CapabilityFilterStage::make_scratch() const {
+  return std::make_unique<EstimateScratch>();
+}
+
+bool CapabilityFilterStage::process(GraspCandidate& candidate, StageScratch* scratch, Rng&) const {
+  if (candidate.palm_estimate) return reachable(*candidate.palm_estimate);
+  auto& state = *static_cast<EstimateScratch*>(scratch);
+  for (const auto& order : assignments_) {
+    state.assigned.resize(order.size());
+    for (std::size_t finger = 0; finger < order.size(); ++finger)
+      state.assigned[finger] = candidate.contacts[order[finger]];
+    const auto palm = configurator_->estimate_palm_pose(state.assigned, state.configurator);
+    if (palm && reachable(*palm)) {
+      candidate.contacts.swap(state.assigned);
+      return true;
+    }
+  }
+  return false;
 }
 
 ArmIkStage::ArmIkStage(ArmScene scene, std::shared_ptr<const HandModel> hand)
@@ -38,6 +64,39 @@ bool ArmIkStage::process(GraspCandidate& candidate, StageScratch* scratch, Rng& 
   const Eigen::Isometry3d target = scene_.flange_in_base(candidate.hand->palm_in_object, *hand_);
   candidate.arm_joints = scene_.arm->solver().solve(target, ik);
   return candidate.arm_joints.has_value();
+}
+
+std::vector<std::shared_ptr<const PlannerStage>> reachable_stages(
+    const PlanningContext& context, std::shared_ptr<const FaceSampler> sampler,
+    const ArmScene& scene, std::shared_ptr<const CapabilityMap> capability) {
+  if (!scene.arm) throw InputError("planning reachable grasps needs an arm");
+  auto stages = standard_stages(context, std::move(sampler));
+  if (capability) {
+    // Found by type, not by name or position, so new standard prefilters stay in front of it.
+    const auto quality = std::find_if(stages.begin(), stages.end(), [](const auto& stage) {
+      return dynamic_cast<const QualityStage*>(stage.get()) != nullptr;
+    });
+    if (quality == stages.end()) throw Error("the standard pipeline has no quality stage");
+    stages.insert(
+        quality, std::make_shared<CapabilityFilterStage>(
+                     std::move(capability), scene, context.configurator, context.setup.assignment));
+  }
+  stages.push_back(std::make_shared<ArmIkStage>(scene, context.hand));
+  return stages;
+}
+
+void require_map_for_arm(const std::filesystem::path& path, const CapabilityMap& map,
+                         const ArmModel& arm) {
+  // The label is not compared (only the model hash and the chain's links are).
+  require_same_arm(path, map.header(), ArmReachabilityOracle(arm, "").description());
+}
+
+double hand_reach(const HandModel& hand) {
+  const Eigen::Vector3d mount = hand.mount_in_palm().translation();
+  double reach = 0.0;
+  for (std::size_t f = 0; f < hand.num_fingers(); ++f)
+    reach = std::max(reach, (hand.reach_center(f) - mount).norm() + hand.reach_radius(f));
+  return reach;
 }
 
 }  // namespace graspmap

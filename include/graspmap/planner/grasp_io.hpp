@@ -1,19 +1,29 @@
 #pragma once
 
+#include <string>
+#include <vector>
+
 #include <nlohmann/json.hpp>
 
 #include "graspmap/hand/hand_model.hpp"
+#include "graspmap/kinematics/kinematic_chain.hpp"
 #include "graspmap/planner/grasp_planner.hpp"
 
 namespace graspmap {
 
 /// One grasp as a JSON object (a line of the grasps.jsonl file): contacts (points, outward
 /// normals, faces, finger names), the palm pose [x,y,z,qx,qy,qz,qw] in the object frame, joint
-/// angles by name, quality, robust quality, the attempt index and its funnel.
-nlohmann::json grasp_to_json(const Grasp& grasp, const HandModel& hand);
+/// angles by name, quality, robust quality, the attempt index and its funnel. With `arm` and a
+/// grasp planned for it: also "arm_joints" (by joint name, radians) and "flange_pose" (the arm's
+/// forward kinematics of those joints, [x,y,z,qx,qy,qz,qw] in the arm's base frame).
+nlohmann::json grasp_to_json(const Grasp& grasp, const HandModel& hand,
+                             const KinematicChain* arm = nullptr);
 
 /// The funnel as [{"stage", "in", "out", "seconds"}, ...].
 nlohmann::json funnel_to_json(const std::vector<StageCount>& funnel);
+
+/// The funnel as a Markdown table: stage, in, out, percentage passed, seconds.
+std::string funnel_to_markdown(const std::vector<StageCount>& funnel);
 
 /// The --stats object: grasps, seconds, time_per_grasp_ms, mean_quality, attempts, exhausted,
 /// funnel.

@@ -3,12 +3,15 @@
 // Stages for a hand on an arm (the paper's section 3): an early palm-pose estimate, the
 // capability-map filter that uses it, and the arm's inverse kinematics as the final check.
 
+#include <filesystem>
 #include <memory>
+#include <vector>
 
 #include "graspmap/capability/capability_map.hpp"
 #include "graspmap/hand/hand_configuration.hpp"
 #include "graspmap/kinematics/arm_model.hpp"
 #include "graspmap/planner/stages.hpp"
+#include "graspmap/planner/standard_planner.hpp"
 
 namespace graspmap {
 
@@ -26,19 +29,32 @@ struct ArmScene {
   }
 };
 
-/// The capability-map test of the estimated palm pose (after PalmEstimateStage). It only filters:
-/// grasps it passes are still checked by ArmIkStage.
+/// The capability-map test in the fast prefilter (the paper's section 3.1.2). The hand pose is
+/// not known yet, so it is estimated cheaply from the contacts (HandConfigurator::
+/// estimate_palm_pose: posture-library alignment, no optimisation) for each finger assignment in
+/// the hand configuration's order; the candidate passes when the flange frame of some estimate is
+/// reachable according to the map, and its contacts are reordered to the first such assignment,
+/// so the hand configuration (which tries the drawn order first) starts with a reachable one.
+/// After a PalmEstimateStage (candidate.palm_estimate set, assignment fixed) only that estimate
+/// is tested. It only filters: grasps it passes are still checked by ArmIkStage.
 class CapabilityFilterStage final : public PlannerStage {
  public:
   CapabilityFilterStage(std::shared_ptr<const CapabilityMap> map, ArmScene scene,
-                        std::shared_ptr<const HandModel> hand);
+                        std::shared_ptr<const HandConfigurator> configurator,
+                        FingerAssignment assignment = {});
   std::string name() const override { return "capability"; }
-  bool process(GraspCandidate& candidate, StageScratch*, Rng&) const override;
+  std::unique_ptr<StageScratch> make_scratch() const override;
+  bool process(GraspCandidate& candidate, StageScratch* scratch, Rng&) const override;
 
  private:
+  bool reachable(const Eigen::Isometry3d& palm_in_object) const {
+    return map_->reachable(scene_.flange_in_base(palm_in_object, configurator_->hand()));
+  }
+
   std::shared_ptr<const CapabilityMap> map_;
   ArmScene scene_;
-  std::shared_ptr<const HandModel> hand_;
+  std::shared_ptr<const HandConfigurator> configurator_;
+  std::vector<std::vector<std::size_t>> assignments_;
 };
 
 /// The arm's inverse kinematics for the configured hand pose: the grasp is kept only with arm
@@ -54,5 +70,22 @@ class ArmIkStage final : public PlannerStage {
   ArmScene scene_;
   std::shared_ptr<const HandModel> hand_;
 };
+
+/// The standard stages for a hand on an arm: with a capability map, the CapabilityFilterStage
+/// goes right before the quality stage, i.e. at the end of the cheap prefilters (the paper's
+/// "fast prefiltering"); without one, every grasp still reaches the arm check. The ArmIkStage
+/// always comes last, so every grasp returned has verified arm joint angles. InputError if
+/// `scene` has no arm.
+std::vector<std::shared_ptr<const PlannerStage>> reachable_stages(
+    const PlanningContext& context, std::shared_ptr<const FaceSampler> sampler,
+    const ArmScene& scene, std::shared_ptr<const CapabilityMap> capability);
+
+/// FileError unless `map` (read from `path`) was built for `arm`'s chain and model.
+void require_map_for_arm(const std::filesystem::path& path, const CapabilityMap& map,
+                         const ArmModel& arm);
+
+/// A bound on the distance from the hand's mounting frame (the flange) to any point a fingertip
+/// can touch: what the capability filter's frames can be away from the object's contacts.
+double hand_reach(const HandModel& hand);
 
 }  // namespace graspmap

@@ -1,0 +1,46 @@
+#include "arm_scene_options.hpp"
+
+#include "graspmap/capability/map_file.hpp"
+#include "graspmap/core/error.hpp"
+#include "graspmap/core/pose.hpp"
+
+namespace graspmap::cli {
+
+void ArmSceneOptions::add_to(CLI::App& command) {
+  command.add_option("--arm", arm,
+                     "plan reachable grasps for a hand on this arm: default (the shipped iiwa "
+                     "14) or a URDF file");
+  command.add_option("--base", base, "base link of a URDF arm");
+  command.add_option("--tip", tip, "tip link (flange) of a URDF arm");
+  command.add_option("--capmap", capmap,
+                     "capability map of the arm (capmap build): discards unreachable candidates "
+                     "before quality evaluation");
+  command
+      .add_option("--object-pose", object_pose,
+                  "the object's pose in the arm's base frame: x y z qx qy qz qw")
+      ->expected(7);
+}
+
+std::optional<LoadedArmScene> ArmSceneOptions::load() const {
+  if (!active()) return std::nullopt;
+  if (object_pose.empty())
+    throw InputError(
+        "--arm and --capmap need --object-pose x y z qx qy qz qw (the object in the "
+        "arm's base frame)");
+  LoadedArmScene loaded;
+  try {
+    loaded.scene.object_in_base = pose_from_xyz_quat(object_pose);
+  } catch (const InputError& e) {
+    throw InputError(std::string("--object-pose: ") + e.what());
+  }
+  loaded.scene.arm =
+      std::make_shared<const ArmModel>(ArmModel::select(arm.empty() ? "default" : arm, base, tip));
+  if (!capmap.empty()) {
+    auto map = std::make_shared<const CapabilityMap>(load_capability_map(capmap));
+    require_map_for_arm(capmap, *map, *loaded.scene.arm);
+    loaded.capability = std::move(map);
+  }
+  return loaded;
+}
+
+}  // namespace graspmap::cli

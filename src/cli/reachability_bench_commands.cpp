@@ -1,0 +1,120 @@
+// graspmap bench table2 | sweep: reachable grasps, original vs improved planner (issue 7).
+#include <memory>
+
+#include "cli_common.hpp"
+#include "graspmap/bench/reachability_benchmark.hpp"
+#include "graspmap/core/atomic_file.hpp"
+#include "graspmap/core/error.hpp"
+
+namespace graspmap::cli {
+
+namespace {
+
+struct ReachabilityBenchArgs {
+  ReachabilityBenchmarkOptions options;
+  std::string cache_dir = kDefaultGraspMapCacheDir;
+  std::string capmap;
+  std::string out;
+  std::string markdown;
+  std::string heatmap;
+  SweepOptions sweep;
+};
+
+// The options both commands share.
+void add_common(CLI::App& command, ReachabilityBenchArgs& args, std::size_t default_grasps) {
+  args.options.grasps = default_grasps;
+  command.add_option("--hand", args.options.hand, "default, allegro or a descriptor")
+      ->capture_default_str();
+  command.add_option("--grasps", args.options.grasps, "reachable grasps per planner and placement")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
+  command.add_option("--seed", args.options.seed, "random seed")->capture_default_str();
+  command.add_option("--threads", args.options.threads, "worker threads (0 = all cores)")
+      ->check(CLI::Range(0, 1024))
+      ->capture_default_str();
+  command
+      .add_option("--max-attempts", args.options.max_attempts,
+                  "attempts per planner and placement before giving up (0 = the planner's "
+                  "default)")
+      ->capture_default_str();
+  command
+      .add_option("--cache-dir", args.cache_dir,
+                  "where the capability map and the grasp maps are kept between runs")
+      ->capture_default_str();
+  command.add_option("--capmap", args.capmap,
+                     "use this capability map of the default arm instead of the cached one");
+  command
+      .add_option("--voxel", args.options.capmap_settings.voxel_edge,
+                  "voxel edge of the cached capability map (m)")
+      ->capture_default_str();
+  command
+      .add_option("--map-grasps", args.options.map_grasps,
+                  "original-planner grasps in each object's grasp map (built once, cached)")
+      ->check(CLI::Range(1, 10000000))
+      ->capture_default_str();
+  command.add_option("--out", args.out, "write the results as JSON to this file");
+  command.add_option("--markdown", args.markdown, "also write the Markdown tables to this file");
+}
+
+void prepare(ReachabilityBenchArgs& args) {
+  args.options.cache_dir = args.cache_dir;
+  args.options.capmap = args.capmap;
+  args.options.on_progress = [](const std::string& line) { note(line); };
+}
+
+void write_outputs(const ReachabilityBenchArgs& args, const std::string& markdown,
+                   const std::vector<ReachabilityRow>& rows, const ReachabilityScene& scene) {
+  std::cout << markdown << std::flush;
+  if (!args.markdown.empty()) write_text_atomically(args.markdown, markdown);
+  if (!args.out.empty()) write_json(args.out, reachability_json(rows, scene));
+}
+
+}  // namespace
+
+void register_reachability_bench_commands(CLI::App& bench) {
+  auto table2 = std::make_shared<ReachabilityBenchArgs>();
+  CLI::App* t2 = bench.add_subcommand(
+      "table2",
+      "the paper's Table 2: time per reachable grasp, original vs grasp map + capability map, "
+      "objects at the centre of the arm's workspace");
+  add_common(*t2, *table2, 1000);
+  t2->add_option("--objects", table2->options.objects, "objects (built-in names or mesh files)")
+      ->capture_default_str();
+  t2->callback([table2] {
+    prepare(*table2);
+    ReachabilityScene scene;
+    const auto rows = run_table2(table2->options, &scene);
+    write_outputs(*table2, table2_markdown(rows), rows, scene);
+  });
+
+  auto sweep = std::make_shared<ReachabilityBenchArgs>();
+  CLI::App* sw = bench.add_subcommand(
+      "sweep",
+      "speed-up of the improved planner over positions from the workspace centre to its border "
+      "and rotations about the vertical axis");
+  add_common(*sw, *sweep, 100);
+  sw->add_option("--object", sweep->sweep.object, "built-in name or mesh file")
+      ->capture_default_str();
+  sw->add_option("--positions", sweep->sweep.positions, "positions, centre to border")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  sw->add_option("--orientations", sweep->sweep.orientations,
+                 "rotations about the vertical axis, evenly over a full turn")
+      ->check(CLI::Range(1, 360))
+      ->capture_default_str();
+  sw->add_option("--border-fraction", sweep->sweep.border_fraction,
+                 "the border is where the mean reachability index around the object falls "
+                 "below this fraction of the centre's")
+      ->check(CLI::Range(0.01, 0.99))
+      ->capture_default_str();
+  sw->add_option("--heatmap", sweep->heatmap, "speed-up per placement as CSV (x,y,z,yaw,...)");
+  sw->callback([sweep] {
+    prepare(*sweep);
+    ReachabilityScene scene;
+    const auto rows = run_sweep(sweep->options, sweep->sweep, &scene);
+    if (!sweep->heatmap.empty()) write_text_atomically(sweep->heatmap, sweep_csv(rows));
+    write_outputs(*sweep, sweep_markdown(rows), rows, scene);
+  });
+}
+
+}  // namespace graspmap::cli

@@ -1,0 +1,379 @@
+// Reachable grasps (issue 7): the capability filter in the prefilter, the arm's IK at the end.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+
+#include "grasp_verifier.hpp"
+#include "graspmap/capability/arm_reachability_oracle.hpp"
+#include "graspmap/capability/map_file.hpp"
+#include "graspmap/capability/sphere_map_builder.hpp"
+#include "graspmap/core/error.hpp"
+#include "graspmap/core/pose.hpp"
+#include "graspmap/mesh/builtin_objects.hpp"
+#include "graspmap/planner/grasp_io.hpp"
+#include "graspmap/planner/reachability_stages.hpp"
+#include "graspmap/planner/workspace_placement.hpp"
+#include "test_support.hpp"
+
+namespace graspmap {
+namespace {
+
+// A coarse map of the default arm (12 cm voxels, 40 directions, 4 rolls), built once per test
+// process: well under a second, and coarse enough that its false negatives are measurable.
+struct CoarseArm {
+  std::shared_ptr<const ArmModel> arm;
+  ReachabilitySphereMap spheres;
+  std::shared_ptr<const CapabilityMap> map;
+};
+
+const CoarseArm& coarse_arm() {
+  static const CoarseArm fixture = [] {
+    CoarseArm f;
+    f.arm = std::make_shared<const ArmModel>(ArmModel::default_arm());
+    MapSettings settings;
+    settings.voxel_edge = 0.12;
+    settings.points = 40;
+    settings.rolls = 4;
+    BuildOptions options;
+    options.threads = 2;
+    f.spheres = build_sphere_map(ArmReachabilityOracle(*f.arm, "default"), settings, options);
+    f.map = std::make_shared<const CapabilityMap>(CapabilityMap::fit(f.spheres, 2));
+    return f;
+  }();
+  return fixture;
+}
+
+struct Scene {
+  std::shared_ptr<const TriangleMesh> mesh;
+  PlanningContext context;
+  ArmScene arm;
+};
+
+// The sphere on the way from the workspace centre (toward = 0) to its border (toward = 1), where
+// part of the hand poses around it are out of reach (the filter then has something to remove).
+Scene sphere_scene(double toward) {
+  Scene s;
+  s.mesh = std::make_shared<const TriangleMesh>(make_builtin_object("sphere"));
+  s.context = PlanningContext::create(s.mesh, HandModel::load_default(), PlannerSetup{});
+  const CoarseArm& arm = coarse_arm();
+  const double radius = hand_reach(*s.context.hand);
+  const WorkspacePoint centre = workspace_centre(*arm.map, radius);
+  const WorkspacePoint border = workspace_border(*arm.map, centre, radius, 0.1);
+  s.arm.arm = arm.arm;
+  s.arm.object_in_base =
+      object_pose_at(*s.mesh, centre.position + toward * (border.position - centre.position), 0.3);
+  return s;
+}
+
+// The flange frame by the arm's whole-tree forward kinematics (KinematicModel::link_frames, not
+// the chain the solver used) for the grasp's arm joints.
+Eigen::Isometry3d flange_by_tree_fk(const ArmModel& arm, const JointVector& q) {
+  const KinematicModel& model = arm.model();
+  Eigen::VectorXd positions =
+      Eigen::VectorXd::Zero(static_cast<Eigen::Index>(model.joints().size()));
+  const auto& variables = arm.chain().variable_joints();
+  for (std::size_t i = 0; i < variables.size(); ++i)
+    positions[static_cast<Eigen::Index>(variables[i])] = q[static_cast<Eigen::Index>(i)];
+  std::vector<Eigen::Isometry3d> frames;
+  model.link_frames(positions, frames);
+  const Eigen::Isometry3d base = frames[model.link_index(arm.chain().base_link())];
+  return base.inverse() * frames[model.link_index(arm.chain().tip_link())];
+}
+
+// The stage of this name in the funnel (only the reachability stages' own names are used).
+const StageCount& funnel_stage(const PlanResult& result, const std::string& name) {
+  for (const StageCount& s : result.funnel)
+    if (s.stage == name) return s;
+  throw std::runtime_error("no stage " + name);
+}
+
+TEST(Reachability, EveryGraspIsVerifiedByArmForwardKinematicsAndReverification) {
+  const Scene s = sphere_scene(1.0);  // at the border, where the filter has something to remove
+  const CoarseArm& arm = coarse_arm();
+  const std::size_t count = test::scaled_count(4, 2);
+  const GraspPlanner planner(reachable_stages(s.context, nullptr, s.arm, arm.map));
+  PlannerOptions options;
+  options.count = count;
+  options.seed = 5;
+  options.threads = 2;
+  const PlanResult result = planner.plan(options);
+  ASSERT_EQ(result.grasps.size(), count) << "attempts " << result.attempts;
+
+  const QualityEvaluator reference = test::reference_evaluator(s.context);
+  const KinematicChain& chain = arm.arm->chain();
+  for (const Grasp& grasp : result.grasps) {
+    SCOPED_TRACE("attempt " + std::to_string(grasp.attempt));
+    test::verify_grasp(grasp, *s.mesh, *s.context.hand, reference, *s.context.locator, {});
+    ASSERT_TRUE(grasp.arm_joints.has_value());
+    const JointVector& q = *grasp.arm_joints;
+    ASSERT_EQ(q.size(), chain.dof());
+    for (int i = 0; i < chain.dof(); ++i) {
+      EXPECT_GE(q[i], chain.lower()[i] - 1e-9);
+      EXPECT_LE(q[i], chain.upper()[i] + 1e-9);
+    }
+    // The flange must carry the hand's mount exactly where the configured palm needs it.
+    const Eigen::Isometry3d mount_in_base =
+        s.arm.object_in_base * grasp.hand.palm_in_object * s.context.hand->mount_in_palm();
+    const FrameError error = frame_error(flange_by_tree_fk(*arm.arm, q), mount_in_base);
+    EXPECT_LT(error.position, 1e-3);
+    EXPECT_LT(error.angle, 0.01);
+    // The JSON carries the same joints and the flange pose.
+    const nlohmann::json json = grasp_to_json(grasp, *s.context.hand, &chain);
+    ASSERT_EQ(json.at("arm_joints").size(), static_cast<std::size_t>(chain.dof()));
+    EXPECT_DOUBLE_EQ(json["arm_joints"][chain.variable_names().front()].get<double>(), q[0]);
+    EXPECT_EQ(json.at("flange_pose").size(), 7u);
+  }
+  // The two new stages are in the funnel, which stays a chain; the capability filter sits
+  // before the arm check and removed candidates.
+  EXPECT_EQ(result.funnel.front().in, result.attempts);
+  for (std::size_t i = 0; i + 1 < result.funnel.size(); ++i)
+    EXPECT_EQ(result.funnel[i].out, result.funnel[i + 1].in) << result.funnel[i].stage;
+  const StageCount& capability = funnel_stage(result, "capability");
+  EXPECT_GT(capability.in, capability.out);
+  EXPECT_EQ(result.funnel.back().stage, "arm_ik");
+  EXPECT_EQ(result.funnel.back().out, count);
+}
+
+TEST(Reachability, ObjectOutOfReachGivesNoGraspAfterBoundedAttempts) {
+  Scene s = sphere_scene(0.0);
+  s.arm.object_in_base.translation() = Eigen::Vector3d(2.5, 0.0, 0.3);  // reach is under 1.2 m
+  const GraspPlanner planner(reachable_stages(s.context, nullptr, s.arm, coarse_arm().map));
+  PlannerOptions options;
+  options.count = 2;
+  options.max_attempts = test::scaled_count(1000, 5);
+  const PlanResult result = planner.plan(options);
+  EXPECT_TRUE(result.grasps.empty());
+  EXPECT_TRUE(result.exhausted);
+  EXPECT_EQ(result.attempts, options.max_attempts);
+  // Nothing got past the capability filter, so no hand configuration was spent on it.
+  const StageCount& capability = funnel_stage(result, "capability");
+  EXPECT_GT(capability.in, 0u);
+  EXPECT_EQ(capability.out, 0u);
+}
+
+// Records the candidates that reach it and rejects them, so that no hand configuration is spent.
+class Recorder final : public PlannerStage {
+ public:
+  std::string name() const override { return "recorder"; }
+  bool process(GraspCandidate& c, StageScratch*, Rng&) const override {
+    seen.push_back(c.contacts);  // the test runs one thread
+    return false;
+  }
+  mutable std::vector<std::vector<Contact>> seen;
+};
+
+TEST(Reachability, CapabilityFilterOnlyRemovesWhatIkRejectsUpToItsFalseNegativeRate) {
+  // The filter may only remove candidates the arm could not take anyway. Ground truth per
+  // candidate: the arm's exact IK on the flange frame of every finger assignment's palm estimate
+  // (the frames the filter decides on). A candidate the filter removes although IK reaches one of
+  // them is a false negative; their fraction among the IK-reachable candidates is bounded by the
+  // coarse map's measured false-negative rate. Candidates are the force-closure, robust ones (the
+  // possible results), collected before the expensive hand configuration.
+  const Scene s = sphere_scene(1.15);  // past the border, where the filter removes a good part
+  const CoarseArm& arm = coarse_arm();
+  auto stages = standard_stages(s.context);
+  const auto configuration = std::find_if(stages.begin(), stages.end(), [](const auto& stage) {
+    return dynamic_cast<const HandConfigurationStage*>(stage.get()) != nullptr;
+  });
+  ASSERT_NE(configuration, stages.end());
+  stages.erase(configuration, stages.end());
+  const auto recorder = std::make_shared<Recorder>();
+  stages.push_back(recorder);
+  PlannerOptions options;
+  options.count = 1;
+  options.max_attempts = test::scaled_count(600, 6);
+  options.threads = 1;
+  options.seed = 11;
+  GraspPlanner(stages).plan(options);
+  ASSERT_GT(recorder->seen.size(), options.max_attempts / 4);
+
+  const CapabilityFilterStage filter(arm.map, s.arm, s.context.configurator,
+                                     s.context.setup.assignment);
+  const auto filter_scratch = filter.make_scratch();
+  const auto assignments =
+      finger_assignments(s.context.hand->num_fingers(), s.context.setup.assignment);
+  ConfiguratorScratch estimate_scratch;
+  IkScratch ik;
+  Rng rng(1);
+  std::size_t ik_reachable = 0, false_negatives = 0, true_negatives = 0;
+  for (const auto& contacts : recorder->seen) {
+    bool reachable = false;
+    std::vector<Contact> assigned(contacts.size());
+    for (const auto& order : assignments) {
+      for (std::size_t f = 0; f < order.size(); ++f) assigned[f] = contacts[order[f]];
+      const auto palm = s.context.configurator->estimate_palm_pose(assigned, estimate_scratch);
+      if (palm && arm.arm->solver().reachable(s.arm.flange_in_base(*palm, *s.context.hand), ik)) {
+        reachable = true;
+        break;
+      }
+    }
+    GraspCandidate candidate;
+    candidate.contacts = contacts;
+    const bool kept = filter.process(candidate, filter_scratch.get(), rng);
+    ik_reachable += reachable;
+    false_negatives += reachable && !kept;
+    true_negatives += !reachable && !kept;
+    // A kept candidate's contacts are a permutation of the drawn ones.
+    ASSERT_EQ(candidate.contacts.size(), contacts.size());
+  }
+  ASSERT_GT(ik_reachable, 0u);
+  EXPECT_GT(true_negatives, 0u) << "the filter removed nothing the arm cannot reach";
+  const double fn_rate = static_cast<double>(false_negatives) / static_cast<double>(ik_reachable);
+
+  // The map's own false-negative rate on flange frames reachable by construction (FK of random
+  // joints) near the object, where the filter's frames are: the filter's rate must not be much
+  // worse (its frames are estimates, and a candidate has several assignments to miss).
+  const Eigen::Vector3d object = s.arm.object_in_base * s.mesh->center();
+  const double radius = hand_reach(*s.context.hand);
+  const KinematicChain& chain = arm.arm->chain();
+  std::size_t near_frames = 0, near_misses = 0;
+  for (int i = 0; i < 40000; ++i) {  // FK and a map query: cheap even under the sanitizers
+    JointVector q = chain.zero();
+    for (int j = 0; j < chain.dof(); ++j)
+      q[j] = chain.lower()[j] + rng.uniform() * (chain.upper()[j] - chain.lower()[j]);
+    const Eigen::Isometry3d flange = chain.forward(q);
+    if ((flange.translation() - object).norm() > radius) continue;
+    ++near_frames;
+    near_misses += !arm.map->reachable(flange);
+  }
+  ASSERT_GT(near_frames, 20u);
+  const double map_fn_rate = static_cast<double>(near_misses) / static_cast<double>(near_frames);
+  RecordProperty("candidates", static_cast<int>(recorder->seen.size()));
+  RecordProperty("ik_reachable", static_cast<int>(ik_reachable));
+  RecordProperty("filter_false_negative_permille", static_cast<int>(1000 * fn_rate));
+  RecordProperty("map_false_negative_permille", static_cast<int>(1000 * map_fn_rate));
+  // Measured with this coarse 12 cm, 40-direction map: the map misses about a third of the
+  // reachable flange frames there (errors concentrate at the border; a 5 cm map of 200
+  // directions misses far fewer), the filter about a quarter of the reachable candidates.
+  EXPECT_LE(map_fn_rate, 0.5);
+  EXPECT_LE(fn_rate, map_fn_rate + 0.05);
+}
+
+TEST(Reachability, WorkspaceCentreIsReachableAndTheBorderLessSo) {
+  const CoarseArm& arm = coarse_arm();
+  const double radius = hand_reach(*HandModel::load_default());
+  EXPECT_GT(radius, 0.05);
+  EXPECT_LT(radius, 0.5);
+  const WorkspacePoint centre = workspace_centre(*arm.map, radius);
+  EXPECT_GE(centre.position.z(), 0.0);
+  EXPECT_GT(centre.mean_index, 0.0);
+  EXPECT_NEAR(mean_reachability(*arm.map, centre.position, radius), centre.mean_index, 1e-9);
+  // No voxel centre above the mounting plane has better surroundings.
+  for (std::size_t v = 0; v < arm.map->size(); ++v) {
+    if (arm.map->grid().center(v).z() < 0.0) continue;
+    ASSERT_LE(mean_reachability(*arm.map, arm.map->grid().center(v), radius),
+              centre.mean_index + 1e-9);
+  }
+  const WorkspacePoint border = workspace_border(*arm.map, centre, radius, 0.25);
+  EXPECT_GT((border.position - centre.position).norm(), arm.map->grid().edge() - 1e-9);
+  EXPECT_LT(border.mean_index, centre.mean_index);
+  EXPECT_GE(border.mean_index, 0.25 * centre.mean_index);
+  EXPECT_NEAR(border.position.z(), centre.position.z(), 1e-12);
+  const TriangleMesh mug = make_builtin_object("mug");
+  const Eigen::Isometry3d pose = object_pose_at(mug, centre.position, 1.0);
+  EXPECT_LT((pose * mug.center() - centre.position).norm(), 1e-12);
+  EXPECT_NEAR(pose.linear()(2, 2), 1.0, 1e-12);
+  EXPECT_THROW(workspace_border(*arm.map, centre, radius, 1.5), InputError);
+}
+
+TEST(Reachability, PlanCliReturnsReachableGraspsWithArmJointsAndRefusesBadScenes) {
+  const CoarseArm& arm = coarse_arm();
+  const auto dir = test::temp_dir("reach_cli");
+  const std::string map_file = (dir / "coarse.h5").string();
+  save_capability_file(map_file, arm.spheres, *arm.map);
+  const auto hand = HandModel::load_default();
+  const auto mesh = make_builtin_object("sphere");
+  const WorkspacePoint centre = workspace_centre(*arm.map, hand_reach(*hand));
+  const auto pose = pose_to_xyz_quat(object_pose_at(mesh, centre.position));
+  std::vector<std::string> pose_args;
+  for (double v : pose) pose_args.push_back(std::to_string(v));
+
+  std::vector<std::string> args = {"plan",    "--object",  "sphere", "--count",
+                                   "1",       "--threads", "2",      "--arm",
+                                   "default", "--capmap",  map_file, "--object-pose"};
+  args.insert(args.end(), pose_args.begin(), pose_args.end());
+  const test::CommandResult ok = test::run_cli(args);
+  ASSERT_EQ(ok.exit_code, 0) << ok.err;
+  const nlohmann::json grasp = nlohmann::json::parse(ok.out.substr(0, ok.out.find('\n')));
+  EXPECT_EQ(grasp.at("arm_joints").size(), 7u);
+  EXPECT_EQ(grasp.at("flange_pose").size(), 7u);
+
+  const test::CommandResult far =
+      test::run_cli({"plan", "--object", "sphere", "--capmap", map_file, "--object-pose", "3", "0",
+                     "0.5", "0", "0", "0", "1", "--max-attempts", "500"});
+  EXPECT_EQ(far.exit_code, 4);
+  EXPECT_TRUE(far.out.empty());
+  EXPECT_NE(far.err.find("no reachable grasp in 500 attempts"), std::string::npos) << far.err;
+
+  const std::vector<std::pair<std::vector<std::string>, std::string>> bad = {
+      {{"--arm", "default"}, "--object-pose"},
+      {{"--object-pose", "0.5", "0", "0.5", "0", "0", "0", "0"}, "quaternion is zero"},
+      {{"--object-pose", "0.5", "nan", "0.5", "0", "0", "0", "1"}, "NaN"},
+      {{"--capmap", (dir / "missing.h5").string(), "--object-pose", "0.5", "0", "0.5", "0", "0",
+        "0", "1"},
+       "missing.h5"},
+  };
+  for (const auto& [extra, message] : bad) {
+    std::vector<std::string> command = {"plan", "--object", "sphere"};
+    command.insert(command.end(), extra.begin(), extra.end());
+    const test::CommandResult r = test::run_cli(command);
+    EXPECT_EQ(r.exit_code, 1) << extra.front();
+    EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
+}
+
+TEST(Reachability, BenchTable2AndSweepRunEndToEndOnACoarseMap) {
+  const CoarseArm& arm = coarse_arm();
+  const auto dir = test::temp_dir("reach_bench");
+  const std::string map_file = (dir / "coarse.h5").string();
+  save_capability_file(map_file, arm.spheres, *arm.map);
+  const std::string cache = (dir / "cache").string();
+  const std::string json_file = (dir / "t2.json").string();
+  const test::CommandResult t2 =
+      test::run_cli({"bench", "table2", "--objects", "sphere", "--grasps", "1", "--map-grasps", "1",
+                     "--capmap", map_file, "--cache-dir", cache, "--out", json_file});
+  ASSERT_EQ(t2.exit_code, 0) << t2.err;
+  EXPECT_NE(t2.out.find("| sphere |"), std::string::npos) << t2.out;
+  EXPECT_NE(t2.out.find("| capability |"), std::string::npos);
+  EXPECT_NE(t2.out.find("| arm_ik |"), std::string::npos);
+  std::ifstream in(json_file);
+  const nlohmann::json json = nlohmann::json::parse(in);
+  ASSERT_EQ(json.at("placements").size(), 1u);
+  const auto& row = json["placements"][0];
+  EXPECT_EQ(row.at("original").at("grasps"), 1);
+  EXPECT_EQ(row.at("improved").at("grasps"), 1);
+  EXPECT_GT(row.at("speedup").get<double>(), 0.0);
+  EXPECT_DOUBLE_EQ(row.at("paper").at("original_ms").get<double>(), 120.0);
+  // The grasp map went to the cache once and is reused: a second run builds nothing.
+  const auto cached = std::distance(std::filesystem::directory_iterator(cache),
+                                    std::filesystem::directory_iterator());
+  EXPECT_EQ(cached, 1);
+  const std::string heatmap = (dir / "sweep.csv").string();
+  const test::CommandResult sweep =
+      test::run_cli({"bench",          "sweep",  "--object",    "sphere", "--positions",  "2",
+                     "--orientations", "1",      "--grasps",    "1",      "--map-grasps", "1",
+                     "--capmap",       map_file, "--cache-dir", cache,    "--heatmap",    heatmap,
+                     "--max-attempts", "3000"});
+  ASSERT_EQ(sweep.exit_code, 0) << sweep.err;
+  EXPECT_EQ(sweep.err.find("building its grasp map"), std::string::npos) << sweep.err;
+  std::ifstream csv(heatmap);
+  std::string header, line;
+  std::getline(csv, header);
+  EXPECT_EQ(header.rfind("x,y,z,yaw_deg", 0), 0u);
+  int lines = 0;
+  while (std::getline(csv, line)) ++lines;
+  EXPECT_EQ(lines, 2);
+
+  const test::CommandResult bad = test::run_cli({"bench", "sweep", "--positions", "0"});
+  EXPECT_NE(bad.exit_code, 0);
+  const test::CommandResult wrong_map = test::run_cli(
+      {"bench", "table2", "--capmap", (dir / "none.h5").string(), "--cache-dir", cache});
+  EXPECT_EQ(wrong_map.exit_code, 1);
+  EXPECT_NE(wrong_map.err.find("none.h5"), std::string::npos) << wrong_map.err;
+}
+
+}  // namespace
+}  // namespace graspmap
