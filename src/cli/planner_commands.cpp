@@ -35,7 +35,7 @@ struct PlanArgs {
   int robust_samples = 4;
   double tolerance = 0.002;
   double estimate_tolerance = 0.03;
-  int configurations = 2;
+  int configurations = 3;
   bool no_collision = false;
   std::string out;
   std::string stats;

@@ -22,6 +22,9 @@ constexpr double kDirectionWeight = 0.02;
 /// The refinement stops early once every fingertip is this fraction of the tolerance away.
 constexpr double kTargetFraction = 0.5;
 constexpr int kMaxStarts = 32;
+/// Iterations over which stall_ratio is measured, and the damping that counts as heavy.
+constexpr std::size_t kStallWindow = 5;
+constexpr double kStallLambda = 0.1;
 }  // namespace
 
 void ConfiguratorOptions::validate() const {
@@ -36,6 +39,8 @@ void ConfiguratorOptions::validate() const {
   require(std::isfinite(direction_margin) && direction_margin >= 0.0,
           "direction_margin must be >= 0");
   require(library_size >= 1 && library_size <= 1'000'000, "library_size must be in [1, 1000000]");
+  require(std::isfinite(stall_ratio) && stall_ratio >= 0.0 && stall_ratio <= 1.0,
+          "stall_ratio must be in [0, 1]");
   require(std::isfinite(estimate_tolerance) && estimate_tolerance > 0.0,
           "estimate_tolerance must be > 0");
 }
@@ -192,8 +197,15 @@ class Refinement {
   void solve(Eigen::Isometry3d& palm, Eigen::VectorXd& q) {
     double lambda = 1e-3;
     double cost = evaluate(palm, q, true);
+    std::array<double, kStallWindow> history{};
     for (int iteration = 0; iteration < options_.max_iterations; ++iteration) {
       if (converged() || hopeless(iteration)) return;
+      // Heavy damping and little progress: the start sits in a local minimum that is not a
+      // solution (the pads stuck outside the cone, typically).
+      double& window_start = history[static_cast<std::size_t>(iteration) % kStallWindow];
+      if (iteration >= 10 && lambda >= kStallLambda && cost > options_.stall_ratio * window_start)
+        return;
+      window_start = cost;
       s_.normal_matrix.noalias() = s_.jacobian.transpose() * s_.jacobian;
       s_.gradient.noalias() = s_.jacobian.transpose() * s_.residual;
       bool improved = false;

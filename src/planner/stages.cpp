@@ -25,6 +25,7 @@ ContactGenerationStage::ContactGenerationStage(std::shared_ptr<const TriangleMes
 bool ContactGenerationStage::process(GraspCandidate& candidate, StageScratch*, Rng& rng) const {
   candidate.contacts.resize(fingers_);
   candidate.palm_estimate.reset();
+  candidate.assignments_screened = false;
   candidate.hand.reset();
   candidate.arm_joints.reset();
   for (Contact& contact : candidate.contacts) {
@@ -39,14 +40,18 @@ bool ConeAnglePrefilterStage::process(GraspCandidate& candidate, StageScratch*, 
   return passes_cone_angle_test(candidate.contacts, mu_);
 }
 
-bool FingertipSpanPrefilterStage::process(GraspCandidate& candidate, StageScratch*, Rng&) const {
-  const auto& contacts = candidate.contacts;
-  for (std::size_t i = 0; i < contacts.size(); ++i)
-    for (std::size_t j = i + 1; j < contacts.size(); ++j) {
-      const double d = (contacts[i].point - contacts[j].point).norm();
-      if (d > hand_->max_pair_distance(i, j) || d < hand_->min_pair_distance(i, j)) return false;
-    }
-  return true;
+HandPairPrefilterStage::HandPairPrefilterStage(std::shared_ptr<const FingerPairFilter> pairs,
+                                               const FingerAssignment& options)
+    : pairs_(std::move(pairs)) {
+  if (!pairs_) throw InputError("the hand prefilter needs a finger pair filter");
+  assignments_ = finger_assignments(pairs_->fingers(), options);
+}
+
+bool HandPairPrefilterStage::process(GraspCandidate& candidate, StageScratch*, Rng&) const {
+  candidate.open_assignments.clear();
+  pairs_->admitted_orders(candidate.contacts, assignments_, candidate.open_assignments);
+  candidate.assignments_screened = true;
+  return !candidate.open_assignments.empty();
 }
 
 QualityMetric parse_quality_metric(const std::string& name) {
@@ -145,6 +150,8 @@ struct ConfigurationScratch final : StageScratch {
   ConfiguratorScratch scratch;
   std::vector<Contact> assigned;
   CollisionScratch collision;
+  std::vector<std::uint16_t> admitted;
+  std::vector<std::pair<double, std::uint16_t>> ranked;  ///< (-score, assignment)
 };
 struct CollisionStageScratch final : StageScratch {
   CollisionScratch scratch;
@@ -192,10 +199,12 @@ bool PalmEstimateStage::process(GraspCandidate& candidate, StageScratch* scratch
 
 HandConfigurationStage::HandConfigurationStage(std::shared_ptr<const HandConfigurator> configurator,
                                                FingerAssignment options,
-                                               std::shared_ptr<const HandObjectCollision> collision)
+                                               std::shared_ptr<const HandObjectCollision> collision,
+                                               std::shared_ptr<const FingerPairFilter> pairs)
     : configurator_(std::move(configurator)),
       options_(options),
       collision_(std::move(collision)),
+      pairs_(std::move(pairs)),
       assignments_(finger_assignments(configurator_->hand().num_fingers(), options)) {
   if (options_.max_configurations < 1) throw InputError("max_configurations must be at least 1");
 }
@@ -220,6 +229,34 @@ bool HandConfigurationStage::process(GraspCandidate& candidate, StageScratch* sc
   if (candidate.palm_estimate) {  // assigned by PalmEstimateStage
     candidate.hand = configure(candidate.contacts, scratch, rng);
     return candidate.hand.has_value();
+  }
+  if (pairs_) {
+    // Rank the assignments the pair tables admit by how typical their pair features are for
+    // the hand; ties keep the drawn order (stable sort), so the result is deterministic.
+    const std::vector<std::uint16_t>* open = &candidate.open_assignments;
+    if (!candidate.assignments_screened) {
+      state.admitted.clear();
+      pairs_->admitted_orders(candidate.contacts, assignments_, state.admitted);
+      open = &state.admitted;
+    }
+    state.ranked.clear();
+    for (const std::uint16_t k : *open) {
+      assign(candidate.contacts, assignments_[k], state.assigned);
+      state.ranked.emplace_back(-pairs_->score(state.assigned), k);
+    }
+    std::stable_sort(state.ranked.begin(), state.ranked.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    const std::size_t tries =
+        std::min(state.ranked.size(), static_cast<std::size_t>(options_.max_configurations));
+    for (std::size_t t = 0; t < tries; ++t) {
+      assign(candidate.contacts, assignments_[state.ranked[t].second], state.assigned);
+      candidate.hand = configure(state.assigned, scratch, rng);
+      if (candidate.hand) {
+        candidate.contacts.swap(state.assigned);
+        return true;
+      }
+    }
+    return false;
   }
   int configurations = 0;
   for (const auto& order : assignments_) {

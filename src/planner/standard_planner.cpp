@@ -24,6 +24,10 @@ PlanningContext PlanningContext::create(std::shared_ptr<const TriangleMesh> mesh
   ConfiguratorOptions configurator = setup.configurator;
   configurator.mu = setup.friction.mu;
   context.configurator = std::make_shared<const HandConfigurator>(hand, configurator);
+  FingerPairFilterOptions pairs = setup.finger_pairs;
+  pairs.mu = setup.friction.mu;
+  pairs.position_tolerance = configurator.position_tolerance;
+  context.finger_pairs = std::make_shared<const FingerPairFilter>(*hand, pairs);
   if (setup.collision_check)
     context.collision = std::make_shared<const HandObjectCollision>(hand, *mesh);
   return context;
@@ -37,13 +41,15 @@ std::vector<std::shared_ptr<const PlannerStage>> standard_stages(
       std::make_shared<ContactGenerationStage>(context.mesh, std::move(sampler),
                                                context.hand->num_fingers()),
       std::make_shared<ConeAnglePrefilterStage>(context.setup.friction.mu),
-      std::make_shared<FingertipSpanPrefilterStage>(context.hand),
+      std::make_shared<HandPairPrefilterStage>(context.finger_pairs, context.setup.assignment),
       std::make_shared<QualityStage>(context.evaluator, metric),
-      std::make_shared<RobustnessStage>(context.evaluator, context.locator, metric,
-                                        context.setup.robustness),
       std::make_shared<HandConfigurationStage>(context.configurator, context.setup.assignment,
-                                               context.collision)};
+                                               context.collision, context.finger_pairs)};
   if (context.collision) stages.push_back(std::make_shared<CollisionStage>(context.collision));
+  // Robustness last: it costs several quality evaluations and rejects few candidates, while
+  // hand configuration rejects most. A grasp must pass every stage whatever their order.
+  stages.push_back(std::make_shared<RobustnessStage>(context.evaluator, context.locator, metric,
+                                                     context.setup.robustness));
   return stages;
 }
 

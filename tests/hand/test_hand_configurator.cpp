@@ -200,6 +200,11 @@ TEST(HandConfigurator, WrongContactCountIsAnInputError) {
   ConfiguratorOptions options;
   options.starts = 0;
   EXPECT_THROW(HandConfigurator(HandModel::load_default(), options), InputError);
+  ConfiguratorOptions stall;
+  stall.stall_ratio = 1.5;
+  EXPECT_THROW(HandConfigurator(HandModel::load_default(), stall), InputError);
+  stall.stall_ratio = std::nan("");
+  EXPECT_THROW(HandConfigurator(HandModel::load_default(), stall), InputError);
 }
 
 TEST(HandConfigurator, DeterministicForTheSameStream) {

@@ -49,6 +49,12 @@ struct ConfiguratorOptions {
   /// The refinement aims this far (rad) inside the friction cone, so converged solutions are
   /// strictly inside it; acceptance itself uses the cone.
   double direction_margin = 0.03;
+  /// A start is abandoned when, from iteration 10 on and under heavy damping (lambda >= 0.1),
+  /// the last five iterations have not brought its cost below stall_ratio times what it was:
+  /// such starts sit in local minima with the pads outside the cone. 1 never abandons; 0.5 keeps
+  /// 56 of 58 solutions of 60 known-feasible sphere contact sets and makes failing calls ~3.7
+  /// times cheaper (exp measurement, docs/BENCHMARKS.md).
+  double stall_ratio = 0.5;
   /// Postures sampled at construction (deterministic: fixed seed); more = better start poses.
   int library_size = 4096;
   std::uint64_t library_seed = 0x68616e64;  ///< "hand"

@@ -21,8 +21,12 @@ struct GraspCandidate {
   double quality = 0.0;           ///< the planner's metric of `nominal` (OWS measure or epsilon)
   double robust_quality = 0.0;    ///< minimum of the metric over the perturbed contact sets
   std::optional<Eigen::Isometry3d> palm_estimate;  ///< cheap early hand pose, if a stage made one
-  std::optional<HandConfiguration> hand;           ///< palm pose and finger joints
-  std::optional<JointVector> arm_joints;           ///< when an arm stage verified the grasp
+  /// Finger assignments (indices into finger_assignments()) a kinematic prefilter left open;
+  /// meaningful only when `assignments_screened` (otherwise every assignment is open).
+  std::vector<std::uint16_t> open_assignments;
+  bool assignments_screened = false;
+  std::optional<HandConfiguration> hand;  ///< palm pose and finger joints
+  std::optional<JointVector> arm_joints;  ///< when an arm stage verified the grasp
 };
 
 /// One stage's share of the work: candidates in, candidates passed, time spent.

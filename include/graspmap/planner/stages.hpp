@@ -4,6 +4,7 @@
 
 #include <memory>
 
+#include "graspmap/hand/finger_pair_filter.hpp"
 #include "graspmap/hand/hand_collision.hpp"
 #include "graspmap/hand/hand_configuration.hpp"
 #include "graspmap/hand/hand_model.hpp"
@@ -41,18 +42,37 @@ class ConeAnglePrefilterStage final : public PlannerStage {
   double mu_;
 };
 
-/// 2b. Gripper constraints from the hand model: every pair of contacts must lie within the
-/// hand's bounds on that pair of fingertips' distance. The bounds are true bounds, so no grasp
-/// the hand could reach is rejected.
-class FingertipSpanPrefilterStage final : public PlannerStage {
+/// How contacts are assigned to fingers. The contacts are drawn one per finger, but which finger
+/// touches which contact is the hand configuration's choice (the paper's step 4).
+struct FingerAssignment {
+  /// Try other assignments than "contact i to finger i" (every permutation for hands of up to
+  /// `max_search_fingers` fingers; larger hands keep the drawn order).
+  bool search = true;
+  std::size_t max_search_fingers = 4;
+  /// Full configurations tried per candidate, on the assignments ranked best by the finger pair
+  /// filter's score (or, without one, the first whose cheap palm estimate succeeds).
+  int max_configurations = 3;
+};
+
+/// The assignments to try, as permutations `order` meaning "finger i touches contact order[i]",
+/// the drawn order first.
+std::vector<std::vector<std::size_t>> finger_assignments(std::size_t fingers,
+                                                         const FingerAssignment& options);
+
+/// 2b. Gripper constraints from the hand model: a finger assignment stays open only if every
+/// pair of its contacts is a relative placement that pair of fingers can realise
+/// (FingerPairFilter, built once per hand); the candidate is rejected when no assignment is
+/// open. The open assignments go on to the hand configuration.
+class HandPairPrefilterStage final : public PlannerStage {
  public:
-  explicit FingertipSpanPrefilterStage(std::shared_ptr<const HandModel> hand)
-      : hand_(std::move(hand)) {}
-  std::string name() const override { return "prefilter_span"; }
+  HandPairPrefilterStage(std::shared_ptr<const FingerPairFilter> pairs,
+                         const FingerAssignment& options);
+  std::string name() const override { return "prefilter_hand"; }
   bool process(GraspCandidate& candidate, StageScratch*, Rng&) const override;
 
  private:
-  std::shared_ptr<const HandModel> hand_;
+  std::shared_ptr<const FingerPairFilter> pairs_;
+  std::vector<std::vector<std::size_t>> assignments_;
 };
 
 enum class QualityMetric { Ows, Epsilon };
@@ -97,23 +117,6 @@ class RobustnessStage final : public PlannerStage {
   RobustnessOptions options_;
 };
 
-/// How contacts are assigned to fingers. The contacts are drawn one per finger, but which finger
-/// touches which contact is the hand configuration's choice (the paper's step 4).
-struct FingerAssignment {
-  /// Try other assignments than "contact i to finger i" (every permutation for hands of up to
-  /// `max_search_fingers` fingers; larger hands keep the drawn order).
-  bool search = true;
-  std::size_t max_search_fingers = 4;
-  /// Full configurations tried per candidate, on the first assignments whose cheap palm estimate
-  /// succeeds (HandConfigurator::estimate_palm_pose).
-  int max_configurations = 2;
-};
-
-/// The assignments to try, as permutations `order` meaning "finger i touches contact order[i]",
-/// the drawn order first.
-std::vector<std::vector<std::size_t>> finger_assignments(std::size_t fingers,
-                                                         const FingerAssignment& options);
-
 /// Early palm-pose estimate (for the capability filter, issue 7): the first assignment whose
 /// posture-library estimate exists; reorders the contacts to it. Rejects when none does.
 class PalmEstimateStage final : public PlannerStage {
@@ -135,9 +138,12 @@ class PalmEstimateStage final : public PlannerStage {
 /// that collides makes the configurator go on to its next start instead of giving up.
 class HandConfigurationStage final : public PlannerStage {
  public:
+  /// With `pairs`, assignments are ranked by FingerPairFilter::score and those outside its
+  /// tables skipped; without, they are gated by the cheap palm estimate, in drawn order.
   HandConfigurationStage(std::shared_ptr<const HandConfigurator> configurator,
                          FingerAssignment options = {},
-                         std::shared_ptr<const HandObjectCollision> collision = nullptr);
+                         std::shared_ptr<const HandObjectCollision> collision = nullptr,
+                         std::shared_ptr<const FingerPairFilter> pairs = nullptr);
   std::string name() const override { return "hand_configuration"; }
   std::unique_ptr<StageScratch> make_scratch() const override;
   bool process(GraspCandidate& candidate, StageScratch* scratch, Rng& rng) const override;
@@ -149,6 +155,7 @@ class HandConfigurationStage final : public PlannerStage {
   std::shared_ptr<const HandConfigurator> configurator_;
   FingerAssignment options_;
   std::shared_ptr<const HandObjectCollision> collision_;
+  std::shared_ptr<const FingerPairFilter> pairs_;
   std::vector<std::vector<std::size_t>> assignments_;
 };
 

@@ -19,10 +19,11 @@ struct PlannerSetup {
   FrictionModel friction;  ///< mu 0.5, 8-edge pyramids
   QualityMetric metric = QualityMetric::Ows;
   QualityBackend backend = QualityBackend::Fast;
-  OwsOptions ows;                    ///< 500 surface samples
-  RobustnessOptions robustness;      ///< 3 mm, 4 samples
-  ConfiguratorOptions configurator;  ///< 2 mm tolerance
-  FingerAssignment assignment;       ///< which finger touches which contact
+  OwsOptions ows;                        ///< 500 surface samples
+  RobustnessOptions robustness;          ///< 3 mm, 4 samples
+  ConfiguratorOptions configurator;      ///< 2 mm tolerance
+  FingerAssignment assignment;           ///< which finger touches which contact
+  FingerPairFilterOptions finger_pairs;  ///< mu and tolerance are taken from the above
   bool collision_check = true;
 };
 
@@ -36,6 +37,7 @@ struct PlanningContext {
   std::shared_ptr<const SurfaceLocator> locator;
   std::shared_ptr<const HandConfigurator> configurator;
   std::shared_ptr<const HandObjectCollision> collision;
+  std::shared_ptr<const FingerPairFilter> finger_pairs;  ///< ranks finger assignments
 
   /// Builds the OWS, the surface locator, the posture library and the collision BVH.
   static PlanningContext create(std::shared_ptr<const TriangleMesh> mesh,
@@ -43,7 +45,8 @@ struct PlanningContext {
 };
 
 /// The standard pipeline: contact generation from `sampler` (uniform per face when null), the
-/// cone and fingertip-span prefilters, quality, robustness, hand configuration and collision.
+/// cone and finger-pair prefilters, quality, hand configuration (assignments ranked by the pair
+/// filter), collision, and robustness last (the costly test that rejects few candidates).
 std::vector<std::shared_ptr<const PlannerStage>> standard_stages(
     const PlanningContext& context, std::shared_ptr<const FaceSampler> sampler = nullptr);
 
