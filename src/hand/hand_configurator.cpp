@@ -76,6 +76,15 @@ Eigen::Isometry3d rigid_alignment(std::span<const Eigen::Vector3d> source,
   return result;
 }
 
+namespace {
+/// Joints per finger the block solver handles without heap memory; hands have 3 to 5.
+constexpr int kMaxFingerDof = 8;
+using FingerMatrix =
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxFingerDof, kMaxFingerDof>;
+using FingerCoupling = Eigen::Matrix<double, Eigen::Dynamic, 6, 0, kMaxFingerDof, 6>;
+using FingerVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxFingerDof, 1>;
+}  // namespace
+
 struct ConfiguratorScratch::Data {
   std::vector<Eigen::Vector3d> targets;  ///< sphere-centre targets, object frame
   std::vector<Eigen::Vector3d> pushes;   ///< inward normals (the wanted pad directions)
@@ -88,11 +97,16 @@ struct ConfiguratorScratch::Data {
   Eigen::VectorXd q_trial;
   Eigen::MatrixXd jacobian;
   Eigen::VectorXd residual;
-  Eigen::MatrixXd normal_matrix;
-  Eigen::MatrixXd damped;
-  Eigen::VectorXd gradient;
+  // The normal equations in blocks (see Refinement::solve_damped): palm-palm, and per finger
+  // its own block, its coupling to the palm and its gradient.
+  Eigen::Matrix<double, 6, 6> palm_block;
+  Eigen::Matrix<double, 6, 1> palm_gradient;
+  std::vector<FingerMatrix> finger_blocks;
+  std::vector<FingerCoupling> couplings;
+  std::vector<FingerVector> finger_gradients;
+  std::vector<FingerCoupling> solved_couplings;  ///< A_f^-1 B_f
+  std::vector<FingerVector> solved_gradients;    ///< A_f^-1 g_f
   Eigen::VectorXd step;
-  Eigen::LDLT<Eigen::MatrixXd> solver;
   std::vector<Eigen::Vector3d> centers;  ///< current sphere centres, object frame
   std::vector<Eigen::Vector3d> pads;     ///< current pad directions, object frame
 };
@@ -118,9 +132,11 @@ class Refinement {
     const int cols = 6 + dof_;
     s_.jacobian.resize(rows, cols);
     s_.residual.resize(rows);
-    s_.normal_matrix.resize(cols, cols);
-    s_.damped.resize(cols, cols);
-    s_.gradient.resize(cols);
+    s_.finger_blocks.resize(fingers_);
+    s_.couplings.resize(fingers_);
+    s_.finger_gradients.resize(fingers_);
+    s_.solved_couplings.resize(fingers_);
+    s_.solved_gradients.resize(fingers_);
     s_.step.resize(cols);
     s_.q_trial.resize(dof_);
     s_.centers.resize(fingers_);
@@ -181,6 +197,56 @@ class Refinement {
     return 0.5 * s_.residual.squaredNorm();
   }
 
+  /// The blocks of J^T J and J^T r. A finger's rows depend only on the palm and its own joints,
+  /// so the normal matrix is an arrow: a 6x6 palm block, one small block per finger and their
+  /// couplings to the palm, nothing between fingers.
+  void normal_equations() {
+    s_.palm_block.setZero();
+    s_.palm_gradient.setZero();
+    int offset = 0;
+    for (std::size_t f = 0; f < fingers_; ++f) {
+      const int dof = hand_.fingers()[f].chain.dof();
+      const int row = kRowsPerFinger * static_cast<int>(f);
+      const auto palm_rows = s_.jacobian.block<kRowsPerFinger, 6>(row, 0);
+      const auto finger_rows = s_.jacobian.block(row, 6 + offset, kRowsPerFinger, dof);
+      const auto residual = s_.residual.segment<kRowsPerFinger>(row);
+      s_.palm_block.noalias() += palm_rows.transpose() * palm_rows;
+      s_.palm_gradient.noalias() += palm_rows.transpose() * residual;
+      s_.finger_blocks[f].noalias() = finger_rows.transpose() * finger_rows;
+      s_.couplings[f].noalias() = finger_rows.transpose() * palm_rows;
+      s_.finger_gradients[f].noalias() = finger_rows.transpose() * residual;
+      offset += dof;
+    }
+  }
+
+  /// Solves (N + lambda D) step = -g, D = diag(N) + 1e-9 (Marquardt's scaling: palm angles,
+  /// palm translations and joint angles have different units; the floor covers zero columns),
+  /// by eliminating the finger joints first (Schur complement on the palm block): small
+  /// positive-definite solves instead of one dense one.
+  void solve_damped(double lambda) {
+    Eigen::Matrix<double, 6, 6> schur = s_.palm_block;
+    schur.diagonal().array() += lambda * (s_.palm_block.diagonal().array() + 1e-9);
+    Eigen::Matrix<double, 6, 1> rhs = -s_.palm_gradient;
+    for (std::size_t f = 0; f < fingers_; ++f) {
+      FingerMatrix damped = s_.finger_blocks[f];
+      damped.diagonal().array() += lambda * (s_.finger_blocks[f].diagonal().array() + 1e-9);
+      const Eigen::LLT<FingerMatrix> llt(damped);
+      s_.solved_couplings[f] = llt.solve(s_.couplings[f]);
+      s_.solved_gradients[f] = llt.solve(s_.finger_gradients[f]);
+      schur.noalias() -= s_.couplings[f].transpose() * s_.solved_couplings[f];
+      rhs.noalias() += s_.couplings[f].transpose() * s_.solved_gradients[f];
+    }
+    const Eigen::Matrix<double, 6, 1> palm_step = schur.llt().solve(rhs);
+    s_.step.head<6>() = palm_step;
+    int offset = 0;
+    for (std::size_t f = 0; f < fingers_; ++f) {
+      const auto dof = s_.solved_gradients[f].size();
+      s_.step.segment(6 + offset, dof) =
+          -s_.solved_gradients[f] - s_.solved_couplings[f] * palm_step;
+      offset += static_cast<int>(dof);
+    }
+  }
+
   /// Worst position error (m) and worst angle beyond the friction cone (rad) of the last evaluate.
   void errors(double& position, double& direction) const {
     position = 0.0;
@@ -206,17 +272,10 @@ class Refinement {
       if (iteration >= 10 && lambda >= kStallLambda && cost > options_.stall_ratio * window_start)
         return;
       window_start = cost;
-      s_.normal_matrix.noalias() = s_.jacobian.transpose() * s_.jacobian;
-      s_.gradient.noalias() = s_.jacobian.transpose() * s_.residual;
+      normal_equations();
       bool improved = false;
       while (!improved && lambda < 1e10) {
-        // Marquardt's scaling: damping proportional to the diagonal (palm angles, palm
-        // translations and joint angles have different units), plus a floor for zero columns.
-        s_.damped = s_.normal_matrix;
-        s_.damped.diagonal().array() += lambda * (s_.normal_matrix.diagonal().array() + 1e-9);
-        s_.solver.compute(s_.damped);
-        s_.step = -s_.gradient;
-        s_.solver.solveInPlace(s_.step);
+        solve_damped(lambda);
 
         const Eigen::Isometry3d palm_trial = apply_twist(palm);
         int offset = 0;
@@ -299,6 +358,11 @@ HandConfigurator::HandConfigurator(std::shared_ptr<const HandModel> hand,
   options_.validate();
   if (hand_->num_fingers() < 2)
     throw InputError("hand configurator: the hand needs at least two fingers");
+  for (const Finger& finger : hand_->fingers())
+    if (finger.chain.dof() > kMaxFingerDof)
+      throw InputError("hand configurator: finger " + finger.name + " has " +
+                       std::to_string(finger.chain.dof()) + " joints, at most " +
+                       std::to_string(kMaxFingerDof) + " are supported");
   library_ = std::make_unique<const hand_detail::PostureLibrary>(
       *hand_, static_cast<std::size_t>(options_.library_size), options_.library_seed);
 }
