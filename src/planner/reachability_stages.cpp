@@ -15,6 +15,7 @@ struct ArmScratch final : StageScratch {
 struct EstimateScratch final : StageScratch {
   ConfiguratorScratch configurator;
   std::vector<Contact> assigned;
+  std::vector<std::uint16_t> open;
 };
 }  // namespace
 
@@ -35,17 +36,28 @@ std::unique_ptr<StageScratch> CapabilityFilterStage::make_scratch() const {
 bool CapabilityFilterStage::process(GraspCandidate& candidate, StageScratch* scratch, Rng&) const {
   if (candidate.palm_estimate) return reachable(*candidate.palm_estimate);
   auto& state = *static_cast<EstimateScratch*>(scratch);
-  for (const auto& order : assignments_) {
+  // The assignments still open (all of them when no prefilter screened any), narrowed to those
+  // whose estimated hand pose the arm can reach. The contacts keep their drawn order, so the
+  // indices stay those of finger_assignments() and every later stage sees the same candidate as
+  // without the filter, bar the assignments it closed.
+  state.open.clear();
+  if (candidate.assignments_screened) {
+    state.open.assign(candidate.open_assignments.begin(), candidate.open_assignments.end());
+  } else {
+    for (std::size_t k = 0; k < assignments_.size(); ++k)
+      state.open.push_back(static_cast<std::uint16_t>(k));
+  }
+  candidate.open_assignments.clear();
+  for (const std::uint16_t k : state.open) {
+    const auto& order = assignments_[k];
     state.assigned.resize(order.size());
     for (std::size_t finger = 0; finger < order.size(); ++finger)
       state.assigned[finger] = candidate.contacts[order[finger]];
     const auto palm = configurator_->estimate_palm_pose(state.assigned, state.configurator);
-    if (palm && reachable(*palm)) {
-      candidate.contacts.swap(state.assigned);
-      return true;
-    }
+    if (palm && reachable(*palm)) candidate.open_assignments.push_back(k);
   }
-  return false;
+  candidate.assignments_screened = true;
+  return !candidate.open_assignments.empty();
 }
 
 ArmIkStage::ArmIkStage(ArmScene scene, std::shared_ptr<const HandModel> hand)

@@ -153,24 +153,25 @@ TEST(Reachability, ObjectOutOfReachGivesNoGraspAfterBoundedAttempts) {
   EXPECT_EQ(capability.out, 0u);
 }
 
-// Records the candidates that reach it and rejects them, so that no hand configuration is spent.
+// Records the candidates that reach it (contacts and open finger assignments) and rejects them,
+// so that no hand configuration is spent.
 class Recorder final : public PlannerStage {
  public:
   std::string name() const override { return "recorder"; }
   bool process(GraspCandidate& c, StageScratch*, Rng&) const override {
-    seen.push_back(c.contacts);  // the test runs one thread
+    seen.push_back(c);  // the test runs one thread
     return false;
   }
-  mutable std::vector<std::vector<Contact>> seen;
+  mutable std::vector<GraspCandidate> seen;
 };
 
 TEST(Reachability, CapabilityFilterOnlyRemovesWhatIkRejectsUpToItsFalseNegativeRate) {
-  // The filter may only remove candidates the arm could not take anyway. Ground truth per
-  // candidate: the arm's exact IK on the flange frame of every finger assignment's palm estimate
-  // (the frames the filter decides on). A candidate the filter removes although IK reaches one of
-  // them is a false negative; their fraction among the IK-reachable candidates is bounded by the
-  // coarse map's measured false-negative rate. Candidates are the force-closure, robust ones (the
-  // possible results), collected before the expensive hand configuration.
+  // The filter may only close finger assignments the arm could not take anyway. Ground truth per
+  // open assignment of a candidate: the arm's exact IK on the flange frame of its palm estimate
+  // (the frame the filter decides on). An assignment the filter closes although IK reaches it is
+  // a false negative; their fraction among the IK-reachable assignments is bounded by the coarse
+  // map's measured false-negative rate. Candidates are the force-closure ones that passed the
+  // standard prefilters (the possible results), collected before the hand configuration.
   const Scene s = sphere_scene(1.15);  // past the border, where the filter removes a good part
   const CoarseArm& arm = coarse_arm();
   auto stages = standard_stages(s.context);
@@ -187,7 +188,7 @@ TEST(Reachability, CapabilityFilterOnlyRemovesWhatIkRejectsUpToItsFalseNegativeR
   options.threads = 1;
   options.seed = 11;
   GraspPlanner(stages).plan(options);
-  ASSERT_GT(recorder->seen.size(), options.max_attempts / 4);
+  ASSERT_GT(recorder->seen.size(), options.max_attempts / 8);
 
   const CapabilityFilterStage filter(arm.map, s.arm, s.context.configurator,
                                      s.context.setup.assignment);
@@ -197,30 +198,53 @@ TEST(Reachability, CapabilityFilterOnlyRemovesWhatIkRejectsUpToItsFalseNegativeR
   ConfiguratorScratch estimate_scratch;
   IkScratch ik;
   Rng rng(1);
-  std::size_t ik_reachable = 0, false_negatives = 0, true_negatives = 0;
-  for (const auto& contacts : recorder->seen) {
-    bool reachable = false;
-    std::vector<Contact> assigned(contacts.size());
-    for (const auto& order : assignments) {
-      for (std::size_t f = 0; f < order.size(); ++f) assigned[f] = contacts[order[f]];
-      const auto palm = s.context.configurator->estimate_palm_pose(assigned, estimate_scratch);
-      if (palm && arm.arm->solver().reachable(s.arm.flange_in_base(*palm, *s.context.hand), ik)) {
-        reachable = true;
-        break;
-      }
+  std::size_t open = 0, ik_reachable = 0, false_negatives = 0, true_negatives = 0;
+  std::size_t candidates_kept = 0, candidates_reachable = 0, candidates_lost = 0;
+  for (const GraspCandidate& recorded : recorder->seen) {
+    std::vector<std::uint16_t> before = recorded.open_assignments;
+    if (!recorded.assignments_screened) {
+      before.clear();
+      for (std::size_t k = 0; k < assignments.size(); ++k)
+        before.push_back(static_cast<std::uint16_t>(k));
     }
-    GraspCandidate candidate;
-    candidate.contacts = contacts;
+    GraspCandidate candidate = recorded;
     const bool kept = filter.process(candidate, filter_scratch.get(), rng);
-    ik_reachable += reachable;
-    false_negatives += reachable && !kept;
-    true_negatives += !reachable && !kept;
-    // A kept candidate's contacts are a permutation of the drawn ones.
-    ASSERT_EQ(candidate.contacts.size(), contacts.size());
+    candidates_kept += kept;
+    ASSERT_TRUE(candidate.assignments_screened);
+    EXPECT_EQ(kept, !candidate.open_assignments.empty());
+    // The contacts keep their drawn order and the filter only closes assignments.
+    for (std::size_t f = 0; f < recorded.contacts.size(); ++f)
+      ASSERT_EQ(candidate.contacts[f].point, recorded.contacts[f].point);
+    for (const std::uint16_t k : candidate.open_assignments)
+      ASSERT_NE(std::find(before.begin(), before.end(), k), before.end());
+    std::vector<Contact> assigned(recorded.contacts.size());
+    bool any_reachable = false;
+    for (const std::uint16_t k : before) {
+      const auto& order = assignments[k];
+      for (std::size_t f = 0; f < order.size(); ++f) assigned[f] = recorded.contacts[order[f]];
+      const auto palm = s.context.configurator->estimate_palm_pose(assigned, estimate_scratch);
+      const bool reachable =
+          palm && arm.arm->solver().reachable(s.arm.flange_in_base(*palm, *s.context.hand), ik);
+      const bool still_open =
+          std::find(candidate.open_assignments.begin(), candidate.open_assignments.end(), k) !=
+          candidate.open_assignments.end();
+      ++open;
+      ik_reachable += reachable;
+      false_negatives += reachable && !still_open;
+      true_negatives += !reachable && !still_open;
+      any_reachable |= reachable;
+    }
+    candidates_reachable += any_reachable;
+    candidates_lost += any_reachable && !kept;
   }
   ASSERT_GT(ik_reachable, 0u);
-  EXPECT_GT(true_negatives, 0u) << "the filter removed nothing the arm cannot reach";
+  EXPECT_GT(true_negatives, 0u) << "the filter closed nothing the arm cannot reach";
+  EXPECT_LT(candidates_kept, recorder->seen.size()) << "the filter removed no candidate";
+  // Per assignment, and per candidate: a possible result lost (some open assignment reachable,
+  // the candidate rejected).
   const double fn_rate = static_cast<double>(false_negatives) / static_cast<double>(ik_reachable);
+  const double lost_rate =
+      static_cast<double>(candidates_lost) / static_cast<double>(candidates_reachable);
 
   // The map's own false-negative rate on flange frames reachable by construction (FK of random
   // joints) near the object, where the filter's frames are: the filter's rate must not be much
@@ -241,14 +265,19 @@ TEST(Reachability, CapabilityFilterOnlyRemovesWhatIkRejectsUpToItsFalseNegativeR
   ASSERT_GT(near_frames, 20u);
   const double map_fn_rate = static_cast<double>(near_misses) / static_cast<double>(near_frames);
   RecordProperty("candidates", static_cast<int>(recorder->seen.size()));
+  RecordProperty("open_assignments", static_cast<int>(open));
   RecordProperty("ik_reachable", static_cast<int>(ik_reachable));
   RecordProperty("filter_false_negative_permille", static_cast<int>(1000 * fn_rate));
   RecordProperty("map_false_negative_permille", static_cast<int>(1000 * map_fn_rate));
-  // Measured with this coarse 12 cm, 40-direction map: the map misses about a third of the
-  // reachable flange frames there (errors concentrate at the border; a 5 cm map of 200
-  // directions misses far fewer), the filter about a quarter of the reachable candidates.
+  RecordProperty("candidates_lost_permille", static_cast<int>(1000 * lost_rate));
+  // Measured with this coarse 12 cm, 40-direction map (a 5 cm map of 200 directions misses far
+  // fewer): the map misses a third of the reachable flange frames there (errors concentrate at
+  // the border), the filter loses a quarter of the candidates that have a reachable assignment
+  // (below the map's rate: a candidate has several assignments to pass with) and closes about
+  // 40 % of the reachable assignments (their estimates sit at the border more than FK frames).
   EXPECT_LE(map_fn_rate, 0.5);
-  EXPECT_LE(fn_rate, map_fn_rate + 0.05);
+  EXPECT_LE(lost_rate, map_fn_rate + 0.05);
+  EXPECT_LE(fn_rate, 0.6);
 }
 
 TEST(Reachability, WorkspaceCentreIsReachableAndTheBorderLessSo) {
@@ -336,6 +365,7 @@ TEST(Reachability, BenchTable2AndSweepRunEndToEndOnACoarseMap) {
       test::run_cli({"bench", "table2", "--objects", "sphere", "--grasps", "1", "--map-grasps", "1",
                      "--capmap", map_file, "--cache-dir", cache, "--out", json_file});
   ASSERT_EQ(t2.exit_code, 0) << t2.err;
+  EXPECT_NE(t2.err.find("built its grasp map"), std::string::npos) << t2.err;
   EXPECT_NE(t2.out.find("| sphere |"), std::string::npos) << t2.out;
   EXPECT_NE(t2.out.find("| capability |"), std::string::npos);
   EXPECT_NE(t2.out.find("| arm_ik |"), std::string::npos);
@@ -356,9 +386,9 @@ TEST(Reachability, BenchTable2AndSweepRunEndToEndOnACoarseMap) {
       test::run_cli({"bench",          "sweep",  "--object",    "sphere", "--positions",  "2",
                      "--orientations", "1",      "--grasps",    "1",      "--map-grasps", "1",
                      "--capmap",       map_file, "--cache-dir", cache,    "--heatmap",    heatmap,
-                     "--max-attempts", "3000"});
+                     "--max-attempts", "200"});  // placements without a grasp are fine here
   ASSERT_EQ(sweep.exit_code, 0) << sweep.err;
-  EXPECT_EQ(sweep.err.find("building its grasp map"), std::string::npos) << sweep.err;
+  EXPECT_EQ(sweep.err.find("built its grasp map"), std::string::npos) << sweep.err;
   std::ifstream csv(heatmap);
   std::string header, line;
   std::getline(csv, header);

@@ -31,12 +31,12 @@ struct ArmScene {
 
 /// The capability-map test in the fast prefilter (the paper's section 3.1.2). The hand pose is
 /// not known yet, so it is estimated cheaply from the contacts (HandConfigurator::
-/// estimate_palm_pose: posture-library alignment, no optimisation) for each finger assignment in
-/// the hand configuration's order; the candidate passes when the flange frame of some estimate is
-/// reachable according to the map, and its contacts are reordered to the first such assignment,
-/// so the hand configuration (which tries the drawn order first) starts with a reachable one.
-/// After a PalmEstimateStage (candidate.palm_estimate set, assignment fixed) only that estimate
-/// is tested. It only filters: grasps it passes are still checked by ArmIkStage.
+/// estimate_palm_pose: posture-library alignment, no optimisation) for each finger assignment
+/// still open (GraspCandidate::open_assignments after the hand prefilter, else all); only the
+/// assignments whose estimated flange frame the map says is reachable stay open, and the
+/// candidate is rejected when none does. The hand configuration then tries only those. After a
+/// PalmEstimateStage (candidate.palm_estimate set, assignment fixed) only that estimate is
+/// tested. It only filters: grasps it passes are still checked by ArmIkStage.
 class CapabilityFilterStage final : public PlannerStage {
  public:
   CapabilityFilterStage(std::shared_ptr<const CapabilityMap> map, ArmScene scene,
