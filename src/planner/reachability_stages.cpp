@@ -15,17 +15,23 @@ struct ArmScratch final : StageScratch {
 struct EstimateScratch final : StageScratch {
   ConfiguratorScratch configurator;
   std::vector<Contact> assigned;
-  std::vector<std::uint16_t> open;
+  std::vector<std::pair<double, std::uint16_t>> ranked;  ///< (-score, assignment)
 };
 }  // namespace
 
 CapabilityFilterStage::CapabilityFilterStage(std::shared_ptr<const CapabilityMap> map,
                                              ArmScene scene,
                                              std::shared_ptr<const HandConfigurator> configurator,
-                                             FingerAssignment assignment)
-    : map_(std::move(map)), scene_(std::move(scene)), configurator_(std::move(configurator)) {
+                                             FingerAssignment assignment,
+                                             std::shared_ptr<const FingerPairFilter> pairs)
+    : map_(std::move(map)),
+      scene_(std::move(scene)),
+      configurator_(std::move(configurator)),
+      pairs_(std::move(pairs)) {
   if (!map_ || !configurator_)
     throw InputError("the capability filter needs a capability map and a hand configurator");
+  if (assignment.max_configurations < 1) throw InputError("max_configurations must be at least 1");
+  wanted_ = static_cast<std::size_t>(assignment.max_configurations);
   assignments_ = finger_assignments(configurator_->hand().num_fingers(), assignment);
 }
 
@@ -36,28 +42,43 @@ std::unique_ptr<StageScratch> CapabilityFilterStage::make_scratch() const {
 bool CapabilityFilterStage::process(GraspCandidate& candidate, StageScratch* scratch, Rng&) const {
   if (candidate.palm_estimate) return reachable(*candidate.palm_estimate);
   auto& state = *static_cast<EstimateScratch*>(scratch);
-  // The assignments still open (all of them when no prefilter screened any), narrowed to those
-  // whose estimated hand pose the arm can reach. The contacts keep their drawn order, so the
-  // indices stay those of finger_assignments() and every later stage sees the same candidate as
-  // without the filter, bar the assignments it closed.
-  state.open.clear();
-  if (candidate.assignments_screened) {
-    state.open.assign(candidate.open_assignments.begin(), candidate.open_assignments.end());
-  } else {
-    for (std::size_t k = 0; k < assignments_.size(); ++k)
-      state.open.push_back(static_cast<std::uint16_t>(k));
-  }
-  candidate.open_assignments.clear();
-  for (const std::uint16_t k : state.open) {
+  // The open assignments (all of them when no prefilter screened any) in the configuration's
+  // ranking. The contacts keep their drawn order, so indices stay those of finger_assignments().
+  state.ranked.clear();
+  const auto assign = [&](std::uint16_t k) {
     const auto& order = assignments_[k];
     state.assigned.resize(order.size());
     for (std::size_t finger = 0; finger < order.size(); ++finger)
       state.assigned[finger] = candidate.contacts[order[finger]];
-    const auto palm = configurator_->estimate_palm_pose(state.assigned, state.configurator);
-    if (palm && reachable(*palm)) candidate.open_assignments.push_back(k);
+  };
+  const auto add = [&](std::uint16_t k) {
+    double key = 0.0;
+    if (pairs_) {
+      assign(k);
+      key = -pairs_->score(state.assigned);
+    }
+    state.ranked.emplace_back(key, k);
+  };
+  if (candidate.assignments_screened) {
+    for (const std::uint16_t k : candidate.open_assignments) add(k);
+  } else {
+    for (std::size_t k = 0; k < assignments_.size(); ++k) add(static_cast<std::uint16_t>(k));
+  }
+  std::stable_sort(state.ranked.begin(), state.ranked.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  candidate.open_assignments.clear();
+  std::size_t found = 0;
+  for (const auto& [key, k] : state.ranked) {
+    if (found < wanted_) {
+      assign(k);
+      const auto palm = configurator_->estimate_palm_pose(state.assigned, state.configurator);
+      if (!palm || !reachable(*palm)) continue;  // closed
+      ++found;
+    }
+    candidate.open_assignments.push_back(k);  // reachable, or ranked below the ones tried
   }
   candidate.assignments_screened = true;
-  return !candidate.open_assignments.empty();
+  return found > 0;
 }
 
 ArmIkStage::ArmIkStage(ArmScene scene, std::shared_ptr<const HandModel> hand)
@@ -89,9 +110,9 @@ std::vector<std::shared_ptr<const PlannerStage>> reachable_stages(
       return dynamic_cast<const QualityStage*>(stage.get()) != nullptr;
     });
     if (quality == stages.end()) throw Error("the standard pipeline has no quality stage");
-    stages.insert(
-        quality, std::make_shared<CapabilityFilterStage>(
-                     std::move(capability), scene, context.configurator, context.setup.assignment));
+    stages.insert(quality, std::make_shared<CapabilityFilterStage>(
+                               std::move(capability), scene, context.configurator,
+                               context.setup.assignment, context.finger_pairs));
   }
   stages.push_back(std::make_shared<ArmIkStage>(scene, context.hand));
   return stages;

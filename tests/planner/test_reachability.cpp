@@ -191,7 +191,7 @@ TEST(Reachability, CapabilityFilterOnlyRemovesWhatIkRejectsUpToItsFalseNegativeR
   ASSERT_GT(recorder->seen.size(), options.max_attempts / 8);
 
   const CapabilityFilterStage filter(arm.map, s.arm, s.context.configurator,
-                                     s.context.setup.assignment);
+                                     s.context.setup.assignment, s.context.finger_pairs);
   const auto filter_scratch = filter.make_scratch();
   const auto assignments =
       finger_assignments(s.context.hand->num_fingers(), s.context.setup.assignment);

@@ -31,17 +31,23 @@ struct ArmScene {
 
 /// The capability-map test in the fast prefilter (the paper's section 3.1.2). The hand pose is
 /// not known yet, so it is estimated cheaply from the contacts (HandConfigurator::
-/// estimate_palm_pose: posture-library alignment, no optimisation) for each finger assignment
-/// still open (GraspCandidate::open_assignments after the hand prefilter, else all); only the
-/// assignments whose estimated flange frame the map says is reachable stay open, and the
-/// candidate is rejected when none does. The hand configuration then tries only those. After a
-/// PalmEstimateStage (candidate.palm_estimate set, assignment fixed) only that estimate is
-/// tested. It only filters: grasps it passes are still checked by ArmIkStage.
+/// estimate_palm_pose: posture-library alignment, no optimisation) for the finger assignments
+/// still open (GraspCandidate::open_assignments after the hand prefilter, else all), in the order
+/// the hand configuration ranks them (FingerPairFilter::score, ties in drawn order). Assignments
+/// whose estimated flange frame the map says is unreachable are closed, until
+/// `max_configurations` reachable ones are found: the hand configuration, which tries the
+/// best-ranked open ones, then tries exactly those (lower-ranked assignments are left untested:
+/// estimating all 24 of a 4-finger hand would cost as much as the quality test). A candidate
+/// with no reachable assignment is rejected. After a PalmEstimateStage (candidate.palm_estimate
+/// set, assignment fixed) only that estimate is tested. It only filters: grasps it passes are
+/// still checked by ArmIkStage.
 class CapabilityFilterStage final : public PlannerStage {
  public:
+  /// `pairs` ranks the assignments (null: drawn order), as for HandConfigurationStage.
   CapabilityFilterStage(std::shared_ptr<const CapabilityMap> map, ArmScene scene,
                         std::shared_ptr<const HandConfigurator> configurator,
-                        FingerAssignment assignment = {});
+                        FingerAssignment assignment = {},
+                        std::shared_ptr<const FingerPairFilter> pairs = nullptr);
   std::string name() const override { return "capability"; }
   std::unique_ptr<StageScratch> make_scratch() const override;
   bool process(GraspCandidate& candidate, StageScratch* scratch, Rng&) const override;
@@ -54,6 +60,8 @@ class CapabilityFilterStage final : public PlannerStage {
   std::shared_ptr<const CapabilityMap> map_;
   ArmScene scene_;
   std::shared_ptr<const HandConfigurator> configurator_;
+  std::shared_ptr<const FingerPairFilter> pairs_;
+  std::size_t wanted_;  ///< reachable assignments to find (max_configurations)
   std::vector<std::vector<std::size_t>> assignments_;
 };
 
