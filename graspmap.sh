@@ -14,6 +14,9 @@ JOBS=${GRASPMAP_JOBS:-$(nproc)}
 export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=1
 
 log() { echo "graspmap.sh: $*" >&2; }
+# The demo's short Table 1 (under two minutes on two cores).
+DEMO_MAP_GRASPS=${GRASPMAP_DEMO_MAP_GRASPS:-10}
+DEMO_GRASPS=${GRASPMAP_DEMO_GRASPS:-5}
 
 deps() {
   local missing=()
@@ -56,6 +59,21 @@ demo() {
     --stats out/mug_plan_stats.json --export-scene out/mug_grasps_scene.ply
   cat out/mug_plan_stats.json
   log "grasps in out/mug_grasps.jsonl, the hand on the mug in out/mug_grasps_scene.ply"
+  # The maps are cached in out/maps: a second demo run only measures the planners.
+  local objects=(sphere banana martini mug)
+  log "a short Table 1 of the paper (maps of ${DEMO_MAP_GRASPS} grasps, ${DEMO_GRASPS} grasps per planner):"
+  $cli bench table1 --objects "${objects[@]}" --map-grasps "$DEMO_MAP_GRASPS" \
+    --grasps "$DEMO_GRASPS" --threads "$JOBS" --cache-dir out/maps --out out/table1.json
+  local name map attribute
+  for name in "${objects[@]}"; do
+    map=$(ls -t out/maps/"$name"-*.h5 | head -n 1)  # the newest: this run's parameters
+    for attribute in frequency max probability; do
+      $cli map export "$map" --object "$name" --attribute "$attribute" \
+        --out "out/${name}_map_${attribute}.ply"
+    done
+  done
+  log "Table 1 in out/table1.json, grasp maps in out/maps/, their PLY views (grey: dark = low," \
+    "light = high) in out/*_map_{frequency,max,probability}.ply"
 }
 
 case "${1:-}" in

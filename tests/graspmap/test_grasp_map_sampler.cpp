@@ -46,6 +46,7 @@ TEST(GraspMapSampler, ProbabilitiesDerivedByHand) {
   GraspMapSamplerOptions options;
   options.theta_max_quality = 2.0;
   options.theta_frequency = 2.0;
+  options.theta_mean_quality = 0.0;  // the two features of the hand derivation only
   options.floor = 0.1;
   const std::vector<double> p = grasp_map_probabilities(map, mesh, options);
   const double z = 2 * std::exp(3.0) + 6;

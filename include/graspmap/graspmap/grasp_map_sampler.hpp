@@ -23,13 +23,17 @@ enum class FrequencyFeature {
 
 /// The biased distribution of section 2.3 in the Boltzmann form of Zucker, Kuffner and Bagnell:
 /// p(face) = (1 - floor) * exp(theta . f(face)) / Z + floor / faces.
+///
+/// Defaults by measurement (docs/BENCHMARKS.md, `bench_graspmap --theta-sweep mug`): 8 / 8 / 8
+/// with a 0.05 floor was the fastest setting whose mean quality was among the best; neither
+/// feature alone came close (the paper's point), and adding the mean quality helped most.
 struct GraspMapSamplerOptions {
   /// Weight of the face's maximum quality, normalised to [0, 1] by the largest over the mesh.
-  double theta_max_quality = 4.0;
+  double theta_max_quality = 8.0;
   /// Weight of the face's frequency, normalised to [0, 1] by the largest over the mesh.
-  double theta_frequency = 4.0;
+  double theta_frequency = 8.0;
   /// Weight of the face's mean quality (normalised the same way); 0 leaves it out.
-  double theta_mean_quality = 0.0;
+  double theta_mean_quality = 8.0;
   FrequencyFeature frequency_feature = FrequencyFeature::Absolute;
   /// Probability mass spread uniformly over all faces so that no face has zero chance (the
   /// planner stays complete), in [0, 1].
