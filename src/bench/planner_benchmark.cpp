@@ -57,7 +57,7 @@ std::string planner_benchmark_markdown(const std::vector<PlannerBenchmarkRow>& r
   for (const auto& row : rows) {
     const double ms = row.result.time_per_grasp_ms();
     std::snprintf(
-        line, sizeof line, "| %s | %d | %zu | %.3f | %.4f | %llu | %.2f | %.0f | %.3f | %.0fx |\n",
+        line, sizeof line, "| %s | %d | %zu | %.3f | %.4f | %llu | %.2f | %.0f | %.3f | %.2fx |\n",
         row.object.c_str(), row.threads, row.result.grasps.size(), ms, row.result.mean_quality(),
         static_cast<unsigned long long>(row.result.attempts), row.setup_seconds, row.paper_ms,
         row.paper_quality, row.paper_ms > 0 && ms > 0 ? row.paper_ms / ms : 0.0);
