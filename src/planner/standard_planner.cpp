@@ -43,13 +43,14 @@ std::vector<std::shared_ptr<const PlannerStage>> standard_stages(
       std::make_shared<ConeAnglePrefilterStage>(context.setup.friction.mu),
       std::make_shared<HandPairPrefilterStage>(context.finger_pairs, context.setup.assignment),
       std::make_shared<QualityStage>(context.evaluator, metric),
+      // Robustness before hand configuration: it rejects a quarter of the mug's and most of
+      // the martini glass's force-closure candidates (contacts on thin rims), each of which
+      // would otherwise cost several times its price in failed configurations.
+      std::make_shared<RobustnessStage>(context.evaluator, context.locator, metric,
+                                        context.setup.robustness),
       std::make_shared<HandConfigurationStage>(context.configurator, context.setup.assignment,
                                                context.collision, context.finger_pairs)};
   if (context.collision) stages.push_back(std::make_shared<CollisionStage>(context.collision));
-  // Robustness last: it costs several quality evaluations and rejects few candidates, while
-  // hand configuration rejects most. A grasp must pass every stage whatever their order.
-  stages.push_back(std::make_shared<RobustnessStage>(context.evaluator, context.locator, metric,
-                                                     context.setup.robustness));
   return stages;
 }
 

@@ -45,8 +45,8 @@ struct PlanningContext {
 };
 
 /// The standard pipeline: contact generation from `sampler` (uniform per face when null), the
-/// cone and finger-pair prefilters, quality, hand configuration (assignments ranked by the pair
-/// filter), collision, and robustness last (the costly test that rejects few candidates).
+/// cone and finger-pair prefilters, quality, robustness, hand configuration (assignments ranked
+/// by the pair filter) and collision.
 std::vector<std::shared_ptr<const PlannerStage>> standard_stages(
     const PlanningContext& context, std::shared_ptr<const FaceSampler> sampler = nullptr);
 
