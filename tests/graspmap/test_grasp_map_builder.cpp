@@ -148,8 +148,13 @@ TEST(GraspMapBuilder, DeterministicAndMergeable) {
 TEST_F(GraspMapBuilderTest, MugHandleAndInsideAreRarelyGrasped) {
   const TriangleMesh& mesh = *context_->mesh;
   GraspMapBuildOptions options;
-  options.grasps = test::scaled_count(10, 5);
-  options.seed = 3;
+  // 30 grasps (120 contacts): with 10, the handle's share swung above the wall's between
+  // planner versions. Measured with 30, seed 5: handle 0.89 of the wall per area and 0.30 per
+  // candidate, inside 0.07 and 0.05 (40 grasps: 0.83, 0.28, 0.05). Sanitizer builds plan 6 and
+  // check only the inside, whose gap is wide enough for so few contacts; the handle is checked by
+  // the normal build.
+  options.grasps = test::kSanitized ? 6 : 30;
+  options.seed = 5;
   const GraspMap map = build_grasp_map(*context_, options);
   struct PartStatistics {
     double per_area = 0.0;
@@ -178,9 +183,11 @@ TEST_F(GraspMapBuilderTest, MugHandleAndInsideAreRarelyGrasped) {
             << inside.per_candidate << "\n";
   EXPECT_GT(outer.per_area, 0.0);
   EXPECT_LT(inside.per_area, 0.5 * outer.per_area);
-  EXPECT_LT(handle.per_area, outer.per_area);
-  EXPECT_LT(handle.per_candidate, 0.5 * outer.per_candidate);
   EXPECT_LT(inside.per_candidate, 0.5 * outer.per_candidate);
+  if (!test::kSanitized) {
+    EXPECT_LT(handle.per_area, outer.per_area);
+    EXPECT_LT(handle.per_candidate, 0.5 * outer.per_candidate);
+  }
 }
 
 }  // namespace
