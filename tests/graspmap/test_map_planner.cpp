@@ -101,8 +101,14 @@ TEST_F(MapPlannerTest, GraspsPassReverificationAndTheCliPlansTheSame) {
   EXPECT_EQ(without_times(cli.out), with_map);
 }
 
-TEST_F(MapPlannerTest, CliRefusesAMapOfAnotherMeshOrOtherParameters) {
-  const std::string map = (*dir_ / "sphere16.h5").string();
+// Refusals need no grasps, only a map of the right mesh and parameters: an empty one (no planner
+// run, so this test is cheap).
+TEST(MapPlanner, CliRefusesAMapOfAnotherMeshOrOtherParameters) {
+  auto mesh = std::make_shared<const TriangleMesh>(make_builtin_object("sphere", 16));
+  const PlanningContext context = PlanningContext::create(mesh, HandModel::load_default(), {});
+  const fs::path dir = test::temp_dir("map-planner-refusals");
+  const std::string map = (dir / "sphere16.h5").string();
+  save_grasp_map(GraspMap(*mesh, grasp_map_parameters(context)), map);
   const test::CommandResult other_mesh =
       test::run_cli({"plan", "--object", "sphere", "--count", "1", "--map", map});
   EXPECT_EQ(other_mesh.exit_code, 1);
@@ -118,7 +124,7 @@ TEST_F(MapPlannerTest, CliRefusesAMapOfAnotherMeshOrOtherParameters) {
       << other_mu.err;
   EXPECT_NE(other_mu.err.find("mu"), std::string::npos) << other_mu.err;
   const test::CommandResult missing =
-      test::run_cli({"plan", "--object", "sphere", "--map", (*dir_ / "none.h5").string()});
+      test::run_cli({"plan", "--object", "sphere", "--map", (dir / "none.h5").string()});
   EXPECT_EQ(missing.exit_code, 1);
   EXPECT_NE(missing.err.find("no such file"), std::string::npos) << missing.err;
 }
