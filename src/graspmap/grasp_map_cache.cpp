@@ -49,11 +49,14 @@ std::string grasp_map_cache_key(const PlanningContext& context,
       << s.configurator.position_tolerance << ' ' << s.configurator.mu << ' '
       << s.configurator.max_iterations << ' ' << s.configurator.starts << ' '
       << s.configurator.direction_margin << ' ' << s.configurator.library_size << ' '
-      << s.configurator.library_seed << ' ' << s.configurator.estimate_tolerance << "\nassignment "
-      << s.assignment.search << ' ' << s.assignment.max_search_fingers << ' '
-      << s.assignment.max_configurations << "\ncollision " << s.collision_check << "\ngrasps "
-      << options.grasps << "\nseed " << options.seed << "\nmax_attempts " << options.max_attempts
-      << '\n';
+      << s.configurator.library_seed << ' ' << s.configurator.estimate_tolerance << ' '
+      << s.configurator.stall_ratio << "\nfinger_pairs " << s.finger_pairs.postures_per_finger
+      << ' ' << s.finger_pairs.distance_bin << ' ' << s.finger_pairs.angle_bin << ' '
+      << s.finger_pairs.gap_cells << ' ' << s.finger_pairs.seed << "\nplanner_revision "
+      << kPlannerRevision << "\nassignment " << s.assignment.search << ' '
+      << s.assignment.max_search_fingers << ' ' << s.assignment.max_configurations << "\ncollision "
+      << s.collision_check << "\ngrasps " << options.grasps << "\nseed " << options.seed
+      << "\nmax_attempts " << options.max_attempts << '\n';
   return key.str();
 }
 

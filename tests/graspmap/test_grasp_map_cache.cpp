@@ -52,6 +52,12 @@ TEST_F(GraspMapCacheTest, KeyHoldsWhatTheMapDependsOnButNotTheThreads) {
   changed.setup.robustness.radius *= 2.0;
   EXPECT_NE(grasp_map_cache_path(changed, base, dir, "sphere 16"), path);
   changed = *context_;
+  changed.setup.finger_pairs.gap_cells += 1;
+  EXPECT_NE(grasp_map_cache_path(changed, base, dir, "sphere 16"), path);
+  changed = *context_;
+  changed.setup.configurator.stall_ratio = 0.7;
+  EXPECT_NE(grasp_map_cache_path(changed, base, dir, "sphere 16"), path);
+  changed = *context_;
   changed.mesh = std::make_shared<const TriangleMesh>(make_builtin_object("sphere", 24));
   EXPECT_NE(grasp_map_cache_path(changed, base, dir, "sphere 16"), path);
 }

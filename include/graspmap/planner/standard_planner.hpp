@@ -14,6 +14,12 @@
 
 namespace graspmap {
 
+/// Revision of the standard pipeline's behaviour: raised whenever a code change alters which
+/// grasps it accepts for the same setup and seed (stage order, solver, filters), so caches of
+/// planner output (grasp maps) notice the change. 2: finger-pair filter, ranked assignments,
+/// block LM with stall detection.
+inline constexpr int kPlannerRevision = 2;
+
 /// Everything the paper's planner (section 2.1) is built from. Defaults are the paper's.
 struct PlannerSetup {
   FrictionModel friction;  ///< mu 0.5, 8-edge pyramids
