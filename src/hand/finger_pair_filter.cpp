@@ -216,6 +216,7 @@ double FingerPairFilter::pair_score(std::size_t i, std::size_t j, const Contact&
 }
 
 double FingerPairFilter::score(std::span<const Contact> contacts) const {
+  require_contact_count(contacts);
   double sum = 0.0;
   for (std::size_t i = 0; i < fingers_; ++i)
     for (std::size_t j = i + 1; j < fingers_; ++j)
@@ -251,10 +252,14 @@ void FingerPairFilter::dilate(std::vector<std::uint8_t>& table) const {
   dilate_dimension(table, 1, rows, n * n * n, [&](std::size_t) { return distance_reach; });
 }
 
-bool FingerPairFilter::admits(std::span<const Contact> contacts) const {
+void FingerPairFilter::require_contact_count(std::span<const Contact> contacts) const {
   if (contacts.size() != fingers_)
     throw InputError("finger pair filter: " + std::to_string(contacts.size()) + " contacts for " +
                      std::to_string(fingers_) + " fingers");
+}
+
+bool FingerPairFilter::admits(std::span<const Contact> contacts) const {
+  require_contact_count(contacts);
   for (std::size_t i = 0; i < fingers_; ++i)
     for (std::size_t j = i + 1; j < fingers_; ++j)
       if (!pair_admitted(i, j, contacts[i], contacts[j])) return false;
@@ -273,9 +278,7 @@ bool FingerPairFilter::pair_admitted(std::size_t i, std::size_t j, const Contact
 void FingerPairFilter::admitted_orders(std::span<const Contact> contacts,
                                        std::span<const std::vector<std::size_t>> orders,
                                        std::vector<std::uint16_t>& admitted) const {
-  if (contacts.size() != fingers_)
-    throw InputError("finger pair filter: " + std::to_string(contacts.size()) + " contacts for " +
-                     std::to_string(fingers_) + " fingers");
+  require_contact_count(contacts);
   // verdict[pair][a][b]: finger pair `pair` admits contact a on its first finger and b on its
   // second; 0 unknown, 1 no, 2 yes. Filled lazily: most orders fail on their first pair.
   std::array<std::array<std::array<std::uint8_t, kMaxFingers>, kMaxFingers>,

@@ -127,6 +127,7 @@ TEST(FingerPairFilter, BadOptionsAndContactCountsAreInputErrors) {
   const FingerPairFilter filter(*hand);
   std::vector<Contact> two(2, Contact{Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), 0});
   EXPECT_THROW((void)filter.admits(two), InputError);
+  EXPECT_THROW((void)filter.score(two), InputError);
 }
 
 }  // namespace

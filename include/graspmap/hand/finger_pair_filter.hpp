@@ -74,6 +74,7 @@ class FingerPairFilter {
   std::size_t cell(const Feature& feature) const;  ///< index in a pair table, or npos
   static Feature feature(const Eigen::Vector3d& center_i, const Eigen::Vector3d& push_i,
                          const Eigen::Vector3d& center_j, const Eigen::Vector3d& push_j);
+  void require_contact_count(std::span<const Contact> contacts) const;  ///< else InputError
   std::size_t density_cell(const Feature& feature) const;
   void smooth(std::vector<float>& table) const;
   double pair_score(std::size_t i, std::size_t j, const Contact& on_i, const Contact& on_j) const;
