@@ -2,7 +2,7 @@
 # graspmap set-up, build, demo and tests on Debian 12. See README.md.
 #   ./graspmap.sh demo    install what is missing, build, run the demo on built-in defaults
 #   ./graspmap.sh test    install what is missing, build, run the tests (normal and ASan+UBSan)
-#   ./graspmap.sh deps | build | bench
+#   ./graspmap.sh deps | build | bench [planner|table1|table2|sweep ...]
 set -euo pipefail
 cd "$(dirname "$0")"
 
@@ -89,7 +89,17 @@ case "${1:-}" in
       -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1"
     ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 run_tests build-asan
     ;;
-  bench) deps; build; shift; build/bin/graspmap_bench "$@" ;;
+  bench)  # no arguments: list the benchmarks; otherwise run `graspmap bench ARGS`
+    deps
+    build
+    shift
+    if (($#)); then
+      build/bin/graspmap bench "$@"
+    else
+      ls build/bin/bench_*
+      build/bin/graspmap bench --help
+    fi
+    ;;
   *)
     echo "usage: $0 demo|test|deps|build|bench" >&2
     exit 2
