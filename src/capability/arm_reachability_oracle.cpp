@@ -1,20 +1,23 @@
 #include "graspmap/capability/arm_reachability_oracle.hpp"
 
-#include <cstdio>
 #include <cstring>
+
+#include "graspmap/core/fnv1a.hpp"
 
 namespace graspmap {
 
 namespace {
 
-/// A stream index that depends only on the frame's numbers (FNV-1a over their bytes).
+/// A stream index that depends only on the frame's numbers: FNV-1a's constants applied to whole
+/// 64-bit words (one xor and multiply per double, not per byte, so not the Fnv1a of core). The
+/// numeric solver's restarts, hence maps built with it, depend on these values: keep them.
 std::uint64_t frame_key(const Eigen::Isometry3d& frame) {
-  std::uint64_t hash = 0xcbf29ce484222325ULL;
+  std::uint64_t hash = Fnv1a::kOffsetBasis;
   const double* values = frame.matrix().data();
   for (int i = 0; i < 16; ++i) {
     std::uint64_t bits;
     std::memcpy(&bits, &values[i], sizeof bits);
-    hash = (hash ^ bits) * 0x100000001b3ULL;
+    hash = (hash ^ bits) * Fnv1a::kPrime;
   }
   return hash;
 }
@@ -46,10 +49,7 @@ OracleDescription ArmReachabilityOracle::description() const {
 }
 
 std::string arm_model_hash(const ArmModel& arm) {
-  char buffer[17];
-  std::snprintf(buffer, sizeof buffer, "%016llx",
-                static_cast<unsigned long long>(arm.chain().fingerprint()));
-  return buffer;
+  return hex16(arm.chain().fingerprint());
 }
 
 }  // namespace graspmap

@@ -3,7 +3,6 @@
 #include <hdf5.h>
 
 #include <array>
-#include <cstdio>
 #include <cstring>
 #include <mutex>
 #include <string>
@@ -12,6 +11,7 @@
 #include "graspmap/capability/sphere_sampling.hpp"
 #include "graspmap/core/atomic_file.hpp"
 #include "graspmap/core/error.hpp"
+#include "graspmap/core/fnv1a.hpp"
 #include "graspmap/core/version.hpp"
 
 namespace graspmap {
@@ -59,27 +59,6 @@ class Handle {
  private:
   hid_t id_;
   herr_t (*close_)(hid_t);
-};
-
-/// FNV-1a 64 over byte ranges: the content hash stored with the data it covers.
-class ContentHash {
- public:
-  template <class T>
-  void add(const std::vector<T>& values) {
-    const auto* bytes = reinterpret_cast<const unsigned char*>(values.data());
-    for (std::size_t i = 0; i < values.size() * sizeof(T); ++i) {
-      hash_ ^= bytes[i];
-      hash_ *= 0x100000001b3ULL;
-    }
-  }
-  std::string hex() const {
-    char buffer[17];
-    std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(hash_));
-    return buffer;
-  }
-
- private:
-  std::uint64_t hash_ = 0xcbf29ce484222325ULL;
 };
 
 /// The voxel data as stored: bitsets packed into bytes (bit j of point j at byte j / 8, bit
@@ -135,18 +114,22 @@ StoredShapes flatten(const CapabilityMap& map) {
   return stored;
 }
 
+/// FNV-1a 64 over the stored arrays' bytes: the content hash stored with the data it covers.
 std::string content_hash(const StoredSpheres& spheres, const StoredShapes* shapes) {
-  ContentHash hash;
-  hash.add(spheres.status);
-  hash.add(spheres.packed);
+  Fnv1a hash;
+  auto add = [&hash](const auto& values) {
+    hash.bytes(values.data(), values.size() * sizeof(values[0]));
+  };
+  add(spheres.status);
+  add(spheres.packed);
   if (shapes) {
-    hash.add(shapes->type);
-    hash.add(shapes->axis);
-    hash.add(shapes->angle);
-    hash.add(shapes->index);
-    hash.add(shapes->sfe);
+    add(shapes->type);
+    add(shapes->axis);
+    add(shapes->angle);
+    add(shapes->index);
+    add(shapes->sfe);
   }
-  return hash.hex();
+  return hex16(hash.value());
 }
 
 // ---- writing ----

@@ -6,6 +6,7 @@
 
 #include "cli_common.hpp"
 #include "graspmap/core/error.hpp"
+#include "graspmap/core/fnv1a.hpp"
 #include "graspmap/core/pose.hpp"
 #include "graspmap/kinematics/arm_model.hpp"
 
@@ -68,8 +69,6 @@ void arm_info(const ArmChoice& choice) {
                       {"lower", number_or_null(chain.lower()[i])},
                       {"upper", number_or_null(chain.upper()[i])}});
   }
-  char hash[17];
-  std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(chain.fingerprint()));
   nlohmann::json out = {
       {"source", arm.model().source()},
       {"robot", arm.model().name()},
@@ -78,7 +77,7 @@ void arm_info(const ArmChoice& choice) {
       {"tip_link", chain.tip_link()},
       {"dof", chain.dof()},
       {"joints", joints},
-      {"fingerprint", hash},
+      {"fingerprint", hex16(chain.fingerprint())},
       {"solver", std::string(arm.solver().name())},
       {"reach_center", {arm.reach_center().x(), arm.reach_center().y(), arm.reach_center().z()}},
       {"reach_radius", arm.reach_radius()}};

@@ -1,10 +1,9 @@
 #include "graspmap/graspmap/grasp_map_cache.hpp"
 
-#include <cstdio>
 #include <sstream>
 
-#include "fnv1a.hpp"
 #include "graspmap/core/error.hpp"
+#include "graspmap/core/fnv1a.hpp"
 #include "graspmap/core/timing.hpp"
 #include "graspmap/graspmap/grasp_map_file.hpp"
 
@@ -70,11 +69,7 @@ std::filesystem::path grasp_map_cache_path(const PlanningContext& context,
                        c == '.' || c == '_' || c == '-';
     if (!plain) c = '_';
   }
-  char hash[17];
-  std::snprintf(hash, sizeof hash, "%016llx",
-                static_cast<unsigned long long>(
-                    graspmap_detail::fnv1a(grasp_map_cache_key(context, options))));
-  return cache_dir / (name + "-" + hash + ".h5");
+  return cache_dir / (name + "-" + hex16(fnv1a(grasp_map_cache_key(context, options))) + ".h5");
 }
 
 GraspMap cached_grasp_map(const PlanningContext& context, const GraspMapBuildOptions& options,

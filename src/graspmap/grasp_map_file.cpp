@@ -1,15 +1,14 @@
 #include "graspmap/graspmap/grasp_map_file.hpp"
 
-#include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <string>
 #include <string_view>
 #include <vector>
 
-#include "fnv1a.hpp"
 #include "graspmap/core/atomic_file.hpp"
 #include "graspmap/core/error.hpp"
+#include "graspmap/core/fnv1a.hpp"
 #include "hdf5_file.hpp"
 
 namespace graspmap {
@@ -25,17 +24,9 @@ constexpr const char* kFormatName = "graspmap grasp map";
 // HDF5 readers (h5py, h5dump) skip the user block. `head -c 512 map.h5` shows the seal.
 constexpr std::size_t kSealBytes = 512;
 
-using graspmap_detail::fnv1a;
-
-std::string hex(std::uint64_t value) {
-  char buffer[17];
-  std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(value));
-  return buffer;
-}
-
 std::string seal_text(std::size_t file_bytes, std::uint64_t hash) {
   return std::string(kFormatName) + "\nformat_version " + std::to_string(kGraspMapFormatVersion) +
-         "\nbytes " + std::to_string(file_bytes) + "\nfnv1a64 " + hex(hash) + "\n";
+         "\nbytes " + std::to_string(file_bytes) + "\nfnv1a64 " + hex16(hash) + "\n";
 }
 
 void write_seal(const std::filesystem::path& path, const std::filesystem::path& temp) {
@@ -74,7 +65,7 @@ void check_seal(const std::filesystem::path& path) {
   if (bytes.size() != size)
     throw FileError(where, "truncated or extended file: " + std::to_string(bytes.size()) +
                                " bytes, the header says " + std::to_string(size));
-  if (bytes.size() < kSealBytes || hex(fnv1a(std::string_view(bytes).substr(kSealBytes))) != hash)
+  if (bytes.size() < kSealBytes || hex16(fnv1a(std::string_view(bytes).substr(kSealBytes))) != hash)
     throw FileError(where, "corrupted file (checksum mismatch)");
 }
 

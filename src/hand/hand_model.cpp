@@ -8,8 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "fnv_hash.hpp"
 #include "graspmap/core/error.hpp"
+#include "graspmap/core/fnv1a.hpp"
 
 #ifndef GRASPMAP_HANDS_DIR
 #error "GRASPMAP_HANDS_DIR must be defined by the build (the shipped data/hands folder)"
@@ -231,7 +231,7 @@ class HandModelLoader {
   }
 
   static std::uint64_t fingerprint(const HandModel& hand) {
-    hand_detail::Fnv1a h;
+    Fnv1a h;
     h.add(hand.mount_in_palm_);
     h.add(static_cast<std::uint64_t>(hand.geometry_source_));
     for (const Finger& f : hand.fingers_) {

@@ -6,34 +6,20 @@
 #include <cstring>
 
 #include "graspmap/core/error.hpp"
+#include "graspmap/core/fnv1a.hpp"
 
 namespace graspmap {
 namespace {
 
-/// FNV-1a over raw bytes: stable across runs and platforms with IEEE doubles.
-class Fnv1a {
- public:
-  void add_bytes(const void* data, std::size_t size) {
-    const auto* bytes = static_cast<const unsigned char*>(data);
-    for (std::size_t i = 0; i < size; ++i) {
-      hash_ ^= bytes[i];
-      hash_ *= 0x100000001b3ULL;
-    }
-  }
-  void add(double value) {
-    if (value == 0.0) value = 0.0;  // -0 and +0 hash alike
-    add_bytes(&value, sizeof value);
-  }
-  void add(const Eigen::Isometry3d& t) {
-    for (int r = 0; r < 3; ++r) {
-      for (int c = 0; c < 4; ++c) add(t.matrix()(r, c));
-    }
-  }
-  std::uint64_t value() const { return hash_; }
+/// The chain's fingerprint hashes -0 and +0 alike.
+void add_signless(Fnv1a& hash, double value) {
+  hash.add(value == 0.0 ? 0.0 : value);
+}
 
- private:
-  std::uint64_t hash_ = 0xcbf29ce484222325ULL;
-};
+void add_signless(Fnv1a& hash, const Eigen::Isometry3d& t) {
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 4; ++c) add_signless(hash, t.matrix()(r, c));
+}
 
 /// Joint vectors of the wrong size would read unset entries of the inline storage.
 void check_size(const JointVector& q, int dof) {
@@ -138,17 +124,17 @@ KinematicChain::KinematicChain(std::shared_ptr<const KinematicModel> model,
 
   Fnv1a hash;
   for (const Segment& s : segments_) {
-    hash.add(s.before);
-    for (int k = 0; k < 3; ++k) hash.add(s.axis[k]);
-    hash.add(static_cast<double>(s.type));
-    hash.add(static_cast<double>(s.variable));
-    hash.add(s.multiplier);
-    hash.add(s.offset);
+    add_signless(hash, s.before);
+    for (int k = 0; k < 3; ++k) add_signless(hash, s.axis[k]);
+    add_signless(hash, static_cast<double>(s.type));
+    add_signless(hash, static_cast<double>(s.variable));
+    add_signless(hash, s.multiplier);
+    add_signless(hash, s.offset);
   }
-  hash.add(after_);
+  add_signless(hash, after_);
   for (int i = 0; i < dof(); ++i) {
-    hash.add(lower_[i]);
-    hash.add(upper_[i]);
+    add_signless(hash, lower_[i]);
+    add_signless(hash, upper_[i]);
   }
   fingerprint_ = hash.value();
 }

@@ -10,6 +10,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "graspmap/core/error.hpp"
+#include "graspmap/core/fnv1a.hpp"
 
 namespace graspmap {
 
@@ -112,23 +113,16 @@ Eigen::Vector3d TriangleMesh::point_on_face(std::size_t f, double u, double v) c
 }
 
 std::uint64_t TriangleMesh::content_hash() const {
-  std::uint64_t hash = 0xcbf29ce484222325ULL;
-  auto feed = [&hash](const void* data, std::size_t size) {
-    const auto* bytes = static_cast<const unsigned char*>(data);
-    for (std::size_t i = 0; i < size; ++i) {
-      hash ^= bytes[i];
-      hash *= 0x100000001b3ULL;
-    }
-  };
+  Fnv1a hash;
   const std::uint64_t counts[2] = {vertices_.size(), faces_.size()};
-  feed(counts, sizeof counts);
+  hash.bytes(counts, sizeof counts);
   for (const auto& v : vertices_) {
     // +0.0 and -0.0 hash the same.
     const double xyz[3] = {v.x() + 0.0, v.y() + 0.0, v.z() + 0.0};
-    feed(xyz, sizeof xyz);
+    hash.bytes(xyz, sizeof xyz);
   }
-  for (const Face& face : faces_) feed(face.data(), sizeof(Face));
-  return hash;
+  for (const Face& face : faces_) hash.bytes(face.data(), sizeof(Face));
+  return hash.value();
 }
 
 TriangleMesh TriangleMesh::transformed(const Eigen::Isometry3d& transform) const {
