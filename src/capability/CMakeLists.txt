@@ -1,7 +1,5 @@
-find_package(HDF5 REQUIRED COMPONENTS C)
 graspmap_add_module(capability
   SOURCES sphere_sampling.cpp voxel_grid.cpp reachability_sphere_map.cpp sphere_map_builder.cpp
           shape_fit.cpp capability_map.cpp map_file.cpp map_evaluation.cpp
           arm_reachability_oracle.cpp glyph_export.cpp
-  DEPENDS graspmap::core graspmap::mesh graspmap::kinematics)
-target_link_libraries(graspmap_capability PRIVATE HDF5::HDF5)
+  DEPENDS graspmap::core graspmap::hdf5 graspmap::mesh graspmap::kinematics)

@@ -1,10 +1,6 @@
 #include "graspmap/capability/map_file.hpp"
 
-#include <hdf5.h>
-
-#include <array>
-#include <cstring>
-#include <mutex>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -12,6 +8,7 @@
 #include "graspmap/core/atomic_file.hpp"
 #include "graspmap/core/error.hpp"
 #include "graspmap/core/fnv1a.hpp"
+#include "graspmap/core/hdf5_file.hpp"
 #include "graspmap/core/version.hpp"
 
 namespace graspmap {
@@ -21,45 +18,6 @@ namespace {
 constexpr const char* kFormatName = "graspmap capability map";
 constexpr const char* kComplete = "complete";
 constexpr const char* kCheckpoint = "checkpoint";
-
-/// The HDF5 library of Debian is not built thread-safe: every call from this file holds this lock.
-std::mutex& hdf5_mutex() {
-  static std::mutex mutex;
-  return mutex;
-}
-
-/// Silences HDF5's own error printing once: errors are reported as FileError with our message.
-void silence_hdf5() {
-  static const bool silenced = [] {
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-    return true;
-  }();
-  (void)silenced;
-}
-
-/// Owns one HDF5 identifier.
-class Handle {
- public:
-  Handle(hid_t id, herr_t (*closer)(hid_t)) : id_(id), close_(closer) {}
-  Handle(Handle&& other) noexcept : id_(other.id_), close_(other.close_) { other.id_ = -1; }
-  ~Handle() {
-    if (id_ >= 0) close_(id_);
-  }
-  Handle(const Handle&) = delete;
-  Handle& operator=(const Handle&) = delete;
-  hid_t get() const { return id_; }
-  bool valid() const { return id_ >= 0; }
-  /// Closes now, reporting failure (a file's close flushes it).
-  bool close() {
-    const bool ok = id_ < 0 || close_(id_) >= 0;
-    id_ = -1;
-    return ok;
-  }
-
- private:
-  hid_t id_;
-  herr_t (*close_)(hid_t);
-};
 
 /// The voxel data as stored: bitsets packed into bytes (bit j of point j at byte j / 8, bit
 /// j % 8: numpy.unpackbits(..., bitorder="little")).
@@ -134,75 +92,6 @@ std::string content_hash(const StoredSpheres& spheres, const StoredShapes* shape
 
 // ---- writing ----
 
-class Writer {
- public:
-  Writer(const std::filesystem::path& path, const std::filesystem::path& temp)
-      : path_(path.string()),
-        file_(H5Fcreate(temp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose) {
-    if (!file_.valid()) fail("cannot create HDF5 file");
-  }
-
-  void string_attribute(const char* name, const std::string& value) {
-    Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
-    H5Tset_size(type.get(), H5T_VARIABLE);
-    H5Tset_cset(type.get(), H5T_CSET_UTF8);
-    Handle space(H5Screate(H5S_SCALAR), H5Sclose);
-    Handle attribute(
-        H5Acreate2(file_.get(), name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
-    const char* data = value.c_str();
-    if (!attribute.valid() || H5Awrite(attribute.get(), type.get(), &data) < 0)
-      fail(std::string("cannot write attribute ") + name);
-  }
-
-  template <class T>
-  void numeric_attribute(const char* name, const T* values, hsize_t count) {
-    Handle space(count == 1 ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, &count, nullptr),
-                 H5Sclose);
-    Handle attribute(
-        H5Acreate2(file_.get(), name, file_type<T>(), space.get(), H5P_DEFAULT, H5P_DEFAULT),
-        H5Aclose);
-    if (!attribute.valid() || H5Awrite(attribute.get(), memory_type<T>(), values) < 0)
-      fail(std::string("cannot write attribute ") + name);
-  }
-
-  template <class T>
-  void dataset(const char* name, const std::vector<T>& values, std::vector<hsize_t> dims) {
-    Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose);
-    Handle set(H5Dcreate2(file_.get(), name, file_type<T>(), space.get(), H5P_DEFAULT, H5P_DEFAULT,
-                          H5P_DEFAULT),
-               H5Dclose);
-    if (!set.valid() || (!values.empty() && H5Dwrite(set.get(), memory_type<T>(), H5S_ALL, H5S_ALL,
-                                                     H5P_DEFAULT, values.data()) < 0))
-      fail(std::string("cannot write dataset ") + name);
-  }
-
-  void close() {
-    if (!file_.close()) fail("cannot finish HDF5 file (disk full?)");
-  }
-
-  template <class T>
-  static hid_t memory_type() {
-    if constexpr (std::is_same_v<T, double>) return H5T_NATIVE_DOUBLE;
-    if constexpr (std::is_same_v<T, float>) return H5T_NATIVE_FLOAT;
-    if constexpr (std::is_same_v<T, std::uint8_t>) return H5T_NATIVE_UINT8;
-    if constexpr (std::is_same_v<T, std::int32_t>) return H5T_NATIVE_INT32;
-    if constexpr (std::is_same_v<T, std::uint16_t>) return H5T_NATIVE_UINT16;
-  }
-  template <class T>
-  static hid_t file_type() {
-    if constexpr (std::is_same_v<T, double>) return H5T_IEEE_F64LE;
-    if constexpr (std::is_same_v<T, float>) return H5T_IEEE_F32LE;
-    if constexpr (std::is_same_v<T, std::uint8_t>) return H5T_STD_U8LE;
-    if constexpr (std::is_same_v<T, std::int32_t>) return H5T_STD_I32LE;
-    if constexpr (std::is_same_v<T, std::uint16_t>) return H5T_STD_U16LE;
-  }
-
- private:
-  [[noreturn]] void fail(const std::string& problem) const { throw FileError(path_, problem); }
-  std::string path_;
-  Handle file_;
-};
-
 void write_map(const std::filesystem::path& path, const ReachabilitySphereMap& spheres,
                const CapabilityMap* shapes) {
   const StoredSpheres stored = pack(spheres);
@@ -210,15 +99,15 @@ void write_map(const std::filesystem::path& path, const ReachabilitySphereMap& s
   if (shapes) stored_shapes = flatten(*shapes);
   const std::string hash = content_hash(stored, shapes ? &stored_shapes : nullptr);
   const MapHeader& header = spheres.header();
-  const auto voxels = static_cast<hsize_t>(header.grid.size());
+  const std::uint64_t voxels = header.grid.size();
+  const auto points = static_cast<std::uint64_t>(header.points);
+  constexpr auto kContiguous = hdf5::Storage::contiguous;
 
-  std::lock_guard<std::mutex> lock(hdf5_mutex());
-  silence_hdf5();
+  const auto held = hdf5::lock();
   write_file_atomically(path, [&](const std::filesystem::path& temp) {
-    Writer out(path, temp);
+    hdf5::Writer out(path, temp);
     out.string_attribute("format", kFormatName);
-    const std::int32_t version = kCapabilityFormatVersion;
-    out.numeric_attribute("format_version", &version, 1);
+    out.attribute<std::int32_t>("format_version", kCapabilityFormatVersion);
     out.string_attribute("content", shapes ? kComplete : kCheckpoint);
     out.string_attribute("content_hash", hash);
     out.string_attribute("graspmap_version", graspmap::version());
@@ -228,128 +117,35 @@ void write_map(const std::filesystem::path& path, const ReachabilitySphereMap& s
     out.string_attribute("arm_model_hash", header.arm.model_hash);
     out.string_attribute("solver", header.arm.solver);
     out.string_attribute("tcp_convention", header.tcp_convention);
-    const double edge = header.grid.edge();
-    out.numeric_attribute("voxel_size", &edge, 1);
-    const std::int32_t sampling[2] = {header.points, header.rolls};
-    out.numeric_attribute("points", &sampling[0], 1);
-    out.numeric_attribute("rolls", &sampling[1], 1);
-    out.numeric_attribute("grid_origin", header.grid.origin().data(), 3);
+    out.attribute<double>("voxel_size", header.grid.edge());
+    out.attribute<std::int32_t>("points", header.points);
+    out.attribute<std::int32_t>("rolls", header.rolls);
+    out.array_attribute("grid_origin", header.grid.origin().data(), 3);
     const std::int32_t dims[3] = {header.grid.dims()[0], header.grid.dims()[1],
                                   header.grid.dims()[2]};
-    out.numeric_attribute("grid_dims", dims, 3);
-    out.numeric_attribute("reach_center", header.reach.center.data(), 3);
-    out.numeric_attribute("reach_radius", &header.reach.radius, 1);
+    out.array_attribute("grid_dims", dims, 3);
+    out.array_attribute("reach_center", header.reach.center.data(), 3);
+    out.attribute<double>("reach_radius", header.reach.radius);
 
     std::vector<double> directions;
     for (const auto& d : spheres.directions())
       directions.insert(directions.end(), d.data(), d.data() + 3);
-    out.dataset("sphere_directions", directions, {static_cast<hsize_t>(header.points), 3});
-    out.dataset("voxel_status", stored.status, {voxels});
-    out.dataset("reachability", stored.packed,
-                {voxels, static_cast<hsize_t>(stored.bytes_per_voxel)});
+    out.dataset("sphere_directions", directions, {points, 3}, kContiguous);
+    out.dataset("voxel_status", stored.status, {voxels}, kContiguous);
+    out.dataset("reachability", stored.packed, {voxels, stored.bytes_per_voxel}, kContiguous);
     if (shapes) {
-      const double mean_sfe = shapes->mean_sfe();
-      out.numeric_attribute("mean_sfe", &mean_sfe, 1);
-      out.dataset("reachability_index", stored_shapes.index, {voxels});
-      out.dataset("shape_type", stored_shapes.type, {voxels});
-      out.dataset("shape_axis", stored_shapes.axis, {voxels, 3});
-      out.dataset("shape_angle", stored_shapes.angle, {voxels});
-      out.dataset("sfe", stored_shapes.sfe, {voxels});
+      out.attribute<double>("mean_sfe", shapes->mean_sfe());
+      out.dataset("reachability_index", stored_shapes.index, {voxels}, kContiguous);
+      out.dataset("shape_type", stored_shapes.type, {voxels}, kContiguous);
+      out.dataset("shape_axis", stored_shapes.axis, {voxels, 3}, kContiguous);
+      out.dataset("shape_angle", stored_shapes.angle, {voxels}, kContiguous);
+      out.dataset("sfe", stored_shapes.sfe, {voxels}, kContiguous);
     }
     out.close();
   });
 }
 
 // ---- reading ----
-
-class Reader {
- public:
-  explicit Reader(const std::filesystem::path& path)
-      : path_(path.string()), file_(open_checked(path), H5Fclose) {}
-
-  std::string string_attribute(const char* name) const {
-    Handle attribute = open_attribute(name);
-    Handle type(H5Aget_type(attribute.get()), H5Tclose);
-    if (H5Tget_class(type.get()) != H5T_STRING || H5Tis_variable_str(type.get()) <= 0)
-      fail(std::string("attribute ") + name + " is not a string");
-    Handle space(H5Aget_space(attribute.get()), H5Sclose);
-    if (H5Sget_simple_extent_npoints(space.get()) != 1)
-      fail(std::string("attribute ") + name + " is not a single string");
-    Handle memory(H5Tcopy(H5T_C_S1), H5Tclose);
-    H5Tset_size(memory.get(), H5T_VARIABLE);
-    H5Tset_cset(memory.get(), H5Tget_cset(type.get()));
-    char* data = nullptr;
-    if (H5Aread(attribute.get(), memory.get(), &data) < 0 || data == nullptr)
-      fail(std::string("cannot read attribute ") + name);
-    std::string value(data);
-    H5free_memory(data);
-    return value;
-  }
-
-  template <class T>
-  std::vector<T> numeric_attribute(const char* name, hssize_t count) const {
-    Handle attribute = open_attribute(name);
-    Handle space(H5Aget_space(attribute.get()), H5Sclose);
-    Handle type(H5Aget_type(attribute.get()), H5Tclose);
-    const H5T_class_t type_class = H5Tget_class(type.get());
-    if (type_class != H5T_INTEGER && type_class != H5T_FLOAT)
-      fail(std::string("attribute ") + name + " is not numeric");
-    if (H5Sget_simple_extent_npoints(space.get()) != count)
-      fail(std::string("attribute ") + name + " has " +
-           std::to_string(H5Sget_simple_extent_npoints(space.get())) + " values, expected " +
-           std::to_string(count));
-    std::vector<T> values(static_cast<std::size_t>(count));
-    if (H5Aread(attribute.get(), Writer::memory_type<T>(), values.data()) < 0)
-      fail(std::string("cannot read attribute ") + name);
-    return values;
-  }
-
-  template <class T>
-  std::vector<T> dataset(const char* name, const std::vector<hsize_t>& dims) const {
-    if (H5Lexists(file_.get(), name, H5P_DEFAULT) <= 0)
-      fail(std::string("dataset ") + name + " is missing");
-    Handle set(H5Dopen2(file_.get(), name, H5P_DEFAULT), H5Dclose);
-    if (!set.valid()) fail(std::string("cannot open dataset ") + name);
-    Handle space(H5Dget_space(set.get()), H5Sclose);
-    const int rank = H5Sget_simple_extent_ndims(space.get());
-    std::vector<hsize_t> actual(static_cast<std::size_t>(std::max(rank, 0)));
-    if (rank >= 0) H5Sget_simple_extent_dims(space.get(), actual.data(), nullptr);
-    if (actual != dims) fail(std::string("dataset ") + name + " has the wrong shape for the map");
-    std::size_t count = 1;
-    for (hsize_t d : dims) count *= static_cast<std::size_t>(d);
-    std::vector<T> values(count);
-    if (count > 0 && H5Dread(set.get(), Writer::memory_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT,
-                             values.data()) < 0)
-      fail(std::string("cannot read dataset ") + name + " (truncated or corrupted file)");
-    return values;
-  }
-
-  [[noreturn]] void fail(const std::string& problem) const { throw FileError(path_, problem); }
-
- private:
-  Handle open_attribute(const char* name) const {
-    if (H5Aexists(file_.get(), name) <= 0) fail(std::string("attribute ") + name + " is missing");
-    Handle attribute(H5Aopen(file_.get(), name, H5P_DEFAULT), H5Aclose);
-    if (!attribute.valid()) fail(std::string("cannot open attribute ") + name);
-    return attribute;
-  }
-
-  static hid_t open_checked(const std::filesystem::path& path) {
-    std::error_code ec;
-    if (!std::filesystem::exists(path, ec)) throw FileError(path.string(), "no such file");
-    if (std::filesystem::is_directory(path, ec))
-      throw FileError(path.string(), "is a directory, not a capability map");
-    if (H5Fis_hdf5(path.c_str()) <= 0)
-      throw FileError(path.string(), "not an HDF5 file (or its header is damaged)");
-    const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-    if (file < 0)
-      throw FileError(path.string(), "cannot open the HDF5 file: truncated or corrupted");
-    return file;
-  }
-
-  std::string path_;
-  Handle file_;
-};
 
 struct LoadedFile {
   MapHeader header;
@@ -359,9 +155,8 @@ struct LoadedFile {
 };
 
 LoadedFile read_map(const std::filesystem::path& path, bool allow_incomplete) {
-  std::lock_guard<std::mutex> lock(hdf5_mutex());
-  silence_hdf5();
-  const Reader in(path);
+  const auto held = hdf5::lock();
+  const hdf5::Reader in(path, "capability map");
   LoadedFile loaded;
   const std::string format = in.string_attribute("format");
   if (format != kFormatName) in.fail("not a graspmap capability map (format '" + format + "')");
@@ -402,7 +197,7 @@ LoadedFile read_map(const std::filesystem::path& path, bool allow_incomplete) {
   // The directions are derived data, stored for h5py users; a mismatch means a foreign or
   // damaged file.
   const auto stored_directions =
-      in.dataset<double>("sphere_directions", {static_cast<hsize_t>(header.points), 3});
+      in.dataset<double>("sphere_directions", {static_cast<std::uint64_t>(header.points), 3});
   const auto directions = golden_spiral_directions(header.points);
   for (std::size_t i = 0; i < directions.size(); ++i)
     if ((Eigen::Vector3d(stored_directions[3 * i], stored_directions[3 * i + 1],
@@ -415,11 +210,11 @@ LoadedFile read_map(const std::filesystem::path& path, bool allow_incomplete) {
   constexpr std::size_t kMaxVoxels = std::size_t{64} << 20;
   if (header.grid.size() > kMaxVoxels)
     in.fail("voxel grid of " + std::to_string(header.grid.size()) + " voxels is too large");
-  const auto voxels = static_cast<hsize_t>(header.grid.size());
+  const std::uint64_t voxels = header.grid.size();
   loaded.spheres.bytes_per_voxel = (static_cast<std::size_t>(header.points) + 7) / 8;
   loaded.spheres.status = in.dataset<std::uint8_t>("voxel_status", {voxels});
-  loaded.spheres.packed = in.dataset<std::uint8_t>(
-      "reachability", {voxels, static_cast<hsize_t>(loaded.spheres.bytes_per_voxel)});
+  loaded.spheres.packed =
+      in.dataset<std::uint8_t>("reachability", {voxels, loaded.spheres.bytes_per_voxel});
   if (loaded.complete) {
     StoredShapes& shapes = loaded.shapes;
     shapes.index = in.dataset<float>("reachability_index", {voxels});

@@ -9,7 +9,7 @@
 #include "graspmap/core/atomic_file.hpp"
 #include "graspmap/core/error.hpp"
 #include "graspmap/core/fnv1a.hpp"
-#include "hdf5_file.hpp"
+#include "graspmap/core/hdf5_file.hpp"
 
 namespace graspmap {
 
@@ -108,6 +108,7 @@ StoredMap stored_from(const GraspMap& map) {
 
 void write_map(const StoredMap& stored, const std::vector<double>& mean_quality,
                const std::filesystem::path& path, const std::filesystem::path& temp) {
+  constexpr auto kChecksummed = hdf5::Storage::checksummed;
   hdf5::Writer out(path, temp, kSealBytes);
   out.string_attribute("format", kFormatName);
   out.attribute<std::int32_t>("format_version", kGraspMapFormatVersion);
@@ -123,15 +124,15 @@ void write_map(const StoredMap& stored, const std::vector<double>& mean_quality,
   out.attribute<std::uint64_t>("attempts", stored.attempts);
   out.attribute<double>("quality_scale", GraspMap::kQualityScale);
   out.group("runs");
-  out.dataset("runs/seed", stored.run_seeds);
-  out.dataset("runs/attempts", stored.run_attempts);
+  out.dataset("runs/seed", stored.run_seeds, kChecksummed);
+  out.dataset("runs/attempts", stored.run_attempts, kChecksummed);
   out.group("faces");
-  out.dataset("faces/frequency", stored.frequency);
-  out.dataset("faces/candidates", stored.face_candidates);
-  out.dataset("faces/min_quality", stored.min_quality);
-  out.dataset("faces/max_quality", stored.max_quality);
-  out.dataset("faces/mean_quality", mean_quality);
-  out.dataset("faces/quality_sum_fixed", stored.quality_sum_fixed);
+  out.dataset("faces/frequency", stored.frequency, kChecksummed);
+  out.dataset("faces/candidates", stored.face_candidates, kChecksummed);
+  out.dataset("faces/min_quality", stored.min_quality, kChecksummed);
+  out.dataset("faces/max_quality", stored.max_quality, kChecksummed);
+  out.dataset("faces/mean_quality", mean_quality, kChecksummed);
+  out.dataset("faces/quality_sum_fixed", stored.quality_sum_fixed, kChecksummed);
   out.close();
 }
 
@@ -209,7 +210,7 @@ void save_grasp_map(const GraspMap& map, const std::filesystem::path& path) {
 GraspMap load_grasp_map(const std::filesystem::path& path) {
   check_seal(path);
   const auto held = hdf5::lock();
-  const hdf5::Reader in(path);
+  const hdf5::Reader in(path, "grasp map");
   return map_from(read_map(in), in);
 }
 

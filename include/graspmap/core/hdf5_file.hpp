@@ -1,0 +1,100 @@
+#pragma once
+
+// The small HDF5 layer of the file formats (graspmap::hdf5, a library of its own so that only the
+// modules with HDF5 files link HDF5): the capability map (capability module) and the grasp map
+// (graspmap module). Every failure becomes a FileError naming the file, HDF5's own error
+// printing is silenced, and every user holds one process-wide lock for a whole read or write,
+// because Debian's HDF5 is not built thread-safe. The HDF5 C API stays out of this header.
+
+#include <cstdint>
+#include <filesystem>
+#include <mutex>
+#include <string>
+#include <vector>
+
+namespace graspmap::hdf5 {
+
+/// Held by every user of this layer for the whole of a read or a write.
+std::unique_lock<std::mutex> lock();
+
+/// How a dataset is laid out on disk.
+enum class Storage {
+  contiguous,   ///< one block
+  checksummed,  ///< chunked (at most 64 Ki values a chunk) with Fletcher-32: HDF5 detects damage
+};
+
+/// Writes a new file (the temporary of write_file_atomically). Call under lock().
+class Writer {
+ public:
+  /// `path` names the file in messages; `temp` is where it is written. The first `user_block`
+  /// bytes (0 or a power of two >= 512) are left to the caller; HDF5 readers skip them.
+  Writer(const std::filesystem::path& path, const std::filesystem::path& temp,
+         std::uint64_t user_block = 0);
+  ~Writer();
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+
+  void group(const std::string& name);
+  /// A scalar UTF-8 variable-length string attribute of the root group.
+  void string_attribute(const std::string& name, const std::string& value);
+  /// A scalar numeric attribute (double, float, int32, uint8, uint16, int64, uint64).
+  template <class T>
+  void attribute(const std::string& name, T value);
+  /// A 1-D numeric attribute of `count` values.
+  template <class T>
+  void array_attribute(const std::string& name, const T* values, std::uint64_t count);
+  /// A dataset of shape `dims` (row-major `values`).
+  template <class T>
+  void dataset(const std::string& name, const std::vector<T>& values,
+               const std::vector<std::uint64_t>& dims, Storage storage);
+  /// A 1-D dataset.
+  template <class T>
+  void dataset(const std::string& name, const std::vector<T>& values, Storage storage) {
+    dataset(name, values, {values.size()}, storage);
+  }
+  /// Closes and flushes the file; FileError when that fails.
+  void close();
+
+ private:
+  [[noreturn]] void fail(const std::string& problem) const;
+  std::string path_;
+  std::int64_t file_;
+};
+
+/// Reads a file, checking type classes and sizes. Call under lock().
+class Reader {
+ public:
+  /// FileError for a missing file, a directory ("is a directory, not a `what`"), a file that is
+  /// not HDF5 or cannot be opened.
+  Reader(const std::filesystem::path& path, const std::string& what);
+  ~Reader();
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
+
+  bool has_attribute(const std::string& name) const;
+  std::string string_attribute(const std::string& name) const;
+  /// A scalar attribute whose type class (integer or floating point) is T's.
+  template <class T>
+  T attribute(const std::string& name) const;
+  /// Exactly `count` values of a numeric attribute of any numeric type, converted to T.
+  template <class T>
+  std::vector<T> numeric_attribute(const std::string& name, std::int64_t count) const;
+  /// The whole 1-D dataset (of at most as many values as the file has bytes).
+  template <class T>
+  std::vector<T> dataset(const std::string& name) const;
+  /// The dataset, which must have exactly the shape `dims`.
+  template <class T>
+  std::vector<T> dataset(const std::string& name, const std::vector<std::uint64_t>& dims) const;
+  /// FileError(path, problem).
+  [[noreturn]] void fail(const std::string& problem) const;
+
+ private:
+  template <class T>
+  std::vector<T> read_dataset(const std::string& name,
+                              const std::vector<std::uint64_t>* dims) const;
+  std::int64_t open_attribute(const std::string& name) const;
+  std::string path_;
+  std::int64_t file_;
+};
+
+}  // namespace graspmap::hdf5

@@ -1,0 +1,334 @@
+#include "graspmap/core/hdf5_file.hpp"
+
+#include <hdf5.h>
+
+#include <algorithm>
+#include <type_traits>
+
+#include "graspmap/core/error.hpp"
+
+namespace graspmap::hdf5 {
+
+static_assert(std::is_same_v<hid_t, std::int64_t>, "the header stores HDF5 identifiers as int64");
+
+namespace {
+
+/// T's HDF5 types: in memory (native) and on file (little-endian).
+struct Types {
+  hid_t memory;
+  hid_t file;
+};
+
+template <class T>
+Types types() {
+  if constexpr (std::is_same_v<T, double>) return {H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE};
+  if constexpr (std::is_same_v<T, float>) return {H5T_NATIVE_FLOAT, H5T_IEEE_F32LE};
+  if constexpr (std::is_same_v<T, std::uint8_t>) return {H5T_NATIVE_UINT8, H5T_STD_U8LE};
+  if constexpr (std::is_same_v<T, std::uint16_t>) return {H5T_NATIVE_UINT16, H5T_STD_U16LE};
+  if constexpr (std::is_same_v<T, std::int32_t>) return {H5T_NATIVE_INT32, H5T_STD_I32LE};
+  if constexpr (std::is_same_v<T, std::int64_t>) return {H5T_NATIVE_INT64, H5T_STD_I64LE};
+  if constexpr (std::is_same_v<T, std::uint64_t>) return {H5T_NATIVE_UINT64, H5T_STD_U64LE};
+}
+
+template <class T>
+hid_t memory_type() {
+  return types<T>().memory;
+}
+
+template <class T>
+hid_t file_type() {
+  return types<T>().file;
+}
+
+template <class T>
+H5T_class_t type_class() {
+  return std::is_floating_point_v<T> ? H5T_FLOAT : H5T_INTEGER;
+}
+
+// Largest chunk of a checksummed dataset: 64 Ki values (512 KiB of doubles).
+constexpr hsize_t kMaxChunk = 65536;
+
+/// Owns one HDF5 identifier.
+class Handle {
+ public:
+  Handle(hid_t id, herr_t (*closer)(hid_t)) : id_(id), close_(closer) {}
+  ~Handle() {
+    if (id_ >= 0) close_(id_);
+  }
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+  hid_t get() const { return id_; }
+  bool valid() const { return id_ >= 0; }
+
+ private:
+  hid_t id_;
+  herr_t (*close_)(hid_t);
+};
+
+hid_t create_file(const std::filesystem::path& temp, std::uint64_t user_block) {
+  if (user_block == 0) return H5Fcreate(temp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  Handle properties(H5Pcreate(H5P_FILE_CREATE), H5Pclose);
+  if (H5Pset_userblock(properties.get(), user_block) < 0) return -1;
+  return H5Fcreate(temp.c_str(), H5F_ACC_TRUNC, properties.get(), H5P_DEFAULT);
+}
+
+hid_t open_file(const std::filesystem::path& path, const std::string& what) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw FileError(path.string(), "no such file");
+  if (std::filesystem::is_directory(path, ec))
+    throw FileError(path.string(), "is a directory, not a " + what);
+  if (H5Fis_hdf5(path.c_str()) <= 0)
+    throw FileError(path.string(), "not an HDF5 file (or its header is damaged)");
+  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (file < 0) throw FileError(path.string(), "cannot open the HDF5 file: truncated or corrupted");
+  return file;
+}
+
+}  // namespace
+
+std::unique_lock<std::mutex> lock() {
+  static std::mutex mutex;
+  std::unique_lock<std::mutex> held(mutex);
+  static const bool silenced = [] { return H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr) >= 0; }();
+  (void)silenced;
+  return held;
+}
+
+// ---- Writer ----
+
+Writer::Writer(const std::filesystem::path& path, const std::filesystem::path& temp,
+               std::uint64_t user_block)
+    : path_(path.string()), file_(create_file(temp, user_block)) {
+  if (file_ < 0) fail("cannot create the HDF5 file");
+}
+
+Writer::~Writer() {
+  if (file_ >= 0) H5Fclose(file_);
+}
+
+void Writer::fail(const std::string& problem) const {
+  throw FileError(path_, problem);
+}
+
+void Writer::group(const std::string& name) {
+  Handle group(H5Gcreate2(file_, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+  if (!group.valid()) fail("cannot create group " + name);
+}
+
+void Writer::string_attribute(const std::string& name, const std::string& value) {
+  Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
+  H5Tset_size(type.get(), H5T_VARIABLE);
+  H5Tset_cset(type.get(), H5T_CSET_UTF8);
+  Handle space(H5Screate(H5S_SCALAR), H5Sclose);
+  Handle attribute(
+      H5Acreate2(file_, name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+  const char* data = value.c_str();
+  if (!attribute.valid() || H5Awrite(attribute.get(), type.get(), &data) < 0)
+    fail("cannot write attribute " + name);
+}
+
+namespace {
+
+template <class T>
+bool write_attribute(hid_t file, const std::string& name, hid_t space, const T* values) {
+  Handle attribute(H5Acreate2(file, name.c_str(), file_type<T>(), space, H5P_DEFAULT, H5P_DEFAULT),
+                   H5Aclose);
+  return attribute.valid() && H5Awrite(attribute.get(), memory_type<T>(), values) >= 0;
+}
+
+}  // namespace
+
+template <class T>
+void Writer::attribute(const std::string& name, T value) {
+  Handle space(H5Screate(H5S_SCALAR), H5Sclose);
+  if (!write_attribute(file_, name, space.get(), &value)) fail("cannot write attribute " + name);
+}
+
+template <class T>
+void Writer::array_attribute(const std::string& name, const T* values, std::uint64_t count) {
+  const hsize_t size = count;
+  Handle space(H5Screate_simple(1, &size, nullptr), H5Sclose);
+  if (!write_attribute(file_, name, space.get(), values)) fail("cannot write attribute " + name);
+}
+
+template <class T>
+void Writer::dataset(const std::string& name, const std::vector<T>& values,
+                     const std::vector<std::uint64_t>& dims, Storage storage) {
+  const std::vector<hsize_t> shape(dims.begin(), dims.end());
+  hsize_t count = 1;
+  for (const hsize_t d : shape) count *= d;
+  if (count != values.size()) fail("dataset " + name + ": shape and data disagree");
+  Handle space(H5Screate_simple(static_cast<int>(shape.size()), shape.data(), nullptr), H5Sclose);
+  const bool checksummed = storage == Storage::checksummed;
+  Handle properties(checksummed ? H5Pcreate(H5P_DATASET_CREATE) : -1, H5Pclose);
+  if (checksummed && !properties.valid()) fail("cannot set up dataset " + name);
+  // Chunking (needed by the checksum filter) is impossible for an empty dataset.
+  if (checksummed && count > 0) {
+    hsize_t row = 1;
+    for (std::size_t i = 1; i < shape.size(); ++i) row *= shape[i];
+    std::vector<hsize_t> chunk = shape;
+    chunk[0] = std::min(shape[0], std::max<hsize_t>(1, kMaxChunk / row));
+    if (H5Pset_chunk(properties.get(), static_cast<int>(chunk.size()), chunk.data()) < 0 ||
+        H5Pset_fletcher32(properties.get()) < 0)
+      fail("cannot set up dataset " + name);
+  }
+  Handle set(H5Dcreate2(file_, name.c_str(), file_type<T>(), space.get(), H5P_DEFAULT,
+                        checksummed ? properties.get() : H5P_DEFAULT, H5P_DEFAULT),
+             H5Dclose);
+  if (!set.valid() || (count > 0 && H5Dwrite(set.get(), memory_type<T>(), H5S_ALL, H5S_ALL,
+                                             H5P_DEFAULT, values.data()) < 0))
+    fail("cannot write dataset " + name);
+}
+
+void Writer::close() {
+  const bool ok = H5Fclose(file_) >= 0;
+  file_ = -1;
+  if (!ok) fail("cannot flush the HDF5 file (disk full?)");
+}
+
+// ---- Reader ----
+
+Reader::Reader(const std::filesystem::path& path, const std::string& what)
+    : path_(path.string()), file_(open_file(path, what)) {}
+
+Reader::~Reader() {
+  H5Fclose(file_);
+}
+
+void Reader::fail(const std::string& problem) const {
+  throw FileError(path_, problem);
+}
+
+bool Reader::has_attribute(const std::string& name) const {
+  return H5Aexists(file_, name.c_str()) > 0;
+}
+
+hid_t Reader::open_attribute(const std::string& name) const {
+  if (!has_attribute(name)) fail("attribute " + name + " is missing (truncated or corrupted file)");
+  const hid_t attribute = H5Aopen(file_, name.c_str(), H5P_DEFAULT);
+  if (attribute < 0) fail("cannot open attribute " + name);
+  return attribute;
+}
+
+std::string Reader::string_attribute(const std::string& name) const {
+  const Handle attribute(open_attribute(name), H5Aclose);
+  Handle type(H5Aget_type(attribute.get()), H5Tclose);
+  if (H5Tget_class(type.get()) != H5T_STRING || H5Tis_variable_str(type.get()) <= 0)
+    fail("attribute " + name + " is not a string");
+  Handle space(H5Aget_space(attribute.get()), H5Sclose);
+  if (H5Sget_simple_extent_npoints(space.get()) != 1)
+    fail("attribute " + name + " is not a single string");
+  Handle memory(H5Tcopy(H5T_C_S1), H5Tclose);
+  H5Tset_size(memory.get(), H5T_VARIABLE);
+  H5Tset_cset(memory.get(), H5Tget_cset(type.get()));
+  char* data = nullptr;
+  if (H5Aread(attribute.get(), memory.get(), &data) < 0 || data == nullptr)
+    fail("cannot read attribute " + name);
+  std::string value(data);
+  H5free_memory(data);
+  return value;
+}
+
+template <class T>
+T Reader::attribute(const std::string& name) const {
+  const Handle attribute(open_attribute(name), H5Aclose);
+  Handle type(H5Aget_type(attribute.get()), H5Tclose);
+  if (H5Tget_class(type.get()) != type_class<T>())
+    fail("attribute " + name + std::string(" is not ") +
+         (std::is_floating_point_v<T> ? "a floating-point number" : "an integer"));
+  Handle space(H5Aget_space(attribute.get()), H5Sclose);
+  if (H5Sget_simple_extent_npoints(space.get()) != 1) fail("attribute " + name + " is not scalar");
+  T value{};
+  if (H5Aread(attribute.get(), memory_type<T>(), &value) < 0) fail("cannot read attribute " + name);
+  return value;
+}
+
+template <class T>
+std::vector<T> Reader::numeric_attribute(const std::string& name, std::int64_t count) const {
+  const Handle attribute(open_attribute(name), H5Aclose);
+  Handle space(H5Aget_space(attribute.get()), H5Sclose);
+  Handle type(H5Aget_type(attribute.get()), H5Tclose);
+  const H5T_class_t type_class = H5Tget_class(type.get());
+  if (type_class != H5T_INTEGER && type_class != H5T_FLOAT)
+    fail("attribute " + name + " is not numeric");
+  const hssize_t points = H5Sget_simple_extent_npoints(space.get());
+  if (points != count)
+    fail("attribute " + name + " has " + std::to_string(points) + " values, expected " +
+         std::to_string(count));
+  std::vector<T> values(static_cast<std::size_t>(count));
+  if (H5Aread(attribute.get(), memory_type<T>(), values.data()) < 0)
+    fail("cannot read attribute " + name);
+  return values;
+}
+
+template <class T>
+std::vector<T> Reader::dataset(const std::string& name) const {
+  return read_dataset<T>(name, nullptr);
+}
+
+template <class T>
+std::vector<T> Reader::dataset(const std::string& name,
+                               const std::vector<std::uint64_t>& dims) const {
+  return read_dataset<T>(name, &dims);
+}
+
+template <class T>
+std::vector<T> Reader::read_dataset(const std::string& name,
+                                    const std::vector<std::uint64_t>* dims) const {
+  if (H5Lexists(file_, name.c_str(), H5P_DEFAULT) <= 0)
+    fail("dataset " + name + " is missing (truncated or corrupted file)");
+  Handle set(H5Dopen2(file_, name.c_str(), H5P_DEFAULT), H5Dclose);
+  if (!set.valid()) fail("cannot open dataset " + name);
+  Handle type(H5Dget_type(set.get()), H5Tclose);
+  if (H5Tget_class(type.get()) != type_class<T>()) fail("dataset " + name + " has the wrong type");
+  Handle space(H5Dget_space(set.get()), H5Sclose);
+  const int rank = H5Sget_simple_extent_ndims(space.get());
+  std::vector<hsize_t> shape(static_cast<std::size_t>(std::max(rank, 0)));
+  if (rank > 0) H5Sget_simple_extent_dims(space.get(), shape.data(), nullptr);
+  std::size_t count = 1;
+  if (dims) {
+    if (!std::equal(shape.begin(), shape.end(), dims->begin(), dims->end()))
+      fail("dataset " + name + " has the wrong shape for the map");
+    for (const std::uint64_t d : *dims) count *= static_cast<std::size_t>(d);
+  } else {
+    if (rank != 1) fail("dataset " + name + " is not 1-D");
+    count = static_cast<std::size_t>(shape[0]);
+    // A damaged size field must not make us allocate petabytes: the file holds at most its size.
+    std::error_code ec;
+    const auto file_bytes = std::filesystem::file_size(path_, ec);
+    if (ec || count > file_bytes)
+      fail("dataset " + name + " claims more values than the file holds");
+  }
+  std::vector<T> values(count);
+  if (count > 0 &&
+      H5Dread(set.get(), memory_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) < 0) {
+    Handle properties(H5Dget_create_plist(set.get()), H5Pclose);
+    const bool checksummed = properties.valid() && H5Pget_nfilters(properties.get()) > 0;
+    fail("cannot read dataset " + name +
+         (checksummed ? " (checksum mismatch: truncated or corrupted file)"
+                      : " (truncated or corrupted file)"));
+  }
+  return values;
+}
+
+// The types the file formats use.
+#define GRASPMAP_HDF5_SCALAR(T)                                                                 \
+  template void Writer::attribute<T>(const std::string&, T);                                    \
+  template void Writer::array_attribute<T>(const std::string&, const T*, std::uint64_t);        \
+  template void Writer::dataset<T>(const std::string&, const std::vector<T>&,                   \
+                                   const std::vector<std::uint64_t>&, Storage);                 \
+  template T Reader::attribute<T>(const std::string&) const;                                    \
+  template std::vector<T> Reader::numeric_attribute<T>(const std::string&, std::int64_t) const; \
+  template std::vector<T> Reader::dataset<T>(const std::string&) const;                         \
+  template std::vector<T> Reader::dataset<T>(const std::string&,                                \
+                                             const std::vector<std::uint64_t>&) const;
+GRASPMAP_HDF5_SCALAR(double)
+GRASPMAP_HDF5_SCALAR(float)
+GRASPMAP_HDF5_SCALAR(std::uint8_t)
+GRASPMAP_HDF5_SCALAR(std::uint16_t)
+GRASPMAP_HDF5_SCALAR(std::int32_t)
+GRASPMAP_HDF5_SCALAR(std::int64_t)
+GRASPMAP_HDF5_SCALAR(std::uint64_t)
+#undef GRASPMAP_HDF5_SCALAR
+
+}  // namespace graspmap::hdf5
