@@ -8,13 +8,12 @@
 
 namespace graspmap::cli {
 
-void ObjectOptions::add_to(CLI::App& command, bool positional) {
-  if (positional)
-    command.add_option("object", object, "mesh file (OBJ, STL, PLY, OFF, glTF) or built-in name")
-        ->required();
-  else
-    command.add_option("--object", object, "mesh file (OBJ, STL, PLY, OFF, glTF) or built-in name")
-        ->required();
+void ObjectOptions::add_to(CLI::App& command, Given given, const std::string& description) {
+  CLI::Option* option = command.add_option(
+      given == Given::positional ? "object" : "--object", object,
+      description.empty() ? std::string("mesh file (OBJ, STL, PLY, OFF, glTF) or built-in name")
+                          : description);
+  if (given != Given::optional) option->required();
   command.add_option("--units", units, "units of the mesh file: m, cm or mm")
       ->check(CLI::IsMember({"m", "cm", "mm"}));
   command.add_option("--scale", scale, "factor from the file's units to metres")

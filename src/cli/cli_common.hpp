@@ -9,14 +9,17 @@
 
 namespace graspmap::cli {
 
-/// Options that choose and scale an object: --object plus --units/--scale.
+/// Options that choose and scale an object: --object plus --units/--scale/--resolution.
 struct ObjectOptions {
+  /// How the object is given: a positional argument, a required --object or an optional one.
+  enum class Given { positional, required, optional };
+
   std::string object;
   std::string units;
   double scale = 0.0;  ///< 0 = not given
   int resolution = 0;
-  /// Adds the options to `command`; `positional` makes the object a positional argument.
-  void add_to(CLI::App& command, bool positional);
+  /// Adds the options to `command`; `description` (if not empty) replaces the object's help.
+  void add_to(CLI::App& command, Given given, const std::string& description = "");
   /// Loads the object (built-in or file) and reports repairs on stderr.
   LoadedMesh load() const;
 };

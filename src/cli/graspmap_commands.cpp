@@ -14,7 +14,7 @@
 #include "graspmap_cli.hpp"
 #ifdef GRASPMAP_HAVE_MAP_BUILDER
 #include "graspmap/graspmap/grasp_map_builder.hpp"
-#include "graspmap/hand/hand_model.hpp"
+#include "planner_setup_options.hpp"
 #endif
 
 namespace graspmap::cli {
@@ -184,25 +184,18 @@ void run_export(const ExportArgs& args) {
 
 #ifdef GRASPMAP_HAVE_MAP_BUILDER
 struct BuildArgs {
-  ObjectOptions object;
-  std::string hand = "default";
+  PlannerSetupOptions setup;
   std::size_t grasps = 20000;
   std::uint64_t seed = 1;
   int threads = 0;
-  std::string metric = "ows";
-  double mu = 0.5;
-  int edges = 8;
   std::uint64_t max_attempts = 0;
   std::string out;
 };
 
 void run_build(const BuildArgs& args) {
-  auto mesh = std::make_shared<const TriangleMesh>(args.object.load().mesh);
-  PlannerSetup setup;
-  setup.friction = {args.mu, args.edges};
-  setup.metric = parse_quality_metric(args.metric);
-  const PlanningContext context =
-      PlanningContext::create(mesh, HandModel::load_named(args.hand), setup);
+  const PlannerSetup setup = args.setup.to_planner_setup();
+  const auto mesh = args.setup.load_object();
+  const PlanningContext context = PlanningContext::create(mesh, args.setup.load_hand(), setup);
   GraspMapBuildOptions options;
   options.grasps = args.grasps;
   options.seed = args.seed;
@@ -245,22 +238,15 @@ void add_build_command(CLI::App& map_command) {
   auto args = std::make_shared<BuildArgs>();
   CLI::App* build = map_command.add_subcommand(
       "build", "plan grasps with the original (uniform) planner and store their grasp map");
-  args->object.add_to(*build, false);
+  args->setup.add_to(*build);
   build->add_option("--grasps", args->grasps, "accepted grasps folded into the map")
       ->check(CLI::Range(1, 100000000))
-      ->capture_default_str();
-  build->add_option("--hand", args->hand, "default, allegro, or a hand descriptor JSON file")
       ->capture_default_str();
   build->add_option("--seed", args->seed, "planner seed (a map holds each seed once)")
       ->capture_default_str();
   build->add_option("--threads", args->threads, "worker threads (0 = all cores)")
       ->check(CLI::Range(0, 1024))
       ->capture_default_str();
-  build->add_option("--metric", args->metric, "grasp quality: ows or epsilon")
-      ->check(CLI::IsMember({"ows", "epsilon"}))
-      ->capture_default_str();
-  build->add_option("--mu", args->mu, "friction coefficient")->capture_default_str();
-  build->add_option("--edges", args->edges, "friction pyramid edges")->capture_default_str();
   build
       ->add_option("--max-attempts", args->max_attempts,
                    "give up after this many attempts (0 = the planner's default)")
@@ -286,18 +272,15 @@ void register_graspmap_commands(CLI::App& app) {
       "print a grasp map's summary as JSON (faces, grasps, coverage, parameters; per part with "
       "--object)");
   info->add_option("map", info_args->map, "grasp map file (HDF5)")->required();
-  info->add_option("--object", info_args->object.object,
-                   "the map's object: adds statistics per labelled part");
-  info->add_option("--resolution", info_args->object.resolution,
-                   "segments around the circumference of a built-in object (8-512)")
-      ->check(CLI::Range(8, 512));
+  info_args->object.add_to(*info, ObjectOptions::Given::optional,
+                           "the map's object: adds statistics per labelled part");
   info->callback([info_args] { run_info(*info_args); });
 
   auto export_args = std::make_shared<ExportArgs>();
   CLI::App* exporter = map->add_subcommand(
       "export", "write the object as PLY with one grasp-map attribute per face (grey and value)");
   exporter->add_option("map", export_args->map, "grasp map file (HDF5)")->required();
-  export_args->object.add_to(*exporter, false);
+  export_args->object.add_to(*exporter, ObjectOptions::Given::required);
   exporter->add_option("--attribute", export_args->attribute, "per-face value shown")
       ->check(CLI::IsMember({"frequency", "mean", "max", "min", "probability"}))
       ->capture_default_str();

@@ -73,7 +73,7 @@ void register_object_commands(CLI::App& app) {
       "info",
       "print a mesh's properties as JSON (triangles, area, volume, closed, center, rho, "
       "bounding box, repairs)");
-  info_args->add_to(*info, true);
+  info_args->add_to(*info, ObjectOptions::Given::positional);
   info->callback([info_args] { print_json(mesh_info(info_args->load())); });
 }
 

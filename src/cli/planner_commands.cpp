@@ -12,6 +12,7 @@
 #include "graspmap/planner/grasp_io.hpp"
 #include "graspmap/planner/standard_planner.hpp"
 #include "graspmap_cli.hpp"
+#include "planner_setup_options.hpp"
 
 namespace graspmap::cli {
 
@@ -21,22 +22,11 @@ namespace {
 constexpr int kExitIncomplete = 4;
 
 struct PlanArgs {
-  ObjectOptions object;
-  std::string hand = "default";
+  PlannerSetupOptions setup;
   std::size_t count = 10;
   std::uint64_t seed = 1;
   int threads = 0;
-  std::string metric = "ows";
-  std::string backend = "fast";
-  double mu = 0.5;
-  int edges = 8;
   std::uint64_t max_attempts = 0;
-  double robust_radius = 0.003;
-  int robust_samples = 4;
-  double tolerance = 0.002;
-  double estimate_tolerance = 0.03;
-  int configurations = 3;
-  bool no_collision = false;
   std::string out;
   std::string stats;
   std::string export_scene;
@@ -46,20 +36,9 @@ struct PlanArgs {
 };
 
 void run_plan(const PlanArgs& args) {
-  if (args.mu < 0.0 || !std::isfinite(args.mu)) throw InputError("--mu must be >= 0");
-  if (args.edges < 3) throw InputError("--edges must be at least 3");
-  auto mesh = std::make_shared<const TriangleMesh>(args.object.load().mesh);
-  auto hand = HandModel::load_named(args.hand);
-
-  PlannerSetup setup;
-  setup.friction = {args.mu, args.edges};
-  setup.metric = parse_quality_metric(args.metric);
-  setup.backend = parse_backend(args.backend);
-  setup.robustness = {args.robust_radius, args.robust_samples};
-  setup.configurator.position_tolerance = args.tolerance;
-  setup.configurator.estimate_tolerance = args.estimate_tolerance;
-  setup.assignment.max_configurations = args.configurations;
-  setup.collision_check = !args.no_collision;
+  const PlannerSetup setup = args.setup.to_planner_setup();
+  const auto mesh = args.setup.load_object();
+  const auto hand = args.setup.load_hand();
   const std::optional<LoadedArmScene> arm_scene = args.arm_scene.load();
   const PlanningContext context = PlanningContext::create(mesh, hand, setup);
   const auto sampler = args.map.face_sampler(context);
@@ -118,9 +97,7 @@ void register_planner_commands(CLI::App& app) {
   auto args = std::make_shared<PlanArgs>();
   CLI::App* plan = app.add_subcommand(
       "plan", "plan force-closure precision grasps for a hand on an object (JSON Lines out)");
-  args->object.add_to(*plan, false);
-  plan->add_option("--hand", args->hand, "default, allegro, or a hand descriptor JSON file")
-      ->capture_default_str();
+  args->setup.add_to(*plan);
   plan->add_option("--count", args->count, "grasps to find")
       ->check(CLI::Range(1, 10000000))
       ->capture_default_str();
@@ -128,38 +105,10 @@ void register_planner_commands(CLI::App& app) {
   plan->add_option("--threads", args->threads, "worker threads (0 = all cores)")
       ->check(CLI::Range(0, 1024))
       ->capture_default_str();
-  plan->add_option("--metric", args->metric, "grasp quality: ows (object wrench space) or epsilon")
-      ->check(CLI::IsMember({"ows", "epsilon"}))
-      ->capture_default_str();
-  plan->add_option("--backend", args->backend, "quality backend: fast or qhull")
-      ->check(CLI::IsMember({"fast", "qhull"}))
-      ->capture_default_str();
-  plan->add_option("--mu", args->mu, "friction coefficient")->capture_default_str();
-  plan->add_option("--edges", args->edges, "friction pyramid edges")->capture_default_str();
   plan->add_option("--max-attempts", args->max_attempts,
                    "give up after this many attempts (0 = max(200000, 20000 * count))")
       ->capture_default_str();
-  plan->add_option("--robust-radius", args->robust_radius,
-                   "contacts must stay force closure when moved this far (m)")
-      ->check(CLI::Range(0.0, 0.05))
-      ->capture_default_str();
-  plan->add_option("--robust-samples", args->robust_samples, "perturbed contact sets tried")
-      ->check(CLI::Range(0, 100))
-      ->capture_default_str();
-  plan->add_option("--tolerance", args->tolerance, "fingertip-to-contact tolerance (m)")
-      ->check(CLI::Range(1e-6, 0.05))
-      ->capture_default_str();
-  plan->add_option("--estimate-tolerance", args->estimate_tolerance,
-                   "skip the hand configuration when no posture of the hand's library aligns "
-                   "with the contacts within this RMS distance (m)")
-      ->check(CLI::Range(1e-4, 1.0))
-      ->capture_default_str();
-  plan->add_option("--configurations", args->configurations,
-                   "finger assignments configured in full per candidate")
-      ->check(CLI::Range(1, 24))
-      ->capture_default_str();
   args->arm_scene.add_to(*plan);
-  plan->add_flag("--no-collision", args->no_collision, "skip the hand-object collision check");
   plan->add_option("--out", args->out, "grasps as JSON Lines (default: stdout)");
   plan->add_option("--stats", args->stats, "timing, mean quality and the stage funnel as JSON");
   plan->add_option("--export-scene", args->export_scene,

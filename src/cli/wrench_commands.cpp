@@ -138,7 +138,7 @@ void register_wrench_commands(CLI::App& app) {
       "quality",
       "force closure, epsilon, OWS measure and GWS volume of grasps from a JSON file; prints one "
       "JSON line per grasp");
-  args->object.add_to(*quality, false);
+  args->object.add_to(*quality, ObjectOptions::Given::required);
   quality
       ->add_option("--contacts", args->contacts,
                    "JSON file {\"grasps\": [{\"points\": [[x,y,z], ...], \"normals\": [[x,y,z], "

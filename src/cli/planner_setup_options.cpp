@@ -1,0 +1,68 @@
+#include "planner_setup_options.hpp"
+
+#include <cmath>
+
+#include "graspmap/core/error.hpp"
+
+namespace graspmap::cli {
+
+void PlannerSetupOptions::add_to(CLI::App& command) {
+  object.add_to(command, ObjectOptions::Given::required);
+  command.add_option("--hand", hand, "default, allegro, or a hand descriptor JSON file")
+      ->capture_default_str();
+  command.add_option("--metric", metric, "grasp quality: ows (object wrench space) or epsilon")
+      ->check(CLI::IsMember({"ows", "epsilon"}))
+      ->capture_default_str();
+  command.add_option("--backend", backend, "quality backend: fast or qhull")
+      ->check(CLI::IsMember({"fast", "qhull"}))
+      ->capture_default_str();
+  command.add_option("--mu", setup.friction.mu, "friction coefficient")->capture_default_str();
+  command.add_option("--edges", setup.friction.edges, "friction pyramid edges")
+      ->capture_default_str();
+  command
+      .add_option("--robust-radius", setup.robustness.radius,
+                  "contacts must stay force closure when moved this far (m)")
+      ->check(CLI::Range(0.0, 0.05))
+      ->capture_default_str();
+  command.add_option("--robust-samples", setup.robustness.samples, "perturbed contact sets tried")
+      ->check(CLI::Range(0, 100))
+      ->capture_default_str();
+  command
+      .add_option("--tolerance", setup.configurator.position_tolerance,
+                  "fingertip-to-contact tolerance (m)")
+      ->check(CLI::Range(1e-6, 0.05))
+      ->capture_default_str();
+  command
+      .add_option("--estimate-tolerance", setup.configurator.estimate_tolerance,
+                  "skip the hand configuration when no posture of the hand's library aligns "
+                  "with the contacts within this RMS distance (m)")
+      ->check(CLI::Range(1e-4, 1.0))
+      ->capture_default_str();
+  command
+      .add_option("--configurations", setup.assignment.max_configurations,
+                  "finger assignments configured in full per candidate")
+      ->check(CLI::Range(1, 24))
+      ->capture_default_str();
+  command.add_flag("--no-collision", no_collision, "skip the hand-object collision check");
+}
+
+PlannerSetup PlannerSetupOptions::to_planner_setup() const {
+  const double mu = setup.friction.mu;
+  if (mu < 0.0 || !std::isfinite(mu)) throw InputError("--mu must be >= 0");
+  if (setup.friction.edges < 3) throw InputError("--edges must be at least 3");
+  PlannerSetup resolved = setup;
+  resolved.metric = parse_quality_metric(metric);
+  resolved.backend = parse_backend(backend);
+  resolved.collision_check = !no_collision;
+  return resolved;
+}
+
+std::shared_ptr<const TriangleMesh> PlannerSetupOptions::load_object() const {
+  return std::make_shared<const TriangleMesh>(object.load().mesh);
+}
+
+std::shared_ptr<const HandModel> PlannerSetupOptions::load_hand() const {
+  return HandModel::load_named(hand);
+}
+
+}  // namespace graspmap::cli

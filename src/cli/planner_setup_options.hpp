@@ -1,0 +1,39 @@
+#pragma once
+
+// The object, hand and planner set-up options shared by `plan` and `map build`, and their mapping
+// onto PlannerSetup.
+
+#include <memory>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "cli_common.hpp"
+#include "graspmap/hand/hand_model.hpp"
+#include "graspmap/mesh/triangle_mesh.hpp"
+#include "graspmap/planner/standard_planner.hpp"
+
+namespace graspmap::cli {
+
+/// --object --units --scale --resolution, --hand, --metric --backend --mu --edges,
+/// --robust-radius --robust-samples, --tolerance --estimate-tolerance --configurations,
+/// --no-collision.
+struct PlannerSetupOptions {
+  ObjectOptions object;
+  std::string hand = "default";
+  std::string metric = "ows";
+  std::string backend = "fast";
+  bool no_collision = false;
+  /// The numeric options are bound to these fields, so their defaults are the library's.
+  PlannerSetup setup;
+
+  void add_to(CLI::App& command);
+  /// The set-up the options describe; InputError naming the option for a value the option's own
+  /// check cannot catch (--mu, --edges).
+  PlannerSetup to_planner_setup() const;
+  /// The object (repairs reported on stderr).
+  std::shared_ptr<const TriangleMesh> load_object() const;
+  std::shared_ptr<const HandModel> load_hand() const;
+};
+
+}  // namespace graspmap::cli
