@@ -96,7 +96,7 @@ ReachabilityRow run_placement(const ReachabilityBenchmarkOptions& options,
   arm.object_in_base = row.object_in_base;
 
   PlannerOptions plan;
-  plan.count = options.grasps;
+  plan.count = options.grasps_for(models.name);
   plan.seed = options.seed + 1;
   plan.threads = options.threads;
   plan.max_attempts = options.max_attempts;

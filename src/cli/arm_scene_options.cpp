@@ -13,8 +13,9 @@ void ArmSceneOptions::add_to(CLI::App& command) {
   command.add_option("--base", base, "base link of a URDF arm");
   command.add_option("--tip", tip, "tip link (flange) of a URDF arm");
   command.add_option("--capmap", capmap,
-                     "capability map of the arm (capmap build): discards unreachable candidates "
-                     "before quality evaluation");
+                     "capability map of the arm (capmap build): rejects configured hands whose "
+                     "pose it says the arm cannot reach (the configurator then tries other "
+                     "solutions), and candidates out of reach before quality evaluation");
   command
       .add_option("--object-pose", object_pose,
                   "the object's pose in the arm's base frame: x y z qx qy qz qw")

@@ -1,5 +1,7 @@
 // graspmap bench table2 | sweep: reachable grasps, original vs improved planner (issue 7).
 #include <memory>
+#include <optional>
+#include <utility>
 
 #include "cli_common.hpp"
 #include "graspmap/bench/reachability_benchmark.hpp"
@@ -18,7 +20,20 @@ struct ReachabilityBenchArgs {
   std::string markdown;
   std::string heatmap;
   SweepOptions sweep;
+  std::vector<std::string> object_grasps;  ///< NAME=N
 };
+
+// "NAME=N" with N >= 1, else nothing.
+std::optional<std::pair<std::string, std::size_t>> parse_object_grasps(const std::string& text) {
+  const auto equals = text.rfind('=');
+  if (equals == std::string::npos || equals == 0 || equals + 1 == text.size()) return std::nullopt;
+  const std::string digits = text.substr(equals + 1);
+  if (digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos)
+    return std::nullopt;
+  const std::size_t n = std::stoul(digits);
+  if (n < 1) return std::nullopt;
+  return std::make_pair(text.substr(0, equals), n);
+}
 
 // The options both commands share.
 void add_common(CLI::App& command, ReachabilityBenchArgs& args, std::size_t default_grasps) {
@@ -28,6 +43,12 @@ void add_common(CLI::App& command, ReachabilityBenchArgs& args, std::size_t defa
   command.add_option("--grasps", args.options.grasps, "reachable grasps per planner and placement")
       ->check(CLI::Range(1, 1000000))
       ->capture_default_str();
+  command
+      .add_option("--object-grasps", args.object_grasps,
+                  "per-object grasp counts overriding --grasps, as NAME=N (e.g. sphere=300)")
+      ->check([](const std::string& text) {
+        return parse_object_grasps(text) ? std::string() : "expected NAME=N with N >= 1";
+      });
   command.add_option("--seed", args.options.seed, "random seed")->capture_default_str();
   command.add_option("--threads", args.options.threads, "worker threads (0 = all cores)")
       ->check(CLI::Range(0, 1024))
@@ -59,6 +80,10 @@ void add_common(CLI::App& command, ReachabilityBenchArgs& args, std::size_t defa
 void prepare(ReachabilityBenchArgs& args) {
   args.options.cache_dir = args.cache_dir;
   args.options.capmap = args.capmap;
+  for (const std::string& text : args.object_grasps) {
+    const auto entry = parse_object_grasps(text);  // checked by the option's validator
+    args.options.object_grasps[entry->first] = entry->second;
+  }
   args.options.on_progress = [](const std::string& line) { note(line); };
 }
 

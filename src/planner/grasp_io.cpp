@@ -14,8 +14,16 @@ nlohmann::json vec(const Eigen::Vector3d& v) {
 
 nlohmann::json funnel_to_json(const std::vector<StageCount>& funnel) {
   nlohmann::json stages = nlohmann::json::array();
-  for (const StageCount& s : funnel)
-    stages.push_back({{"stage", s.stage}, {"in", s.in}, {"out", s.out}, {"seconds", s.seconds}});
+  for (const StageCount& s : funnel) {
+    nlohmann::json stage = {
+        {"stage", s.stage}, {"in", s.in}, {"out", s.out}, {"seconds", s.seconds}};
+    if (!s.counters.empty()) {
+      nlohmann::json counters = nlohmann::json::object();
+      for (const StageCounter& counter : s.counters) counters[counter.name] = counter.count;
+      stage["counters"] = counters;
+    }
+    stages.push_back(stage);
+  }
   return stages;
 }
 
@@ -29,6 +37,16 @@ std::string funnel_to_markdown(const std::vector<StageCount>& funnel) {
                   s.seconds);
     out += line;
   }
+  // The stages' own event counts, one line per stage that has any.
+  std::string notes;
+  for (const StageCount& s : funnel) {
+    if (s.counters.empty()) continue;
+    notes += "- " + s.stage + ":";
+    for (std::size_t c = 0; c < s.counters.size(); ++c)
+      notes += (c ? ", " : " ") + s.counters[c].name + " " + std::to_string(s.counters[c].count);
+    notes += "\n";
+  }
+  if (!notes.empty()) out += "\n" + notes;
   return out;
 }
 

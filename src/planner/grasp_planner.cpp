@@ -15,12 +15,15 @@ namespace graspmap {
 namespace {
 
 constexpr std::size_t kMaxStages = 16;
+constexpr std::size_t kMaxCounters = 16;  ///< event counters of all stages together
 constexpr std::uint64_t kAttemptsPerTask = 16;
 
-// What happened to one attempt: how many stages it passed and the time it spent in each.
+// What happened to one attempt: how many stages it passed, the time it spent in each and the
+// stages' event counts (PlannerStage::counters, at the offsets of counter_offsets).
 struct AttemptRecord {
   std::uint8_t passed = 0;
   std::array<float, kMaxStages> seconds{};
+  std::array<std::uint32_t, kMaxCounters> counts{};
 };
 
 // Per-thread state, reused across rounds.
@@ -43,6 +46,14 @@ std::uint64_t next_round_size(std::uint64_t attempts, std::size_t accepted, std:
   return std::clamp<std::uint64_t>(static_cast<std::uint64_t>(std::ceil(needed)), kMin, kMax);
 }
 
+void add_to(StageCount& total, const StageCount& part) {
+  total.in += part.in;
+  total.out += part.out;
+  total.seconds += part.seconds;
+  for (std::size_t c = 0; c < part.counters.size(); ++c)
+    total.counters[c].count += part.counters[c].count;
+}
+
 }  // namespace
 
 double PlanResult::time_per_grasp_ms() const {
@@ -62,8 +73,20 @@ GraspPlanner::GraspPlanner(std::vector<std::shared_ptr<const PlannerStage>> stag
   if (stages_.empty()) throw InputError("a planner needs at least a contact-generation stage");
   if (stages_.size() > kMaxStages)
     throw InputError("a planner has at most " + std::to_string(kMaxStages) + " stages");
-  for (const auto& stage : stages_)
+  std::size_t counters = 0;
+  for (const auto& stage : stages_) {
     if (!stage) throw InputError("a planner stage is missing");
+    const std::size_t n = stage->counters().size();
+    if (n > kMaxStageCounters)
+      throw InputError("stage " + stage->name() + " reports more than " +
+                       std::to_string(kMaxStageCounters) + " counters");
+    counter_offsets_.push_back(counters);
+    counters += n;
+  }
+  if (counters > kMaxCounters)
+    throw InputError("a planner's stages report at most " + std::to_string(kMaxCounters) +
+                     " counters together");
+  counter_offsets_.push_back(counters);
 }
 
 PlanResult GraspPlanner::plan(const PlannerOptions& options) const {
@@ -83,7 +106,11 @@ PlanResult GraspPlanner::plan(const PlannerOptions& options) const {
 
   PlanResult result;
   result.funnel.resize(num_stages);
-  for (std::size_t s = 0; s < num_stages; ++s) result.funnel[s].stage = stages_[s]->name();
+  for (std::size_t s = 0; s < num_stages; ++s) {
+    result.funnel[s].stage = stages_[s]->name();
+    for (std::string& name : stages_[s]->counters())
+      result.funnel[s].counters.push_back({std::move(name), 0});
+  }
   std::vector<AttemptRecord> records;
   // Funnel counts since the last accepted grasp, for the per-grasp funnel.
   std::vector<StageCount> since_last(result.funnel);
@@ -105,10 +132,14 @@ PlanResult GraspPlanner::plan(const PlannerOptions& options) const {
         auto previous = std::chrono::steady_clock::now();
         std::size_t s = 0;
         for (; s < num_stages; ++s) {
+          const std::size_t counted = counter_offsets_[s + 1] - counter_offsets_[s];
+          if (counted > 0) worker.candidate.stage_counters.fill(0);
           const bool passed = stages_[s]->process(worker.candidate, worker.scratch[s].get(), rng);
           const auto now = std::chrono::steady_clock::now();
           record.seconds[s] = std::chrono::duration<float>(now - previous).count();
           previous = now;
+          for (std::size_t c = 0; c < counted; ++c)
+            record.counts[counter_offsets_[s] + c] = worker.candidate.stage_counters[c];
           if (!passed) break;
         }
         record.passed = static_cast<std::uint8_t>(s);
@@ -147,6 +178,8 @@ PlanResult GraspPlanner::plan(const PlannerOptions& options) const {
         ++stage.in;
         stage.seconds += record.seconds[s];
         if (s < record.passed) ++stage.out;
+        for (std::size_t c = 0; c < stage.counters.size(); ++c)
+          stage.counters[c].count += record.counts[counter_offsets_[s] + c];
       }
       if (record.passed == num_stages) {
         if (next_grasp < take) {
@@ -155,11 +188,10 @@ PlanResult GraspPlanner::plan(const PlannerOptions& options) const {
           result.grasps.push_back(std::move(grasp));
         }
         for (std::size_t s = 0; s < num_stages; ++s) {
-          result.funnel[s].in += since_last[s].in;
-          result.funnel[s].out += since_last[s].out;
-          result.funnel[s].seconds += since_last[s].seconds;
+          add_to(result.funnel[s], since_last[s]);
           since_last[s].in = since_last[s].out = 0;
           since_last[s].seconds = 0.0;
+          for (StageCounter& counter : since_last[s].counters) counter.count = 0;
         }
       }
     }
@@ -168,11 +200,7 @@ PlanResult GraspPlanner::plan(const PlannerOptions& options) const {
     if (options.on_progress) options.on_progress(result.grasps.size(), begin);
   }
   // Attempts after the last accepted grasp (when the request was not met).
-  for (std::size_t s = 0; s < num_stages; ++s) {
-    result.funnel[s].in += since_last[s].in;
-    result.funnel[s].out += since_last[s].out;
-    result.funnel[s].seconds += since_last[s].seconds;
-  }
+  for (std::size_t s = 0; s < num_stages; ++s) add_to(result.funnel[s], since_last[s]);
   result.exhausted = result.grasps.size() < options.count;
   result.seconds = clock.seconds();
   return result;

@@ -1,6 +1,7 @@
 #include "graspmap/planner/reachability_stages.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "graspmap/capability/arm_reachability_oracle.hpp"
 #include "graspmap/capability/map_file.hpp"
@@ -12,73 +13,57 @@ namespace {
 struct ArmScratch final : StageScratch {
   IkScratch ik;
 };
-struct EstimateScratch final : StageScratch {
-  ConfiguratorScratch configurator;
-  std::vector<Contact> assigned;
-  std::vector<std::pair<double, std::uint16_t>> ranked;  ///< (-score, assignment)
-};
 }  // namespace
 
-CapabilityFilterStage::CapabilityFilterStage(std::shared_ptr<const CapabilityMap> map,
-                                             ArmScene scene,
-                                             std::shared_ptr<const HandConfigurator> configurator,
-                                             FingerAssignment assignment,
-                                             std::shared_ptr<const FingerPairFilter> pairs)
-    : map_(std::move(map)),
-      scene_(std::move(scene)),
-      configurator_(std::move(configurator)),
-      pairs_(std::move(pairs)) {
-  if (!map_ || !configurator_)
-    throw InputError("the capability filter needs a capability map and a hand configurator");
-  if (assignment.max_configurations < 1) throw InputError("max_configurations must be at least 1");
-  wanted_ = static_cast<std::size_t>(assignment.max_configurations);
-  assignments_ = finger_assignments(configurator_->hand().num_fingers(), assignment);
+CapabilityCheck::CapabilityCheck(std::shared_ptr<const CapabilityMap> map, ArmScene scene,
+                                 std::shared_ptr<const HandModel> hand)
+    : map_(std::move(map)), scene_(std::move(scene)), hand_(std::move(hand)) {
+  if (!map_ || !hand_) throw InputError("the capability check needs a capability map and a hand");
 }
 
-std::unique_ptr<StageScratch> CapabilityFilterStage::make_scratch() const {
-  return std::make_unique<EstimateScratch>();
+ReachPrefilterStage::ReachPrefilterStage(std::shared_ptr<const CapabilityMap> map, ArmScene scene,
+                                         const HandModel& hand,
+                                         const Eigen::Vector3d& object_centre, double object_radius,
+                                         double tolerance)
+    : scene_(std::move(scene)) {
+  if (!map) throw InputError("the reach prefilter needs a capability map");
+  if (!(object_radius >= 0.0) || !std::isfinite(object_radius) || !(tolerance >= 0.0) ||
+      !std::isfinite(tolerance))
+    throw InputError("the reach prefilter needs a finite object radius and tolerance >= 0");
+  reach_ = hand_reach(hand) + tolerance + scene_.flange_in_mount.translation().norm();
+  const double edge = map->grid().edge();
+  margin_ = 0.5 * edge + 0.5 * std::sqrt(3.0) * edge;
+  // Any tested centroid lies within object_radius of the object's centre, and the voxels a
+  // candidate can pass with within reach_ + margin_ of its centroid.
+  const Eigen::Vector3d centre = scene_.object_in_base * object_centre;
+  const double limit = object_radius + reach_ + margin_;
+  for (std::size_t v = 0; v < map->size(); ++v) {
+    if (map->shape(v).kind == ShapeKind::empty) continue;
+    const Eigen::Vector3d c = map->grid().center(v);
+    if ((c - centre).norm() <= limit) voxels_.push_back(c);
+  }
+  // Nearest first: at a reachable place the first voxel usually decides.
+  std::sort(voxels_.begin(), voxels_.end(), [&](const auto& a, const auto& b) {
+    return (a - centre).squaredNorm() < (b - centre).squaredNorm();
+  });
 }
 
-bool CapabilityFilterStage::process(GraspCandidate& candidate, StageScratch* scratch, Rng&) const {
-  if (candidate.palm_estimate) return reachable(*candidate.palm_estimate);
-  auto& state = *static_cast<EstimateScratch*>(scratch);
-  // The open assignments (all of them when no prefilter screened any) in the configuration's
-  // ranking. The contacts keep their drawn order, so indices stay those of finger_assignments().
-  state.ranked.clear();
-  const auto assign = [&](std::uint16_t k) {
-    const auto& order = assignments_[k];
-    state.assigned.resize(order.size());
-    for (std::size_t finger = 0; finger < order.size(); ++finger)
-      state.assigned[finger] = candidate.contacts[order[finger]];
-  };
-  const auto add = [&](std::uint16_t k) {
-    double key = 0.0;
-    if (pairs_) {
-      assign(k);
-      key = -pairs_->score(state.assigned);
-    }
-    state.ranked.emplace_back(key, k);
-  };
-  if (candidate.assignments_screened) {
-    for (const std::uint16_t k : candidate.open_assignments) add(k);
-  } else {
-    for (std::size_t k = 0; k < assignments_.size(); ++k) add(static_cast<std::uint16_t>(k));
-  }
-  std::stable_sort(state.ranked.begin(), state.ranked.end(),
-                   [](const auto& a, const auto& b) { return a.first < b.first; });
-  candidate.open_assignments.clear();
-  std::size_t found = 0;
-  for (const auto& [key, k] : state.ranked) {
-    if (found < wanted_) {
-      assign(k);
-      const auto palm = configurator_->estimate_palm_pose(state.assigned, state.configurator);
-      if (!palm || !reachable(*palm)) continue;  // closed
-      ++found;
-    }
-    candidate.open_assignments.push_back(k);  // reachable, or ranked below the ones tried
-  }
-  candidate.assignments_screened = true;
-  return found > 0;
+bool ReachPrefilterStage::process(GraspCandidate& candidate, StageScratch*, Rng&) const {
+  if (candidate.contacts.empty()) return false;
+  Eigen::Vector3d g = Eigen::Vector3d::Zero();
+  for (const Contact& c : candidate.contacts) g += c.point;
+  g /= static_cast<double>(candidate.contacts.size());
+  double spread = 0.0;  // mean squared distance from the centroid
+  for (const Contact& c : candidate.contacts) spread += (c.point - g).squaredNorm();
+  spread /= static_cast<double>(candidate.contacts.size());
+  // mean_i |m - c_i|^2 = |m - g|^2 + spread <= reach^2 for a flange position m.
+  if (spread > reach_ * reach_) return false;
+  const double radius = std::sqrt(reach_ * reach_ - spread) + margin_;
+  const double radius2 = radius * radius;
+  const Eigen::Vector3d centroid = scene_.object_in_base * g;
+  for (const Eigen::Vector3d& v : voxels_)
+    if ((v - centroid).squaredNorm() <= radius2) return true;
+  return false;
 }
 
 ArmIkStage::ArmIkStage(ArmScene scene, std::shared_ptr<const HandModel> hand)
@@ -103,16 +88,19 @@ std::vector<std::shared_ptr<const PlannerStage>> reachable_stages(
     const PlanningContext& context, std::shared_ptr<const FaceSampler> sampler,
     const ArmScene& scene, std::shared_ptr<const CapabilityMap> capability) {
   if (!scene.arm) throw InputError("planning reachable grasps needs an arm");
-  auto stages = standard_stages(context, std::move(sampler));
+  ConfigurationChecks checks;
+  if (capability)  // 15-30 ns: before the collision check
+    checks.push_back(std::make_shared<CapabilityCheck>(capability, scene, context.hand));
+  auto stages = standard_stages(context, std::move(sampler), std::move(checks));
   if (capability) {
     // Found by type, not by name or position, so new standard prefilters stay in front of it.
     const auto quality = std::find_if(stages.begin(), stages.end(), [](const auto& stage) {
       return dynamic_cast<const QualityStage*>(stage.get()) != nullptr;
     });
     if (quality == stages.end()) throw Error("the standard pipeline has no quality stage");
-    stages.insert(quality, std::make_shared<CapabilityFilterStage>(
-                               std::move(capability), scene, context.configurator,
-                               context.setup.assignment, context.finger_pairs));
+    stages.insert(quality, std::make_shared<ReachPrefilterStage>(
+                               std::move(capability), scene, *context.hand, context.mesh->center(),
+                               context.mesh->rho(), context.setup.configurator.position_tolerance));
   }
   stages.push_back(std::make_shared<ArmIkStage>(scene, context.hand));
   return stages;

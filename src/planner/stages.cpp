@@ -149,7 +149,8 @@ namespace {
 struct ConfigurationScratch final : StageScratch {
   ConfiguratorScratch scratch;
   std::vector<Contact> assigned;
-  CollisionScratch collision;
+  std::vector<std::unique_ptr<StageScratch>> checks;  ///< one per configuration check
+  std::vector<std::uint8_t> rejected;  ///< per check: rejected a configuration of this candidate
   std::vector<std::uint16_t> admitted;
   std::vector<std::pair<double, std::uint16_t>> ranked;  ///< (-score, assignment)
 };
@@ -197,38 +198,86 @@ bool PalmEstimateStage::process(GraspCandidate& candidate, StageScratch* scratch
   return false;
 }
 
+CollisionCheck::CollisionCheck(std::shared_ptr<const HandObjectCollision> collision)
+    : collision_(std::move(collision)) {
+  if (!collision_) throw InputError("the collision check needs a collision model");
+}
+
+std::unique_ptr<StageScratch> CollisionCheck::make_scratch() const {
+  return std::make_unique<CollisionStageScratch>();
+}
+
+bool CollisionCheck::accept(const HandConfiguration& configuration, StageScratch* scratch) const {
+  return !collision_->in_collision(configuration,
+                                   static_cast<CollisionStageScratch*>(scratch)->scratch);
+}
+
 HandConfigurationStage::HandConfigurationStage(std::shared_ptr<const HandConfigurator> configurator,
-                                               FingerAssignment options,
-                                               std::shared_ptr<const HandObjectCollision> collision,
+                                               FingerAssignment options, ConfigurationChecks checks,
                                                std::shared_ptr<const FingerPairFilter> pairs)
     : configurator_(std::move(configurator)),
       options_(options),
-      collision_(std::move(collision)),
+      checks_(std::move(checks)),
       pairs_(std::move(pairs)),
       assignments_(finger_assignments(configurator_->hand().num_fingers(), options)) {
   if (options_.max_configurations < 1) throw InputError("max_configurations must be at least 1");
+  for (const auto& check : checks_)
+    if (!check) throw InputError("a configuration check is missing");
+  if (2 * checks_.size() > kMaxStageCounters)
+    throw InputError("the hand configuration takes at most " +
+                     std::to_string(kMaxStageCounters / 2) + " configuration checks");
 }
 
 std::unique_ptr<StageScratch> HandConfigurationStage::make_scratch() const {
-  return std::make_unique<ConfigurationScratch>();
+  auto state = std::make_unique<ConfigurationScratch>();
+  for (const auto& check : checks_) state->checks.push_back(check->make_scratch());
+  state->rejected.resize(checks_.size());
+  return state;
+}
+
+std::vector<std::string> HandConfigurationStage::counters() const {
+  std::vector<std::string> names;
+  for (const auto& check : checks_) names.push_back(check->name() + "_rejected");
+  for (const auto& check : checks_) names.push_back(check->name() + "_lost");
+  return names;
 }
 
 std::optional<HandConfiguration> HandConfigurationStage::configure(
-    std::span<const Contact> contacts, StageScratch* scratch, Rng& rng) const {
+    std::span<const Contact> contacts, GraspCandidate& candidate, StageScratch* scratch,
+    Rng& rng) const {
   auto& state = *static_cast<ConfigurationScratch*>(scratch);
-  if (!collision_) return configurator_->configure(contacts, state.scratch, rng);
-  return configurator_->configure(
-      contacts, state.scratch, rng, [&](const HandConfiguration& configuration) {
-        return !collision_->in_collision(configuration, state.collision);
-      });
+  if (checks_.empty()) return configurator_->configure(contacts, state.scratch, rng);
+  return configurator_->configure(contacts, state.scratch, rng,
+                                  [&](const HandConfiguration& configuration) {
+                                    for (std::size_t c = 0; c < checks_.size(); ++c) {
+                                      if (checks_[c]->accept(configuration, state.checks[c].get()))
+                                        continue;
+                                      ++candidate.stage_counters[c];
+                                      state.rejected[c] = 1;
+                                      return false;
+                                    }
+                                    return true;
+                                  });
+}
+
+// The candidate's outcome, and the "_lost" counters of the checks that rejected one of its
+// configurations when it got none.
+bool HandConfigurationStage::configured(GraspCandidate& candidate, StageScratch* scratch) const {
+  auto& state = *static_cast<ConfigurationScratch*>(scratch);
+  const bool ok = candidate.hand.has_value();
+  for (std::size_t c = 0; c < checks_.size(); ++c) {
+    if (!ok && state.rejected[c]) ++candidate.stage_counters[checks_.size() + c];
+    state.rejected[c] = 0;
+  }
+  return ok;
 }
 
 bool HandConfigurationStage::process(GraspCandidate& candidate, StageScratch* scratch,
                                      Rng& rng) const {
   auto& state = *static_cast<ConfigurationScratch*>(scratch);
   if (candidate.palm_estimate) {  // assigned by PalmEstimateStage
-    candidate.hand = configure(candidate.contacts, scratch, rng);
-    return candidate.hand.has_value();
+    candidate.hand = configure(candidate.contacts, candidate, scratch, rng);
+    return configured(candidate, scratch);
   }
   if (pairs_) {
     // Rank the assignments the pair tables admit by how typical their pair features are for
@@ -250,13 +299,13 @@ bool HandConfigurationStage::process(GraspCandidate& candidate, StageScratch* sc
         std::min(state.ranked.size(), static_cast<std::size_t>(options_.max_configurations));
     for (std::size_t t = 0; t < tries; ++t) {
       assign(candidate.contacts, assignments_[state.ranked[t].second], state.assigned);
-      candidate.hand = configure(state.assigned, scratch, rng);
+      candidate.hand = configure(state.assigned, candidate, scratch, rng);
       if (candidate.hand) {
         candidate.contacts.swap(state.assigned);
-        return true;
+        break;
       }
     }
-    return false;
+    return configured(candidate, scratch);
   }
   int configurations = 0;
   for (const auto& order : assignments_) {
@@ -264,14 +313,14 @@ bool HandConfigurationStage::process(GraspCandidate& candidate, StageScratch* sc
     if (assignments_.size() > 1 &&
         !configurator_->estimate_palm_pose(state.assigned, state.scratch))
       continue;
-    candidate.hand = configure(state.assigned, scratch, rng);
+    candidate.hand = configure(state.assigned, candidate, scratch, rng);
     if (candidate.hand) {
       candidate.contacts.swap(state.assigned);
-      return true;
+      break;
     }
     if (++configurations >= options_.max_configurations) break;
   }
-  return false;
+  return configured(candidate, scratch);
 }
 
 std::unique_ptr<StageScratch> CollisionStage::make_scratch() const {

@@ -34,8 +34,10 @@ PlanningContext PlanningContext::create(std::shared_ptr<const TriangleMesh> mesh
 }
 
 std::vector<std::shared_ptr<const PlannerStage>> standard_stages(
-    const PlanningContext& context, std::shared_ptr<const FaceSampler> sampler) {
+    const PlanningContext& context, std::shared_ptr<const FaceSampler> sampler,
+    ConfigurationChecks checks) {
   if (!sampler) sampler = std::make_shared<const UniformFaceSampler>(*context.mesh);
+  if (context.collision) checks.push_back(std::make_shared<CollisionCheck>(context.collision));
   const QualityMetric metric = context.setup.metric;
   std::vector<std::shared_ptr<const PlannerStage>> stages = {
       std::make_shared<ContactGenerationStage>(context.mesh, std::move(sampler),
@@ -49,7 +51,7 @@ std::vector<std::shared_ptr<const PlannerStage>> standard_stages(
       std::make_shared<RobustnessStage>(context.evaluator, context.locator, metric,
                                         context.setup.robustness),
       std::make_shared<HandConfigurationStage>(context.configurator, context.setup.assignment,
-                                               context.collision, context.finger_pairs)};
+                                               std::move(checks), context.finger_pairs)};
   if (context.collision) stages.push_back(std::make_shared<CollisionStage>(context.collision));
   return stages;
 }

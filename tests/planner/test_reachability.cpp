@@ -89,6 +89,33 @@ const StageCount& funnel_stage(const PlanResult& result, const std::string& name
   throw std::runtime_error("no stage " + name);
 }
 
+std::uint64_t stage_counter(const PlanResult& result, const std::string& stage,
+                            const std::string& counter) {
+  for (const StageCounter& c : funnel_stage(result, stage).counters)
+    if (c.name == counter) return c.count;
+  throw std::runtime_error("no counter " + counter + " in stage " + stage);
+}
+
+// The map's false-negative rate on flange frames reachable by construction (forward kinematics
+// of random joints) within the hand's reach of `object` (base frame).
+double map_false_negative_rate(const CoarseArm& arm, const Eigen::Vector3d& object, double radius,
+                               Rng& rng) {
+  const KinematicChain& chain = arm.arm->chain();
+  std::size_t near_frames = 0, near_misses = 0;
+  for (int i = 0; i < 40000; ++i) {  // FK and a map query: cheap even under the sanitizers
+    JointVector q = chain.zero();
+    for (int j = 0; j < chain.dof(); ++j)
+      q[j] = chain.lower()[j] + rng.uniform() * (chain.upper()[j] - chain.lower()[j]);
+    const Eigen::Isometry3d flange = chain.forward(q);
+    if ((flange.translation() - object).norm() > radius) continue;
+    ++near_frames;
+    near_misses += !arm.map->reachable(flange);
+  }
+  EXPECT_GT(near_frames, 20u);
+  return static_cast<double>(near_misses) /
+         static_cast<double>(std::max<std::size_t>(near_frames, 1));
+}
+
 TEST(Reachability, EveryGraspIsVerifiedByArmForwardKinematicsAndReverification) {
   const Scene s = sphere_scene(1.0);  // at the border, where the filter has something to remove
   const CoarseArm& arm = coarse_arm();
@@ -125,15 +152,29 @@ TEST(Reachability, EveryGraspIsVerifiedByArmForwardKinematicsAndReverification) 
     EXPECT_DOUBLE_EQ(json["arm_joints"][chain.variable_names().front()].get<double>(), q[0]);
     EXPECT_EQ(json.at("flange_pose").size(), 7u);
   }
-  // The two new stages are in the funnel, which stays a chain; the capability filter sits
-  // before the arm check and removed candidates.
+  // The new stages are in the funnel, which stays a chain: the reach prefilter right before
+  // quality, the arm check last; the capability check inside the hand configuration rejected
+  // configured hands here, and its counters reach the JSON and Markdown funnels.
   EXPECT_EQ(result.funnel.front().in, result.attempts);
   for (std::size_t i = 0; i + 1 < result.funnel.size(); ++i)
     EXPECT_EQ(result.funnel[i].out, result.funnel[i + 1].in) << result.funnel[i].stage;
-  const StageCount& capability = funnel_stage(result, "capability");
-  EXPECT_GT(capability.in, capability.out);
+  const auto reach = std::find_if(result.funnel.begin(), result.funnel.end(),
+                                  [](const StageCount& c) { return c.stage == "prefilter_reach"; });
+  ASSERT_NE(reach, result.funnel.end());
+  EXPECT_EQ(std::next(reach)->stage, "quality");
   EXPECT_EQ(result.funnel.back().stage, "arm_ik");
   EXPECT_EQ(result.funnel.back().out, count);
+  EXPECT_GT(stage_counter(result, "hand_configuration", "capability_rejected"), 0u);
+  EXPECT_LE(stage_counter(result, "hand_configuration", "capability_lost"),
+            funnel_stage(result, "hand_configuration").in);
+  const nlohmann::json stats = plan_stats_to_json(result);
+  bool found = false;
+  for (const auto& stage : stats.at("funnel"))
+    if (stage.at("stage") == "hand_configuration")
+      found = stage.at("counters").at("capability_rejected").get<std::uint64_t>() > 0;
+  EXPECT_TRUE(found) << stats.dump();
+  EXPECT_NE(funnel_to_markdown(result.funnel).find("- hand_configuration: capability_rejected "),
+            std::string::npos);
 }
 
 TEST(Reachability, ObjectOutOfReachGivesNoGraspAfterBoundedAttempts) {
@@ -147,14 +188,17 @@ TEST(Reachability, ObjectOutOfReachGivesNoGraspAfterBoundedAttempts) {
   EXPECT_TRUE(result.grasps.empty());
   EXPECT_TRUE(result.exhausted);
   EXPECT_EQ(result.attempts, options.max_attempts);
-  // Nothing got past the capability filter, so no hand configuration was spent on it.
-  const StageCount& capability = funnel_stage(result, "capability");
-  EXPECT_GT(capability.in, 0u);
-  EXPECT_EQ(capability.out, 0u);
+  // Nothing got past the reach prefilter, so no quality test or hand configuration was spent.
+  const StageCount& reach = funnel_stage(result, "prefilter_reach");
+  EXPECT_GT(reach.in, 0u);
+  EXPECT_EQ(reach.out, 0u);
+  const ReachPrefilterStage prefilter(coarse_arm().map, s.arm, *s.context.hand, s.mesh->center(),
+                                      s.mesh->rho(), 0.002);
+  EXPECT_EQ(prefilter.candidate_voxels(), 0u);
 }
 
-// Records the candidates that reach it (contacts and open finger assignments) and rejects them,
-// so that no hand configuration is spent.
+// Records the candidates that reach it (contacts, open finger assignments, configured hand) and
+// rejects them.
 class Recorder final : public PlannerStage {
  public:
   std::string name() const override { return "recorder"; }
@@ -165,119 +209,143 @@ class Recorder final : public PlannerStage {
   mutable std::vector<GraspCandidate> seen;
 };
 
-TEST(Reachability, CapabilityFilterOnlyRemovesWhatIkRejectsUpToItsFalseNegativeRate) {
-  // The filter may only close finger assignments the arm could not take anyway. Ground truth per
-  // open assignment of a candidate: the arm's exact IK on the flange frame of its palm estimate
-  // (the frame the filter decides on). An assignment the filter closes although IK reaches it is
-  // a false negative; their fraction among the IK-reachable assignments is bounded by the coarse
-  // map's measured false-negative rate. Candidates are the force-closure ones that passed the
-  // standard prefilters (the possible results), collected before the hand configuration.
-  const Scene s = sphere_scene(1.15);  // past the border, where the filter removes a good part
-  const CoarseArm& arm = coarse_arm();
+// The configured, collision-free hands of the standard pipeline (no arm, no map) at a placement.
+std::vector<GraspCandidate> configured_hands(const Scene& s, std::uint64_t attempts,
+                                             std::uint64_t seed) {
   auto stages = standard_stages(s.context);
-  const auto configuration = std::find_if(stages.begin(), stages.end(), [](const auto& stage) {
-    return dynamic_cast<const HandConfigurationStage*>(stage.get()) != nullptr;
-  });
-  ASSERT_NE(configuration, stages.end());
-  stages.erase(configuration, stages.end());
   const auto recorder = std::make_shared<Recorder>();
   stages.push_back(recorder);
   PlannerOptions options;
   options.count = 1;
-  options.max_attempts = test::scaled_count(600, 6);
+  options.max_attempts = attempts;
   options.threads = 1;
-  options.seed = 11;
+  options.seed = seed;
   GraspPlanner(stages).plan(options);
-  ASSERT_GT(recorder->seen.size(), options.max_attempts / 8);
+  return std::move(recorder->seen);
+}
 
-  const CapabilityFilterStage filter(arm.map, s.arm, s.context.configurator,
-                                     s.context.setup.assignment, s.context.finger_pairs);
-  const auto filter_scratch = filter.make_scratch();
-  const auto assignments =
-      finger_assignments(s.context.hand->num_fingers(), s.context.setup.assignment);
-  ConfiguratorScratch estimate_scratch;
+TEST(Reachability, CapabilityCheckRejectsUnreachableConfigurationsAndPrefilterIsConservative) {
+  // The check inside the hand configuration decides on the configured palm: near the border it
+  // must reject configurations, mostly ones the arm's exact IK cannot reach either, and accept
+  // IK-reachable ones up to the map's false-negative rate.
+  const Scene s = sphere_scene(1.0);
+  const CoarseArm& arm = coarse_arm();
+  const std::vector<GraspCandidate> hands = configured_hands(s, test::scaled_count(1500, 4), 3);
+  ASSERT_GT(hands.size(), test::kSanitized ? 2u : 15u);
+  const CapabilityCheck check(arm.map, s.arm, s.context.hand);
   IkScratch ik;
-  Rng rng(1);
-  std::size_t open = 0, ik_reachable = 0, false_negatives = 0, true_negatives = 0;
-  std::size_t candidates_kept = 0, candidates_reachable = 0, candidates_lost = 0;
-  for (const GraspCandidate& recorded : recorder->seen) {
-    std::vector<std::uint16_t> before = recorded.open_assignments;
-    if (!recorded.assignments_screened) {
-      before.clear();
-      for (std::size_t k = 0; k < assignments.size(); ++k)
-        before.push_back(static_cast<std::uint16_t>(k));
-    }
-    GraspCandidate candidate = recorded;
-    const bool kept = filter.process(candidate, filter_scratch.get(), rng);
-    candidates_kept += kept;
-    ASSERT_TRUE(candidate.assignments_screened);
-    EXPECT_EQ(kept, !candidate.open_assignments.empty());
-    // The contacts keep their drawn order and the filter only closes assignments.
-    for (std::size_t f = 0; f < recorded.contacts.size(); ++f)
-      ASSERT_EQ(candidate.contacts[f].point, recorded.contacts[f].point);
-    for (const std::uint16_t k : candidate.open_assignments)
-      ASSERT_NE(std::find(before.begin(), before.end(), k), before.end());
-    std::vector<Contact> assigned(recorded.contacts.size());
-    bool any_reachable = false;
-    for (const std::uint16_t k : before) {
-      const auto& order = assignments[k];
-      for (std::size_t f = 0; f < order.size(); ++f) assigned[f] = recorded.contacts[order[f]];
-      const auto palm = s.context.configurator->estimate_palm_pose(assigned, estimate_scratch);
-      const bool reachable =
-          palm && arm.arm->solver().reachable(s.arm.flange_in_base(*palm, *s.context.hand), ik);
-      const bool still_open =
-          std::find(candidate.open_assignments.begin(), candidate.open_assignments.end(), k) !=
-          candidate.open_assignments.end();
-      ++open;
-      ik_reachable += reachable;
-      false_negatives += reachable && !still_open;
-      true_negatives += !reachable && !still_open;
-      any_reachable |= reachable;
-    }
-    candidates_reachable += any_reachable;
-    candidates_lost += any_reachable && !kept;
+  std::size_t rejected = 0, rejected_reachable = 0, reachable = 0, missed = 0;
+  for (const GraspCandidate& c : hands) {
+    ASSERT_TRUE(c.hand.has_value());
+    const bool accepted = check.accept(*c.hand, nullptr);
+    const bool truth = arm.arm->solver().reachable(
+        s.arm.flange_in_base(c.hand->palm_in_object, *s.context.hand), ik);
+    EXPECT_EQ(accepted,
+              arm.map->reachable(s.arm.flange_in_base(c.hand->palm_in_object, *s.context.hand)));
+    rejected += !accepted;
+    rejected_reachable += !accepted && truth;
+    reachable += truth;
+    missed += truth && !accepted;
   }
-  ASSERT_GT(ik_reachable, 0u);
-  EXPECT_GT(true_negatives, 0u) << "the filter closed nothing the arm cannot reach";
-  EXPECT_LT(candidates_kept, recorder->seen.size()) << "the filter removed no candidate";
-  // Per assignment, and per candidate: a possible result lost (some open assignment reachable,
-  // the candidate rejected).
-  const double fn_rate = static_cast<double>(false_negatives) / static_cast<double>(ik_reachable);
-  const double lost_rate =
-      static_cast<double>(candidates_lost) / static_cast<double>(candidates_reachable);
+  Rng rng(7);
+  const double map_fn = map_false_negative_rate(arm, s.arm.object_in_base * s.mesh->center(),
+                                                hand_reach(*s.context.hand), rng);
+  RecordProperty("configured", static_cast<int>(hands.size()));
+  RecordProperty("rejected", static_cast<int>(rejected));
+  RecordProperty("rejected_but_reachable", static_cast<int>(rejected_reachable));
+  RecordProperty("ik_reachable", static_cast<int>(reachable));
+  RecordProperty("map_false_negative_permille", static_cast<int>(1000 * map_fn));
+  EXPECT_GT(rejected, 0u) << "a check that cannot fail";
+  EXPECT_LT(rejected, hands.size()) << "a check that rejects everything";
+  EXPECT_LE(static_cast<double>(rejected_reachable), 0.5 * static_cast<double>(rejected))
+      << "the check rejects mostly configurations IK cannot reach";
+  if (reachable > 0) {
+    EXPECT_LE(static_cast<double>(missed) / static_cast<double>(reachable), map_fn + 0.15);
+  }
 
-  // The map's own false-negative rate on flange frames reachable by construction (FK of random
-  // joints) near the object, where the filter's frames are: the filter's rate must not be much
-  // worse (its frames are estimates, and a candidate has several assignments to miss).
-  const Eigen::Vector3d object = s.arm.object_in_base * s.mesh->center();
-  const double radius = hand_reach(*s.context.hand);
-  const KinematicChain& chain = arm.arm->chain();
-  std::size_t near_frames = 0, near_misses = 0;
-  for (int i = 0; i < 40000; ++i) {  // FK and a map query: cheap even under the sanitizers
-    JointVector q = chain.zero();
-    for (int j = 0; j < chain.dof(); ++j)
-      q[j] = chain.lower()[j] + rng.uniform() * (chain.upper()[j] - chain.lower()[j]);
-    const Eigen::Isometry3d flange = chain.forward(q);
-    if ((flange.translation() - object).norm() > radius) continue;
-    ++near_frames;
-    near_misses += !arm.map->reachable(flange);
+  // The reach prefilter never rejects a candidate with a configuration the map accepts: the same
+  // grasps (fixed in the object frame) tried with the object moved outward, through the border.
+  const WorkspacePoint centre = workspace_centre(*arm.map, hand_reach(*s.context.hand));
+  const Eigen::Vector3d outward = outward_direction(*arm.map, centre.position);
+  std::size_t prefilter_rejected = 0, accepted_somewhere = 0;
+  for (int step = 0; step <= 12; ++step) {
+    ArmScene moved = s.arm;
+    moved.object_in_base.pretranslate(0.05 * step * outward);
+    const ReachPrefilterStage prefilter(arm.map, moved, *s.context.hand, s.mesh->center(),
+                                        s.mesh->rho(),
+                                        s.context.setup.configurator.position_tolerance);
+    const CapabilityCheck moved_check(arm.map, moved, s.context.hand);
+    for (const GraspCandidate& c : hands) {
+      GraspCandidate copy = c;
+      const bool passed = prefilter.process(copy, nullptr, rng);
+      const bool accepted = moved_check.accept(*c.hand, nullptr);
+      prefilter_rejected += !passed;
+      accepted_somewhere += accepted;
+      if (accepted) {
+        ASSERT_TRUE(passed) << "step " << step << ", attempt with an accepted hand";
+      }
+    }
   }
-  ASSERT_GT(near_frames, 20u);
-  const double map_fn_rate = static_cast<double>(near_misses) / static_cast<double>(near_frames);
-  RecordProperty("candidates", static_cast<int>(recorder->seen.size()));
-  RecordProperty("open_assignments", static_cast<int>(open));
-  RecordProperty("ik_reachable", static_cast<int>(ik_reachable));
-  RecordProperty("filter_false_negative_permille", static_cast<int>(1000 * fn_rate));
-  RecordProperty("map_false_negative_permille", static_cast<int>(1000 * map_fn_rate));
-  RecordProperty("candidates_lost_permille", static_cast<int>(1000 * lost_rate));
-  // Measured with this coarse 12 cm, 40-direction map (a 5 cm map of 200 directions misses far
-  // fewer): the map misses a third of the reachable flange frames there (errors concentrate at
-  // the border), the filter loses a quarter of the candidates that have a reachable assignment
-  // (below the map's rate: a candidate has several assignments to pass with) and closes about
-  // 40 % of the reachable assignments (their estimates sit at the border more than FK frames).
-  EXPECT_LE(map_fn_rate, 0.5);
-  EXPECT_LE(lost_rate, map_fn_rate + 0.05);
-  EXPECT_LE(fn_rate, 0.6);
+  EXPECT_GT(prefilter_rejected, 0u) << "the prefilter removed nothing even far out";
+  EXPECT_GT(accepted_somewhere, 0u);
+}
+
+TEST(Reachability, CapabilityCheckOnAndOffLoseAtMostTheMapsFalseNegatives) {
+  // The same attempts (seed, scene) with and without the capability map: every attempt that gave
+  // a reachable grasp without the map must give one with it too, except where the map misses a
+  // reachable flange frame (its false negatives); the map also wins grasps the plain planner
+  // loses to the arm IK (a rejected configuration lets the configurator try its next start).
+  const Scene s = sphere_scene(0.8);
+  const CoarseArm& arm = coarse_arm();
+  PlannerOptions options;
+  options.count = 100000;  // run out the attempts: every attempt counts
+  options.max_attempts = test::scaled_count(1200, 8);
+  options.threads = 2;
+  options.seed = 21;
+  const PlanResult off =
+      GraspPlanner(reachable_stages(s.context, nullptr, s.arm, {})).plan(options);
+  const PlanResult on =
+      GraspPlanner(reachable_stages(s.context, nullptr, s.arm, arm.map)).plan(options);
+  ASSERT_GT(off.grasps.size(), test::kSanitized ? 0u : 5u);
+  std::vector<std::uint64_t> with_map;
+  for (const Grasp& g : on.grasps) with_map.push_back(g.attempt);
+  std::size_t lost = 0;
+  for (const Grasp& g : off.grasps)
+    lost += !std::binary_search(with_map.begin(), with_map.end(), g.attempt);
+  Rng rng(9);
+  const double map_fn = map_false_negative_rate(arm, s.arm.object_in_base * s.mesh->center(),
+                                                hand_reach(*s.context.hand), rng);
+  const double lost_rate = static_cast<double>(lost) / static_cast<double>(off.grasps.size());
+  RecordProperty("grasps_without_map", static_cast<int>(off.grasps.size()));
+  RecordProperty("grasps_with_map", static_cast<int>(on.grasps.size()));
+  RecordProperty("lost", static_cast<int>(lost));
+  RecordProperty("map_false_negative_permille", static_cast<int>(1000 * map_fn));
+  EXPECT_LE(lost_rate, map_fn + 0.1);
+  // Without a map nothing is rejected inside the configuration but collisions.
+  EXPECT_THROW(stage_counter(off, "hand_configuration", "capability_rejected"), std::runtime_error);
+}
+
+TEST(Reachability, ChecksAndStagesRefuseBadInput) {
+  const Scene s = sphere_scene(0.0);
+  const CoarseArm& arm = coarse_arm();
+  EXPECT_THROW(CapabilityCheck(nullptr, s.arm, s.context.hand), InputError);
+  EXPECT_THROW(CapabilityCheck(arm.map, s.arm, nullptr), InputError);
+  EXPECT_THROW(CollisionCheck(nullptr), InputError);
+  EXPECT_THROW(ReachPrefilterStage(nullptr, s.arm, *s.context.hand, s.mesh->center(), 0.1, 0.002),
+               InputError);
+  EXPECT_THROW(
+      ReachPrefilterStage(arm.map, s.arm, *s.context.hand, s.mesh->center(), std::nan(""), 0.002),
+      InputError);
+  EXPECT_THROW(ReachPrefilterStage(arm.map, s.arm, *s.context.hand, s.mesh->center(), 0.1, -1.0),
+               InputError);
+  EXPECT_THROW(HandConfigurationStage(s.context.configurator, {}, {nullptr}), InputError);
+  const auto check = std::make_shared<CapabilityCheck>(arm.map, s.arm, s.context.hand);
+  EXPECT_THROW(
+      HandConfigurationStage(s.context.configurator, {}, {check, check, check, check, check}),
+      InputError);
+  ArmScene no_arm = s.arm;
+  no_arm.arm = nullptr;
+  EXPECT_THROW(reachable_stages(s.context, nullptr, no_arm, arm.map), InputError);
 }
 
 TEST(Reachability, WorkspaceCentreIsReachableAndTheBorderLessSo) {
@@ -367,7 +435,8 @@ TEST(Reachability, BenchTable2AndSweepRunEndToEndOnACoarseMap) {
   ASSERT_EQ(t2.exit_code, 0) << t2.err;
   EXPECT_NE(t2.err.find("built its grasp map"), std::string::npos) << t2.err;
   EXPECT_NE(t2.out.find("| sphere |"), std::string::npos) << t2.out;
-  EXPECT_NE(t2.out.find("| capability |"), std::string::npos);
+  EXPECT_NE(t2.out.find("| prefilter_reach |"), std::string::npos);
+  EXPECT_NE(t2.out.find("capability_rejected"), std::string::npos);
   EXPECT_NE(t2.out.find("| arm_ik |"), std::string::npos);
   std::ifstream in(json_file);
   const nlohmann::json json = nlohmann::json::parse(in);

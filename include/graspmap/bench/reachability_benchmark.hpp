@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,13 @@ struct ReachabilityBenchmarkOptions {
   std::vector<std::string> objects = {"sphere", "banana", "martini", "mug"};
   std::string hand = "default";
   std::size_t grasps = 1000;  ///< reachable grasps per planner and placement
+  /// Per-object overrides of `grasps` (by object name as in `objects`): fast planners (sphere,
+  /// banana) need more grasps than slow ones for the same statistical error in the time.
+  std::map<std::string, std::size_t> object_grasps;
+  std::size_t grasps_for(const std::string& object) const {
+    const auto it = object_grasps.find(object);
+    return it == object_grasps.end() ? grasps : it->second;
+  }
   /// The grasp maps are built with this seed, both measured planners run with seed + 1 (as in
   /// `bench table1`, whose cached maps are shared).
   std::uint64_t seed = 1;

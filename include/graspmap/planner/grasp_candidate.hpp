@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -12,6 +13,9 @@
 #include "graspmap/wrench/quality.hpp"
 
 namespace graspmap {
+
+/// Per-attempt event counters one stage may report (PlannerStage::counters()).
+inline constexpr std::size_t kMaxStageCounters = 8;
 
 /// The grasp under test while it moves through the pipeline: per-thread scratch, reused for every
 /// attempt. Stages fill in what they compute; later stages read what earlier ones left.
@@ -27,6 +31,15 @@ struct GraspCandidate {
   bool assignments_screened = false;
   std::optional<HandConfiguration> hand;  ///< palm pose and finger joints
   std::optional<JointVector> arm_joints;  ///< when an arm stage verified the grasp
+  /// The running stage's event counts for this attempt (PlannerStage::counters()); the planner
+  /// zeroes them before each stage and collects them after it.
+  std::array<std::uint32_t, kMaxStageCounters> stage_counters{};
+};
+
+/// A named event count of a stage in the funnel (e.g. "capability_rejected").
+struct StageCounter {
+  std::string name;
+  std::uint64_t count = 0;
 };
 
 /// One stage's share of the work: candidates in, candidates passed, time spent.
@@ -35,6 +48,7 @@ struct StageCount {
   std::uint64_t in = 0;
   std::uint64_t out = 0;
   double seconds = 0.0;
+  std::vector<StageCounter> counters;  ///< the stage's own event counts (PlannerStage::counters)
 };
 
 /// An accepted grasp: force closure, robust, configured and collision free.

@@ -19,10 +19,12 @@ namespace graspmap {
 nlohmann::json grasp_to_json(const Grasp& grasp, const HandModel& hand,
                              const KinematicChain* arm = nullptr);
 
-/// The funnel as [{"stage", "in", "out", "seconds"}, ...].
+/// The funnel as [{"stage", "in", "out", "seconds"}, ...], plus "counters": {name: count} for a
+/// stage that counts events (e.g. hand_configuration's "capability_rejected").
 nlohmann::json funnel_to_json(const std::vector<StageCount>& funnel);
 
-/// The funnel as a Markdown table: stage, in, out, percentage passed, seconds.
+/// The funnel as a Markdown table: stage, in, out, percentage passed, seconds; then a list line
+/// "- stage: name count, ..." per stage with event counters.
 std::string funnel_to_markdown(const std::vector<StageCount>& funnel);
 
 /// The --stats object: grasps, seconds, time_per_grasp_ms, mean_quality, attempts, exhausted,

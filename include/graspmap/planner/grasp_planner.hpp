@@ -44,6 +44,7 @@ class GraspPlanner {
 
  private:
   std::vector<std::shared_ptr<const PlannerStage>> stages_;
+  std::vector<std::size_t> counter_offsets_;  ///< per stage, into AttemptRecord::counts (+ end)
 };
 
 }  // namespace graspmap

@@ -2,6 +2,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "graspmap/core/random.hpp"
 #include "graspmap/planner/grasp_candidate.hpp"
@@ -24,6 +25,11 @@ class PlannerStage {
   /// Short name for the funnel, e.g. "quality".
   virtual std::string name() const = 0;
   virtual std::unique_ptr<StageScratch> make_scratch() const { return nullptr; }
+  /// Names of the events the stage counts per attempt (at most kMaxStageCounters), e.g. the
+  /// configurations a check inside the hand configuration rejected. The stage adds to
+  /// GraspCandidate::stage_counters[i] for counters()[i]; the planner sums them into the funnel
+  /// (StageCount::counters) like its in/out counts.
+  virtual std::vector<std::string> counters() const { return {}; }
   /// Updates the candidate; false rejects it (later stages do not see it).
   virtual bool process(GraspCandidate& candidate, StageScratch* scratch, Rng& rng) const = 0;
 };

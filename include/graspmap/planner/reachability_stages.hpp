@@ -1,7 +1,8 @@
 #pragma once
 
-// Stages for a hand on an arm (the paper's section 3): an early palm-pose estimate, the
-// capability-map filter that uses it, and the arm's inverse kinematics as the final check.
+// Stages for a hand on an arm (the paper's section 3): the capability map as a conservative
+// prefilter and as a check of each configured hand, and the arm's inverse kinematics as the
+// final check.
 
 #include <filesystem>
 #include <memory>
@@ -29,40 +30,54 @@ struct ArmScene {
   }
 };
 
-/// The capability-map test in the fast prefilter (the paper's section 3.1.2). The hand pose is
-/// not known yet, so it is estimated cheaply from the contacts (HandConfigurator::
-/// estimate_palm_pose: posture-library alignment, no optimisation) for the finger assignments
-/// still open (GraspCandidate::open_assignments after the hand prefilter, else all), in the order
-/// the hand configuration ranks them (FingerPairFilter::score, ties in drawn order). Assignments
-/// whose estimated flange frame the map says is unreachable are closed, until
-/// `max_configurations` reachable ones are found: the hand configuration, which tries the
-/// best-ranked open ones, then tries exactly those (lower-ranked assignments are left untested:
-/// estimating all 24 of a 4-finger hand would cost as much as the quality test). A candidate
-/// with no reachable assignment is rejected. After a PalmEstimateStage (candidate.palm_estimate
-/// set, assignment fixed) only that estimate is tested. It only filters: grasps it passes are
-/// still checked by ArmIkStage.
-class CapabilityFilterStage final : public PlannerStage {
+/// The capability map's test of a configured hand, made inside the hand configuration (a
+/// ConfigurationCheck) where the palm pose is known: the flange frame of the converged palm
+/// (ArmScene::flange_in_base) must be reachable according to the map (15-30 ns). A configuration
+/// it rejects lets the configurator try its next start and the stage its next finger
+/// assignment. It only filters: grasps it passes are still checked by ArmIkStage.
+class CapabilityCheck final : public ConfigurationCheck {
  public:
-  /// `pairs` ranks the assignments (null: drawn order), as for HandConfigurationStage.
-  CapabilityFilterStage(std::shared_ptr<const CapabilityMap> map, ArmScene scene,
-                        std::shared_ptr<const HandConfigurator> configurator,
-                        FingerAssignment assignment = {},
-                        std::shared_ptr<const FingerPairFilter> pairs = nullptr);
+  CapabilityCheck(std::shared_ptr<const CapabilityMap> map, ArmScene scene,
+                  std::shared_ptr<const HandModel> hand);
   std::string name() const override { return "capability"; }
-  std::unique_ptr<StageScratch> make_scratch() const override;
-  bool process(GraspCandidate& candidate, StageScratch* scratch, Rng&) const override;
-
- private:
-  bool reachable(const Eigen::Isometry3d& palm_in_object) const {
-    return map_->reachable(scene_.flange_in_base(palm_in_object, configurator_->hand()));
+  bool accept(const HandConfiguration& configuration, StageScratch*) const override {
+    return map_->reachable(scene_.flange_in_base(configuration.palm_in_object, *hand_));
   }
 
+ private:
   std::shared_ptr<const CapabilityMap> map_;
   ArmScene scene_;
-  std::shared_ptr<const HandConfigurator> configurator_;
-  std::shared_ptr<const FingerPairFilter> pairs_;
-  std::size_t wanted_;  ///< reachable assignments to find (max_configurations)
-  std::vector<std::vector<std::size_t>> assignments_;
+  std::shared_ptr<const HandModel> hand_;
+};
+
+/// The capability map in the fast prefilter, before quality evaluation: a conservative,
+/// position-only test of the contacts. Whatever the hand's posture, its flange lies within
+/// `reach` = hand_reach() + the configurator's tolerance + |flange_in_mount| of every contact,
+/// so in the intersection of those balls, which lies in the ball about the contacts' centroid g
+/// of radius sqrt(reach^2 - s^2) (s^2 the contacts' mean squared distance from g). The map looks
+/// a flange frame up in the voxel containing p + (edge/2) z; the candidate is rejected when no
+/// voxel with any reachable direction has its centre within that radius + edge/2 + the voxel's
+/// half diagonal of g. So it never rejects a candidate that has a configuration the map (and
+/// hence the CapabilityCheck) would accept; it removes candidates only where the object's whole
+/// surroundings are out of the arm's reach. The nonempty voxels near the object are listed once
+/// at construction (the scene is fixed), so a test scans a short list (tens of ns).
+class ReachPrefilterStage final : public PlannerStage {
+ public:
+  /// `object_radius`: bounds the distance of any contact from `object_centre` (object frame).
+  /// `tolerance`: how far a contact may be from the fingertip point (the configurator's).
+  ReachPrefilterStage(std::shared_ptr<const CapabilityMap> map, ArmScene scene,
+                      const HandModel& hand, const Eigen::Vector3d& object_centre,
+                      double object_radius, double tolerance);
+  std::string name() const override { return "prefilter_reach"; }
+  bool process(GraspCandidate& candidate, StageScratch*, Rng&) const override;
+  /// Nonempty voxels within reach of the object (none: every candidate is rejected).
+  std::size_t candidate_voxels() const { return voxels_.size(); }
+
+ private:
+  ArmScene scene_;
+  double reach_;                         ///< bound on the flange's distance from any contact
+  double margin_;                        ///< edge/2 (query offset) + the voxel's half diagonal
+  std::vector<Eigen::Vector3d> voxels_;  ///< centres of nonempty voxels near the object, base
 };
 
 /// The arm's inverse kinematics for the configured hand pose: the grasp is kept only with arm
@@ -79,11 +94,11 @@ class ArmIkStage final : public PlannerStage {
   std::shared_ptr<const HandModel> hand_;
 };
 
-/// The standard stages for a hand on an arm: with a capability map, the CapabilityFilterStage
-/// goes right before the quality stage, i.e. at the end of the cheap prefilters (the paper's
-/// "fast prefiltering"); without one, every grasp still reaches the arm check. The ArmIkStage
-/// always comes last, so every grasp returned has verified arm joint angles. InputError if
-/// `scene` has no arm.
+/// The standard stages for a hand on an arm: with a capability map, the ReachPrefilterStage goes
+/// right before the quality stage, i.e. at the end of the cheap prefilters (the paper's "fast
+/// prefiltering"), and the CapabilityCheck into the hand configuration, before its collision
+/// check; without one, every grasp still reaches the arm check. The ArmIkStage always comes
+/// last, so every grasp returned has verified arm joint angles. InputError if `scene` has no arm.
 std::vector<std::shared_ptr<const PlannerStage>> reachable_stages(
     const PlanningContext& context, std::shared_ptr<const FaceSampler> sampler,
     const ArmScene& scene, std::shared_ptr<const CapabilityMap> capability);

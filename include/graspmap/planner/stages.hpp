@@ -131,30 +131,64 @@ class PalmEstimateStage final : public PlannerStage {
   std::vector<std::vector<std::size_t>> assignments_;
 };
 
+/// A test of a converged hand configuration, made inside the hand configuration (the accept
+/// callback of HandConfigurator::configure), where the hand pose is known: a configuration it
+/// rejects makes the configurator go on with its next start, and the stage with its next finger
+/// assignment. Immutable and shared by threads; per-thread memory comes from make_scratch().
+class ConfigurationCheck {
+ public:
+  virtual ~ConfigurationCheck() = default;
+  /// Short name for the funnel's counters, e.g. "collision".
+  virtual std::string name() const = 0;
+  virtual std::unique_ptr<StageScratch> make_scratch() const { return nullptr; }
+  virtual bool accept(const HandConfiguration& configuration, StageScratch* scratch) const = 0;
+};
+
+/// The hand-object collision check (fingertip contact patches excepted) as a configuration check.
+class CollisionCheck final : public ConfigurationCheck {
+ public:
+  explicit CollisionCheck(std::shared_ptr<const HandObjectCollision> collision);
+  std::string name() const override { return "collision"; }
+  std::unique_ptr<StageScratch> make_scratch() const override;
+  bool accept(const HandConfiguration& configuration, StageScratch* scratch) const override;
+
+ private:
+  std::shared_ptr<const HandObjectCollision> collision_;
+};
+
+using ConfigurationChecks = std::vector<std::shared_ptr<const ConfigurationCheck>>;
+
 /// 4. Hand configuration: assigns contacts to fingers and finds the palm pose and finger joints
 /// that put each fingertip on its contact. After a PalmEstimateStage the contacts are already
 /// assigned; otherwise assignments are tried in order, each gated by the cheap palm estimate,
-/// with at most max_configurations full configurations. With a collision model, a configuration
-/// that collides makes the configurator go on to its next start instead of giving up.
+/// with at most max_configurations full configurations. Every converged configuration must pass
+/// the `checks` (in order, cheap ones first: the first that rejects decides); one that fails
+/// makes the configurator go on to its next start instead of giving up. Counters per check C:
+/// "C_rejected" (converged configurations C rejected) and "C_lost" (candidates left without a
+/// configuration after C had rejected at least one of theirs).
 class HandConfigurationStage final : public PlannerStage {
  public:
   /// With `pairs`, assignments are ranked by FingerPairFilter::score and those outside its
   /// tables skipped; without, they are gated by the cheap palm estimate, in drawn order.
+  /// InputError for a null check or more than kMaxStageCounters / 2 checks.
   HandConfigurationStage(std::shared_ptr<const HandConfigurator> configurator,
-                         FingerAssignment options = {},
-                         std::shared_ptr<const HandObjectCollision> collision = nullptr,
+                         FingerAssignment options = {}, ConfigurationChecks checks = {},
                          std::shared_ptr<const FingerPairFilter> pairs = nullptr);
   std::string name() const override { return "hand_configuration"; }
   std::unique_ptr<StageScratch> make_scratch() const override;
+  std::vector<std::string> counters() const override;
   bool process(GraspCandidate& candidate, StageScratch* scratch, Rng& rng) const override;
+  const ConfigurationChecks& checks() const { return checks_; }
 
  private:
   std::optional<HandConfiguration> configure(std::span<const Contact> contacts,
-                                             StageScratch* scratch, Rng& rng) const;
+                                             GraspCandidate& candidate, StageScratch* scratch,
+                                             Rng& rng) const;
+  bool configured(GraspCandidate& candidate, StageScratch* scratch) const;
 
   std::shared_ptr<const HandConfigurator> configurator_;
   FingerAssignment options_;
-  std::shared_ptr<const HandObjectCollision> collision_;
+  ConfigurationChecks checks_;
   std::shared_ptr<const FingerPairFilter> pairs_;
   std::vector<std::vector<std::size_t>> assignments_;
 };

@@ -52,8 +52,10 @@ struct PlanningContext {
 
 /// The standard pipeline: contact generation from `sampler` (uniform per face when null), the
 /// cone and finger-pair prefilters, quality, robustness, hand configuration (assignments ranked
-/// by the pair filter) and collision.
+/// by the pair filter) and collision. `checks` are tested on every converged configuration inside
+/// the hand configuration, before its collision check (e.g. the capability map's).
 std::vector<std::shared_ptr<const PlannerStage>> standard_stages(
-    const PlanningContext& context, std::shared_ptr<const FaceSampler> sampler = nullptr);
+    const PlanningContext& context, std::shared_ptr<const FaceSampler> sampler = nullptr,
+    ConfigurationChecks checks = {});
 
 }  // namespace graspmap
