@@ -125,6 +125,21 @@ std::string ms_text(const PlanResult& result, std::size_t wanted) {
   return text;
 }
 
+// The share of the configured hands that the arm's IK kept (the last stage), in percent.
+double ik_kept_percent(const PlanResult& result) {
+  if (result.funnel.empty() || result.funnel.back().in == 0) return 0.0;
+  return 100.0 * static_cast<double>(result.funnel.back().out) /
+         static_cast<double>(result.funnel.back().in);
+}
+
+// A hand-configuration counter of a run (0 when the run has none).
+std::uint64_t configuration_counter(const PlanResult& result, const std::string& name) {
+  for (const StageCount& stage : result.funnel)
+    for (const StageCounter& counter : stage.counters)
+      if (counter.name == name) return counter.count;
+  return 0;
+}
+
 nlohmann::json number_or_null(double value) {
   return std::isfinite(value) && value > 0.0 ? nlohmann::json(value) : nlohmann::json(nullptr);
 }
@@ -250,18 +265,27 @@ std::string sweep_markdown(const std::vector<ReachabilityRow>& rows) {
   std::ostringstream out;
   char line[400];
   out << "| position | distance from centre (m) | mean reachability | yaw (deg) | original ms | "
-         "improved ms | speed-up | quality ratio |\n"
-      << "|---|---|---|---|---|---|---|---|\n";
+         "improved ms | speed-up | quality ratio | original: IK kept | improved: capability "
+         "rejected / lost | improved: IK kept |\n"
+      << "|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& row : rows) {
     const std::size_t wanted = std::max(row.original.grasps.size(), row.improved.grasps.size());
-    std::snprintf(line, sizeof line, "| %d | %.3f | %.1f | %.0f | %s | %s | %.2f | %.3f |\n",
-                  row.position, row.distance_from_centre, row.mean_reachability,
-                  row.yaw * 180.0 / std::numbers::pi, ms_text(row.original, wanted).c_str(),
-                  ms_text(row.improved, wanted).c_str(), row.speedup(), row.quality_ratio());
+    std::snprintf(
+        line, sizeof line,
+        "| %d | %.3f | %.1f | %.0f | %s | %s | %.2f | %.3f | %.0f %% | %llu / %llu | %.0f %% |\n",
+        row.position, row.distance_from_centre, row.mean_reachability,
+        row.yaw * 180.0 / std::numbers::pi, ms_text(row.original, wanted).c_str(),
+        ms_text(row.improved, wanted).c_str(), row.speedup(), row.quality_ratio(),
+        ik_kept_percent(row.original),
+        static_cast<unsigned long long>(configuration_counter(row.improved, "capability_rejected")),
+        static_cast<unsigned long long>(configuration_counter(row.improved, "capability_lost")),
+        ik_kept_percent(row.improved));
     out << line;
   }
   out << "\n(* fewer grasps than asked for within the attempt limit; speed-up 0: a planner found "
-         "none.)\n";
+         "none. IK kept: the configured hands the arm's IK accepted; capability rejected: "
+         "configured hands the map rejected inside the hand configuration, lost: candidates "
+         "left without a configuration after such a rejection.)\n";
   return out.str();
 }
 

@@ -33,16 +33,19 @@ struct Worker {
   std::vector<Grasp> accepted;
 };
 
-// Attempts in the next round: enough to finish at the observed acceptance rate, bounded so that
-// progress is reported and little work is wasted past the last grasp needed. It depends only on
-// earlier rounds' results, never on the thread count, which keeps the output deterministic.
+// Attempts in the next round: about half of what the observed acceptance rate says is still
+// needed, so a round rarely runs far past the last grasp needed (those attempts cost wall time
+// but count nowhere: with 1.1 times the estimate, the last round's surplus was up to 60 % of a
+// whole run's time on fast planners), bounded so that progress is reported. The rounds shrink
+// geometrically towards the end, down to two tasks. It depends only on earlier rounds' results,
+// never on the thread count; the output does not depend on the round sizes at all.
 std::uint64_t next_round_size(std::uint64_t attempts, std::size_t accepted, std::size_t wanted) {
-  constexpr std::uint64_t kMin = 64, kMax = 1 << 15;
+  constexpr std::uint64_t kMin = 2 * kAttemptsPerTask, kMax = 1 << 15;
   if (attempts == 0) return kMin;
   const std::size_t missing = wanted - accepted;
   if (accepted == 0) return std::min<std::uint64_t>(kMax, 2 * attempts);
   const double rate = static_cast<double>(accepted) / static_cast<double>(attempts);
-  const double needed = 1.1 * static_cast<double>(missing) / rate;
+  const double needed = 0.5 * static_cast<double>(missing) / rate;
   return std::clamp<std::uint64_t>(static_cast<std::uint64_t>(std::ceil(needed)), kMin, kMax);
 }
 
