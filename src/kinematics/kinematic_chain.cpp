@@ -211,6 +211,28 @@ void KinematicChain::forward_links(const JointVector& q,
   }
 }
 
+void KinematicChain::point_jacobian(const std::vector<Eigen::Isometry3d>& frames, std::size_t link,
+                                    const Eigen::Vector3d& point, PointJacobian& jac) const {
+  if (frames.size() != path_joints_.size() + 1)
+    throw InputError("point_jacobian: frames must come from forward_links of this chain");
+  if (link >= frames.size()) throw InputError("point_jacobian: link index out of range");
+  jac.setZero(3, dof());
+  const auto& joints = model_->joints();
+  // Path joint i moves frames[i + 1] and everything after it; its axis (joint frame) is the
+  // same in the child frame, whose origin is the joint's.
+  for (std::size_t i = 0; i < link; ++i) {
+    const PathJoint& entry = path_joints_[i];
+    if (entry.variable < 0) continue;
+    const Joint& joint = joints[entry.joint];
+    const Eigen::Vector3d axis = frames[i + 1].linear() * joint.axis;
+    const Eigen::Vector3d motion =
+        joint.type == JointType::Prismatic
+            ? axis
+            : Eigen::Vector3d(axis.cross(point - frames[i + 1].translation()));
+    jac.col(entry.variable) += entry.multiplier * motion;
+  }
+}
+
 void KinematicChain::jacobian(const JointVector& q, ChainJacobian& jac,
                               Eigen::Isometry3d* tip) const {
   check_size(q, dof());

@@ -116,6 +116,44 @@ TEST(KinematicChain, JacobianMatchesFiniteDifferences) {
   }
 }
 
+// Points on every link of the path, moved by finite differences of forward_links.
+TEST(KinematicChain, PointJacobianMatchesFiniteDifferences) {
+  const auto model = mimic_robot();
+  const KinematicChain mimic(model, "base", "tool");
+  const ArmModel arm = ArmModel::default_arm();
+  Rng rng(4);
+  for (const KinematicChain* chain : {&mimic, &arm.chain()}) {
+    std::vector<Eigen::Isometry3d> frames, moved;
+    for (int trial = 0; trial < 30; ++trial) {
+      const JointVector q = test::random_joints(*chain, rng);
+      chain->forward_links(q, frames);
+      for (std::size_t link = 0; link < frames.size(); ++link) {
+        const Eigen::Vector3d local(rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1),
+                                    rng.uniform(-0.1, 0.1));
+        PointJacobian jac;
+        chain->point_jacobian(frames, link, frames[link] * local, jac);
+        ASSERT_EQ(jac.cols(), chain->dof());
+        for (int v = 0; v < chain->dof(); ++v) {
+          const double h = 1e-6;
+          JointVector plus = q, minus = q;
+          plus[v] += h;
+          minus[v] -= h;
+          chain->forward_links(plus, moved);
+          const Eigen::Vector3d forward = moved[link] * local;
+          chain->forward_links(minus, moved);
+          const Eigen::Vector3d numeric = (forward - moved[link] * local) / (2.0 * h);
+          EXPECT_LT((jac.col(v) - numeric).norm(), 1e-7) << "link " << link << " joint " << v;
+        }
+      }
+    }
+    PointJacobian jac;
+    EXPECT_THROW(chain->point_jacobian(frames, frames.size(), Eigen::Vector3d::Zero(), jac),
+                 InputError);
+    frames.pop_back();
+    EXPECT_THROW(chain->point_jacobian(frames, 0, Eigen::Vector3d::Zero(), jac), InputError);
+  }
+}
+
 // The chain's specialised FK (principal axes, folded fixed transforms) against the whole-tree FK,
 // which composes origin * AngleAxis(q, axis) joint by joint: two independent code paths.
 TEST(KinematicChain, ForwardAgreesWithWholeTreeFrames) {

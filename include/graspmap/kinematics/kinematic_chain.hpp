@@ -23,6 +23,8 @@ using JointVector = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kM
 /// Geometric Jacobian (6 x dof): rows 0-2 the tip origin's linear velocity, rows 3-5 the angular
 /// velocity, both in the base frame.
 using ChainJacobian = Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::ColMajor, 6, kMaxChainDof>;
+/// Linear velocity Jacobian (3 x dof) of one point, in the base frame.
+using PointJacobian = Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::ColMajor, 3, kMaxChainDof>;
 
 /// A serial chain of a KinematicModel from a base link to a tip link (e.g. an arm's flange or a
 /// finger's tip). Its variables are the movable joints on the path that are not mimic joints;
@@ -62,6 +64,12 @@ class KinematicChain {
   /// Names of the links returned by forward_links, in the same order.
   const std::vector<std::string>& path_links() const { return path_link_names_; }
 
+  /// d point / d q of a point rigidly attached to path link `link` (an index into path_links()),
+  /// given `frames` = forward_links(q) and the point in the base frame: the joints between the
+  /// base and that link move it, mimic multipliers included. InputError for a bad link index or
+  /// frames of the wrong size.
+  void point_jacobian(const std::vector<Eigen::Isometry3d>& frames, std::size_t link,
+                      const Eigen::Vector3d& point, PointJacobian& jac) const;
   /// Geometric Jacobian of the tip frame; also returns the tip frame through `tip`.
   void jacobian(const JointVector& q, ChainJacobian& jac, Eigen::Isometry3d* tip = nullptr) const;
 

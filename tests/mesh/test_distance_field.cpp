@@ -1,0 +1,128 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "graspmap/core/error.hpp"
+#include "graspmap/core/random.hpp"
+#include "graspmap/mesh/builtin_objects.hpp"
+#include "graspmap/mesh/closest_point.hpp"
+#include "graspmap/mesh/distance_field.hpp"
+#include "mesh_fixtures.hpp"
+
+namespace graspmap {
+namespace {
+
+/// Exact signed distance to the unit cube [0,1]^3.
+double cube_distance(const Eigen::Vector3d& p) {
+  const Eigen::Vector3d q =
+      (p - Eigen::Vector3d::Constant(0.5)).cwiseAbs() - Eigen::Vector3d::Constant(0.5);
+  return q.cwiseMax(0.0).norm() + std::min(q.maxCoeff(), 0.0);
+}
+
+TEST(DistanceField, CubeMatchesTheExactSignedDistance) {
+  const TriangleMesh cube = test::unit_cube();
+  DistanceFieldOptions options;
+  options.spacing = 0.02;
+  options.band = 0.2;
+  const SignedDistanceField field(cube, options);
+  EXPECT_TRUE(field.is_signed());
+  Rng rng(3);
+  int inside = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const Eigen::Vector3d p(rng.uniform(-0.15, 1.15), rng.uniform(-0.15, 1.15),
+                            rng.uniform(-0.15, 1.15));
+    const double exact = cube_distance(p);
+    if (exact < -0.05) {
+      ++inside;
+      EXPECT_LT(field.distance(p), 0.0);
+    }
+    // The signed distance is 1-Lipschitz, so trilinear interpolation is within sqrt(3) h.
+    if (std::abs(exact) > field.band() - 2.0 * field.spacing()) continue;  // clamped
+    EXPECT_NEAR(field.distance(p), exact, std::sqrt(3.0) * field.spacing()) << p.transpose();
+  }
+  EXPECT_GT(inside, 500);
+}
+
+TEST(DistanceField, SphereGradientPointsOutward) {
+  const TriangleMesh sphere = make_builtin_object("sphere");  // radius 0.04 m
+  const SignedDistanceField field(sphere);
+  Rng rng(5);
+  for (int i = 0; i < 500; ++i) {
+    Eigen::Vector3d direction(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+    if (direction.norm() < 0.1) continue;
+    direction.normalize();
+    const double radius = rng.uniform(0.04 - field.band(), 0.04 + field.band());
+    const Eigen::Vector3d p = radius * direction;
+    Eigen::Vector3d gradient;
+    const double d = field.distance(p, gradient);
+    // Tessellation (under 0.1 mm at this resolution) plus interpolation error.
+    if (std::abs(radius - 0.04) > field.band() - 2.0 * field.spacing()) continue;  // clamped
+    EXPECT_NEAR(d, radius - 0.04, std::sqrt(3.0) * field.spacing() + 1e-4);
+    if (std::abs(radius - 0.04) > 2.0 * field.spacing()) {
+      EXPECT_GT(gradient.normalized().dot(direction), 0.9) << p.transpose();
+      EXPECT_NEAR(gradient.norm(), 1.0, 0.2);
+    }
+  }
+}
+
+TEST(DistanceField, ThinWallsOfTheMugAreSeen) {
+  const TriangleMesh mug = make_builtin_object("mug");
+  const SignedDistanceField field(mug);
+  const SurfaceLocator locator(mug);
+  Rng rng(11);
+  const Eigen::AlignedBox3d box = field.grid_bounds();
+  for (int i = 0; i < 1000; ++i) {
+    Eigen::Vector3d p;
+    for (int k = 0; k < 3; ++k) p[k] = rng.uniform(box.min()[k], box.max()[k]);
+    const double exact = locator.closest(p).distance;
+    if (exact > field.band() - 2.0 * field.spacing()) continue;  // clamped region
+    EXPECT_NEAR(std::abs(field.distance(p)), exact, std::sqrt(3.0) * field.spacing());
+  }
+}
+
+TEST(DistanceField, OpenMeshIsUnsigned) {
+  // One square in the plane z = 0 (two triangles): no inside.
+  std::vector<Eigen::Vector3d> v = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+  std::vector<Face> f = {{0, 1, 2}, {0, 2, 3}};
+  const TriangleMesh square(std::move(v), std::move(f));
+  DistanceFieldOptions options;
+  options.spacing = 0.05;
+  options.band = 0.3;
+  const SignedDistanceField field(square, options);
+  EXPECT_FALSE(field.is_signed());
+  EXPECT_NEAR(field.distance({0.5, 0.5, 0.1}), 0.1, 1e-6);
+  EXPECT_NEAR(field.distance({0.5, 0.5, -0.1}), 0.1, 1e-6);
+}
+
+TEST(DistanceField, OutsideTheGridAndNanReportTheBand) {
+  const SignedDistanceField field(test::unit_cube(), {0.05, 0.1, 2'000'000});
+  Eigen::Vector3d gradient(1, 1, 1);
+  EXPECT_EQ(field.distance({5, 5, 5}, gradient), field.band());
+  EXPECT_EQ(gradient, Eigen::Vector3d::Zero());
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(field.distance({nan, 0.5, 0.5}), field.band());
+}
+
+TEST(DistanceField, LargeObjectsGetACoarserGrid) {
+  DistanceFieldOptions options;
+  options.spacing = 0.001;
+  options.band = 0.1;
+  options.max_nodes = 20'000;
+  const SignedDistanceField field(test::unit_cube(), options);
+  EXPECT_LE(field.num_nodes(), options.max_nodes);
+  EXPECT_GT(field.spacing(), 0.04);
+  EXPECT_NEAR(field.distance({0.5, 0.5, 0.95}), -0.05, std::sqrt(3.0) * field.spacing());
+  EXPECT_NEAR(field.distance({0.5, 0.5, 0.5}), -field.band(), 1e-6);  // deep inside: clamped
+}
+
+TEST(DistanceField, RejectsBadOptions) {
+  const TriangleMesh cube = test::unit_cube();
+  EXPECT_THROW(SignedDistanceField(cube, {0.0, 0.1, 1000}), InputError);
+  EXPECT_THROW(SignedDistanceField(cube, {0.01, -1.0, 1000}), InputError);
+  EXPECT_THROW(SignedDistanceField(cube, {std::nan(""), 0.1, 1000}), InputError);
+  EXPECT_THROW(SignedDistanceField(cube, {0.01, 0.1, 2}), InputError);
+}
+
+}  // namespace
+}  // namespace graspmap
