@@ -49,7 +49,10 @@ std::string grasp_map_cache_key(const PlanningContext& context,
       << s.configurator.max_iterations << ' ' << s.configurator.starts << ' '
       << s.configurator.direction_margin << ' ' << s.configurator.library_size << ' '
       << s.configurator.library_seed << ' ' << s.configurator.estimate_tolerance << ' '
-      << s.configurator.stall_ratio << "\nfinger_pairs " << s.finger_pairs.postures_per_finger
+      << s.configurator.stall_ratio << ' ' << s.configurator.clearance_margin << ' '
+      << s.configurator.clearance_weight << ' ' << s.configurator.clearance_iterations
+      << "\ndistance_field " << s.distance_field.spacing << ' ' << s.distance_field.band << ' '
+      << s.distance_field.max_nodes << "\nfinger_pairs " << s.finger_pairs.postures_per_finger
       << ' ' << s.finger_pairs.distance_bin << ' ' << s.finger_pairs.angle_bin << ' '
       << s.finger_pairs.gap_cells << ' ' << s.finger_pairs.seed << "\nplanner_revision "
       << kPlannerRevision << "\nassignment " << s.assignment.search << ' '

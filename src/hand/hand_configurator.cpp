@@ -7,7 +7,9 @@
 #include <Eigen/SVD>
 
 #include "graspmap/core/error.hpp"
+#include "graspmap/hand/clearance_proxies.hpp"
 #include "graspmap/hand/hand_configuration.hpp"
+#include "graspmap/mesh/distance_field.hpp"
 #include "posture_library.hpp"
 
 namespace graspmap {
@@ -43,6 +45,12 @@ void ConfiguratorOptions::validate() const {
           "stall_ratio must be in [0, 1]");
   require(std::isfinite(estimate_tolerance) && estimate_tolerance > 0.0,
           "estimate_tolerance must be > 0");
+  require(std::isfinite(clearance_margin) && clearance_margin >= 0.0 && clearance_margin <= 0.01,
+          "clearance_margin must be in [0, 0.01] m");
+  require(std::isfinite(clearance_weight) && clearance_weight > 0.0,
+          "clearance_weight must be > 0");
+  require(clearance_iterations >= 0 && clearance_iterations <= 10000,
+          "clearance_iterations must be in [0, 10000]");
 }
 
 Eigen::Vector3d fingertip_contact_point(const FingertipGeometry& tip, const Eigen::Vector3d& center,
@@ -109,6 +117,16 @@ struct ConfiguratorScratch::Data {
   Eigen::VectorXd step;
   std::vector<Eigen::Vector3d> centers;  ///< current sphere centres, object frame
   std::vector<Eigen::Vector3d> pads;     ///< current pad directions, object frame
+  /// The clearance phase: link frames per finger (palm frame) and the proxies that intrude.
+  std::vector<std::vector<Eigen::Isometry3d>> link_frames;
+  struct Intrusion {
+    int finger = -1;  ///< -1: rigid with the palm
+    double residual = 0.0;
+    Eigen::Matrix<double, 6, 1> palm = Eigen::Matrix<double, 6, 1>::Zero();  ///< d r / d twist
+    FingerVector joints;                                                     ///< d r / d q_f
+  };
+  std::vector<Intrusion> intrusions;
+  double max_intrusion = 0.0;  ///< m, the deepest proxy's overlap with the object (<= 0: clear)
 };
 
 ConfiguratorScratch::ConfiguratorScratch() : data_(std::make_unique<Data>()) {}
@@ -122,8 +140,9 @@ namespace {
 class Refinement {
  public:
   Refinement(const HandModel& hand, const ConfiguratorOptions& options,
-             ConfiguratorScratch::Data& s)
-      : hand_(hand), options_(options), s_(s) {
+             ConfiguratorScratch::Data& s, const std::vector<ClearanceProxy>& proxies,
+             const SignedDistanceField* obstacle)
+      : hand_(hand), options_(options), s_(s), proxies_(proxies), obstacle_(obstacle) {
     cone_ = std::atan(options.mu);
     aim_ = std::max(0.0, cone_ - options.direction_margin);
     fingers_ = hand.num_fingers();
@@ -141,6 +160,22 @@ class Refinement {
     s_.q_trial.resize(dof_);
     s_.centers.resize(fingers_);
     s_.pads.resize(fingers_);
+    s_.link_frames.resize(fingers_);
+  }
+
+  /// Whether the refinement also pushes the hand's links out of the object (the clearance
+  /// phase); off, it matches fingertips and pads only.
+  void set_clearance(bool on) { clearance_ = on && obstacle_ != nullptr; }
+
+  /// Runs the proxies of the current configuration against the object (for the last evaluate's
+  /// palm and joints): the deepest overlap, in m; <= 0 when every proxy is clear.
+  double intrusion(const Eigen::Isometry3d& palm, const Eigen::VectorXd& q) {
+    if (!obstacle_) return 0.0;
+    const bool was = clearance_;
+    clearance_ = true;
+    evaluate(palm, q, false);
+    clearance_ = was;
+    return s_.max_intrusion;
   }
 
   /// Evaluates residuals (and the Jacobian when asked) at (palm, q); returns the cost 0.5 |r|^2.
@@ -194,7 +229,55 @@ class Refinement {
       if (beyond) J.block<1, 3>(3, 3) = -kDirectionWeight * axis.transpose() / axis.norm();
       offset += dof;
     }
-    return 0.5 * s_.residual.squaredNorm();
+    double cost = 0.5 * s_.residual.squaredNorm();
+    if (clearance_) cost += clearance_cost(palm, q, with_jacobian);
+    return cost;
+  }
+
+  /// The clearance residuals: per proxy, weight * (radius + margin - distance) when positive.
+  double clearance_cost(const Eigen::Isometry3d& palm, const Eigen::VectorXd& q,
+                        bool with_jacobian) {
+    s_.intrusions.clear();
+    s_.max_intrusion = -std::numeric_limits<double>::infinity();
+    int offset = 0;
+    offsets_.resize(fingers_);
+    for (std::size_t f = 0; f < fingers_; ++f) {
+      const KinematicChain& chain = hand_.fingers()[f].chain;
+      offsets_[f] = offset;
+      chain.forward_links(q.segment(offset, chain.dof()), s_.link_frames[f]);
+      offset += chain.dof();
+    }
+    const double weight = options_.clearance_weight;
+    double cost = 0.0;
+    PointJacobian point_jacobian;
+    for (const ClearanceProxy& proxy : proxies_) {
+      const auto f = static_cast<std::size_t>(proxy.finger);
+      const Eigen::Vector3d in_palm =
+          proxy.finger < 0 ? proxy.center : s_.link_frames[f][proxy.path_link] * proxy.center;
+      const Eigen::Vector3d center = palm * in_palm;
+      Eigen::Vector3d gradient;
+      const double distance = obstacle_->distance(center, gradient);
+      s_.max_intrusion = std::max(s_.max_intrusion, proxy.radius - distance);
+      const double overlap = proxy.radius + options_.clearance_margin - distance;
+      if (overlap <= 0.0) continue;
+      const double residual = weight * overlap;
+      cost += 0.5 * residual * residual;
+      if (!with_jacobian) continue;
+      ConfiguratorScratch::Data::Intrusion intrusion;
+      intrusion.finger = proxy.finger;
+      intrusion.residual = residual;
+      // r = w (radius + margin - d(c)); dc = v + w x c for a palm twist (v, w).
+      intrusion.palm.head<3>() = -weight * gradient;
+      intrusion.palm.tail<3>() = -weight * center.cross(gradient);
+      if (proxy.finger >= 0) {
+        const KinematicChain& chain = hand_.fingers()[f].chain;
+        chain.point_jacobian(s_.link_frames[f], proxy.path_link, in_palm, point_jacobian);
+        intrusion.joints =
+            -weight * (point_jacobian.transpose() * (palm.linear().transpose() * gradient));
+      }
+      s_.intrusions.push_back(intrusion);
+    }
+    return cost;
   }
 
   /// The blocks of J^T J and J^T r. A finger's rows depend only on the palm and its own joints,
@@ -216,6 +299,16 @@ class Refinement {
       s_.couplings[f].noalias() = finger_rows.transpose() * palm_rows;
       s_.finger_gradients[f].noalias() = finger_rows.transpose() * residual;
       offset += dof;
+    }
+    if (!clearance_) return;
+    for (const auto& intrusion : s_.intrusions) {
+      s_.palm_block.noalias() += intrusion.palm * intrusion.palm.transpose();
+      s_.palm_gradient += intrusion.residual * intrusion.palm;
+      if (intrusion.finger < 0) continue;
+      const auto f = static_cast<std::size_t>(intrusion.finger);
+      s_.finger_blocks[f].noalias() += intrusion.joints * intrusion.joints.transpose();
+      s_.couplings[f].noalias() += intrusion.joints * intrusion.palm.transpose();
+      s_.finger_gradients[f] += intrusion.residual * intrusion.joints;
     }
   }
 
@@ -260,11 +353,11 @@ class Refinement {
   }
 
   /// Levenberg-Marquardt from (palm, q); the joint limits are kept by projection (clamping).
-  void solve(Eigen::Isometry3d& palm, Eigen::VectorXd& q) {
+  void solve(Eigen::Isometry3d& palm, Eigen::VectorXd& q, int iterations) {
     double lambda = 1e-3;
     double cost = evaluate(palm, q, true);
     std::array<double, kStallWindow> history{};
-    for (int iteration = 0; iteration < options_.max_iterations; ++iteration) {
+    for (int iteration = 0; iteration < iterations; ++iteration) {
       if (converged() || hopeless(iteration)) return;
       // Heavy damping and little progress: the start sits in a local minimum that is not a
       // solution (the pads stuck outside the cone, typically).
@@ -318,7 +411,8 @@ class Refinement {
   bool converged() const {
     double position = 0.0, direction = 0.0;
     errors(position, direction);
-    return position <= kTargetFraction * options_.position_tolerance && direction <= 0.0;
+    return position <= kTargetFraction * options_.position_tolerance && direction <= 0.0 &&
+           (!clearance_ || s_.max_intrusion <= 0.0);
   }
 
   Eigen::Isometry3d apply_twist(const Eigen::Isometry3d& palm) const {
@@ -343,6 +437,10 @@ class Refinement {
   const HandModel& hand_;
   const ConfiguratorOptions& options_;
   ConfiguratorScratch::Data& s_;
+  const std::vector<ClearanceProxy>& proxies_;
+  const SignedDistanceField* obstacle_ = nullptr;
+  bool clearance_ = false;
+  std::vector<int> offsets_;
   double cone_ = 0.0;
   double aim_ = 0.0;
   std::size_t fingers_ = 0;
@@ -352,8 +450,9 @@ class Refinement {
 }  // namespace
 
 HandConfigurator::HandConfigurator(std::shared_ptr<const HandModel> hand,
-                                   ConfiguratorOptions options)
-    : hand_(std::move(hand)), options_(options) {
+                                   ConfiguratorOptions options,
+                                   std::shared_ptr<const SignedDistanceField> obstacle)
+    : hand_(std::move(hand)), options_(options), obstacle_(std::move(obstacle)) {
   if (!hand_) throw InputError("hand configurator: no hand model");
   options_.validate();
   if (hand_->num_fingers() < 2)
@@ -365,6 +464,7 @@ HandConfigurator::HandConfigurator(std::shared_ptr<const HandModel> hand,
                        std::to_string(kMaxFingerDof) + " are supported");
   library_ = std::make_unique<const hand_detail::PostureLibrary>(
       *hand_, static_cast<std::size_t>(options_.library_size), options_.library_seed);
+  if (obstacle_) proxies_ = clearance_proxies(*hand_);
 }
 
 HandConfigurator::~HandConfigurator() = default;
@@ -474,17 +574,28 @@ std::optional<HandConfiguration> HandConfigurator::configure(
   library_->nearest(s.signature, {s.best.data(), nearest}, {s.best_distance.data(), nearest});
   for (std::size_t b = nearest; b < starts; ++b) s.best[b] = rng.below(library_->size());
 
-  Refinement refinement(*hand_, options_, s);
+  Refinement refinement(*hand_, options_, s, proxies_, obstacle_.get());
   s.q.resize(hand_->total_finger_dof());
   for (std::size_t b = 0; b < starts; ++b) {
     const std::size_t k = s.best[b];
     Eigen::Isometry3d palm = align(*library_, k, s);
     const auto joints = library_->joints(k);
     for (int v = 0; v < s.q.size(); ++v) s.q[v] = joints[static_cast<std::size_t>(v)];
-    refinement.solve(palm, s.q);
+    refinement.set_clearance(false);
+    refinement.solve(palm, s.q, options_.max_iterations);
     double position = 0.0, direction = 0.0;
     refinement.errors(position, direction);
     if (position > options_.position_tolerance || direction > 0.0) continue;
+    // The fingertips are on their contacts; if links cut into the object, push them out while
+    // keeping the fingertips there (cheaper than the next start, and most converged hands of
+    // thin-walled objects intersect them).
+    if (options_.clearance_iterations > 0 && refinement.intrusion(palm, s.q) > 0.0) {
+      refinement.set_clearance(true);
+      refinement.solve(palm, s.q, options_.clearance_iterations);
+      refinement.set_clearance(false);
+      refinement.errors(position, direction);
+      if (position > options_.position_tolerance || direction > 0.0) continue;
+    }
 
     HandConfiguration result;
     result.palm_in_object = palm;

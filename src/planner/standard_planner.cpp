@@ -23,7 +23,11 @@ PlanningContext PlanningContext::create(std::shared_ptr<const TriangleMesh> mesh
   context.locator = std::make_shared<const SurfaceLocator>(*mesh);
   ConfiguratorOptions configurator = setup.configurator;
   configurator.mu = setup.friction.mu;
-  context.configurator = std::make_shared<const HandConfigurator>(hand, configurator);
+  if (setup.collision_check && configurator.clearance_iterations > 0)
+    context.distance_field =
+        std::make_shared<const SignedDistanceField>(*mesh, setup.distance_field);
+  context.configurator =
+      std::make_shared<const HandConfigurator>(hand, configurator, context.distance_field);
   FingerPairFilterOptions pairs = setup.finger_pairs;
   pairs.mu = setup.friction.mu;
   pairs.position_tolerance = configurator.position_tolerance;

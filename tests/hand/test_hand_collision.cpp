@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "graspmap/core/error.hpp"
+#include "graspmap/hand/clearance_proxies.hpp"
 #include "graspmap/hand/hand_collision.hpp"
 #include "graspmap/hand/scene_export.hpp"
 #include "graspmap/mesh/builtin_objects.hpp"
@@ -186,6 +187,38 @@ TEST(SceneExport, LoadsBackWithOnePartPerLinkPerGrasp) {
   EXPECT_EQ(*parts.begin(), 0);
   EXPECT_EQ(*parts.rbegin(), 2 * 17);
   EXPECT_THROW(export_scene(path.parent_path() / "scene.obj", sphere, *hand, grasps), InputError);
+}
+
+}  // namespace
+}  // namespace graspmap
+
+namespace graspmap {
+namespace {
+
+// The default hand's proxies: sizes of its links, none reaching into a fingertip's contact
+// patch, some on the palm and on every finger link (proximal, middle, distal).
+TEST(ClearanceProxies, CoverTheLinksButNotTheContactPatches) {
+  const auto hand = HandModel::load_default();
+  const std::vector<ClearanceProxy> proxies = clearance_proxies(*hand);
+  ASSERT_FALSE(proxies.empty());
+  std::vector<int> per_finger(hand->num_fingers(), 0);
+  int palm = 0;
+  for (const ClearanceProxy& proxy : proxies) {
+    EXPECT_GT(proxy.radius, 0.0);
+    EXPECT_LE(proxy.radius, 0.02);  // the default hand's thickest part is the 3 cm palm
+    if (proxy.finger < 0) {
+      ++palm;
+      continue;
+    }
+    const Finger& finger = hand->fingers()[static_cast<std::size_t>(proxy.finger)];
+    ++per_finger[static_cast<std::size_t>(proxy.finger)];
+    ASSERT_LT(proxy.path_link, finger.chain.path_links().size());
+    if (proxy.path_link + 1 == finger.chain.path_links().size())
+      EXPECT_GE((proxy.center - finger.tip.center).norm(), finger.tip.radius + proxy.radius);
+  }
+  EXPECT_GT(palm, 0);
+  // Proximal, middle and distal links of every finger carry proxies: at least 3 per finger.
+  for (int count : per_finger) EXPECT_GE(count, 3);
 }
 
 }  // namespace

@@ -61,13 +61,23 @@ struct ConfiguratorOptions {
   /// estimate_palm_pose gives up when the best aligned posture's fingertip centres are farther
   /// than this (m, RMS) from the contacts' sphere centres. Generous: it is a cheap estimate.
   double estimate_tolerance = 0.03;
+  /// With an obstacle (the object's distance field), a converged configuration whose links cut
+  /// into the object is refined further, for at most clearance_iterations, with one residual
+  /// per link proxy sphere: clearance_weight * (radius + clearance_margin - distance) where
+  /// positive. 0 iterations turns the clearance phase off.
+  double clearance_margin = 0.001;  ///< m kept between the proxies and the surface
+  double clearance_weight = 1.0;    ///< per metre of overlap, like a metre of fingertip error
+  int clearance_iterations = 30;
   /// Throws InputError for values out of range.
   void validate() const;
 };
 
 namespace hand_detail {
 class PostureLibrary;
-}
+}  // namespace hand_detail
+struct ClearanceProxy;
+
+class SignedDistanceField;
 
 /// Per-thread working memory of HandConfigurator (matrices, FK buffers). Reusable across calls
 /// and movable; sized on first use, after which configure() does not allocate.
@@ -91,7 +101,10 @@ class ConfiguratorScratch {
 /// Immutable after construction (the library is built there) and shared between threads.
 class HandConfigurator {
  public:
-  HandConfigurator(std::shared_ptr<const HandModel> hand, ConfiguratorOptions options = {});
+  /// `obstacle`, the object's signed distance field, enables the clearance phase (options):
+  /// converged hands are pushed out of the object before the accept check sees them.
+  HandConfigurator(std::shared_ptr<const HandModel> hand, ConfiguratorOptions options = {},
+                   std::shared_ptr<const SignedDistanceField> obstacle = nullptr);
   ~HandConfigurator();
   HandConfigurator(HandConfigurator&&) noexcept;
   HandConfigurator& operator=(HandConfigurator&&) noexcept;
@@ -128,6 +141,8 @@ class HandConfigurator {
   std::shared_ptr<const HandModel> hand_;
   ConfiguratorOptions options_;
   std::unique_ptr<const hand_detail::PostureLibrary> library_;
+  std::shared_ptr<const SignedDistanceField> obstacle_;
+  std::vector<ClearanceProxy> proxies_;
 };
 
 /// Rigid transform T minimising sum_k |T * source_k - target_k|^2 over the first

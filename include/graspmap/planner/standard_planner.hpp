@@ -6,6 +6,7 @@
 #include "graspmap/hand/hand_configuration.hpp"
 #include "graspmap/hand/hand_model.hpp"
 #include "graspmap/mesh/closest_point.hpp"
+#include "graspmap/mesh/distance_field.hpp"
 #include "graspmap/mesh/face_sampler.hpp"
 #include "graspmap/planner/grasp_planner.hpp"
 #include "graspmap/planner/stages.hpp"
@@ -17,8 +18,8 @@ namespace graspmap {
 /// Revision of the standard pipeline's behaviour: raised whenever a code change alters which
 /// grasps it accepts for the same setup and seed (stage order, solver, filters), so caches of
 /// planner output (grasp maps) notice the change. 2: finger-pair filter, ranked assignments,
-/// block LM with stall detection.
-inline constexpr int kPlannerRevision = 2;
+/// block LM with stall detection. 3: the configurator's clearance phase.
+inline constexpr int kPlannerRevision = 3;
 
 /// Everything the paper's planner (section 2.1) is built from. Defaults are the paper's.
 struct PlannerSetup {
@@ -31,6 +32,9 @@ struct PlannerSetup {
   FingerAssignment assignment;           ///< which finger touches which contact
   FingerPairFilterOptions finger_pairs;  ///< mu and tolerance are taken from the above
   bool collision_check = true;
+  /// The object's signed distance field for the configurator's clearance phase (built when the
+  /// collision check is on and configurator.clearance_iterations > 0).
+  DistanceFieldOptions distance_field;
 };
 
 /// The immutable per-object, per-hand models the stages share (built once, reused by many
@@ -43,9 +47,11 @@ struct PlanningContext {
   std::shared_ptr<const SurfaceLocator> locator;
   std::shared_ptr<const HandConfigurator> configurator;
   std::shared_ptr<const HandObjectCollision> collision;
-  std::shared_ptr<const FingerPairFilter> finger_pairs;  ///< ranks finger assignments
+  std::shared_ptr<const FingerPairFilter> finger_pairs;       ///< ranks finger assignments
+  std::shared_ptr<const SignedDistanceField> distance_field;  ///< null without clearance phase
 
-  /// Builds the OWS, the surface locator, the posture library and the collision BVH.
+  /// Builds the OWS, the surface locator, the posture library, the collision BVH and the
+  /// object's distance field.
   static PlanningContext create(std::shared_ptr<const TriangleMesh> mesh,
                                 std::shared_ptr<const HandModel> hand, const PlannerSetup& setup);
 };
