@@ -95,14 +95,15 @@ std::vector<std::shared_ptr<const PlannerStage>> reachable_stages(
   if (capability) {
     // Found by type, not by name or position, so new standard prefilters stay in front of it.
     const auto quality = std::find_if(stages.begin(), stages.end(), [](const auto& stage) {
-      return dynamic_cast<const QualityStage*>(stage.get()) != nullptr;
+      return dynamic_cast<const ForceClosureStage*>(stage.get()) != nullptr;
     });
-    if (quality == stages.end()) throw Error("the standard pipeline has no quality stage");
+    if (quality == stages.end()) throw Error("the standard pipeline has no force-closure stage");
     stages.insert(quality, std::make_shared<ReachPrefilterStage>(
                                std::move(capability), scene, *context.hand, context.mesh->center(),
                                context.mesh->rho(), context.setup.configurator.position_tolerance));
   }
-  stages.push_back(std::make_shared<ArmIkStage>(scene, context.hand));
+  // The arm check goes before the final quality measure, which only accepted grasps need.
+  stages.insert(stages.end() - 1, std::make_shared<ArmIkStage>(scene, context.hand));
   return stages;
 }
 

@@ -27,6 +27,7 @@ bool ContactGenerationStage::process(GraspCandidate& candidate, StageScratch*, R
   candidate.palm_estimate.reset();
   candidate.assignments_screened = false;
   candidate.hand.reset();
+  candidate.perturbed.clear();
   candidate.arm_joints.reset();
   for (Contact& contact : candidate.contacts) {
     contact.face = sampler_->sample(rng);
@@ -68,7 +69,6 @@ namespace {
 
 struct QualityScratch final : StageScratch {
   QualityWorkspace workspace;
-  std::vector<Contact> perturbed;
 };
 
 double metric_value(const QualityResult& result, QualityMetric metric) {
@@ -85,6 +85,15 @@ void require_metric(const QualityEvaluator& evaluator, QualityMetric metric) {
 
 }  // namespace
 
+std::unique_ptr<StageScratch> ForceClosureStage::make_scratch() const {
+  return std::make_unique<QualityScratch>();
+}
+
+bool ForceClosureStage::process(GraspCandidate& candidate, StageScratch* scratch, Rng&) const {
+  return evaluator_->force_closure(candidate.contacts,
+                                   static_cast<QualityScratch*>(scratch)->workspace);
+}
+
 std::unique_ptr<StageScratch> QualityStage::make_scratch() const {
   require_metric(*evaluator_, metric_);
   return std::make_unique<QualityScratch>();
@@ -95,34 +104,43 @@ bool QualityStage::process(GraspCandidate& candidate, StageScratch* scratch, Rng
   candidate.nominal = evaluator_->evaluate(candidate.contacts, workspace);
   if (!candidate.nominal.force_closure) return false;
   candidate.quality = metric_value(candidate.nominal, metric_);
-  candidate.robust_quality = candidate.quality;
+  double robust = candidate.quality;
+  const std::size_t fingers = candidate.contacts.size();
+  const std::span<const Contact> perturbed = candidate.perturbed;
+  for (std::size_t start = 0; fingers > 0 && start + fingers <= perturbed.size();
+       start += fingers) {
+    const QualityResult result = evaluator_->evaluate(perturbed.subspan(start, fingers), workspace);
+    if (!result.force_closure) return false;
+    robust = std::min(robust, metric_value(result, metric_));
+  }
+  candidate.robust_quality = robust;
   return true;
 }
 
 RobustnessStage::RobustnessStage(std::shared_ptr<const QualityEvaluator> evaluator,
                                  std::shared_ptr<const SurfaceLocator> locator,
-                                 QualityMetric metric, RobustnessOptions options)
-    : evaluator_(std::move(evaluator)),
-      locator_(std::move(locator)),
-      metric_(metric),
-      options_(options) {
+                                 RobustnessOptions options)
+    : evaluator_(std::move(evaluator)), locator_(std::move(locator)), options_(options) {
   if (!(options_.radius >= 0.0) || !std::isfinite(options_.radius))
     throw InputError("the robustness radius must be a finite number >= 0");
   if (options_.samples < 0) throw InputError("robustness samples must be >= 0");
 }
 
 std::unique_ptr<StageScratch> RobustnessStage::make_scratch() const {
-  require_metric(*evaluator_, metric_);
   return std::make_unique<QualityScratch>();
 }
 
 bool RobustnessStage::process(GraspCandidate& candidate, StageScratch* scratch, Rng& rng) const {
-  auto& state = *static_cast<QualityScratch*>(scratch);
+  auto& workspace = static_cast<QualityScratch*>(scratch)->workspace;
   const TriangleMesh& mesh = locator_->mesh();
-  double robust = candidate.quality;
+  const std::size_t fingers = candidate.contacts.size();
+  candidate.perturbed.clear();
   for (int s = 0; s < options_.samples; ++s) {
-    state.perturbed = candidate.contacts;
-    for (Contact& contact : state.perturbed) {
+    const std::size_t start = candidate.perturbed.size();
+    candidate.perturbed.insert(candidate.perturbed.end(), candidate.contacts.begin(),
+                               candidate.contacts.end());
+    const std::span<Contact> sample(candidate.perturbed.data() + start, fingers);
+    for (Contact& contact : sample) {
       // Uniform in the tangent disc of radius r, then back onto the surface (the nearest surface
       // point to the offset point, which on a flat patch is the offset point itself).
       const Eigen::Vector3d& n = contact.normal;
@@ -137,11 +155,8 @@ bool RobustnessStage::process(GraspCandidate& candidate, StageScratch* scratch, 
       contact.face = surface.face;
       contact.normal = mesh.normal(surface.face);
     }
-    const QualityResult result = evaluator_->evaluate(state.perturbed, state.workspace);
-    if (!result.force_closure) return false;
-    robust = std::min(robust, metric_value(result, metric_));
+    if (!evaluator_->force_closure(sample, workspace)) return false;
   }
-  candidate.robust_quality = robust;
   return true;
 }
 

@@ -48,15 +48,16 @@ std::vector<std::shared_ptr<const PlannerStage>> standard_stages(
                                                context.hand->num_fingers()),
       std::make_shared<ConeAnglePrefilterStage>(context.setup.friction.mu),
       std::make_shared<HandPairPrefilterStage>(context.finger_pairs, context.setup.assignment),
-      std::make_shared<QualityStage>(context.evaluator, metric),
+      std::make_shared<ForceClosureStage>(context.evaluator),
       // Robustness before hand configuration: it rejects a quarter of the mug's and most of
       // the martini glass's force-closure candidates (contacts on thin rims), each of which
       // would otherwise cost several times its price in failed configurations.
-      std::make_shared<RobustnessStage>(context.evaluator, context.locator, metric,
+      std::make_shared<RobustnessStage>(context.evaluator, context.locator,
                                         context.setup.robustness),
       std::make_shared<HandConfigurationStage>(context.configurator, context.setup.assignment,
                                                std::move(checks), context.finger_pairs)};
   if (context.collision) stages.push_back(std::make_shared<CollisionStage>(context.collision));
+  stages.push_back(std::make_shared<QualityStage>(context.evaluator, metric));
   return stages;
 }
 

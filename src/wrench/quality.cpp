@@ -82,8 +82,19 @@ QualityEvaluator QualityEvaluator::for_object(const TriangleMesh& mesh,
 
 QualityResult QualityEvaluator::evaluate(std::span<const Contact> contacts,
                                          QualityWorkspace& workspace) const {
+  return evaluate(contacts, workspace, options_.metrics);
+}
+
+bool QualityEvaluator::force_closure(std::span<const Contact> contacts,
+                                     QualityWorkspace& workspace) const {
+  return evaluate(contacts, workspace, Metrics{.epsilon = false, .ows = false, .volume = false})
+      .force_closure;
+}
+
+QualityResult QualityEvaluator::evaluate(std::span<const Contact> contacts,
+                                         QualityWorkspace& workspace,
+                                         const Metrics& metrics) const {
   QualityWorkspace::Scratch& scratch = workspace.scratch();
-  const Metrics& metrics = options_.metrics;
   QualityResult result;
   auto not_force_closure = [&](double volume) {
     result.force_closure = false;

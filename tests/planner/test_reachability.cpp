@@ -161,8 +161,12 @@ TEST(Reachability, EveryGraspIsVerifiedByArmForwardKinematicsAndReverification) 
   const auto reach = std::find_if(result.funnel.begin(), result.funnel.end(),
                                   [](const StageCount& c) { return c.stage == "prefilter_reach"; });
   ASSERT_NE(reach, result.funnel.end());
-  EXPECT_EQ(std::next(reach)->stage, "quality");
-  EXPECT_EQ(result.funnel.back().stage, "arm_ik");
+  EXPECT_EQ(std::next(reach)->stage, "force_closure");
+  // The arm check is the last test; only the quality measure of accepted grasps follows.
+  ASSERT_GE(result.funnel.size(), 2u);
+  EXPECT_EQ(result.funnel[result.funnel.size() - 2].stage, "arm_ik");
+  EXPECT_EQ(result.funnel.back().stage, "quality");
+  EXPECT_EQ(result.funnel.back().in, count);
   EXPECT_EQ(result.funnel.back().out, count);
   EXPECT_GT(stage_counter(result, "hand_configuration", "capability_rejected"), 0u);
   EXPECT_LE(stage_counter(result, "hand_configuration", "capability_lost"),

@@ -81,6 +81,16 @@ Tally compare(const std::vector<ObjectModels>& objects, const FrictionModel& fri
         tally.mismatches.push_back(where.str());
         continue;
       }
+      // The decision without the measures (the planner's force-closure and robustness stages)
+      // must be the same: the fast backend on every grasp, the reference (a second Qhull hull)
+      // on every 16th.
+      if (fast.force_closure(contacts, fast_workspace) != b.force_closure ||
+          (i % 16 == 0 &&
+           reference.force_closure(contacts, reference_workspace) != b.force_closure)) {
+        where << "force_closure() differs from the measured decision " << b.force_closure;
+        tally.mismatches.push_back(where.str());
+        continue;
+      }
       if (!b.force_closure) {
         if (a.epsilon != 0.0 || a.ows != 0.0 || b.epsilon != 0.0 || b.ows != 0.0) {
           where << "not force closure but epsilon/ows nonzero";

@@ -21,9 +21,12 @@ inline constexpr std::size_t kMaxStageCounters = 8;
 /// attempt. Stages fill in what they compute; later stages read what earlier ones left.
 struct GraspCandidate {
   std::vector<Contact> contacts;  ///< contacts[i] is for finger i
-  QualityResult nominal;          ///< of the sampled contacts
-  double quality = 0.0;           ///< the planner's metric of `nominal` (OWS measure or epsilon)
-  double robust_quality = 0.0;    ///< minimum of the metric over the perturbed contact sets
+  /// The robustness stage's perturbed contact sets, one after the other (samples x fingers, in
+  /// the drawn order), kept for the quality stage.
+  std::vector<Contact> perturbed;
+  QualityResult nominal;        ///< of the sampled contacts (set by the quality stage)
+  double quality = 0.0;         ///< the planner's metric of `nominal` (OWS measure or epsilon)
+  double robust_quality = 0.0;  ///< minimum of the metric over the nominal and perturbed sets
   std::optional<Eigen::Isometry3d> palm_estimate;  ///< cheap early hand pose, if a stage made one
   /// Finger assignments (indices into finger_assignments()) a kinematic prefilter left open;
   /// meaningful only when `assignments_screened` (otherwise every assignment is open).

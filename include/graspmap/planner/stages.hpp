@@ -79,7 +79,25 @@ enum class QualityMetric { Ows, Epsilon };
 QualityMetric parse_quality_metric(const std::string& name);  ///< "ows" or "epsilon"
 std::string to_string(QualityMetric metric);
 
-/// 3a. Exact force closure and the grasp's quality (the OWS measure or epsilon).
+/// 3a. Exact force closure of the drawn contacts. The quality measure itself is left to the
+/// QualityStage at the end of the pipeline: it costs several times the force-closure decision
+/// and only accepted grasps report it.
+class ForceClosureStage final : public PlannerStage {
+ public:
+  explicit ForceClosureStage(std::shared_ptr<const QualityEvaluator> evaluator)
+      : evaluator_(std::move(evaluator)) {}
+  std::string name() const override { return "force_closure"; }
+  std::unique_ptr<StageScratch> make_scratch() const override;
+  bool process(GraspCandidate& candidate, StageScratch* scratch, Rng&) const override;
+
+ private:
+  std::shared_ptr<const QualityEvaluator> evaluator_;
+};
+
+/// Last: the grasp's quality (the OWS measure or epsilon) of the contacts and of the robustness
+/// stage's perturbed sets: `quality` and `robust_quality` (the minimum). Rejects only a grasp
+/// whose sets the measure does not find force closure (never, with the evaluator that decided
+/// force closure earlier: both decide it the same way).
 class QualityStage final : public PlannerStage {
  public:
   QualityStage(std::shared_ptr<const QualityEvaluator> evaluator, QualityMetric metric)
@@ -100,12 +118,12 @@ struct RobustnessOptions {
 
 /// 3b. Robustness: the grasp must stay force closure when every contact moves to a random point
 /// of the surface within `radius` (a uniform offset in the contact's tangent disc, projected back
-/// onto the surface). The robust quality is the minimum over the nominal and perturbed sets.
+/// onto the surface). The perturbed sets are kept in the candidate: the QualityStage measures
+/// them, and the robust quality is the minimum over the nominal and perturbed sets.
 class RobustnessStage final : public PlannerStage {
  public:
   RobustnessStage(std::shared_ptr<const QualityEvaluator> evaluator,
-                  std::shared_ptr<const SurfaceLocator> locator, QualityMetric metric,
-                  RobustnessOptions options);
+                  std::shared_ptr<const SurfaceLocator> locator, RobustnessOptions options);
   std::string name() const override { return "robustness"; }
   std::unique_ptr<StageScratch> make_scratch() const override;
   bool process(GraspCandidate& candidate, StageScratch* scratch, Rng& rng) const override;
@@ -113,7 +131,6 @@ class RobustnessStage final : public PlannerStage {
  private:
   std::shared_ptr<const QualityEvaluator> evaluator_;
   std::shared_ptr<const SurfaceLocator> locator_;
-  QualityMetric metric_;
   RobustnessOptions options_;
 };
 
