@@ -213,8 +213,9 @@ TEST(ClearanceProxies, CoverTheLinksButNotTheContactPatches) {
     const Finger& finger = hand->fingers()[static_cast<std::size_t>(proxy.finger)];
     ++per_finger[static_cast<std::size_t>(proxy.finger)];
     ASSERT_LT(proxy.path_link, finger.chain.path_links().size());
-    if (proxy.path_link + 1 == finger.chain.path_links().size())
+    if (proxy.path_link + 1 == finger.chain.path_links().size()) {
       EXPECT_GE((proxy.center - finger.tip.center).norm(), finger.tip.radius + proxy.radius);
+    }
   }
   EXPECT_GT(palm, 0);
   // Proximal, middle and distal links of every finger carry proxies: at least 3 per finger.
