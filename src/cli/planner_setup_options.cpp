@@ -43,6 +43,12 @@ void PlannerSetupOptions::add_to(CLI::App& command) {
                   "finger assignments configured in full per candidate")
       ->check(CLI::Range(1, 24))
       ->capture_default_str();
+  command
+      .add_option("--clearance-iterations", setup.configurator.clearance_iterations,
+                  "refinement iterations that push a configured hand's links out of the object "
+                  "(0 = no clearance phase)")
+      ->check(CLI::Range(0, 1000))
+      ->capture_default_str();
   command.add_flag("--no-collision", no_collision, "skip the hand-object collision check");
 }
 

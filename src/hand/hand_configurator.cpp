@@ -102,6 +102,7 @@ struct ConfiguratorScratch::Data {
   std::vector<Eigen::Vector3d> source_points;
   std::vector<Eigen::Vector3d> target_points;
   Eigen::VectorXd q;
+  Eigen::VectorXd q_first;  ///< the solution before the clearance phase
   Eigen::VectorXd q_trial;
   Eigen::MatrixXd jacobian;
   Eigen::VectorXd residual;
@@ -589,12 +590,21 @@ std::optional<HandConfiguration> HandConfigurator::configure(
     // The fingertips are on their contacts; if links cut into the object, push them out while
     // keeping the fingertips there (cheaper than the next start, and most converged hands of
     // thin-walled objects intersect them).
+    // When the refinement loses the contacts, the first solution goes to the accept check
+    // after all (the proxies are a generous cover: it may still be collision free).
     if (options_.clearance_iterations > 0 && refinement.intrusion(palm, s.q) > 0.0) {
+      const Eigen::Isometry3d first_palm = palm;
+      s.q_first = s.q;
       refinement.set_clearance(true);
       refinement.solve(palm, s.q, options_.clearance_iterations);
       refinement.set_clearance(false);
       refinement.errors(position, direction);
-      if (position > options_.position_tolerance || direction > 0.0) continue;
+      if (position > options_.position_tolerance || direction > 0.0) {
+        palm = first_palm;
+        s.q = s.q_first;
+        refinement.evaluate(palm, s.q, false);
+        refinement.errors(position, direction);
+      }
     }
 
     HandConfiguration result;

@@ -92,28 +92,56 @@ SignedDistanceField::SignedDistanceField(const TriangleMesh& mesh, DistanceField
 
   std::vector<std::vector<double>> crossings;
   if (signed_) crossings = column_crossings(mesh, origin_, spacing_, dims_);
-  const SurfaceLocator locator(mesh);
-  values_.assign(dims_[0] * dims_[1] * dims_[2], static_cast<float>(band_));
-  const int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  // One task per z slice; every node depends only on its position, so any thread count gives
-  // the same field.
-  parallel_for(dims_[2], threads, [&](std::size_t z, std::size_t) {
-    for (std::size_t y = 0; y < dims_[1]; ++y)
-      for (std::size_t x = 0; x < dims_[0]; ++x) {
-        const Eigen::Vector3d p =
-            origin_ + spacing_ * Eigen::Vector3d(static_cast<double>(x), static_cast<double>(y),
-                                                 static_cast<double>(z));
-        bool inside = false;
-        if (signed_) {
-          const auto& column = crossings[y * dims_[0] + x];
-          const auto below = std::lower_bound(column.begin(), column.end(), p.z()) - column.begin();
-          inside = (below % 2) == 1;
-        }
-        const auto near = locator.closest_within(p, band_);
-        const double distance = near ? near->distance : band_;
-        values_[node(x, y, z)] = static_cast<float>(inside ? -distance : distance);
+  const std::size_t total = dims_[0] * dims_[1] * dims_[2];
+  // Unsigned distances within the band, face by face: each face updates the nodes of its box
+  // grown by the band. Faces are split into one block per thread with its own buffer, merged by
+  // the minimum, so the result does not depend on the thread count.
+  const std::size_t threads = std::clamp<std::size_t>(std::thread::hardware_concurrency(), 1, 8);
+  const std::size_t blocks = std::min(threads, mesh.num_faces());
+  std::vector<std::vector<float>> partial(blocks,
+                                          std::vector<float>(total, static_cast<float>(band_)));
+  parallel_for(blocks, static_cast<int>(threads), [&](std::size_t block, std::size_t) {
+    std::vector<float>& nearest = partial[block];
+    const std::size_t first = mesh.num_faces() * block / blocks;
+    const std::size_t last = mesh.num_faces() * (block + 1) / blocks;
+    for (std::size_t f = first; f < last; ++f) {
+      const Eigen::Vector3d& a = mesh.corner(f, 0);
+      const Eigen::Vector3d& b = mesh.corner(f, 1);
+      const Eigen::Vector3d& c = mesh.corner(f, 2);
+      std::size_t lo[3], hi[3];
+      for (int k = 0; k < 3; ++k) {
+        const double low = (std::min({a[k], b[k], c[k]}) - band_ - origin_[k]) / spacing_;
+        const double high = (std::max({a[k], b[k], c[k]}) + band_ - origin_[k]) / spacing_;
+        lo[k] = static_cast<std::size_t>(std::max(0.0, std::ceil(low)));
+        hi[k] =
+            static_cast<std::size_t>(std::min(static_cast<double>(dims_[k] - 1), std::floor(high)));
       }
+      for (std::size_t z = lo[2]; z <= hi[2]; ++z)
+        for (std::size_t y = lo[1]; y <= hi[1]; ++y)
+          for (std::size_t x = lo[0]; x <= hi[0]; ++x) {
+            const Eigen::Vector3d p =
+                origin_ + spacing_ * Eigen::Vector3d(static_cast<double>(x), static_cast<double>(y),
+                                                     static_cast<double>(z));
+            const auto d = static_cast<float>((closest_point_on_triangle(p, a, b, c) - p).norm());
+            float& value = nearest[node(x, y, z)];
+            value = std::min(value, d);
+          }
+    }
   });
+  values_ = std::move(partial[0]);
+  for (std::size_t block = 1; block < blocks; ++block)
+    for (std::size_t i = 0; i < total; ++i) values_[i] = std::min(values_[i], partial[block][i]);
+  if (signed_) {
+    for (std::size_t z = 0; z < dims_[2]; ++z)
+      for (std::size_t y = 0; y < dims_[1]; ++y)
+        for (std::size_t x = 0; x < dims_[0]; ++x) {
+          const auto& column = crossings[y * dims_[0] + x];
+          const double height = origin_.z() + spacing_ * static_cast<double>(z);
+          const auto below =
+              std::lower_bound(column.begin(), column.end(), height) - column.begin();
+          if (below % 2 == 1) values_[node(x, y, z)] = -values_[node(x, y, z)];
+        }
+  }
 }
 
 double SignedDistanceField::distance(const Eigen::Vector3d& p) const {
