@@ -125,11 +125,12 @@ std::string ms_text(const PlanResult& result, std::size_t wanted) {
   return text;
 }
 
-// The share of the configured hands that the arm's IK kept (the last stage), in percent.
+// The share of the configured hands that the arm's IK kept (its stage, "arm_ik"), in percent.
 double ik_kept_percent(const PlanResult& result) {
-  if (result.funnel.empty() || result.funnel.back().in == 0) return 0.0;
-  return 100.0 * static_cast<double>(result.funnel.back().out) /
-         static_cast<double>(result.funnel.back().in);
+  for (const StageCount& stage : result.funnel)
+    if (stage.stage == "arm_ik" && stage.in > 0)
+      return 100.0 * static_cast<double>(stage.out) / static_cast<double>(stage.in);
+  return 0.0;
 }
 
 // A hand-configuration counter of a run (0 when the run has none).
