@@ -241,10 +241,8 @@ class Refinement {
     s_.intrusions.clear();
     s_.max_intrusion = -std::numeric_limits<double>::infinity();
     int offset = 0;
-    offsets_.resize(fingers_);
     for (std::size_t f = 0; f < fingers_; ++f) {
       const KinematicChain& chain = hand_.fingers()[f].chain;
-      offsets_[f] = offset;
       chain.forward_links(q.segment(offset, chain.dof()), s_.link_frames[f]);
       offset += chain.dof();
     }
@@ -441,7 +439,6 @@ class Refinement {
   const std::vector<ClearanceProxy>& proxies_;
   const SignedDistanceField* obstacle_ = nullptr;
   bool clearance_ = false;
-  std::vector<int> offsets_;
   double cone_ = 0.0;
   double aim_ = 0.0;
   std::size_t fingers_ = 0;
