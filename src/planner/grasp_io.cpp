@@ -91,6 +91,7 @@ nlohmann::json plan_stats_to_json(const PlanResult& result) {
                                                       : nlohmann::json(result.time_per_grasp_ms())},
           {"mean_quality", result.mean_quality()},
           {"attempts", result.attempts},
+          {"attempts_run", result.attempts_run},
           {"exhausted", result.exhausted},
           {"funnel", funnel_to_json(result.funnel)}};
 }

@@ -36,17 +36,21 @@ struct Worker {
 // Attempts in the next round: about half of what the observed acceptance rate says is still
 // needed, so a round rarely runs far past the last grasp needed (those attempts cost wall time
 // but count nowhere: with 1.1 times the estimate, the last round's surplus was up to 60 % of a
-// whole run's time on fast planners), bounded so that progress is reported. The rounds shrink
+// whole run's time on fast planners), bounded so that progress is reported. A round is also
+// never larger than all earlier rounds together: a rate estimated from the first one or two
+// grasps can be several times too low (1 grasp in 288 attempts, then 75 in the next 4,176 where
+// 29 were needed), and this cap bounds what such an estimate wastes. The rounds shrink
 // geometrically towards the end, down to two tasks. It depends only on earlier rounds' results,
 // never on the thread count; the output does not depend on the round sizes at all.
 std::uint64_t next_round_size(std::uint64_t attempts, std::size_t accepted, std::size_t wanted) {
   constexpr std::uint64_t kMin = 2 * kAttemptsPerTask, kMax = 1 << 15;
   if (attempts == 0) return kMin;
+  const std::uint64_t largest = std::clamp(attempts, kMin, kMax);
+  if (accepted == 0) return largest;
   const std::size_t missing = wanted - accepted;
-  if (accepted == 0) return std::min<std::uint64_t>(kMax, 2 * attempts);
   const double rate = static_cast<double>(accepted) / static_cast<double>(attempts);
   const double needed = 0.5 * static_cast<double>(missing) / rate;
-  return std::clamp<std::uint64_t>(static_cast<std::uint64_t>(std::ceil(needed)), kMin, kMax);
+  return std::clamp<std::uint64_t>(static_cast<std::uint64_t>(std::ceil(needed)), kMin, largest);
 }
 
 void add_to(StageCount& total, const StageCount& part) {
@@ -200,6 +204,7 @@ PlanResult GraspPlanner::plan(const PlannerOptions& options) const {
     }
     result.attempts = begin + counted;
     begin += size;
+    result.attempts_run = begin;
     if (options.on_progress) options.on_progress(result.grasps.size(), begin);
   }
   // Attempts after the last accepted grasp (when the request was not met).

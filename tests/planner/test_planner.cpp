@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <atomic>
+
 #include "grasp_verifier.hpp"
 #include "graspmap/core/error.hpp"
 #include "graspmap/mesh/builtin_objects.hpp"
@@ -139,6 +141,36 @@ TEST(Planner, StagesAreComposable) {
   for (const Grasp& g : result.grasps) EXPECT_LT(g.contacts.front().point.z(), middle);
   EXPECT_EQ(result.funnel[1].stage, "lower_half");
   EXPECT_LT(result.funnel[1].out, result.funnel[1].in);
+}
+
+// Accepts attempt 287 (the 288th), then every 75th: a first grasp that makes the acceptance
+// rate look four times lower than it is. Counts its calls, so only for one thread (attempt order).
+class LateFirstGrasp final : public PlannerStage {
+ public:
+  std::string name() const override { return "late_first_grasp"; }
+  bool process(GraspCandidate&, StageScratch*, Rng&) const override {
+    const std::uint64_t call = calls_++;
+    return call >= 287 && (call - 287) % 75 == 0;
+  }
+
+ private:
+  mutable std::atomic<std::uint64_t> calls_{0};
+};
+
+TEST(Planner, AMisleadingFirstRateWastesFewAttempts) {
+  const GraspPlanner planner({std::make_shared<LateFirstGrasp>()});
+  PlannerOptions options;
+  options.count = 30;
+  options.threads = 1;
+  const PlanResult result = planner.plan(options);
+  ASSERT_EQ(result.grasps.size(), 30u);
+  EXPECT_EQ(result.attempts, 287u + 29u * 75u + 1u);  // up to and including the 30th grasp
+  // Rounds are never larger than everything before them, so the surplus after the last grasp
+  // needed is bounded; here the rate estimate settles quickly and the surplus stays small. (With
+  // the estimate alone, the round after the first grasp ran 4,176 attempts: 1.8 times the total.)
+  EXPECT_GE(result.attempts_run, result.attempts);
+  EXPECT_LE(result.attempts_run, 2 * result.attempts + 32);
+  EXPECT_LE(static_cast<double>(result.attempts_run), 1.25 * static_cast<double>(result.attempts));
 }
 
 TEST(Planner, RejectsBadOptions) {

@@ -23,8 +23,11 @@ struct PlanResult {
   std::vector<Grasp> grasps;       ///< in attempt order; identical for any thread count
   std::vector<StageCount> funnel;  ///< all attempts up to the last accepted one (or all made)
   std::uint64_t attempts = 0;      ///< attempts counted in the funnel
-  double seconds = 0.0;            ///< wall time of plan()
-  bool exhausted = false;          ///< stopped at max_attempts with fewer grasps than asked for
+  /// Attempts processed, including those of the last round after the last grasp needed (they
+  /// cost wall time but count nowhere); at most 2 * attempts + 32.
+  std::uint64_t attempts_run = 0;
+  double seconds = 0.0;    ///< wall time of plan()
+  bool exhausted = false;  ///< stopped at max_attempts with fewer grasps than asked for
   double time_per_grasp_ms() const;
   double mean_quality() const;
 };
