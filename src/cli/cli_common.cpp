@@ -1,12 +1,35 @@
 #include "cli_common.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <sstream>
 
 #include "graspmap/core/atomic_file.hpp"
 #include "graspmap/core/error.hpp"
 
 namespace graspmap::cli {
+
+CLI::Validator finite_range(double lowest, double highest) {
+  std::ostringstream description;
+  description << "FLOAT in [" << lowest << " - " << highest << "]";
+  return CLI::Validator(
+      [lowest, highest](std::string& text) -> std::string {
+        double value = 0.0;
+        std::size_t used = 0;
+        try {
+          value = std::stod(text, &used);
+        } catch (const std::exception&) {
+          return "not a number: " + text;
+        }
+        std::ostringstream problem;
+        if (used != text.size() || !std::isfinite(value) || value < lowest || value > highest)
+          problem << "must be a finite number in [" << lowest << ", " << highest << "], not "
+                  << text;
+        return problem.str();
+      },
+      description.str());
+}
 
 void ObjectOptions::add_to(CLI::App& command, Given given, const std::string& description) {
   CLI::Option* option = command.add_option(

@@ -29,6 +29,10 @@ struct ExitStatus {
   int code;
 };
 
+/// Like CLI::Range for floating-point options, but refuses NaN and infinities too (CLI::Range
+/// lets NaN through: every comparison with it is false).
+CLI::Validator finite_range(double lowest, double highest);
+
 /// Writes one JSON value as a line on stdout.
 void print_json(const nlohmann::json& value);
 

@@ -40,7 +40,7 @@ void SamplerArgs::add_to(CLI::App& command) {
   command
       .add_option("--floor", options.floor,
                   "grasp-map sampler: probability spread uniformly over all faces")
-      ->check(CLI::Range(0.0, 1.0))
+      ->check(finite_range(0.0, 1.0))
       ->capture_default_str();
   command
       .add_option("--smoothing", options.smoothing_rings,

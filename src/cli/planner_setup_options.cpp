@@ -1,5 +1,7 @@
 #include "planner_setup_options.hpp"
 
+#include "cli_common.hpp"
+
 #include <cmath>
 
 #include "graspmap/core/error.hpp"
@@ -22,7 +24,7 @@ void PlannerSetupOptions::add_to(CLI::App& command) {
   command
       .add_option("--robust-radius", setup.robustness.radius,
                   "contacts must stay force closure when moved this far (m)")
-      ->check(CLI::Range(0.0, 0.05))
+      ->check(finite_range(0.0, 0.05))
       ->capture_default_str();
   command.add_option("--robust-samples", setup.robustness.samples, "perturbed contact sets tried")
       ->check(CLI::Range(0, 100))
@@ -30,18 +32,23 @@ void PlannerSetupOptions::add_to(CLI::App& command) {
   command
       .add_option("--tolerance", setup.configurator.position_tolerance,
                   "fingertip-to-contact tolerance (m)")
-      ->check(CLI::Range(1e-6, 0.05))
+      ->check(finite_range(1e-6, 0.05))
       ->capture_default_str();
   command
       .add_option("--estimate-tolerance", setup.configurator.estimate_tolerance,
                   "skip the hand configuration when no posture of the hand's library aligns "
                   "with the contacts within this RMS distance (m)")
-      ->check(CLI::Range(1e-4, 1.0))
+      ->check(finite_range(1e-4, 1.0))
       ->capture_default_str();
   command
       .add_option("--configurations", setup.assignment.max_configurations,
                   "finger assignments configured in full per candidate")
       ->check(CLI::Range(1, 24))
+      ->capture_default_str();
+  command
+      .add_option("--starts", setup.configurator.starts,
+                  "start poses the hand configuration refines per finger assignment")
+      ->check(CLI::Range(1, 32))
       ->capture_default_str();
   command
       .add_option("--clearance-iterations", setup.configurator.clearance_iterations,

@@ -130,7 +130,7 @@ void register_reachability_bench_commands(CLI::App& bench) {
   sw->add_option("--border-fraction", sweep->sweep.border_fraction,
                  "the border is where the mean reachability index around the object falls "
                  "below this fraction of the centre's")
-      ->check(CLI::Range(0.01, 0.99))
+      ->check(finite_range(0.01, 0.99))
       ->capture_default_str();
   sw->add_option("--heatmap", sweep->heatmap, "speed-up per placement as CSV (x,y,z,yaw,...)");
   sw->callback([sweep] {

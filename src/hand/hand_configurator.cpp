@@ -7,6 +7,7 @@
 #include <Eigen/SVD>
 
 #include "graspmap/core/error.hpp"
+#include "graspmap/core/small_cholesky.hpp"
 #include "graspmap/hand/clearance_proxies.hpp"
 #include "graspmap/hand/hand_configuration.hpp"
 #include "graspmap/mesh/distance_field.hpp"
@@ -91,6 +92,31 @@ using FingerMatrix =
     Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxFingerDof, kMaxFingerDof>;
 using FingerCoupling = Eigen::Matrix<double, Eigen::Dynamic, 6, 0, kMaxFingerDof, 6>;
 using FingerVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxFingerDof, 1>;
+
+/// Solves a x = b in place for the columns of `coupling` and for `gradient`, with `a` the
+/// damped finger block, factored in place. False (nothing solved) when `a` is not positive
+/// definite.
+template <int Size>  ///< the block's size, or 0: a.rows()
+bool solve_finger_block_of(FingerMatrix& a, FingerCoupling& coupling, FingerVector& gradient) {
+  std::array<double, kMaxFingerDof> inverse_diagonal{};
+  if (!small_cholesky_factor<Size>(a, inverse_diagonal.data())) return false;
+  small_cholesky_solve<Size>(a, inverse_diagonal.data(), coupling);
+  small_cholesky_solve<Size>(a, inverse_diagonal.data(), gradient);
+  return true;
+}
+
+/// The common finger sizes with loop bounds known at compile time (unrolled: ~1.15x faster
+/// configure() calls than with run-time bounds).
+bool solve_finger_block(FingerMatrix& a, FingerCoupling& coupling, FingerVector& gradient) {
+  switch (a.rows()) {
+    case 3:
+      return solve_finger_block_of<3>(a, coupling, gradient);
+    case 4:
+      return solve_finger_block_of<4>(a, coupling, gradient);
+    default:
+      return solve_finger_block_of<0>(a, coupling, gradient);
+  }
+}
 }  // namespace
 
 struct ConfiguratorScratch::Data {
@@ -146,6 +172,8 @@ class Refinement {
       : hand_(hand), options_(options), s_(s), proxies_(proxies), obstacle_(obstacle) {
     cone_ = std::atan(options.mu);
     aim_ = std::max(0.0, cone_ - options.direction_margin);
+    cos_cone_ = std::cos(cone_);
+    cos_aim_ = std::cos(aim_);
     fingers_ = hand.num_fingers();
     dof_ = hand.total_finger_dof();
     const int rows = kRowsPerFinger * static_cast<int>(fingers_);
@@ -201,10 +229,12 @@ class Refinement {
       s_.residual.segment<3>(row) = center - s_.targets[f];
 
       const Eigen::Vector3d& push = s_.pushes[f];
-      const Eigen::Vector3d axis = pad.cross(push);
-      const double angle = std::atan2(axis.norm(), pad.dot(push));
-      const bool beyond = angle > aim_;
-      s_.residual[row + 3] = beyond ? kDirectionWeight * (angle - aim_) : 0.0;
+      // Pad and push are unit vectors: their angle exceeds aim_ exactly when their cosine is
+      // below cos(aim_), so the arc tangent is needed only then.
+      const bool beyond = pad.dot(push) < cos_aim_;
+      const Eigen::Vector3d axis = beyond ? pad.cross(push) : Eigen::Vector3d::Zero();
+      const double angle = beyond ? std::atan2(axis.norm(), pad.dot(push)) : 0.0;
+      s_.residual[row + 3] = beyond ? kDirectionWeight * std::max(0.0, angle - aim_) : 0.0;
 
       if (!with_jacobian) {
         offset += dof;
@@ -292,11 +322,13 @@ class Refinement {
       const auto palm_rows = s_.jacobian.block<kRowsPerFinger, 6>(row, 0);
       const auto finger_rows = s_.jacobian.block(row, 6 + offset, kRowsPerFinger, dof);
       const auto residual = s_.residual.segment<kRowsPerFinger>(row);
-      s_.palm_block.noalias() += palm_rows.transpose() * palm_rows;
-      s_.palm_gradient.noalias() += palm_rows.transpose() * residual;
-      s_.finger_blocks[f].noalias() = finger_rows.transpose() * finger_rows;
-      s_.couplings[f].noalias() = finger_rows.transpose() * palm_rows;
-      s_.finger_gradients[f].noalias() = finger_rows.transpose() * residual;
+      // Coefficient-wise (lazy) products: these blocks are a few rows deep, far below the size
+      // at which Eigen's GEMM kernels pay off.
+      s_.palm_block.noalias() += palm_rows.transpose().lazyProduct(palm_rows);
+      s_.palm_gradient.noalias() += palm_rows.transpose().lazyProduct(residual);
+      s_.finger_blocks[f].noalias() = finger_rows.transpose().lazyProduct(finger_rows);
+      s_.couplings[f].noalias() = finger_rows.transpose().lazyProduct(palm_rows);
+      s_.finger_gradients[f].noalias() = finger_rows.transpose().lazyProduct(residual);
       offset += dof;
     }
     if (!clearance_) return;
@@ -315,20 +347,23 @@ class Refinement {
   /// palm translations and joint angles have different units; the floor covers zero columns),
   /// by eliminating the finger joints first (Schur complement on the palm block): small
   /// positive-definite solves instead of one dense one.
-  void solve_damped(double lambda) {
+  /// False when a damped block is not positive definite (no step).
+  bool solve_damped(double lambda) {
     Eigen::Matrix<double, 6, 6> schur = s_.palm_block;
     schur.diagonal().array() += lambda * (s_.palm_block.diagonal().array() + 1e-9);
     Eigen::Matrix<double, 6, 1> rhs = -s_.palm_gradient;
     for (std::size_t f = 0; f < fingers_; ++f) {
       FingerMatrix damped = s_.finger_blocks[f];
       damped.diagonal().array() += lambda * (s_.finger_blocks[f].diagonal().array() + 1e-9);
-      const Eigen::LLT<FingerMatrix> llt(damped);
-      s_.solved_couplings[f] = llt.solve(s_.couplings[f]);
-      s_.solved_gradients[f] = llt.solve(s_.finger_gradients[f]);
-      schur.noalias() -= s_.couplings[f].transpose() * s_.solved_couplings[f];
-      rhs.noalias() += s_.couplings[f].transpose() * s_.solved_gradients[f];
+      s_.solved_couplings[f] = s_.couplings[f];
+      s_.solved_gradients[f] = s_.finger_gradients[f];
+      if (!solve_finger_block(damped, s_.solved_couplings[f], s_.solved_gradients[f])) return false;
+      schur.noalias() -= s_.couplings[f].transpose().lazyProduct(s_.solved_couplings[f]);
+      rhs.noalias() += s_.couplings[f].transpose().lazyProduct(s_.solved_gradients[f]);
     }
-    const Eigen::Matrix<double, 6, 1> palm_step = schur.llt().solve(rhs);
+    const Eigen::LLT<Eigen::Matrix<double, 6, 6>> palm_llt(schur);
+    if (palm_llt.info() != Eigen::Success) return false;
+    const Eigen::Matrix<double, 6, 1> palm_step = palm_llt.solve(rhs);
     s_.step.head<6>() = palm_step;
     int offset = 0;
     for (std::size_t f = 0; f < fingers_; ++f) {
@@ -337,6 +372,7 @@ class Refinement {
           -s_.solved_gradients[f] - s_.solved_couplings[f] * palm_step;
       offset += static_cast<int>(dof);
     }
+    return true;
   }
 
   /// Worst position error (m) and worst angle beyond the friction cone (rad) of the last evaluate.
@@ -345,8 +381,9 @@ class Refinement {
     direction = 0.0;
     for (std::size_t f = 0; f < fingers_; ++f) {
       position = std::max(position, (s_.centers[f] - s_.targets[f]).norm());
-      const double angle =
-          std::atan2(s_.pads[f].cross(s_.pushes[f]).norm(), s_.pads[f].dot(s_.pushes[f]));
+      const double cosine = s_.pads[f].dot(s_.pushes[f]);
+      if (cosine >= cos_cone_) continue;  // inside the cone: adds nothing
+      const double angle = std::atan2(s_.pads[f].cross(s_.pushes[f]).norm(), cosine);
       direction = std::max(direction, angle - cone_);
     }
   }
@@ -367,7 +404,10 @@ class Refinement {
       normal_equations();
       bool improved = false;
       while (!improved && lambda < 1e10) {
-        solve_damped(lambda);
+        if (!solve_damped(lambda)) {
+          lambda *= 4.0;
+          continue;
+        }
 
         const Eigen::Isometry3d palm_trial = apply_twist(palm);
         int offset = 0;
@@ -378,10 +418,13 @@ class Refinement {
                                                 finger.chain.lower()[v], finger.chain.upper()[v]);
           offset += dof;
         }
-        const double trial_cost = evaluate(palm_trial, s_.q_trial, false);
+        // With its Jacobian: the normal equations of this iteration are already built, and an
+        // accepted trial needs no second evaluation.
+        const double trial_cost = evaluate(palm_trial, s_.q_trial, true);
         if (trial_cost < cost) {
           palm = palm_trial;
           q = s_.q_trial;
+          cost = trial_cost;
           lambda = std::max(lambda / 3.0, 1e-9);
           improved = true;
         } else {
@@ -389,7 +432,6 @@ class Refinement {
         }
       }
       if (!improved) break;  // no descent direction left: a local minimum
-      cost = evaluate(palm, q, true);
     }
     evaluate(palm, q, false);
   }
@@ -441,6 +483,8 @@ class Refinement {
   bool clearance_ = false;
   double cone_ = 0.0;
   double aim_ = 0.0;
+  double cos_cone_ = 1.0;
+  double cos_aim_ = 1.0;
   std::size_t fingers_ = 0;
   int dof_ = 0;
 };

@@ -4,6 +4,12 @@
 
 namespace graspmap {
 
+ConfiguratorOptions planner_configurator_options() {
+  ConfiguratorOptions options;
+  options.starts = 1;
+  return options;
+}
+
 PlanningContext PlanningContext::create(std::shared_ptr<const TriangleMesh> mesh,
                                         std::shared_ptr<const HandModel> hand,
                                         const PlannerSetup& setup) {

@@ -1,6 +1,11 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <fstream>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "grasp_verifier.hpp"
 #include "graspmap/core/error.hpp"
@@ -171,6 +176,40 @@ TEST(Planner, AMisleadingFirstRateWastesFewAttempts) {
   EXPECT_GE(result.attempts_run, result.attempts);
   EXPECT_LE(result.attempts_run, 2 * result.attempts + 32);
   EXPECT_LE(static_cast<double>(result.attempts_run), 1.25 * static_cast<double>(result.attempts));
+}
+
+TEST(PlanCli, OutOfRangeOptionsAreRefusedWithTheirName) {
+  for (const auto& [option, value] :
+       std::vector<std::pair<std::string, std::string>>{{"--starts", "0"},
+                                                        {"--starts", "33"},
+                                                        {"--configurations", "0"},
+                                                        {"--configurations", "25"},
+                                                        {"--clearance-iterations", "-1"},
+                                                        {"--tolerance", "nan"},
+                                                        {"--count", "0"}}) {
+    const test::CommandResult result =
+        test::run_cli({"plan", "--object", "sphere", option, value, "--count", "1"});
+    EXPECT_NE(result.exit_code, 0) << option << " " << value;
+    EXPECT_NE(result.err.find(option), std::string::npos) << option << ": " << result.err;
+    EXPECT_TRUE(result.out.empty()) << option;
+  }
+}
+
+TEST(PlanCli, StatsCountTheAttemptsRunAfterTheLastGrasp) {
+  const auto dir = test::temp_dir("plan-stats");
+  const std::string stats = (dir / "stats.json").string();
+  const test::CommandResult result =
+      test::run_cli({"plan", "--object", "sphere", "--count", "2", "--starts", "2", "--seed", "3",
+                     "--threads", "1", "--out", (dir / "g.jsonl").string(), "--stats", stats});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  std::ifstream in(stats);
+  const nlohmann::json json = nlohmann::json::parse(in);
+  EXPECT_EQ(json.at("grasps").get<int>(), 2);
+  const auto attempts = json.at("attempts").get<std::uint64_t>();
+  const auto run = json.at("attempts_run").get<std::uint64_t>();
+  EXPECT_EQ(json.at("funnel").at(0).at("in").get<std::uint64_t>(), attempts);
+  EXPECT_GE(run, attempts);
+  EXPECT_LE(run, 2 * attempts + 32);
 }
 
 TEST(Planner, RejectsBadOptions) {

@@ -44,7 +44,8 @@ struct ConfiguratorOptions {
   double mu = 0.5;          ///< the pad's push direction must lie within the friction cone atan(mu)
   int max_iterations = 50;  ///< Levenberg-Marquardt iterations per start
   /// Start poses tried (from the posture library): 8 configures 98 % of known-feasible contact
-  /// sets with the default hand, 4 only 90 % (tests/hand, 400 synthetic grasps).
+  /// sets with the default hand, 4 only 90 % (tests/hand, 400 synthetic grasps). The planner
+  /// uses 1 (planner_configurator_options): it is cheaper to try another candidate.
   int starts = 8;
   /// The refinement aims this far (rad) inside the friction cone, so converged solutions are
   /// strictly inside it; acceptance itself uses the cone.

@@ -51,7 +51,7 @@ struct FingerAssignment {
   std::size_t max_search_fingers = 4;
   /// Full configurations tried per candidate, on the assignments ranked best by the finger pair
   /// filter's score (or, without one, the first whose cheap palm estimate succeeds).
-  int max_configurations = 3;
+  int max_configurations = 4;
 };
 
 /// The assignments to try, as permutations `order` meaning "finger i touches contact order[i]",

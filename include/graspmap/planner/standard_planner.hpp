@@ -18,17 +18,27 @@ namespace graspmap {
 /// Revision of the standard pipeline's behaviour: raised whenever a code change alters which
 /// grasps it accepts for the same setup and seed (stage order, solver, filters), so caches of
 /// planner output (grasp maps) notice the change. 2: finger-pair filter, ranked assignments,
-/// block LM with stall detection. 3: the configurator's clearance phase.
-inline constexpr int kPlannerRevision = 3;
+/// block LM with stall detection. 3: the configurator's clearance phase. 4: one start per
+/// assignment and four assignments (planner_configurator_options), hand-written small solves.
+inline constexpr int kPlannerRevision = 4;
+
+/// The configurator's options as the planner uses them: one start pose per finger assignment
+/// (the configurator's own default is 8). A generate-and-test planner does better to try more
+/// assignments of a candidate and more candidates than to refine one assignment from many
+/// starts: at most 0.1-4 % of the candidates reaching the configuration yield a grasp, and most
+/// of those succeed from the nearest start. Measured (docs/BENCHMARKS.md): with 1 start x 4
+/// assignments instead of 8 x 3, 2-3 times less time per grasp on all four paper objects, for
+/// the default and the Allegro hand, at the same mean quality.
+ConfiguratorOptions planner_configurator_options();
 
 /// Everything the paper's planner (section 2.1) is built from. Defaults are the paper's.
 struct PlannerSetup {
   FrictionModel friction;  ///< mu 0.5, 8-edge pyramids
   QualityMetric metric = QualityMetric::Ows;
   QualityBackend backend = QualityBackend::Fast;
-  OwsOptions ows;                        ///< 500 surface samples
-  RobustnessOptions robustness;          ///< 3 mm, 4 samples
-  ConfiguratorOptions configurator;      ///< 2 mm tolerance
+  OwsOptions ows;                                                     ///< 500 surface samples
+  RobustnessOptions robustness;                                       ///< 3 mm, 4 samples
+  ConfiguratorOptions configurator = planner_configurator_options();  ///< 2 mm, 1 start
   FingerAssignment assignment;           ///< which finger touches which contact
   FingerPairFilterOptions finger_pairs;  ///< mu and tolerance are taken from the above
   bool collision_check = true;
