@@ -26,3 +26,8 @@ if(TARGET graspmap_graspmap)
   add_executable(bench_graspmap bench_graspmap.cpp)
   target_link_libraries(bench_graspmap PRIVATE graspmap::graspmap benchmark::benchmark)
 endif()
+
+if(TARGET graspmap_mesh)
+  add_executable(bench_mesh bench_mesh.cpp)
+  target_link_libraries(bench_mesh PRIVATE graspmap::mesh benchmark::benchmark)
+endif()

@@ -100,9 +100,18 @@ std::optional<SurfacePoint> SurfaceLocator::search(const Eigen::Vector3d& p, dou
           static_cast<std::int64_t>(std::floor((p[k] - origin_[k]) / cell_)), 0, dims_[k] - 1);
     const std::int64_t max_ring = std::max({dims_[0], dims_[1], dims_[2]});
     for (std::int64_t ring = 0; ring <= max_ring; ++ring) {
-      // Cells beyond this ring are at least (ring - 1) * cell_ + the in-cell offset away; using
-      // (ring - 1) * cell_ plus the distance to the grid keeps the bound conservative.
-      const double lower_bound = std::max(0.0, static_cast<double>(ring - 1)) * cell_;
+      // Every cell of this ring and beyond lies outside the cube of the rings inside it, so the
+      // distance from p to that cube's boundary bounds their faces' distance (0 when p lies
+      // outside the cube, as it can outside the grid). Near-surface queries, the robustness
+      // test's, mostly stop after the home cell.
+      double lower_bound = std::numeric_limits<double>::infinity();
+      if (ring == 0) lower_bound = 0.0;
+      for (int k = 0; k < 3 && ring > 0; ++k) {
+        const double low = origin_[k] + static_cast<double>(home[k] - (ring - 1)) * cell_;
+        const double high = origin_[k] + static_cast<double>(home[k] + ring) * cell_;
+        lower_bound = std::min({lower_bound, p[k] - low, high - p[k]});
+      }
+      lower_bound = std::max(0.0, lower_bound);
       if (lower_bound > best.distance || lower_bound > radius) break;
       for (std::int64_t z = home[2] - ring; z <= home[2] + ring; ++z) {
         if (z < 0 || z >= dims_[2]) continue;

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <limits>
+#include <numbers>
 
 #include "graspmap/mesh/builtin_objects.hpp"
 #include "graspmap/mesh/closest_point.hpp"
@@ -48,6 +50,40 @@ TEST(ClosestPoint, LocatorAgreesWithBruteForce) {
       EXPECT_NEAR((found.point - p).norm(), best, 1e-15);
       const auto within = locator.closest_within(p, 0.01);
       EXPECT_EQ(within.has_value(), best <= 0.01);
+    }
+  }
+}
+
+TEST(ClosestPoint, NearSurfacePointsAgreeWithBruteForceIncludingTheFace) {
+  // The robustness test's queries: a surface point moved up to 3 mm along its tangent plane.
+  for (const char* name : {"mug", "martini", "sphere"}) {
+    SCOPED_TRACE(name);
+    const TriangleMesh mesh = make_builtin_object(name);
+    const SurfaceLocator locator(mesh);
+    Rng rng(29);
+    for (int i = 0; i < 400; ++i) {
+      const std::size_t face = rng.below(mesh.num_faces());
+      const Eigen::Vector3d n = mesh.normal(face);
+      const Eigen::Vector3d t = n.unitOrthogonal();
+      const double angle = 2.0 * std::numbers::pi * rng.uniform();
+      const Eigen::Vector3d p =
+          mesh.sample_point(face, rng) +
+          0.003 * rng.uniform() * (std::cos(angle) * t + std::sin(angle) * n.cross(t));
+      SurfacePoint best;
+      best.distance = std::numeric_limits<double>::infinity();
+      for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
+        const Eigen::Vector3d q =
+            closest_point_on_triangle(p, mesh.corner(f, 0), mesh.corner(f, 1), mesh.corner(f, 2));
+        const double d = (q - p).norm();
+        if (d < best.distance) best = {q, f, d};  // ascending f: ties keep the lower index
+      }
+      const SurfacePoint found = locator.closest(p);
+      ASSERT_EQ(found.distance, best.distance);
+      EXPECT_EQ(found.face, best.face);
+      EXPECT_EQ(found.point, best.point);
+      const auto within = locator.closest_within(p, 0.003);
+      ASSERT_TRUE(within.has_value());
+      EXPECT_EQ(within->face, best.face);
     }
   }
 }
