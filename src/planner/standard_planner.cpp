@@ -53,13 +53,17 @@ std::vector<std::shared_ptr<const PlannerStage>> standard_stages(
       std::make_shared<ContactGenerationStage>(context.mesh, std::move(sampler),
                                                context.hand->num_fingers()),
       std::make_shared<ConeAnglePrefilterStage>(context.setup.friction.mu),
-      std::make_shared<HandPairPrefilterStage>(context.finger_pairs, context.setup.assignment),
       std::make_shared<ForceClosureStage>(context.evaluator),
       // Robustness before hand configuration: it rejects a quarter of the mug's and most of
       // the martini glass's force-closure candidates (contacts on thin rims), each of which
       // would otherwise cost several times its price in failed configurations.
       std::make_shared<RobustnessStage>(context.evaluator, context.locator,
                                         context.setup.robustness),
+      // The finger-pair tables last among the cheap tests: with the default hand they almost
+      // never reject (what they are for is the open assignments the configuration ranks), and
+      // at ~30 us per candidate they cost more than the force-closure test, which rejects 80 %
+      // of the martini's candidates.
+      std::make_shared<HandPairPrefilterStage>(context.finger_pairs, context.setup.assignment),
       std::make_shared<HandConfigurationStage>(context.configurator, context.setup.assignment,
                                                std::move(checks), context.finger_pairs)};
   if (context.collision) stages.push_back(std::make_shared<CollisionStage>(context.collision));
