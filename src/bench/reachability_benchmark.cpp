@@ -125,12 +125,21 @@ std::string ms_text(const PlanResult& result, std::size_t wanted) {
   return text;
 }
 
-// The share of the configured hands that the arm's IK kept (its stage, "arm_ik"), in percent.
-double ik_kept_percent(const PlanResult& result) {
+// The configured hands the arm's IK kept (its stage, "arm_ik"), of those it tested, and the
+// share: "kept / tested (P %)". The counts show what the share hides: equal attempt counts of the
+// original planner at two yaws are equal numbers of rejected hands, not the same hands.
+std::string ik_kept_text(const PlanResult& result) {
   for (const StageCount& stage : result.funnel)
-    if (stage.stage == "arm_ik" && stage.in > 0)
-      return 100.0 * static_cast<double>(stage.out) / static_cast<double>(stage.in);
-  return 0.0;
+    if (stage.stage == "arm_ik") {
+      char text[96];
+      std::snprintf(
+          text, sizeof text, "%llu / %llu (%.0f %%)", static_cast<unsigned long long>(stage.out),
+          static_cast<unsigned long long>(stage.in),
+          stage.in > 0 ? 100.0 * static_cast<double>(stage.out) / static_cast<double>(stage.in)
+                       : 0.0);
+      return text;
+    }
+  return "-";
 }
 
 // A hand-configuration counter of a run (0 when the run has none).
@@ -273,18 +282,19 @@ std::string sweep_markdown(const std::vector<ReachabilityRow>& rows) {
     const std::size_t wanted = std::max(row.original.grasps.size(), row.improved.grasps.size());
     std::snprintf(
         line, sizeof line,
-        "| %d | %.3f | %.1f | %.0f | %s | %s | %.2f | %.3f | %.0f %% | %llu / %llu | %.0f %% |\n",
+        "| %d | %.3f | %.1f | %.0f | %s | %s | %.2f | %.3f | %s | %llu / %llu | %s |\n",
         row.position, row.distance_from_centre, row.mean_reachability,
         row.yaw * 180.0 / std::numbers::pi, ms_text(row.original, wanted).c_str(),
         ms_text(row.improved, wanted).c_str(), row.speedup(), row.quality_ratio(),
-        ik_kept_percent(row.original),
+        ik_kept_text(row.original).c_str(),
         static_cast<unsigned long long>(configuration_counter(row.improved, "capability_rejected")),
         static_cast<unsigned long long>(configuration_counter(row.improved, "capability_lost")),
-        ik_kept_percent(row.improved));
+        ik_kept_text(row.improved).c_str());
     out << line;
   }
   out << "\n(* fewer grasps than asked for within the attempt limit; speed-up 0: a planner found "
-         "none. IK kept: the configured hands the arm's IK accepted; capability rejected: "
+         "none. IK kept: the configured hands the arm's IK accepted / tested (share); capability "
+         "rejected: "
          "configured hands the map rejected inside the hand configuration, lost: candidates "
          "left without a configuration after such a rejection.)\n";
   return out.str();

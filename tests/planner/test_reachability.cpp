@@ -2,8 +2,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 
 #include "grasp_verifier.hpp"
 #include "graspmap/capability/arm_reachability_oracle.hpp"
@@ -294,6 +296,65 @@ TEST(Reachability, CapabilityCheckRejectsUnreachableConfigurationsAndPrefilterIs
   EXPECT_GT(accepted_somewhere, 0u);
 }
 
+TEST(Reachability, OriginalPlannerKeepsTheConfiguredHandsTheArmReachesForEachYaw) {
+  // The workspace sweep's original planner gave the same attempt counts for yaw 0 and 180 deg at
+  // the centre. Its stages before the arm's IK work in the object frame, so every yaw sees the
+  // same configured hands (the same attempts); the yaw only changes which of them IK keeps, and
+  // the count is the attempt of the hand that completes the N-th kept grasp. Here the expected
+  // grasps are derived from the no-arm pipeline's hands and a direct IK call per hand, with the
+  // object turned about the vertical through its centre (the rotation written out, not taken
+  // from object_pose_at).
+  const CoarseArm& arm = coarse_arm();
+  Scene s = sphere_scene(0.0);
+  PlannerOptions plain;  // every accepted grasp of the no-arm pipeline in these attempts
+  plain.count = 100000;
+  plain.max_attempts = test::scaled_count(1500, 3);
+  plain.seed = 11;
+  plain.threads = 1;
+  const std::vector<Grasp> hands = GraspPlanner(standard_stages(s.context)).plan(plain).grasps;
+  const std::size_t count = test::scaled_count(5, 2);
+  const Eigen::Vector3d centre = workspace_centre(*arm.map, hand_reach(*s.context.hand)).position;
+  std::vector<std::vector<std::uint64_t>> kept_by_yaw;
+  for (const double yaw : {0.0, std::numbers::pi}) {
+    SCOPED_TRACE("yaw " + std::to_string(yaw));
+    const double c = std::cos(yaw), sn = std::sin(yaw);
+    Eigen::Matrix3d turn;
+    turn << c, -sn, 0.0, sn, c, 0.0, 0.0, 0.0, 1.0;
+    ArmScene scene = s.arm;
+    scene.object_in_base = object_pose_at(*s.mesh, centre, yaw);
+    EXPECT_LT((scene.object_in_base.linear() - turn).norm(), 1e-12);
+    EXPECT_LT((scene.object_in_base.translation() - (centre - turn * s.mesh->center())).norm(),
+              1e-12);
+    // The grasps IK keeps, in attempt order, up to the count asked for.
+    IkScratch ik;
+    std::vector<std::uint64_t> expected;
+    std::uint64_t configured_before_last = 0;
+    for (const Grasp& hand : hands) {
+      if (expected.size() == count) break;
+      ++configured_before_last;
+      const Eigen::Isometry3d flange =
+          scene.object_in_base * hand.hand.palm_in_object * s.context.hand->mount_in_palm();
+      if (arm.arm->solver().reachable(flange, ik)) expected.push_back(hand.attempt);
+    }
+    ASSERT_EQ(expected.size(), count) << "too few reachable hands in the recorded attempts";
+    PlannerOptions options;
+    options.count = count;
+    options.seed = 11;
+    options.threads = 1;
+    const PlanResult result =
+        GraspPlanner(reachable_stages(s.context, nullptr, scene, nullptr)).plan(options);
+    ASSERT_EQ(result.grasps.size(), count);
+    std::vector<std::uint64_t> attempts;
+    for (const Grasp& g : result.grasps) attempts.push_back(g.attempt);
+    EXPECT_EQ(attempts, expected);
+    EXPECT_EQ(result.attempts, expected.back() + 1);
+    EXPECT_EQ(funnel_stage(result, "arm_ik").in, configured_before_last);
+    kept_by_yaw.push_back(attempts);
+  }
+  // The yaw is applied: the arm keeps other hands when the object is turned half round.
+  EXPECT_NE(kept_by_yaw[0], kept_by_yaw[1]);
+}
+
 TEST(Reachability, CapabilityCheckOnAndOffLoseAtMostTheMapsFalseNegatives) {
   // The same attempts (seed, scene) with and without the capability map: every attempt that gave
   // a reachable grasp without the map must give one with it too, except where the map misses a
@@ -456,11 +517,31 @@ TEST(Reachability, BenchTable2AndSweepRunEndToEndOnACoarseMap) {
   EXPECT_EQ(cached, 1);
   const std::string heatmap = (dir / "sweep.csv").string();
   const test::CommandResult sweep =
-      test::run_cli({"bench",          "sweep",  "--object",    "sphere", "--positions",  "2",
-                     "--orientations", "1",      "--grasps",    "1",      "--map-grasps", "1",
-                     "--capmap",       map_file, "--cache-dir", cache,    "--heatmap",    heatmap,
-                     "--max-attempts", "200"});  // placements without a grasp are fine here
+      test::run_cli({"bench",          "sweep",
+                     "--object",       "sphere",
+                     "--positions",    "2",
+                     "--orientations", "1",
+                     "--grasps",       "1",
+                     "--map-grasps",   "1",
+                     "--capmap",       map_file,
+                     "--cache-dir",    cache,
+                     "--heatmap",      heatmap,
+                     "--max-attempts", "200",  // placements without a grasp are fine here
+                     "--out",          (dir / "sweep.json").string()});
   ASSERT_EQ(sweep.exit_code, 0) << sweep.err;
+  // Each row's IK columns give the arm_ik stage's kept / tested hands of the JSON's funnels.
+  std::ifstream sweep_in(dir / "sweep.json");
+  const nlohmann::json sweep_json = nlohmann::json::parse(sweep_in);
+  ASSERT_EQ(sweep_json.at("placements").size(), 2u);
+  for (const auto& placement : sweep_json["placements"])
+    for (const char* run : {"original", "improved"})
+      for (const auto& stage : placement.at(run).at("funnel"))
+        if (stage.at("stage") == "arm_ik") {
+          const std::string kept = "| " + std::to_string(stage.at("out").get<std::uint64_t>()) +
+                                   " / " + std::to_string(stage.at("in").get<std::uint64_t>()) +
+                                   " (";
+          EXPECT_NE(sweep.out.find(kept), std::string::npos) << kept << "\n" << sweep.out;
+        }
   EXPECT_EQ(sweep.err.find("built its grasp map"), std::string::npos) << sweep.err;
   std::ifstream csv(heatmap);
   std::string header, line;
