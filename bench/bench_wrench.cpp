@@ -87,10 +87,12 @@ void prefilter(benchmark::State& state, const std::string& object) {
 
 const Metrics kEpsilon{.epsilon = true, .ows = false, .volume = false};
 const Metrics kOws{.epsilon = false, .ows = true, .volume = false};
+const Metrics kForceClosureOnly{.epsilon = false, .ows = false, .volume = false};
 
 int register_all() {
   for (const std::string object : {"mug", "sphere"}) {
-    for (const auto& [metric_name, metrics] : {std::pair{"epsilon", kEpsilon}, {"ows", kOws}}) {
+    for (const auto& [metric_name, metrics] :
+         {std::pair{"epsilon", kEpsilon}, {"ows", kOws}, {"force_closure", kForceClosureOnly}}) {
       for (const auto backend : {QualityBackend::Fast, QualityBackend::Qhull}) {
         const std::string name = "quality/" + object + "/" + metric_name + "/" + to_string(backend);
         benchmark::RegisterBenchmark(name.c_str(), quality, object, backend, metrics);

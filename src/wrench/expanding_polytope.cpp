@@ -256,6 +256,10 @@ int ExpandingPolytope::expand(bool stop_early, double stop_above) {
       if (h > support) support = h, farthest = i;
     }
     if (support - facet.distance <= termination_gap(facet.distance)) return f;
+    // Deciding only: no point reaches beyond the tolerance along this facet's normal, so the
+    // origin is at most that far inside the hull whatever the expansion would find (a convex
+    // set's support along any unit direction bounds its inner distance to the origin).
+    if (stop_early && support <= stop_above) return f;
     // A support point already in P beyond one of its facets means P lost convexity to rounding.
     if (in_polytope_[farthest]) return -1;
     if (!add_point(farthest, f)) return -1;
