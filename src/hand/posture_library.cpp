@@ -1,5 +1,6 @@
 #include "posture_library.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -59,12 +60,18 @@ void PostureLibrary::nearest(std::span<const double> query, std::span<std::size_
     best_distance[b] = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < size_; ++k) {
     const double* s = signatures_.data() + k * signature_dim_;
+    // Partial sums only grow: a posture is abandoned as soon as it cannot enter the list (most
+    // are after a few terms when only the nearest one or two are wanted). Same result.
+    const double bound = best_distance[wanted - 1];
     double d = 0.0;
-    for (std::size_t i = 0; i < signature_dim_; ++i) {
-      const double e = s[i] - query[i];
-      d += e * e;
+    for (std::size_t i = 0; i < signature_dim_ && d < bound; i += 4) {
+      const std::size_t end = std::min(signature_dim_, i + 4);
+      for (std::size_t j = i; j < end; ++j) {
+        const double e = s[j] - query[j];
+        d += e * e;
+      }
     }
-    if (d >= best_distance[wanted - 1]) continue;
+    if (d >= bound) continue;
     // Insertion into the short sorted list.
     std::size_t pos = wanted - 1;
     while (pos > 0 && best_distance[pos - 1] > d) {
