@@ -308,7 +308,7 @@ TEST(Reachability, OriginalPlannerKeepsTheConfiguredHandsTheArmReachesForEachYaw
   Scene s = sphere_scene(0.0);
   PlannerOptions plain;  // every accepted grasp of the no-arm pipeline in these attempts
   plain.count = 100000;
-  plain.max_attempts = test::scaled_count(1500, 3);
+  plain.max_attempts = test::scaled_count(1500, 4);
   plain.seed = 11;
   plain.threads = 1;
   const std::vector<Grasp> hands = GraspPlanner(standard_stages(s.context)).plan(plain).grasps;
