@@ -1,9 +1,12 @@
 #include "posture_library.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <utility>
+#include <vector>
 
 #include "graspmap/core/random.hpp"
 
@@ -51,38 +54,165 @@ PostureLibrary::PostureLibrary(const HandModel& hand, std::size_t size, std::uin
     fingertip_signature(centers(k), pad_directions(k),
                         {signatures_.data() + k * signature_dim_, signature_dim_});
   }
+  build_index();
+}
+
+namespace {
+
+double squared_distance(const double* a, const double* b, std::size_t dim) {
+  double d = 0.0;
+  for (std::size_t i = 0; i < dim; ++i) {
+    const double e = a[i] - b[i];
+    d += e * e;
+  }
+  return d;
+}
+
+/// The short list of the nearest postures, ordered by (squared distance, index): the order of
+/// an ascending scan that keeps the first of equal distances, whatever order postures come in.
+class NearestList {
+ public:
+  NearestList(std::span<std::size_t> best, std::span<double> distance)
+      : best_(best), distance_(distance) {
+    for (double& d : distance_) d = std::numeric_limits<double>::infinity();
+    for (std::size_t& b : best_) b = std::numeric_limits<std::size_t>::max();
+  }
+  /// Squared distance a posture must not exceed to enter (ties may still enter by index).
+  double bound() const { return distance_.back(); }
+  void offer(double d, std::size_t k) {
+    auto before = [&](std::size_t slot) {
+      return d < distance_[slot] || (d == distance_[slot] && k < best_[slot]);
+    };
+    std::size_t pos = best_.size() - 1;
+    if (!before(pos)) return;
+    while (pos > 0 && before(pos - 1)) {
+      distance_[pos] = distance_[pos - 1];
+      best_[pos] = best_[pos - 1];
+      --pos;
+    }
+    distance_[pos] = d;
+    best_[pos] = k;
+  }
+  void finish() {
+    for (double& d : distance_) d = std::sqrt(d);
+  }
+
+ private:
+  std::span<std::size_t> best_;
+  std::span<double> distance_;
+};
+
+}  // namespace
+
+void PostureLibrary::build_index() {
+  // About sqrt(size) clusters from farthest-point sampling (deterministic), refined by two
+  // rounds of Lloyd's assignment and mean; any clustering keeps nearest() exact, a tight one
+  // lets it skip more.
+  const std::size_t dim = signature_dim_;
+  const std::size_t count =
+      size_ == 0
+          ? 0
+          : std::clamp<std::size_t>(static_cast<std::size_t>(std::sqrt(double(size_))), 1, 256);
+  cluster_centers_.assign(count * dim, 0.0);
+  std::vector<double> nearest_center(size_, std::numeric_limits<double>::infinity());
+  std::vector<std::uint32_t> assignment(size_, 0);
+  std::size_t next = 0;
+  for (std::size_t c = 0; c < count; ++c) {
+    std::copy_n(signatures_.data() + next * dim, dim, cluster_centers_.data() + c * dim);
+    double farthest = -1.0;
+    for (std::size_t k = 0; k < size_; ++k) {
+      nearest_center[k] = std::min(
+          nearest_center[k],
+          squared_distance(signatures_.data() + k * dim, cluster_centers_.data() + c * dim, dim));
+      if (nearest_center[k] > farthest) farthest = nearest_center[k], next = k;
+    }
+  }
+  auto assign = [&] {
+    for (std::size_t k = 0; k < size_; ++k) {
+      double best = std::numeric_limits<double>::infinity();
+      for (std::size_t c = 0; c < count; ++c) {
+        const double d =
+            squared_distance(signatures_.data() + k * dim, cluster_centers_.data() + c * dim, dim);
+        if (d < best) best = d, assignment[k] = static_cast<std::uint32_t>(c);
+      }
+    }
+  };
+  for (int round = 0; round < 2; ++round) {
+    assign();
+    std::vector<double> sums(count * dim, 0.0);
+    std::vector<std::size_t> members(count, 0);
+    for (std::size_t k = 0; k < size_; ++k) {
+      ++members[assignment[k]];
+      for (std::size_t i = 0; i < dim; ++i)
+        sums[assignment[k] * dim + i] += signatures_[k * dim + i];
+    }
+    for (std::size_t c = 0; c < count; ++c)
+      if (members[c] > 0)
+        for (std::size_t i = 0; i < dim; ++i)
+          cluster_centers_[c * dim + i] = sums[c * dim + i] / static_cast<double>(members[c]);
+  }
+  assign();
+  cluster_start_.assign(count + 1, 0);
+  for (std::size_t k = 0; k < size_; ++k) ++cluster_start_[assignment[k] + 1];
+  for (std::size_t c = 0; c < count; ++c) cluster_start_[c + 1] += cluster_start_[c];
+  members_.assign(size_, 0);
+  std::vector<std::size_t> fill(cluster_start_.begin(), cluster_start_.end() - 1);
+  cluster_radius_.assign(count, 0.0);
+  for (std::size_t k = 0; k < size_; ++k) {
+    const std::size_t c = assignment[k];
+    members_[fill[c]++] = static_cast<std::uint32_t>(k);
+    cluster_radius_[c] = std::max(
+        cluster_radius_[c], std::sqrt(squared_distance(signatures_.data() + k * dim,
+                                                       cluster_centers_.data() + c * dim, dim)));
+  }
 }
 
 void PostureLibrary::nearest(std::span<const double> query, std::span<std::size_t> best,
                              std::span<double> best_distance) const {
-  const std::size_t wanted = best.size();
-  for (std::size_t b = 0; b < wanted; ++b)
-    best_distance[b] = std::numeric_limits<double>::infinity();
-  for (std::size_t k = 0; k < size_; ++k) {
-    const double* s = signatures_.data() + k * signature_dim_;
-    // Partial sums only grow: a posture is abandoned as soon as it cannot enter the list (most
-    // are after a few terms when only the nearest one or two are wanted). Same result.
-    const double bound = best_distance[wanted - 1];
-    double d = 0.0;
-    for (std::size_t i = 0; i < signature_dim_ && d < bound; i += 4) {
-      const std::size_t end = std::min(signature_dim_, i + 4);
-      for (std::size_t j = i; j < end; ++j) {
-        const double e = s[j] - query[j];
-        d += e * e;
+  if (best.empty()) return;
+  const std::size_t dim = signature_dim_;
+  const std::size_t count = clusters();
+  // Clusters nearest first, so the list fills with close postures and the bound tightens early.
+  std::array<std::pair<double, std::uint32_t>, 256> order;
+  for (std::size_t c = 0; c < count; ++c)
+    order[c] = {std::sqrt(squared_distance(query.data(), cluster_centers_.data() + c * dim, dim)),
+                static_cast<std::uint32_t>(c)};
+  std::sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(count));
+  NearestList list(best, best_distance);
+  for (std::size_t o = 0; o < count; ++o) {
+    const auto [center_distance, c] = order[o];
+    // Every member is at least center_distance - radius away (triangle inequality); the margin
+    // covers rounding, so no posture that could enter the list is ever skipped.
+    const double bound = list.bound();
+    if (center_distance - cluster_radius_[c] > std::sqrt(bound) * (1.0 + 1e-9) + 1e-12) continue;
+    for (std::size_t m = cluster_start_[c]; m < cluster_start_[c + 1]; ++m) {
+      const std::size_t k = members_[m];
+      const double* s = signatures_.data() + k * dim;
+      // Partial sums only grow: abandon a posture once it cannot enter (same summation order
+      // as the full distance, so an entering posture's value is the brute-force one).
+      const double limit = list.bound();
+      double d = 0.0;
+      for (std::size_t i = 0; i < dim && d <= limit; i += 4) {
+        const std::size_t end = std::min(dim, i + 4);
+        for (std::size_t j = i; j < end; ++j) {
+          const double e = s[j] - query[j];
+          d += e * e;
+        }
       }
+      if (d <= limit) list.offer(d, k);
     }
-    if (d >= bound) continue;
-    // Insertion into the short sorted list.
-    std::size_t pos = wanted - 1;
-    while (pos > 0 && best_distance[pos - 1] > d) {
-      best_distance[pos] = best_distance[pos - 1];
-      best[pos] = best[pos - 1];
-      --pos;
-    }
-    best_distance[pos] = d;
-    best[pos] = k;
   }
-  for (std::size_t b = 0; b < wanted; ++b) best_distance[b] = std::sqrt(best_distance[b]);
+  list.finish();
+}
+
+void PostureLibrary::nearest_brute_force(std::span<const double> query, std::span<std::size_t> best,
+                                         std::span<double> best_distance) const {
+  if (best.empty()) return;
+  NearestList list(best, best_distance);
+  for (std::size_t k = 0; k < size_; ++k)
+    list.offer(
+        squared_distance(signatures_.data() + k * signature_dim_, query.data(), signature_dim_), k);
+  list.finish();
 }
 
 }  // namespace graspmap::hand_detail
