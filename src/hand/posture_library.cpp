@@ -54,7 +54,7 @@ PostureLibrary::PostureLibrary(const HandModel& hand, std::size_t size, std::uin
     fingertip_signature(centers(k), pad_directions(k),
                         {signatures_.data() + k * signature_dim_, signature_dim_});
   }
-  build_index();
+  build_scan_table();
 }
 
 namespace {
@@ -104,104 +104,48 @@ class NearestList {
 
 }  // namespace
 
-void PostureLibrary::build_index() {
-  // About sqrt(size) clusters from farthest-point sampling (deterministic), refined by two
-  // rounds of Lloyd's assignment and mean; any clustering keeps nearest() exact, a tight one
-  // lets it skip more.
-  const std::size_t dim = signature_dim_;
-  const std::size_t count =
-      size_ == 0
-          ? 0
-          : std::clamp<std::size_t>(static_cast<std::size_t>(std::sqrt(double(size_))), 1, 256);
-  cluster_centers_.assign(count * dim, 0.0);
-  std::vector<double> nearest_center(size_, std::numeric_limits<double>::infinity());
-  std::vector<std::uint32_t> assignment(size_, 0);
-  std::size_t next = 0;
-  for (std::size_t c = 0; c < count; ++c) {
-    std::copy_n(signatures_.data() + next * dim, dim, cluster_centers_.data() + c * dim);
-    double farthest = -1.0;
-    for (std::size_t k = 0; k < size_; ++k) {
-      nearest_center[k] = std::min(
-          nearest_center[k],
-          squared_distance(signatures_.data() + k * dim, cluster_centers_.data() + c * dim, dim));
-      if (nearest_center[k] > farthest) farthest = nearest_center[k], next = k;
+void PostureLibrary::build_scan_table() {
+  scan_table_.resize(signature_dim_ * size_);
+  for (std::size_t k = 0; k < size_; ++k)
+    for (std::size_t i = 0; i < signature_dim_; ++i) {
+      const double value = signatures_[k * signature_dim_ + i];
+      scan_table_[i * size_ + k] = static_cast<float>(value);
+      largest_value_ = std::max(largest_value_, std::abs(value));
     }
-  }
-  auto assign = [&] {
-    for (std::size_t k = 0; k < size_; ++k) {
-      double best = std::numeric_limits<double>::infinity();
-      for (std::size_t c = 0; c < count; ++c) {
-        const double d =
-            squared_distance(signatures_.data() + k * dim, cluster_centers_.data() + c * dim, dim);
-        if (d < best) best = d, assignment[k] = static_cast<std::uint32_t>(c);
-      }
-    }
-  };
-  for (int round = 0; round < 2; ++round) {
-    assign();
-    std::vector<double> sums(count * dim, 0.0);
-    std::vector<std::size_t> members(count, 0);
-    for (std::size_t k = 0; k < size_; ++k) {
-      ++members[assignment[k]];
-      for (std::size_t i = 0; i < dim; ++i)
-        sums[assignment[k] * dim + i] += signatures_[k * dim + i];
-    }
-    for (std::size_t c = 0; c < count; ++c)
-      if (members[c] > 0)
-        for (std::size_t i = 0; i < dim; ++i)
-          cluster_centers_[c * dim + i] = sums[c * dim + i] / static_cast<double>(members[c]);
-  }
-  assign();
-  cluster_start_.assign(count + 1, 0);
-  for (std::size_t k = 0; k < size_; ++k) ++cluster_start_[assignment[k] + 1];
-  for (std::size_t c = 0; c < count; ++c) cluster_start_[c + 1] += cluster_start_[c];
-  members_.assign(size_, 0);
-  std::vector<std::size_t> fill(cluster_start_.begin(), cluster_start_.end() - 1);
-  cluster_radius_.assign(count, 0.0);
-  for (std::size_t k = 0; k < size_; ++k) {
-    const std::size_t c = assignment[k];
-    members_[fill[c]++] = static_cast<std::uint32_t>(k);
-    cluster_radius_[c] = std::max(
-        cluster_radius_[c], std::sqrt(squared_distance(signatures_.data() + k * dim,
-                                                       cluster_centers_.data() + c * dim, dim)));
-  }
 }
 
 void PostureLibrary::nearest(std::span<const double> query, std::span<std::size_t> best,
                              std::span<double> best_distance) const {
   if (best.empty()) return;
   const std::size_t dim = signature_dim_;
-  const std::size_t count = clusters();
-  // Clusters nearest first, so the list fills with close postures and the bound tightens early.
-  std::array<std::pair<double, std::uint32_t>, 256> order;
-  for (std::size_t c = 0; c < count; ++c)
-    order[c] = {std::sqrt(squared_distance(query.data(), cluster_centers_.data() + c * dim, dim)),
-                static_cast<std::uint32_t>(c)};
-  std::sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(count));
-  NearestList list(best, best_distance);
-  for (std::size_t o = 0; o < count; ++o) {
-    const auto [center_distance, c] = order[o];
-    // Every member is at least center_distance - radius away (triangle inequality); the margin
-    // covers rounding, so no posture that could enter the list is ever skipped.
-    const double bound = list.bound();
-    if (center_distance - cluster_radius_[c] > std::sqrt(bound) * (1.0 + 1e-9) + 1e-12) continue;
-    for (std::size_t m = cluster_start_[c]; m < cluster_start_[c + 1]; ++m) {
-      const std::size_t k = members_[m];
-      const double* s = signatures_.data() + k * dim;
-      // Partial sums only grow: abandon a posture once it cannot enter (same summation order
-      // as the full distance, so an entering posture's value is the brute-force one).
-      const double limit = list.bound();
-      double d = 0.0;
-      for (std::size_t i = 0; i < dim && d <= limit; i += 4) {
-        const std::size_t end = std::min(dim, i + 4);
-        for (std::size_t j = i; j < end; ++j) {
-          const double e = s[j] - query[j];
-          d += e * e;
-        }
-      }
-      if (d <= limit) list.offer(d, k);
+  // Single-precision squared distances of every posture (vectorised over postures).
+  thread_local std::vector<float> rough;
+  rough.assign(size_, 0.0f);
+  for (std::size_t i = 0; i < dim; ++i) {
+    const float q = static_cast<float>(query[i]);
+    const float* column = scan_table_.data() + i * size_;
+    float* out = rough.data();
+    for (std::size_t k = 0; k < size_; ++k) {
+      const float e = column[k] - q;
+      out[k] += e * e;
     }
   }
+  // The wanted-th smallest rough distance, then every posture within the rounding margin of it:
+  // the exact nearest ones are among them. Rounding the signature and query values to float
+  // moves each difference by at most ~1.2e-7 (|s| + |q|), so each squared distance by at most
+  // a few 1e-6 (|s| + |q|) sqrt(d2) plus 1e-6 d2 over a dozen terms; the margin is ten times that.
+  NearestList rough_list(best, best_distance);
+  for (std::size_t k = 0; k < size_; ++k)
+    if (rough[k] <= rough_list.bound()) rough_list.offer(rough[k], k);
+  const double threshold = rough_list.bound();
+  double largest_query = 0.0;
+  for (std::size_t i = 0; i < dim; ++i) largest_query = std::max(largest_query, std::abs(query[i]));
+  const double scale = largest_value_ + largest_query + 1.0;
+  const double margin = 1e-4 * scale * std::sqrt(threshold) + 1e-4 * threshold + 1e-12;
+  NearestList list(best, best_distance);
+  for (std::size_t k = 0; k < size_; ++k)
+    if (static_cast<double>(rough[k]) <= threshold + margin)
+      list.offer(squared_distance(signatures_.data() + k * dim, query.data(), dim), k);
   list.finish();
 }
 

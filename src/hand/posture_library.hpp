@@ -51,14 +51,14 @@ class PostureLibrary {
   }
 
   /// The `best.size()` postures whose signatures are nearest (Euclidean) to `query`, nearest
-  /// first; ties go to the lower index. Exact: clusters of signatures are skipped only when the
-  /// triangle inequality puts all of them out of the list.
+  /// first; ties go to the lower index. Exact: a single-precision scan of every posture (laid
+  /// out for vectorisation) picks the candidates, with a margin above its rounding error, and
+  /// their double-precision distances decide.
   void nearest(std::span<const double> query, std::span<std::size_t> best,
                std::span<double> best_distance) const;
   /// The same answer by scanning every posture (the reference for tests).
   void nearest_brute_force(std::span<const double> query, std::span<std::size_t> best,
                            std::span<double> best_distance) const;
-  std::size_t clusters() const { return cluster_start_.size() - 1; }
 
  private:
   std::size_t size_ = 0;
@@ -69,15 +69,12 @@ class PostureLibrary {
   std::vector<Eigen::Vector3d> centers_;
   std::vector<Eigen::Vector3d> pads_;
   std::vector<double> signatures_;
-  // The index: postures grouped by their nearest cluster centre (members_ lists them cluster by
-  // cluster, in ascending index within a cluster), each centre's signature and the largest
-  // distance of a member from it.
-  std::vector<std::uint32_t> members_;
-  std::vector<std::size_t> cluster_start_;  ///< clusters + 1 offsets into members_
-  std::vector<double> cluster_centers_;     ///< clusters x signature_dim
-  std::vector<double> cluster_radius_;
+  /// The signatures in single precision, dimension by dimension (signature_dim x size): the
+  /// scan runs over postures in the inner loop, four or eight at a time.
+  std::vector<float> scan_table_;
+  double largest_value_ = 0.0;  ///< largest |signature value|, for the scan's error bound
 
-  void build_index();
+  void build_scan_table();
 };
 
 }  // namespace graspmap::hand_detail

@@ -25,7 +25,6 @@ void expect_same_as_brute_force(const PostureLibrary& library, const std::vector
 TEST(PostureLibrary, IndexedNearestEqualsTheFullScan) {
   const auto hand = HandModel::load_default();
   const PostureLibrary library(*hand, 4096, 0x68616e64);
-  EXPECT_GE(library.clusters(), 32u);
   Rng rng(41);
   for (int trial = 0; trial < 300; ++trial) {
     // Queries: library signatures with noise (the planner's typical case: near some posture)
@@ -58,7 +57,6 @@ TEST(PostureLibrary, TinyLibrariesWork) {
   const auto hand = HandModel::load_default();
   for (std::size_t size : {1u, 2u, 5u}) {
     const PostureLibrary library(*hand, size, 3);
-    EXPECT_EQ(library.clusters(), std::size_t{size >= 4 ? 2u : 1u});
     const std::vector<double> query(library.signature_dim(), 0.05);
     expect_same_as_brute_force(library, query, size);
   }
