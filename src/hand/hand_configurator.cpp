@@ -123,6 +123,7 @@ struct ConfiguratorScratch::Data {
   std::vector<Eigen::Vector3d> targets;  ///< sphere-centre targets, object frame
   std::vector<Eigen::Vector3d> pushes;   ///< inward normals (the wanted pad directions)
   std::vector<double> signature;
+  std::vector<float> library_scan;  ///< PostureLibrary::nearest's buffer
   std::array<std::size_t, kMaxStarts> best{};
   std::array<double, kMaxStarts> best_distance{};
   std::vector<Eigen::Vector3d> source_points;
@@ -582,7 +583,8 @@ std::optional<Eigen::Isometry3d> HandConfigurator::estimate_palm_pose(
   if (!prepare(*hand_, contacts, s)) return std::nullopt;
   const std::size_t count =
       std::min<std::size_t>(static_cast<std::size_t>(options_.starts), library_->size());
-  library_->nearest(s.signature, {s.best.data(), count}, {s.best_distance.data(), count});
+  library_->nearest(s.signature, {s.best.data(), count}, {s.best_distance.data(), count},
+                    s.library_scan);
   std::optional<Eigen::Isometry3d> best;
   double best_rms = options_.estimate_tolerance;
   for (std::size_t b = 0; b < count; ++b) {
@@ -613,7 +615,8 @@ std::optional<HandConfiguration> HandConfigurator::configure(
   // escape the signature's blind spots (it ignores where the contacts sit relative to the palm).
   const std::size_t random_starts = starts >= 4 ? starts / 4 : 0;
   const std::size_t nearest = starts - random_starts;
-  library_->nearest(s.signature, {s.best.data(), nearest}, {s.best_distance.data(), nearest});
+  library_->nearest(s.signature, {s.best.data(), nearest}, {s.best_distance.data(), nearest},
+                    s.library_scan);
   for (std::size_t b = nearest; b < starts; ++b) s.best[b] = rng.below(library_->size());
 
   Refinement refinement(*hand_, options_, s, proxies_, obstacle_.get());

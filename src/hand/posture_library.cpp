@@ -1,11 +1,9 @@
 #include "posture_library.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
-#include <utility>
 #include <vector>
 
 #include "graspmap/core/random.hpp"
@@ -115,11 +113,10 @@ void PostureLibrary::build_scan_table() {
 }
 
 void PostureLibrary::nearest(std::span<const double> query, std::span<std::size_t> best,
-                             std::span<double> best_distance) const {
+                             std::span<double> best_distance, std::vector<float>& rough) const {
   if (best.empty()) return;
   const std::size_t dim = signature_dim_;
   // Single-precision squared distances of every posture (vectorised over postures).
-  thread_local std::vector<float> rough;
   rough.assign(size_, 0.0f);
   for (std::size_t i = 0; i < dim; ++i) {
     const float q = static_cast<float>(query[i]);
@@ -133,7 +130,7 @@ void PostureLibrary::nearest(std::span<const double> query, std::span<std::size_
   // The wanted-th smallest rough distance, then every posture within the rounding margin of it:
   // the exact nearest ones are among them. Rounding the signature and query values to float
   // moves each difference by at most ~1.2e-7 (|s| + |q|), so each squared distance by at most
-  // a few 1e-6 (|s| + |q|) sqrt(d2) plus 1e-6 d2 over a dozen terms; the margin is ten times that.
+  // a few 1e-6 (|s| + |q|) sqrt(d2) plus 1e-6 d2 over a dozen terms; the margin is well above.
   NearestList rough_list(best, best_distance);
   for (std::size_t k = 0; k < size_; ++k)
     if (rough[k] <= rough_list.bound()) rough_list.offer(rough[k], k);

@@ -53,9 +53,10 @@ class PostureLibrary {
   /// The `best.size()` postures whose signatures are nearest (Euclidean) to `query`, nearest
   /// first; ties go to the lower index. Exact: a single-precision scan of every posture (laid
   /// out for vectorisation) picks the candidates, with a margin above its rounding error, and
-  /// their double-precision distances decide.
+  /// their double-precision distances decide. `scratch` is the caller's per-thread buffer
+  /// (size() floats once warm).
   void nearest(std::span<const double> query, std::span<std::size_t> best,
-               std::span<double> best_distance) const;
+               std::span<double> best_distance, std::vector<float>& scratch) const;
   /// The same answer by scanning every posture (the reference for tests).
   void nearest_brute_force(std::span<const double> query, std::span<std::size_t> best,
                            std::span<double> best_distance) const;

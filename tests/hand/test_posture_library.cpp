@@ -15,7 +15,8 @@ void expect_same_as_brute_force(const PostureLibrary& library, const std::vector
                                 std::size_t wanted) {
   std::vector<std::size_t> indexed(wanted), scanned(wanted);
   std::vector<double> indexed_distance(wanted), scanned_distance(wanted);
-  library.nearest(query, indexed, indexed_distance);
+  std::vector<float> scratch;
+  library.nearest(query, indexed, indexed_distance, scratch);
   library.nearest_brute_force(query, scanned, scanned_distance);
   EXPECT_EQ(indexed, scanned);
   EXPECT_EQ(indexed_distance, scanned_distance);  // bit for bit: the same sums
@@ -46,7 +47,8 @@ TEST(PostureLibrary, ExactDuplicatesGoToTheLowerIndex) {
     const std::vector<double> query(library.signature(k).begin(), library.signature(k).end());
     std::vector<std::size_t> best(3);
     std::vector<double> distance(3);
-    library.nearest(query, best, distance);
+    std::vector<float> scratch;
+    library.nearest(query, best, distance, scratch);
     EXPECT_EQ(distance[0], 0.0);
     EXPECT_LE(best[0], k);
     expect_same_as_brute_force(library, query, 3);
