@@ -48,19 +48,35 @@ std::vector<PlannerBenchmarkRow> run_planner_benchmark(const PlannerBenchmarkOpt
   return rows;
 }
 
+namespace {
+/// The share of the funnel's stage time spent outside stage `name` (0 when nothing was timed):
+/// what the time per grasp would be if that stage cost nothing, as a fraction of it.
+double share_outside(const std::vector<StageCount>& funnel, const std::string& name) {
+  double total = 0.0, inside = 0.0;
+  for (const StageCount& stage : funnel) {
+    total += stage.seconds;
+    if (stage.stage == name) inside += stage.seconds;
+  }
+  return total > 0.0 ? (total - inside) / total : 0.0;
+}
+}  // namespace
+
 std::string planner_benchmark_markdown(const std::vector<PlannerBenchmarkRow>& rows) {
   std::ostringstream out;
   char line[400];
   out << "| object | threads | grasps | ms per grasp | mean quality | attempts | setup s | "
-         "paper ms | paper quality | faster than paper |\n"
-      << "|---|---|---|---|---|---|---|---|---|---|\n";
+         "paper ms | paper quality | faster than paper | ms per grasp outside the hand "
+         "configuration |\n"
+      << "|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& row : rows) {
     const double ms = row.result.time_per_grasp_ms();
-    std::snprintf(
-        line, sizeof line, "| %s | %d | %zu | %.3f | %.4f | %llu | %.2f | %.0f | %.3f | %.2fx |\n",
-        row.object.c_str(), row.threads, row.result.grasps.size(), ms, row.result.mean_quality(),
-        static_cast<unsigned long long>(row.result.attempts), row.setup_seconds, row.paper_ms,
-        row.paper_quality, row.paper_ms > 0 && ms > 0 ? row.paper_ms / ms : 0.0);
+    std::snprintf(line, sizeof line,
+                  "| %s | %d | %zu | %.3f | %.4f | %llu | %.2f | %.0f | %.3f | %.2fx | %.3f |\n",
+                  row.object.c_str(), row.threads, row.result.grasps.size(), ms,
+                  row.result.mean_quality(), static_cast<unsigned long long>(row.result.attempts),
+                  row.setup_seconds, row.paper_ms, row.paper_quality,
+                  row.paper_ms > 0 && ms > 0 ? row.paper_ms / ms : 0.0,
+                  ms * share_outside(row.result.funnel, "hand_configuration"));
     out << line;
   }
   for (const auto& row : rows) {

@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "cli_common.hpp"
+#include "graspmap/bench/configurability_benchmark.hpp"
 #include "graspmap/bench/planner_benchmark.hpp"
 #include "graspmap/core/error.hpp"
 #include "graspmap_cli.hpp"
@@ -20,6 +21,55 @@ struct PlannerBenchArgs {
   std::string out;
 };
 
+struct ConfigurabilityArgs {
+  std::vector<std::string> objects = {"sphere", "banana", "martini", "mug"};
+  std::string hand = "default";
+  std::size_t candidates = 300;
+  int starts = 8;
+  std::uint64_t seed = 1;
+  std::string out;
+};
+
+void register_configurability_command(CLI::App& bench) {
+  auto args = std::make_shared<ConfigurabilityArgs>();
+  CLI::App* command = bench.add_subcommand(
+      "configurability",
+      "how many of the original planner's candidates any hand configuration could configure "
+      "(every finger assignment from several starts) and how many pair tables could reject");
+  command->add_option("--objects", args->objects, "objects (built-in names or mesh files)")
+      ->capture_default_str();
+  command->add_option("--hand", args->hand, "default, allegro or a descriptor")
+      ->capture_default_str();
+  command
+      ->add_option("--candidates", args->candidates,
+                   "candidates reaching the hand configuration to examine per object")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
+  command->add_option("--starts", args->starts, "library starts per assignment (exhaustive)")
+      ->check(CLI::Range(1, 4096))
+      ->capture_default_str();
+  command->add_option("--seed", args->seed, "random seed (the planner's attempts)")
+      ->capture_default_str();
+  command->add_option("--out", args->out, "write the results as JSON to this file");
+  command->callback([args] {
+    std::vector<ConfigurabilityResult> results;
+    nlohmann::json rows = nlohmann::json::array();
+    for (const std::string& object : args->objects) {
+      ConfigurabilityOptions options;
+      options.object = object;
+      options.hand = args->hand;
+      options.candidates = args->candidates;
+      options.starts = args->starts;
+      options.seed = args->seed;
+      options.on_progress = [](const std::string& line) { note(line); };
+      results.push_back(run_configurability_benchmark(options));
+      rows.push_back(configurability_json(results.back()));
+    }
+    std::cout << configurability_markdown(results) << std::flush;
+    if (!args->out.empty()) write_json(args->out, rows);
+  });
+}
+
 }  // namespace
 
 void register_bench_commands(CLI::App& app) {
@@ -27,6 +77,7 @@ void register_bench_commands(CLI::App& app) {
   bench->require_subcommand(1);
   register_table1_command(*bench);
   register_reachability_bench_commands(*bench);
+  register_configurability_command(*bench);
 
   auto args = std::make_shared<PlannerBenchArgs>();
   CLI::App* planner = bench->add_subcommand(

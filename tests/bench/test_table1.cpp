@@ -2,6 +2,8 @@
 // through the library and the command line, sharing the map cache.
 #include "graspmap/bench/table1_benchmark.hpp"
 
+#include "graspmap/bench/planner_benchmark.hpp"
+
 #include <gtest/gtest.h>
 
 #include "graspmap/core/atomic_file.hpp"
@@ -22,6 +24,20 @@ PlanResult result_of(std::size_t grasps, double quality, double seconds, std::ui
   result.seconds = seconds;
   result.attempts = attempts;
   return result;
+}
+
+TEST(PlannerBenchmark, TableShowsTheTimePerGraspOutsideTheHandConfiguration) {
+  PlannerBenchmarkRow row;
+  row.object = "mug";
+  row.result = result_of(10, 0.1, 2.0, 5000);  // 200 ms per grasp
+  row.result.funnel = {{"force_closure", 5000, 900, 1.0, {}},
+                       {"hand_configuration", 900, 10, 3.0, {}}};
+  const std::string table = planner_benchmark_markdown({row});
+  // A quarter of the stage time is outside the hand configuration: 50 of the 200 ms.
+  EXPECT_NE(table.find("| 200.000 |"), std::string::npos) << table;
+  EXPECT_NE(table.find("| 50.000 |"), std::string::npos) << table;
+  row.result.funnel.clear();  // nothing timed: nothing outside either
+  EXPECT_NE(planner_benchmark_markdown({row}).find("| 0.000 |"), std::string::npos);
 }
 
 TEST(Table1, RatiosAndTableOnKnownFigures) {
