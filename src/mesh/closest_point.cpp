@@ -31,10 +31,14 @@ Eigen::Vector3d closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen:
 
 SurfaceLocator::SurfaceLocator(const TriangleMesh& mesh) : mesh_(&mesh) {
   const Eigen::AlignedBox3d& box = mesh.bounds();
-  // About two faces per cell on a surface: cell edge = sqrt(2 * mean face area) * 2.
+  // Cell edge sqrt(2 * mean face area), two mean faces' worth of surface per cell crossed
+  // flat. The planner's queries (the robustness test's) lie within a fraction of a millimetre
+  // of the surface and mostly end in their home cell, so small cells pay: bench_mesh measured
+  // 1.8 times faster near-surface queries than with twice this edge, 1.2 times slower queries
+  // far from the surface (docs/BENCHMARKS.md). The grid never exceeds 256 cells a side.
   const double mean_area = mesh.total_area() / static_cast<double>(mesh.num_faces());
   const double extent = box.sizes().maxCoeff();
-  cell_ = std::max(2.0 * std::sqrt(2.0 * mean_area), extent / 256.0);
+  cell_ = std::max(std::sqrt(2.0 * mean_area), extent / 256.0);
   if (!(cell_ > 0.0)) cell_ = 1.0;
   origin_ = box.min();
   for (int k = 0; k < 3; ++k)
