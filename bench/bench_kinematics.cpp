@@ -195,10 +195,11 @@ int main(int argc, char** argv) {
     if (std::strcmp(argv[i], "--agreement") == 0) {
       const long count = std::stol(argv[i + 1]);
       const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
-      agreement("uniform position in the reach ball, uniform orientation", count, 100,
-                random_frame, threads);
-      agreement("forward kinematics of uniform joints within limits", count, 200,
-                [](Rng& rng) { return arm().chain().forward(random_joints(rng)); }, threads);
+      agreement("uniform position in the reach ball, uniform orientation", count, 100, random_frame,
+                threads);
+      agreement(
+          "forward kinematics of uniform joints within limits", count, 200,
+          [](Rng& rng) { return arm().chain().forward(random_joints(rng)); }, threads);
       return 0;
     }
   }

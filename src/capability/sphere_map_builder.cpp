@@ -134,8 +134,8 @@ ReachabilitySphereMap build_sphere_map(const ReachabilityOracle& oracle,
         {
           std::lock_guard<std::mutex> lock(mutex);
           for (std::size_t t = begin; t < end; ++t)
-            map.set_sampled(
-                pending_voxels[t], std::span<const std::uint64_t>(bits).subspan((t - begin) * words, words));
+            map.set_sampled(pending_voxels[t], std::span<const std::uint64_t>(bits).subspan(
+                                                   (t - begin) * words, words));
           done += end - begin;
           if (options.stop_requested && options.stop_requested(done)) stop = true;
         }

@@ -81,13 +81,13 @@ void run_plan(const PlanArgs& args) {
     note("graspmap: no reachable grasp in " + std::to_string(result.attempts) +
          " attempts (--max-attempts): the object at --object-pose is likely out of the arm's "
          "reach");
-    throw ExitStatus(kExitIncomplete);
+    throw ExitStatus{kExitIncomplete};
   }
   if (result.exhausted) {
     note(
         "graspmap: no more attempts (--max-attempts): the hand may be unable to grasp this "
         "object, or raise --max-attempts");
-    throw ExitStatus(kExitIncomplete);
+    throw ExitStatus{kExitIncomplete};
   }
 }
 
