@@ -7,6 +7,7 @@
 
 #include "graspmap/core/atomic_file.hpp"
 #include "graspmap/core/error.hpp"
+#include "graspmap/core/pose.hpp"
 
 namespace graspmap::cli {
 
@@ -80,6 +81,43 @@ nlohmann::json repairs_to_json(const RepairReport& repairs) {
 
 void note(const std::string& message) {
   std::cerr << message << '\n';
+}
+
+nlohmann::json number_or_null(double value) {
+  return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
+}
+
+nlohmann::json pose_json(const Eigen::Isometry3d& pose) {
+  const auto values = pose_to_xyz_quat(pose);
+  return {{"position", {values[0], values[1], values[2]}},
+          {"quaternion_xyzw", {values[3], values[4], values[5], values[6]}}};
+}
+
+namespace {
+const char* joint_type_name(JointType type) {
+  switch (type) {
+    case JointType::Revolute:
+      return "revolute";
+    case JointType::Continuous:
+      return "continuous";
+    case JointType::Prismatic:
+      return "prismatic";
+    case JointType::Fixed:
+      return "fixed";
+  }
+  return "unknown";
+}
+}  // namespace
+
+nlohmann::json chain_joints_json(const KinematicChain& chain) {
+  nlohmann::json joints = nlohmann::json::array();
+  const auto names = chain.variable_names();
+  for (int i = 0; i < chain.dof(); ++i)
+    joints.push_back({{"name", names[static_cast<std::size_t>(i)]},
+                      {"type", joint_type_name(chain.variable_type(i))},
+                      {"lower", number_or_null(chain.lower()[i])},
+                      {"upper", number_or_null(chain.upper()[i])}});
+  return joints;
 }
 
 }  // namespace graspmap::cli

@@ -5,6 +5,9 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <Eigen/Geometry>
+
+#include "graspmap/kinematics/kinematic_chain.hpp"
 #include "graspmap/mesh/mesh_io.hpp"
 
 namespace graspmap::cli {
@@ -42,6 +45,15 @@ void write_json(const std::string& path, const nlohmann::json& value);
 /// The "repairs" object of object info and of load reports.
 nlohmann::json repairs_to_json(const RepairReport& repairs);
 
+/// A finite number, or null (JSON has no infinity: unlimited joints).
+nlohmann::json number_or_null(double value);
+
+/// {"position": [x, y, z], "quaternion_xyzw": [qx, qy, qz, qw]}.
+nlohmann::json pose_json(const Eigen::Isometry3d& pose);
+
+/// The chain's variables: [{"name", "type", "lower", "upper"}] (null for no limit).
+nlohmann::json chain_joints_json(const KinematicChain& chain);
+
 /// A message for a person on stderr.
 void note(const std::string& message);
 
@@ -55,5 +67,6 @@ void register_reachability_bench_commands(CLI::App& bench);
 void register_capability_commands(CLI::App& app);
 void register_graspmap_commands(CLI::App& app);
 void register_kinematics_commands(CLI::App& app);
+void register_hand_commands(CLI::App& app);
 
 }  // namespace graspmap::cli

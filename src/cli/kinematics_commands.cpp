@@ -27,30 +27,6 @@ struct ArmChoice {
   ArmModel load() const { return ArmModel::select(arm, base, tip); }
 };
 
-nlohmann::json number_or_null(double value) {
-  return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
-}
-
-const char* type_name(JointType type) {
-  switch (type) {
-    case JointType::Revolute:
-      return "revolute";
-    case JointType::Continuous:
-      return "continuous";
-    case JointType::Prismatic:
-      return "prismatic";
-    case JointType::Fixed:
-      return "fixed";
-  }
-  return "unknown";
-}
-
-nlohmann::json pose_json(const Eigen::Isometry3d& pose) {
-  const auto values = pose_to_xyz_quat(pose);
-  return {{"position", {values[0], values[1], values[2]}},
-          {"quaternion_xyzw", {values[3], values[4], values[5], values[6]}}};
-}
-
 nlohmann::json joints_json(const KinematicChain& chain, const JointVector& q) {
   nlohmann::json out = nlohmann::json::object();
   const auto names = chain.variable_names();
@@ -61,14 +37,7 @@ nlohmann::json joints_json(const KinematicChain& chain, const JointVector& q) {
 void arm_info(const ArmChoice& choice) {
   const ArmModel arm = choice.load();
   const KinematicChain& chain = arm.chain();
-  nlohmann::json joints = nlohmann::json::array();
-  const auto names = chain.variable_names();
-  for (int i = 0; i < chain.dof(); ++i) {
-    joints.push_back({{"name", names[static_cast<std::size_t>(i)]},
-                      {"type", type_name(chain.variable_type(i))},
-                      {"lower", number_or_null(chain.lower()[i])},
-                      {"upper", number_or_null(chain.upper()[i])}});
-  }
+  const nlohmann::json joints = chain_joints_json(chain);
   nlohmann::json out = {
       {"source", arm.model().source()},
       {"robot", arm.model().name()},

@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   graspmap::cli::register_capability_commands(app);
   graspmap::cli::register_graspmap_commands(app);
   graspmap::cli::register_kinematics_commands(app);
+  graspmap::cli::register_hand_commands(app);
 
   try {
     app.parse(argc, argv);

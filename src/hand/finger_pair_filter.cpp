@@ -30,11 +30,7 @@ FingerSamples sample_finger(const Finger& finger, int count, Rng& rng) {
   JointVector q(finger.chain.dof());
   for (int k = 0; k < count; ++k) {
     for (int v = 0; v < q.size(); ++v) {
-      // Continuous joints have infinite limits: one turn covers them.
-      const double lo =
-          std::isfinite(finger.chain.lower()[v]) ? finger.chain.lower()[v] : -std::numbers::pi;
-      const double hi =
-          std::isfinite(finger.chain.upper()[v]) ? finger.chain.upper()[v] : std::numbers::pi;
+      const auto [lo, hi] = sampling_range(finger.chain, v);
       // The extremes of the pair features (the largest spans above all) lie on the joint
       // limits, which uniform samples rarely touch: a fifth of the values sit on each limit.
       const double u = rng.uniform();

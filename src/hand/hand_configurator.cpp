@@ -686,6 +686,24 @@ void HandConfiguration::model_positions(const HandModel& hand, Eigen::VectorXd& 
           mimic->multiplier * positions[static_cast<Eigen::Index>(mimic->master)] + mimic->offset;
 }
 
+HandConfiguration named_posture(const HandModel& hand, const std::string& name) {
+  if (name != "zero" && name != "middle" && name != "lower" && name != "upper")
+    throw InputError("unknown hand posture '" + name + "' (use zero, middle, lower or upper)");
+  HandConfiguration configuration;
+  for (const Finger& finger : hand.fingers()) {
+    JointVector q(finger.chain.dof());
+    for (int v = 0; v < q.size(); ++v) {
+      const auto [lo, hi] = sampling_range(finger.chain, v);
+      q[v] = name == "zero"    ? std::clamp(0.0, lo, hi)
+             : name == "lower" ? lo
+             : name == "upper" ? hi
+                               : 0.5 * (lo + hi);
+    }
+    configuration.finger_joints.push_back(q);
+  }
+  return configuration;
+}
+
 std::vector<std::pair<std::string, double>> HandConfiguration::named_joints(
     const HandModel& hand) const {
   Eigen::VectorXd positions;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -300,6 +301,11 @@ std::size_t HandModel::finger_index(const std::string& name) const {
   for (std::size_t i = 0; i < fingers_.size(); ++i)
     if (fingers_[i].name == name) return i;
   throw InputError("hand " + name_ + " has no finger \"" + name + "\"");
+}
+
+std::pair<double, double> sampling_range(const KinematicChain& chain, int v) {
+  const double lo = chain.lower()[v], hi = chain.upper()[v];
+  return {std::isfinite(lo) ? lo : -std::numbers::pi, std::isfinite(hi) ? hi : std::numbers::pi};
 }
 
 }  // namespace graspmap

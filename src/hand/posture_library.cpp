@@ -37,11 +37,7 @@ PostureLibrary::PostureLibrary(const HandModel& hand, std::size_t size, std::uin
       const Finger& finger = hand.fingers()[f];
       JointVector q(finger.chain.dof());
       for (int v = 0; v < q.size(); ++v) {
-        // Continuous joints have infinite limits: one turn covers them.
-        const double lo =
-            std::isfinite(finger.chain.lower()[v]) ? finger.chain.lower()[v] : -std::numbers::pi;
-        const double hi =
-            std::isfinite(finger.chain.upper()[v]) ? finger.chain.upper()[v] : std::numbers::pi;
+        const auto [lo, hi] = sampling_range(finger.chain, v);
         q[v] = rng.uniform(lo, hi);
         *q_all++ = q[v];
       }

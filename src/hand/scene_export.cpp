@@ -159,11 +159,61 @@ TriangleMesh hand_mesh(const HandModel& hand, const HandConfiguration& configura
   return out.build();
 }
 
-void export_scene(const std::filesystem::path& path, const TriangleMesh& object,
-                  const HandModel& hand, std::span<const HandConfiguration> grasps) {
+namespace {
+void require_ply(const std::filesystem::path& path) {
   if (path.extension() != ".ply")
     throw InputError("scene export: " + path.string() +
                      " must be a .ply file (it keeps parts and colours)");
+}
+}  // namespace
+
+TriangleMesh hand_with_pads_mesh(const HandModel& hand, const HandConfiguration& configuration) {
+  if (configuration.finger_joints.size() != hand.num_fingers())
+    throw InputError("hand export: the configuration has joints for " +
+                     std::to_string(configuration.finger_joints.size()) + " fingers, the hand " +
+                     std::to_string(hand.num_fingers()));
+  MeshCollector out;
+  add_hand(out, hand, configuration, "", 0);
+  for (std::size_t f = 0; f < hand.num_fingers(); ++f) {
+    const Finger& finger = hand.fingers()[f];
+    const Eigen::Isometry3d tip =
+        configuration.palm_in_object * finger.chain.forward(configuration.finger_joints[f]);
+    const Eigen::Vector3d center = tip * finger.tip.center;
+    const Eigen::Vector3d push = (tip.linear() * finger.tip.pointing).normalized();
+    const std::uint16_t part = out.new_part(kPadPartPrefix + finger.name, 1);
+    const double radius = finger.tip.radius;
+    if (radius > 0.0) {
+      const Tessellation ball = sphere(radius);
+      out.add(ball.vertices, ball.faces, Eigen::Isometry3d(Eigen::Translation3d(center)), part);
+    }
+    const double length = std::max(4.0 * radius, 0.01);
+    Eigen::Isometry3d rod = Eigen::Isometry3d::Identity();
+    rod.linear() =
+        Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), push).toRotationMatrix();
+    rod.translation() = center + 0.5 * length * push;
+    const Tessellation stick = cylinder(std::max(0.15 * radius, 0.0005), length);
+    out.add(stick.vertices, stick.faces, rod, part);
+  }
+  return out.build();
+}
+
+void export_hand(const std::filesystem::path& path, const HandModel& hand,
+                 const HandConfiguration& configuration) {
+  require_ply(path);
+  const TriangleMesh mesh = hand_with_pads_mesh(hand, configuration);
+  FaceAttributes attributes;
+  attributes.colors.reserve(mesh.num_faces());
+  for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
+    const bool pad = mesh.part_names()[mesh.face_part(f)].starts_with(kPadPartPrefix);
+    attributes.colors.push_back(pad ? std::array<std::uint8_t, 3>{220, 40, 40}
+                                    : std::array<std::uint8_t, 3>{170, 170, 170});
+  }
+  save_mesh(mesh, path, attributes);
+}
+
+void export_scene(const std::filesystem::path& path, const TriangleMesh& object,
+                  const HandModel& hand, std::span<const HandConfiguration> grasps) {
+  require_ply(path);
   MeshCollector out;
   out.add(object, Eigen::Isometry3d::Identity(), out.new_part("object", -1));
   for (std::size_t g = 0; g < grasps.size(); ++g)

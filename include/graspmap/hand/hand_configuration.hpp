@@ -34,6 +34,11 @@ struct HandConfiguration {
   void model_positions(const HandModel& hand, Eigen::VectorXd& positions) const;
 };
 
+/// A configuration of the hand alone, palm at the origin: "zero" (every joint at 0, clamped to
+/// its limits), "middle" (mid-range; 0 for continuous joints), "lower" or "upper" (the limits;
+/// continuous joints at -pi / pi). InputError for another name.
+HandConfiguration named_posture(const HandModel& hand, const std::string& name);
+
 /// Where fingertip sphere `finger` touches when its centre is at `center` and the contact's
 /// outward normal is `normal`: centre - radius * normal.
 Eigen::Vector3d fingertip_contact_point(const FingertipGeometry& tip, const Eigen::Vector3d& center,

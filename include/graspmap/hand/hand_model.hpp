@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -32,6 +33,10 @@ struct Finger {
   FingertipGeometry tip;
   bool thumb = false;
 };
+
+/// The range postures of chain variable `v` are drawn from: its limits, or one turn
+/// [-pi, pi] for a continuous joint (infinite limits).
+std::pair<double, double> sampling_range(const KinematicChain& chain, int v);
 
 /// Which URDF geometry the collision check uses for the hand's links.
 enum class HandGeometrySource { Collision, Visual };

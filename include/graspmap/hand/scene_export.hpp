@@ -21,4 +21,18 @@ TriangleMesh hand_mesh(const HandModel& hand, const HandConfiguration& configura
 void export_scene(const std::filesystem::path& path, const TriangleMesh& object,
                   const HandModel& hand, std::span<const HandConfiguration> grasps);
 
+/// Part names of the fingertip markers start with this, then the finger's name.
+inline constexpr const char* kPadPartPrefix = "pad/";
+
+/// The hand alone in `configuration`, to check a descriptor by eye: one part per link with
+/// geometry, named after the link, and per fingertip a marker part "pad/<finger>": the contact
+/// sphere, and a rod from its centre along the direction the pad pushes (4 radii long, at least
+/// 1 cm). Fingers push where their rods point. InputError when the configuration does not have
+/// one joint vector per finger.
+TriangleMesh hand_with_pads_mesh(const HandModel& hand, const HandConfiguration& configuration);
+
+/// hand_with_pads_mesh as a PLY (written atomically): links grey, markers red.
+void export_hand(const std::filesystem::path& path, const HandModel& hand,
+                 const HandConfiguration& configuration);
+
 }  // namespace graspmap
