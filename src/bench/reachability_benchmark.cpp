@@ -102,7 +102,8 @@ ReachabilityRow run_placement(const ReachabilityBenchmarkOptions& options,
   plan.max_attempts = options.max_attempts;
   // The original planner knows nothing of the arm: its accepted grasps go through the same IK
   // check, and the unreachable ones are discarded (the paper's protocol).
-  row.original = GraspPlanner(reachable_stages(models.context, nullptr, arm, {})).plan(plan);
+  row.original =
+      GraspPlanner(reachable_stages(models.context, nullptr, arm, {}, scene.capability)).plan(plan);
   row.improved =
       GraspPlanner(reachable_stages(models.context, models.sampler, arm, {scene.capability}))
           .plan(plan);
@@ -148,6 +149,21 @@ std::uint64_t configuration_counter(const PlanResult& result, const std::string&
     for (const StageCounter& counter : stage.counters)
       if (counter.name == name) return counter.count;
   return 0;
+}
+
+// The capability map against the arm's IK on the hands the IK tested (the arm_ik stage's audit
+// counters): "false positives / false negatives of tested".
+std::string audit_text(const PlanResult& result) {
+  std::uint64_t tested = 0;
+  for (const StageCount& stage : result.funnel)
+    if (stage.stage == "arm_ik") tested = stage.in;
+  char text[96];
+  std::snprintf(
+      text, sizeof text, "%llu / %llu of %llu",
+      static_cast<unsigned long long>(configuration_counter(result, "capability_false_positive")),
+      static_cast<unsigned long long>(configuration_counter(result, "capability_false_negative")),
+      static_cast<unsigned long long>(tested));
+  return text;
 }
 
 nlohmann::json number_or_null(double value) {
@@ -260,7 +276,15 @@ std::string table2_markdown(const std::vector<ReachabilityRow>& rows) {
                   row.has_paper ? p.improved_quality / p.original_quality : 0.0);
     out << line;
   }
-  out << "\n(* fewer grasps than asked for within the attempt limit.)\n";
+  out << "\n(* fewer grasps than asked for within the attempt limit.)\n\n"
+      << "The capability map against the arm's IK on the configured hands the IK tested (false "
+         "positives: the map says reachable, the IK finds no solution; false negatives: the "
+         "other way round; the improved planner's hands all passed the map):\n\n"
+      << "| object | original: map false positives / false negatives of tested | improved: "
+         "map false positives / false negatives of tested |\n|---|---|---|\n";
+  for (const auto& row : rows)
+    out << "| " << row.object << " | " << audit_text(row.original) << " | "
+        << audit_text(row.improved) << " |\n";
   for (const auto& row : rows)
     for (const auto* run : {&row.original, &row.improved}) {
       out << "\nFunnel, " << row.object << ", " << (run == &row.original ? "original" : "improved")
@@ -275,25 +299,27 @@ std::string sweep_markdown(const std::vector<ReachabilityRow>& rows) {
   std::ostringstream out;
   char line[400];
   out << "| position | distance from centre (m) | mean reachability | yaw (deg) | original ms | "
-         "improved ms | speed-up | quality ratio | original: IK kept | improved: capability "
-         "rejected / lost | improved: IK kept |\n"
-      << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+         "improved ms | speed-up | quality ratio | original: IK kept | original: map false "
+         "positives / negatives | improved: capability rejected / lost | improved: IK kept |\n"
+      << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& row : rows) {
     const std::size_t wanted = std::max(row.original.grasps.size(), row.improved.grasps.size());
     std::snprintf(
         line, sizeof line,
-        "| %d | %.3f | %.1f | %.0f | %s | %s | %.2f | %.3f | %s | %llu / %llu | %s |\n",
+        "| %d | %.3f | %.1f | %.0f | %s | %s | %.2f | %.3f | %s | %s | %llu / %llu | %s |\n",
         row.position, row.distance_from_centre, row.mean_reachability,
         row.yaw * 180.0 / std::numbers::pi, ms_text(row.original, wanted).c_str(),
         ms_text(row.improved, wanted).c_str(), row.speedup(), row.quality_ratio(),
-        ik_kept_text(row.original).c_str(),
+        ik_kept_text(row.original).c_str(), audit_text(row.original).c_str(),
         static_cast<unsigned long long>(configuration_counter(row.improved, "capability_rejected")),
         static_cast<unsigned long long>(configuration_counter(row.improved, "capability_lost")),
         ik_kept_text(row.improved).c_str());
     out << line;
   }
   out << "\n(* fewer grasps than asked for within the attempt limit; speed-up 0: a planner found "
-         "none. IK kept: the configured hands the arm's IK accepted / tested (share); capability "
+         "none. IK kept: the configured hands the arm's IK accepted / tested (share); map false "
+         "positives / negatives: of those hands, the ones the capability map calls reachable "
+         "that the IK does not reach, and the other way round; capability "
          "rejected: "
          "configured hands the map rejected inside the hand configuration, lost: candidates "
          "left without a configuration after such a rejection.)\n";

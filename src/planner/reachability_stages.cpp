@@ -66,9 +66,15 @@ bool ReachPrefilterStage::process(GraspCandidate& candidate, StageScratch*, Rng&
   return false;
 }
 
-ArmIkStage::ArmIkStage(ArmScene scene, std::shared_ptr<const HandModel> hand)
-    : scene_(std::move(scene)), hand_(std::move(hand)) {
+ArmIkStage::ArmIkStage(ArmScene scene, std::shared_ptr<const HandModel> hand,
+                       std::shared_ptr<const CapabilityMap> audit)
+    : scene_(std::move(scene)), hand_(std::move(hand)), audit_(std::move(audit)) {
   if (!scene_.arm || !hand_) throw InputError("the arm check needs an arm and a hand");
+}
+
+std::vector<std::string> ArmIkStage::counters() const {
+  if (!audit_) return {};
+  return {"capability_false_positive", "capability_false_negative"};
 }
 
 std::unique_ptr<StageScratch> ArmIkStage::make_scratch() const {
@@ -81,13 +87,17 @@ bool ArmIkStage::process(GraspCandidate& candidate, StageScratch* scratch, Rng& 
   ik.reseed(Rng::stream(rng.next(), 0));  // numeric restarts draw from the attempt's stream
   const Eigen::Isometry3d target = scene_.flange_in_base(candidate.hand->palm_in_object, *hand_);
   candidate.arm_joints = scene_.arm->solver().solve(target, ik);
-  return candidate.arm_joints.has_value();
+  const bool reached = candidate.arm_joints.has_value();
+  if (audit_ && audit_->reachable(target) != reached) ++candidate.stage_counters[reached ? 1 : 0];
+  return reached;
 }
 
 std::vector<std::shared_ptr<const PlannerStage>> reachable_stages(
     const PlanningContext& context, std::shared_ptr<const FaceSampler> sampler,
-    const ArmScene& scene, std::shared_ptr<const CapabilityMap> capability) {
+    const ArmScene& scene, std::shared_ptr<const CapabilityMap> capability,
+    std::shared_ptr<const CapabilityMap> audit) {
   if (!scene.arm) throw InputError("planning reachable grasps needs an arm");
+  if (capability) audit = capability;
   ConfigurationChecks checks;
   if (capability)  // 15-30 ns: before the collision check
     checks.push_back(std::make_shared<CapabilityCheck>(capability, scene, context.hand));
@@ -103,7 +113,8 @@ std::vector<std::shared_ptr<const PlannerStage>> reachable_stages(
                                context.mesh->rho(), context.setup.configurator.position_tolerance));
   }
   // The arm check goes before the final quality measure, which only accepted grasps need.
-  stages.insert(stages.end() - 1, std::make_shared<ArmIkStage>(scene, context.hand));
+  stages.insert(stages.end() - 1,
+                std::make_shared<ArmIkStage>(scene, context.hand, std::move(audit)));
   return stages;
 }
 

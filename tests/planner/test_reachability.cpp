@@ -390,6 +390,48 @@ TEST(Reachability, CapabilityCheckOnAndOffLoseAtMostTheMapsFalseNegatives) {
   EXPECT_THROW(stage_counter(off, "hand_configuration", "capability_rejected"), std::runtime_error);
 }
 
+TEST(Reachability, TheArmCheckAuditsTheMapAgainstTheIk) {
+  // Original planner, audited by the map: a false negative is a hand the IK reaches and the map
+  // rejects, and every hand the IK reaches becomes a grasp, so the false negatives are exactly
+  // the returned grasps whose flange the map rejects (recomputed here). The false positives are
+  // among the IK's rejections. With the map as a check, every tested hand passed it: no false
+  // negatives, and every IK rejection is a false positive.
+  const Scene s = sphere_scene(0.8);
+  const CoarseArm& arm = coarse_arm();
+  PlannerOptions options;
+  options.count = 100000;
+  options.max_attempts = test::scaled_count(1200, 8);
+  options.threads = 2;
+  options.seed = 21;
+  const PlanResult audited =
+      GraspPlanner(reachable_stages(s.context, nullptr, s.arm, nullptr, arm.map)).plan(options);
+  ASSERT_GT(audited.grasps.size(), 0u);
+  std::uint64_t map_rejects = 0;
+  for (const Grasp& g : audited.grasps)
+    map_rejects +=
+        !arm.map->reachable(s.arm.flange_in_base(g.hand.palm_in_object, *s.context.hand));
+  const StageCount& ik = funnel_stage(audited, "arm_ik");
+  RecordProperty("false_negatives", static_cast<int>(map_rejects));
+  RecordProperty("false_positives",
+                 static_cast<int>(stage_counter(audited, "arm_ik", "capability_false_positive")));
+  EXPECT_EQ(stage_counter(audited, "arm_ik", "capability_false_negative"), map_rejects);
+  EXPECT_LE(stage_counter(audited, "arm_ik", "capability_false_positive"), ik.in - ik.out);
+  // The audit changes nothing: the same grasps as without it.
+  const PlanResult plain =
+      GraspPlanner(reachable_stages(s.context, nullptr, s.arm, nullptr)).plan(options);
+  ASSERT_EQ(plain.grasps.size(), audited.grasps.size());
+  for (std::size_t k = 0; k < plain.grasps.size(); ++k)
+    EXPECT_EQ(plain.grasps[k].attempt, audited.grasps[k].attempt);
+  EXPECT_THROW(stage_counter(plain, "arm_ik", "capability_false_positive"), std::runtime_error);
+
+  const PlanResult checked =
+      GraspPlanner(reachable_stages(s.context, nullptr, s.arm, arm.map)).plan(options);
+  const StageCount& checked_ik = funnel_stage(checked, "arm_ik");
+  EXPECT_EQ(stage_counter(checked, "arm_ik", "capability_false_negative"), 0u);
+  EXPECT_EQ(stage_counter(checked, "arm_ik", "capability_false_positive"),
+            checked_ik.in - checked_ik.out);
+}
+
 TEST(Reachability, ChecksAndStagesRefuseBadInput) {
   const Scene s = sphere_scene(0.0);
   const CoarseArm& arm = coarse_arm();

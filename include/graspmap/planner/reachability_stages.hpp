@@ -81,27 +81,36 @@ class ReachPrefilterStage final : public PlannerStage {
 };
 
 /// The arm's inverse kinematics for the configured hand pose: the grasp is kept only with arm
-/// joint angles that put the flange where the hand needs it.
+/// joint angles that put the flange where the hand needs it. With an `audit` map, it also counts
+/// where that capability map disagrees with the IK on the hands it tests (counters
+/// "capability_false_positive": the map says reachable, the IK finds no solution;
+/// "capability_false_negative": the other way round); the audit changes no result.
 class ArmIkStage final : public PlannerStage {
  public:
-  ArmIkStage(ArmScene scene, std::shared_ptr<const HandModel> hand);
+  ArmIkStage(ArmScene scene, std::shared_ptr<const HandModel> hand,
+             std::shared_ptr<const CapabilityMap> audit = nullptr);
   std::string name() const override { return "arm_ik"; }
+  std::vector<std::string> counters() const override;
   std::unique_ptr<StageScratch> make_scratch() const override;
   bool process(GraspCandidate& candidate, StageScratch* scratch, Rng& rng) const override;
 
  private:
   ArmScene scene_;
   std::shared_ptr<const HandModel> hand_;
+  std::shared_ptr<const CapabilityMap> audit_;
 };
 
 /// The standard stages for a hand on an arm: with a capability map, the ReachPrefilterStage goes
 /// right before the quality stage, i.e. at the end of the cheap prefilters (the paper's "fast
 /// prefiltering"), and the CapabilityCheck into the hand configuration, before its collision
 /// check; without one, every grasp still reaches the arm check. The ArmIkStage always comes
-/// last, so every grasp returned has verified arm joint angles. InputError if `scene` has no arm.
+/// last, so every grasp returned has verified arm joint angles; it audits `capability` (or,
+/// without one, `audit`: e.g. the map the original planner is compared against) against the IK.
+/// InputError if `scene` has no arm.
 std::vector<std::shared_ptr<const PlannerStage>> reachable_stages(
     const PlanningContext& context, std::shared_ptr<const FaceSampler> sampler,
-    const ArmScene& scene, std::shared_ptr<const CapabilityMap> capability);
+    const ArmScene& scene, std::shared_ptr<const CapabilityMap> capability,
+    std::shared_ptr<const CapabilityMap> audit = nullptr);
 
 /// FileError unless `map` (read from `path`) was built for `arm`'s chain and model.
 void require_map_for_arm(const std::filesystem::path& path, const CapabilityMap& map,
