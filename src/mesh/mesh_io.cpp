@@ -13,7 +13,9 @@
 
 #include "graspmap/core/atomic_file.hpp"
 #include "graspmap/core/error.hpp"
+#include "graspmap/core/text.hpp"
 #include "graspmap/mesh/builtin_objects.hpp"
+#include "mesh_prescan.hpp"
 
 namespace graspmap {
 
@@ -60,85 +62,6 @@ void collect(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent
     collect(scene, *node.mChildren[c], transform, vertices, faces, skipped_primitives);
 }
 
-// Bytes that one value of a PLY property type takes in a binary file.
-std::size_t ply_type_size(const std::string& type) {
-  if (type == "char" || type == "uchar" || type == "int8" || type == "uint8") return 1;
-  if (type == "short" || type == "ushort" || type == "int16" || type == "uint16") return 2;
-  if (type == "int" || type == "uint" || type == "float" || type == "int32" || type == "uint32" ||
-      type == "float32")
-    return 4;
-  if (type == "double" || type == "float64") return 8;
-  return 1;
-}
-
-// Hostile or corrupt headers can declare billions of elements that the importer would allocate
-// before noticing the file is short. Refuse counts that cannot fit in the file's size: every PLY
-// element takes at least one byte per property in binary (two in ASCII: digit and separator),
-// every OFF vertex line at least 6 bytes and every face line at least 8.
-void check_declared_counts(const fs::path& path, const std::string& ext) {
-  const std::string name = path.string();
-  std::error_code ec;
-  const auto file_size = static_cast<double>(fs::file_size(path, ec));
-  if (ec) return;
-  std::ifstream in(path, std::ios::binary);
-  std::string line;
-  if (ext == ".ply") {
-    bool binary = false;
-    double needed = 0.0, count = 0.0, element_bytes = 0.0;
-    std::string element;
-    auto close_element = [&] {
-      needed += count * element_bytes;
-      if (needed > file_size)
-        throw FileError(name, "the header declares " +
-                                  std::to_string(static_cast<long long>(count)) + " '" + element +
-                                  "' elements, more than the file's " +
-                                  std::to_string(static_cast<long long>(file_size)) +
-                                  " bytes can hold (truncated or corrupt)");
-    };
-    for (int lines = 0; std::getline(in, line) && lines < 10000; ++lines) {
-      std::istringstream words(line);
-      std::string keyword;
-      words >> keyword;
-      if (keyword == "format") {
-        std::string format;
-        words >> format;
-        binary = format.rfind("binary", 0) == 0;
-      } else if (keyword == "element") {
-        close_element();
-        words >> element >> count;
-        if (!words || count < 0) throw FileError(name, "malformed PLY element line: " + line);
-        element_bytes = 0.0;
-      } else if (keyword == "property") {
-        std::string type;
-        words >> type;
-        if (type == "list") words >> type;  // the count's type: the least a list can take
-        element_bytes += binary ? static_cast<double>(ply_type_size(type)) : 2.0;
-      } else if (keyword == "end_header") {
-        close_element();
-        return;
-      }
-    }
-  } else if (ext == ".off") {
-    while (std::getline(in, line)) {
-      const auto first = line.find_first_not_of(" \t\r");
-      if (first == std::string::npos || line[first] == '#') continue;
-      if (line.compare(first, 3, "OFF") == 0) {
-        line = line.substr(first + 3);
-        if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-      }
-      std::istringstream words(line);
-      double vertices = 0, faces = 0;
-      if (!(words >> vertices >> faces)) return;  // the importer reports the syntax error
-      if (vertices < 0 || faces < 0 || 6.0 * vertices + 8.0 * faces > file_size)
-        throw FileError(name, "the header declares " +
-                                  std::to_string(static_cast<long long>(vertices)) +
-                                  " vertices and " + std::to_string(static_cast<long long>(faces)) +
-                                  " faces, more than the file can hold (truncated or corrupt)");
-      return;
-    }
-  }
-}
-
 }  // namespace
 
 LoadedMesh load_mesh(const fs::path& path, const LoadOptions& options) {
@@ -159,7 +82,7 @@ LoadedMesh load_mesh(const fs::path& path, const LoadOptions& options) {
     throw FileError(
         name, "unsupported mesh format '" + ext + "' (use .obj, .stl, .ply, .off, .gltf or .glb)");
 
-  check_declared_counts(path, ext);
+  detail::prescan_mesh_file(name, ext);
 
   Assimp::Importer importer;
   // Lines and points are dropped by the importer; we clean the triangles ourselves so that every
@@ -169,7 +92,8 @@ LoadedMesh load_mesh(const fs::path& path, const LoadOptions& options) {
   const aiScene* scene = importer.ReadFile(
       name, aiProcess_Triangulate | aiProcess_SortByPType | aiProcess_ValidateDataStructure);
   if (scene == nullptr) {
-    std::string why = importer.GetErrorString();
+    // Assimp's messages can quote the file's bytes (a binary STL header as a mesh name).
+    std::string why = printable(importer.GetErrorString());
     if (why.empty()) why = "unreadable or malformed mesh file";
     if (why.find("bad_alloc") != std::string::npos)
       why = "out of memory: the file declares more data than it holds (corrupt?)";

@@ -7,8 +7,8 @@
 namespace graspmap {
 namespace {
 
-TEST(BadMeshInput, EveryBrokenFileGetsAClearError) {
-  for (const auto& bad : test::make_bad_inputs(test::temp_dir("bad"))) {
+void expect_clear_errors(const std::vector<test::BadInput>& inputs) {
+  for (const auto& bad : inputs) {
     SCOPED_TRACE(bad.file);
     try {
       load_mesh(bad.file);
@@ -19,8 +19,17 @@ TEST(BadMeshInput, EveryBrokenFileGetsAClearError) {
       EXPECT_EQ(message.rfind(bad.file, 0), 0u) << "the message starts with the file: " << message;
       EXPECT_NE(message.find(bad.expected), std::string::npos) << message;
       EXPECT_EQ(message.find('\n'), std::string::npos) << "one line: " << message;
+      for (const char c : message) EXPECT_TRUE(c >= 0x20 && c < 0x7F) << "printable: " << message;
     }
   }
+}
+
+TEST(BadMeshInput, EveryBrokenFileGetsAClearError) {
+  expect_clear_errors(test::make_bad_inputs(test::temp_dir("bad")));
+}
+
+TEST(BadMeshInput, SelfContradictingFilesAreRefusedBeforeTheImporterReadsThem) {
+  expect_clear_errors(test::make_inconsistent_inputs(test::temp_dir("inconsistent")));
 }
 
 TEST(BadMeshInput, BadScaleIsRefused) {

@@ -1,0 +1,426 @@
+#include "mesh_prescan.hpp"
+
+#include <charconv>
+#include <cstdint>
+#include <cstring>
+#include <string_view>
+#include <vector>
+
+#include "graspmap/core/atomic_file.hpp"
+#include "graspmap/core/error.hpp"
+#include "graspmap/core/text.hpp"
+
+namespace graspmap::detail {
+
+namespace {
+
+std::string count_text(std::uint64_t n) {
+  return std::to_string(n);
+}
+
+/// Splits text into lines ('\n', a trailing '\r' dropped), from `begin`.
+class LineReader {
+ public:
+  LineReader(std::string_view text, std::size_t begin) : text_(text), pos_(begin) {}
+  bool next(std::string_view& line) {
+    if (pos_ >= text_.size()) return false;
+    const std::size_t end = std::min(text_.find('\n', pos_), text_.size());
+    line = text_.substr(pos_, end - pos_);
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    pos_ = end + 1;
+    ++number_;
+    return true;
+  }
+  std::size_t position() const { return pos_; }
+  std::size_t number() const { return number_; }
+
+ private:
+  std::string_view text_;
+  std::size_t pos_;
+  std::size_t number_ = 0;
+};
+
+std::vector<std::string_view> words(std::string_view line) {
+  std::vector<std::string_view> out;
+  std::size_t i = 0;
+  while (true) {
+    i = line.find_first_not_of(" \t\r\f\v", i);
+    if (i == std::string_view::npos) return out;
+    const std::size_t end = std::min(line.find_first_of(" \t\r\f\v", i), line.size());
+    out.push_back(line.substr(i, end - i));
+    i = end;
+  }
+}
+
+/// A whole number token (a sign allowed), or false.
+bool whole_number(std::string_view word, long long& value) {
+  if (!word.empty() && word.front() == '+') word.remove_prefix(1);
+  const auto [end, error] = std::from_chars(word.data(), word.data() + word.size(), value);
+  return error == std::errc() && end == word.data() + word.size();
+}
+
+// ---- PLY ----
+
+struct PlyProperty {
+  std::string name;
+  bool list = false;
+  std::size_t size = 0;        ///< scalar: its bytes; list: the bytes of one item
+  std::size_t count_size = 0;  ///< list: the bytes of its length
+  bool count_signed = false;
+};
+
+struct PlyElement {
+  std::string name;
+  std::uint64_t count = 0;
+  std::vector<PlyProperty> properties;
+  bool has_list() const {
+    for (const PlyProperty& p : properties)
+      if (p.list) return true;
+    return false;
+  }
+  std::size_t fixed_bytes() const {
+    std::size_t bytes = 0;
+    for (const PlyProperty& p : properties) bytes += p.list ? p.count_size : p.size;
+    return bytes;
+  }
+};
+
+/// Bytes of one value of a PLY type, 0 for an unknown type; `is_signed` for the list lengths.
+std::size_t ply_type_size(std::string_view type, bool* is_signed = nullptr) {
+  struct Type {
+    std::string_view name;
+    std::size_t size;
+    bool is_signed;
+  };
+  static constexpr Type kTypes[] = {
+      {"char", 1, true},  {"uchar", 1, false},  {"int8", 1, true},   {"uint8", 1, false},
+      {"short", 2, true}, {"ushort", 2, false}, {"int16", 2, true},  {"uint16", 2, false},
+      {"int", 4, true},   {"uint", 4, false},   {"int32", 4, true},  {"uint32", 4, false},
+      {"float", 4, true}, {"float32", 4, true}, {"double", 8, true}, {"float64", 8, true}};
+  for (const Type& t : kTypes)
+    if (t.name == type) {
+      if (is_signed) *is_signed = t.is_signed;
+      return t.size;
+    }
+  return 0;
+}
+
+class PlyCheck {
+ public:
+  PlyCheck(const std::string& path, std::string_view bytes) : path_(path), bytes_(bytes) {}
+
+  void run() {
+    read_header();
+    check_declared_sizes();
+    if (format_ == Format::ascii)
+      walk_ascii();
+    else
+      walk_binary();
+  }
+
+ private:
+  enum class Format { ascii, little_endian, big_endian };
+
+  [[noreturn]] void fail(const std::string& problem) const { throw FileError(path_, problem); }
+
+  void read_header() {
+    LineReader lines(bytes_, 0);
+    std::string_view line;
+    if (!lines.next(line) || words(line) != std::vector<std::string_view>{"ply"})
+      fail("not a PLY file (the first line is not 'ply')");
+    bool format_seen = false;
+    while (lines.next(line)) {
+      const auto w = words(line);
+      if (w.empty() || w[0] == "comment" || w[0] == "obj_info") continue;
+      if (w[0] == "end_header") {
+        body_ = lines.position();
+        header_lines_ = lines.number();
+        if (!format_seen) fail("the PLY header has no format line");
+        return;
+      }
+      if (w[0] == "format") {
+        if (w.size() < 2) fail("malformed PLY format line: " + printable(line));
+        if (w[1] == "ascii")
+          format_ = Format::ascii;
+        else if (w[1] == "binary_little_endian")
+          format_ = Format::little_endian;
+        else if (w[1] == "binary_big_endian")
+          format_ = Format::big_endian;
+        else
+          fail("unknown PLY format '" + printable(w[1]) + "'");
+        format_seen = true;
+      } else if (w[0] == "element") {
+        long long count = 0;
+        if (w.size() != 3 || !whole_number(w[2], count) || count < 0)
+          fail("malformed PLY element line: " + printable(line));
+        elements_.push_back({std::string(w[1]), static_cast<std::uint64_t>(count), {}});
+      } else if (w[0] == "property") {
+        if (elements_.empty()) fail("a PLY property before any element: " + printable(line));
+        PlyProperty property;
+        const bool list = w.size() >= 2 && w[1] == "list";
+        if (w.size() != (list ? 5u : 3u)) fail("malformed PLY property line: " + printable(line));
+        property.list = list;
+        property.name = std::string(w.back());
+        property.size = ply_type_size(w[list ? 3 : 1]);
+        if (list) property.count_size = ply_type_size(w[2], &property.count_signed);
+        if (property.size == 0 || (list && property.count_size == 0))
+          fail("unknown PLY property type in: " + printable(line));
+        if (list && (w[2] == "float" || w[2] == "float32" || w[2] == "double" || w[2] == "float64"))
+          fail("a PLY list length must be an integer type: " + printable(line));
+        elements_.back().properties.push_back(std::move(property));
+      } else {
+        fail("unknown PLY header line: " + printable(line));
+      }
+    }
+    fail("the PLY header has no end_header line (truncated, or not a PLY file)");
+  }
+
+  // Every element takes at least one byte per property in binary (two in ASCII: digit and
+  // separator): counts that cannot fit are refused before anything is walked or allocated.
+  void check_declared_sizes() const {
+    double needed = 0.0;
+    for (const PlyElement& e : elements_) {
+      double element_bytes = 0.0;
+      for (const PlyProperty& p : e.properties)
+        element_bytes +=
+            format_ == Format::ascii ? 2.0 : static_cast<double>(p.list ? p.count_size : p.size);
+      needed += static_cast<double>(e.count) * element_bytes;
+      if (needed > static_cast<double>(bytes_.size()))
+        fail("the header declares " + count_text(e.count) + " '" + printable(e.name) +
+             "' elements, more than the file's " + count_text(bytes_.size()) +
+             " bytes can hold (truncated or corrupt)");
+    }
+    for (const PlyElement& e : elements_) {
+      if (e.name != "vertex") continue;
+      int found = 0;
+      for (const PlyProperty& p : e.properties)
+        if (!p.list && (p.name == "x" || p.name == "y" || p.name == "z")) ++found;
+      if (found < 3) fail("the PLY 'vertex' element has no x, y and z properties");
+    }
+  }
+
+  /// "'NAME' element I", built by appending (GCC 12 warns falsely on "literal" + string).
+  static std::string where(const PlyElement& e, std::uint64_t index) {
+    std::string text(1, '\'');
+    text += printable(e.name);
+    text += "' element ";
+    text += count_text(index);
+    return text;
+  }
+
+  [[noreturn]] void truncated(const PlyElement& e, std::uint64_t index) const {
+    fail("the file ends inside " + where(e, index) + " of " + count_text(e.count) +
+         " (truncated or corrupt)");
+  }
+
+  std::int64_t list_length(std::size_t at, const PlyProperty& p) const {
+    unsigned char raw[4] = {};
+    std::memcpy(raw, bytes_.data() + at, p.count_size);
+    std::uint32_t value = 0;
+    for (std::size_t k = 0; k < p.count_size; ++k) {
+      const std::size_t byte = format_ == Format::little_endian ? k : p.count_size - 1 - k;
+      value |= static_cast<std::uint32_t>(raw[byte]) << (8 * k);
+    }
+    if (p.count_signed) {  // sign-extend from count_size bytes
+      const unsigned bits = static_cast<unsigned>(8 * p.count_size);
+      if (bits < 32 && (value >> (bits - 1)) != 0)
+        return static_cast<std::int64_t>(value) - (std::int64_t{1} << bits);
+      if (bits == 32) return static_cast<std::int32_t>(value);
+    }
+    return value;
+  }
+
+  void walk_binary() const {
+    const std::size_t end = bytes_.size();
+    std::size_t pos = body_;
+    for (const PlyElement& e : elements_) {
+      if (!e.has_list()) {  // fixed-size elements: no need to visit each one
+        const std::size_t bytes = e.fixed_bytes();
+        if (bytes != 0 && e.count > (end - pos) / bytes) truncated(e, (end - pos) / bytes);
+        pos += static_cast<std::size_t>(e.count) * bytes;
+        continue;
+      }
+      for (std::uint64_t i = 0; i < e.count; ++i)
+        for (const PlyProperty& p : e.properties) {
+          if (!p.list) {
+            if (end - pos < p.size) truncated(e, i);
+            pos += p.size;
+            continue;
+          }
+          if (end - pos < p.count_size) truncated(e, i);
+          const std::int64_t length = list_length(pos, p);
+          pos += p.count_size;
+          if (length < 0) fail(where(e, i) + ": negative list length " + std::to_string(length));
+          if (static_cast<std::uint64_t>(length) > (end - pos) / p.size)
+            fail(where(e, i) + " declares a list of " + std::to_string(length) +
+                 " values, more than the rest of the file holds (truncated or corrupt)");
+          pos += static_cast<std::size_t>(length) * p.size;
+        }
+    }
+  }
+
+  // ASCII PLY puts one element on a line; a line with fewer values than its properties need is
+  // a truncated or corrupt file (Assimp would read the missing values as zeros).
+  void walk_ascii() const {
+    LineReader lines(bytes_, body_);
+    for (const PlyElement& e : elements_)
+      for (std::uint64_t i = 0; i < e.count; ++i) {
+        std::string_view line;
+        std::vector<std::string_view> w;
+        do {
+          if (!lines.next(line)) truncated(e, i);
+          w = words(line);
+        } while (w.empty());
+        std::size_t next = 0;
+        for (const PlyProperty& p : e.properties) {
+          if (next >= w.size()) short_line(e, i, lines.number(), w.size());
+          if (!p.list) {
+            ++next;
+            continue;
+          }
+          long long length = 0;
+          if (!whole_number(w[next], length) || length < 0)
+            fail(where(e, i) + " (line " + count_text(header_lines_ + lines.number()) +
+                 "): bad list length '" + printable(w[next]) + "'");
+          ++next;
+          if (static_cast<std::uint64_t>(length) > w.size() - next)
+            short_line(e, i, lines.number(), w.size());
+          next += static_cast<std::size_t>(length);
+        }
+      }
+  }
+
+  [[noreturn]] void short_line(const PlyElement& e, std::uint64_t index, std::size_t line,
+                               std::size_t values) const {
+    fail(where(e, index) + " (line " + count_text(header_lines_ + line) + ") has " +
+         count_text(values) + " values, fewer than its properties need (truncated or corrupt)");
+  }
+
+  const std::string& path_;
+  std::string_view bytes_;
+  Format format_ = Format::ascii;
+  std::vector<PlyElement> elements_;
+  std::size_t body_ = 0;
+  std::size_t header_lines_ = 0;
+};
+
+// ---- OFF ----
+
+// Assimp clamps an out-of-range OFF index to the last vertex: check every face.
+void check_off(const std::string& path, std::string_view bytes) {
+  const auto fail = [&](const std::string& problem) { throw FileError(path, problem); };
+  LineReader lines(bytes, 0);
+  std::string_view line;
+  std::vector<std::string_view> w;
+  const auto next_content = [&]() {
+    while (lines.next(line)) {
+      w = words(line);
+      if (!w.empty() && w[0].front() != '#') return true;
+    }
+    return false;
+  };
+  if (!next_content()) return;  // the importer reports the empty file
+  if (w[0] == "OFF") {
+    w.erase(w.begin());
+    if (w.empty() && !next_content()) return;
+  } else if (w[0].find("OFF") != std::string_view::npos) {
+    return;  // COFF, NOFF, 4OFF, ...: variants with other vertex layouts, left to the importer
+  }
+  long long vertices = 0, faces = 0;
+  if (w.size() < 2 || !whole_number(w[0], vertices) || !whole_number(w[1], faces))
+    return;  // the importer reports the syntax error
+  if (vertices < 0 || faces < 0 ||
+      6.0 * static_cast<double>(vertices) + 8.0 * static_cast<double>(faces) >
+          static_cast<double>(bytes.size()))
+    fail("the header declares " + std::to_string(vertices) + " vertices and " +
+         std::to_string(faces) + " faces, more than the file can hold (truncated or corrupt)");
+  for (long long v = 0; v < vertices; ++v) {
+    if (!next_content())
+      fail("the file ends after " + std::to_string(v) + " of " + std::to_string(vertices) +
+           " vertices (truncated)");
+    if (w.size() < 3)
+      fail("vertex " + std::to_string(v) + " (line " + std::to_string(lines.number()) +
+           ") has fewer than 3 coordinates");
+  }
+  for (long long f = 0; f < faces; ++f) {
+    if (!next_content())
+      fail("the file ends after " + std::to_string(f) + " of " + std::to_string(faces) +
+           " faces (truncated)");
+    const std::string where =
+        "face " + std::to_string(f) + " (line " + std::to_string(lines.number()) + ")";
+    long long corners = 0;
+    if (!whole_number(w[0], corners) || corners < 1)
+      fail(where + ": bad vertex count '" + printable(w[0]) + "'");
+    if (static_cast<std::size_t>(corners) > w.size() - 1)
+      fail(where + " declares " + std::to_string(corners) + " vertices but lists " +
+           std::to_string(w.size() - 1) + " (truncated or corrupt)");
+    for (long long k = 1; k <= corners; ++k) {
+      long long index = 0;
+      if (!whole_number(w[static_cast<std::size_t>(k)], index) || index < 0 || index >= vertices)
+        fail(where + " refers to vertex '" + printable(w[static_cast<std::size_t>(k)]) +
+             "', the file has vertices 0 to " + std::to_string(vertices - 1));
+    }
+  }
+}
+
+// ---- STL ----
+
+// Assimp reads a file as binary STL only when its size is exactly 84 + 50 x the declared count,
+// and otherwise as ASCII, so a truncated binary file fails with a puzzling message (or one
+// quoting the binary header); an ASCII facet with four vertices silently loses one.
+void check_stl(const std::string& path, std::string_view bytes) {
+  const auto fail = [&](const std::string& problem) { throw FileError(path, problem); };
+  const std::size_t size = bytes.size();
+  if (size >= 84) {
+    std::uint32_t count = 0;
+    for (int k = 0; k < 4; ++k)
+      count |= static_cast<std::uint32_t>(static_cast<unsigned char>(bytes[80 + k])) << (8 * k);
+    if (84 + 50 * std::uint64_t{count} == size) return;  // a well-formed binary STL
+    const auto start = bytes.find_first_not_of(" \t\r\n");
+    const bool ascii = start != std::string_view::npos && bytes.substr(start, 5) == "solid" &&
+                       bytes.find('\0') == std::string_view::npos;
+    if (!ascii)
+      fail("binary STL: the header declares " + count_text(count) + " triangles (" +
+           count_text(84 + 50 * std::uint64_t{count}) + " bytes), the file has " +
+           count_text(size) + " bytes (truncated or corrupt)");
+  } else {
+    const auto start = bytes.find_first_not_of(" \t\r\n");
+    if (start == std::string_view::npos || bytes.substr(start, 5) != "solid")
+      fail("not an STL file: too short for a binary STL (84-byte header) and no ASCII 'solid'");
+  }
+  // ASCII: every outer loop has three vertices.
+  std::size_t facet = 0;
+  int corners = -1;  // -1: outside a loop
+  LineReader lines(bytes, 0);
+  std::string_view line;
+  while (lines.next(line))
+    for (const std::string_view word : words(line)) {
+      if (word == "facet") {
+        ++facet;
+      } else if (word == "loop") {
+        corners = 0;
+      } else if (word == "vertex" && corners >= 0) {
+        ++corners;
+      } else if (word == "endloop") {
+        if (corners != 3)
+          fail("ASCII STL facet " + count_text(facet) + " (line " + count_text(lines.number()) +
+               ") has " + std::to_string(std::max(corners, 0)) + " vertices, a facet has 3");
+        corners = -1;
+      }
+    }
+}
+
+}  // namespace
+
+void prescan_mesh_file(const std::string& path, const std::string& ext) {
+  if (ext != ".ply" && ext != ".off" && ext != ".stl") return;
+  const std::string bytes = read_file(path);
+  if (ext == ".ply")
+    PlyCheck(path, bytes).run();
+  else if (ext == ".off")
+    check_off(path, bytes);
+  else
+    check_stl(path, bytes);
+}
+
+}  // namespace graspmap::detail
