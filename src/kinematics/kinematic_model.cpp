@@ -14,6 +14,7 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include "graspmap/core/error.hpp"
+#include "graspmap/core/text.hpp"
 
 namespace graspmap {
 namespace {
@@ -175,6 +176,12 @@ LinkShape convert_shape(const Element& element, const char* what, const std::str
       const auto& mesh = static_cast<const urdf::Mesh&>(*geometry);
       shape.kind = LinkShape::Kind::Mesh;
       shape.mesh_scale = Eigen::Vector3d(mesh.scale.x, mesh.scale.y, mesh.scale.z);
+      // A zero scale flattens the link's geometry to nothing the collision check can hit.
+      // (Negative factors mirror a mesh, which some hand descriptions use for the left hand.)
+      if (!finite(shape.mesh_scale) || (shape.mesh_scale.array() == 0.0).any()) {
+        throw FileError(source, "link '" + link + "': " + what + " mesh scale must be finite and " +
+                                    "non-zero on every axis");
+      }
       shape.mesh_file = resolver.resolve(mesh.filename, link);
       std::error_code ec;
       if (options.require_meshes && !fs::is_regular_file(shape.mesh_file, ec)) {
@@ -187,9 +194,64 @@ LinkShape convert_shape(const Element& element, const char* what, const std::str
   return shape;
 }
 
+// A URDF nests a handful of elements deep; TinyXML parses (and frees) nested elements
+// recursively, so a file of 100,000 nested tags overflows the stack: a crash, not an error.
+constexpr int kMaxXmlDepth = 100;
+
+/// Refuses XML nested deeper than kMaxXmlDepth, scanning tags as TinyXML would (comments, CDATA,
+/// declarations and quoted attribute values skipped); malformed XML is left to TinyXML.
+void check_xml_depth(const std::string& xml, const std::string& source) {
+  int depth = 0;
+  std::size_t i = 0;
+  const auto skip_past = [&](std::size_t from, const char* end) {
+    const std::size_t at = xml.find(end, from);
+    return at == std::string::npos ? xml.size() : at + std::char_traits<char>::length(end);
+  };
+  while ((i = xml.find('<', i)) != std::string::npos) {
+    if (xml.compare(i, 4, "<!--") == 0) {
+      i = skip_past(i + 4, "-->");
+    } else if (xml.compare(i, 9, "<![CDATA[") == 0) {
+      i = skip_past(i + 9, "]]>");
+    } else if (i + 1 < xml.size() && (xml[i + 1] == '?' || xml[i + 1] == '!')) {
+      i = skip_past(i + 2, ">");
+    } else if (i + 1 < xml.size() && xml[i + 1] == '/') {
+      --depth;
+      i = skip_past(i + 2, ">");
+    } else {
+      std::size_t j = i + 1;
+      char quote = 0;
+      for (; j < xml.size(); ++j) {
+        const char c = xml[j];
+        if (quote != 0) {
+          if (c == quote) quote = 0;
+        } else if (c == '"' || c == '\'') {
+          quote = c;
+        } else if (c == '>') {
+          break;
+        }
+      }
+      if (j >= xml.size()) return;
+      if (xml[j - 1] != '/' && ++depth > kMaxXmlDepth) {
+        throw FileError(source, "XML elements nested more than " + std::to_string(kMaxXmlDepth) +
+                                    " deep: not a URDF");
+      }
+      i = j + 1;
+    }
+  }
+}
+
+/// Names end up in JSON output (arm info, joint maps), which must be valid UTF-8.
+void check_name(const char* name, const char* what, const std::string& source) {
+  if (const auto offset = invalid_utf8_offset(name)) {
+    throw FileError(source, std::string(what) + " name '" + printable(name) +
+                                "' is not valid UTF-8 (byte " + std::to_string(*offset) + ")");
+  }
+}
+
 /// Checks the XML and the link tree before urdfdom sees them: clearer messages (line numbers,
 /// the names involved), and urdfdom 3.0 leaks its half-built model on a tree with a loop.
 void check_xml_tree(const std::string& xml, const std::string& source) {
+  check_xml_depth(xml, source);
   TiXmlDocument document;
   document.Parse(xml.c_str());
   if (document.Error()) {
@@ -201,11 +263,13 @@ void check_xml_tree(const std::string& xml, const std::string& source) {
   if (robot == nullptr || std::string(robot->Value()) != "robot") {
     throw FileError(source, "not a URDF: the root element is not <robot>");
   }
+  if (const char* name = robot->Attribute("name")) check_name(name, "robot", source);
   std::set<std::string> links;
   for (const TiXmlElement* link = robot->FirstChildElement("link"); link != nullptr;
        link = link->NextSiblingElement("link")) {
     const char* name = link->Attribute("name");
     if (name == nullptr) throw FileError(source, "a <link> without a name");
+    check_name(name, "link", source);
     if (!links.insert(name).second)
       throw FileError(source, "link '" + std::string(name) + "' defined twice");
   }
@@ -215,6 +279,7 @@ void check_xml_tree(const std::string& xml, const std::string& source) {
        joint = joint->NextSiblingElement("joint")) {
     const char* name_attribute = joint->Attribute("name");
     const std::string name = name_attribute != nullptr ? name_attribute : "";
+    check_name(name.c_str(), "joint", source);
     const auto link_of = [&](const char* tag) {
       const TiXmlElement* element = joint->FirstChildElement(tag);
       const char* link = element != nullptr ? element->Attribute("link") : nullptr;
@@ -307,10 +372,13 @@ KinematicModel KinematicModel::from_urdf_string(const std::string& xml,
     parsed = urdf::parseURDF(xml);
     urdfdom_errors = capture.errors();
   }
-  if (!parsed) {
+  // urdfdom drops a <collision> or <visual> it cannot parse (radius="nan", a bad mesh scale),
+  // logs an error and still returns the model: a link without its geometry, which the collision
+  // check would then never hit. Any error it logs refuses the file.
+  if (!parsed || !urdfdom_errors.empty()) {
     throw FileError(source_name, "invalid URDF: " + (urdfdom_errors.empty()
                                                          ? std::string("urdfdom gave no reason")
-                                                         : urdfdom_errors));
+                                                         : printable(urdfdom_errors)));
   }
   if (!parsed->getRoot()) throw FileError(source_name, "invalid URDF: no root link");
 

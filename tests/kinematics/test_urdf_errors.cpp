@@ -69,6 +69,68 @@ TEST(UrdfErrors, EmptyAndMalformedXml) {
   EXPECT_NE(bad_limit.find("invalid URDF"), std::string::npos) << bad_limit;
 }
 
+std::string with_geometry(const std::string& geometry) {
+  std::string text = kTwoLinks;
+  text.replace(text.find("MESH"), 4, geometry);
+  return text;
+}
+
+TEST(UrdfErrors, DeeplyNestedXmlIsRefusedNotACrash) {
+  // TinyXML recursed once per level and overflowed the stack (SIGSEGV).
+  const fs::path dir = test::temp_dir("urdf_deep");
+  std::string deep = "<robot name=\"r\"><link name=\"a\">";
+  for (int i = 0; i < 100000; ++i) deep += "<x>";
+  for (int i = 0; i < 100000; ++i) deep += "</x>";
+  write(dir / "deep.urdf", deep + "</link></robot>");
+  const std::string message = load_error(dir / "deep.urdf");
+  EXPECT_NE(message.find("nested more than 100 deep"), std::string::npos) << message;
+  // Comments, self-closing tags and '>' inside attribute values do not count as levels.
+  std::string flat = "<robot name=\"r\"><!-- <a><b><c> -->";
+  for (int i = 0; i < 200; ++i) flat += "<link name=\"l" + std::to_string(i) + "\" x=\"a>b\"/>";
+  write(dir / "flat.urdf", flat + "</robot>");
+  EXPECT_NE(load_error(dir / "flat.urdf").find("200 root links"), std::string::npos);
+}
+
+TEST(UrdfErrors, GeometryUrdfdomCannotParseIsRefusedNotDropped) {
+  // urdfdom logged these, dropped the <collision> and returned the model: a link without geometry.
+  const fs::path dir = test::temp_dir("urdf_geometry");
+  for (const std::string geometry :
+       {"<sphere radius=\"nan\"/>", "<cylinder radius=\"inf\" length=\"1\"/>",
+        "<box size=\"1 nan 1\"/>"}) {
+    SCOPED_TRACE(geometry);
+    write(dir / "shape.urdf", with_geometry(geometry));
+    const std::string message = load_error(dir / "shape.urdf");
+    EXPECT_NE(message.find("invalid URDF"), std::string::npos) << message;
+    EXPECT_NE(message.find("Could not parse collision element for Link [b]"), std::string::npos)
+        << message;
+  }
+}
+
+TEST(UrdfErrors, ZeroMeshScaleIsRefused) {
+  const fs::path dir = test::temp_dir("urdf_scale");
+  write(dir / "part.stl", "solid s\nendsolid s\n");
+  write(dir / "zero.urdf", with_geometry("<mesh filename=\"part.stl\" scale=\"1 0 1\"/>"));
+  const std::string zero = load_error(dir / "zero.urdf");
+  EXPECT_NE(zero.find("mesh scale must be finite and non-zero"), std::string::npos) << zero;
+  write(dir / "nan.urdf", with_geometry("<mesh filename=\"part.stl\" scale=\"nan 1 1\"/>"));
+  EXPECT_NE(load_error(dir / "nan.urdf").find("Mesh scale"), std::string::npos);
+  // A mirrored mesh is legitimate.
+  write(dir / "mirrored.urdf", with_geometry("<mesh filename=\"part.stl\" scale=\"-1 1 1\"/>"));
+  EXPECT_NO_THROW(KinematicModel::load(dir / "mirrored.urdf"));
+}
+
+TEST(UrdfErrors, NamesThatAreNotUtf8AreRefused) {
+  // They reached JSON output (arm info), where nlohmann threw: an internal error, exit 3.
+  const fs::path dir = test::temp_dir("urdf_utf8");
+  std::string text = kTwoLinks;
+  text.replace(text.find("MESH"), 4, "<sphere radius=\"0.1\"/>");
+  text.replace(text.find("name=\"b\""), 8, "name=\"b\xff\"");
+  text.replace(text.find("link=\"b\""), 8, "link=\"b\xff\"");
+  write(dir / "bytes.urdf", text);
+  const std::string message = load_error(dir / "bytes.urdf");
+  EXPECT_NE(message.find("link name 'b?' is not valid UTF-8"), std::string::npos) << message;
+}
+
 TEST(UrdfErrors, LoopAndUnknownLinks) {
   const fs::path dir = test::temp_dir("urdf_tree");
   // a -> b -> a: no link is without a parent, so there is no root.
