@@ -57,6 +57,10 @@ class HandModelLoader {
     const std::string palm_name = model.links()[hand->palm_link_].name;
     for (const json& entry : root["fingers"])
       hand->fingers_.push_back(finger(model, hand, entry, palm_name));
+    // A precision grasp of point contacts needs two fingers at least; without this the planner
+    // refused the hand later, in a message that did not name the descriptor.
+    if (hand->fingers_.size() < 2)
+      fail("a hand needs at least two fingers, the descriptor names one");
     check_unique_fingers(hand->fingers_);
     if (root.contains("coupled_joints")) check_couplings(model, root["coupled_joints"]);
 
@@ -115,6 +119,8 @@ class HandModelLoader {
       fail("\"" + where + "\" must be an object with position and orientation");
     Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
     pose.translation() = vector_field<3>(object, "position", where);
+    if (pose.translation().norm() > 10.0)
+      fail("\"" + where + ".position\" must be within 10 m of the palm (units are metres)");
     const Eigen::Vector4d q = vector_field<4>(object, "orientation", where);  // [qx,qy,qz,qw]
     if (std::abs(q.norm() - 1.0) > 1e-3)
       fail("\"" + where + ".orientation\" must be a unit quaternion [qx,qy,qz,qw]");
@@ -155,6 +161,10 @@ class HandModelLoader {
       fail("missing object \"" + where + ".tip\"");
     const json& tip = entry["tip"];
     f.tip.center = vector_field<3>(tip, "center", where + ".tip");
+    // The centre is in the tip link's frame: a metre off is a unit or frame mistake (a finite
+    // 1e300 made every pair of contacts out of reach, silently: no grasp, exit 4).
+    if (f.tip.center.norm() > 1.0)
+      fail(where + ".tip.center must be within 1 m of the tip link's origin (units are metres)");
     if (!tip.contains("radius")) fail("missing field \"" + where + ".tip.radius\"");
     f.tip.radius = number(tip["radius"], where + ".tip.radius");
     if (!(f.tip.radius > 0.0) || f.tip.radius > 0.1)

@@ -265,5 +265,25 @@ TEST(HandModelErrors, BadFingertipGeometryAndCoupling) {
   EXPECT_NE(load_error(dir / "shared.json").find("share the tip link"), std::string::npos);
 }
 
+TEST(HandModelErrors, OneFingerAndFarAwayTipsAreRefusedAtLoad) {
+  const fs::path dir = test::temp_dir("one_finger");
+  write(dir / "hand.urdf", kUrdf);
+  // The configurator refused a one-finger hand later, in a message without the file's name.
+  std::string one = kFingers;
+  one = one.substr(0, one.find("},\n") + 1) + "]";
+  write(dir / "one.json", descriptor("hand.urdf", "palm", one));
+  EXPECT_NE(load_error(dir / "one.json").find("at least two fingers"), std::string::npos);
+  // A tip centre 1e300 m away loaded and left every contact pair out of reach (exit 4).
+  std::string far = kFingers;
+  far.replace(far.find("[0, 0, 0.04]"), 12, "[0, 0, 1e300]");
+  write(dir / "far.json", descriptor("hand.urdf", "palm", far));
+  EXPECT_NE(load_error(dir / "far.json").find("tip.center must be within 1 m"), std::string::npos);
+  std::string text = descriptor("hand.urdf", "palm", kFingers);
+  text.insert(text.size() - 1,
+              R"(, "mount_in_palm": {"position": [1e300, 0, 0], "orientation": [0, 0, 0, 1]})");
+  write(dir / "mount.json", text);
+  EXPECT_NE(load_error(dir / "mount.json").find("within 10 m of the palm"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace graspmap
