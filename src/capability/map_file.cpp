@@ -1,5 +1,6 @@
 #include "graspmap/capability/map_file.hpp"
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -186,6 +187,10 @@ LoadedFile read_map(const std::filesystem::path& path, bool allow_incomplete) {
   const auto center = in.numeric_attribute<double>("reach_center", 3);
   header.reach.radius = in.numeric_attribute<double>("reach_radius", 1)[0];
   header.reach.center = Eigen::Vector3d(center[0], center[1], center[2]);
+  // The reach sphere bounds the planner's reach prefilter: NaN there passes or rejects anything.
+  if (!header.reach.center.allFinite() || !std::isfinite(header.reach.radius) ||
+      !(header.reach.radius > 0.0))
+    in.fail("the arm's reach sphere (reach_center, reach_radius) is not finite and positive");
   try {
     MapSettings{edge, header.points, header.rolls, 0}.validate();
     header.grid = VoxelGrid(Eigen::Vector3d(origin[0], origin[1], origin[2]), edge,

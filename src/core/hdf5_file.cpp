@@ -6,6 +6,7 @@
 #include <type_traits>
 
 #include "graspmap/core/error.hpp"
+#include "graspmap/core/text.hpp"
 
 namespace graspmap::hdf5 {
 
@@ -226,6 +227,9 @@ std::string Reader::string_attribute(const std::string& name) const {
     fail("cannot read attribute " + name);
   std::string value(data);
   H5free_memory(data);
+  // The strings are printed as JSON (map info, capmap info), which must be valid UTF-8.
+  if (const auto offset = invalid_utf8_offset(value))
+    fail("attribute " + name + " is not valid UTF-8 text (byte " + std::to_string(*offset) + ")");
   return value;
 }
 
@@ -299,6 +303,12 @@ std::vector<T> Reader::read_dataset(const std::string& name,
     if (ec || count > file_bytes)
       fail("dataset " + name + " claims more values than the file holds");
   }
+  // The values must be stored in the file: a dataset can declare any shape and hold nothing
+  // (HDF5 then reads fill values), so a small hostile file could make us allocate gigabytes.
+  // The formats store their data uncompressed, so the storage holds at least the values' bytes.
+  const std::size_t value_bytes = H5Tget_size(type.get());
+  if (value_bytes == 0 || count > H5Dget_storage_size(set.get()) / value_bytes)
+    fail("dataset " + name + " claims more values than the file holds");
   std::vector<T> values(count);
   if (count > 0 &&
       H5Dread(set.get(), memory_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) < 0) {

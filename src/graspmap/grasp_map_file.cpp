@@ -1,5 +1,6 @@
 #include "graspmap/graspmap/grasp_map_file.hpp"
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -170,6 +171,18 @@ StoredMap read_map(const hdf5::Reader& in) {
 
 GraspMap map_from(const StoredMap& stored, const hdf5::Reader& in) {
   if (stored.num_faces == 0) in.fail("a grasp map of zero faces");
+  // Checked before the map is built, which allocates per-face arrays for num_faces (2^40 made
+  // that a bad_alloc, an internal error).
+  if (stored.frequency.size() != stored.num_faces)
+    in.fail("num_faces is " + std::to_string(stored.num_faces) + " but faces/frequency holds " +
+            std::to_string(stored.frequency.size()) + " values");
+  // The parameters are compared with the planner's and printed: they must be ones it can have.
+  const GraspMapParameters& p = stored.parameters;
+  if (!std::isfinite(p.mu) || p.mu < 0.0) in.fail("mu must be a finite number >= 0");
+  if (p.friction_edges < 3 || p.friction_edges > 1024)
+    in.fail("friction_edges must be within [3, 1024], got " + std::to_string(p.friction_edges));
+  if (p.metric != "ows" && p.metric != "epsilon")
+    in.fail("unknown metric '" + p.metric + "' (ows or epsilon)");
   if (stored.run_seeds.size() != stored.run_attempts.size())
     in.fail("runs/seed and runs/attempts differ in length");
   std::vector<GraspMapRun> runs;

@@ -3,6 +3,7 @@
 #include <hdf5.h>
 
 #include <fstream>
+#include <limits>
 
 #include "capability_fixtures.hpp"
 #include "graspmap/capability/map_file.hpp"
@@ -124,13 +125,17 @@ TEST_F(MapFileTest, FlippedDataBytesAreDetected) {
   }
 }
 
-/// Rewrites one integer attribute of a saved map with the HDF5 API (a file made by another tool).
-void overwrite_int_attribute(const fs::path& path, const char* name, int value) {
+/// Rewrites one attribute of a saved map with the HDF5 API (a file made by another tool).
+void overwrite_attribute(const fs::path& path, const char* name, hid_t type, const void* values) {
   const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
   const hid_t attribute = H5Aopen(file, name, H5P_DEFAULT);
-  H5Awrite(attribute, H5T_NATIVE_INT, &value);
+  H5Awrite(attribute, type, values);
   H5Aclose(attribute);
   H5Fclose(file);
+}
+
+void overwrite_int_attribute(const fs::path& path, const char* name, int value) {
+  overwrite_attribute(path, name, H5T_NATIVE_INT, &value);
 }
 
 TEST_F(MapFileTest, OtherFormatVersionsAndInconsistentParametersAreRefused) {
@@ -148,13 +153,37 @@ TEST_F(MapFileTest, OtherFormatVersionsAndInconsistentParametersAreRefused) {
 TEST_F(MapFileTest, HugeDeclaredGridIsRefusedBeforeAllocating) {
   // grid_dims 4000^3 = 64 G voxels: refused from the header alone.
   const fs::path path = saved("huge.h5");
-  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
-  const hid_t attribute = H5Aopen(file, "grid_dims", H5P_DEFAULT);
   const int dims[3] = {4000, 4000, 4000};
-  H5Awrite(attribute, H5T_NATIVE_INT, dims);
-  H5Aclose(attribute);
-  H5Fclose(file);
+  overwrite_attribute(path, "grid_dims", H5T_NATIVE_INT, dims);
   expect_refused(path, "too large");
+}
+
+TEST_F(MapFileTest, NonFiniteReachSphereIsRefused) {
+  const fs::path path = saved("reach.h5");
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  overwrite_attribute(path, "reach_radius", H5T_NATIVE_DOUBLE, &nan);
+  expect_refused(path, "reach sphere (reach_center, reach_radius) is not finite");
+}
+
+TEST_F(MapFileTest, DatasetsThatDeclareDataTheFileDoesNotHoldAreRefused) {
+  // A dataset of the right shape whose storage was never written: HDF5 reads fill values, and a
+  // declared 64 M-voxel grid made us allocate gigabytes for a file of a few kilobytes.
+  const fs::path path = saved("unwritten.h5");
+  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  const hid_t old = H5Dopen2(file, "reachability", H5P_DEFAULT);
+  const hid_t space = H5Dget_space(old);
+  H5Dclose(old);
+  H5Ldelete(file, "reachability", H5P_DEFAULT);
+  const hid_t properties = H5Pcreate(H5P_DATASET_CREATE);
+  H5Pset_alloc_time(properties, H5D_ALLOC_TIME_LATE);
+  const hid_t set =
+      H5Dcreate2(file, "reachability", H5T_STD_U8LE, space, H5P_DEFAULT, properties, H5P_DEFAULT);
+  ASSERT_GE(set, 0);
+  H5Dclose(set);
+  H5Pclose(properties);
+  H5Sclose(space);
+  H5Fclose(file);
+  expect_refused(path, "dataset reachability claims more values than the file holds");
 }
 
 TEST(SphereMapRestore, RefusesBitsOfVoxelsThatWereNotSampled) {

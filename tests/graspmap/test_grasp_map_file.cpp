@@ -4,8 +4,14 @@
 
 #include <hdf5.h>
 
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <string_view>
+
 #include "graspmap/core/atomic_file.hpp"
 #include "graspmap/core/error.hpp"
+#include "graspmap/core/fnv1a.hpp"
 #include "graspmap_fixtures.hpp"
 #include "test_support.hpp"
 
@@ -161,6 +167,69 @@ TEST_F(GraspMapFileTest, RefusesFilesThatAreNotGraspMaps) {
   ASSERT_GE(file, 0);
   H5Fclose(file);
   expect_refused(other, "not a graspmap grasp map");
+}
+
+// ---- hostile content behind a valid seal ----
+// The seal detects damage, not intent: a file edited and resealed (as anyone can) must still be
+// checked for values the planner cannot use.
+
+/// Rewrites the 512-byte seal for the file's current bytes.
+void reseal(const fs::path& path) {
+  std::string bytes = read_file(path);
+  std::string seal = "graspmap grasp map\nformat_version 1\nbytes " + std::to_string(bytes.size()) +
+                     "\nfnv1a64 " + hex16(fnv1a(std::string_view(bytes).substr(512))) + "\n";
+  seal.resize(512, '\0');
+  bytes.replace(0, 512, seal);
+  test::write_bytes(path, bytes);
+}
+
+/// Replaces a root attribute with a scalar of `type` holding `value`, then reseals.
+void replace_attribute(const fs::path& path, const char* name, hid_t type, const void* value) {
+  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(file, 0);
+  ASSERT_GE(H5Adelete(file, name), 0);
+  const hid_t space = H5Screate(H5S_SCALAR);
+  const hid_t attribute = H5Acreate2(file, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
+  ASSERT_GE(attribute, 0);
+  ASSERT_GE(H5Awrite(attribute, type, value), 0);
+  H5Aclose(attribute);
+  H5Sclose(space);
+  H5Fclose(file);
+  reseal(path);
+}
+
+void replace_string_attribute(const fs::path& path, const char* name, const std::string& value) {
+  const hid_t type = H5Tcopy(H5T_C_S1);
+  H5Tset_size(type, H5T_VARIABLE);
+  const char* data = value.c_str();
+  replace_attribute(path, name, type, &data);
+  H5Tclose(type);
+}
+
+TEST_F(GraspMapFileTest, ResealedHugeFaceCountIsRefusedBeforeAllocating) {
+  // 2^40 faces with 50 stored: the per-face arrays were allocated first (bad_alloc, exit 3).
+  const fs::path path = saved("faces.h5");
+  const std::uint64_t faces = std::uint64_t{1} << 40;
+  replace_attribute(path, "num_faces", H5T_NATIVE_UINT64, &faces);
+  expect_refused(path, "num_faces is 1099511627776 but faces/frequency holds 50 values");
+}
+
+TEST_F(GraspMapFileTest, ResealedParametersThePlannerCannotHaveAreRefused) {
+  const fs::path nan_mu = saved("nan_mu.h5");
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  replace_attribute(nan_mu, "mu", H5T_NATIVE_DOUBLE, &nan);
+  expect_refused(nan_mu, "mu must be a finite number >= 0");
+  const fs::path edges = saved("edges.h5");
+  const std::int32_t minus_five = -5;
+  replace_attribute(edges, "friction_edges", H5T_NATIVE_INT32, &minus_five);
+  expect_refused(edges, "friction_edges must be within [3, 1024], got -5");
+  const fs::path metric = saved("metric.h5");
+  replace_string_attribute(metric, "metric", "banana");
+  expect_refused(metric, "unknown metric 'banana'");
+  // Printed by map info as JSON, where nlohmann threw on it (internal error, exit 3).
+  const fs::path hand = saved("hand.h5");
+  replace_string_attribute(hand, "hand_name", "h\xff");
+  expect_refused(hand, "attribute hand_name is not valid UTF-8 text (byte 1)");
 }
 
 TEST_F(GraspMapFileTest, SavingIntoAMissingDirectoryFailsCleanly) {
