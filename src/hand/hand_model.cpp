@@ -3,14 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
 #include <numbers>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 
+#include "graspmap/core/atomic_file.hpp"
 #include "graspmap/core/error.hpp"
 #include "graspmap/core/fnv1a.hpp"
+#include "graspmap/core/text.hpp"
 
 #ifndef GRASPMAP_HANDS_DIR
 #error "GRASPMAP_HANDS_DIR must be defined by the build (the shipped data/hands folder)"
@@ -77,14 +77,13 @@ class HandModelLoader {
 
   json parse() const {
     if (!fs::exists(path_)) fail("hand descriptor does not exist");
-    std::ifstream in(path_, std::ios::binary);
-    if (!in) fail("cannot open the hand descriptor");
-    std::ostringstream text;
-    text << in.rdbuf();
+    // read_file refuses a directory (which an ifstream opens and reads as empty: the message was
+    // "malformed JSON ... unexpected end of input").
+    const std::string text = read_file(path_);
     try {
-      return json::parse(text.str());
+      return json::parse(text);
     } catch (const json::exception& e) {
-      fail(std::string("malformed JSON: ") + e.what());
+      fail("malformed JSON: " + printable(e.what()));  // nlohmann quotes the offending bytes
     }
   }
 

@@ -285,5 +285,18 @@ TEST(HandModelErrors, OneFingerAndFarAwayTipsAreRefusedAtLoad) {
   EXPECT_NE(load_error(dir / "mount.json").find("within 10 m of the palm"), std::string::npos);
 }
 
+TEST(HandModelErrors, DirectoriesAndBytesThatAreNotUtf8GetAPrintableError) {
+  const fs::path dir = test::temp_dir("odd_files");
+  fs::create_directories(dir / "folder.json");
+  EXPECT_NE(load_error(dir / "folder.json").find("is a directory"), std::string::npos);
+  write(dir / "hand.urdf", kUrdf);
+  std::string text = descriptor("hand.urdf", "palm", kFingers);
+  text.replace(text.find("\"test\""), 6, "\"t\xff\"");
+  write(dir / "bytes.json", text);
+  const std::string message = load_error(dir / "bytes.json");
+  EXPECT_NE(message.find("ill-formed UTF-8"), std::string::npos) << message;
+  for (const char c : message) EXPECT_TRUE(c >= 0x20 && c < 0x7F) << message;
+}
+
 }  // namespace
 }  // namespace graspmap
