@@ -155,7 +155,7 @@ void register_build(CLI::App& capmap) {
   build
       ->add_option("--checkpoint-seconds", args->checkpoint_seconds,
                    "seconds between checkpoints (default 30)")
-      ->check(CLI::PositiveNumber);
+      ->check(finite_range(0.01, 1e6));
   build->add_flag("--progress", args->progress,
                   "draw the progress bar even when stderr is not a terminal");
   build->add_option("--out", args->out, "output map file (HDF5)")->required();

@@ -40,8 +40,10 @@ void ObjectOptions::add_to(CLI::App& command, Given given, const std::string& de
   if (given != Given::optional) option->required();
   command.add_option("--units", units, "units of the mesh file: m, cm or mm")
       ->check(CLI::IsMember({"m", "cm", "mm"}));
+  // CLI::PositiveNumber lets NaN through, and NaN then read as "not given": the mesh was
+  // loaded unscaled without a word.
   command.add_option("--scale", scale, "factor from the file's units to metres")
-      ->check(CLI::PositiveNumber);
+      ->check(finite_range(1e-9, 1e9));
   command
       .add_option("--resolution", resolution,
                   "segments around the circumference of a built-in object (8-512)")

@@ -74,6 +74,8 @@ void arm_fk(const ArmChoice& choice, const std::vector<double>& values) {
   }
   JointVector q(chain.dof());
   for (int i = 0; i < chain.dof(); ++i) q[i] = values[static_cast<std::size_t>(i)];
+  // NaN joints gave a pose of nulls and exit 0.
+  if (!q.allFinite()) throw InputError("--joints must be finite numbers");
   nlohmann::json out = pose_json(chain.forward(q));
   out["within_limits"] = chain.within_limits(q);
   print_json(out);

@@ -6,6 +6,7 @@
 
 #include "cli_common.hpp"
 #include "graspmap/core/error.hpp"
+#include "graspmap/core/text.hpp"
 #include "graspmap/core/version.hpp"
 
 int main(int argc, char** argv) {
@@ -25,17 +26,25 @@ int main(int argc, char** argv) {
   graspmap::cli::register_kinematics_commands(app);
   graspmap::cli::register_hand_commands(app);
 
+  // Every failure is one printable line: messages can quote what a file holds.
+  const auto report = [](const char* kind, const char* what) {
+    std::cerr << "graspmap: " << kind << ": " << graspmap::printable(what, 2000) << '\n';
+  };
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and --version are "errors" of status 0 that print what was asked for; a bad
+    // option is a failing command like any other (one line, status 1).
+    if (e.get_exit_code() == 0) return app.exit(e);
+    report("error", e.what());
+    return 1;
   } catch (const graspmap::cli::ExitStatus& status) {
     return status.code;
   } catch (const graspmap::Error& e) {
-    std::cerr << "graspmap: error: " << e.what() << '\n';
+    report("error", e.what());
     return 1;
   } catch (const std::exception& e) {
-    std::cerr << "graspmap: internal error: " << e.what() << '\n';
+    report("internal error", e.what());
     return 3;
   }
   return 0;

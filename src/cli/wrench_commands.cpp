@@ -8,6 +8,7 @@
 #include "cli_common.hpp"
 #include "graspmap/core/atomic_file.hpp"
 #include "graspmap/core/error.hpp"
+#include "graspmap/core/text.hpp"
 #include "graspmap/mesh/closest_point.hpp"
 #include "graspmap/wrench/quality.hpp"
 
@@ -61,7 +62,7 @@ std::vector<std::vector<Contact>> read_grasps(const std::string& path, const Tri
   try {
     document = nlohmann::json::parse(read_file(path));
   } catch (const nlohmann::json::exception& e) {  // syntax errors and number overflow
-    throw FileError(path, std::string("malformed JSON: ") + e.what());
+    throw FileError(path, "malformed JSON: " + printable(e.what()));  // it quotes the bytes
   }
   if (!document.is_object() || !document.contains("grasps") || !document["grasps"].is_array())
     throw FileError(path, "expected an object {\"grasps\": [...]}");
@@ -73,6 +74,8 @@ std::vector<std::vector<Contact>> read_grasps(const std::string& path, const Tri
     if (!grasp.is_object() || !grasp.contains("points") || !grasp["points"].is_array())
       throw InputError(where(path, g) + ": expected an object with \"points\": [[x,y,z], ...]");
     const nlohmann::json& points = grasp["points"];
+    // An empty grasp printed a quality line as if it had been evaluated.
+    if (points.empty()) throw InputError(where(path, g) + ": \"points\" is empty");
     const bool has_normals = grasp.contains("normals");
     if (has_normals && (!grasp["normals"].is_array() || grasp["normals"].size() != points.size()))
       throw InputError(where(path, g) +

@@ -73,6 +73,9 @@ TEST(CapmapCli, BadInputIsAClearError) {
         std::vector<std::string>{"capmap", "build", "--arm", (dir / "none.urdf").string(), "--out",
                                  (dir / "x.h5").string()},
         std::vector<std::string>{"capmap", "build", "--arm", "default", "--tip", "link_3", "--out",
+                                 (dir / "x.h5").string()},
+        // CLI::PositiveNumber let NaN through to the checkpoint timer.
+        std::vector<std::string>{"capmap", "build", "--checkpoint-seconds", "nan", "--out",
                                  (dir / "x.h5").string()}}) {
     const auto result = run_cli(args);
     EXPECT_EQ(result.exit_code, 1) << args[1] << " " << args[2] << ": " << result.err;

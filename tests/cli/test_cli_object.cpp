@@ -68,6 +68,33 @@ TEST(CliObject, BadFilesExitNonZeroWithOneLineNamingTheFile) {
   }
 }
 
+TEST(CliObject, NanScaleIsRefusedNotIgnored) {
+  // NaN passed CLI::PositiveNumber and then read as "no --scale": the file loaded unscaled.
+  const std::string file = (test::temp_dir("nan_scale") / "sphere.stl").string();
+  ASSERT_EQ(test::run_cli({"object", "make", "sphere", "--out", file}).exit_code, 0);
+  for (const std::string value : {"nan", "inf", "0"}) {
+    const auto result = test::run_cli({"object", "info", file, "--scale", value});
+    EXPECT_EQ(result.exit_code, 1) << value << ": " << result.err;
+    EXPECT_NE(result.err.find("graspmap: error: --scale"), std::string::npos) << result.err;
+    EXPECT_TRUE(result.out.empty()) << value;
+  }
+}
+
+TEST(CliObject, BadOptionsFailLikeAnyCommand) {
+  // CLI11's own exit codes (105, 106, ...) and its second line "Run with --help ..." broke the
+  // rule that a failing command prints one line and exits with status 1.
+  for (const auto& args : std::vector<std::vector<std::string>>{
+           {"object", "make", "sphere", "--out", "x.obj", "--resolution", "3"},
+           {"object", "info"},
+           {"object", "frobnicate"},
+           {"plan", "--object", "sphere", "--count", "0"}}) {
+    const auto result = test::run_cli(args);
+    EXPECT_EQ(result.exit_code, 1) << args[1] << ": " << result.err;
+    EXPECT_EQ(result.err.rfind("graspmap: error: ", 0), 0u) << result.err;
+    EXPECT_EQ(std::count(result.err.begin(), result.err.end(), '\n'), 1) << result.err;
+  }
+}
+
 TEST(CliObject, HelpAndVersion) {
   EXPECT_EQ(test::run_cli({"--version"}).exit_code, 0);
   for (const auto& args : std::vector<std::vector<std::string>>{{"--help"},

@@ -67,6 +67,13 @@ TEST(ArmCli, BadInputIsAClearError) {
   EXPECT_EQ(wrong_count.exit_code, 1);
   EXPECT_NE(wrong_count.err.find("needs 7 values"), std::string::npos) << wrong_count.err;
 
+  // NaN joints printed a pose of nulls with exit 0.
+  const auto nan_joint =
+      test::run_cli({"arm", "fk", "--joints", "0", "0", "0", "nan", "0", "0", "0"});
+  EXPECT_EQ(nan_joint.exit_code, 1);
+  EXPECT_NE(nan_joint.err.find("--joints must be finite"), std::string::npos) << nan_joint.err;
+  EXPECT_TRUE(nan_joint.out.empty()) << nan_joint.out;
+
   const auto bad_solver = test::run_cli(
       {"arm", "ik", "--pose", "0.5", "0", "0.5", "0", "0", "0", "1", "--solver", "magic"});
   EXPECT_EQ(bad_solver.exit_code, 1);

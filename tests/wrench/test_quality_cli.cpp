@@ -161,6 +161,10 @@ TEST(QualityCli, RejectsBadInputWithAClearError) {
       {"zero_normal", R"({"grasps": [{"points": [[0.04,0,0]], "normals": [[0,0,0]]}]})", "",
        "zero length"},
       {"short_point", R"({"grasps": [{"points": [[0.04,0]]}]})", "", "3 numbers"},
+      // Printed a quality line for a grasp of no contacts.
+      {"no_points", R"({"grasps": [{"points": []}]})", "", "grasp 0: \"points\" is empty"},
+      // nlohmann quotes the byte; the one-line error must stay printable.
+      {"not_utf8", "{\"grasps\": [], \"x\": \"\xff\"}", "", "ill-formed UTF-8 byte"},
       {"negative_mu", good, "--mu -0.5", "friction coefficient"},
       {"nan_mu", good, "--mu nan", "friction coefficient"},
       {"few_edges", good, "--edges 2", "edges"},
@@ -174,6 +178,7 @@ TEST(QualityCli, RejectsBadInputWithAClearError) {
     EXPECT_NE(run.err.find("graspmap: error:"), std::string::npos) << c.name << ": " << run.err;
     EXPECT_NE(run.err.find(c.message), std::string::npos) << c.name << ": " << run.err;
     EXPECT_TRUE(run.out.empty()) << c.name << ": no partial output";
+    for (const char ch : run.err) EXPECT_TRUE(ch == '\n' || (ch >= 0x20 && ch < 0x7F)) << c.name;
   }
   const CliRun missing = run_quality("--object sphere --contacts /nonexistent/grasps.json");
   EXPECT_EQ(missing.exit_code, 1);
