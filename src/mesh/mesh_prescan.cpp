@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <string_view>
 #include <vector>
@@ -57,6 +58,15 @@ bool whole_number(std::string_view word, long long& value) {
   if (!word.empty() && word.front() == '+') word.remove_prefix(1);
   const auto [end, error] = std::from_chars(word.data(), word.data() + word.size(), value);
   return error == std::errc() && end == word.data() + word.size();
+}
+
+/// A decimal number token as strtod reads it (nan and inf included: they are refused later, with
+/// the coordinate checks of every format).
+bool real_number(std::string_view word) {
+  const std::string text(word);
+  char* end = nullptr;
+  std::strtod(text.c_str(), &end);
+  return !text.empty() && end == text.c_str() + text.size();
 }
 
 // ---- PLY ----
@@ -388,26 +398,37 @@ void check_stl(const std::string& path, std::string_view bytes) {
     if (start == std::string_view::npos || bytes.substr(start, 5) != "solid")
       fail("not an STL file: too short for a binary STL (84-byte header) and no ASCII 'solid'");
   }
-  // ASCII: every outer loop has three vertices.
+  // ASCII: every vertex has three numbers and every outer loop three vertices, and the file does
+  // not end inside a loop. (Assimp also leaks memory on its error path for the first and last.)
   std::size_t facet = 0;
   int corners = -1;  // -1: outside a loop
   LineReader lines(bytes, 0);
   std::string_view line;
-  while (lines.next(line))
-    for (const std::string_view word : words(line)) {
-      if (word == "facet") {
+  const auto where = [&] {
+    return "ASCII STL facet " + count_text(facet) + " (line " + count_text(lines.number()) + ")";
+  };
+  while (lines.next(line)) {
+    const auto w = words(line);
+    for (std::size_t i = 0; i < w.size(); ++i) {
+      if (w[i] == "facet") {
         ++facet;
-      } else if (word == "loop") {
+      } else if (w[i] == "loop") {
         corners = 0;
-      } else if (word == "vertex" && corners >= 0) {
+      } else if (w[i] == "vertex" && corners >= 0) {
         ++corners;
-      } else if (word == "endloop") {
+        if (w.size() < i + 4 || !real_number(w[i + 1]) || !real_number(w[i + 2]) ||
+            !real_number(w[i + 3]))
+          fail(where() + ": a vertex needs three numbers");
+        i += 3;
+      } else if (w[i] == "endloop") {
         if (corners != 3)
-          fail("ASCII STL facet " + count_text(facet) + " (line " + count_text(lines.number()) +
-               ") has " + std::to_string(std::max(corners, 0)) + " vertices, a facet has 3");
+          fail(where() + " has " + std::to_string(std::max(corners, 0)) +
+               " vertices, a facet has 3");
         corners = -1;
       }
     }
+  }
+  if (corners >= 0) fail(where() + ": the file ends inside the facet (truncated)");
 }
 
 }  // namespace

@@ -131,6 +131,13 @@ inline std::vector<BadInput> make_inconsistent_inputs(const std::filesystem::pat
       "vertex 1 1 0\nendloop\nendfacet\nendsolid t\n",
       "has 4 vertices, a facet has 3");
   add("short.stl", std::string(40, '\0'), "too short for a binary STL");
+  // Assimp failed on these with a message quoting the rest of the file, and leaked memory.
+  add("words.stl",
+      "solid t\nfacet normal 0 0 1\nouter loop\nvertex a b c\nvertex 1 0 0\nvertex 0 1 0\n"
+      "endloop\nendfacet\nendsolid t\n",
+      "facet 1 (line 4): a vertex needs three numbers");
+  add("cut.stl", "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n",
+      "the file ends inside the facet");
   return cases;
 }
 
