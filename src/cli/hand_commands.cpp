@@ -38,10 +38,7 @@ void hand_info(const HandInfoArgs& args) {
                        {"reach_center", vector_json(hand->reach_center(f))},
                        {"reach_radius", hand->reach_radius(f)}});
   }
-  double span = 0.0;
-  for (std::size_t i = 0; i < hand->num_fingers(); ++i)
-    for (std::size_t j = i + 1; j < hand->num_fingers(); ++j)
-      span = std::max(span, hand->max_pair_distance(i, j));
+  const double span = hand->max_contact_span();
 
   HandDiagnosticsOptions options;
   options.postures_per_finger = args.postures;

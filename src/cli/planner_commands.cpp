@@ -77,6 +77,11 @@ void run_plan(const PlanArgs& args) {
           << result.attempts << " attempts, " << result.seconds << " s";
   if (!result.grasps.empty()) summary << " (" << result.time_per_grasp_ms() << " ms per grasp)";
   note(summary.str());
+  // Out of attempts without a grasp: say so when the object's size alone explains it.
+  if (result.exhausted && result.grasps.empty()) {
+    if (const std::string hint = object_size_mismatch(*hand, *mesh); !hint.empty())
+      note("graspmap: " + hint);
+  }
   if (result.exhausted && arm_scene && result.grasps.empty()) {
     note("graspmap: no reachable grasp in " + std::to_string(result.attempts) +
          " attempts (--max-attempts): the object at --object-pose is likely out of the arm's "

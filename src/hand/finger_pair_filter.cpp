@@ -124,14 +124,11 @@ std::size_t FingerPairFilter::cell(const Feature& f) const {
 void FingerPairFilter::build(const HandModel& hand) {
   Rng rng(options_.seed);
   std::vector<FingerSamples> samples;
-  double farthest = 0.0;
   for (std::size_t f = 0; f < fingers_; ++f) {
     radius_[f] = hand.fingers()[f].tip.radius;
     samples.push_back(sample_finger(hand.fingers()[f], options_.postures_per_finger, rng));
   }
-  for (std::size_t i = 0; i < fingers_; ++i)
-    for (std::size_t j = i + 1; j < fingers_; ++j)
-      farthest = std::max(farthest, hand.max_pair_distance(i, j));
+  const double farthest = hand.max_contact_span();
   angle_cells_ = static_cast<std::size_t>(std::ceil(std::numbers::pi / options_.angle_bin));
   const int distance_reach =
       static_cast<int>(std::ceil(2.0 * options_.position_tolerance / options_.distance_bin)) +

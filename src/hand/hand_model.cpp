@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <numbers>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -300,6 +302,14 @@ double HandModel::max_pair_distance(std::size_t i, std::size_t j) const {
          reach_radius_.at(j);
 }
 
+double HandModel::max_contact_span() const {
+  double span = 0.0;
+  for (std::size_t i = 0; i < fingers_.size(); ++i)
+    for (std::size_t j = i + 1; j < fingers_.size(); ++j)
+      span = std::max(span, max_pair_distance(i, j));
+  return span;
+}
+
 double HandModel::min_pair_distance(std::size_t i, std::size_t j) const {
   const double gap = (reach_center_.at(i) - reach_center_.at(j)).norm() - reach_radius_.at(i) -
                      reach_radius_.at(j);
@@ -315,6 +325,26 @@ std::size_t HandModel::finger_index(const std::string& name) const {
 std::pair<double, double> sampling_range(const KinematicChain& chain, int v) {
   const double lo = chain.lower()[v], hi = chain.upper()[v];
   return {std::isfinite(lo) ? lo : -std::numbers::pi, std::isfinite(hi) ? hi : std::numbers::pi};
+}
+
+std::string object_size_mismatch(const HandModel& hand, const TriangleMesh& mesh) {
+  const double span = hand.max_contact_span();
+  double smallest_tip = std::numeric_limits<double>::infinity();
+  for (const Finger& finger : hand.fingers())
+    smallest_tip = std::min(smallest_tip, finger.tip.radius);
+  const Eigen::Vector3d extents = principal_extents(mesh);
+  // Both overestimate the smallest width; the smaller is the closer (a cube's principal axes are
+  // arbitrary, and its box is not).
+  const double thinnest = std::min(extents[2], mesh.bounds().sizes().minCoeff());
+  std::ostringstream hint;
+  hint.precision(3);
+  if (thinnest > span)
+    hint << "the object is " << thinnest << " m across at its thinnest, the hand's contacts span "
+         << "at most " << span << " m: is the mesh in other units (--units, --scale)?";
+  else if (extents[0] < smallest_tip)
+    hint << "the object is " << extents[0] << " m long, smaller than a fingertip (radius "
+         << smallest_tip << " m): is the mesh in other units (--units, --scale)?";
+  return hint.str();
 }
 
 }  // namespace graspmap

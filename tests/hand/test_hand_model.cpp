@@ -8,6 +8,7 @@
 #include "graspmap/core/error.hpp"
 #include "graspmap/core/random.hpp"
 #include "graspmap/hand/hand_model.hpp"
+#include "graspmap/mesh/builtin_objects.hpp"
 #include "hand_test_util.hpp"
 #include "test_support.hpp"
 
@@ -296,6 +297,25 @@ TEST(HandModelErrors, DirectoriesAndBytesThatAreNotUtf8GetAPrintableError) {
   const std::string message = load_error(dir / "bytes.json");
   EXPECT_NE(message.find("ill-formed UTF-8"), std::string::npos) << message;
   for (const char c : message) EXPECT_TRUE(c >= 0x20 && c < 0x7F) << message;
+}
+
+TEST(HandModel, ObjectsOfAnImpossibleSizeAreNamedAsSuch) {
+  // A mesh read in the wrong units made the planner run out of attempts with only "the hand may
+  // be unable to grasp this object".
+  const auto hand = HandModel::load_default();
+  const TriangleMesh sphere = make_builtin_object("sphere");
+  const auto scaled = [&](double factor) {
+    std::vector<Eigen::Vector3d> vertices = sphere.vertices();
+    for (auto& v : vertices) v *= factor;
+    return TriangleMesh(std::move(vertices), sphere.faces());
+  };
+  EXPECT_EQ(object_size_mismatch(*hand, sphere), "");
+  const std::string large = object_size_mismatch(*hand, scaled(1000.0));
+  EXPECT_NE(large.find("80 m across at its thinnest"), std::string::npos) << large;
+  const std::string small = object_size_mismatch(*hand, scaled(0.001));
+  EXPECT_NE(small.find("smaller than a fingertip"), std::string::npos) << small;
+  for (const std::string& name : builtin_object_names())
+    EXPECT_EQ(object_size_mismatch(*hand, make_builtin_object(name)), "") << name;
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 
 #include "graspmap/kinematics/kinematic_chain.hpp"
 #include "graspmap/kinematics/kinematic_model.hpp"
+#include "graspmap/mesh/triangle_mesh.hpp"
 
 namespace graspmap {
 
@@ -86,6 +87,8 @@ class HandModel {
   /// is used, so both are true bounds (the lower one is usually 0).
   double max_pair_distance(std::size_t i, std::size_t j) const;
   double min_pair_distance(std::size_t i, std::size_t j) const;
+  /// The largest max_pair_distance over all pairs of fingers: no two contacts are farther apart.
+  double max_contact_span() const;
   /// Centre e_k and radius rho_k + r_k of the ball holding every contact point of finger k.
   const Eigen::Vector3d& reach_center(std::size_t finger) const { return reach_center_[finger]; }
   double reach_radius(std::size_t finger) const { return reach_radius_[finger]; }
@@ -114,5 +117,11 @@ class HandModel {
 
   friend class HandModelLoader;
 };
+
+/// Why `hand` likely cannot grasp `mesh` at all because of its size, or empty: an object thicker
+/// everywhere (its smallest principal extent) than the hand's widest contact span, or shorter
+/// than a fingertip's radius. A hint for a planner that ran out of attempts: a mesh read in the
+/// wrong units (a model in millimetres read as metres is 1000 times too large).
+std::string object_size_mismatch(const HandModel& hand, const TriangleMesh& mesh);
 
 }  // namespace graspmap
