@@ -80,9 +80,8 @@ ConfigurabilityResult run_configurability_benchmark(const ConfigurabilityOptions
 
   // The exhaustive search: the planner's configurator, but every assignment and more starts.
   // The nearest-signature starts come first, so the planner's own start is among them.
-  PlannerSetup exhaustive_setup = options.setup;
-  exhaustive_setup.configurator.starts = options.starts;
-  ConfiguratorOptions configurator = exhaustive_setup.configurator;
+  ConfiguratorOptions configurator = options.setup.configurator;
+  configurator.starts = options.starts;
   configurator.mu = options.setup.friction.mu;
   const HandConfigurator exhaustive(hand, configurator, context.distance_field);
   const auto assignments = finger_assignments(hand->num_fingers(), FingerAssignment{});

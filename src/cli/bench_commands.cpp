@@ -38,8 +38,7 @@ void register_configurability_command(CLI::App& bench) {
       "(every finger assignment from several starts) and how many pair tables could reject");
   command->add_option("--objects", args->objects, "objects (built-in names or mesh files)")
       ->capture_default_str();
-  command->add_option("--hand", args->hand, "default, allegro or a descriptor")
-      ->capture_default_str();
+  add_hand_option(*command, args->hand);
   command
       ->add_option("--candidates", args->candidates,
                    "candidates reaching the hand configuration to examine per object")
@@ -84,8 +83,7 @@ void register_bench_commands(CLI::App& app) {
       "planner", "the original planner on the paper's objects: time per grasp, quality, funnel");
   planner->add_option("--objects", args->objects, "objects (built-in names or mesh files)")
       ->capture_default_str();
-  planner->add_option("--hand", args->hand, "default, allegro or a descriptor")
-      ->capture_default_str();
+  add_hand_option(*planner, args->hand);
   planner->add_option("--grasps", args->grasps, "grasps per object and thread count")
       ->check(CLI::Range(1, 1000000))
       ->capture_default_str();

@@ -122,4 +122,9 @@ nlohmann::json chain_joints_json(const KinematicChain& chain) {
   return joints;
 }
 
+CLI::Option* add_hand_option(CLI::App& command, std::string& hand) {
+  return command.add_option("--hand", hand, "default, allegro or a hand descriptor (JSON file)")
+      ->capture_default_str();
+}
+
 }  // namespace graspmap::cli

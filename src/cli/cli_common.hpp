@@ -54,6 +54,9 @@ nlohmann::json pose_json(const Eigen::Isometry3d& pose);
 /// The chain's variables: [{"name", "type", "lower", "upper"}] (null for no limit).
 nlohmann::json chain_joints_json(const KinematicChain& chain);
 
+/// --hand: a shipped hand ("default", "allegro") or a hand descriptor file.
+CLI::Option* add_hand_option(CLI::App& command, std::string& hand);
+
 /// A message for a person on stderr.
 void note(const std::string& message);
 

@@ -77,9 +77,7 @@ struct HandExportArgs {
 
 void hand_export(const HandExportArgs& args) {
   const auto hand = HandModel::load_named(args.hand);
-  const HandConfiguration posture = named_posture(*hand, args.posture);
-  export_hand(args.out, *hand, posture);
-  const TriangleMesh written = hand_with_pads_mesh(*hand, posture);
+  const TriangleMesh written = export_hand(args.out, *hand, named_posture(*hand, args.posture));
   print_json({{"file", args.out},
               {"posture", args.posture},
               {"parts", written.part_names()},
@@ -98,8 +96,7 @@ void register_hand_commands(CLI::App& app) {
       "info",
       "the hand's fingers, joints, fingertip geometry and span, and whether each finger can "
       "pinch against the thumb (JSON; problems also as warnings on stderr)");
-  info->add_option("--hand", info_args->hand, "default, allegro or a descriptor (.json)")
-      ->capture_default_str();
+  add_hand_option(*info, info_args->hand);
   info->add_option("--postures", info_args->postures, "postures sampled per finger")
       ->check(CLI::Range(1, 20000))
       ->capture_default_str();
@@ -113,8 +110,7 @@ void register_hand_commands(CLI::App& app) {
       "export",
       "write the hand in a posture as PLY: links grey, each fingertip's contact sphere and "
       "push direction red");
-  exporter->add_option("--hand", export_args->hand, "default, allegro or a descriptor (.json)")
-      ->capture_default_str();
+  add_hand_option(*exporter, export_args->hand);
   exporter->add_option("--posture", export_args->posture, "zero, middle, lower or upper")
       ->check(CLI::IsMember({"zero", "middle", "lower", "upper"}))
       ->capture_default_str();

@@ -10,8 +10,7 @@ namespace graspmap::cli {
 
 void PlannerSetupOptions::add_to(CLI::App& command) {
   object.add_to(command, ObjectOptions::Given::required);
-  command.add_option("--hand", hand, "default, allegro, or a hand descriptor JSON file")
-      ->capture_default_str();
+  add_hand_option(command, hand);
   command.add_option("--metric", metric, "grasp quality: ows (object wrench space) or epsilon")
       ->check(CLI::IsMember({"ows", "epsilon"}))
       ->capture_default_str();

@@ -38,8 +38,7 @@ std::optional<std::pair<std::string, std::size_t>> parse_object_grasps(const std
 // The options both commands share.
 void add_common(CLI::App& command, ReachabilityBenchArgs& args, std::size_t default_grasps) {
   args.options.grasps = default_grasps;
-  command.add_option("--hand", args.options.hand, "default, allegro or a descriptor")
-      ->capture_default_str();
+  add_hand_option(command, args.options.hand);
   command.add_option("--grasps", args.options.grasps, "reachable grasps per planner and placement")
       ->check(CLI::Range(1, 1000000))
       ->capture_default_str();

@@ -68,7 +68,7 @@ void register_table1_command(CLI::App& bench) {
       "planner per object, maps built once and cached");
   table1->add_option("--objects", o.objects, "objects (built-in names or mesh files)")
       ->capture_default_str();
-  table1->add_option("--hand", o.hand, "default, allegro or a descriptor")->capture_default_str();
+  add_hand_option(*table1, o.hand);
   table1->add_option("--map-grasps", o.map_grasps, "original-planner grasps per grasp map")
       ->check(CLI::Range(1, 100000000))
       ->capture_default_str();

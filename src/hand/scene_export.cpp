@@ -197,8 +197,8 @@ TriangleMesh hand_with_pads_mesh(const HandModel& hand, const HandConfiguration&
   return out.build();
 }
 
-void export_hand(const std::filesystem::path& path, const HandModel& hand,
-                 const HandConfiguration& configuration) {
+TriangleMesh export_hand(const std::filesystem::path& path, const HandModel& hand,
+                         const HandConfiguration& configuration) {
   require_ply(path);
   const TriangleMesh mesh = hand_with_pads_mesh(hand, configuration);
   FaceAttributes attributes;
@@ -209,6 +209,7 @@ void export_hand(const std::filesystem::path& path, const HandModel& hand,
                                     : std::array<std::uint8_t, 3>{170, 170, 170});
   }
   save_mesh(mesh, path, attributes);
+  return mesh;
 }
 
 void export_scene(const std::filesystem::path& path, const TriangleMesh& object,

@@ -31,8 +31,9 @@ inline constexpr const char* kPadPartPrefix = "pad/";
 /// one joint vector per finger.
 TriangleMesh hand_with_pads_mesh(const HandModel& hand, const HandConfiguration& configuration);
 
-/// hand_with_pads_mesh as a PLY (written atomically): links grey, markers red.
-void export_hand(const std::filesystem::path& path, const HandModel& hand,
-                 const HandConfiguration& configuration);
+/// hand_with_pads_mesh as a PLY (written atomically): links grey, markers red. Returns the mesh
+/// written.
+TriangleMesh export_hand(const std::filesystem::path& path, const HandModel& hand,
+                         const HandConfiguration& configuration);
 
 }  // namespace graspmap
