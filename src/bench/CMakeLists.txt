@@ -3,6 +3,7 @@ if(NOT TARGET graspmap_planner)
   return()
 endif()
 graspmap_add_module(bench
-  SOURCES paper_figures.cpp planner_benchmark.cpp table1_benchmark.cpp configurability_benchmark.cpp
+  SOURCES paper_figures.cpp planner_benchmark.cpp sampler_benchmark.cpp table1_benchmark.cpp
+          configurability_benchmark.cpp
           reachability_benchmark.cpp
   DEPENDS graspmap::planner graspmap::graspmap)

@@ -5,6 +5,7 @@
 #include "cli_common.hpp"
 #include "graspmap/bench/configurability_benchmark.hpp"
 #include "graspmap/bench/planner_benchmark.hpp"
+#include "graspmap/bench/sampler_benchmark.hpp"
 #include "graspmap/core/error.hpp"
 #include "graspmap_cli.hpp"
 
@@ -29,6 +30,49 @@ struct ConfigurabilityArgs {
   std::uint64_t seed = 1;
   std::string out;
 };
+
+struct SamplerBenchArgs {
+  std::vector<std::string> objects = {"sphere", "banana", "martini", "mug"};
+  std::string hand = "default";
+  std::size_t grasps = 100;
+  int threads = 1;
+  std::uint64_t seed = 1;
+  std::string out;
+};
+
+void register_samplers_command(CLI::App& bench) {
+  auto args = std::make_shared<SamplerBenchArgs>();
+  CLI::App* command = bench.add_subcommand(
+      "samplers",
+      "the uniform (original) and the hand-aware contact sampler on the same objects: time and "
+      "attempts per grasp, quality quartiles, diversity");
+  command
+      ->add_option("--objects", args->objects,
+                   "objects: built-in names or mesh files, a file's units after a colon "
+                   "(scan.obj:cm, part.stl:mm)")
+      ->capture_default_str();
+  add_hand_option(*command, args->hand);
+  command->add_option("--grasps", args->grasps, "grasps per object and sampler")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
+  command->add_option("--threads", args->threads, "worker threads")
+      ->check(CLI::Range(1, 1024))
+      ->capture_default_str();
+  command->add_option("--seed", args->seed, "random seed")->capture_default_str();
+  command->add_option("--out", args->out, "write the rows as JSON to this file");
+  command->callback([args] {
+    SamplerBenchmarkOptions options;
+    options.objects = args->objects;
+    options.hand = args->hand;
+    options.grasps = args->grasps;
+    options.threads = args->threads;
+    options.seed = args->seed;
+    options.on_row = [](const std::string& line) { note(line); };
+    const auto rows = run_sampler_benchmark(options);
+    std::cout << sampler_benchmark_markdown(rows) << std::flush;
+    if (!args->out.empty()) write_json(args->out, sampler_benchmark_json(rows));
+  });
+}
 
 void register_configurability_command(CLI::App& bench) {
   auto args = std::make_shared<ConfigurabilityArgs>();
@@ -77,6 +121,7 @@ void register_bench_commands(CLI::App& app) {
   register_table1_command(*bench);
   register_reachability_bench_commands(*bench);
   register_configurability_command(*bench);
+  register_samplers_command(*bench);
 
   auto args = std::make_shared<PlannerBenchArgs>();
   CLI::App* planner = bench->add_subcommand(

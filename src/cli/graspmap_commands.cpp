@@ -237,8 +237,10 @@ namespace {
 void add_build_command(CLI::App& map_command) {
   auto args = std::make_shared<BuildArgs>();
   CLI::App* build = map_command.add_subcommand(
-      "build", "plan grasps with the original (uniform) planner and store their grasp map");
-  args->setup.add_to(*build);
+      "build",
+      "plan grasps (by default with the paper's original, uniform planner) and store their "
+      "grasp map");
+  args->setup.add_to(*build, ContactSampling::Uniform);
   build->add_option("--grasps", args->grasps, "accepted grasps folded into the map")
       ->check(CLI::Range(1, 100000000))
       ->capture_default_str();

@@ -102,7 +102,7 @@ void register_planner_commands(CLI::App& app) {
   auto args = std::make_shared<PlanArgs>();
   CLI::App* plan = app.add_subcommand(
       "plan", "plan force-closure precision grasps for a hand on an object (JSON Lines out)");
-  args->setup.add_to(*plan);
+  args->setup.add_to(*plan, ContactSampling::Hand);
   plan->add_option("--count", args->count, "grasps to find")
       ->check(CLI::Range(1, 10000000))
       ->capture_default_str();

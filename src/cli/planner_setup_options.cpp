@@ -8,9 +8,28 @@
 
 namespace graspmap::cli {
 
-void PlannerSetupOptions::add_to(CLI::App& command) {
+void PlannerSetupOptions::add_to(CLI::App& command, ContactSampling sampling) {
   object.add_to(command, ObjectOptions::Given::required);
   add_hand_option(command, hand);
+  sampler = to_string(sampling);
+  command
+      .add_option("--sampler", sampler,
+                  "contact sets: hand (an anchor contact and a hand posture that nearly takes "
+                  "it) or uniform (one face per finger, blind to the hand: the paper's original "
+                  "planner)")
+      ->check(CLI::IsMember({"hand", "uniform"}))
+      ->capture_default_str();
+  command
+      .add_option("--touch-tolerance", setup.hand_aware.touch_tolerance,
+                  "hand sampler: a finger's library sample touches the surface when its "
+                  "fingertip is within this distance (m) of it")
+      ->check(finite_range(1e-4, 0.05))
+      ->capture_default_str();
+  command
+      .add_option("--finger-samples", setup.hand_aware.finger_samples,
+                  "hand sampler: library samples searched per finger and proposal")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
   command.add_option("--metric", metric, "grasp quality: ows (object wrench space) or epsilon")
       ->check(CLI::IsMember({"ows", "epsilon"}))
       ->capture_default_str();
@@ -65,6 +84,7 @@ PlannerSetup PlannerSetupOptions::to_planner_setup() const {
   PlannerSetup resolved = setup;
   resolved.metric = parse_quality_metric(metric);
   resolved.backend = parse_backend(backend);
+  resolved.sampling = parse_contact_sampling(sampler);
   resolved.collision_check = !no_collision;
   return resolved;
 }

@@ -15,7 +15,8 @@
 
 namespace graspmap::cli {
 
-/// --object --units --scale --resolution, --hand, --metric --backend --mu --edges,
+/// --object --units --scale --resolution, --hand, --sampler --travel, --metric --backend --mu
+/// --edges,
 /// --robust-radius --robust-samples, --tolerance --estimate-tolerance --configurations,
 /// --no-collision.
 struct PlannerSetupOptions {
@@ -23,11 +24,14 @@ struct PlannerSetupOptions {
   std::string hand = "default";
   std::string metric = "ows";
   std::string backend = "fast";
+  std::string sampler;  ///< "hand" or "uniform"; the command's default set by add_to
   bool no_collision = false;
   /// The numeric options are bound to these fields, so their defaults are the library's.
   PlannerSetup setup;
 
-  void add_to(CLI::App& command);
+  /// `sampling` is the command's default --sampler (plan: hand; map build: uniform, the
+  /// paper's).
+  void add_to(CLI::App& command, ContactSampling sampling);
   /// The set-up the options describe; InputError naming the option for a value the option's own
   /// check cannot catch (--mu, --edges).
   PlannerSetup to_planner_setup() const;

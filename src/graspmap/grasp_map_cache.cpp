@@ -59,6 +59,11 @@ std::string grasp_map_cache_key(const PlanningContext& context,
       << s.assignment.max_search_fingers << ' ' << s.assignment.max_configurations << "\ncollision "
       << s.collision_check << "\ngrasps " << options.grasps << "\nseed " << options.seed
       << "\nmax_attempts " << options.max_attempts << '\n';
+  // Only the hand-aware sampler adds its line: keys (and cached files) of uniform maps stay
+  // those of earlier versions.
+  if (s.sampling == ContactSampling::Hand)
+    key << "sampling hand " << s.hand_aware.touch_tolerance << ' ' << s.hand_aware.finger_samples
+        << ' ' << s.hand_aware.contact_tries << '\n';
   return key.str();
 }
 

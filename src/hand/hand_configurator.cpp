@@ -575,6 +575,56 @@ double centre_rms(const hand_detail::PostureLibrary& library, std::size_t k,
   return std::sqrt(sum / static_cast<double>(library.fingers()));
 }
 
+/// Refines one start (palm, s.q) onto the prepared targets: the fingertips first, then, when
+/// links cut into the object, the clearance phase. The configuration if it converges and
+/// `accept` (when set) approves it.
+std::optional<HandConfiguration> refine_start(
+    const HandModel& hand, const ConfiguratorOptions& options, std::span<const Contact> contacts,
+    Eigen::Isometry3d& palm, Refinement& refinement, ConfiguratorScratch::Data& s,
+    const std::function<bool(const HandConfiguration&)>& accept) {
+  refinement.set_clearance(false);
+  refinement.solve(palm, s.q, options.max_iterations);
+  double position = 0.0, direction = 0.0;
+  refinement.errors(position, direction);
+  if (position > options.position_tolerance || direction > 0.0) return std::nullopt;
+  // The fingertips are on their contacts; if links cut into the object, push them out while
+  // keeping the fingertips there (cheaper than the next start, and most converged hands of
+  // thin-walled objects intersect them).
+  // When the refinement loses the contacts, the first solution goes to the accept check
+  // after all (the proxies are a generous cover: it may still be collision free).
+  if (options.clearance_iterations > 0 && refinement.intrusion(palm, s.q) > 0.0) {
+    const Eigen::Isometry3d first_palm = palm;
+    s.q_first = s.q;
+    refinement.set_clearance(true);
+    refinement.solve(palm, s.q, options.clearance_iterations);
+    refinement.set_clearance(false);
+    refinement.errors(position, direction);
+    if (position > options.position_tolerance || direction > 0.0) {
+      palm = first_palm;
+      s.q = s.q_first;
+      refinement.evaluate(palm, s.q, false);
+      refinement.errors(position, direction);
+    }
+  }
+
+  HandConfiguration result;
+  result.palm_in_object = palm;
+  result.max_position_error = position;
+  result.max_direction_error = std::max(0.0, direction);
+  result.finger_joints.reserve(hand.num_fingers());
+  result.fingertip_points.reserve(hand.num_fingers());
+  int offset = 0;
+  for (std::size_t f = 0; f < hand.num_fingers(); ++f) {
+    const Finger& finger = hand.fingers()[f];
+    result.finger_joints.emplace_back(s.q.segment(offset, finger.chain.dof()));
+    result.fingertip_points.push_back(
+        fingertip_contact_point(finger.tip, s.centers[f], contacts[f].normal));
+    offset += finger.chain.dof();
+  }
+  if (accept && !accept(result)) return std::nullopt;
+  return result;
+}
+
 }  // namespace
 
 std::optional<Eigen::Isometry3d> HandConfigurator::estimate_palm_pose(
@@ -626,49 +676,33 @@ std::optional<HandConfiguration> HandConfigurator::configure(
     Eigen::Isometry3d palm = align(*library_, k, s);
     const auto joints = library_->joints(k);
     for (int v = 0; v < s.q.size(); ++v) s.q[v] = joints[static_cast<std::size_t>(v)];
-    refinement.set_clearance(false);
-    refinement.solve(palm, s.q, options_.max_iterations);
-    double position = 0.0, direction = 0.0;
-    refinement.errors(position, direction);
-    if (position > options_.position_tolerance || direction > 0.0) continue;
-    // The fingertips are on their contacts; if links cut into the object, push them out while
-    // keeping the fingertips there (cheaper than the next start, and most converged hands of
-    // thin-walled objects intersect them).
-    // When the refinement loses the contacts, the first solution goes to the accept check
-    // after all (the proxies are a generous cover: it may still be collision free).
-    if (options_.clearance_iterations > 0 && refinement.intrusion(palm, s.q) > 0.0) {
-      const Eigen::Isometry3d first_palm = palm;
-      s.q_first = s.q;
-      refinement.set_clearance(true);
-      refinement.solve(palm, s.q, options_.clearance_iterations);
-      refinement.set_clearance(false);
-      refinement.errors(position, direction);
-      if (position > options_.position_tolerance || direction > 0.0) {
-        palm = first_palm;
-        s.q = s.q_first;
-        refinement.evaluate(palm, s.q, false);
-        refinement.errors(position, direction);
-      }
-    }
-
-    HandConfiguration result;
-    result.palm_in_object = palm;
-    result.max_position_error = position;
-    result.max_direction_error = std::max(0.0, direction);
-    result.finger_joints.reserve(hand_->num_fingers());
-    result.fingertip_points.reserve(hand_->num_fingers());
-    int offset = 0;
-    for (std::size_t f = 0; f < hand_->num_fingers(); ++f) {
-      const Finger& finger = hand_->fingers()[f];
-      result.finger_joints.emplace_back(s.q.segment(offset, finger.chain.dof()));
-      result.fingertip_points.push_back(
-          fingertip_contact_point(finger.tip, s.centers[f], contacts[f].normal));
-      offset += finger.chain.dof();
-    }
-    if (accept && !accept(result)) continue;
-    return result;
+    if (auto result = refine_start(*hand_, options_, contacts, palm, refinement, s, accept))
+      return result;
   }
   return std::nullopt;
+}
+
+std::optional<HandConfiguration> HandConfigurator::configure_from(
+    std::span<const Contact> contacts, const HandStart& start, ConfiguratorScratch& scratch,
+    const std::function<bool(const HandConfiguration&)>& accept) const {
+  if (start.joints.size() != static_cast<std::size_t>(hand_->total_finger_dof()))
+    throw InputError("hand configurator: a start with " + std::to_string(start.joints.size()) +
+                     " joint values for a hand with " + std::to_string(hand_->total_finger_dof()) +
+                     " finger variables");
+  ConfiguratorScratch::Data& s = scratch.data();
+  if (!prepare(*hand_, contacts, s)) return std::nullopt;
+  Refinement refinement(*hand_, options_, s, proxies_, obstacle_.get());
+  s.q = Eigen::Map<const Eigen::VectorXd>(start.joints.data(),
+                                          static_cast<Eigen::Index>(start.joints.size()));
+  Eigen::Isometry3d palm = start.palm_in_object;
+  return refine_start(*hand_, options_, contacts, palm, refinement, s, accept);
+}
+
+LibraryPosture HandConfigurator::library_posture(std::size_t k) const {
+  if (k >= library_->size())
+    throw InputError("hand configurator: posture " + std::to_string(k) + " of " +
+                     std::to_string(library_->size()));
+  return {library_->centers(k), library_->pad_directions(k), library_->joints(k)};
 }
 
 void HandConfiguration::model_positions(const HandModel& hand, Eigen::VectorXd& positions) const {

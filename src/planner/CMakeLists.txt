@@ -3,6 +3,6 @@ if(NOT TARGET graspmap_hand OR NOT TARGET graspmap_wrench OR NOT TARGET graspmap
   return()
 endif()
 graspmap_add_module(planner
-  SOURCES stages.cpp grasp_planner.cpp standard_planner.cpp grasp_io.cpp reachability_stages.cpp
-          workspace_placement.cpp
+  SOURCES stages.cpp hand_aware_generation.cpp grasp_planner.cpp standard_planner.cpp grasp_io.cpp
+          grasp_diversity.cpp reachability_stages.cpp workspace_placement.cpp
   DEPENDS graspmap::wrench graspmap::hand graspmap::capability nlohmann_json::nlohmann_json)

@@ -84,12 +84,18 @@ nlohmann::json grasp_to_json(const Grasp& grasp, const HandModel& hand, const Ki
   return out;
 }
 
+nlohmann::json diversity_to_json(const GraspDiversity& diversity) {
+  return {{"palm_pose_clusters", diversity.palm_pose_clusters},
+          {"distinct_faces", diversity.distinct_faces}};
+}
+
 nlohmann::json plan_stats_to_json(const PlanResult& result) {
   return {{"grasps", result.grasps.size()},
           {"seconds", result.seconds},
           {"time_per_grasp_ms", result.grasps.empty() ? nlohmann::json(nullptr)
                                                       : nlohmann::json(result.time_per_grasp_ms())},
           {"mean_quality", result.mean_quality()},
+          {"diversity", diversity_to_json(grasp_diversity(result.grasps))},
           {"attempts", result.attempts},
           {"attempts_run", result.attempts_run},
           {"exhausted", result.exhausted},

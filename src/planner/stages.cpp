@@ -25,6 +25,7 @@ ContactGenerationStage::ContactGenerationStage(std::shared_ptr<const TriangleMes
 bool ContactGenerationStage::process(GraspCandidate& candidate, StageScratch*, Rng& rng) const {
   candidate.contacts.resize(fingers_);
   candidate.palm_estimate.reset();
+  candidate.hand_start.reset();
   candidate.assignments_screened = false;
   candidate.hand.reset();
   candidate.perturbed.clear();
@@ -261,18 +262,20 @@ std::optional<HandConfiguration> HandConfigurationStage::configure(
     std::span<const Contact> contacts, GraspCandidate& candidate, StageScratch* scratch,
     Rng& rng) const {
   auto& state = *static_cast<ConfigurationScratch*>(scratch);
-  if (checks_.empty()) return configurator_->configure(contacts, state.scratch, rng);
-  return configurator_->configure(contacts, state.scratch, rng,
-                                  [&](const HandConfiguration& configuration) {
-                                    for (std::size_t c = 0; c < checks_.size(); ++c) {
-                                      if (checks_[c]->accept(configuration, state.checks[c].get()))
-                                        continue;
-                                      ++candidate.stage_counters[c];
-                                      state.rejected[c] = 1;
-                                      return false;
-                                    }
-                                    return true;
-                                  });
+  std::function<bool(const HandConfiguration&)> accept;
+  if (!checks_.empty())
+    accept = [&](const HandConfiguration& configuration) {
+      for (std::size_t c = 0; c < checks_.size(); ++c) {
+        if (checks_[c]->accept(configuration, state.checks[c].get())) continue;
+        ++candidate.stage_counters[c];
+        state.rejected[c] = 1;
+        return false;
+      }
+      return true;
+    };
+  if (candidate.hand_start)
+    return configurator_->configure_from(contacts, *candidate.hand_start, state.scratch, accept);
+  return configurator_->configure(contacts, state.scratch, rng, accept);
 }
 
 // The candidate's outcome, and the "_lost" counters of the checks that rejected one of its
@@ -290,7 +293,8 @@ bool HandConfigurationStage::configured(GraspCandidate& candidate, StageScratch*
 bool HandConfigurationStage::process(GraspCandidate& candidate, StageScratch* scratch,
                                      Rng& rng) const {
   auto& state = *static_cast<ConfigurationScratch*>(scratch);
-  if (candidate.palm_estimate) {  // assigned by PalmEstimateStage
+  // Assigned already: by PalmEstimateStage, or proposed with the posture that nearly takes it.
+  if (candidate.palm_estimate || candidate.hand_start) {
     candidate.hand = configure(candidate.contacts, candidate, scratch, rng);
     return configured(candidate, scratch);
   }

@@ -1,8 +1,21 @@
 #include "graspmap/planner/standard_planner.hpp"
 
+#include <algorithm>
+
 #include "graspmap/core/error.hpp"
+#include "graspmap/hand/clearance_proxies.hpp"
 
 namespace graspmap {
+
+ContactSampling parse_contact_sampling(const std::string& name) {
+  if (name == "uniform") return ContactSampling::Uniform;
+  if (name == "hand") return ContactSampling::Hand;
+  throw InputError("unknown contact sampler '" + name + "' (use hand or uniform)");
+}
+
+std::string to_string(ContactSampling sampling) {
+  return sampling == ContactSampling::Hand ? "hand" : "uniform";
+}
 
 ConfiguratorOptions planner_configurator_options() {
   ConfiguratorOptions options;
@@ -15,6 +28,7 @@ PlanningContext PlanningContext::create(std::shared_ptr<const TriangleMesh> mesh
                                         const PlannerSetup& setup) {
   if (!mesh || !hand) throw InputError("planning needs an object mesh and a hand");
   setup.friction.validate();
+  setup.hand_aware.validate();
   PlanningContext context;
   context.mesh = mesh;
   context.hand = hand;
@@ -29,11 +43,20 @@ PlanningContext PlanningContext::create(std::shared_ptr<const TriangleMesh> mesh
   context.locator = std::make_shared<const SurfaceLocator>(*mesh);
   ConfiguratorOptions configurator = setup.configurator;
   configurator.mu = setup.friction.mu;
-  if (setup.collision_check && configurator.clearance_iterations > 0)
-    context.distance_field =
-        std::make_shared<const SignedDistanceField>(*mesh, setup.distance_field);
-  context.configurator =
-      std::make_shared<const HandConfigurator>(hand, configurator, context.distance_field);
+  const bool clearance = setup.collision_check && configurator.clearance_iterations > 0;
+  if (clearance || setup.sampling == ContactSampling::Hand) {
+    // The field is clamped at its band: a link proxy larger than the band would look cut into
+    // the object wherever it is (the Allegro's palm proxies are 2 cm, the default band 1.5 cm),
+    // so the band grows to cover the largest proxy, its margin and one node spacing.
+    DistanceFieldOptions field = setup.distance_field;
+    double largest = 0.0;
+    for (const ClearanceProxy& proxy : clearance_proxies(*hand))
+      largest = std::max(largest, proxy.radius);
+    if (largest > field.band) field.band = largest + configurator.clearance_margin + field.spacing;
+    context.distance_field = std::make_shared<const SignedDistanceField>(*mesh, field);
+  }
+  context.configurator = std::make_shared<const HandConfigurator>(
+      hand, configurator, clearance ? context.distance_field : nullptr);
   FingerPairFilterOptions pairs = setup.finger_pairs;
   pairs.mu = setup.friction.mu;
   pairs.position_tolerance = configurator.position_tolerance;
@@ -49,23 +72,31 @@ std::vector<std::shared_ptr<const PlannerStage>> standard_stages(
   if (!sampler) sampler = std::make_shared<const UniformFaceSampler>(*context.mesh);
   if (context.collision) checks.push_back(std::make_shared<CollisionCheck>(context.collision));
   const QualityMetric metric = context.setup.metric;
-  std::vector<std::shared_ptr<const PlannerStage>> stages = {
-      std::make_shared<ContactGenerationStage>(context.mesh, std::move(sampler),
-                                               context.hand->num_fingers()),
-      std::make_shared<ConeAnglePrefilterStage>(context.setup.friction.mu),
-      std::make_shared<ForceClosureStage>(context.evaluator),
-      // Robustness before hand configuration: it rejects a quarter of the mug's and most of
-      // the martini glass's force-closure candidates (contacts on thin rims), each of which
-      // would otherwise cost several times its price in failed configurations.
-      std::make_shared<RobustnessStage>(context.evaluator, context.locator,
-                                        context.setup.robustness),
-      // The finger-pair tables last among the cheap tests: with the default hand they almost
-      // never reject (what they are for is the open assignments the configuration ranks), and
-      // at ~30 us per candidate they cost more than the force-closure test, which rejects 80 %
-      // of the martini's candidates.
-      std::make_shared<HandPairPrefilterStage>(context.finger_pairs, context.setup.assignment),
-      std::make_shared<HandConfigurationStage>(context.configurator, context.setup.assignment,
-                                               std::move(checks), context.finger_pairs)};
+  const bool hand_aware = context.setup.sampling == ContactSampling::Hand;
+  std::vector<std::shared_ptr<const PlannerStage>> stages;
+  if (hand_aware)
+    stages.push_back(std::make_shared<HandAwareGenerationStage>(
+        context.mesh, context.locator, context.distance_field, std::move(sampler),
+        context.configurator, *context.evaluator, context.setup.hand_aware));
+  else
+    stages.push_back(std::make_shared<ContactGenerationStage>(context.mesh, std::move(sampler),
+                                                              context.hand->num_fingers()));
+  stages.push_back(std::make_shared<ConeAnglePrefilterStage>(context.setup.friction.mu));
+  stages.push_back(std::make_shared<ForceClosureStage>(context.evaluator));
+  // Robustness before hand configuration: it rejects a quarter of the mug's and most of
+  // the martini glass's force-closure candidates (contacts on thin rims), each of which
+  // would otherwise cost several times its price in failed configurations.
+  stages.push_back(std::make_shared<RobustnessStage>(context.evaluator, context.locator,
+                                                     context.setup.robustness));
+  // The finger-pair tables last among the cheap tests: with the default hand they almost
+  // never reject (what they are for is the open assignments the configuration ranks), and
+  // at ~30 us per candidate they cost more than the force-closure test, which rejects 80 %
+  // of the martini's candidates.
+  if (!hand_aware)
+    stages.push_back(
+        std::make_shared<HandPairPrefilterStage>(context.finger_pairs, context.setup.assignment));
+  stages.push_back(std::make_shared<HandConfigurationStage>(
+      context.configurator, context.setup.assignment, std::move(checks), context.finger_pairs));
   if (context.collision) stages.push_back(std::make_shared<CollisionStage>(context.collision));
   stages.push_back(std::make_shared<QualityStage>(context.evaluator, metric));
   return stages;

@@ -95,6 +95,31 @@ TEST(DistanceField, OpenMeshIsUnsigned) {
   EXPECT_NEAR(field.distance({0.5, 0.5, -0.1}), 0.1, 1e-6);
 }
 
+// The nearest node's value, a screen for callers: within h sqrt(3) / 2 of the exact signed
+// distance inside the band (the node itself holds the exact distance, and the distance is
+// 1-Lipschitz), the band outside the grid or for NaN.
+TEST(DistanceField, NodeDistanceIsWithinHalfADiagonalOfTheExactDistance) {
+  const TriangleMesh cube = test::unit_cube();
+  DistanceFieldOptions options;
+  options.spacing = 0.02;
+  options.band = 0.2;
+  const SignedDistanceField field(cube, options);
+  Rng rng(4);
+  for (int i = 0; i < 2000; ++i) {
+    const Eigen::Vector3d p(rng.uniform(-0.15, 1.15), rng.uniform(-0.15, 1.15),
+                            rng.uniform(-0.15, 1.15));
+    const double exact = cube_distance(p);
+    if (std::abs(exact) > field.band() - field.spacing()) continue;  // nodes may be clamped
+    EXPECT_NEAR(field.node_distance(p), exact, 0.5 * std::sqrt(3.0) * field.spacing() + 1e-6)
+        << p.transpose();
+  }
+  // A node itself: exact (to float precision). The grid starts a band below the cube's corner.
+  const Eigen::Vector3d node = Eigen::Vector3d::Constant(-0.2 + 5 * 0.02);
+  EXPECT_NEAR(field.node_distance(node), cube_distance(node), 1e-6);
+  EXPECT_EQ(field.node_distance({5, 5, 5}), field.band());
+  EXPECT_EQ(field.node_distance({std::nan(""), 0.5, 0.5}), field.band());
+}
+
 TEST(DistanceField, OutsideTheGridAndNanReportTheBand) {
   const SignedDistanceField field(test::unit_cube(), {0.05, 0.1, 2'000'000});
   Eigen::Vector3d gradient(1, 1, 1);

@@ -36,8 +36,9 @@ void check_grasp_map_context(const GraspMap& map, const PlanningContext& context
 void add_plan_result(GraspMap& map, const PlanResult& result, const GraspPlanner& planner,
                      std::uint64_t seed, int threads = 0);
 
-/// Runs the standard planner with uniform face sampling (the paper's original planner) and
-/// returns the map of its grasps. `exhausted` plans (fewer grasps than asked) still give a map.
+/// Runs the standard planner with the context's contact sampling (uniform by default: the
+/// paper's original planner) and returns the map of its grasps. `exhausted` plans (fewer grasps
+/// than asked) still give a map.
 GraspMap build_grasp_map(const PlanningContext& context, const GraspMapBuildOptions& options);
 
 }  // namespace graspmap

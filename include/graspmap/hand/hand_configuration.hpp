@@ -44,6 +44,21 @@ HandConfiguration named_posture(const HandModel& hand, const std::string& name);
 Eigen::Vector3d fingertip_contact_point(const FingertipGeometry& tip, const Eigen::Vector3d& center,
                                         const Eigen::Vector3d& normal);
 
+/// A start for the configurator's refinement: a palm pose in the object frame and every finger
+/// variable (fingers concatenated in order, HandModel::total_finger_dof() values).
+struct HandStart {
+  Eigen::Isometry3d palm_in_object = Eigen::Isometry3d::Identity();
+  std::vector<double> joints;
+};
+
+/// One posture of the configurator's library, palm frame: fingertip sphere centres and pad
+/// directions per finger, and the finger variables (fingers concatenated in order).
+struct LibraryPosture {
+  std::span<const Eigen::Vector3d> centers;
+  std::span<const Eigen::Vector3d> pads;
+  std::span<const double> joints;
+};
+
 struct ConfiguratorOptions {
   double position_tolerance = 0.002;  ///< m (issue default 2 mm)
   double mu = 0.5;          ///< the pad's push direction must lie within the friction cone atan(mu)
@@ -134,6 +149,14 @@ class HandConfigurator {
       std::span<const Contact> contacts, ConfiguratorScratch& scratch, Rng& rng,
       const std::function<bool(const HandConfiguration&)>& accept) const;
 
+  /// Like configure(), from one given start instead of the library's: for contact sets proposed
+  /// together with the posture that nearly takes them (the hand-aware candidate generator), the
+  /// configurator refines rather than searches. `accept` may be empty. InputError when
+  /// start.joints does not hold total_finger_dof() values.
+  std::optional<HandConfiguration> configure_from(
+      std::span<const Contact> contacts, const HandStart& start, ConfiguratorScratch& scratch,
+      const std::function<bool(const HandConfiguration&)>& accept) const;
+
   /// Cheap early palm-pose estimate from the contacts alone (the best posture-library
   /// alignment), used by the capability-map prefilter before quality evaluation. Nothing when
   /// no posture aligns within options().estimate_tolerance.
@@ -142,6 +165,8 @@ class HandConfigurator {
 
   /// Number of postures in the library.
   std::size_t library_size() const;
+  /// Posture k of the library (k < library_size()); views into the configurator's memory.
+  LibraryPosture library_posture(std::size_t k) const;
 
  private:
   std::shared_ptr<const HandModel> hand_;

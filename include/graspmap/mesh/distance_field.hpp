@@ -39,6 +39,10 @@ class SignedDistanceField {
   /// zero outside the grid).
   double distance(const Eigen::Vector3d& p, Eigen::Vector3d& gradient) const;
 
+  /// The stored value at the grid node nearest to p (`band` outside the grid): one memory read,
+  /// for screens. Inside the band a node holds the exact distance, so this is within
+  /// spacing * sqrt(3) / 2 of the true distance where both lie inside it.
+  double node_distance(const Eigen::Vector3d& p) const;
   double spacing() const { return spacing_; }
   double band() const { return band_; }
   bool is_signed() const { return signed_; }

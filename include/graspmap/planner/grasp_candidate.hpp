@@ -32,6 +32,9 @@ struct GraspCandidate {
   /// meaningful only when `assignments_screened` (otherwise every assignment is open).
   std::vector<std::uint16_t> open_assignments;
   bool assignments_screened = false;
+  /// The posture and palm pose a hand-aware generator built the contacts from: the hand
+  /// configuration refines from it (contacts[i] is then finger i's, no assignment search).
+  std::optional<HandStart> hand_start;
   std::optional<HandConfiguration> hand;  ///< palm pose and finger joints
   std::optional<JointVector> arm_joints;  ///< when an arm stage verified the grasp
   /// The running stage's event counts for this attempt (PlannerStage::counters()); the planner

@@ -7,6 +7,7 @@
 
 #include "graspmap/hand/hand_model.hpp"
 #include "graspmap/kinematics/kinematic_chain.hpp"
+#include "graspmap/planner/grasp_diversity.hpp"
 #include "graspmap/planner/grasp_planner.hpp"
 
 namespace graspmap {
@@ -27,8 +28,11 @@ nlohmann::json funnel_to_json(const std::vector<StageCount>& funnel);
 /// "- stage: name count, ..." per stage with event counters.
 std::string funnel_to_markdown(const std::vector<StageCount>& funnel);
 
-/// The --stats object: grasps, seconds, time_per_grasp_ms, mean_quality, attempts, exhausted,
-/// funnel.
+/// {"palm_pose_clusters", "distinct_faces"}.
+nlohmann::json diversity_to_json(const GraspDiversity& diversity);
+
+/// The --stats object: grasps, seconds, time_per_grasp_ms, mean_quality, diversity
+/// (grasp_diversity), attempts, exhausted, funnel.
 nlohmann::json plan_stats_to_json(const PlanResult& result);
 
 }  // namespace graspmap

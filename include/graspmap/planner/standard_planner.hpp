@@ -9,6 +9,7 @@
 #include "graspmap/mesh/distance_field.hpp"
 #include "graspmap/mesh/face_sampler.hpp"
 #include "graspmap/planner/grasp_planner.hpp"
+#include "graspmap/planner/hand_aware_generation.hpp"
 #include "graspmap/planner/stages.hpp"
 #include "graspmap/wrench/object_wrench_space.hpp"
 #include "graspmap/wrench/quality.hpp"
@@ -31,9 +32,21 @@ inline constexpr int kPlannerRevision = 4;
 /// the default and the Allegro hand, at the same mean quality.
 ConfiguratorOptions planner_configurator_options();
 
+/// Where the pipeline's contact sets come from.
+enum class ContactSampling {
+  Uniform,  ///< one face per finger from the face sampler: the paper's original planner
+  Hand,     ///< HandAwareGenerationStage: an anchor contact and a posture that nearly fits
+};
+ContactSampling parse_contact_sampling(const std::string& name);  ///< "uniform" or "hand"
+std::string to_string(ContactSampling sampling);
+
 /// Everything the paper's planner (section 2.1) is built from. Defaults are the paper's.
 struct PlannerSetup {
-  FrictionModel friction;  ///< mu 0.5, 8-edge pyramids
+  /// The paper's blind contact sampling by default (Tables 1 and 2 compare against it); the
+  /// CLI's `plan` defaults to Hand, many times faster per grasp.
+  ContactSampling sampling = ContactSampling::Uniform;
+  HandAwareOptions hand_aware;  ///< used with ContactSampling::Hand
+  FrictionModel friction;       ///< mu 0.5, 8-edge pyramids
   QualityMetric metric = QualityMetric::Ows;
   QualityBackend backend = QualityBackend::Fast;
   OwsOptions ows;                                                     ///< 500 surface samples
@@ -57,8 +70,10 @@ struct PlanningContext {
   std::shared_ptr<const SurfaceLocator> locator;
   std::shared_ptr<const HandConfigurator> configurator;
   std::shared_ptr<const HandObjectCollision> collision;
-  std::shared_ptr<const FingerPairFilter> finger_pairs;       ///< ranks finger assignments
-  std::shared_ptr<const SignedDistanceField> distance_field;  ///< null without clearance phase
+  std::shared_ptr<const FingerPairFilter> finger_pairs;  ///< ranks finger assignments
+  /// The object's distance field: for the configurator's clearance phase and the hand-aware
+  /// sampler (null when neither is used).
+  std::shared_ptr<const SignedDistanceField> distance_field;
 
   /// Builds the OWS, the surface locator, the posture library, the collision BVH and the
   /// object's distance field.
@@ -68,8 +83,11 @@ struct PlanningContext {
 
 /// The standard pipeline: contact generation from `sampler` (uniform per face when null), the
 /// cone and finger-pair prefilters, quality, robustness, hand configuration (assignments ranked
-/// by the pair filter) and collision. `checks` are tested on every converged configuration inside
-/// the hand configuration, before its collision check (e.g. the capability map's).
+/// by the pair filter) and collision. With ContactSampling::Hand the first stage is the
+/// hand-aware generator (anchor faces from `sampler`) and the finger-pair prefilter is left out:
+/// its contacts are finger-ordered, and the configuration refines from the proposal's posture.
+/// `checks` are tested on every converged configuration inside the hand configuration, before its
+/// collision check (e.g. the capability map's).
 std::vector<std::shared_ptr<const PlannerStage>> standard_stages(
     const PlanningContext& context, std::shared_ptr<const FaceSampler> sampler = nullptr,
     ConfigurationChecks checks = {});

@@ -1,0 +1,64 @@
+#pragma once
+
+// `graspmap bench samplers`: the uniform (paper's original) and the hand-aware contact sampler
+// on the same objects in one run, speed beside quality and diversity.
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "graspmap/mesh/mesh_io.hpp"
+#include "graspmap/planner/grasp_diversity.hpp"
+#include "graspmap/planner/standard_planner.hpp"
+
+namespace graspmap {
+
+/// An object named on a benchmark's command line: a built-in name or a mesh file, with the
+/// file's units after a colon ("scan.obj:cm", "part.stl:mm"; metres without).
+struct ObjectSpec {
+  std::string name_or_path;
+  double scale = 1.0;
+};
+/// InputError for a unit suffix that is not m, cm or mm.
+ObjectSpec parse_object_spec(const std::string& spec);
+LoadedMesh load_object_spec(const ObjectSpec& spec);
+
+struct SamplerBenchmarkOptions {
+  std::vector<std::string> objects = {"sphere", "banana", "martini", "mug"};  ///< object specs
+  std::string hand = "default";
+  std::size_t grasps = 100;  ///< per object and sampler
+  int threads = 1;
+  std::uint64_t seed = 1;
+  std::vector<ContactSampling> samplers = {ContactSampling::Uniform, ContactSampling::Hand};
+  PlannerSetup setup;  ///< its `sampling` is replaced by each of `samplers`
+  std::function<void(const std::string&)> on_row;
+};
+
+/// Quartiles of the accepted grasps' quality (0 without grasps).
+struct QualityQuartiles {
+  double q25 = 0.0, median = 0.0, q75 = 0.0;
+};
+QualityQuartiles quality_quartiles(const std::vector<Grasp>& grasps);
+
+struct SamplerBenchmarkRow {
+  std::string object;
+  ContactSampling sampler = ContactSampling::Uniform;
+  double setup_seconds = 0.0;  ///< the planning context (shared by both samplers) and stages
+  PlanResult result;
+  QualityQuartiles quartiles;
+  GraspDiversity diversity;
+  /// Configured hands per candidate reaching the hand configuration (its funnel line's out/in).
+  double configured_yield = 0.0;
+  double attempts_per_grasp() const;
+};
+
+std::vector<SamplerBenchmarkRow> run_sampler_benchmark(const SamplerBenchmarkOptions& options);
+
+/// A Markdown table of every row, then per object the hand-aware sampler against the uniform
+/// one: speed-up, attempts ratio, quality ratios (mean, median) and palm-pose cluster ratio.
+std::string sampler_benchmark_markdown(const std::vector<SamplerBenchmarkRow>& rows);
+nlohmann::json sampler_benchmark_json(const std::vector<SamplerBenchmarkRow>& rows);
+
+}  // namespace graspmap

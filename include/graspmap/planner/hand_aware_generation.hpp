@@ -1,0 +1,112 @@
+#pragma once
+
+// Hand-aware contact generation: contact sets the hand can nearly take by construction.
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "graspmap/hand/hand_configuration.hpp"
+#include "graspmap/mesh/closest_point.hpp"
+#include "graspmap/mesh/distance_field.hpp"
+#include "graspmap/mesh/face_sampler.hpp"
+#include "graspmap/planner/planner_stage.hpp"
+#include "graspmap/wrench/quality.hpp"
+
+namespace graspmap {
+
+struct HandAwareOptions {
+  /// A library sample of a finger touches the surface when its fingertip sphere is within this
+  /// distance (m) of touching it: the configurator closes the rest from the proposal's start.
+  double touch_tolerance = 0.003;
+  /// Library samples scanned per finger and proposal (a window of the configurator's posture
+  /// library at a random place): more find a touching sample more often, at a cost per proposal.
+  std::size_t finger_samples = 512;
+  /// Touching samples checked exactly (nearest surface point, friction cone, the finger's links
+  /// clear of the object) per finger before the proposal is given up.
+  int contact_tries = 8;
+  /// A link proxy sphere (the configurator's clearance proxies) cutting deeper than this (m)
+  /// into the object rejects the palm pose (a proxy rigid with the palm) or a finger's sample:
+  /// the configurator's clearance phase pushes out shallower cuts.
+  double clearance_slack = 0.002;
+  /// Throws InputError for values out of range.
+  void validate() const;
+};
+
+/// 1'. Contact generation aware of the hand ("reachable contact regions" for a sampled palm
+/// pose). One proposal per attempt:
+///  - an anchor contact: a face from the stage's face sampler (uniform, or a grasp map's
+///    distribution) and a uniform point on it;
+///  - a library posture that is a grasp in itself (its pads, pushing where they are, in force
+///    closure) and an anchor finger, both uniform, and the palm pose that puts the anchor
+///    fingertip's sphere on the anchor contact with its pad pushing along the inward normal,
+///    rolled uniformly about the normal;
+///  - for every other finger, with the palm there: a uniform choice among its library samples
+///    (HandAwareOptions::finger_samples of them) whose fingertip sphere nearly touches the
+///    surface from outside (screened by the object's distance field) with the pad inside the
+///    friction cone and the finger's links clear of the object; the contact is the surface
+///    point below the sphere's centre (down the field's gradient, then the exact nearest
+///    surface point there), within touch_tolerance of touching. The proposal is rejected when the
+///    palm itself cuts into the object ("palm_in_object") or a finger has no such sample
+///    ("no_contact").
+/// The contacts are finger-ordered, and the palm pose with each finger's sample joints goes on
+/// in the candidate as the hand configuration's start (GraspCandidate::hand_start), so the
+/// configurator refines instead of searching. A rejected proposal leaves no contacts.
+/// Immutable, shared by threads.
+class HandAwareGenerationStage final : public PlannerStage {
+ public:
+  /// InputError for a null argument or a sampler of another mesh. `field` is the object's
+  /// distance field, the cheap screen of the fingers' samples; `evaluator` (its friction) decides
+  /// which library postures are grasps in themselves (their pads, pushing where they are, in
+  /// force closure): anchor samples are drawn from those.
+  HandAwareGenerationStage(std::shared_ptr<const TriangleMesh> mesh,
+                           std::shared_ptr<const SurfaceLocator> locator,
+                           std::shared_ptr<const SignedDistanceField> field,
+                           std::shared_ptr<const FaceSampler> sampler,
+                           std::shared_ptr<const HandConfigurator> configurator,
+                           const QualityEvaluator& evaluator, HandAwareOptions options = {});
+  std::string name() const override { return "hand_aware_generation"; }
+  std::vector<std::string> counters() const override;
+  std::unique_ptr<StageScratch> make_scratch() const override;
+  bool process(GraspCandidate& candidate, StageScratch* scratch, Rng& rng) const override;
+
+  const HandAwareOptions& options() const { return options_; }
+
+ private:
+  /// Library sample of `finger` (an index into the configurator's library) whose sphere the
+  /// palm pose puts nearly on the surface, drawn uniformly; writes its contact. False if none.
+  bool touch(std::size_t finger, const Eigen::Isometry3d& palm, Contact& contact,
+             std::size_t& sample, StageScratch* scratch, Rng& rng) const;
+
+  std::shared_ptr<const TriangleMesh> mesh_;
+  std::shared_ptr<const SurfaceLocator> locator_;
+  std::shared_ptr<const SignedDistanceField> field_;
+  std::shared_ptr<const FaceSampler> sampler_;
+  std::shared_ptr<const HandConfigurator> configurator_;
+  HandAwareOptions options_;
+  double cos_cone_ = 1.0;
+  /// The object's bounds grown by the largest fingertip radius and the tolerance: a sphere
+  /// centre outside cannot touch.
+  Eigen::AlignedBox3d reach_box_;
+  /// Per finger: the library's sphere centres and pad directions (palm frame), sample-major.
+  std::vector<std::vector<Eigen::Vector3d>> centers_;
+  std::vector<std::vector<Eigen::Vector3d>> pads_;
+  std::vector<std::size_t> joint_offsets_;  ///< where finger f's variables start in a posture
+  /// (library posture, anchor finger) pairs anchors are drawn from: every finger of the
+  /// postures that are grasps in themselves.
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> anchors_;
+  /// The clearance proxies rigid with the palm (palm frame) and their radii.
+  std::vector<Eigen::Vector3d> palm_proxies_;
+  std::vector<double> palm_proxy_radii_;
+  /// Per finger: its proxies' radii, and their centres (palm frame) per library sample,
+  /// sample-major (sample k's at [k * count, (k + 1) * count)).
+  std::vector<std::vector<double>> finger_proxy_radii_;
+  std::vector<std::vector<Eigen::Vector3d>> finger_proxies_;
+
+  /// Whether sphere proxies at `centers` (already in the object frame) with `radii` are clear
+  /// of the object up to clearance_slack.
+  bool clear(std::span<const Eigen::Vector3d> centers, std::span<const double> radii) const;
+};
+
+}  // namespace graspmap

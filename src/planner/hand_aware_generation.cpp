@@ -1,0 +1,268 @@
+#include "graspmap/planner/hand_aware_generation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "graspmap/core/error.hpp"
+#include "graspmap/hand/clearance_proxies.hpp"
+
+namespace graspmap {
+
+namespace {
+enum Counter : std::size_t { kPalmInObject, kNoContact };
+/// The screen accepts pads up to this factor below the cone's cosine: the field's gradient is
+/// only near the exact normal (cos 26.6 deg = 0.894 becomes 0.805, about 36 deg).
+constexpr double kConeSlack = 0.9;
+/// Below this many anchors from grasp postures, anchors come from every posture and finger.
+constexpr std::size_t kMinAnchorPostures = 16;
+
+struct TouchScratch final : StageScratch {
+  std::vector<std::uint32_t> touching;   ///< library samples that pass the distance-field screen
+  std::vector<std::size_t> samples;      ///< the sample chosen per finger
+  std::vector<Eigen::Vector3d> proxies;  ///< proxy centres in the object frame
+};
+}  // namespace
+
+void HandAwareOptions::validate() const {
+  if (!std::isfinite(touch_tolerance) || touch_tolerance <= 0.0 || touch_tolerance > 0.05)
+    throw InputError("hand-aware sampler: touch_tolerance must be in (0, 0.05] m");
+  if (finger_samples < 1 || finger_samples > 1'000'000)
+    throw InputError("hand-aware sampler: finger_samples must be in [1, 1000000]");
+  if (contact_tries < 1 || contact_tries > 1000)
+    throw InputError("hand-aware sampler: contact_tries must be in [1, 1000]");
+  if (!std::isfinite(clearance_slack) || clearance_slack < 0.0 || clearance_slack > 0.05)
+    throw InputError("hand-aware sampler: clearance_slack must be in [0, 0.05] m");
+}
+
+HandAwareGenerationStage::HandAwareGenerationStage(
+    std::shared_ptr<const TriangleMesh> mesh, std::shared_ptr<const SurfaceLocator> locator,
+    std::shared_ptr<const SignedDistanceField> field, std::shared_ptr<const FaceSampler> sampler,
+    std::shared_ptr<const HandConfigurator> configurator, const QualityEvaluator& evaluator,
+    HandAwareOptions options)
+    : mesh_(std::move(mesh)),
+      locator_(std::move(locator)),
+      field_(std::move(field)),
+      sampler_(std::move(sampler)),
+      configurator_(std::move(configurator)),
+      options_(options) {
+  if (!mesh_ || !locator_ || !field_ || !sampler_ || !configurator_)
+    throw InputError(
+        "hand-aware generation needs a mesh, a surface locator, a distance field, a face "
+        "sampler and a hand configurator");
+  if (sampler_->num_faces() != mesh_->num_faces())
+    throw InputError("the face sampler was made for another mesh (" +
+                     std::to_string(sampler_->num_faces()) + " faces, the mesh has " +
+                     std::to_string(mesh_->num_faces()) + ")");
+  options_.validate();
+  cos_cone_ = std::cos(std::atan(evaluator.options().friction.mu));
+  const HandModel& hand = configurator_->hand();
+  const std::size_t size = configurator_->library_size();
+  double largest_radius = 0.0;
+  std::size_t offset = 0;
+  centers_.resize(hand.num_fingers());
+  pads_.resize(hand.num_fingers());
+  for (std::size_t f = 0; f < hand.num_fingers(); ++f) {
+    largest_radius = std::max(largest_radius, hand.fingers()[f].tip.radius);
+    joint_offsets_.push_back(offset);
+    offset += static_cast<std::size_t>(hand.fingers()[f].chain.dof());
+    centers_[f].reserve(size);
+    pads_[f].reserve(size);
+    for (std::size_t k = 0; k < size; ++k) {
+      const LibraryPosture posture = configurator_->library_posture(k);
+      centers_[f].push_back(posture.centers[f]);
+      pads_[f].push_back(posture.pads[f]);
+    }
+  }
+  // The link proxies: those rigid with the palm once, each finger's per library sample.
+  std::vector<std::vector<ClearanceProxy>> per_finger(hand.num_fingers());
+  finger_proxy_radii_.resize(hand.num_fingers());
+  for (const ClearanceProxy& proxy : clearance_proxies(hand)) {
+    if (proxy.finger < 0) {
+      palm_proxies_.push_back(proxy.center);
+      palm_proxy_radii_.push_back(proxy.radius);
+    } else {
+      per_finger[static_cast<std::size_t>(proxy.finger)].push_back(proxy);
+      finger_proxy_radii_[static_cast<std::size_t>(proxy.finger)].push_back(proxy.radius);
+    }
+  }
+  // Anchors from postures that are grasps in themselves: the palm pose they give puts the other
+  // fingers where an object of the posture's size would be, in opposition. (Also requiring the
+  // palm to clear the anchor's tangent plane was tried: it keeps postures that push away from
+  // the palm, and the mug's grasps per attempt fell 8-fold.)
+  std::vector<Contact> pads(hand.num_fingers());
+  QualityWorkspace workspace;
+  for (int all = 0; all < 2 && anchors_.size() < kMinAnchorPostures; ++all) {
+    anchors_.clear();
+    for (std::size_t k = 0; k < size; ++k) {
+      const LibraryPosture posture = configurator_->library_posture(k);
+      for (std::size_t f = 0; f < hand.num_fingers(); ++f)
+        pads[f] = {posture.centers[f] + hand.fingers()[f].tip.radius * posture.pads[f],
+                   -posture.pads[f], 0};
+      // A hand whose sampled postures hardly ever oppose their pads gets anchors from all.
+      if (all == 0 && !evaluator.force_closure(pads, workspace)) continue;
+      for (std::size_t a = 0; a < hand.num_fingers(); ++a)
+        anchors_.emplace_back(static_cast<std::uint32_t>(k), static_cast<std::uint32_t>(a));
+    }
+  }
+  std::vector<Eigen::Isometry3d> frames;
+  finger_proxies_.resize(hand.num_fingers());
+  for (std::size_t f = 0; f < hand.num_fingers(); ++f) {
+    const KinematicChain& chain = hand.fingers()[f].chain;
+    finger_proxies_[f].reserve(size * per_finger[f].size());
+    for (std::size_t k = 0; k < size; ++k) {
+      const std::span<const double> joints = configurator_->library_posture(k).joints;
+      const JointVector q = Eigen::Map<const JointVector>(joints.data() + joint_offsets_[f],
+                                                          static_cast<Eigen::Index>(chain.dof()));
+      chain.forward_links(q, frames);
+      for (const ClearanceProxy& proxy : per_finger[f])
+        finger_proxies_[f].push_back(frames[proxy.path_link] * proxy.center);
+    }
+  }
+  const Eigen::Vector3d grow = Eigen::Vector3d::Constant(largest_radius + options_.touch_tolerance);
+  reach_box_ = Eigen::AlignedBox3d(mesh_->bounds().min() - grow, mesh_->bounds().max() + grow);
+}
+
+std::vector<std::string> HandAwareGenerationStage::counters() const {
+  return {"palm_in_object", "no_contact"};
+}
+
+bool HandAwareGenerationStage::clear(std::span<const Eigen::Vector3d> centers,
+                                     std::span<const double> radii) const {
+  for (std::size_t i = 0; i < centers.size(); ++i)
+    if (field_->distance(centers[i]) < radii[i] - options_.clearance_slack) return false;
+  return true;
+}
+
+std::unique_ptr<StageScratch> HandAwareGenerationStage::make_scratch() const {
+  return std::make_unique<TouchScratch>();
+}
+
+bool HandAwareGenerationStage::touch(std::size_t finger, const Eigen::Isometry3d& palm,
+                                     Contact& contact, std::size_t& sample, StageScratch* scratch,
+                                     Rng& rng) const {
+  auto& touching = static_cast<TouchScratch*>(scratch)->touching;
+  touching.clear();
+  const double radius = configurator_->hand().fingers()[finger].tip.radius;
+  const double tolerance = options_.touch_tolerance;
+  // Two screens before the exact test: the nearest grid node's distance (one read; within
+  // spacing * sqrt(3) / 2 of the true distance), then the trilinear field and its gradient
+  // (off by a fraction of the spacing near the surface).
+  const double spacing = field_->spacing();
+  const double node_screen = tolerance + 0.87 * spacing;
+  const double field_screen = tolerance + 0.5 * spacing;
+  const double band = field_->band();
+  const std::vector<Eigen::Vector3d>& centers = centers_[finger];
+  const std::vector<Eigen::Vector3d>& pads = pads_[finger];
+  const std::size_t size = centers.size();
+  const std::size_t window = std::min(options_.finger_samples, size);
+  const std::size_t first = rng.below(size);
+  for (std::size_t i = 0; i < window; ++i) {
+    const std::size_t k = first + i < size ? first + i : first + i - size;
+    const Eigen::Vector3d center = palm * centers[k];
+    if (!reach_box_.contains(center)) continue;
+    const double coarse = field_->node_distance(center);
+    if (coarse >= band || std::abs(coarse - radius) > node_screen) continue;
+    Eigen::Vector3d gradient;
+    const double distance = field_->distance(center, gradient);
+    if (std::abs(distance - radius) > field_screen) continue;
+    // The field's gradient points away from the surface, along the outward normal there: the
+    // pad must push against it, within the cone (with slack for the gradient's error).
+    const double length = gradient.norm();
+    if (length > 0.0 && -(palm.linear() * pads[k]).dot(gradient) < kConeSlack * cos_cone_ * length)
+      continue;
+    touching.push_back(static_cast<std::uint32_t>(k));
+  }
+  for (int tries = 0; tries < options_.contact_tries && !touching.empty(); ++tries) {
+    const std::size_t pick = rng.below(touching.size());
+    const std::size_t k = touching[pick];
+    touching[pick] = touching.back();
+    touching.pop_back();
+    const Eigen::Vector3d center = palm * centers[k];
+    // Down the field's gradient to (nearly) the surface, then the exact surface point there: a
+    // query next to the surface costs a fraction of a nearest-point search from the centre.
+    Eigen::Vector3d gradient;
+    const double estimate = field_->distance(center, gradient);
+    if (!(gradient.norm() > 0.0)) continue;
+    const SurfacePoint nearest = locator_->closest(center - estimate * gradient.normalized());
+    const double gap = (center - nearest.point).norm() - radius;
+    if (std::abs(gap) > tolerance) continue;
+    const Eigen::Vector3d& normal = mesh_->normal(nearest.face);
+    // The sphere must sit outside the face it touches and push into it within the cone.
+    if ((center - nearest.point).dot(normal) <= 0.0) continue;
+    const Eigen::Vector3d push = palm.linear() * pads[k];
+    if (-push.dot(normal) < cos_cone_) continue;
+    const std::vector<double>& radii = finger_proxy_radii_[finger];
+    auto& proxies = static_cast<TouchScratch*>(scratch)->proxies;
+    proxies.resize(radii.size());
+    for (std::size_t j = 0; j < radii.size(); ++j)
+      proxies[j] = palm * finger_proxies_[finger][k * radii.size() + j];
+    if (!clear(proxies, radii)) continue;
+    contact = {nearest.point, normal, nearest.face};
+    sample = k;
+    return true;
+  }
+  return false;
+}
+
+bool HandAwareGenerationStage::process(GraspCandidate& candidate, StageScratch* scratch,
+                                       Rng& rng) const {
+  candidate.palm_estimate.reset();
+  candidate.assignments_screened = false;
+  candidate.hand.reset();
+  candidate.perturbed.clear();
+  candidate.arm_joints.reset();
+  candidate.hand_start.reset();
+  const HandModel& hand = configurator_->hand();
+  const std::size_t fingers = hand.num_fingers();
+  candidate.contacts.resize(fingers);
+  auto& samples = static_cast<TouchScratch*>(scratch)->samples;
+  samples.resize(fingers);
+
+  // The anchor: a face from the sampler and a point on it; the finger pushes along -normal.
+  const std::size_t face = sampler_->sample(rng);
+  const Eigen::Vector3d point = mesh_->sample_point(face, rng);
+  const Eigen::Vector3d normal = mesh_->normal(face);
+  const auto [anchor_sample, anchor] = anchors_[rng.below(anchors_.size())];
+  const double roll = 2.0 * std::numbers::pi * rng.uniform();
+
+  // Palm rotation: the anchor's pad onto the inward normal, then the roll about the normal.
+  const Eigen::Matrix3d rotation =
+      Eigen::AngleAxisd(roll, normal).toRotationMatrix() *
+      Eigen::Quaterniond::FromTwoVectors(pads_[anchor][anchor_sample], -normal).toRotationMatrix();
+  Eigen::Isometry3d palm = Eigen::Isometry3d::Identity();
+  palm.linear() = rotation;
+  palm.translation() = point + hand.fingers()[anchor].tip.radius * normal -
+                       rotation * centers_[anchor][anchor_sample];
+
+  auto& proxies = static_cast<TouchScratch*>(scratch)->proxies;
+  proxies.resize(palm_proxies_.size());
+  for (std::size_t j = 0; j < palm_proxies_.size(); ++j) proxies[j] = palm * palm_proxies_[j];
+  auto reject = [&](Counter counter) {
+    ++candidate.stage_counters[counter];
+    candidate.contacts.clear();
+    return false;
+  };
+  if (!clear(proxies, palm_proxy_radii_)) return reject(kPalmInObject);
+  for (std::size_t f = 0; f < fingers; ++f) {
+    if (f == anchor) {
+      candidate.contacts[f] = {point, normal, face};
+      samples[f] = anchor_sample;
+      continue;
+    }
+    if (!touch(f, palm, candidate.contacts[f], samples[f], scratch, rng)) return reject(kNoContact);
+  }
+  HandStart start;
+  start.palm_in_object = palm;
+  start.joints.resize(static_cast<std::size_t>(hand.total_finger_dof()));
+  for (std::size_t f = 0; f < fingers; ++f) {
+    const std::span<const double> joints = configurator_->library_posture(samples[f]).joints;
+    const auto dof = static_cast<std::size_t>(hand.fingers()[f].chain.dof());
+    std::copy_n(joints.begin() + static_cast<std::ptrdiff_t>(joint_offsets_[f]), dof,
+                start.joints.begin() + static_cast<std::ptrdiff_t>(joint_offsets_[f]));
+  }
+  candidate.hand_start = std::move(start);
+  return true;
+}
+
+}  // namespace graspmap

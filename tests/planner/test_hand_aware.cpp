@@ -1,0 +1,367 @@
+// The hand-aware contact generator: its proposals, the grasps planned from them (re-verified by
+// the independent checks of grasp_verifier.hpp), determinism and spread over the object.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <numbers>
+#include <set>
+#include <tuple>
+
+#include <nlohmann/json.hpp>
+
+#include "grasp_verifier.hpp"
+#include "graspmap/core/error.hpp"
+#include "graspmap/mesh/builtin_objects.hpp"
+#include "graspmap/mesh/closest_point.hpp"
+#include "graspmap/mesh/mesh_io.hpp"
+#include "graspmap/planner/grasp_diversity.hpp"
+#include "graspmap/planner/grasp_io.hpp"
+#include "graspmap/planner/hand_aware_generation.hpp"
+#include "graspmap/planner/standard_planner.hpp"
+#include "test_support.hpp"
+
+namespace graspmap {
+namespace {
+
+PlannerSetup hand_setup() {
+  PlannerSetup setup;
+  setup.sampling = ContactSampling::Hand;
+  return setup;
+}
+
+PlanResult plan(const PlanningContext& context, std::size_t count, std::uint64_t seed,
+                int threads) {
+  const GraspPlanner planner(standard_stages(context));
+  PlannerOptions options;
+  options.count = count;
+  options.seed = seed;
+  options.threads = threads;
+  return planner.plan(options);
+}
+
+void plan_and_verify(std::shared_ptr<const TriangleMesh> mesh, const std::string& hand_name,
+                     std::size_t count) {
+  const auto hand = HandModel::load_named(hand_name);
+  const PlanningContext context = PlanningContext::create(mesh, hand, hand_setup());
+  const PlanResult result = plan(context, count, 5, 2);
+  ASSERT_EQ(result.grasps.size(), count) << "attempts " << result.attempts;
+  const QualityEvaluator reference = test::reference_evaluator(context);
+  for (const Grasp& grasp : result.grasps) {
+    SCOPED_TRACE("attempt " + std::to_string(grasp.attempt));
+    test::verify_grasp(grasp, *mesh, *hand, reference, *context.locator, {});
+  }
+  // The funnel is a chain from the generator on, and every attempt enters the generator.
+  ASSERT_EQ(result.funnel.front().stage, "hand_aware_generation");
+  EXPECT_EQ(result.funnel.front().in, result.attempts);
+  for (std::size_t s = 0; s + 1 < result.funnel.size(); ++s)
+    EXPECT_EQ(result.funnel[s].out, result.funnel[s + 1].in) << result.funnel[s].stage;
+  // The generator's own rejections are counted by reason and add up to what it rejected.
+  std::uint64_t rejected = 0;
+  for (const StageCounter& counter : result.funnel.front().counters) rejected += counter.count;
+  EXPECT_EQ(rejected, result.funnel.front().in - result.funnel.front().out);
+}
+
+std::shared_ptr<const TriangleMesh> builtin(const std::string& name) {
+  return std::make_shared<const TriangleMesh>(make_builtin_object(name));
+}
+
+TEST(HandAware, MugSphereMartiniGraspsPassReverification) {
+  plan_and_verify(builtin("mug"), "default", test::scaled_count(10, 5));
+  plan_and_verify(builtin("sphere"), "default", test::scaled_count(5, 5));
+  plan_and_verify(builtin("martini"), "default", test::scaled_count(5, 5));
+}
+
+TEST(HandAware, AllegroOnTheMugPassesReverification) {
+  GRASPMAP_REQUIRE_SHARED(
+      urdf, "hands/allegro/allegro_hand_description/allegro_hand_description_right.urdf");
+  plan_and_verify(builtin("mug"), "allegro", test::scaled_count(10, 5));
+}
+
+TEST(HandAware, RealBananaScanInCentimetresPassesReverification) {
+  GRASPMAP_REQUIRE_SHARED(scan, "objects/ycb_011_banana/textured.obj");
+  LoadOptions options;
+  options.scale = 0.01;
+  const auto mesh = std::make_shared<const TriangleMesh>(load_mesh(scan, options).mesh);
+  plan_and_verify(mesh, "default", test::scaled_count(10, 5));
+  GRASPMAP_REQUIRE_SHARED(
+      urdf, "hands/allegro/allegro_hand_description/allegro_hand_description_right.urdf");
+  plan_and_verify(mesh, "allegro", test::scaled_count(5, 5));
+}
+
+TEST(HandAware, SameSeedSameGraspsForAnyThreadCount) {
+  const auto mesh = builtin("mug");
+  const auto hand = HandModel::load_default();
+  const PlanningContext context = PlanningContext::create(mesh, hand, hand_setup());
+  std::vector<std::string> outputs;
+  for (int threads : {1, 2}) {
+    const PlanResult result = plan(context, test::scaled_count(10, 5), 3, threads);
+    std::string lines;
+    for (const Grasp& g : result.grasps) {
+      nlohmann::json json = grasp_to_json(g, *hand);
+      for (auto& stage : json["funnel"]) stage.erase("seconds");
+      lines += json.dump() + "\n";
+    }
+    outputs.push_back(lines);
+  }
+  EXPECT_FALSE(outputs[0].empty());
+  EXPECT_EQ(outputs[0], outputs[1]);
+}
+
+/// The nearest surface point by scanning every face (not the locator's grid).
+SurfacePoint nearest_by_scan(const TriangleMesh& mesh, const Eigen::Vector3d& p) {
+  SurfacePoint best{p, 0, std::numeric_limits<double>::infinity()};
+  for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
+    const Eigen::Vector3d q =
+        closest_point_on_triangle(p, mesh.corner(f, 0), mesh.corner(f, 1), mesh.corner(f, 2));
+    if ((q - p).norm() < best.distance) best = {q, f, (q - p).norm()};
+  }
+  return best;
+}
+
+// Every proposal, checked by forward kinematics of its start through the finger chains: the
+// anchor finger's sphere sits exactly on its contact with the pad along the inward normal; every
+// other finger's sphere nearly touches its contact from outside, no surface is much nearer to
+// it, and the pad pushes within the friction cone.
+TEST(HandAware, ProposalsAreContactsTheStartNearlyTakes) {
+  const auto mesh = builtin("mug");
+  const auto hand = HandModel::load_default();
+  const PlanningContext context = PlanningContext::create(mesh, hand, hand_setup());
+  const HandAwareGenerationStage stage(context.mesh, context.locator, context.distance_field,
+                                       std::make_shared<const UniformFaceSampler>(*mesh),
+                                       context.configurator, *context.evaluator);
+  const auto scratch = stage.make_scratch();
+  const double tolerance = stage.options().touch_tolerance;
+  const double cos_cone = std::cos(std::atan(0.5));
+  GraspCandidate candidate;
+  std::size_t accepted = 0;
+  const std::uint64_t attempts = test::scaled_count(600, 6);
+  for (std::uint64_t attempt = 0; attempt < attempts; ++attempt) {
+    Rng rng = Rng::stream(11, attempt);
+    candidate.stage_counters.fill(0);
+    if (!stage.process(candidate, scratch.get(), rng)) {
+      EXPECT_TRUE(candidate.contacts.empty());
+      EXPECT_FALSE(candidate.hand_start.has_value());
+      // One reason: palm_in_object or no_contact.
+      EXPECT_EQ(candidate.stage_counters[0] + candidate.stage_counters[1], 1u);
+      continue;
+    }
+    ++accepted;
+    ASSERT_TRUE(candidate.hand_start.has_value());
+    ASSERT_EQ(candidate.contacts.size(), hand->num_fingers());
+    const HandStart& start = *candidate.hand_start;
+    ASSERT_EQ(start.joints.size(), static_cast<std::size_t>(hand->total_finger_dof()));
+    std::size_t offset = 0;
+    std::size_t anchors = 0;
+    for (std::size_t f = 0; f < hand->num_fingers(); ++f) {
+      SCOPED_TRACE("attempt " + std::to_string(attempt) + " finger " + std::to_string(f));
+      const Finger& finger = hand->fingers()[f];
+      const JointVector q = Eigen::Map<const JointVector>(
+          start.joints.data() + offset, static_cast<Eigen::Index>(finger.chain.dof()));
+      offset += static_cast<std::size_t>(finger.chain.dof());
+      for (int v = 0; v < q.size(); ++v) {
+        EXPECT_GE(q[v], finger.chain.lower()[v] - 1e-12);
+        EXPECT_LE(q[v], finger.chain.upper()[v] + 1e-12);
+      }
+      const Eigen::Isometry3d tip = start.palm_in_object * finger.chain.forward(q);
+      const Eigen::Vector3d center = tip * finger.tip.center;
+      const Eigen::Vector3d push = (tip.linear() * finger.tip.pointing).normalized();
+      const Contact& contact = candidate.contacts[f];
+      EXPECT_LT((contact.normal - mesh->normal(contact.face)).norm(), 1e-12);
+      EXPECT_GE(push.dot(-contact.normal), cos_cone - 1e-9);
+      const double gap = (center - contact.point).norm() - finger.tip.radius;
+      if (std::abs(gap) < 1e-9 && push.dot(-contact.normal) > 1.0 - 1e-9) {
+        ++anchors;
+        EXPECT_LT(context.locator->closest(contact.point).distance, 1e-9);
+        continue;
+      }
+      EXPECT_LE(std::abs(gap), tolerance + 1e-9);
+      EXPECT_GT((center - contact.point).dot(contact.normal), 0.0);
+      // On the surface (by a scan of every face, not the locator's grid), and no other part
+      // of the surface much nearer to the sphere: it touches there, not elsewhere first.
+      const SurfacePoint on = nearest_by_scan(*mesh, contact.point);
+      EXPECT_LT(on.distance, 1e-9);
+      EXPECT_GE(nearest_by_scan(*mesh, center).distance, finger.tip.radius - tolerance - 1e-9);
+    }
+    EXPECT_GE(anchors, 1u);
+  }
+  EXPECT_GT(accepted, attempts / 100);
+}
+
+/// Coarse surface regions: 2 cm cells of the contact points.
+std::tuple<int, int, int> region(const Eigen::Vector3d& p) {
+  const Eigen::Vector3d cell = (p / 0.02).array().floor();
+  return {static_cast<int>(cell.x()), static_cast<int>(cell.y()), static_cast<int>(cell.z())};
+}
+
+// No part of the object that the uniform planner's grasps reach is left out by the hand-aware
+// planner's grasps: every 2 cm region the uniform grasps touch is touched by hand-aware grasps
+// too (the hand-aware run is larger, as its grasps are many times cheaper).
+void expect_coverage(const std::string& object, std::size_t uniform_count, std::size_t hand_count) {
+  SCOPED_TRACE(object);
+  const auto mesh = builtin(object);
+  const auto hand = HandModel::load_default();
+  PlanningContext context = PlanningContext::create(mesh, hand, PlannerSetup{});
+  const PlanResult uniform = plan(context, uniform_count, 21, 2);
+  context.setup.sampling = ContactSampling::Hand;
+  const PlanResult aware = plan(context, hand_count, 22, 2);
+  ASSERT_EQ(uniform.grasps.size(), uniform_count);
+  ASSERT_EQ(aware.grasps.size(), hand_count);
+  std::set<std::tuple<int, int, int>> reached;
+  for (const Grasp& grasp : aware.grasps)
+    for (const Contact& c : grasp.contacts) reached.insert(region(c.point));
+  std::size_t missing = 0;
+  std::size_t total = 0;
+  for (const Grasp& grasp : uniform.grasps)
+    for (const Contact& c : grasp.contacts) {
+      ++total;
+      missing += reached.count(region(c.point)) == 0 ? 1 : 0;
+    }
+  EXPECT_EQ(missing, 0u) << "of " << total << " uniform contacts";
+}
+
+TEST(HandAware, GraspsCoverEveryRegionTheUniformPlannerReaches) {
+  expect_coverage("sphere", test::scaled_count(30, 6), test::scaled_count(300, 6));
+  expect_coverage("mug", test::scaled_count(20, 5), test::scaled_count(300, 5));
+}
+
+TEST(HandAware, ObjectFarLargerThanTheHandEndsAfterMaxAttempts) {
+  const TriangleMesh small = make_builtin_object("sphere");
+  std::vector<Eigen::Vector3d> v = small.vertices();
+  for (auto& p : v) p *= 25.0;
+  const auto mesh = std::make_shared<const TriangleMesh>(v, small.faces());
+  const PlanningContext context =
+      PlanningContext::create(mesh, HandModel::load_default(), hand_setup());
+  const GraspPlanner planner(standard_stages(context));
+  PlannerOptions options;
+  options.count = 3;
+  options.max_attempts = 5000;
+  const PlanResult result = planner.plan(options);
+  EXPECT_TRUE(result.grasps.empty());
+  EXPECT_TRUE(result.exhausted);
+  EXPECT_EQ(result.attempts, 5000u);
+}
+
+nlohmann::json read_json(const std::string& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
+TEST(HandAware, CliDefaultsToTheHandSamplerAndNamesItsFunnelStage) {
+  const std::string stats = (test::temp_dir("hand-aware-cli") / "stats.json").string();
+  const auto run = test::run_cli({"plan", "--object", "mug", "--count", "3", "--seed", "2",
+                                  "--threads", "2", "--out", "-", "--stats", stats});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json json = read_json(stats);
+  EXPECT_EQ(json["funnel"][0]["stage"], "hand_aware_generation");
+  EXPECT_EQ(json["grasps"], 3);
+  EXPECT_GE(json["diversity"]["palm_pose_clusters"].get<int>(), 1);
+  EXPECT_LE(json["diversity"]["palm_pose_clusters"].get<int>(), 3);
+  EXPECT_GE(json["diversity"]["distinct_faces"].get<int>(), 4);
+  const auto uniform = test::run_cli({"plan", "--object", "mug", "--count", "1", "--sampler",
+                                      "uniform", "--out", "-", "--stats", stats});
+  ASSERT_EQ(uniform.exit_code, 0) << uniform.err;
+  EXPECT_EQ(read_json(stats)["funnel"][0]["stage"], "contact_generation");
+  const auto bad = test::run_cli({"plan", "--object", "mug", "--sampler", "eigengrasp"});
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.err.find("--sampler"), std::string::npos) << bad.err;
+  const auto tolerance = test::run_cli({"plan", "--object", "mug", "--touch-tolerance", "nan"});
+  EXPECT_EQ(tolerance.exit_code, 1);
+  EXPECT_NE(tolerance.err.find("--touch-tolerance"), std::string::npos) << tolerance.err;
+}
+
+TEST(HandAware, RejectsBadOptions) {
+  const auto mesh = builtin("sphere");
+  PlannerSetup setup = hand_setup();
+  setup.hand_aware.touch_tolerance = 0.0;
+  EXPECT_THROW(PlanningContext::create(mesh, HandModel::load_default(), setup), InputError);
+  setup.hand_aware.touch_tolerance = std::nan("");
+  EXPECT_THROW(PlanningContext::create(mesh, HandModel::load_default(), setup), InputError);
+  setup.hand_aware.touch_tolerance = 0.003;
+  setup.hand_aware.finger_samples = 0;
+  EXPECT_THROW(PlanningContext::create(mesh, HandModel::load_default(), setup), InputError);
+  EXPECT_THROW(parse_contact_sampling("blind"), InputError);
+  EXPECT_EQ(parse_contact_sampling(to_string(ContactSampling::Hand)), ContactSampling::Hand);
+}
+
+}  // namespace
+}  // namespace graspmap
+
+namespace graspmap {
+namespace {
+
+// `--sampler uniform` is the paper's original planner, unchanged: these grasps (attempt,
+// faces, quality) were planned by the planner before the hand-aware sampler existed (commit
+// e49d275, `plan --object mug --count 3 --seed 11 --threads 2`).
+TEST(UniformSampler, PlansExactlyTheGraspsItPlannedBeforeTheHandAwareSampler) {
+  const auto mesh = std::make_shared<const TriangleMesh>(make_builtin_object("mug"));
+  const PlanningContext context =
+      PlanningContext::create(mesh, HandModel::load_default(), PlannerSetup{});
+  const GraspPlanner planner(standard_stages(context));
+  PlannerOptions options;
+  options.count = 3;
+  options.seed = 11;
+  options.threads = 2;
+  const PlanResult result = planner.plan(options);
+  ASSERT_EQ(result.grasps.size(), 3u);
+  const std::uint64_t attempts[] = {414, 2514, 2631};
+  const std::vector<std::size_t> faces[] = {
+      {1235, 1561, 1176, 1091}, {898, 1607, 1232, 844}, {1512, 1168, 791, 5250}};
+  const double qualities[] = {0.023300496418690454, 0.029738193716368606, 0.015979092324464816};
+  for (std::size_t g = 0; g < 3; ++g) {
+    EXPECT_EQ(result.grasps[g].attempt, attempts[g]);
+    std::vector<std::size_t> drawn;
+    for (const Contact& c : result.grasps[g].contacts) drawn.push_back(c.face);
+    EXPECT_EQ(drawn, faces[g]);
+    EXPECT_NEAR(result.grasps[g].quality, qualities[g], 1e-12);
+  }
+  EXPECT_EQ(result.attempts, 2632u);
+}
+
+}  // namespace
+}  // namespace graspmap
+
+namespace graspmap {
+namespace {
+
+Grasp grasp_at(const Eigen::Vector3d& position, double angle_deg, std::vector<std::size_t> faces) {
+  Grasp grasp;
+  grasp.hand.palm_in_object.translation() = position;
+  grasp.hand.palm_in_object.linear() =
+      Eigen::AngleAxisd(angle_deg * std::numbers::pi / 180.0, Eigen::Vector3d::UnitZ())
+          .toRotationMatrix();
+  for (std::size_t face : faces)
+    grasp.contacts.push_back({position, Eigen::Vector3d::UnitZ(), face});
+  return grasp;
+}
+
+// Worked by hand: clusters are opened in grasp order by grasps more than 2 cm or 30 degrees
+// from every cluster's first grasp.
+TEST(GraspDiversity, GreedyPalmPoseClustersAndDistinctFacesByHand) {
+  const std::vector<Grasp> grasps = {
+      grasp_at({0, 0, 0}, 0, {1, 2, 3}),        // opens cluster A
+      grasp_at({0.015, 0, 0}, 10, {2, 3, 4}),   // 1.5 cm, 10 deg from A: joins A
+      grasp_at({0, 0, 0}, 40, {5}),             // 40 deg from A: opens B
+      grasp_at({0.01, 0, 0}, 60, {5, 6}),       // 60 deg from A, 1 cm and 20 deg from B: B
+      grasp_at({0.025, 0, 0}, 0, {7, 7}),       // 2.5 cm from A and B: opens C
+      grasp_at({0.0, 0.0199, 0.0}, 29.9, {1}),  // inside both limits of A: A
+  };
+  const GraspDiversity diversity = grasp_diversity(grasps);
+  EXPECT_EQ(diversity.palm_pose_clusters, 3u);
+  EXPECT_EQ(diversity.distinct_faces, 7u);  // faces 1..7
+  EXPECT_EQ(grasp_diversity({}).palm_pose_clusters, 0u);
+  // Tighter limits split what the defaults joined: with 1 cm and 5 degrees every grasp is its
+  // own cluster (the nearest pair, grasps 0 and 2, are 40 degrees apart; 0 and 5 are 2 cm).
+  DiversityOptions tight;
+  tight.position = 0.01;
+  tight.angle = 5.0 * std::numbers::pi / 180.0;
+  EXPECT_EQ(grasp_diversity(grasps, tight).palm_pose_clusters, 6u);
+  EXPECT_NEAR(
+      rotation_angle_between(Eigen::Matrix3d::Identity(), grasps[2].hand.palm_in_object.linear()),
+      40.0 * std::numbers::pi / 180.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace graspmap
