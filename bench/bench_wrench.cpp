@@ -1,6 +1,7 @@
 // Grasp quality evaluations per second: fast backend vs the Qhull reference, on random 4-contact
-// 8-edge grasps of the mug and the sphere (the paper's planner evaluates thousands per plan).
-//   build/bin/bench_wrench
+// 8-edge grasps of the mug and the sphere (the paper's planner evaluates thousands per plan),
+// under each convention: quality/OBJECT/MEASURE/GWS[-OWS]/BACKEND.
+//   build/bin/bench_wrench [--benchmark_filter=quality/mug/epsilon]
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -24,7 +25,7 @@ const FrictionModel kFriction{.mu = 0.5, .edges = 8};
 
 struct Fixture {
   TriangleMesh mesh;
-  std::shared_ptr<const ObjectWrenchSpace> ows;
+  std::shared_ptr<const ObjectWrenchSpace> ows, normal_ows;
   std::vector<std::vector<Contact>> grasps;
 };
 
@@ -36,6 +37,8 @@ const Fixture& fixture(const std::string& object) {
   Fixture f;
   f.mesh = make_builtin_object(object);
   f.ows = std::make_shared<const ObjectWrenchSpace>(ObjectWrenchSpace::build(f.mesh, kFriction));
+  f.normal_ows = std::make_shared<const ObjectWrenchSpace>(
+      ObjectWrenchSpace::build(f.mesh, kFriction, {.forces = OwsForces::Normal}));
   for (std::size_t i = 0; i < kGrasps; ++i) {
     Rng rng = Rng::stream(2026, i);
     f.grasps.push_back(random_contacts(f.mesh, 4, rng));
@@ -44,11 +47,12 @@ const Fixture& fixture(const std::string& object) {
 }
 
 void quality(benchmark::State& state, const std::string& object, QualityBackend backend,
-             Metrics metrics) {
+             Metrics metrics, GwsNorm gws, OwsForces forces) {
   const Fixture& f = fixture(object);
-  const QualityEvaluator evaluator(TorqueReference::of(f.mesh),
-                                   {.friction = kFriction, .backend = backend, .metrics = metrics},
-                                   f.ows);
+  const QualityEvaluator evaluator(
+      TorqueReference::of(f.mesh),
+      {.friction = kFriction, .backend = backend, .metrics = metrics, .gws = gws},
+      forces == OwsForces::Cone ? f.ows : f.normal_ows);
   QualityWorkspace workspace;
   std::size_t force_closure = 0, evaluations = 0;
   for (auto _ : state) {
@@ -93,9 +97,21 @@ int register_all() {
   for (const std::string object : {"mug", "sphere"}) {
     for (const auto& [metric_name, metrics] :
          {std::pair{"epsilon", kEpsilon}, {"ows", kOws}, {"force_closure", kForceClosureOnly}}) {
-      for (const auto backend : {QualityBackend::Fast, QualityBackend::Qhull}) {
-        const std::string name = "quality/" + object + "/" + metric_name + "/" + to_string(backend);
-        benchmark::RegisterBenchmark(name.c_str(), quality, object, backend, metrics);
+      // Force closure does not depend on the conventions; epsilon only on the GWS.
+      for (const GwsNorm gws : {GwsNorm::L1, GwsNorm::Linf}) {
+        if (!metrics.epsilon && !metrics.ows && gws != GwsNorm::L1) continue;
+        for (const OwsForces forces : {OwsForces::Cone, OwsForces::Normal}) {
+          if (!metrics.ows && forces != OwsForces::Cone) continue;
+          std::string convention = to_string(gws);
+          if (metrics.ows) convention += "-" + to_string(forces);
+          for (const auto backend : {QualityBackend::Fast, QualityBackend::Qhull}) {
+            const std::string name = "quality/" + object + "/" + metric_name + "/" +
+                                     (metrics.epsilon || metrics.ows ? convention + "/" : "") +
+                                     to_string(backend);
+            benchmark::RegisterBenchmark(name.c_str(), quality, object, backend, metrics, gws,
+                                         forces);
+          }
+        }
       }
     }
     benchmark::RegisterBenchmark(("prefilter/" + object).c_str(), prefilter, object);

@@ -27,6 +27,8 @@ std::vector<PlannerBenchmarkRow> run_planner_benchmark(const PlannerBenchmarkOpt
       PlannerBenchmarkRow row;
       row.object = object;
       row.threads = threads;
+      row.gws = options.setup.gws;
+      row.ows = options.setup.ows.forces;
       row.setup_seconds = setup_seconds;
       row.result = planner.plan(plan);
       PaperFigures paper{};
@@ -95,6 +97,8 @@ nlohmann::json planner_benchmark_json(const std::vector<PlannerBenchmarkRow>& ro
     entry["setup_seconds"] = row.setup_seconds;
     entry["paper_ms"] = row.paper_ms;
     entry["paper_quality"] = row.paper_quality;
+    entry["gws"] = to_string(row.gws);
+    entry["ows"] = to_string(row.ows);
     json.push_back(entry);
   }
   return json;

@@ -121,7 +121,8 @@ std::string table1_markdown(const std::vector<Table1Row>& rows, const Table1Opti
   out << "Table 1: " << options.grasps << " grasps per planner and object, maps of "
       << options.map_grasps << " grasps (seed " << options.seed << "; planners seed "
       << options.seed + 1 << "), " << options.threads << " thread(s), hand " << options.hand
-      << ".\n\n"
+      << ", quality " << to_string(options.setup.metric) << " (" << to_string(options.setup.gws)
+      << " GWS, " << to_string(options.setup.ows.forces) << " OWS).\n\n"
       << "| object | original ms/grasp | original quality | grasp map ms/grasp | grasp map "
          "quality | speed-up | quality ratio | paper: original ms, quality | paper: grasp map "
          "ms, quality | paper speed-up | paper quality ratio |\n"
@@ -169,6 +170,9 @@ nlohmann::json table1_json(const std::vector<Table1Row>& rows, const Table1Optio
         {"map_seed", options.seed},
         {"planner_seed", options.seed + 1},
         {"threads", options.threads},
+        {"metric", to_string(options.setup.metric)},
+        {"gws", to_string(options.setup.gws)},
+        {"ows", to_string(options.setup.ows.forces)},
         {"cache_dir", options.cache_dir.string()},
         {"sampler",
          {{"theta_max_quality", s.theta_max_quality},

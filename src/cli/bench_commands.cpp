@@ -18,6 +18,8 @@ struct PlannerBenchArgs {
   std::size_t grasps = 100;
   std::vector<int> threads = {1, 2};
   std::uint64_t seed = 1;
+  std::string gws = "l1";
+  std::string ows = "cone";
   std::string out;
 };
 
@@ -89,6 +91,7 @@ void register_bench_commands(CLI::App& app) {
       ->capture_default_str();
   planner->add_option("--threads", args->threads, "thread counts to run")->capture_default_str();
   planner->add_option("--seed", args->seed, "random seed")->capture_default_str();
+  add_quality_convention_options(*planner, args->gws, args->ows);
   planner->add_option("--out", args->out, "write the rows as JSON to this file");
   planner->callback([args] {
     PlannerBenchmarkOptions options;
@@ -97,6 +100,8 @@ void register_bench_commands(CLI::App& app) {
     options.grasps = args->grasps;
     options.threads = args->threads;
     options.seed = args->seed;
+    options.setup.gws = parse_gws(args->gws);
+    options.setup.ows.forces = parse_ows_forces(args->ows);
     for (int t : options.threads)
       if (t < 1) throw InputError("--threads: thread counts must be at least 1");
     options.on_row = [](const std::string& line) { note(line); };

@@ -122,6 +122,21 @@ nlohmann::json chain_joints_json(const KinematicChain& chain) {
   return joints;
 }
 
+void add_quality_convention_options(CLI::App& command, std::string& gws, std::string& ows) {
+  command
+      .add_option("--gws", gws,
+                  "grasp wrench space: l1 (normal forces sum to at most 1) or linf (each at "
+                  "most 1)")
+      ->check(CLI::IsMember({"l1", "linf"}))
+      ->capture_default_str();
+  command
+      .add_option("--ows", ows,
+                  "object wrench space: cone (friction-cone disturbances) or normal (normal "
+                  "forces only)")
+      ->check(CLI::IsMember({"cone", "normal"}))
+      ->capture_default_str();
+}
+
 CLI::Option* add_hand_option(CLI::App& command, std::string& hand) {
   return command.add_option("--hand", hand, "default, allegro or a hand descriptor (JSON file)")
       ->capture_default_str();

@@ -57,6 +57,11 @@ nlohmann::json chain_joints_json(const KinematicChain& chain);
 /// --hand: a shipped hand ("default", "allegro") or a hand descriptor file.
 CLI::Option* add_hand_option(CLI::App& command, std::string& hand);
 
+/// --gws l1|linf and --ows cone|normal, the quality measure's conventions (README), for every
+/// command that computes a quality; the values are checked here and parsed by parse_gws and
+/// parse_ows_forces.
+void add_quality_convention_options(CLI::App& command, std::string& gws, std::string& ows);
+
 /// A message for a person on stderr.
 void note(const std::string& message);
 

@@ -91,7 +91,9 @@ nlohmann::json map_info(const GraspMap& map) {
             {"hand_fingerprint", hex(p.hand_fingerprint)},
             {"mu", p.mu},
             {"friction_edges", p.friction_edges},
-            {"metric", p.metric}}},
+            {"metric", p.metric},
+            {"gws", p.gws},
+            {"ows", p.ows}}},
           {"runs", runs}};
 }
 

@@ -17,6 +17,7 @@ void PlannerSetupOptions::add_to(CLI::App& command) {
   command.add_option("--backend", backend, "quality backend: fast or qhull")
       ->check(CLI::IsMember({"fast", "qhull"}))
       ->capture_default_str();
+  add_quality_convention_options(command, gws, ows);
   command.add_option("--mu", setup.friction.mu, "friction coefficient")->capture_default_str();
   command.add_option("--edges", setup.friction.edges, "friction pyramid edges")
       ->capture_default_str();
@@ -65,6 +66,8 @@ PlannerSetup PlannerSetupOptions::to_planner_setup() const {
   PlannerSetup resolved = setup;
   resolved.metric = parse_quality_metric(metric);
   resolved.backend = parse_backend(backend);
+  resolved.gws = parse_gws(gws);
+  resolved.ows.forces = parse_ows_forces(ows);
   resolved.collision_check = !no_collision;
   return resolved;
 }

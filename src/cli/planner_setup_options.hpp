@@ -15,7 +15,7 @@
 
 namespace graspmap::cli {
 
-/// --object --units --scale --resolution, --hand, --metric --backend --mu --edges,
+/// --object --units --scale --resolution, --hand, --metric --backend --gws --ows --mu --edges,
 /// --robust-radius --robust-samples, --tolerance --estimate-tolerance --configurations,
 /// --no-collision.
 struct PlannerSetupOptions {
@@ -23,6 +23,8 @@ struct PlannerSetupOptions {
   std::string hand = "default";
   std::string metric = "ows";
   std::string backend = "fast";
+  std::string gws = "l1";
+  std::string ows = "cone";
   bool no_collision = false;
   /// The numeric options are bound to these fields, so their defaults are the library's.
   PlannerSetup setup;

@@ -12,6 +12,8 @@ namespace {
 
 struct Table1Args {
   Table1Options options;
+  std::string gws = "l1";
+  std::string ows = "cone";
   std::string cache_dir = kDefaultGraspMapCacheDir;
   std::string out;
   SamplerArgs sampler;
@@ -43,6 +45,8 @@ void run_table1(Table1Args& args) {
   Table1Options options = args.options;
   options.cache_dir = args.cache_dir;
   options.sampler = args.sampler.resolved();
+  options.setup.gws = parse_gws(args.gws);
+  options.setup.ows.forces = parse_ows_forces(args.ows);
   TaskProgress progress;
   options.on_progress = [&](const std::string& task, std::size_t done, std::size_t total) {
     progress.update(task, done, total);
@@ -83,6 +87,7 @@ void register_table1_command(CLI::App& bench) {
   table1->add_option("--cache-dir", args->cache_dir, "folder of cached grasp maps")
       ->capture_default_str();
   table1->add_option("--out", args->out, "write the results as JSON to this file");
+  add_quality_convention_options(*table1, args->gws, args->ows);
   args->sampler.add_to(*table1);
   table1->callback([args] { run_table1(*args); });
 }

@@ -27,6 +27,8 @@ struct QualityArgs {
   double mu = 0.5;
   int edges = 8;
   std::string backend = "fast";
+  std::string gws = "l1";
+  std::string ows = "cone";
   std::string metrics = "epsilon,ows";
   std::size_t ows_samples = 500;
   std::uint64_t seed = 1;
@@ -121,13 +123,15 @@ void run_quality(const QualityArgs& args) {
   friction.validate();
   const QualityOptions options{.friction = friction,
                                .backend = parse_backend(args.backend),
-                               .metrics = Metrics::parse(args.metrics)};
+                               .metrics = Metrics::parse(args.metrics),
+                               .gws = parse_gws(args.gws)};
   const LoadedMesh loaded = args.object.load();
   const auto grasps = read_grasps(args.contacts, loaded.mesh, point_scale(args, loaded));
   const QualityEvaluator evaluator = QualityEvaluator::for_object(
-      loaded.mesh, options, {.samples = args.ows_samples, .seed = args.seed});
+      loaded.mesh, options,
+      {.samples = args.ows_samples, .seed = args.seed, .forces = parse_ows_forces(args.ows)});
   note("quality: " + std::to_string(grasps.size()) + " grasps on " + loaded.source + " (" +
-       args.backend + " backend)");
+       args.backend + " backend, " + args.gws + " GWS, " + args.ows + " OWS)");
   QualityWorkspace workspace;
   for (const auto& contacts : grasps)
     print_json(result_json(evaluator.evaluate(contacts, workspace), options.metrics));
@@ -153,6 +157,7 @@ void register_wrench_commands(CLI::App& app) {
       ->capture_default_str();
   quality->add_option("--backend", args->backend, "fast or qhull (the reference)")
       ->capture_default_str();
+  add_quality_convention_options(*quality, args->gws, args->ows);
   quality
       ->add_option("--metrics", args->metrics,
                    "comma-separated measures: epsilon, ows, volume (force_closure is always given)")

@@ -41,6 +41,10 @@ std::string GraspMapParameters::difference(const GraspMapParameters& other) cons
     out << "friction edges " << friction_edges << " vs " << other.friction_edges;
   else if (metric != other.metric)
     out << "metric " << metric << " vs " << other.metric;
+  else if (gws != other.gws)
+    out << "gws " << gws << " vs " << other.gws;
+  else if (ows != other.ows)
+    out << "ows " << ows << " vs " << other.ows;
   return out.str();
 }
 

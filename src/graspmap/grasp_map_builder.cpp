@@ -36,6 +36,8 @@ GraspMapParameters grasp_map_parameters(const PlanningContext& context) {
   parameters.mu = context.setup.friction.mu;
   parameters.friction_edges = context.setup.friction.edges;
   parameters.metric = to_string(context.setup.metric);
+  parameters.gws = to_string(context.setup.gws);
+  parameters.ows = to_string(context.setup.ows.forces);
   return parameters;
 }
 

@@ -59,6 +59,9 @@ std::string grasp_map_cache_key(const PlanningContext& context,
       << s.assignment.max_search_fingers << ' ' << s.assignment.max_configurations << "\ncollision "
       << s.collision_check << "\ngrasps " << options.grasps << "\nseed " << options.seed
       << "\nmax_attempts " << options.max_attempts << '\n';
+  // Only other conventions than l1 / cone extend the key, so that maps cached before the
+  // conventions existed (all l1 / cone) keep their names and are reused.
+  if (p.gws != "l1" || p.ows != "cone") key << "conventions " << p.gws << ' ' << p.ows << '\n';
   return key.str();
 }
 

@@ -25,6 +25,16 @@ constexpr const char* kFormatName = "graspmap grasp map";
 // HDF5 readers (h5py, h5dump) skip the user block. `head -c 512 map.h5` shows the seal.
 constexpr std::size_t kSealBytes = 512;
 
+// Version 1 had no gws and ows attributes: its qualities are all l1 / cone (the only
+// conventions then), so it is still read, with those values.
+constexpr int kFirstReadableVersion = 1;
+bool readable_version(int version) {
+  return version >= kFirstReadableVersion && version <= kGraspMapFormatVersion;
+}
+std::string readable_versions() {
+  return std::to_string(kFirstReadableVersion) + " to " + std::to_string(kGraspMapFormatVersion);
+}
+
 std::string seal_text(std::size_t file_bytes, std::uint64_t hash) {
   return std::string(kFormatName) + "\nformat_version " + std::to_string(kGraspMapFormatVersion) +
          "\nbytes " + std::to_string(file_bytes) + "\nfnv1a64 " + hex16(hash) + "\n";
@@ -60,9 +70,9 @@ void check_seal(const std::filesystem::path& path) {
   in >> version_key >> version >> size_key >> size >> hash_key >> hash;
   if (!in || version_key != "format_version" || size_key != "bytes" || hash_key != "fnv1a64")
     throw FileError(where, "damaged grasp-map header");
-  if (version != kGraspMapFormatVersion)
+  if (!readable_version(version))
     throw FileError(where, "grasp map format version " + std::to_string(version) +
-                               ", this graspmap reads " + std::to_string(kGraspMapFormatVersion));
+                               ", this graspmap reads " + readable_versions());
   if (bytes.size() != size)
     throw FileError(where, "truncated or extended file: " + std::to_string(bytes.size()) +
                                " bytes, the header says " + std::to_string(size));
@@ -120,6 +130,8 @@ void write_map(const StoredMap& stored, const std::vector<double>& mean_quality,
   out.attribute<double>("mu", stored.parameters.mu);
   out.attribute<std::int32_t>("friction_edges", stored.parameters.friction_edges);
   out.string_attribute("metric", stored.parameters.metric);
+  out.string_attribute("gws", stored.parameters.gws);
+  out.string_attribute("ows", stored.parameters.ows);
   out.attribute<std::uint64_t>("grasps", stored.grasps);
   out.attribute<std::uint64_t>("candidates", stored.candidates);
   out.attribute<std::uint64_t>("attempts", stored.attempts);
@@ -143,9 +155,9 @@ StoredMap read_map(const hdf5::Reader& in) {
   const std::string format = in.string_attribute("format");
   if (format != kFormatName) in.fail("not a graspmap grasp map (format '" + format + "')");
   const std::int32_t version = in.attribute<std::int32_t>("format_version");
-  if (version != kGraspMapFormatVersion)
+  if (!readable_version(version))
     in.fail("grasp map format version " + std::to_string(version) + ", this graspmap reads " +
-            std::to_string(kGraspMapFormatVersion));
+            readable_versions());
   StoredMap stored;
   stored.mesh_hash = in.attribute<std::uint64_t>("mesh_hash");
   stored.num_faces = in.attribute<std::uint64_t>("num_faces");
@@ -154,6 +166,10 @@ StoredMap read_map(const hdf5::Reader& in) {
   stored.parameters.mu = in.attribute<double>("mu");
   stored.parameters.friction_edges = in.attribute<std::int32_t>("friction_edges");
   stored.parameters.metric = in.string_attribute("metric");
+  if (version >= 2) {
+    stored.parameters.gws = in.string_attribute("gws");
+    stored.parameters.ows = in.string_attribute("ows");
+  }
   stored.grasps = in.attribute<std::uint64_t>("grasps");
   stored.candidates = in.attribute<std::uint64_t>("candidates");
   stored.attempts = in.attribute<std::uint64_t>("attempts");
@@ -183,6 +199,8 @@ GraspMap map_from(const StoredMap& stored, const hdf5::Reader& in) {
     in.fail("friction_edges must be within [3, 1024], got " + std::to_string(p.friction_edges));
   if (p.metric != "ows" && p.metric != "epsilon")
     in.fail("unknown metric '" + p.metric + "' (ows or epsilon)");
+  if (p.gws != "l1" && p.gws != "linf") in.fail("unknown gws '" + p.gws + "' (l1 or linf)");
+  if (p.ows != "cone" && p.ows != "normal") in.fail("unknown ows '" + p.ows + "' (cone or normal)");
   if (stored.run_seeds.size() != stored.run_attempts.size())
     in.fail("runs/seed and runs/attempts differ in length");
   std::vector<GraspMapRun> runs;

@@ -22,6 +22,7 @@ PlanningContext PlanningContext::create(std::shared_ptr<const TriangleMesh> mesh
   QualityOptions quality;
   quality.friction = setup.friction;
   quality.backend = setup.backend;
+  quality.gws = setup.gws;
   quality.metrics.epsilon = setup.metric == QualityMetric::Epsilon;
   quality.metrics.ows = setup.metric == QualityMetric::Ows;
   context.evaluator = std::make_shared<const QualityEvaluator>(

@@ -95,7 +95,8 @@ int ExpandingPolytope::pop_nearest() {
     if (entry.exact) return entry.facet;
     facet.ows_support = ows_->support(facet.normal);
     facet.has_ows_support = true;
-    queue_.push_back({facet.distance / facet.ows_support, entry.facet, entry.generation, true});
+    queue_.push_back({ObjectWrenchSpace::fit_ratio(facet.distance, facet.ows_support), entry.facet,
+                      entry.generation, true});
     std::push_heap(queue_.begin(), queue_.end());
   }
   return -1;
@@ -109,7 +110,9 @@ void ExpandingPolytope::rebuild_queue(Order order) {
 }
 
 void ExpandingPolytope::reset(std::span<const Wrench> points, const AffineSimplex& start) {
-  points_ = points;
+  wrenches_ = points;
+  points_.assign(points.begin(), points.end());
+  sum_edges_ = 0;
   facets_.clear();
   free_.clear();
   queue_.clear();
@@ -243,6 +246,59 @@ std::pair<int, int> ExpandingPolytope::find_cone_neighbor(int base, int slot, in
   return {-1, -1};
 }
 
+void ExpandingPolytope::use_minkowski_sum(int edges) {
+  sum_edges_ = edges;
+  // Every point of G_inf is a sum of one point per contact: its norm is at most the sum of the
+  // contacts' largest wrench norms (the tolerances' scale).
+  scale_ = 0.0;
+  for (std::size_t first = 0; first < wrenches_.size(); first += edges) {
+    double largest = 0.0;
+    for (int j = 0; j < edges; ++j) largest = std::max(largest, wrenches_[first + j].norm());
+    scale_ += largest;
+  }
+}
+
+double ExpandingPolytope::support(const Wrench& normal, int& index, Wrench& point) const {
+  if (sum_edges_ == 0) {
+    index = 0;
+    double best = -std::numeric_limits<double>::infinity();
+    for (int i = 0; i < static_cast<int>(wrenches_.size()); ++i) {
+      const double h = normal.dot(wrenches_[i]);
+      if (h > best) best = h, index = i;
+    }
+    return best;
+  }
+  // h_i(u) = max(0, max_j u . w_ij): the origin is in each contact's set, so a contact whose
+  // edges all point away from u contributes 0 (and nothing to the point).
+  index = -1;
+  point.setZero();
+  double total = 0.0;
+  for (std::size_t first = 0; first < wrenches_.size(); first += sum_edges_) {
+    double best = 0.0;
+    int choice = -1;
+    for (int j = 0; j < sum_edges_; ++j) {
+      const double h = normal.dot(wrenches_[first + j]);
+      if (h > best) best = h, choice = j;
+    }
+    if (choice >= 0) {
+      total += best;
+      point += wrenches_[first + choice];
+    }
+  }
+  return total;
+}
+
+int ExpandingPolytope::pool_index(const Wrench& point) {
+  // The pool stays small (the input plus the few support points added), and a support point
+  // equal to a pooled one is the same vertex: one contact's edge with the others at 0 is an
+  // input wrench.
+  for (std::size_t i = 0; i < points_.size(); ++i)
+    if (points_[i] == point) return static_cast<int>(i);
+  points_.push_back(point);
+  in_polytope_.push_back(0);
+  return static_cast<int>(points_.size()) - 1;
+}
+
 int ExpandingPolytope::expand(bool stop_early, double stop_above) {
   for (;;) {
     const int f = pop_nearest();
@@ -250,16 +306,14 @@ int ExpandingPolytope::expand(bool stop_early, double stop_above) {
     const Facet& facet = facets_[f];
     if (stop_early && facet.distance > stop_above) return f;
     int farthest = 0;
-    double support = -std::numeric_limits<double>::infinity();
-    for (int i = 0; i < static_cast<int>(points_.size()); ++i) {
-      const double h = facet.normal.dot(points_[i]);
-      if (h > support) support = h, farthest = i;
-    }
-    if (support - facet.distance <= termination_gap(facet.distance)) return f;
+    Wrench point;
+    const double h = support(facet.normal, farthest, point);
+    if (h - facet.distance <= termination_gap(facet.distance)) return f;
     // Deciding only: no point reaches beyond the tolerance along this facet's normal, so the
     // origin is at most that far inside the hull whatever the expansion would find (a convex
     // set's support along any unit direction bounds its inner distance to the origin).
-    if (stop_early && support <= stop_above) return f;
+    if (stop_early && h <= stop_above) return f;
+    if (farthest < 0) farthest = pool_index(point);
     // A support point already in P beyond one of its facets means P lost convexity to rounding.
     if (in_polytope_[farthest]) return -1;
     if (!add_point(farthest, f)) return -1;
@@ -275,22 +329,33 @@ PolytopeResult ExpandingPolytope::solve(std::span<const Wrench> points, const Af
     if (!compute_plane(facet)) return {.ok = false};
   rebuild_queue(Order::Distance);
 
-  // Force closure (and epsilon): nearest facet by distance. Deciding force closure alone may stop
-  // as soon as every facet of P is beyond the tolerance, since P lies inside G.
-  const bool decide_only = !query.epsilon;
-  const int nearest = expand(decide_only, kInteriorTolerance);
+  // Force closure (and the L1 epsilon): nearest facet by distance. Deciding force closure alone
+  // may stop as soon as every facet of P is beyond the tolerance, since P lies inside G.
+  const bool linf = query.gws == GwsNorm::Linf;
+  const bool decide_only = !query.epsilon || linf;
+  int nearest = expand(decide_only, kInteriorTolerance);
   if (nearest < 0) return {.ok = false};
-  const double distance = facets_[nearest].distance;
-  result.force_closure = distance > kInteriorTolerance;
+  result.force_closure = facets_[nearest].distance > kInteriorTolerance;
   if (!result.force_closure) return result;
-  if (query.epsilon) result.epsilon = distance;
+  if (linf && (query.epsilon || query.ows != nullptr)) {
+    if (query.edges <= 0 || wrenches_.size() % static_cast<std::size_t>(query.edges) != 0)
+      return {.ok = false};
+    use_minkowski_sum(query.edges);
+    if (query.epsilon) {
+      rebuild_queue(Order::Distance);
+      nearest = expand(false, 0.0);
+      if (nearest < 0) return {.ok = false};
+    }
+  }
+  if (query.epsilon) result.epsilon = facets_[nearest].distance;
 
   if (query.ows != nullptr) {
     ows_ = query.ows;
     rebuild_queue(Order::OwsRatio);
     const int limiting = expand(false, 0.0);
     if (limiting < 0) return {.ok = false};
-    result.ows = facets_[limiting].distance / facets_[limiting].ows_support;
+    result.ows =
+        ObjectWrenchSpace::fit_ratio(facets_[limiting].distance, facets_[limiting].ows_support);
   }
   return result;
 }

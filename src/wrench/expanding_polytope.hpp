@@ -15,6 +15,11 @@ namespace graspmap::detail {
 struct PolytopeQuery {
   bool epsilon = true;
   const ObjectWrenchSpace* ows = nullptr;  ///< the OWS measure is computed when set
+  /// The GWS of the measures. Force closure is decided on the hull of the points either way
+  /// (quality.hpp: the same grasps are force closure under both norms).
+  GwsNorm gws = GwsNorm::L1;
+  /// Linf: the points are contact-major groups of this many (one contact's pyramid edges).
+  int edges = 0;
 };
 
 /// Work done, summed over calls (for benchmarks and the planner's counters).
@@ -46,6 +51,12 @@ struct PolytopeResult {
 /// Facet planes solve (v_i - c) . a = 1 for an interior point c of the starting simplex, so they
 /// are oriented without a vertex order. All storage is reused between calls: after the first few
 /// grasps of a given size, solve() allocates nothing.
+///
+/// The L-infinity GWS G_inf (the Minkowski sum of the contacts' conv({0} u W_i)) needs only its
+/// support function, h(u) = sum_i max(0, max_j u . w_ij), and support point (the sum of each
+/// contact's maximiser, or 0): the polytope is first expanded on the hull of the points to decide
+/// force closure, then, being inside G_1, which is inside G_inf, expanded further with G_inf's
+/// support points, which are added to the pool of vertices as they are found.
 class ExpandingPolytope {
  public:
   const PolytopeStatistics& statistics() const { return statistics_; }
@@ -80,6 +91,13 @@ class ExpandingPolytope {
   enum class Order { Distance, OwsRatio };
 
   void reset(std::span<const Wrench> points, const AffineSimplex& start);
+  /// From now on the target set is G_inf of groups of `edges` points.
+  void use_minkowski_sum(int edges);
+  /// The largest normal . x over the target set: the value, and in `index` the point's index in
+  /// points_ (hull of the points), or -1 with the point in `point` (Minkowski sum, see pool_index).
+  double support(const Wrench& normal, int& index, Wrench& point) const;
+  /// The index of `point` in points_, appended (not yet in the polytope) when it is new.
+  int pool_index(const Wrench& point);
   int allocate_facet();
   bool compute_plane(Facet& facet) const;
   /// The plane through horizon ridge `ridge` and point p from the planes of the ridge's two
@@ -103,7 +121,9 @@ class ExpandingPolytope {
   int expand(bool stop_early, double stop_above);
   double termination_gap(double distance) const;
 
-  std::span<const Wrench> points_;
+  std::span<const Wrench> wrenches_;  ///< the input: the contacts' pyramid edges
+  std::vector<Wrench> points_;        ///< vertex pool: the input, then G_inf support points
+  int sum_edges_ = 0;                 ///< > 0 while the target set is G_inf
   const ObjectWrenchSpace* ows_ = nullptr;
   Order order_ = Order::Distance;
   Wrench interior_;

@@ -17,6 +17,17 @@ namespace {
 constexpr std::size_t kMaxClusters = 256;
 }
 
+OwsForces parse_ows_forces(std::string_view name) {
+  if (name == "cone") return OwsForces::Cone;
+  if (name == "normal") return OwsForces::Normal;
+  throw InputError("unknown object wrench space '" + std::string(name) +
+                   "' (choose cone or normal)");
+}
+
+std::string to_string(OwsForces forces) {
+  return forces == OwsForces::Cone ? "cone" : "normal";
+}
+
 ObjectWrenchSpace ObjectWrenchSpace::build(const TriangleMesh& mesh, const FrictionModel& friction,
                                            const OwsOptions& options) {
   friction.validate();
@@ -24,28 +35,39 @@ ObjectWrenchSpace ObjectWrenchSpace::build(const TriangleMesh& mesh, const Frict
   Rng rng = Rng::stream(options.seed, 0);
   const std::vector<Contact> contacts = random_contacts(mesh, options.samples, rng);
   std::vector<Wrench> wrenches;
-  primitive_wrenches(contacts, friction, TorqueReference::of(mesh), wrenches);
-  return ObjectWrenchSpace(std::move(wrenches));
+  if (options.forces == OwsForces::Cone)
+    primitive_wrenches(contacts, friction, TorqueReference::of(mesh), wrenches);
+  else
+    normal_wrenches(contacts, TorqueReference::of(mesh), wrenches);
+  return ObjectWrenchSpace(std::move(wrenches), options.forces);
 }
 
-ObjectWrenchSpace::ObjectWrenchSpace(std::vector<Wrench> wrenches)
-    : wrenches_(std::move(wrenches)) {
+ObjectWrenchSpace::ObjectWrenchSpace(std::vector<Wrench> wrenches, OwsForces forces)
+    : forces_(forces), wrenches_(std::move(wrenches)) {
+  for (const Wrench& w : wrenches_) {
+    if (!w.allFinite()) throw InputError("the object wrench space has a non-finite wrench");
+    max_force_ = std::max(max_force_, w.head<3>().norm());
+    max_torque_ = std::max(max_torque_, w.tail<3>().norm());
+  }
+  if (!(max_force_ + max_torque_ > 0.0))
+    throw InputError("the object wrench space holds no nonzero wrench");
+  if (forces_ == OwsForces::Cone) require_origin_inside();
+  build_clusters();
+}
+
+void ObjectWrenchSpace::require_origin_inside() const {
   std::vector<Wrench> residuals;
   const detail::AffineSimplex start = detail::greedy_affine_simplex(wrenches_, residuals);
   if (start.flatness <= kInteriorTolerance)
     throw InputError("the object wrench space is flat (its wrenches do not span 6-D)");
-  // The OWS measure divides by h_OWS, which must be positive in every direction.
+  // With a pyramid at every sample of a closed surface the origin is strictly inside; anything
+  // else means an open or degenerate surface, on which the measure means little.
   detail::ExpandingPolytope polytope;
   const detail::PolytopeResult inside = polytope.solve(wrenches_, start, {.epsilon = false});
   if (!inside.ok) throw Error("object wrench space: numerical breakdown testing the origin");
   if (!inside.force_closure)
     throw InputError(
         "the origin is not strictly inside the object wrench space (is the surface open?)");
-  for (const Wrench& w : wrenches_) {
-    max_force_ = std::max(max_force_, w.head<3>().norm());
-    max_torque_ = std::max(max_torque_, w.tail<3>().norm());
-  }
-  build_clusters();
 }
 
 // Farthest-point seeds, nearest-seed assignment, vertices reordered by cluster; each cluster

@@ -112,27 +112,35 @@ QualityResult QualityEvaluator::evaluate(std::span<const Contact> contacts,
   }
   primitive_wrenches(contacts, options_.friction, reference_, scratch.wrenches);
   const std::span<const Wrench> wrenches = scratch.wrenches;
+  const int edges = options_.friction.edges;
+  const GwsNorm gws = options_.gws;
+  auto volume = [&] { return detail::gws_volume(wrenches, edges, gws); };
   const detail::AffineSimplex start = detail::greedy_affine_simplex(wrenches, scratch.residuals);
-  if (start.flatness <= kInteriorTolerance) return not_force_closure(0.0);
+  if (start.flatness <= kInteriorTolerance)
+    // G_1 is flat; G_inf holds the origin too and may not be (see gws_volume).
+    return not_force_closure(metrics.volume && gws == GwsNorm::Linf && !wrenches.empty() ? volume()
+                                                                                         : 0.0);
   if (rejected) {
     result.prefilter_rejected = true;
-    return not_force_closure(detail::hull_volume(wrenches));
+    return not_force_closure(volume());
   }
 
   if (options_.backend == QualityBackend::Qhull)
-    return detail::reference_quality(wrenches, metrics, ows_.get());
+    return detail::reference_quality(wrenches, edges, gws, metrics, ows_.get());
 
   const detail::PolytopeQuery query{.epsilon = metrics.epsilon,
-                                    .ows = metrics.ows ? ows_.get() : nullptr};
+                                    .ows = metrics.ows ? ows_.get() : nullptr,
+                                    .gws = gws,
+                                    .edges = edges};
   const detail::PolytopeResult fast = scratch.polytope.solve(wrenches, start, query);
   if (!fast.ok) {
     ++scratch.fallbacks;
-    return detail::reference_quality(wrenches, metrics, ows_.get());
+    return detail::reference_quality(wrenches, edges, gws, metrics, ows_.get());
   }
   result.force_closure = fast.force_closure;
   if (metrics.epsilon) result.epsilon = fast.epsilon;
   if (metrics.ows) result.ows = fast.ows;
-  if (metrics.volume) result.volume = detail::hull_volume(wrenches);
+  if (metrics.volume) result.volume = volume();
   return result;
 }
 

@@ -156,6 +156,12 @@ TEST(GraspMap, MergeRefusesOtherMeshParametersOrSharedSeed) {
   other = test_parameters();
   other.metric = "epsilon";
   EXPECT_THROW(map.merge(GraspMap(mesh, other)), InputError);
+  other = test_parameters();
+  other.gws = "linf";
+  EXPECT_THROW(map.merge(GraspMap(mesh, other)), InputError);
+  other = test_parameters();
+  other.ows = "normal";
+  EXPECT_THROW(map.merge(GraspMap(mesh, other)), InputError);
 
   EXPECT_THROW(map.merge(test::random_map(mesh, 20, 1)), InputError);  // seed 1 twice
   EXPECT_TRUE(map == before);  // a refused merge changes nothing

@@ -125,12 +125,12 @@ TEST_F(GraspMapFileTest, CorruptedBytesAreDetectedNeverMisread) {
 TEST_F(GraspMapFileTest, RefusesAnotherFormatVersion) {
   const fs::path path = saved("version.h5");
   std::string bytes = read_file(path);
-  const std::string key = "format_version 1\n";
+  const std::string key = "format_version 2\n";
   const std::size_t at = bytes.find(key);
   ASSERT_LT(at, 512u);
-  bytes[at + key.size() - 2] = '2';
+  bytes[at + key.size() - 2] = '3';
   test::write_bytes(path, bytes);
-  expect_refused(path, "format version 2, this graspmap reads 1");
+  expect_refused(path, "format version 3, this graspmap reads 1 to 2");
 }
 
 // A file edited after writing (here its mu attribute, through HDF5 itself) no longer matches its
@@ -174,10 +174,11 @@ TEST_F(GraspMapFileTest, RefusesFilesThatAreNotGraspMaps) {
 // checked for values the planner cannot use.
 
 /// Rewrites the 512-byte seal for the file's current bytes.
-void reseal(const fs::path& path) {
+void reseal(const fs::path& path, int version = kGraspMapFormatVersion) {
   std::string bytes = read_file(path);
-  std::string seal = "graspmap grasp map\nformat_version 1\nbytes " + std::to_string(bytes.size()) +
-                     "\nfnv1a64 " + hex16(fnv1a(std::string_view(bytes).substr(512))) + "\n";
+  std::string seal = "graspmap grasp map\nformat_version " + std::to_string(version) + "\nbytes " +
+                     std::to_string(bytes.size()) + "\nfnv1a64 " +
+                     hex16(fnv1a(std::string_view(bytes).substr(512))) + "\n";
   seal.resize(512, '\0');
   bytes.replace(0, 512, seal);
   test::write_bytes(path, bytes);
@@ -226,10 +227,62 @@ TEST_F(GraspMapFileTest, ResealedParametersThePlannerCannotHaveAreRefused) {
   const fs::path metric = saved("metric.h5");
   replace_string_attribute(metric, "metric", "banana");
   expect_refused(metric, "unknown metric 'banana'");
+  const fs::path gws = saved("gws.h5");
+  replace_string_attribute(gws, "gws", "l2");
+  expect_refused(gws, "unknown gws 'l2' (l1 or linf)");
+  const fs::path ows = saved("ows.h5");
+  replace_string_attribute(ows, "ows", "");
+  expect_refused(ows, "unknown ows '' (cone or normal)");
   // Printed by map info as JSON, where nlohmann threw on it (internal error, exit 3).
   const fs::path hand = saved("hand.h5");
   replace_string_attribute(hand, "hand_name", "h\xff");
   expect_refused(hand, "attribute hand_name is not valid UTF-8 text (byte 1)");
+}
+
+// Format version 1 (written before the quality conventions existed) has no gws and ows
+// attributes; its qualities are all L1 / friction-cone ones, so it loads with those values.
+TEST_F(GraspMapFileTest, VersionOneFilesLoadAsL1AndCone) {
+  const fs::path path = saved("version1.h5");
+  {
+    const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(file, 0);
+    ASSERT_GE(H5Adelete(file, "gws"), 0);
+    ASSERT_GE(H5Adelete(file, "ows"), 0);
+    const hid_t attribute = H5Aopen(file, "format_version", H5P_DEFAULT);
+    ASSERT_GE(attribute, 0);
+    const std::int32_t one = 1;
+    ASSERT_GE(H5Awrite(attribute, H5T_NATIVE_INT32, &one), 0);
+    H5Aclose(attribute);
+    H5Fclose(file);
+  }
+  reseal(path, 1);
+  const GraspMap loaded = load_grasp_map(path);
+  EXPECT_EQ(loaded.parameters().gws, "l1");
+  EXPECT_EQ(loaded.parameters().ows, "cone");
+  EXPECT_TRUE(loaded == map_);
+  // A version 2 file without them is damaged, not old.
+  const fs::path missing = saved("missing_gws.h5");
+  {
+    const hid_t file = H5Fopen(missing.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(file, 0);
+    ASSERT_GE(H5Adelete(file, "gws"), 0);
+    H5Fclose(file);
+  }
+  reseal(missing);
+  expect_refused(missing, "gws");
+}
+
+TEST_F(GraspMapFileTest, QualityConventionsRoundTrip) {
+  GraspMapParameters parameters = map_.parameters();
+  EXPECT_EQ(parameters.gws, "l1");
+  EXPECT_EQ(parameters.ows, "cone");
+  parameters.gws = "linf";
+  parameters.ows = "normal";
+  const GraspMap map(mesh_, parameters);
+  const fs::path path = test::temp_dir("grasp-maps") / "conventions.h5";
+  save_grasp_map(map, path);
+  EXPECT_EQ(load_grasp_map(path).parameters(), parameters);
+  EXPECT_EQ(map_.parameters().difference(parameters), "gws l1 vs linf");
 }
 
 TEST_F(GraspMapFileTest, SavingIntoAMissingDirectoryFailsCleanly) {

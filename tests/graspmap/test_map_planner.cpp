@@ -3,6 +3,8 @@
 // original planner's (tests/planner/grasp_verifier.hpp).
 #include <gtest/gtest.h>
 
+#include <tuple>
+
 #include <sstream>
 
 #include "grasp_verifier.hpp"
@@ -123,6 +125,21 @@ TEST(MapPlanner, CliRefusesAMapOfAnotherMeshOrOtherParameters) {
             std::string::npos)
       << other_mu.err;
   EXPECT_NE(other_mu.err.find("mu"), std::string::npos) << other_mu.err;
+  // The quality's conventions are checked like mu: the map holds l1 / cone qualities.
+  for (const auto& [option, value, why] :
+       {std::tuple{"--gws", "linf", "gws l1 vs linf"}, {"--ows", "normal", "ows cone vs normal"}}) {
+    const test::CommandResult other = test::run_cli(
+        {"plan", "--object", "sphere", "--resolution", "16", option, value, "--map", map});
+    EXPECT_EQ(other.exit_code, 1) << option;
+    EXPECT_NE(
+        other.err.find(map + ": the grasp map was built with other planner parameters: " + why),
+        std::string::npos)
+        << other.err;
+  }
+  const test::CommandResult bad_gws =
+      test::run_cli({"plan", "--object", "sphere", "--gws", "l2", "--count", "1"});
+  EXPECT_EQ(bad_gws.exit_code, 1);
+  EXPECT_NE(bad_gws.err.find("graspmap: error: --gws"), std::string::npos) << bad_gws.err;
   const test::CommandResult missing =
       test::run_cli({"plan", "--object", "sphere", "--map", (dir / "none.h5").string()});
   EXPECT_EQ(missing.exit_code, 1);

@@ -91,6 +91,7 @@ inline std::vector<Eigen::Vector3d> shape_surface_points(const LinkShape& shape)
 inline QualityEvaluator reference_evaluator(const PlanningContext& context) {
   QualityOptions options;
   options.friction = context.setup.friction;
+  options.gws = context.setup.gws;
   options.backend = QualityBackend::Qhull;
   options.metrics.ows = true;
   options.prefilter = false;

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -43,30 +44,33 @@ struct Tally {
 struct ObjectModels {
   std::string name;
   TriangleMesh mesh;
-  std::shared_ptr<const ObjectWrenchSpace> ows;
+  std::shared_ptr<const ObjectWrenchSpace> ows;  ///< the convention under test
 };
 
 // Compares both backends on grasps `first, first + stride, ...` of `count` per object: grasp i
-// on object o has 2 + (i mod 4) contacts drawn from Rng::stream(seed + o, i).
-Tally compare(const std::vector<ObjectModels>& objects, const FrictionModel& friction,
-              std::size_t count, std::size_t first, std::size_t stride, std::uint64_t seed) {
+// on object o has 2 + (i mod max_extra) contacts drawn from Rng::stream(seed + o, i).
+Tally compare(const std::vector<ObjectModels>& objects, const FrictionModel& friction, GwsNorm gws,
+              std::size_t max_extra, std::size_t count, std::size_t first, std::size_t stride,
+              std::uint64_t seed) {
   Tally tally;
   const Metrics metrics{.epsilon = true, .ows = true, .volume = false};
   for (std::size_t o = 0; o < objects.size(); ++o) {
     const ObjectModels& object = objects[o];
     const QualityEvaluator fast(
         TorqueReference::of(object.mesh),
-        {.friction = friction, .backend = QualityBackend::Fast, .metrics = metrics}, object.ows);
+        {.friction = friction, .backend = QualityBackend::Fast, .metrics = metrics, .gws = gws},
+        object.ows);
     const QualityEvaluator reference(TorqueReference::of(object.mesh),
                                      {.friction = friction,
                                       .backend = QualityBackend::Qhull,
                                       .metrics = metrics,
+                                      .gws = gws,
                                       .prefilter = false},
                                      object.ows);
     QualityWorkspace fast_workspace, reference_workspace;
     for (std::size_t i = first; i < count; i += stride) {
       Rng rng = Rng::stream(seed + o, i);
-      const std::size_t n = 2 + i % 4;
+      const std::size_t n = 2 + i % max_extra;
       const std::vector<Contact> contacts = random_contacts(object.mesh, n, rng);
       const QualityResult a = fast.evaluate(contacts, fast_workspace);
       const QualityResult b = reference.evaluate(contacts, reference_workspace);
@@ -74,7 +78,8 @@ Tally compare(const std::vector<ObjectModels>& objects, const FrictionModel& fri
       if (a.prefilter_rejected) ++tally.prefilter_rejected;
       std::ostringstream where;
       where << object.name << " grasp " << i << " (" << n << " contacts, " << friction.edges
-            << " edges): ";
+            << " edges, " << to_string(gws) << " GWS, " << to_string(object.ows->forces())
+            << " OWS): ";
       if (a.force_closure != b.force_closure) {
         where << "force closure " << a.force_closure << " vs reference " << b.force_closure
               << " (reference epsilon " << b.epsilon << ")";
@@ -115,16 +120,17 @@ Tally compare(const std::vector<ObjectModels>& objects, const FrictionModel& fri
   return tally;
 }
 
-// `total` grasps spread over the built-in objects, on two threads (each with its own
-// workspaces, sharing the immutable evaluators' models).
-void check_agreement(const FrictionModel& friction, std::size_t total, std::uint64_t seed) {
+// `total` grasps of 2 to 1 + max_extra contacts spread over the built-in objects, on two threads
+// (each with its own workspaces, sharing the immutable evaluators' models).
+void check_agreement(const FrictionModel& friction, GwsNorm gws, OwsForces forces,
+                     std::size_t max_extra, std::size_t total, std::uint64_t seed) {
   // The OWS has fewer samples than the default so that the reference's scan of every hull facet
   // against every OWS vertex stays fast; neither algorithm depends on the sample count.
   std::vector<ObjectModels> objects;
   for (const std::string& name : builtin_object_names()) {
     TriangleMesh mesh = make_builtin_object(name);
     auto ows = std::make_shared<const ObjectWrenchSpace>(
-        ObjectWrenchSpace::build(mesh, friction, {.samples = 60, .seed = seed}));
+        ObjectWrenchSpace::build(mesh, friction, {.samples = 60, .seed = seed, .forces = forces}));
     objects.push_back({name, std::move(mesh), std::move(ows)});
   }
   const std::size_t per_object = total / objects.size();
@@ -132,18 +138,20 @@ void check_agreement(const FrictionModel& friction, std::size_t total, std::uint
   std::vector<Tally> tallies(kThreads);
   std::vector<std::thread> threads;
   for (std::size_t t = 0; t < kThreads; ++t)
-    threads.emplace_back(
-        [&, t] { tallies[t] = compare(objects, friction, per_object, t, kThreads, seed); });
+    threads.emplace_back([&, t] {
+      tallies[t] = compare(objects, friction, gws, max_extra, per_object, t, kThreads, seed);
+    });
   for (auto& thread : threads) thread.join();
   Tally tally;
   for (const Tally& t : tallies) tally.merge(t);
 
   std::printf(
-      "%zu edges: %zu grasps, %zu force closure, %zu rejected by the prefilter, %zu fast-backend "
+      "%s GWS, %s OWS, %zu edges: %zu grasps, %zu force closure, %zu rejected by the prefilter, "
+      "%zu fast-backend "
       "fallbacks; worst relative difference: epsilon %.3g, ows %.3g; smallest epsilon %.3g\n",
-      static_cast<std::size_t>(friction.edges), tally.grasps, tally.force_closure,
-      tally.prefilter_rejected, tally.fallbacks, tally.worst_epsilon, tally.worst_ows,
-      tally.smallest_epsilon);
+      to_string(gws).c_str(), to_string(forces).c_str(), static_cast<std::size_t>(friction.edges),
+      tally.grasps, tally.force_closure, tally.prefilter_rejected, tally.fallbacks,
+      tally.worst_epsilon, tally.worst_ows, tally.smallest_epsilon);
   EXPECT_EQ(tally.grasps, per_object * objects.size());
   for (std::size_t i = 0; i < std::min<std::size_t>(tally.mismatches.size(), 20); ++i)
     ADD_FAILURE() << tally.mismatches[i];
@@ -155,12 +163,41 @@ void check_agreement(const FrictionModel& friction, std::size_t total, std::uint
 // 100,000 grasps of 2-5 contacts with 4-edge pyramids (a Qhull hull of at most 20 wrenches costs
 // about 1 ms here, so the reference stays affordable)...
 TEST(BackendAgreement, FastMatchesQhullOn100kRandomGraspsWith4Edges) {
-  check_agreement({.mu = 0.5, .edges = 4}, test::scaled_count(100000, 50), 1234);
+  check_agreement({.mu = 0.5, .edges = 4}, GwsNorm::L1, OwsForces::Cone, 4,
+                  test::scaled_count(100000, 50), 1234);
 }
 
 // ...and 10,000 with the default 8-edge pyramids (about 4 ms per reference hull).
 TEST(BackendAgreement, FastMatchesQhullOn10kRandomGraspsWith8Edges) {
-  check_agreement({.mu = 0.5, .edges = 8}, test::scaled_count(10000, 50), 4321);
+  check_agreement({.mu = 0.5, .edges = 8}, GwsNorm::L1, OwsForces::Cone, 4,
+                  test::scaled_count(10000, 50), 4321);
+}
+
+// The other conventions. The normal-force OWS changes only the OWS the facets are scanned
+// against, so it costs what the cone OWS costs.
+TEST(BackendAgreement, FastMatchesQhullOn100kRandomGraspsWithNormalForceOws) {
+  check_agreement({.mu = 0.5, .edges = 4}, GwsNorm::L1, OwsForces::Normal, 4,
+                  test::scaled_count(100000, 50), 5678);
+}
+
+// The reference's L-infinity GWS is the hull of up to (m + 1)^k sums, and Qhull must build every
+// facet of it: for a force-closure grasp of 4 contacts that is about 0.3 s with 3-edge pyramids
+// (256 sums) and 1 s with 4 edges (625), so 100,000 grasps would take hours. CI compares 1,000
+// grasps of 2-4 contacts per OWS with 3 edges and 250 with 4; GRASPMAP_LINF_AGREEMENT_GRASPS
+// sets the 3-edge count for a longer run (docs/BENCHMARKS.md records one).
+std::size_t linf_grasps(std::size_t default_count) {
+  const char* value = std::getenv("GRASPMAP_LINF_AGREEMENT_GRASPS");
+  return value != nullptr ? std::stoul(value) : default_count;
+}
+
+TEST(BackendAgreement, FastMatchesQhullOnRandomGraspsWithLinfGws) {
+  for (const OwsForces forces : {OwsForces::Cone, OwsForces::Normal}) {
+    const std::uint64_t seed = forces == OwsForces::Cone ? 8765 : 9876;
+    check_agreement({.mu = 0.5, .edges = 3}, GwsNorm::Linf, forces, 3,
+                    test::scaled_count(linf_grasps(1000), 50), seed);
+    check_agreement({.mu = 0.7, .edges = 4}, GwsNorm::Linf, forces, 3, test::scaled_count(250, 50),
+                    seed + 1);
+  }
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 
 #include <sys/wait.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -100,6 +101,46 @@ TEST(QualityCli, PrintsOneLinePerGraspWithTheRequestedMetrics) {
   EXPECT_TRUE(c[0].contains("volume"));
 }
 
+// The conventions: with --gws linf the measures are at least the L1 ones and with --ows normal
+// the OWS measure is at least the cone one (test_conventions derives both); both backends agree
+// under each, and force closure does not change. A regular tetrahedron's vertices on the sphere.
+TEST(QualityCli, ConventionsChangeTheMeasuresNotForceClosure) {
+  const double a = 0.04 / std::sqrt(3.0);
+  const double v[4][3] = {{a, a, a}, {a, -a, -a}, {-a, a, -a}, {-a, -a, a}};
+  std::ostringstream json;
+  json << R"({"grasps": [{"points": [)";
+  for (int i = 0; i < 4; ++i)
+    json << (i ? "," : "") << "[" << v[i][0] << "," << v[i][1] << "," << v[i][2] << "]";
+  json << "]}]}";
+  const std::string file = write_contacts("tetrahedron.json", json.str());
+  nlohmann::json result[2][2];
+  for (int g = 0; g < 2; ++g)
+    for (int o = 0; o < 2; ++o) {
+      const std::string options = std::string(" --gws ") + (g ? "linf" : "l1") + " --ows " +
+                                  (o ? "normal" : "cone") + " --ows-samples 100 --edges 4";
+      const CliRun fast = run_quality("--object sphere --contacts " + file + options);
+      const CliRun qhull =
+          run_quality("--object sphere --contacts " + file + options + " --backend qhull");
+      ASSERT_EQ(fast.exit_code, 0) << fast.err;
+      ASSERT_EQ(qhull.exit_code, 0) << qhull.err;
+      result[g][o] = lines(fast.out).at(0);
+      const nlohmann::json reference = lines(qhull.out).at(0);
+      EXPECT_TRUE(result[g][o]["force_closure"].get<bool>()) << options;
+      for (const char* key : {"epsilon", "ows"})
+        EXPECT_NEAR(result[g][o][key].get<double>(), reference[key].get<double>(),
+                    1e-9 * reference[key].get<double>())
+            << options << " " << key;
+    }
+  for (int o = 0; o < 2; ++o) {
+    EXPECT_GT(result[1][o]["epsilon"].get<double>(), result[0][o]["epsilon"].get<double>());
+    EXPECT_GT(result[1][o]["ows"].get<double>(), result[0][o]["ows"].get<double>());
+  }
+  for (int g = 0; g < 2; ++g) {
+    EXPECT_EQ(result[g][1]["epsilon"], result[g][0]["epsilon"]);
+    EXPECT_GE(result[g][1]["ows"].get<double>(), result[g][0]["ows"].get<double>());
+  }
+}
+
 // Points are in the mesh file's units: the built-in sphere rewritten in centimetres, with the
 // octahedron grasp in centimetres, gives the same result as in metres (epsilon is unitless:
 // forces have unit normal part and torques are divided by rho).
@@ -170,6 +211,8 @@ TEST(QualityCli, RejectsBadInputWithAClearError) {
       {"few_edges", good, "--edges 2", "edges"},
       {"bad_metric", good, "--metrics epsilon,speed", "unknown metric"},
       {"bad_backend", good, "--backend gpu", "unknown backend"},
+      {"bad_gws", good, "--gws l2", "--gws"},
+      {"bad_ows", good, "--ows ball", "--ows"},
   };
   for (const BadCase& c : cases) {
     const std::string file = write_contacts(c.name + ".json", c.contacts);

@@ -28,6 +28,8 @@ struct PlannerBenchmarkRow {
   PlanResult result;
   double paper_ms = 0.0;  ///< the paper's Table 1 original-planner time (0 if none)
   double paper_quality = 0.0;
+  GwsNorm gws = GwsNorm::L1;  ///< the quality's conventions (PlannerSetup)
+  OwsForces ows = OwsForces::Cone;
 };
 
 /// The original planner (uniform face sampling, full pipeline) on each object with each thread

@@ -18,6 +18,8 @@ struct GraspMapParameters {
   double mu = 0.5;
   int friction_edges = 8;
   std::string metric = "ows";  ///< "ows" or "epsilon"
+  std::string gws = "l1";      ///< the quality's grasp wrench space, "l1" or "linf"
+  std::string ows = "cone";    ///< its object wrench space, "cone" or "normal"
 
   bool operator==(const GraspMapParameters&) const = default;
   /// The first difference to `other` in words ("mu 0.5 vs 0.7"), empty when equal.

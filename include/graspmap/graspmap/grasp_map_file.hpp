@@ -7,8 +7,9 @@
 
 namespace graspmap {
 
-/// Version of the grasp-map HDF5 layout this build writes and reads.
-inline constexpr int kGraspMapFormatVersion = 1;
+/// Version of the grasp-map HDF5 layout this build writes; it reads versions 1 (before the `gws`
+/// and `ows` attributes: read as "l1" and "cone") to this one. 2: `gws` and `ows`.
+inline constexpr int kGraspMapFormatVersion = 2;
 
 /// Writes the map as HDF5, atomically (a crash leaves the old file or the new one).
 ///
@@ -17,15 +18,15 @@ inline constexpr int kGraspMapFormatVersion = 1;
 /// checks before HDF5 parses the file; HDF5 readers skip it. Root attributes `format` = "graspmap
 /// grasp map", `format_version` (int32), `mesh_hash` (uint64, TriangleMesh::content_hash),
 /// `num_faces`, `hand_name`, `hand_fingerprint` (uint64), `mu`, `friction_edges` (int32), `metric`,
-/// `grasps`, `candidates`, `attempts` (uint64), `quality_scale` (2^32); datasets `runs/seed` and
-/// `runs/attempts` (uint64, one per run) and, one value per face, `faces/frequency`,
-/// `faces/candidates` (uint64), `faces/min_quality`, `faces/max_quality`, `faces/mean_quality`
-/// (float64) and `faces/quality_sum_fixed` (int64; the exact sum of round(quality * 2^32)).
-/// Per-face datasets carry Fletcher-32 checksums.
+/// `gws` ("l1" or "linf"), `ows` ("cone" or "normal"), `grasps`, `candidates`, `attempts` (uint64),
+/// `quality_scale` (2^32); datasets `runs/seed` and `runs/attempts` (uint64, one per run) and, one
+/// value per face, `faces/frequency`, `faces/candidates` (uint64), `faces/min_quality`,
+/// `faces/max_quality`, `faces/mean_quality` (float64) and `faces/quality_sum_fixed` (int64; the
+/// exact sum of round(quality * 2^32)). Per-face datasets carry Fletcher-32 checksums.
 void save_grasp_map(const GraspMap& map, const std::filesystem::path& path);
 
-/// Reads a map; FileError (naming the file) when it is missing, not a grasp map, of another
-/// format version, truncated, corrupted or inconsistent.
+/// Reads a map; FileError (naming the file) when it is missing, not a grasp map, of a format
+/// version it does not read, truncated, corrupted or inconsistent.
 GraspMap load_grasp_map(const std::filesystem::path& path);
 
 /// Reads a map and checks that it belongs to `mesh` (FileError otherwise).

@@ -36,8 +36,9 @@ struct PlannerSetup {
   FrictionModel friction;  ///< mu 0.5, 8-edge pyramids
   QualityMetric metric = QualityMetric::Ows;
   QualityBackend backend = QualityBackend::Fast;
-  OwsOptions ows;                                                     ///< 500 surface samples
-  RobustnessOptions robustness;                                       ///< 3 mm, 4 samples
+  GwsNorm gws = GwsNorm::L1;     ///< the GWS of the quality (QualityOptions::gws)
+  OwsOptions ows;                ///< 500 surface samples, friction-cone disturbances
+  RobustnessOptions robustness;  ///< 3 mm, 4 samples
   ConfiguratorOptions configurator = planner_configurator_options();  ///< 2 mm, 1 start
   FingerAssignment assignment;           ///< which finger touches which contact
   FingerPairFilterOptions finger_pairs;  ///< mu and tolerance are taken from the above

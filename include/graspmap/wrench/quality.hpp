@@ -43,6 +43,12 @@ struct QualityOptions {
   FrictionModel friction;
   QualityBackend backend = QualityBackend::Fast;
   Metrics metrics;
+  /// The GWS that epsilon, the OWS measure and the volume are taken on. Force closure does not
+  /// depend on it: the origin is interior to G_inf exactly when the wrenches positively span
+  /// wrench space, exactly when it is interior to G_1, and both backends decide it on G_1 (so the
+  /// tolerance cuts alike too; G_1 is inside G_inf, so every measure under Linf is at least its
+  /// L1 value). The OWS's own convention is ObjectWrenchSpace::forces().
+  GwsNorm gws = GwsNorm::L1;
   /// Reject with the cone-angle test (prefilter.hpp) before the exact test. Conservative, so it
   /// never changes a result; it only saves time.
   bool prefilter = true;
@@ -75,7 +81,8 @@ class QualityEvaluator {
   /// `ows` is required when options.metrics.ows is set (InputError otherwise).
   QualityEvaluator(const TorqueReference& reference, const QualityOptions& options,
                    std::shared_ptr<const ObjectWrenchSpace> ows = nullptr);
-  /// Builds the OWS of `mesh` (with options.friction) when the OWS measure is requested.
+  /// Builds the OWS of `mesh` (with options.friction and ows_options.forces) when the OWS measure
+  /// is requested.
   static QualityEvaluator for_object(const TriangleMesh& mesh, const QualityOptions& options,
                                      const OwsOptions& ows_options = {});
 
