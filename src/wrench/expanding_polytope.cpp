@@ -329,25 +329,26 @@ PolytopeResult ExpandingPolytope::solve(std::span<const Wrench> points, const Af
     if (!compute_plane(facet)) return {.ok = false};
   rebuild_queue(Order::Distance);
 
-  // Force closure (and the L1 epsilon): nearest facet by distance. Deciding force closure alone
-  // may stop as soon as every facet of P is beyond the tolerance, since P lies inside G.
-  const bool linf = query.gws == GwsNorm::Linf;
-  const bool decide_only = !query.epsilon || linf;
-  int nearest = expand(decide_only, kInteriorTolerance);
+  // Force closure first, deciding only: the expansion may stop as soon as every facet of P is
+  // beyond the tolerance (P lies inside G), or as soon as a facet's normal has no wrench beyond
+  // it. Most grasps are not force closure (72 % of random mug grasps), and their epsilon is 0
+  // whatever the nearest facet of G is, so expanding to it would be wasted.
+  int nearest = expand(true, kInteriorTolerance);
   if (nearest < 0) return {.ok = false};
   result.force_closure = facets_[nearest].distance > kInteriorTolerance;
   if (!result.force_closure) return result;
-  if (linf && (query.epsilon || query.ows != nullptr)) {
+  if (query.gws == GwsNorm::Linf && (query.epsilon || query.ows != nullptr)) {
     if (query.edges <= 0 || wrenches_.size() % static_cast<std::size_t>(query.edges) != 0)
       return {.ok = false};
     use_minkowski_sum(query.edges);
-    if (query.epsilon) {
-      rebuild_queue(Order::Distance);
-      nearest = expand(false, 0.0);
-      if (nearest < 0) return {.ok = false};
-    }
   }
-  if (query.epsilon) result.epsilon = facets_[nearest].distance;
+  // Epsilon: the nearest facet by distance of the target set (G_1 or G_inf), continuing from P.
+  if (query.epsilon) {
+    rebuild_queue(Order::Distance);
+    nearest = expand(false, 0.0);
+    if (nearest < 0) return {.ok = false};
+    result.epsilon = facets_[nearest].distance;
+  }
 
   if (query.ows != nullptr) {
     ows_ = query.ows;
