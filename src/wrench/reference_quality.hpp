@@ -10,7 +10,8 @@
 namespace graspmap::detail {
 
 /// More sums than this make the reference's L-infinity hull refuse (InputError): Qhull's 6-D hull
-/// of 59,049 sums (5 contacts, 8 edges) already takes seconds.
+/// of 6,561 sums (4 contacts, 8 edges) already takes about 10 s here, and its cost grows faster
+/// than the number of sums.
 inline constexpr std::size_t kMaxMinkowskiPoints = 200000;
 
 /// Every sum of one point per contact, each contact's points being the origin and its `edges`

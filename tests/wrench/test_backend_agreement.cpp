@@ -181,7 +181,7 @@ TEST(BackendAgreement, FastMatchesQhullOn100kRandomGraspsWithNormalForceOws) {
 }
 
 // The reference's L-infinity GWS is the hull of up to (m + 1)^k sums, and Qhull must build every
-// facet of it: for a force-closure grasp of 4 contacts that is about 0.3 s with 3-edge pyramids
+// facet of it: for a force-closure grasp of 4 contacts that is about 0.4 s with 3-edge pyramids
 // (256 sums) and 1 s with 4 edges (625), so 100,000 grasps would take hours. CI compares 1,000
 // grasps of 2-4 contacts per OWS with 3 edges and 250 with 4; GRASPMAP_LINF_AGREEMENT_GRASPS
 // sets the 3-edge count for a longer run (docs/BENCHMARKS.md records one).
