@@ -15,8 +15,8 @@
 
 namespace graspmap::cli {
 
-/// --object --units --scale --resolution, --hand, --sampler --travel, --metric --backend --mu
-/// --edges,
+/// --object --units --scale --resolution, --hand, --sampler --touch-tolerance --finger-samples,
+/// --metric --backend --gws --ows --mu --edges,
 /// --robust-radius --robust-samples, --tolerance --estimate-tolerance --configurations,
 /// --no-collision.
 struct PlannerSetupOptions {
@@ -25,6 +25,8 @@ struct PlannerSetupOptions {
   std::string metric = "ows";
   std::string backend = "fast";
   std::string sampler;  ///< "hand" or "uniform"; the command's default set by add_to
+  std::string gws = "l1";
+  std::string ows = "cone";
   bool no_collision = false;
   /// The numeric options are bound to these fields, so their defaults are the library's.
   PlannerSetup setup;
