@@ -78,6 +78,8 @@ HandDiagnostics diagnose_hand(const HandModel& hand, const HandDiagnosticsOption
   const double cos_cone = std::cos(std::atan(options.mu));
 
   HandDiagnostics diagnostics;
+  // Guesses the URDF loader made (package:// paths without a package.xml) come first.
+  diagnostics.warnings = hand.model().warnings();
   for (std::size_t a = 0; a < n; ++a) {
     if (has_thumb && hand.fingers()[a].thumb) continue;
     bool any = false;

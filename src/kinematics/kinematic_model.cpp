@@ -100,12 +100,27 @@ std::optional<fs::path> find_package_folder(const fs::path& start, const std::st
   }
 }
 
+/// The first file F/package/rest for F the URDF's folder or one of its parents: where a mesh of
+/// `package://package/rest` is when no package.xml names the package, as in URDFs exported by
+/// simulators that write `package://meshes/...` beside a meshes/ folder.
+std::optional<fs::path> guess_package_file(const fs::path& start, const std::string& package,
+                                           const std::string& rest) {
+  std::error_code ec;
+  fs::path folder = fs::absolute(start, ec);
+  while (true) {
+    const fs::path candidate = (folder / package / rest).lexically_normal();
+    if (fs::is_regular_file(candidate, ec)) return candidate;
+    if (!folder.has_parent_path() || folder.parent_path() == folder) return std::nullopt;
+    folder = folder.parent_path();
+  }
+}
+
 class MeshResolver {
  public:
   MeshResolver(std::string source, fs::path base_dir)
       : source_(std::move(source)), base_dir_(std::move(base_dir)) {}
 
-  fs::path resolve(const std::string& uri, const std::string& link) const {
+  fs::path resolve(const std::string& uri, const std::string& link) {
     constexpr std::string_view kPackage = "package://";
     constexpr std::string_view kFile = "file://";
     if (uri.rfind(kPackage, 0) == 0) {
@@ -115,28 +130,43 @@ class MeshResolver {
         throw FileError(source_, "link '" + link + "': malformed mesh URI '" + uri + "'");
       }
       const std::string package = rest.substr(0, slash);
-      const auto folder = find_package_folder(base_dir_, package);
-      if (!folder) {
+      if (const auto folder = find_package_folder(base_dir_, package)) {
+        return (*folder / rest.substr(slash + 1)).lexically_normal();
+      }
+      const auto guess = guess_package_file(base_dir_, package, rest.substr(slash + 1));
+      if (!guess) {
         throw FileError(source_, "link '" + link + "': cannot resolve '" + uri +
                                      "': no package.xml or manifest.xml of package '" + package +
-                                     "' found in or above " + base_dir_.string());
+                                     "' found in or above " + base_dir_.string() + ", and no " +
+                                     rest + " in or above it");
       }
-      return (*folder / rest.substr(slash + 1)).lexically_normal();
+      // One warning per package: a URDF has a mesh or two per link.
+      if (guessed_packages_.insert(package).second) {
+        warnings_.push_back("no package.xml names package '" + package + "': '" + uri +
+                            "' resolved to " + guess->string() +
+                            " (package:// paths of that package taken relative to " +
+                            guess->parent_path().string() + ")");
+      }
+      return *guess;
     }
     if (uri.rfind(kFile, 0) == 0) return fs::path(uri.substr(kFile.size())).lexically_normal();
     const fs::path path(uri);
     return (path.is_absolute() ? path : base_dir_ / path).lexically_normal();
   }
 
+  std::vector<std::string>& warnings() { return warnings_; }
+
  private:
   std::string source_;
   fs::path base_dir_;
+  std::set<std::string> guessed_packages_;
+  std::vector<std::string> warnings_;
 };
 
 /// A <collision> or <visual> element (`what` names it in errors).
 template <class Element>
 LinkShape convert_shape(const Element& element, const char* what, const std::string& link,
-                        const MeshResolver& resolver, const std::string& source,
+                        MeshResolver& resolver, const std::string& source,
                         const UrdfOptions& options) {
   LinkShape shape;
   shape.origin = to_isometry(element.origin);
@@ -182,9 +212,15 @@ LinkShape convert_shape(const Element& element, const char* what, const std::str
         throw FileError(source, "link '" + link + "': " + what + " mesh scale must be finite and " +
                                     "non-zero on every axis");
       }
+      // Callers that need only kinematics never look at meshes: the URI is kept as written, so
+      // a URDF whose meshes or packages are elsewhere (or nowhere) still loads.
+      if (!options.require_meshes) {
+        shape.mesh_file = mesh.filename;
+        break;
+      }
       shape.mesh_file = resolver.resolve(mesh.filename, link);
       std::error_code ec;
-      if (options.require_meshes && !fs::is_regular_file(shape.mesh_file, ec)) {
+      if (!fs::is_regular_file(shape.mesh_file, ec)) {
         throw FileError(source, "link '" + link + "': " + what + " mesh file not found: " +
                                     shape.mesh_file.string() + " (from '" + mesh.filename + "')");
       }
@@ -385,7 +421,7 @@ KinematicModel KinematicModel::from_urdf_string(const std::string& xml,
   KinematicModel model;
   model.name_ = parsed->getName();
   model.source_ = source_name;
-  const MeshResolver resolver(source_name, base_dir);
+  MeshResolver resolver(source_name, base_dir);
 
   // Depth-first from the root: parents get smaller indices than children, and every link is
   // reached exactly once (urdfdom has already refused loops and links with two parents). Links
@@ -473,6 +509,7 @@ KinematicModel KinematicModel::from_urdf_string(const std::string& xml,
     }
     model.joints_[index].mimic = JointMimic{*master, uj->mimic->multiplier, uj->mimic->offset};
   }
+  model.warnings_ = std::move(resolver.warnings());
   return model;
 }
 

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <regex>
+
 #include <nlohmann/json.hpp>
 
 #include "graspmap/kinematics/arm_model.hpp"
@@ -43,6 +45,48 @@ TEST(ArmCli, InfoFkIk) {
   const auto far = test::run_cli({"arm", "ik", "--pose", "3", "0", "0", "0", "0", "0", "1"});
   ASSERT_EQ(far.exit_code, 0) << far.err;
   EXPECT_FALSE(nlohmann::json::parse(far.out)["reachable"].get<bool>());
+}
+
+// A URDF as simulators publish it: package://meshes/... paths, no package.xml, and here no mesh
+// files at all. The commands that need only kinematics must not care.
+TEST(ArmCli, KinematicsOnlyCommandsNeedNoMeshes) {
+  const auto dir = test::temp_dir("arm_cli_no_meshes");
+  const std::string urdf =
+      std::regex_replace(ArmModel::default_arm_urdf(), std::regex("<cylinder[^>]*/>"),
+                         "<mesh filename=\"package://meshes/link.stl\"/>");
+  ASSERT_NE(urdf, ArmModel::default_arm_urdf());
+  test::write_bytes(dir / "arm.urdf", urdf);
+  const std::vector<std::string> arm{
+      "--arm", (dir / "arm.urdf").string(), "--base", "base_link", "--tip", "flange"};
+  const auto with_arm = [&](std::vector<std::string> args) {
+    args.insert(args.end(), arm.begin(), arm.end());
+    return args;
+  };
+
+  const auto info = test::run_cli(with_arm({"arm", "info"}));
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  EXPECT_EQ(nlohmann::json::parse(info.out)["solver"], "srs-analytic");
+  const auto fk = test::run_cli(
+      with_arm({"arm", "fk", "--joints", "0", "0", "0", "1.5707963267948966", "0", "0", "0"}));
+  ASSERT_EQ(fk.exit_code, 0) << fk.err;
+  EXPECT_NEAR(nlohmann::json::parse(fk.out)["position"][0].get<double>(), 0.526, 1e-9);
+  const auto ik =
+      test::run_cli(with_arm({"arm", "ik", "--pose", "0.526", "0", "0.78", "0", "0", "0", "1"}));
+  ASSERT_EQ(ik.exit_code, 0) << ik.err;
+  EXPECT_TRUE(nlohmann::json::parse(ik.out)["reachable"].get<bool>());
+
+  const std::string map = (dir / "arm.h5").string();
+  const auto build = test::run_cli(with_arm(
+      {"capmap", "build", "--voxel", "0.3", "--points", "20", "--rolls", "1", "--out", map}));
+  ASSERT_EQ(build.exit_code, 0) << build.err;
+  const auto eval = test::run_cli(with_arm({"capmap", "eval", map, "--samples", "2000"}));
+  ASSERT_EQ(eval.exit_code, 0) << eval.err;
+  EXPECT_GT(nlohmann::json::parse(eval.out)["cube"]["agreement"].get<double>(), 0.8);
+  const auto query =
+      test::run_cli({"capmap", "query", map, "--pose", "0.4", "0", "0.5", "0", "0", "0", "1"});
+  ASSERT_EQ(query.exit_code, 0) << query.err;
+  // No guessing happened, so nothing to warn about.
+  EXPECT_EQ(build.err.find("warning"), std::string::npos) << build.err;
 }
 
 TEST(ArmCli, BadInputIsAClearError) {

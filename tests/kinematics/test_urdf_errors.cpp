@@ -197,6 +197,7 @@ TEST(UrdfMeshes, PackagePathsResolveByPackageXmlManifestOrSibling) {
   EXPECT_EQ(shape.kind, LinkShape::Kind::Mesh);
   EXPECT_EQ(shape.mesh_file, (dir / "checkout" / "meshes" / "b.stl").lexically_normal());
   EXPECT_EQ(shape.mesh_scale, Eigen::Vector3d(0.001, 0.001, 0.001));
+  EXPECT_TRUE(arm.warnings().empty());  // a declared package is no guess
 
   // rosbuild manifest.xml: the folder name is the package name (as the Allegro hand's).
   write(dir / "hand_description" / "manifest.xml", "<package></package>");
@@ -214,6 +215,42 @@ TEST(UrdfMeshes, PackagePathsResolveByPackageXmlManifestOrSibling) {
             (dir / "hand_description" / "meshes" / "b.stl").lexically_normal());
 }
 
+// URDFs exported by simulators: package://meshes/... and no package.xml anywhere. The path is
+// guessed relative to the URDF's folder, then its parents, and the guess is named in a warning.
+TEST(UrdfMeshes, UndeclaredPackageIsGuessedBesideTheUrdfWithAWarning) {
+  const fs::path dir = test::temp_dir("urdf_package_guess");
+  write(dir / "sim" / "meshes" / "b.stl", "solid b\nendsolid b\n");
+  std::string two_meshes = with_mesh("package://meshes/b.stl");
+  two_meshes.replace(two_meshes.find("</collision>"), 12,
+                     "</collision><visual><geometry><mesh filename=\"package://meshes/b.stl\"/>"
+                     "</geometry></visual>");
+  write(dir / "sim" / "robot.urdf", two_meshes);
+  const KinematicModel beside = KinematicModel::load(dir / "sim" / "robot.urdf");
+  const fs::path expected = (dir / "sim" / "meshes" / "b.stl").lexically_normal();
+  EXPECT_EQ(beside.links()[1].collision.at(0).mesh_file, expected);
+  EXPECT_EQ(beside.links()[1].visual.at(0).mesh_file, expected);
+  // One warning for the package, not one per mesh; it names the package and the guess.
+  ASSERT_EQ(beside.warnings().size(), 1u);
+  EXPECT_NE(beside.warnings()[0].find("package 'meshes'"), std::string::npos);
+  EXPECT_NE(beside.warnings()[0].find(expected.string()), std::string::npos)
+      << beside.warnings()[0];
+
+  // The URDF in urdf/, the meshes in its parent's assets/: found one level up.
+  write(dir / "robot" / "assets" / "b.stl", "solid b\nendsolid b\n");
+  write(dir / "robot" / "urdf" / "robot.urdf", with_mesh("package://assets/b.stl"));
+  const KinematicModel above = KinematicModel::load(dir / "robot" / "urdf" / "robot.urdf");
+  EXPECT_EQ(above.links()[1].collision.at(0).mesh_file,
+            (dir / "robot" / "assets" / "b.stl").lexically_normal());
+  ASSERT_EQ(above.warnings().size(), 1u);
+
+  // Nothing to guess: the error says where it looked for the package and the file.
+  write(dir / "robot" / "urdf" / "lost.urdf", with_mesh("package://nowhere/b.stl"));
+  const std::string lost = load_error(dir / "robot" / "urdf" / "lost.urdf");
+  EXPECT_NE(lost.find("no package.xml or manifest.xml of package 'nowhere'"), std::string::npos)
+      << lost;
+  EXPECT_NE(lost.find("no nowhere/b.stl in or above"), std::string::npos) << lost;
+}
+
 TEST(UrdfErrors, MeshesNotRequiredWhenAskedSo) {
   const fs::path dir = test::temp_dir("urdf_no_meshes");
   write(dir / "robot.urdf", with_mesh("meshes/absent.stl"));
@@ -221,6 +258,12 @@ TEST(UrdfErrors, MeshesNotRequiredWhenAskedSo) {
   options.require_meshes = false;
   const KinematicModel model = KinematicModel::load(dir / "robot.urdf", options);
   EXPECT_EQ(model.joints().size(), 1u);
+  // Not even resolved: a package that exists nowhere loads too, the URI kept as written.
+  write(dir / "lost.urdf", with_mesh("package://nowhere/b.stl"));
+  EXPECT_THROW(KinematicModel::load(dir / "lost.urdf"), FileError);
+  const KinematicModel lost = KinematicModel::load(dir / "lost.urdf", options);
+  EXPECT_EQ(lost.links()[1].collision.at(0).mesh_file, fs::path("package://nowhere/b.stl"));
+  EXPECT_TRUE(lost.warnings().empty());
 }
 
 TEST(ChainErrors, UnknownLinksAndWrongDirection) {

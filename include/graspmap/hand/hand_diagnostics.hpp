@@ -39,7 +39,8 @@ struct HandDiagnostics {
   /// Each non-thumb finger against every thumb (every other finger for a hand without thumbs;
   /// nothing for a one-finger hand).
   std::vector<FingerOpposition> oppositions;
-  /// For a person: fingers that can pinch with none of their partners, with what to check.
+  /// For a person: what the URDF loader guessed (KinematicModel::warnings), then fingers that
+  /// can pinch with none of their partners, with what to check.
   std::vector<std::string> warnings;
 };
 

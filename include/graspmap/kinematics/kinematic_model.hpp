@@ -19,9 +19,9 @@ struct LinkShape {
   Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  ///< shape frame in the link frame
   Eigen::Vector3d box_size = Eigen::Vector3d::Zero();        ///< Box: full edge lengths
   double radius = 0.0;                                       ///< Cylinder, Sphere
-  double length = 0.0;  ///< Cylinder: along the shape's z axis, centred
-  std::filesystem::path
-      mesh_file;  ///< Mesh: resolved path (checked to exist unless require_meshes is off)
+  double length = 0.0;              ///< Cylinder: along the shape's z axis, centred
+  std::filesystem::path mesh_file;  ///< Mesh: resolved path, checked to exist (the URI as written
+                                    ///< if require_meshes is off)
   Eigen::Vector3d mesh_scale = Eigen::Vector3d::Ones();  ///< Mesh: per-axis scale
 };
 
@@ -60,7 +60,9 @@ struct Link {
 /// What the URDF loader checks beyond the XML itself.
 struct UrdfOptions {
   /// Every collision and visual mesh must resolve to an existing file (else FileError). Off only
-  /// for callers that never touch geometry and must load a URDF whose meshes are elsewhere.
+  /// for callers that never touch geometry (arm kinematics): mesh URIs are then not resolved at
+  /// all and LinkShape::mesh_file keeps the URI as written, so a URDF whose meshes or packages
+  /// are missing still loads.
   bool require_meshes = true;
 };
 
@@ -70,8 +72,11 @@ struct UrdfOptions {
 /// Mesh file names are resolved as follows: `package://NAME/rest` relative to the folder of the
 /// package NAME, found by walking up from the URDF's folder to the first folder that either is
 /// NAME's package (holds a package.xml whose <name> is NAME, or is named NAME and holds a
-/// package.xml or manifest.xml) or has such a child folder NAME; `file://path` and plain paths
-/// relative to the URDF's folder.
+/// package.xml or manifest.xml) or has such a child folder NAME. When no folder is that package
+/// (URDFs exported with `package://meshes/...` and no package.xml), the path is guessed as the
+/// first existing file F/NAME/rest for F the URDF's folder, then its parents, and a warning
+/// naming the guess is recorded (warnings()). `file://path` and plain paths are relative to the
+/// URDF's folder.
 class KinematicModel {
  public:
   /// Loads a URDF file. Throws FileError for a missing or unreadable file, malformed XML, an
@@ -92,6 +97,9 @@ class KinematicModel {
   const std::vector<Link>& links() const { return links_; }
   const std::vector<Joint>& joints() const { return joints_; }
   std::size_t root_link() const { return root_link_; }
+  /// What loading guessed (package:// paths resolved without a package.xml), one line each, for
+  /// the caller to show as warnings.
+  const std::vector<std::string>& warnings() const { return warnings_; }
 
   std::optional<std::size_t> find_link(std::string_view name) const;
   std::optional<std::size_t> find_joint(std::string_view name) const;
@@ -118,6 +126,7 @@ class KinematicModel {
   std::vector<Joint> joints_;
   std::size_t root_link_ = 0;
   std::vector<std::size_t> topological_joints_;  ///< parents before children
+  std::vector<std::string> warnings_;
 };
 
 /// The motion of one joint at position q: rotation about (revolute) or translation along
