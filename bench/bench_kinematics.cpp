@@ -1,8 +1,10 @@
-// Timings of forward kinematics and both IK solvers on the default arm, and (with --agreement N)
-// the agreement of analytic and numeric reachability over N random frames.
+// Timings of forward kinematics and both IK solvers on the default arm (or another arm with an
+// analytic solver), and (with --agreement N) the agreement of analytic and numeric reachability
+// over N random frames.
 //
 //   build/bin/bench_kinematics                         Google Benchmark timings
 //   build/bin/bench_kinematics --agreement 100000      agreement table as JSON on stdout
+//   build/bin/bench_kinematics --arm URDF BASE TIP ... the same for that arm
 #include <benchmark/benchmark.h>
 
 #include <atomic>
@@ -10,6 +12,7 @@
 #include <cstdio>
 #include <cstring>
 #include <numbers>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -25,9 +28,15 @@ using graspmap::IkScratch;
 using graspmap::JointVector;
 using graspmap::Rng;
 
-const ArmModel& arm() {
-  static const ArmModel model = ArmModel::default_arm();
+/// The arm measured: the default one unless main() was given --arm URDF BASE TIP.
+std::optional<ArmModel>& chosen_arm() {
+  static std::optional<ArmModel> model;
   return model;
+}
+
+const ArmModel& arm() {
+  if (!chosen_arm()) chosen_arm().emplace(ArmModel::default_arm());
+  return *chosen_arm();
 }
 
 JointVector random_joints(Rng& rng) {
@@ -191,6 +200,18 @@ void agreement(const char* name, long count, std::uint64_t seed, const MakeFrame
 }  // namespace
 
 int main(int argc, char** argv) {
+  for (int i = 1; i + 3 < argc; ++i) {
+    if (std::strcmp(argv[i], "--arm") != 0) continue;
+    chosen_arm().emplace(ArmModel::load(argv[i + 1], argv[i + 2], argv[i + 3]));
+    if (arm().analytic_solver() == nullptr) {
+      std::fprintf(stderr, "bench_kinematics: %s has no analytic solver (%s)\n", argv[i + 1],
+                   arm().analytic_unavailable_reason().c_str());
+      return 1;
+    }
+    for (int j = i; j + 4 <= argc; ++j) argv[j] = argv[j + 4];  // hide it from Google Benchmark
+    argc -= 4;
+    break;
+  }
   for (int i = 1; i + 1 < argc; ++i) {
     if (std::strcmp(argv[i], "--agreement") == 0) {
       const long count = std::stol(argv[i + 1]);

@@ -48,9 +48,10 @@ void arm_info(const ArmChoice& choice) {
       {"joints", joints},
       {"fingerprint", hex16(chain.fingerprint())},
       {"solver", std::string(arm.solver().name())},
+      {"solver_reason", arm.solver_reason()},
       {"reach_center", {arm.reach_center().x(), arm.reach_center().y(), arm.reach_center().z()}},
       {"reach_radius", arm.reach_radius()}};
-  if (const SrsIkSolver* srs = arm.analytic_solver()) {
+  if (const SrsIkSolver* srs = arm.srs_solver()) {
     const SrsGeometry& g = srs->geometry();
     const Eigen::Vector3d shoulder = g.base_to_shoulder.translation();
     out["srs"] = {{"shoulder", {shoulder.x(), shoulder.y(), shoulder.z()}},
@@ -60,8 +61,28 @@ void arm_info(const ArmChoice& choice) {
                   {"axis_signs", g.axis_sign}};
   } else {
     out["srs"] = nullptr;
-    out["srs_unavailable_reason"] = arm.analytic_unavailable_reason();
   }
+  if (const UrIkSolver* ur = arm.ur_solver()) {
+    const UrGeometry& g = ur->geometry();
+    out["ur"] = {{"parallel_axis", {g.a.x(), g.a.y(), g.a.z()}},
+                 {"upper_arm", g.upper_arm},
+                 {"forearm", g.forearm},
+                 {"wrist_offset", g.wrist_offset},
+                 {"wrist_in_tip", {g.wrist_in_tip.x(), g.wrist_in_tip.y(), g.wrist_in_tip.z()}}};
+  } else {
+    out["ur"] = nullptr;
+  }
+  if (const PandaIkSolver* panda = arm.panda_solver()) {
+    const PandaGeometry& g = panda->geometry();
+    out["panda"] = {{"shoulder", {g.shoulder.x(), g.shoulder.y(), g.shoulder.z()}},
+                    {"wrist", {g.wrist.x(), g.wrist.y(), g.wrist.z()}},
+                    {"wrist_distance", {g.min_reach, g.max_reach}},
+                    {"q7_samples", PandaIkSolver::kSweepSamples}};
+  } else {
+    out["panda"] = nullptr;
+  }
+  if (arm.analytic_solver() == nullptr)
+    out["analytic_unavailable_reason"] = arm.analytic_unavailable_reason();
   print_json(out);
 }
 
@@ -109,9 +130,9 @@ void arm_ik(const ArmChoice& choice, const std::vector<double>& pose_values,
     out["position_error"] = error.position;
     out["angle_error"] = error.angle;
   }
-  if (solver == arm.analytic_solver()) {
+  if (solver == arm.srs_solver()) {
     std::array<ArmAngleSet, 8> sets;
-    arm.analytic_solver()->feasible_arm_angles(target, sets);
+    arm.srs_solver()->feasible_arm_angles(target, sets);
     nlohmann::json arm_angles = nlohmann::json::array();
     for (int k = 0; k < 8; ++k) {
       for (int i = 0; i < sets[static_cast<std::size_t>(k)].count; ++i) {

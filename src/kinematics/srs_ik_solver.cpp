@@ -6,25 +6,16 @@
 #include <sstream>
 
 #include "graspmap/core/error.hpp"
+#include "ik_math.hpp"
 
 namespace graspmap {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
-
-double wrap_angle(double a) {
-  // Arguments here are within a few turns of zero, so a loop beats fmod.
-  while (a >= kPi) a -= kTwoPi;
-  while (a < -kPi) a += kTwoPi;
-  return a;
-}
-
-Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d k;
-  k << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return k;
-}
+using detail::fmt;
+using detail::kPi;
+using detail::kTwoPi;
+using detail::skew;
+using detail::wrap_angle;
 
 Eigen::Matrix3d rot_y(double a) {
   return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitY()).matrix();
@@ -58,14 +49,10 @@ struct Roots {
   int count = 0;
   /// Adds the roots of a sin psi + b cos psi + c = 0 (none when the sinusoid is constant).
   void add_zeros_of(const Sinusoid& f) {
-    const double r = std::sqrt(f.a * f.a + f.b * f.b);  // no overflow risk: |a|, |b| <= 3
-    if (r < 1e-14) return;
-    const double x = -f.c / r;
-    if (x < -1.0 || x > 1.0) return;
-    const double phi = std::atan2(f.a, f.b);
-    const double delta = std::acos(x);
-    value[static_cast<std::size_t>(count++)] = wrap_angle(phi + delta);
-    value[static_cast<std::size_t>(count++)] = wrap_angle(phi - delta);
+    std::array<double, 2> zeros;
+    const int n = detail::sinusoid_zeros(f.a, f.b, f.c, zeros);
+    for (int i = 0; i < n; ++i)
+      value[static_cast<std::size_t>(count++)] = zeros[static_cast<std::size_t>(i)];
   }
   void sort() { std::sort(value.begin(), value.begin() + count); }
 };
@@ -305,12 +292,6 @@ double arm_angle_between(const Eigen::Matrix3d& r03, const ElbowBranch& b) {
   return std::atan2(0.5 * b.u.dot(vee), 0.5 * (r.trace() - 1.0));
 }
 
-std::string fmt(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
 }  // namespace
 
 double ArmAngleSet::measure() const {
@@ -329,25 +310,11 @@ std::optional<SrsGeometry> SrsIkSolver::analyse(const KinematicChain& chain, std
   };
   if (chain.dof() != 7)
     return refuse("the chain has " + std::to_string(chain.dof()) + " joints, an SRS arm has 7");
-  const KinematicModel& model = chain.model();
-  const std::vector<std::size_t> path =
-      model.joint_path(model.link_index(chain.base_link()), model.link_index(chain.tip_link()));
   // Joint screws at q = 0: axis direction and a point on the axis, in the base frame.
-  std::array<Eigen::Vector3d, 7> w, p;
-  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  int k = 0;
-  for (const std::size_t j : path) {
-    const Joint& joint = model.joints()[j];
-    t = t * joint.origin;
-    if (!joint.movable()) continue;
-    if (joint.mimic) return refuse("joint '" + joint.name + "' is a mimic joint");
-    if (joint.type == JointType::Prismatic) {
-      return refuse("joint '" + joint.name + "' is prismatic");
-    }
-    w[static_cast<std::size_t>(k)] = t.linear() * joint.axis;
-    p[static_cast<std::size_t>(k)] = t.translation();
-    ++k;
-  }
+  const auto screws = detail::revolute_screws(chain, why_not);
+  if (!screws) return std::nullopt;
+  const auto& w = screws->direction;
+  const auto& p = screws->point;
   const Eigen::Vector3d z = w[0];
   if (std::abs(z.dot(w[1])) > tolerance) return refuse("joint 2 is not perpendicular to joint 1");
   const Eigen::Vector3d y = (w[1] - z.dot(w[1]) * z).normalized();

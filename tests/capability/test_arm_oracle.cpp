@@ -1,6 +1,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "graspmap/capability/arm_reachability_oracle.hpp"
 #include "graspmap/capability/capability_map.hpp"
@@ -63,6 +67,44 @@ TEST(ArmReachabilityOracle, CoarseMapOfTheDefaultArmAgreesWithIk) {
   const MapEvaluation evaluation = evaluate_map(map, default_arm(), test::scaled_count(20000), 3);
   EXPECT_GT(evaluation.cube.agreement(), 0.9);
   EXPECT_GT(evaluation.cube.ik_reachable, evaluation.cube.samples / 20);
+}
+
+// A 10 cm map of each shipped arm: the default iiwa (SRS), the UR5 (UR-type) and the Panda (q7
+// swept; example-robot-data's URDFs). Fewer points and rolls than the real maps keep it a few
+// seconds; agreement with the exact IK must still be high, inside the reach sphere as well.
+TEST(ArmReachabilityOracle, TenCentimetreMapsOfTheShippedArms) {
+  struct Arm {
+    std::string label, urdf, base, tip, solver;
+  };
+  const std::vector<Arm> arms{
+      {"default", "", "", "", "srs-analytic"},
+      {"ur5", "arms/example-robot-data/robots/ur_description/urdf/ur5_robot.urdf", "base_link",
+       "tool0", "ur-analytic"},
+      {"panda", "arms/example-robot-data/robots/panda_description/urdf/panda.urdf", "panda_link0",
+       "panda_link8", "panda-analytic"}};
+  for (const Arm& arm : arms) {
+    std::optional<ArmReachabilityOracle> oracle;
+    if (arm.urdf.empty()) {
+      oracle.emplace(ArmModel::default_arm(), arm.label);
+    } else {
+      const std::filesystem::path urdf = test::require_shared_data(arm.urdf);
+      if (urdf.empty()) continue;  // a developer machine without the shared data
+      oracle.emplace(ArmModel::load(urdf, arm.base, arm.tip), urdf.string());
+    }
+    EXPECT_EQ(oracle->description().solver, arm.solver);
+    MapSettings settings;
+    settings.voxel_edge = 0.1;
+    settings.points = test::kSanitized ? 20 : 50;
+    settings.rolls = test::kSanitized ? 2 : 4;
+    BuildReport report;
+    const CapabilityMap map =
+        CapabilityMap::fit(build_sphere_map(*oracle, settings, BuildOptions{}, &report));
+    EXPECT_GT(map.nonempty_voxels(), 1000u) << arm.label;
+    const MapEvaluation evaluation = evaluate_map(map, *oracle, test::scaled_count(20000), 3);
+    EXPECT_GT(evaluation.cube.agreement(), 0.9) << arm.label;
+    EXPECT_GT(evaluation.reach_sphere.agreement(), 0.8) << arm.label;
+    EXPECT_GT(evaluation.cube.ik_reachable, evaluation.cube.samples / 20) << arm.label;
+  }
 }
 
 }  // namespace

@@ -1,5 +1,5 @@
 graspmap_add_test(test_kinematics
-  SOURCES test_kinematic_model.cpp test_srs_ik.cpp test_urdf_errors.cpp test_chain.cpp test_numeric_ik.cpp
+  SOURCES test_kinematic_model.cpp test_srs_ik.cpp test_ur_ik.cpp test_panda_ik.cpp test_urdf_errors.cpp test_chain.cpp test_numeric_ik.cpp
   LIBS graspmap::kinematics)
 
 # The arm subcommands, run through build/bin/graspmap (separate binary: it needs the whole CLI).

@@ -89,6 +89,33 @@ TEST(ArmCli, KinematicsOnlyCommandsNeedNoMeshes) {
   EXPECT_EQ(build.err.find("warning"), std::string::npos) << build.err;
 }
 
+// The UR5 gets the UR solver, and arm info says so and why; arm ik solves its own FK pose.
+TEST(ArmCli, Ur5GetsTheUrSolver) {
+  GRASPMAP_REQUIRE_SHARED(urdf,
+                          "arms/example-robot-data/robots/ur_description/urdf/ur5_robot.urdf");
+  const std::vector<std::string> arm{"--arm",     urdf.string(), "--base",
+                                     "base_link", "--tip",       "tool0"};
+  std::vector<std::string> args{"arm", "info"};
+  args.insert(args.end(), arm.begin(), arm.end());
+  const auto info = test::run_cli(args);
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  const auto json = nlohmann::json::parse(info.out);
+  EXPECT_EQ(json["solver"], "ur-analytic");
+  EXPECT_NE(json["solver_reason"].get<std::string>().find("axes 2-4 parallel"), std::string::npos);
+  EXPECT_NEAR(json["ur"]["upper_arm"].get<double>(), 0.425, 1e-12);
+  EXPECT_TRUE(json["srs"].is_null());
+  // tool0 at q = 0 (see UrIk.GeometryOfTheShippedUr5), turned: reachable, FK-verified.
+  args = {"arm", "ik", "--pose", "0.81725", "0.19145", "-0.005491", "0", "0", "0", "1"};
+  args.insert(args.end(), arm.begin(), arm.end());
+  const auto ik = test::run_cli(args);
+  ASSERT_EQ(ik.exit_code, 0) << ik.err;
+  const auto solution = nlohmann::json::parse(ik.out);
+  EXPECT_EQ(solution["solver"], "ur-analytic");
+  EXPECT_TRUE(solution["exact"].get<bool>());
+  EXPECT_TRUE(solution["reachable"].get<bool>());
+  EXPECT_LT(solution["position_error"].get<double>(), 1e-6);
+}
+
 TEST(ArmCli, BadInputIsAClearError) {
   const auto dir = test::temp_dir("arm_cli");
   test::write_bytes(dir / "broken.urdf", "<robot name=\"r\">\n<link name=\"a\">\n");

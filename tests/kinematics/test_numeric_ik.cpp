@@ -75,7 +75,7 @@ TEST(NumericIk, RefusesFramesOutOfReach) {
 // bench_kinematics --agreement.
 TEST(NumericIk, AgreesWithAnalyticSolver) {
   const ArmModel arm = ArmModel::default_arm();
-  const SrsIkSolver& analytic = *arm.analytic_solver();
+  const SrsIkSolver& analytic = *arm.srs_solver();
   const NumericIkSolver& numeric = arm.numeric_solver();
   IkScratch scratch(Rng::stream(2, 0));
   Rng rng(13);

@@ -28,8 +28,8 @@ void expect_solution(const KinematicChain& chain, const JointVector& q,
 
 TEST(SrsIk, GeometryOfDefaultArm) {
   const ArmModel arm = ArmModel::default_arm();
-  ASSERT_NE(arm.analytic_solver(), nullptr);
-  const SrsGeometry& g = arm.analytic_solver()->geometry();
+  ASSERT_NE(arm.srs_solver(), nullptr);
+  const SrsGeometry& g = arm.srs_solver()->geometry();
   EXPECT_NEAR(g.upper_arm, 0.42, 1e-12);
   EXPECT_NEAR(g.forearm, 0.40, 1e-12);
   EXPECT_LT((g.base_to_shoulder.translation() - Eigen::Vector3d(0, 0, 0.36)).norm(), 1e-12);
@@ -41,7 +41,7 @@ TEST(SrsIk, GeometryOfDefaultArm) {
 // say so and return a solution that FK verifies. Any false negative here is a solver bug.
 TEST(SrsIk, ForwardKinematicsOfRandomJointsIsReachable) {
   const ArmModel arm = ArmModel::default_arm();
-  const SrsIkSolver& solver = *arm.analytic_solver();
+  const SrsIkSolver& solver = *arm.srs_solver();
   IkScratch scratch;
   Rng rng(2024);
   const std::size_t count = test::scaled_count(10000);
@@ -59,7 +59,7 @@ TEST(SrsIk, ForwardKinematicsOfRandomJointsIsReachable) {
 // seed itself (same configuration, same arm angle).
 TEST(SrsIk, SeedReturnsTheSeedForItsOwnFrame) {
   const ArmModel arm = ArmModel::default_arm();
-  const SrsIkSolver& solver = *arm.analytic_solver();
+  const SrsIkSolver& solver = *arm.srs_solver();
   IkScratch scratch;
   Rng rng(5);
   for (int trial = 0; trial < 200; ++trial) {
@@ -73,7 +73,7 @@ TEST(SrsIk, SeedReturnsTheSeedForItsOwnFrame) {
 // joints_at over the whole arm-angle circle keeps the flange on the target: the self-motion.
 TEST(SrsIk, SelfMotionKeepsTheFlangeFixed) {
   const ArmModel arm = ArmModel::default_arm();
-  const SrsIkSolver& solver = *arm.analytic_solver();
+  const SrsIkSolver& solver = *arm.srs_solver();
   Rng rng(9);
   for (int trial = 0; trial < 50; ++trial) {
     const JointVector q = test::random_joints(arm.chain(), rng);
@@ -94,7 +94,7 @@ TEST(SrsIk, SelfMotionKeepsTheFlangeFixed) {
 // its limits, and scan points within limits lie inside the set (away from the set's ends).
 TEST(SrsIk, ArmAngleIntervalsMatchADenseScan) {
   const ArmModel arm = ArmModel::default_arm();
-  const SrsIkSolver& solver = *arm.analytic_solver();
+  const SrsIkSolver& solver = *arm.srs_solver();
   Rng rng(77);
   const int steps = 1800;
   const std::size_t count = test::scaled_count(160);
@@ -238,7 +238,7 @@ TEST(SrsIk, NonSrsChainsAreRefusedWithTheReason) {
 
 TEST(SrsIk, OutOfReachIsUnreachable) {
   const ArmModel arm = ArmModel::default_arm();
-  const SrsIkSolver& solver = *arm.analytic_solver();
+  const SrsIkSolver& solver = *arm.srs_solver();
   IkScratch scratch;
   // The wrist centre can be at most d_se + d_ew = 0.82 m from the shoulder (0, 0, 0.36); a
   // flange pointing away from the shoulder at 0.83 + 0.126 m from it is out of reach.

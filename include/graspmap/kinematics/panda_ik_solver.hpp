@@ -1,0 +1,97 @@
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+
+#include <Eigen/Geometry>
+
+#include "graspmap/kinematics/ik_solver.hpp"
+#include "graspmap/kinematics/kinematic_chain.hpp"
+
+namespace graspmap {
+
+/// The layout of a 7-joint arm with a spherical shoulder and an offset wrist, such as the Franka
+/// Panda, found by PandaIkSolver::analyse from the joint screws at q = 0 (axis directions w_i,
+/// points p_i, base frame): axes 1, 2 and 3 meet at the shoulder S, axis 4 (the elbow) passes
+/// through neither S nor the wrist point, and axes 5 and 6 meet at the wrist point W; axis 7 may
+/// be anywhere (the Panda's is 0.088 m off W). Forward kinematics is the product of exponentials
+///   T_base_tip(q) = e^{xi_1 q_1} ... e^{xi_7 q_7} home.
+struct PandaGeometry {
+  std::array<Eigen::Vector3d, 7> w;  ///< axis directions at q = 0 (unit, base frame)
+  std::array<Eigen::Vector3d, 7> p;  ///< a point on each axis at q = 0
+  Eigen::Vector3d shoulder = Eigen::Vector3d::Zero();      ///< S
+  Eigen::Vector3d wrist = Eigen::Vector3d::Zero();         ///< W at q = 0
+  Eigen::Isometry3d home = Eigen::Isometry3d::Identity();  ///< tip frame at q = 0
+  /// The range of |W - S| over joint 4's limits (joints 1-3 turn about S, 5-6 keep W).
+  double min_reach = 0.0;
+  double max_reach = 0.0;
+  std::array<double, 7> lower{};  ///< joint limits (continuous: -inf/+inf)
+  std::array<double, 7> upper{};
+};
+
+/// Up to 8 closed-form solutions of one target for a fixed q7: configuration k has the elbow sign
+/// in bit 0 (q4), the wrist sign in bit 1 (the self-motion angle about S-W that fixes q5 and q6)
+/// and the shoulder sign in bit 2 (q2). Angles in [-pi, pi) except q7 as given.
+struct PandaSolutions {
+  int count = 0;
+  std::array<std::array<double, 7>, 8> q{};
+  std::array<int, 8> configuration{};
+};
+
+/// Analytic inverse kinematics of Panda-type 7-joint arms with q7 as the free parameter (He and
+/// Liu, "Analytical Inverse Kinematics for Franka Emika Panda - a Geometrical Solver for 7-DOF
+/// Manipulators with Unconventional Design", ICCMA 2021: q7 parametrises the redundancy, up to 4
+/// solutions per q7 within the Panda's elbow range), written with joint screws and Paden-Kahan
+/// subproblems rather than the Panda's DH numbers. For a given q7 the frame of link 6 is known,
+/// hence W; (1) q4 from |W - S| (law of cosines about axis 4, two signs), (2) the shoulder
+/// rotation R_s = R1 R2 R3 must carry E4 W into W: a one-parameter family R_s = Rot(S-W, phi) R_0,
+/// and axes 5 and 6 can realise the rest only if w5 . (R56 w6) = w5 . w6, a sinusoid in phi (two
+/// roots), (3) q5 and q6 by one rotation each, (4) q1, q2 from R_s w3 (two intersecting axes:
+/// Paden-Kahan 2, two signs) and q3 by one rotation.
+///
+/// Redundancy: solve() and reachable() sweep q7 over its limits at kSweepSamples evenly spaced
+/// values (frames whose |W - S| is out of the elbow's range for a q7 are skipped without solving),
+/// so reachable() is not exact: a frame reachable only in q7 intervals narrower than the spacing
+/// can be missed (a false negative, never a false positive: every answer is verified by FK).
+class PandaIkSolver final : public IkSolver {
+ public:
+  static constexpr int kSweepSamples = 64;
+
+  /// The chain's layout, or nothing with the reason in `why_not`.
+  static std::optional<PandaGeometry> analyse(const KinematicChain& chain, std::string* why_not,
+                                              double tolerance = 1e-9);
+
+  /// InputError (with the reason) when the chain does not have the layout.
+  explicit PandaIkSolver(const KinematicChain& chain, IkTolerance tolerance = {});
+
+  std::string_view name() const override { return "panda-analytic"; }
+  const KinematicChain& chain() const override { return chain_; }
+  const PandaGeometry& geometry() const { return geometry_; }
+  /// False: the q7 sweep may miss narrow feasible q7 intervals.
+  bool exact() const override { return false; }
+  IkTolerance tolerance() const override { return tolerance_; }
+
+  /// Without a seed: over the sweep, the verified solution farthest from its limits. With a seed:
+  /// first the seed's own q7, then the sweep; the verified solution nearest the seed.
+  std::optional<JointVector> solve(const Eigen::Isometry3d& tip_in_base, IkScratch& scratch,
+                                   const JointVector* seed = nullptr) const override;
+  /// Stops at the first verified solution within the limits along the sweep.
+  bool reachable(const Eigen::Isometry3d& tip_in_base, IkScratch& scratch) const override;
+
+  /// The closed-form solutions for a fixed q7 (limits of q1-q6 not applied).
+  PandaSolutions solutions_at(const Eigen::Isometry3d& tip_in_base, double q7) const;
+
+ private:
+  /// Calls visit(q) for each solution at q7 within the limits and verified by FK, until it
+  /// returns true; returns whether one did.
+  template <class Visit>
+  bool for_each_verified(const Eigen::Isometry3d& tip_in_base, double q7,
+                         const JointVector* preferred, const Visit& visit) const;
+
+  KinematicChain chain_;
+  PandaGeometry geometry_;
+  IkTolerance tolerance_;
+};
+
+}  // namespace graspmap

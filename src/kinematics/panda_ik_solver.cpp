@@ -1,0 +1,274 @@
+#include "graspmap/kinematics/panda_ik_solver.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "graspmap/core/error.hpp"
+#include "ik_math.hpp"
+
+namespace graspmap {
+namespace {
+
+using detail::angle_about;
+using detail::fmt;
+using detail::perpendicular;
+using detail::screw_motion;
+using detail::wrap_angle;
+
+/// |W(q7) - S|^2 = c + b cos q7 + a sin q7: W turns on a circle about axis 7 as q7 changes.
+struct ReachSinusoid {
+  double a = 0, b = 0, c = 0;
+};
+
+ReachSinusoid reach_sinusoid(const PandaGeometry& g, const Eigen::Isometry3d& tip_over_home) {
+  const Eigen::Vector3d& w7 = g.w[6];
+  const Eigen::Vector3d r = g.wrist - g.p[6];
+  const Eigen::Vector3d a0 = tip_over_home * (g.p[6] + r.dot(w7) * w7) - g.shoulder;
+  const Eigen::Vector3d a1 = tip_over_home.linear() * perpendicular(r, w7);
+  const Eigen::Vector3d a2 = -(tip_over_home.linear() * w7.cross(r));
+  return {2.0 * a0.dot(a2), 2.0 * a0.dot(a1), a0.squaredNorm() + a1.squaredNorm()};
+}
+
+/// The q7 of sample j of the sweep (continuous joints: one turn).
+double sweep_value(const PandaGeometry& g, int j) {
+  const double lo = std::isfinite(g.lower[6]) ? g.lower[6] : -detail::kPi;
+  const double hi = std::isfinite(g.upper[6]) ? g.upper[6] : detail::kPi;
+  return lo + (j + 0.5) * (hi - lo) / PandaIkSolver::kSweepSamples;
+}
+
+}  // namespace
+
+std::optional<PandaGeometry> PandaIkSolver::analyse(const KinematicChain& chain,
+                                                    std::string* why_not, double tolerance) {
+  const auto refuse = [&](const std::string& reason) -> std::optional<PandaGeometry> {
+    if (why_not != nullptr) *why_not = reason;
+    return std::nullopt;
+  };
+  if (chain.dof() != 7) {
+    return refuse("the chain has " + std::to_string(chain.dof()) +
+                  " joints, a Panda-type arm has 7");
+  }
+  const auto screws = detail::revolute_screws(chain, why_not);
+  if (!screws) return std::nullopt;
+  PandaGeometry g;
+  for (std::size_t i = 0; i < 7; ++i) {
+    g.w[i] = screws->direction[i];
+    g.p[i] = screws->point[i];
+  }
+  constexpr double kMinAngle = 1e-6;  // below it the subproblems degenerate
+  for (const std::size_t i : {0, 1, 4}) {
+    if (g.w[i].cross(g.w[i + 1]).norm() < kMinAngle) {
+      return refuse("joints " + std::to_string(i + 1) + " and " + std::to_string(i + 2) +
+                    " are parallel");
+    }
+  }
+  const double miss12 = detail::line_distance(g.p[0], g.w[0], g.p[1], g.w[1]);
+  if (miss12 > tolerance) {
+    return refuse("joint 2's axis misses joint 1's by " + fmt(miss12) +
+                  " m (no spherical shoulder)");
+  }
+  g.shoulder = detail::nearest_point_on_line(g.p[0], g.w[0], g.p[1], g.w[1]);
+  const double miss3 = perpendicular(g.shoulder - g.p[2], g.w[2]).norm();
+  if (miss3 > tolerance) {
+    return refuse("joint 3's axis misses the shoulder by " + fmt(miss3) +
+                  " m (no spherical shoulder)");
+  }
+  const double miss56 = detail::line_distance(g.p[4], g.w[4], g.p[5], g.w[5]);
+  if (miss56 > tolerance) {
+    return refuse("joint 6's axis misses joint 5's by " + fmt(miss56) + " m (no wrist point)");
+  }
+  g.wrist = detail::nearest_point_on_line(g.p[4], g.w[4], g.p[5], g.w[5]);
+  const Eigen::Vector3d& w4 = g.w[3];
+  const Eigen::Vector3d u = perpendicular(g.wrist - g.p[3], w4);
+  const Eigen::Vector3d v = perpendicular(g.shoulder - g.p[3], w4);
+  if (u.norm() <= tolerance || v.norm() <= tolerance) {
+    return refuse("joint 4's axis passes through the shoulder or the wrist point (no elbow)");
+  }
+  g.home = chain.forward(chain.zero());
+  for (int i = 0; i < 7; ++i) {
+    g.lower[static_cast<std::size_t>(i)] = chain.lower()[i];
+    g.upper[static_cast<std::size_t>(i)] = chain.upper()[i];
+  }
+  // |W - S|^2 = h^2 + |u|^2 + |v|^2 - 2 |u| |v| cos(phi0 - q4): extremes at the limits of q4 or
+  // where the cosine is +-1 inside them.
+  const double h = (g.wrist - g.p[3]).dot(w4) - (g.shoulder - g.p[3]).dot(w4);
+  const double phi0 = angle_about(w4, u, v);
+  const auto reach = [&](double q4) {
+    return std::sqrt(std::max(0.0, h * h + u.squaredNorm() + v.squaredNorm() -
+                                       2.0 * u.norm() * v.norm() * std::cos(phi0 - q4)));
+  };
+  const double lo = std::isfinite(g.lower[3]) ? g.lower[3] : -detail::kPi;
+  const double hi = std::isfinite(g.upper[3]) ? g.upper[3] : detail::kPi;
+  g.min_reach = std::min(reach(lo), reach(hi));
+  g.max_reach = std::max(reach(lo), reach(hi));
+  for (double k = std::ceil((lo - phi0) / detail::kPi); phi0 + k * detail::kPi <= hi; k += 1.0) {
+    g.min_reach = std::min(g.min_reach, reach(phi0 + k * detail::kPi));
+    g.max_reach = std::max(g.max_reach, reach(phi0 + k * detail::kPi));
+  }
+  return g;
+}
+
+PandaIkSolver::PandaIkSolver(const KinematicChain& chain, IkTolerance tolerance)
+    : chain_(chain), tolerance_(tolerance) {
+  std::string why_not;
+  const auto geometry = analyse(chain_, &why_not);
+  if (!geometry) {
+    throw InputError(chain_.model().source() + ": chain " + chain_.base_link() + " -> " +
+                     chain_.tip_link() + " is not a Panda-type arm: " + why_not);
+  }
+  geometry_ = *geometry;
+}
+
+PandaSolutions PandaIkSolver::solutions_at(const Eigen::Isometry3d& tip_in_base, double q7) const {
+  const PandaGeometry& g = geometry_;
+  PandaSolutions out;
+  // Joints 1-6 must produce T6 = T home^-1 e^{-xi7 q7}.
+  const Eigen::Isometry3d t6 = tip_in_base * g.home.inverse() * screw_motion(g.w[6], g.p[6], -q7);
+  const Eigen::Matrix3d& q_rot = t6.linear();
+  const Eigen::Vector3d target = t6 * g.wrist - g.shoulder;
+  const Eigen::Vector3d& w1 = g.w[0];
+  const Eigen::Vector3d& w2 = g.w[1];
+  const Eigen::Vector3d& w3 = g.w[2];
+  const Eigen::Vector3d& w4 = g.w[3];
+  const Eigen::Vector3d& w5 = g.w[4];
+  const Eigen::Vector3d& w6 = g.w[5];
+  // (1) The elbow: |e^{xi4 q4} W - S| = |target|, about axis 4 (Paden-Kahan 3).
+  const Eigen::Vector3d u = perpendicular(g.wrist - g.p[3], w4);
+  const Eigen::Vector3d v = perpendicular(g.shoulder - g.p[3], w4);
+  const double h = (g.wrist - g.p[3]).dot(w4) - (g.shoulder - g.p[3]).dot(w4);
+  const double planar = target.squaredNorm() - h * h;
+  if (planar < 0.0) return out;
+  const double cos_bend =
+      (u.squaredNorm() + v.squaredNorm() - planar) / (2.0 * u.norm() * v.norm());
+  if (cos_bend < -1.0 || cos_bend > 1.0) return out;
+  const double phi0 = angle_about(w4, u, v);
+  const double bend = std::acos(cos_bend);
+  const double d = target.norm();
+  if (d < 1e-12) return out;
+  const Eigen::Vector3d n = target / d;
+  const Eigen::Vector3d e6 = perpendicular(w5, w6).normalized();
+  const Eigen::Vector3d e3 = perpendicular(w1, w3).norm() > 1e-6
+                                 ? perpendicular(w1, w3).normalized()
+                                 : perpendicular(w2, w3).normalized();
+  const double b12 = w1.dot(w2);
+  const Eigen::Vector3d w1xw2 = w1.cross(w2);
+  for (int i4 = 0; i4 < 2; ++i4) {
+    const double q4 = wrap_angle(phi0 - (i4 == 0 ? bend : -bend));
+    const Eigen::Matrix3d r4 = Eigen::AngleAxisd(q4, w4).toRotationMatrix();
+    const Eigen::Vector3d moved = g.p[3] + r4 * (g.wrist - g.p[3]) - g.shoulder;
+    // (2) R_s = Rot(n, phi) R_0 with R_0 the shortest turn of `moved` onto `target`.
+    const Eigen::Matrix3d r0 = Eigen::Quaterniond::FromTwoVectors(moved, target).toRotationMatrix();
+    const Eigen::Vector3d x = r0 * r4 * w5;
+    const Eigen::Vector3d y = q_rot * w6;
+    const Eigen::Vector3d x_par = x.dot(n) * n;
+    std::array<double, 2> phis;
+    const int n_phi = detail::sinusoid_zeros(n.cross(x).dot(y), (x - x_par).dot(y),
+                                             x_par.dot(y) - w5.dot(w6), phis);
+    for (int ip = 0; ip < n_phi; ++ip) {
+      const Eigen::Matrix3d rs =
+          Eigen::AngleAxisd(phis[static_cast<std::size_t>(ip)], n).toRotationMatrix() * r0;
+      const Eigen::Matrix3d r56 = r4.transpose() * rs.transpose() * q_rot;
+      // (3) R56 = Rot(w5, q5) Rot(w6, q6).
+      const double q5 = angle_about(w5, perpendicular(w6, w5), perpendicular(r56 * w6, w5));
+      const Eigen::Matrix3d r6 = Eigen::AngleAxisd(-q5, w5).toRotationMatrix() * r56;
+      const double q6 = angle_about(w6, e6, perpendicular(r6 * e6, w6));
+      // (4) Rot(w1, q1) Rot(w2, q2) w3 = R_s w3 (Paden-Kahan 2): c = Rot(w2, q2) w3 has
+      // c . w2 = w3 . w2, c . w1 = t . w1 and |c| = 1.
+      const Eigen::Vector3d t = rs * w3;
+      const double alpha = (w1.dot(t) - b12 * w2.dot(w3)) / (1.0 - b12 * b12);
+      const double beta = (w2.dot(w3) - b12 * w1.dot(t)) / (1.0 - b12 * b12);
+      double gamma2 =
+          (1.0 - alpha * alpha - beta * beta - 2.0 * alpha * beta * b12) / w1xw2.squaredNorm();
+      if (gamma2 < 0.0) {
+        if (gamma2 < -1e-12) continue;
+        gamma2 = 0.0;
+      }
+      for (int is = 0; is < 2; ++is) {
+        const double gamma = (is == 0 ? 1.0 : -1.0) * std::sqrt(gamma2);
+        const Eigen::Vector3d c = alpha * w1 + beta * w2 + gamma * w1xw2;
+        const double q2 = angle_about(w2, perpendicular(w3, w2), perpendicular(c, w2));
+        const double q1 = angle_about(w1, perpendicular(c, w1), perpendicular(t, w1));
+        const Eigen::Matrix3d r3 = Eigen::AngleAxisd(-q2, w2).toRotationMatrix() *
+                                   Eigen::AngleAxisd(-q1, w1).toRotationMatrix() * rs;
+        const double q3 = angle_about(w3, e3, perpendicular(r3 * e3, w3));
+        out.q[static_cast<std::size_t>(out.count)] = {q1, q2, q3, q4, q5, q6, q7};
+        out.configuration[static_cast<std::size_t>(out.count)] = i4 | (ip << 1) | (is << 2);
+        ++out.count;
+      }
+    }
+  }
+  return out;
+}
+
+template <class Visit>
+bool PandaIkSolver::for_each_verified(const Eigen::Isometry3d& tip_in_base, double q7,
+                                      const JointVector* preferred, const Visit& visit) const {
+  const PandaSolutions solutions = solutions_at(tip_in_base, q7);
+  JointVector q(7);
+  for (int k = 0; k < solutions.count; ++k) {
+    bool inside = true;
+    for (int i = 0; i < 7 && inside; ++i) {
+      const auto u = static_cast<std::size_t>(i);
+      const auto value = detail::within_turns(
+          wrap_angle(solutions.q[static_cast<std::size_t>(k)][u]), geometry_.lower[u],
+          geometry_.upper[u], preferred != nullptr ? (*preferred)[i] : 0.0);
+      inside = value.has_value();
+      if (inside) q[i] = *value;
+    }
+    if (!inside || !chain_.within_limits(q)) continue;
+    const FrameError error = frame_error(chain_.forward(q), tip_in_base);
+    if (error.position > tolerance_.position || error.angle > tolerance_.orientation) continue;
+    if (visit(q)) return true;
+  }
+  return false;
+}
+
+bool PandaIkSolver::reachable(const Eigen::Isometry3d& tip_in_base, IkScratch&) const {
+  const PandaGeometry& g = geometry_;
+  const ReachSinusoid reach = reach_sinusoid(g, tip_in_base * g.home.inverse());
+  // Rounding margin on the squared reach; the FK check decides at the border.
+  const double lo = g.min_reach * g.min_reach - 1e-9, hi = g.max_reach * g.max_reach + 1e-9;
+  const double amplitude = std::hypot(reach.a, reach.b);
+  if (reach.c + amplitude < lo || reach.c - amplitude > hi) return false;
+  for (int j = 0; j < kSweepSamples; ++j) {
+    const double q7 = sweep_value(g, j);
+    const double d2 = reach.c + reach.b * std::cos(q7) + reach.a * std::sin(q7);
+    if (d2 < lo || d2 > hi) continue;
+    if (for_each_verified(tip_in_base, q7, nullptr, [](const JointVector&) { return true; }))
+      return true;
+  }
+  return false;
+}
+
+std::optional<JointVector> PandaIkSolver::solve(const Eigen::Isometry3d& tip_in_base, IkScratch&,
+                                                const JointVector* seed) const {
+  if (seed != nullptr && seed->size() != 7) {
+    throw InputError("IK seed of size " + std::to_string(seed->size()) + " for a 7-joint arm");
+  }
+  std::optional<JointVector> best;
+  double best_score = std::numeric_limits<double>::infinity();
+  const auto consider = [&](const JointVector& q) {
+    double score = 0.0;
+    if (seed != nullptr) {
+      score = (q - *seed).norm();
+    } else {
+      double margin = std::numeric_limits<double>::infinity();
+      for (int j = 0; j < 7; ++j)
+        margin = std::min({margin, q[j] - chain_.lower()[j], chain_.upper()[j] - q[j]});
+      score = -margin;
+    }
+    if (score < best_score) {
+      best_score = score;
+      best = q;
+    }
+    return false;  // look at every solution
+  };
+  if (seed != nullptr) for_each_verified(tip_in_base, (*seed)[6], seed, consider);
+  for (int j = 0; j < kSweepSamples; ++j)
+    for_each_verified(tip_in_base, sweep_value(geometry_, j), seed, consider);
+  return best;
+}
+
+}  // namespace graspmap

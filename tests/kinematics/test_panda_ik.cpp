@@ -1,0 +1,143 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "graspmap/core/error.hpp"
+#include "graspmap/core/random.hpp"
+#include "graspmap/kinematics/arm_model.hpp"
+#include "kinematics_fixtures.hpp"
+#include "test_support.hpp"
+
+namespace graspmap {
+namespace {
+
+constexpr const char* kPanda = "arms/example-robot-data/robots/panda_description/urdf/panda.urdf";
+
+ArmModel panda(const std::filesystem::path& urdf) {
+  return ArmModel::load(urdf, "panda_link0", "panda_link8");
+}
+
+TEST(PandaIk, GeometryOfTheShippedPanda) {
+  GRASPMAP_REQUIRE_SHARED(urdf, kPanda);
+  const ArmModel arm = panda(urdf);
+  ASSERT_NE(arm.panda_solver(), nullptr) << arm.analytic_unavailable_reason();
+  EXPECT_EQ(arm.solver().name(), "panda-analytic");
+  EXPECT_NE(arm.solver_reason().find("He and Liu"), std::string::npos);
+  const PandaGeometry& g = arm.panda_solver()->geometry();
+  // From the URDF's origins: shoulder at d1 = 0.333, wrist point d3 + d5 = 0.316 + 0.384 above
+  // it (the elbow offsets +-0.0825 cancel at q = 0).
+  EXPECT_LT((g.shoulder - Eigen::Vector3d(0, 0, 0.333)).norm(), 1e-12);
+  EXPECT_LT((g.wrist - Eigen::Vector3d(0, 0, 1.033)).norm(), 1e-12);
+  // The longest |W - S|: the two elbow links (0.316 up, 0.0825 out; 0.384 up, 0.0825 back)
+  // in line, sqrt(0.316^2 + 0.0825^2) + sqrt(0.384^2 + 0.0825^2), at q4 = -(atan(0.0825/0.316)
+  // + atan(0.0825/0.384)), inside joint 4's limits [-3.0718, -0.0698]; checked by FK (the
+  // origin of panda_link6 is W). The shortest is at the lower limit.
+  EXPECT_NEAR(g.max_reach, std::hypot(0.316, 0.0825) + std::hypot(0.384, 0.0825), 1e-12);
+  const KinematicChain to_wrist(arm.chain().shared_model(), "panda_link0", "panda_link6");
+  JointVector q = to_wrist.zero();
+  q[3] = -(std::atan(0.0825 / 0.316) + std::atan(0.0825 / 0.384));
+  EXPECT_NEAR(g.max_reach, (to_wrist.forward(q).translation() - g.shoulder).norm(), 1e-12);
+  q[3] = -3.0718;
+  EXPECT_NEAR(g.min_reach, (to_wrist.forward(q).translation() - g.shoulder).norm(), 1e-12);
+  // The flange is sqrt(0.088^2 + 0.107^2) from W whatever q7 is (it lies on axis 7).
+  EXPECT_NEAR(arm.reach_radius(), g.max_reach + std::hypot(0.088, 0.107), 1e-12);
+}
+
+// The closed form for a fixed q7 on frames reachable by construction: every solution reproduces
+// the target, the sampled joints are among them, and the sweep finds the frame reachable.
+TEST(PandaIk, ForwardKinematicsFramesAreSolved) {
+  GRASPMAP_REQUIRE_SHARED(urdf, kPanda);
+  const ArmModel arm = panda(urdf);
+  const PandaIkSolver& solver = *arm.panda_solver();
+  const KinematicChain& chain = arm.chain();
+  IkScratch scratch;
+  Rng rng(41);
+  const std::size_t count = test::scaled_count(100000);
+  std::size_t swept = 0;
+  for (std::size_t trial = 0; trial < count; ++trial) {
+    const JointVector q = test::random_joints(chain, rng);
+    const Eigen::Isometry3d target = chain.forward(q);
+    ASSERT_LE((target.translation() - arm.reach_center()).norm(), arm.reach_radius() + 1e-12);
+    const PandaSolutions all = solver.solutions_at(target, q[6]);
+    bool found_q = false;
+    for (int k = 0; k < all.count; ++k) {
+      JointVector s(7);
+      for (int i = 0; i < 7; ++i)
+        s[i] = all.q[static_cast<std::size_t>(k)][static_cast<std::size_t>(i)];
+      const FrameError error = frame_error(chain.forward(s), target);
+      ASSERT_LT(error.position, 1e-9) << "trial " << trial << " solution " << k;
+      ASSERT_LT(error.angle, 1e-9) << "trial " << trial << " solution " << k;
+      bool same = true;
+      for (int i = 0; i < 7; ++i)
+        same = same && std::abs(std::remainder(s[i] - q[i], 2 * std::numbers::pi)) < 1e-6;
+      found_q = found_q || same;
+    }
+    ASSERT_TRUE(found_q) << "trial " << trial << " q " << q.transpose();
+    if (trial % 10 == 0) {
+      const bool yes = solver.reachable(target, scratch);
+      swept += yes;
+      if (yes) {
+        const auto solution = solver.solve(target, scratch);
+        ASSERT_TRUE(solution.has_value());
+        EXPECT_TRUE(test::solves(chain, *solution, target, solver.tolerance()));
+      }
+    }
+  }
+  // The sweep of q7 misses a frame only when its feasible q7 are narrower than the spacing.
+  const std::size_t checked = (count + 9) / 10;
+  EXPECT_GE(static_cast<double>(swept), 0.99 * static_cast<double>(checked))
+      << swept << " of " << checked;
+}
+
+TEST(PandaIk, SeedReturnsTheSeedForItsOwnFrame) {
+  GRASPMAP_REQUIRE_SHARED(urdf, kPanda);
+  const ArmModel arm = panda(urdf);
+  test::expect_seed_returns_itself(arm.chain(), arm.solver(), 200, 5);
+}
+
+// Random frames in the reach ball against the numeric solver. The sweep is not exact, so the
+// numeric solver may find a few frames it misses; it never claims a frame without a verified
+// solution. The 100,000-frame comparison is bench_kinematics --agreement (docs/BENCHMARKS.md).
+TEST(PandaIk, AgreesWithTheNumericSolver) {
+  GRASPMAP_REQUIRE_SHARED(urdf, kPanda);
+  const ArmModel arm = panda(urdf);
+  const IkSolver& analytic = *arm.panda_solver();
+  IkScratch scratch(Rng::stream(3, 0));
+  Rng rng(33);
+  const std::size_t count = test::scaled_count(400);
+  std::size_t analytic_yes = 0, numeric_yes = 0, numeric_only = 0;
+  for (std::size_t trial = 0; trial < count; ++trial) {
+    const Eigen::Isometry3d target =
+        test::random_frame_in_ball(arm.reach_center(), arm.reach_radius(), rng);
+    const bool a = analytic.reachable(target, scratch);
+    const auto a_solution = analytic.solve(target, scratch);
+    EXPECT_EQ(a, a_solution.has_value()) << "trial " << trial;
+    if (a_solution) {
+      EXPECT_TRUE(test::solves(arm.chain(), *a_solution, target, analytic.tolerance()));
+    }
+    const auto n = arm.numeric_solver().solve(target, scratch);
+    analytic_yes += a;
+    numeric_yes += n.has_value();
+    numeric_only += n.has_value() && !a;
+    if (n) EXPECT_TRUE(test::solves(arm.chain(), *n, target, arm.numeric_solver().tolerance()));
+  }
+  EXPECT_GT(analytic_yes, count / 20);
+  EXPECT_LT(analytic_yes, count);
+  EXPECT_LE(static_cast<double>(numeric_only), 0.01 * static_cast<double>(numeric_yes) + 1.0)
+      << numeric_only << " of " << numeric_yes;
+}
+
+TEST(PandaIk, TheIiwaStaysSrsAndOtherChainsAreRefused) {
+  // The iiwa has the Panda layout too (its wrist is spherical); the exact SRS solver wins.
+  EXPECT_NE(ArmModel::default_arm().srs_solver(), nullptr);
+  const ArmModel iiwa = ArmModel::default_arm();
+  std::string why_not;
+  EXPECT_TRUE(PandaIkSolver::analyse(iiwa.chain(), &why_not)) << why_not;
+  EXPECT_FALSE(PandaIkSolver::analyse(
+      KinematicChain(iiwa.chain().shared_model(), "base_link", "link_6"), &why_not));
+  EXPECT_NE(why_not.find("6 joints"), std::string::npos) << why_not;
+}
+
+}  // namespace
+}  // namespace graspmap
