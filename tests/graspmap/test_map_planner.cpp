@@ -98,7 +98,7 @@ TEST_F(MapPlannerTest, GraspsPassReverificationAndTheCliPlansTheSame) {
   const test::CommandResult cli = test::run_cli(
       {"plan", "--object", "sphere", "--resolution", "16", "--count", std::to_string(count),
        "--seed", std::to_string(kSeed), "--threads", "1", "--map", (*dir_ / "sphere16.h5").string(),
-       "--theta-quality", "3", "--floor", "0.1"});
+       "--theta-quality", "3", "--floor", "0.1", "--sampler", "uniform"});
   ASSERT_EQ(cli.exit_code, 0) << cli.err;
   EXPECT_EQ(without_times(cli.out), with_map);
 }
