@@ -193,9 +193,10 @@ std::size_t linf_grasps(std::size_t default_count) {
 TEST(BackendAgreement, FastMatchesQhullOnRandomGraspsWithLinfGws) {
   for (const OwsForces forces : {OwsForces::Cone, OwsForces::Normal}) {
     const std::uint64_t seed = forces == OwsForces::Cone ? 8765 : 9876;
+    // Under the sanitizers a tenth: a fiftieth left too few force-closure grasps to compare.
     check_agreement({.mu = 0.5, .edges = 3}, GwsNorm::Linf, forces, 3,
-                    test::scaled_count(linf_grasps(1000), 50), seed);
-    check_agreement({.mu = 0.7, .edges = 4}, GwsNorm::Linf, forces, 3, test::scaled_count(250, 50),
+                    test::scaled_count(linf_grasps(1000), 10), seed);
+    check_agreement({.mu = 0.7, .edges = 4}, GwsNorm::Linf, forces, 3, test::scaled_count(250, 10),
                     seed + 1);
   }
 }
