@@ -223,8 +223,12 @@ void expect_coverage(const std::string& object, std::size_t uniform_count, std::
 }
 
 TEST(HandAware, GraspsCoverEveryRegionTheUniformPlannerReaches) {
-  expect_coverage("sphere", test::scaled_count(30, 6), test::scaled_count(300, 6));
-  expect_coverage("mug", test::scaled_count(20, 5), test::scaled_count(300, 5));
+  // A statistical check that needs its full counts (a sixth of them missed regions by chance),
+  // which take minutes under the sanitizers: the normal build runs it, the sanitizer build every
+  // other hand-aware test.
+  if (test::kSanitized) GTEST_SKIP() << "statistical coverage: run in the normal build";
+  expect_coverage("sphere", 30, 300);
+  expect_coverage("mug", 20, 300);
 }
 
 TEST(HandAware, ObjectFarLargerThanTheHandEndsAfterMaxAttempts) {
