@@ -180,14 +180,15 @@ TEST(BackendAgreement, FastMatchesQhullOn100kRandomGraspsWithNormalForceOws) {
                   test::scaled_count(100000, 50), 5678);
 }
 
-// The reference's L-infinity GWS is the hull of up to (m + 1)^k sums, and Qhull must build every
-// facet of it: for a force-closure grasp of 4 contacts that is about 0.4 s with 3-edge pyramids
-// (256 sums) and 1 s with 4 edges (625), so 100,000 grasps would take hours. CI compares 1,000
-// grasps of 2-4 contacts per OWS with 3 edges and 250 with 4; GRASPMAP_LINF_AGREEMENT_GRASPS
-// sets the 3-edge count for a longer run (docs/BENCHMARKS.md records one).
-std::size_t linf_grasps(std::size_t default_count) {
+// The reference's L-infinity GWS is enumerated facet by facet from the contacts' pyramid faces
+// (minkowski_sum_facets: about 4, 8 and 90 ms for a force-closure 4-contact grasp with 3, 4 and
+// 8 edges, where Qhull's hull of all (m+1)^k sums took 0.2, 0.8 and 16 s). CI compares, per OWS,
+// 1,000 grasps of 2-4 contacts with 3 edges, 2,000 with 4 and 200 with 8;
+// GRASPMAP_LINF_AGREEMENT_GRASPS=N makes that N, N and N / 10 (docs/BENCHMARKS.md records a run
+// with N = 100,000, next to the L1 tests' 100,000 and 10,000).
+std::size_t linf_grasps(std::size_t default_count, std::size_t divisor) {
   const char* value = std::getenv("GRASPMAP_LINF_AGREEMENT_GRASPS");
-  return value != nullptr ? std::stoul(value) : default_count;
+  return value != nullptr ? std::stoul(value) / divisor : default_count;
 }
 
 TEST(BackendAgreement, FastMatchesQhullOnRandomGraspsWithLinfGws) {
@@ -195,9 +196,11 @@ TEST(BackendAgreement, FastMatchesQhullOnRandomGraspsWithLinfGws) {
     const std::uint64_t seed = forces == OwsForces::Cone ? 8765 : 9876;
     // Under the sanitizers a tenth: a fiftieth left too few force-closure grasps to compare.
     check_agreement({.mu = 0.5, .edges = 3}, GwsNorm::Linf, forces, 3,
-                    test::scaled_count(linf_grasps(1000), 10), seed);
-    check_agreement({.mu = 0.7, .edges = 4}, GwsNorm::Linf, forces, 3, test::scaled_count(250, 10),
-                    seed + 1);
+                    test::scaled_count(linf_grasps(1000, 1), 10), seed);
+    check_agreement({.mu = 0.7, .edges = 4}, GwsNorm::Linf, forces, 3,
+                    test::scaled_count(linf_grasps(2000, 1), 10), seed + 1);
+    check_agreement({.mu = 0.5, .edges = 8}, GwsNorm::Linf, forces, 3,
+                    test::scaled_count(linf_grasps(200, 10), 4), seed + 2);
   }
 }
 

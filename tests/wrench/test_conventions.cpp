@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "graspmap/core/error.hpp"
@@ -95,19 +96,43 @@ TEST(Conventions, OctahedronGraspWithNormalForceOwsHasDerivedMeasures) {
           evaluate(contacts, reference, friction, backend, GwsNorm::L1, normal);
       ASSERT_TRUE(l1.force_closure) << where;
       EXPECT_NEAR(l1.ows, 1.0, 1e-9) << where;
-      // The reference's hull of these 5^6 = 15,625 highly coplanar sums takes Qhull 40 s: the
-      // fast backend alone is checked here (and the reference on the tetrahedron below).
-      if (backend == QualityBackend::Fast) {
-        const QualityResult linf =
-            evaluate(contacts, reference, friction, backend, GwsNorm::Linf, normal);
-        ASSERT_TRUE(linf.force_closure) << where;
-        EXPECT_NEAR(linf.ows, 1.0 + 4.0 * mu, 1e-9) << where;
-      }
+      // A highly degenerate G_inf (axis-aligned faces of six contacts, many facets found from
+      // several choices of faces): the reference's facet enumeration must still find them all.
+      const QualityResult linf =
+          evaluate(contacts, reference, friction, backend, GwsNorm::Linf, normal);
+      ASSERT_TRUE(linf.force_closure) << where;
+      EXPECT_NEAR(linf.ows, 1.0 + 4.0 * mu, 1e-9) << where;
       EXPECT_NEAR(l1.epsilon, mu / std::sqrt(3.0), 1e-9) << where;  // test_theory's derivation
       EXPECT_NEAR(evaluate(contacts, reference, friction, backend, GwsNorm::L1, cone).ows, 1.0,
                   1e-9)
           << where;
     }
+  }
+}
+
+// The reference enumerates choices of pyramid faces with dimensions summing to 5, one polynomial
+// coefficient: for k contacts with m edges, each contact offers 1 + 2m x + (m + 1) x^2 + x^3
+// (no face; m lateral and m base edges; m lateral triangles and the base; the pyramid), so 10
+// contacts with 8 edges have [x^5] (1 + 16x + 9x^2 + x^3)^10 = 295,766,442 > 1e8 and the reference
+// refuses, where 6 contacts with 4 edges (366,198, the octahedron test) do not. The fast backend
+// takes any count.
+TEST(Conventions, ReferenceRefusesTooManyLinfFaceChoices) {
+  const double r = 0.04;
+  std::vector<Eigen::Vector3d> directions = kOctahedron;
+  directions.insert(directions.end(), kTetrahedron.begin(), kTetrahedron.end());
+  const auto contacts = sphere_contacts(directions, r);
+  const TorqueReference reference{Eigen::Vector3d::Zero(), r};
+  const FrictionModel friction{.mu = 0.5, .edges = 8};
+  const auto ows = normal_ows(contacts, reference);
+  const QualityResult fast =
+      evaluate(contacts, reference, friction, QualityBackend::Fast, GwsNorm::Linf, ows);
+  ASSERT_TRUE(fast.force_closure);
+  EXPECT_GT(fast.epsilon, 0.0);
+  try {
+    evaluate(contacts, reference, friction, QualityBackend::Qhull, GwsNorm::Linf, ows);
+    ADD_FAILURE() << "the reference did not refuse";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("295766442 choices"), std::string::npos) << e.what();
   }
 }
 
@@ -167,9 +192,6 @@ TEST(Conventions, TetrahedronGraspMatchesIndependentValues) {
   const auto contacts = sphere_contacts(kTetrahedron, r);
   const FrictionModel friction{.mu = 0.5, .edges = 8};
   for (const QualityBackend backend : kBackends) {
-    // The reference's 6,561 sums and 2,562-wrench OWS scans take 10 s here; 10 times that under
-    // the sanitizers.
-    if (backend == QualityBackend::Qhull && test::kSanitized) continue;
     const QualityResult l1 = evaluate(contacts, reference, friction, backend, GwsNorm::L1, ows);
     const QualityResult linf = evaluate(contacts, reference, friction, backend, GwsNorm::Linf, ows);
     std::printf(
