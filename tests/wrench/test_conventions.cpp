@@ -138,7 +138,8 @@ TEST(Conventions, ReferenceRefusesTooManyLinfFaceChoices) {
 
 // Minkowski sums of convex sets satisfy P + P = 2P, so listing every contact twice doubles G_inf
 // (epsilon and the OWS measure double) and leaves G_1 (the same union of wrenches) unchanged.
-// The reference's sums grow as (m + 1)^k, so it takes 3 contacts (6 listed) with 4 edges.
+// The reference's choices of faces grow fast with the contacts listed (4 contacts listed twice
+// with 8 edges: 69 million), so it takes 3 contacts (6 listed) with 4 edges (366,198).
 TEST(Conventions, DuplicatingEveryContactDoublesTheLinfMeasures) {
   const TriangleMesh mug = make_builtin_object("mug");
   const TorqueReference reference = TorqueReference::of(mug);
