@@ -13,6 +13,8 @@ endif()
 
 if(TARGET graspmap_wrench)
   add_executable(bench_wrench bench_wrench.cpp)
+  # The reference's internals (src/wrench) for the linf_reference rows.
+  target_include_directories(bench_wrench PRIVATE ${PROJECT_SOURCE_DIR}/src/wrench)
   target_link_libraries(bench_wrench PRIVATE graspmap::wrench benchmark::benchmark)
 endif()
 

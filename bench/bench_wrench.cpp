@@ -2,9 +2,12 @@
 // 8-edge grasps of the mug and the sphere (the paper's planner evaluates thousands per plan),
 // under each convention: quality/OBJECT/MEASURE/GWS[-OWS]/BACKEND.
 //   build/bin/bench_wrench [--benchmark_filter=quality/mug/epsilon]
+// and the reference's L-infinity facets, Qhull's hull of all (m+1)^k sums (the reference before
+// issue 16's facet enumeration) against minkowski_sum_facets: linf_reference/OBJECT/EDGES/METHOD.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <limits>
 #include <map>
 #include <memory>
 #include <string>
@@ -15,6 +18,8 @@
 #include "graspmap/wrench/contact_sampling.hpp"
 #include "graspmap/wrench/prefilter.hpp"
 #include "graspmap/wrench/quality.hpp"
+#include "qhull_hull.hpp"
+#include "reference_quality.hpp"
 
 namespace graspmap {
 namespace {
@@ -89,6 +94,47 @@ void prefilter(benchmark::State& state, const std::string& object) {
       benchmark::Counter(static_cast<double>(rejected) / static_cast<double>(evaluations));
 }
 
+// The first `count` force-closure grasps of the batch under `friction`, timed with either method;
+// the nearest facet's distance (epsilon) is checked to agree.
+void linf_reference(benchmark::State& state, const std::string& object, int edges, bool all_sums,
+                    std::size_t count) {
+  const Fixture& f = fixture(object);
+  const FrictionModel friction{.mu = kFriction.mu, .edges = edges};
+  const QualityEvaluator decide(
+      TorqueReference::of(f.mesh),
+      {.friction = friction, .metrics = {.epsilon = false, .ows = false, .volume = false}});
+  QualityWorkspace workspace;
+  std::vector<std::vector<Wrench>> grasps;
+  for (const auto& grasp : f.grasps) {
+    if (grasps.size() == count) break;
+    if (!decide.force_closure(grasp, workspace)) continue;
+    primitive_wrenches(grasp, friction, TorqueReference::of(f.mesh), grasps.emplace_back());
+  }
+  std::vector<Wrench> sums;
+  std::vector<detail::HullFacet> facets;
+  double facet_count = 0.0;
+  std::size_t evaluations = 0;
+  for (auto _ : state) {
+    for (const auto& wrenches : grasps) {
+      if (all_sums) {
+        detail::minkowski_points(wrenches, edges, sums);
+        facets = detail::qhull_hull(sums, {.facets = true}).facets;
+      } else {
+        detail::minkowski_sum_facets(wrenches, edges, facets);
+      }
+      double nearest = std::numeric_limits<double>::infinity();
+      for (const detail::HullFacet& facet : facets) nearest = std::min(nearest, -facet.offset);
+      benchmark::DoNotOptimize(nearest);
+      facet_count += static_cast<double>(facets.size());
+      ++evaluations;
+    }
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(evaluations));
+  state.counters["grasps"] = static_cast<double>(grasps.size());
+  state.counters["facets"] =
+      facet_count / static_cast<double>(std::max<std::size_t>(evaluations, 1));
+}
+
 const Metrics kEpsilon{.epsilon = true, .ows = false, .volume = false};
 const Metrics kOws{.epsilon = false, .ows = true, .volume = false};
 const Metrics kForceClosureOnly{.epsilon = false, .ows = false, .volume = false};
@@ -115,6 +161,16 @@ int register_all() {
       }
     }
     benchmark::RegisterBenchmark(("prefilter/" + object).c_str(), prefilter, object);
+    for (const int edges : {3, 4, 8})
+      for (const bool all_sums : {true, false}) {
+        // Qhull on all 6,561 sums of 4 contacts with 8 edges takes about 15 s a grasp: 3 grasps.
+        const std::size_t count = edges == 8 ? 3 : 10;
+        const std::string name = "linf_reference/" + object + "/" + std::to_string(edges) + "/" +
+                                 (all_sums ? "qhull_all_sums" : "face_enumeration");
+        benchmark::RegisterBenchmark(name.c_str(), linf_reference, object, edges, all_sums, count)
+            ->Iterations(1)
+            ->Unit(benchmark::kMillisecond);
+      }
   }
   return 0;
 }

@@ -11,12 +11,12 @@
 namespace graspmap::detail {
 
 /// More sums than this make the L-infinity GWS volume refuse (InputError): Qhull's 6-D hull of
-/// 6,561 sums (4 contacts, 8 edges) already takes about 10 s here, and its cost grows faster than
-/// the number of sums.
+/// 6,561 sums (4 contacts, 8 edges) already takes about 8 s CPU here, and its cost grows faster
+/// than the number of sums.
 inline constexpr std::size_t kMaxMinkowskiPoints = 200000;
 
-/// More choices of faces than this make minkowski_sum_facets refuse (InputError): about 0.5 us
-/// each here (4 contacts with 8 edges: 166,188 at most, 0.09 s; 8 contacts: 69 million).
+/// More choices of faces than this make minkowski_sum_facets refuse (InputError): about 0.3 us
+/// CPU each here (4 contacts with 8 edges: 166,188 at most, 0.05 s; 8 contacts: 69 million).
 inline constexpr double kMaxFaceChoices = 1e8;
 
 /// Every sum of one point per contact, each contact's points being the origin and its `edges`

@@ -181,8 +181,9 @@ TEST(BackendAgreement, FastMatchesQhullOn100kRandomGraspsWithNormalForceOws) {
 }
 
 // The reference's L-infinity GWS is enumerated facet by facet from the contacts' pyramid faces
-// (minkowski_sum_facets: about 4, 8 and 90 ms for a force-closure 4-contact grasp with 3, 4 and
-// 8 edges, where Qhull's hull of all (m+1)^k sums took 0.2, 0.8 and 16 s). CI compares, per OWS,
+// (minkowski_sum_facets: about 2, 5 and 53 ms CPU for a force-closure 4-contact grasp with 3, 4
+// and 8 edges, where Qhull's hull of all (m+1)^k sums took 0.1, 0.4 and 8 s; bench_wrench's
+// linf_reference rows). CI compares, per OWS,
 // 1,000 grasps of 2-4 contacts with 3 edges, 2,000 with 4 and 200 with 8;
 // GRASPMAP_LINF_AGREEMENT_GRASPS=N makes that N, N and N / 10 (docs/BENCHMARKS.md records a run
 // with N = 100,000, next to the L1 tests' 100,000 and 10,000).
