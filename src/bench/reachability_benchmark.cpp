@@ -102,18 +102,22 @@ ReachabilityRow run_placement(const ReachabilityBenchmarkOptions& options,
   plan.max_attempts = options.max_attempts;
   // The original planner knows nothing of the arm: its accepted grasps go through the same IK
   // check, and the unreachable ones are discarded (the paper's protocol).
-  row.original =
-      GraspPlanner(reachable_stages(models.context, nullptr, arm, {}, scene.capability)).plan(plan);
+  const GraspPlanner original(reachable_stages(models.context, nullptr, arm, {}, scene.capability));
+  row.original = original.plan(plan);
   row.improved =
       GraspPlanner(reachable_stages(models.context, models.sampler, arm, {scene.capability}))
           .plan(plan);
+  PlannerOptions second = plan;
+  second.seed = options.seed + 2;
+  row.second_original = original.plan(second);
   char line[300];
   std::snprintf(line, sizeof line,
                 "%s at %.3f m from the centre, yaw %.0f deg: original %zu grasps %.2f ms each, "
-                "improved %zu grasps %.2f ms each, speed-up %.2f",
+                "improved %zu grasps %.2f ms each, speed-up %.2f, family recall %.2f",
                 row.object.c_str(), row.distance_from_centre, yaw * 180.0 / std::numbers::pi,
                 row.original.grasps.size(), row.original.time_per_grasp_ms(),
-                row.improved.grasps.size(), row.improved.time_per_grasp_ms(), row.speedup());
+                row.improved.grasps.size(), row.improved.time_per_grasp_ms(), row.speedup(),
+                row.diversity().recall.recall());
   say(options, line);
   return row;
 }
@@ -175,6 +179,10 @@ nlohmann::json number_or_null(double value) {
 double ReachabilityRow::speedup() const {
   if (original.grasps.empty() || improved.grasps.empty()) return 0.0;
   return original.time_per_grasp_ms() / improved.time_per_grasp_ms();
+}
+
+DiversityComparison ReachabilityRow::diversity() const {
+  return compare_diversity(original, improved, second_original);
 }
 
 double ReachabilityRow::quality_ratio() const {
@@ -276,7 +284,13 @@ std::string table2_markdown(const std::vector<ReachabilityRow>& rows) {
                   row.has_paper ? p.improved_quality / p.original_quality : 0.0);
     out << line;
   }
-  out << "\n(* fewer grasps than asked for within the attempt limit.)\n\n"
+  out << "\n(* fewer grasps than asked for within the attempt limit.)\n\n| object |"
+      << diversity_header("original", "improved") << "\n|---|---|---|---|---|\n";
+  for (const auto& row : rows)
+    out << "| " << row.object << " |" << diversity_cells(row.diversity()) << "\n";
+  out << "\n(Clusters: greedy palm-pose clusters, 2 cm and 30 degrees; faces: distinct contact "
+         "faces; family recall: the share of the original planner's clusters the improved "
+         "planner hits over the share the original planner's seed + 2 run hits.)\n\n"
       << "The capability map against the arm's IK on the configured hands the IK tested (false "
          "positives: the map says reachable, the IK finds no solution; false negatives: the "
          "other way round; the improved planner's hands all passed the map):\n\n"
@@ -297,23 +311,24 @@ std::string table2_markdown(const std::vector<ReachabilityRow>& rows) {
 
 std::string sweep_markdown(const std::vector<ReachabilityRow>& rows) {
   std::ostringstream out;
-  char line[400];
+  char line[600];
   out << "| position | distance from centre (m) | mean reachability | yaw (deg) | original ms | "
          "improved ms | speed-up | quality ratio | original: IK kept | original: map false "
-         "positives / negatives | improved: capability rejected / lost | improved: IK kept |\n"
-      << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+         "positives / negatives | improved: capability rejected / lost | improved: IK kept |"
+      << diversity_header("original", "improved") << "\n"
+      << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& row : rows) {
     const std::size_t wanted = std::max(row.original.grasps.size(), row.improved.grasps.size());
     std::snprintf(
         line, sizeof line,
-        "| %d | %.3f | %.1f | %.0f | %s | %s | %.2f | %.3f | %s | %s | %llu / %llu | %s |\n",
+        "| %d | %.3f | %.1f | %.0f | %s | %s | %.2f | %.3f | %s | %s | %llu / %llu | %s |%s\n",
         row.position, row.distance_from_centre, row.mean_reachability,
         row.yaw * 180.0 / std::numbers::pi, ms_text(row.original, wanted).c_str(),
         ms_text(row.improved, wanted).c_str(), row.speedup(), row.quality_ratio(),
         ik_kept_text(row.original).c_str(), audit_text(row.original).c_str(),
         static_cast<unsigned long long>(configuration_counter(row.improved, "capability_rejected")),
         static_cast<unsigned long long>(configuration_counter(row.improved, "capability_lost")),
-        ik_kept_text(row.improved).c_str());
+        ik_kept_text(row.improved).c_str(), diversity_cells(row.diversity()).c_str());
     out << line;
   }
   out << "\n(* fewer grasps than asked for within the attempt limit; speed-up 0: a planner found "
@@ -338,6 +353,8 @@ nlohmann::json reachability_json(const std::vector<ReachabilityRow>& rows,
                             {"mean_reachability", row.mean_reachability},
                             {"original", plan_stats_to_json(row.original)},
                             {"improved", plan_stats_to_json(row.improved)},
+                            {"second_original", plan_stats_to_json(row.second_original)},
+                            {"diversity", diversity_comparison_json(row.diversity())},
                             {"speedup", number_or_null(row.speedup())},
                             {"quality_ratio", number_or_null(row.quality_ratio())}};
     if (row.has_paper)

@@ -27,11 +27,12 @@ double attempts_per_grasp(const PlanResult& result) {
 }
 
 PlanResult run_planner(const PlanningContext& context, std::shared_ptr<const FaceSampler> sampler,
-                       const Table1Options& options, const std::string& task) {
+                       const Table1Options& options, const std::string& task,
+                       std::uint64_t seed_offset = 1) {
   const GraspPlanner planner(standard_stages(context, std::move(sampler)));
   PlannerOptions plan;
   plan.count = options.grasps;
-  plan.seed = options.seed + 1;
+  plan.seed = options.seed + seed_offset;
   plan.threads = options.threads;
   if (options.on_progress)
     plan.on_progress = [&](std::size_t found, std::uint64_t) {
@@ -60,6 +61,9 @@ double Table1Row::quality_ratio() const {
 }
 double Table1Row::attempt_ratio() const {
   return ratio(attempts_per_grasp(original), attempts_per_grasp(with_map));
+}
+DiversityComparison Table1Row::diversity() const {
+  return compare_diversity(original, with_map, second_original);
 }
 
 std::vector<Table1Row> run_table1_benchmark(const Table1Options& options) {
@@ -109,6 +113,10 @@ std::vector<Table1Row> run_table1_benchmark(const Table1Options& options) {
         run_planner(context, std::make_shared<const GraspMapSampler>(map, *mesh, options.sampler),
                     options, object + ": grasp map planner");
     note(result_line(object + ", grasp-map planner", row.with_map));
+    row.second_original =
+        run_planner(context, nullptr, options, object + ": original, seed + 2", 2);
+    note(result_line(object + ", original planner with seed + 2 (for the family recall)",
+                     row.second_original));
     row.has_paper = paper_table1(object, row.paper);
     rows.push_back(std::move(row));
   }
@@ -156,6 +164,17 @@ std::string table1_markdown(const std::vector<Table1Row>& rows, const Table1Opti
                   attempts_per_grasp(row.with_map), row.attempt_ratio());
     out << line;
   }
+  out << "\n| object |" << diversity_header("original", "grasp map")
+      << " original (seed + 2) clusters / faces |\n|---|---|---|---|---|---|\n";
+  for (const Table1Row& row : rows) {
+    const GraspDiversity second = grasp_diversity(row.second_original.grasps);
+    out << "| " << row.object << " |" << diversity_cells(row.diversity()) << " "
+        << second.palm_pose_clusters << " / " << second.distinct_faces << " |\n";
+  }
+  out << "\n(Clusters: greedy palm-pose clusters, 2 cm and 30 degrees; faces: distinct contact "
+         "faces; cluster ratio: grasp map over original clusters; family recall: the share of "
+         "the original planner's clusters the grasp-map planner hits over the share its seed + 2 "
+         "run hits.)\n";
   return out.str();
 }
 
@@ -169,6 +188,7 @@ nlohmann::json table1_json(const std::vector<Table1Row>& rows, const Table1Optio
         {"grasps", options.grasps},
         {"map_seed", options.seed},
         {"planner_seed", options.seed + 1},
+        {"second_original_seed", options.seed + 2},
         {"threads", options.threads},
         {"metric", to_string(options.setup.metric)},
         {"gws", to_string(options.setup.gws)},
@@ -196,6 +216,8 @@ nlohmann::json table1_json(const std::vector<Table1Row>& rows, const Table1Optio
                               {"coverage", row.map_coverage}}},
                             {"original", plan_stats_to_json(row.original)},
                             {"grasp_map", plan_stats_to_json(row.with_map)},
+                            {"second_original", plan_stats_to_json(row.second_original)},
+                            {"diversity", diversity_comparison_json(row.diversity())},
                             {"speedup", row.speedup()},
                             {"quality_ratio", row.quality_ratio()},
                             {"attempt_ratio", row.attempt_ratio()}};

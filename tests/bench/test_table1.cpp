@@ -68,8 +68,18 @@ TEST(Table1, RatiosAndTableOnKnownFigures) {
   EXPECT_NE(table.find("| mug | 0 | 0 | 0 | 0.000 | cached | 500.0 | 100.0 | 5.00x |"),
             std::string::npos)
       << table;
+  // Every grasp of result_of at the identity palm pose without contacts: one cluster per run,
+  // no face; no second original run, so no family recall.
+  EXPECT_NE(table.find("| mug | 1 / 0 | 1 / 0 | 1.00x | - | 0 / 0 |"), std::string::npos) << table;
   const nlohmann::json json = table1_json({row, empty}, options);
   EXPECT_DOUBLE_EQ(json["rows"][0]["paper"]["speedup"].get<double>(), 119.0 / 21.0);
+  EXPECT_TRUE(json["rows"][0]["diversity"]["family_recall"].is_null());
+  EXPECT_EQ(json["rows"][0]["diversity"]["cluster_ratio"], 1.0);
+  // With a second original run at the same pose, the map planner hits the one cluster as
+  // often as it does: recall 1.
+  row.second_original = result_of(3, 0.1, 1.0, 10);
+  EXPECT_DOUBLE_EQ(row.diversity().recall.recall(), 1.0);
+  EXPECT_EQ(table1_json({row}, options)["rows"][0]["diversity"]["family_recall"], 1.0);
   EXPECT_FALSE(json["rows"][1].contains("paper"));
   EXPECT_EQ(json["options"]["planner_seed"], options.seed + 1);
 }
@@ -101,7 +111,7 @@ TEST(Table1, SmallRunThroughLibraryAndCliSharesTheCache) {
   EXPECT_FALSE(row.has_paper);
   EXPECT_DOUBLE_EQ(row.speedup(),
                    row.original.time_per_grasp_ms() / row.with_map.time_per_grasp_ms());
-  EXPECT_EQ(notes.size(), 4u);  // the map file, its build, one line per planner
+  EXPECT_EQ(notes.size(), 5u);  // the map file, its build, one line per planner run (three)
 
   const fs::path json_file = dir / "table1.json";
   const test::CommandResult cli =
@@ -118,6 +128,9 @@ TEST(Table1, SmallRunThroughLibraryAndCliSharesTheCache) {
   // Same seeds, other thread count: the same attempts and qualities.
   EXPECT_EQ(entry["original"]["attempts"], row.original.attempts);
   EXPECT_EQ(entry["grasp_map"]["attempts"], row.with_map.attempts);
+  EXPECT_EQ(entry["second_original"]["attempts"], row.second_original.attempts);
+  EXPECT_EQ(entry["second_original"]["grasps"], 1);
+  EXPECT_EQ(entry["diversity"]["cluster_ratio"], 1.0);  // one grasp each: one cluster each
   EXPECT_DOUBLE_EQ(entry["grasp_map"]["mean_quality"].get<double>(), row.with_map.mean_quality());
 
   const test::CommandResult bad =

@@ -368,4 +368,34 @@ TEST(GraspDiversity, GreedyPalmPoseClustersAndDistinctFacesByHand) {
 }
 
 }  // namespace
+// Worked by hand: the uniform run has clusters A (2 grasps), B and C; the planner hits A (with
+// a grasp 1.5 cm from A's first grasp) and C, the second uniform run only B: shares 2/3 and 1/3,
+// recall 2.
+TEST(GraspDiversity, FamilyRecallByHand) {
+  const std::vector<Grasp> uniform = {
+      grasp_at({0, 0, 0}, 0, {1}),     // A
+      grasp_at({0.01, 0, 0}, 0, {1}),  // joins A
+      grasp_at({0.1, 0, 0}, 0, {2}),   // B
+      grasp_at({0, 0.1, 0}, 90, {3}),  // C
+  };
+  const std::vector<Grasp> planner = {
+      grasp_at({0.015, 0, 0}, 10, {1}),  // hits A
+      grasp_at({0.015, 0, 0}, 10, {1}),  // A again: counts once
+      grasp_at({0, 0.1, 0}, 115, {3}),   // 25 degrees from C: hits C
+      grasp_at({0.03, 0, 0}, 0, {1}),    // 3 cm from A's first grasp (2 cm from its second): none
+  };
+  const std::vector<Grasp> second = {grasp_at({0.1, 0.0199, 0}, 0, {2}),  // hits B
+                                     grasp_at({0, 0.1, 0}, 125, {3})};    // 35 degrees: misses C
+  EXPECT_DOUBLE_EQ(cluster_hit_share(uniform, planner), 2.0 / 3.0);
+  EXPECT_DOUBLE_EQ(cluster_hit_share(uniform, second), 1.0 / 3.0);
+  const FamilyRecall recall = family_recall(uniform, planner, second);
+  EXPECT_DOUBLE_EQ(recall.planner_share, 2.0 / 3.0);
+  EXPECT_DOUBLE_EQ(recall.reference_share, 1.0 / 3.0);
+  EXPECT_DOUBLE_EQ(recall.recall(), 2.0);
+  // Undefined without a hit of the second run, and without a uniform grasp at all.
+  EXPECT_EQ(family_recall(uniform, planner, {}).recall(), 0.0);
+  EXPECT_EQ(cluster_hit_share({}, planner), 0.0);
+  EXPECT_EQ(family_recall({}, planner, second).recall(), 0.0);
+}
+
 }  // namespace graspmap

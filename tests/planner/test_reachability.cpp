@@ -553,6 +553,12 @@ TEST(Reachability, BenchTable2AndSweepRunEndToEndOnACoarseMap) {
   EXPECT_EQ(row.at("improved").at("grasps"), 1);
   EXPECT_GT(row.at("speedup").get<double>(), 0.0);
   EXPECT_DOUBLE_EQ(row.at("paper").at("original_ms").get<double>(), 120.0);
+  // One grasp per run: one cluster each, recall 1 or 0 (the second run's one grasp hits or
+  // misses the original's one cluster), and the table prints what the JSON holds.
+  EXPECT_EQ(row.at("second_original").at("grasps"), 1);
+  EXPECT_EQ(row.at("diversity").at("cluster_ratio"), 1.0);
+  EXPECT_NE(t2.out.find("| sphere | 1 / "), std::string::npos) << t2.out;
+  EXPECT_NE(t2.out.find("family recall"), std::string::npos) << t2.out;
   // The grasp map went to the cache once and is reused: a second run builds nothing.
   const auto cached = std::distance(std::filesystem::directory_iterator(cache),
                                     std::filesystem::directory_iterator());
@@ -585,6 +591,11 @@ TEST(Reachability, BenchTable2AndSweepRunEndToEndOnACoarseMap) {
           EXPECT_NE(sweep.out.find(kept), std::string::npos) << kept << "\n" << sweep.out;
         }
   EXPECT_EQ(sweep.err.find("built its grasp map"), std::string::npos) << sweep.err;
+  EXPECT_NE(sweep.out.find("improved clusters / faces | cluster ratio | family recall |"),
+            std::string::npos)
+      << sweep.out;
+  for (const auto& placement : sweep_json["placements"])
+    EXPECT_TRUE(placement.at("diversity").contains("family_recall")) << placement.dump();
   std::ifstream csv(heatmap);
   std::string header, line;
   std::getline(csv, header);

@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "graspmap/bench/diversity_comparison.hpp"
 #include "graspmap/bench/paper_figures.hpp"
 #include "graspmap/capability/reachability_sphere_map.hpp"
 #include "graspmap/graspmap/grasp_map_cache.hpp"
@@ -33,7 +34,8 @@ struct ReachabilityBenchmarkOptions {
     return it == object_grasps.end() ? grasps : it->second;
   }
   /// The grasp maps are built with this seed, both measured planners run with seed + 1 (as in
-  /// `bench table1`, whose cached maps are shared).
+  /// `bench table1`, whose cached maps are shared); the original runs again with seed + 2 for
+  /// the family recall.
   std::uint64_t seed = 1;
   int threads = 0;                 ///< 0 = all cores
   std::uint64_t max_attempts = 0;  ///< per planner and placement; 0 = the planner's default
@@ -69,12 +71,14 @@ struct ReachabilityRow {
   double mean_reachability = 0.0;  ///< around the object (workspace_centre's measure)
   PlanResult original;
   PlanResult improved;
+  PlanResult second_original;  ///< the original planner again with seed + 2 (family recall)
   bool has_paper = false;
   PaperFigures paper{};
   /// Time per reachable grasp of the original over the improved planner (0 when either found
   /// none).
   double speedup() const;
   double quality_ratio() const;  ///< improved over original mean quality (0 when undefined)
+  DiversityComparison diversity() const;
 };
 
 /// The scene the benchmark puts objects in, as JSON (arm, map, centre, hand reach).

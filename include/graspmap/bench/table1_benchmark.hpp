@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "graspmap/bench/diversity_comparison.hpp"
 #include "graspmap/bench/paper_figures.hpp"
 #include "graspmap/graspmap/grasp_map_cache.hpp"
 #include "graspmap/graspmap/grasp_map_sampler.hpp"
@@ -24,7 +25,8 @@ struct Table1Options {
   std::size_t map_grasps = 20000;  ///< grasps of the original planner per map (the paper's n)
   std::size_t grasps = 1000;       ///< grasps measured per object and planner
   /// The maps are built with this seed, both measured planners run with seed + 1: the measured
-  /// grasps are not the ones the map was made of.
+  /// grasps are not the ones the map was made of. The original planner runs a second time with
+  /// seed + 2 for the family recall (DiversityComparison).
   std::uint64_t seed = 1;
   int threads = 1;
   std::filesystem::path cache_dir = kDefaultGraspMapCacheDir;
@@ -43,9 +45,10 @@ struct Table1Row {
   GraspMapCacheInfo map_file;
   std::uint64_t map_grasps = 0;
   std::uint64_t map_attempts = 0;
-  double map_coverage = 0.0;  ///< fraction of faces in at least one of the map's grasps
-  PlanResult original;        ///< uniform face sampling (the paper's original planner)
-  PlanResult with_map;        ///< the grasp-map sampler, everything else the same
+  double map_coverage = 0.0;   ///< fraction of faces in at least one of the map's grasps
+  PlanResult original;         ///< uniform face sampling (the paper's original planner)
+  PlanResult with_map;         ///< the grasp-map sampler, everything else the same
+  PlanResult second_original;  ///< the original planner again, seed + 2 (for the family recall)
   bool has_paper = false;
   PaperFigures paper{};
 
@@ -57,6 +60,7 @@ struct Table1Row {
   /// Original attempts per grasp / grasp-map attempts per grasp: the speed-up in work, free of
   /// the machine's load.
   double attempt_ratio() const;
+  DiversityComparison diversity() const;
 };
 
 /// Builds or reuses (cached_grasp_map) each object's map, then runs the original and the
@@ -64,7 +68,8 @@ struct Table1Row {
 std::vector<Table1Row> run_table1_benchmark(const Table1Options& options);
 
 /// The measured table beside the paper's (ms per grasp, mean quality, speed-up and quality
-/// ratio), then the maps and the attempts per grasp.
+/// ratio), then the maps and the attempts per grasp, then both planners' diversity and the
+/// family recall.
 std::string table1_markdown(const std::vector<Table1Row>& rows, const Table1Options& options);
 nlohmann::json table1_json(const std::vector<Table1Row>& rows, const Table1Options& options);
 
