@@ -201,6 +201,7 @@ nlohmann::json table1_json(const std::vector<Table1Row>& rows, const Table1Optio
           {"frequency_feature",
            s.frequency_feature == FrequencyFeature::PerUnitArea ? "per-area" : "absolute"},
           {"floor", s.floor},
+          {"min_perplexity", s.min_perplexity},
           {"smoothing_rings", s.smoothing_rings}}}}},
       {"rows", nlohmann::json::array()}};
   for (const Table1Row& row : rows) {

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "graspmap/graspmap/grasp_map_sampler.hpp"
+#include "graspmap/graspmap/online_grasp_map.hpp"
 #include "graspmap/planner/standard_planner.hpp"
 
 namespace graspmap::cli {
@@ -22,11 +23,20 @@ struct SamplerArgs {
   GraspMapSamplerOptions resolved() const;
 };
 
-/// `plan --map MAP.h5` and the sampler options that shape the map's distribution.
+/// `plan --map MAP.h5 [--learn [--checkpoint K]]` and the sampler options that shape the map's
+/// distribution.
 struct PlanMapArgs {
   std::string map;
   SamplerArgs sampler;
+  bool learn = false;
+  std::uint64_t checkpoint = 50;
   void add_to(CLI::App& command);
+  /// With --learn: the map of --map (empty when the file does not exist yet) learning as the
+  /// planner of `context` with `seed` plans; null without --learn. FileError naming the map as
+  /// face_sampler() does, or when it already holds a run with `seed`; the file is untouched
+  /// until the first checkpoint.
+  std::unique_ptr<OnlineGraspMap> online_map(const PlanningContext& context,
+                                             std::uint64_t seed) const;
   /// The grasp-map sampler of --map for the planner of `context`, null without --map.
   /// FileError naming the map when it is unreadable or was built for another mesh or other
   /// planner parameters (hand, friction, metric): its statistics would mislead the planner.

@@ -43,6 +43,12 @@ void SamplerArgs::add_to(CLI::App& command) {
       ->check(finite_range(0.0, 1.0))
       ->capture_default_str();
   command
+      .add_option("--min-perplexity", options.min_perplexity,
+                  "grasp-map sampler: the distribution's perplexity (exp entropy) stays at least "
+                  "this fraction of the faces (tempered when more concentrated; 0 = off)")
+      ->check(finite_range(0.0, 1.0))
+      ->capture_default_str();
+  command
       .add_option("--smoothing", options.smoothing_rings,
                   "grasp-map sampler: average the features over this many rings of faces")
       ->check(CLI::Range(0, 64))
@@ -74,10 +80,14 @@ nlohmann::json map_info(const GraspMap& map) {
   const GraspMapParameters& p = map.parameters();
   nlohmann::json runs = nlohmann::json::array();
   for (const GraspMapRun& run : map.runs())
-    runs.push_back({{"seed", run.seed}, {"attempts", run.attempts}});
+    runs.push_back({{"seed", run.seed},
+                    {"attempts", run.attempts},
+                    {"grasps", run.grasps},
+                    {"learning", run.learning}});
   return {{"format_version", kGraspMapFormatVersion},
           {"faces", map.num_faces()},
           {"grasps", map.grasps()},
+          {"learned_grasps", map.learned_grasps()},
           {"candidates", map.candidates()},
           {"attempts", map.attempts()},
           {"coverage", map.coverage()},
@@ -217,21 +227,62 @@ void run_build(const BuildArgs& args) {
 }  // namespace
 
 void PlanMapArgs::add_to(CLI::App& command) {
-  command.add_option("--map", map,
-                     "grasp map (HDF5, `map build`) of this object and planner set-up: draw "
-                     "contact faces from its biased distribution instead of uniformly");
+  CLI::Option* map_option =
+      command.add_option("--map", map,
+                         "grasp map (HDF5, `map build`) of this object and planner set-up: draw "
+                         "contact faces from its biased distribution instead of uniformly");
+  command
+      .add_flag("--learn", learn,
+                "update --map with every candidate drawn and grasp accepted while planning "
+                "(between rounds: the same grasps for any --threads) and write it back; a "
+                "missing map file starts empty")
+      ->needs(map_option);
+  command
+      .add_option("--checkpoint", checkpoint,
+                  "with --learn: also write the map after every this many new grasps (0 = only "
+                  "at the end)")
+      ->capture_default_str();
   sampler.add_to(command);
 }
 
-std::shared_ptr<const FaceSampler> PlanMapArgs::face_sampler(const PlanningContext& context) const {
-  if (map.empty()) return nullptr;
-  const GraspMap loaded = load_grasp_map(map, *context.mesh);
+namespace {
+
+/// The map of `file` checked against the planner of `context` (FileError naming the file).
+GraspMap load_map_for(const std::string& file, const PlanningContext& context) {
+  GraspMap loaded = load_grasp_map(file, *context.mesh);
   try {
     check_grasp_map_context(loaded, context);
   } catch (const InputError& e) {
-    throw FileError(map, e.what());
+    throw FileError(file, e.what());
   }
-  return std::make_shared<const GraspMapSampler>(loaded, *context.mesh, sampler.resolved());
+  return loaded;
+}
+
+}  // namespace
+
+std::shared_ptr<const FaceSampler> PlanMapArgs::face_sampler(const PlanningContext& context) const {
+  if (map.empty()) return nullptr;
+  return std::make_shared<const GraspMapSampler>(load_map_for(map, context), *context.mesh,
+                                                 sampler.resolved());
+}
+
+std::unique_ptr<OnlineGraspMap> PlanMapArgs::online_map(const PlanningContext& context,
+                                                        std::uint64_t seed) const {
+  if (!learn) return nullptr;
+  std::error_code ec;
+  const bool exists = std::filesystem::exists(map, ec) || ec;  // unreadable: let loading say why
+  GraspMap start =
+      exists ? load_map_for(map, context) : GraspMap(*context.mesh, grasp_map_parameters(context));
+  OnlineGraspMapOptions options;
+  options.sampler = sampler.resolved();
+  options.seed = seed;
+  options.file = map;
+  options.checkpoint_grasps = checkpoint;
+  try {
+    return std::make_unique<OnlineGraspMap>(std::move(start), context.mesh, options);
+  } catch (const InputError& e) {
+    throw FileError(map, std::string(e.what()) + " (learn with another --seed)");
+  }
 }
 
 namespace {

@@ -41,7 +41,8 @@ void run_plan(const PlanArgs& args) {
   const auto hand = args.setup.load_hand();
   const std::optional<LoadedArmScene> arm_scene = args.arm_scene.load();
   const PlanningContext context = PlanningContext::create(mesh, hand, setup);
-  const auto sampler = args.map.face_sampler(context);
+  const std::unique_ptr<OnlineGraspMap> learning = args.map.online_map(context, args.seed);
+  const auto sampler = learning ? learning->sampler() : args.map.face_sampler(context);
   const GraspPlanner planner(
       arm_scene ? reachable_stages(context, sampler, arm_scene->scene, arm_scene->capability)
                 : standard_stages(context, sampler));
@@ -53,8 +54,14 @@ void run_plan(const PlanArgs& args) {
   options.max_attempts = args.max_attempts;
   ProgressBar progress("planning", args.count);
   options.on_progress = [&](std::size_t found, std::uint64_t) { progress.set(found); };
+  if (learning) options.on_round = [&](const PlannerRound& round) { learning->learn(round); };
   const PlanResult result = planner.plan(options);
   progress.finish();
+  if (learning) {
+    const GraspMap learned = learning->finish();
+    note("learned: " + args.map.map + " now holds " + std::to_string(learned.grasps()) +
+         " grasps (" + std::to_string(learned.learned_grasps()) + " from learning runs)");
+  }
 
   std::ostringstream lines;
   for (const Grasp& grasp : result.grasps)

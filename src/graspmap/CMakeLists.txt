@@ -4,7 +4,7 @@
 set(GRASPMAP_MAP_SOURCES grasp_map.cpp grasp_map_file.cpp grasp_map_sampler.cpp)
 set(GRASPMAP_MAP_DEPENDS graspmap::mesh graspmap::hdf5 graspmap::core)
 if(TARGET graspmap_planner AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/grasp_map_builder.cpp)
-  list(APPEND GRASPMAP_MAP_SOURCES grasp_map_builder.cpp grasp_map_cache.cpp)
+  list(APPEND GRASPMAP_MAP_SOURCES grasp_map_builder.cpp grasp_map_cache.cpp online_grasp_map.cpp)
   list(APPEND GRASPMAP_MAP_DEPENDS graspmap::planner)
 else()
   message(STATUS "graspmap: map building skipped until the planner module exists")

@@ -158,6 +158,13 @@ void GraspMap::check_mesh(const TriangleMesh& mesh) const {
                      ", this mesh " + hex(mesh.content_hash()) + ")");
 }
 
+std::uint64_t GraspMap::learned_grasps() const {
+  std::uint64_t total = 0;
+  for (const GraspMapRun& run : runs_)
+    if (run.learning) total += run.grasps;
+  return total;
+}
+
 std::uint64_t GraspMap::attempts() const {
   std::uint64_t total = 0;
   for (const GraspMapRun& run : runs_) total += run.attempts;

@@ -82,7 +82,7 @@ void add_plan_result(GraspMap& map, const PlanResult& result, const GraspPlanner
     }
   });
   GraspMap updated = map;
-  updated.add_run({seed, result.attempts});
+  updated.add_run({seed, result.attempts, result.grasps.size(), false});
   for (const GraspMap& counts : partial) updated.merge(counts);
   for (const Grasp& grasp : result.grasps)
     updated.add_grasp(faces_of(grasp.contacts), grasp.quality);

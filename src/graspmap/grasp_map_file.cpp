@@ -90,6 +90,8 @@ struct StoredMap {
   std::uint64_t attempts = 0;
   std::vector<std::uint64_t> run_seeds;
   std::vector<std::uint64_t> run_attempts;
+  std::vector<std::uint64_t> run_grasps;    ///< format 3
+  std::vector<std::uint64_t> run_learning;  ///< format 3, 0 or 1
   std::vector<std::uint64_t> frequency;
   std::vector<std::uint64_t> face_candidates;
   std::vector<double> min_quality;
@@ -108,6 +110,8 @@ StoredMap stored_from(const GraspMap& map) {
   for (const GraspMapRun& run : map.runs()) {
     stored.run_seeds.push_back(run.seed);
     stored.run_attempts.push_back(run.attempts);
+    stored.run_grasps.push_back(run.grasps);
+    stored.run_learning.push_back(run.learning ? 1 : 0);
   }
   stored.frequency = map.frequency();
   stored.face_candidates = map.face_candidates();
@@ -139,6 +143,8 @@ void write_map(const StoredMap& stored, const std::vector<double>& mean_quality,
   out.group("runs");
   out.dataset("runs/seed", stored.run_seeds, kChecksummed);
   out.dataset("runs/attempts", stored.run_attempts, kChecksummed);
+  out.dataset("runs/grasps", stored.run_grasps, kChecksummed);
+  out.dataset("runs/learning", stored.run_learning, kChecksummed);
   out.group("faces");
   out.dataset("faces/frequency", stored.frequency, kChecksummed);
   out.dataset("faces/candidates", stored.face_candidates, kChecksummed);
@@ -177,6 +183,13 @@ StoredMap read_map(const hdf5::Reader& in) {
     in.fail("unexpected quality_scale (this graspmap sums qualities in units of 2^-32)");
   stored.run_seeds = in.dataset<std::uint64_t>("runs/seed");
   stored.run_attempts = in.dataset<std::uint64_t>("runs/attempts");
+  if (version >= 3) {
+    stored.run_grasps = in.dataset<std::uint64_t>("runs/grasps");
+    stored.run_learning = in.dataset<std::uint64_t>("runs/learning");
+  } else {
+    stored.run_grasps.assign(stored.run_seeds.size(), 0);
+    stored.run_learning.assign(stored.run_seeds.size(), 0);
+  }
   stored.frequency = in.dataset<std::uint64_t>("faces/frequency");
   stored.face_candidates = in.dataset<std::uint64_t>("faces/candidates");
   stored.min_quality = in.dataset<double>("faces/min_quality");
@@ -201,15 +214,22 @@ GraspMap map_from(const StoredMap& stored, const hdf5::Reader& in) {
     in.fail("unknown metric '" + p.metric + "' (ows or epsilon)");
   if (p.gws != "l1" && p.gws != "linf") in.fail("unknown gws '" + p.gws + "' (l1 or linf)");
   if (p.ows != "cone" && p.ows != "normal") in.fail("unknown ows '" + p.ows + "' (cone or normal)");
-  if (stored.run_seeds.size() != stored.run_attempts.size())
-    in.fail("runs/seed and runs/attempts differ in length");
+  const std::size_t num_runs = stored.run_seeds.size();
+  if (stored.run_attempts.size() != num_runs || stored.run_grasps.size() != num_runs ||
+      stored.run_learning.size() != num_runs)
+    in.fail("runs/seed, runs/attempts, runs/grasps and runs/learning differ in length");
   std::vector<GraspMapRun> runs;
-  std::uint64_t attempts = 0;
-  for (std::size_t i = 0; i < stored.run_seeds.size(); ++i) {
-    runs.push_back({stored.run_seeds[i], stored.run_attempts[i]});
+  std::uint64_t attempts = 0, grasps = 0;
+  for (std::size_t i = 0; i < num_runs; ++i) {
+    if (stored.run_learning[i] > 1) in.fail("runs/learning holds a value other than 0 and 1");
+    runs.push_back({stored.run_seeds[i], stored.run_attempts[i], stored.run_grasps[i],
+                    stored.run_learning[i] == 1});
     attempts += stored.run_attempts[i];
+    grasps += stored.run_grasps[i];
   }
   if (attempts != stored.attempts) in.fail("attempts differ from the sum over the runs");
+  // Not equal: runs read from files before format 3 count 0 grasps.
+  if (grasps > stored.grasps) in.fail("the runs hold more grasps than the map");
   try {
     GraspMap map(stored.num_faces, stored.mesh_hash, stored.parameters);
     map.restore(stored.grasps, stored.candidates, std::move(runs), stored.frequency,

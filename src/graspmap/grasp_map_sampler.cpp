@@ -42,6 +42,9 @@ void GraspMapSamplerOptions::validate() const {
   if (!(floor >= 0.0 && floor <= 1.0))
     throw InputError("the grasp-map sampler's floor probability must be in [0, 1], got " +
                      std::to_string(floor));
+  if (!(min_perplexity >= 0.0 && min_perplexity <= 1.0))
+    throw InputError("the grasp-map sampler's perplexity bound must be in [0, 1], got " +
+                     std::to_string(min_perplexity));
   if (smoothing_rings < 0 || smoothing_rings > 64)
     throw InputError("smoothing rings must be in [0, 64], got " + std::to_string(smoothing_rings));
 }
@@ -103,8 +106,33 @@ FaceFeatures face_features(const GraspMap& map, const TriangleMesh& mesh,
   return features;
 }
 
+double perplexity(const std::vector<double>& probabilities) {
+  double entropy = 0.0;
+  for (double p : probabilities)
+    if (p > 0.0) entropy -= p * std::log(p);
+  return std::exp(entropy);
+}
+
+namespace {
+
+/// (1 - floor) * softmax(logits / temperature) + floor / n.
+std::vector<double> tempered(const std::vector<double>& logits, double temperature, double floor) {
+  // Subtracting the largest logit keeps exp() in range whatever theta is.
+  const double top = *std::max_element(logits.begin(), logits.end());
+  std::vector<double> p(logits.size());
+  double total = 0.0;
+  for (std::size_t f = 0; f < logits.size(); ++f)
+    total += p[f] = std::exp((logits[f] - top) / temperature);
+  const double uniform = floor / static_cast<double>(logits.size());
+  for (double& value : p) value = (1.0 - floor) * value / total + uniform;
+  return p;
+}
+
+}  // namespace
+
 std::vector<double> grasp_map_probabilities(const GraspMap& map, const TriangleMesh& mesh,
-                                            const GraspMapSamplerOptions& options) {
+                                            const GraspMapSamplerOptions& options,
+                                            double* temperature) {
   const FaceFeatures features = face_features(map, mesh, options);
   const std::size_t n = map.num_faces();
   std::vector<double> logits(n);
@@ -112,13 +140,20 @@ std::vector<double> grasp_map_probabilities(const GraspMap& map, const TriangleM
     logits[f] = options.theta_max_quality * features.max_quality[f] +
                 options.theta_frequency * features.frequency[f] +
                 options.theta_mean_quality * features.mean_quality[f];
-  // Subtracting the largest logit keeps exp() in range whatever theta is.
-  const double top = *std::max_element(logits.begin(), logits.end());
-  double total = 0.0;
-  for (double& logit : logits) total += logit = std::exp(logit - top);
-  const double uniform = options.floor / static_cast<double>(n);
-  for (double& p : logits) p = (1.0 - options.floor) * p / total + uniform;
-  return logits;
+  if (temperature) *temperature = 1.0;
+  std::vector<double> p = tempered(logits, 1.0, options.floor);
+  const double wanted = options.min_perplexity * static_cast<double>(n);
+  if (perplexity(p) >= wanted) return p;
+  // Bisection on log T in [0, 40]: at T = e^40 the logits (at most |theta|_1 apart) are equal
+  // to well below double precision, so the distribution is uniform and meets any bound <= 1.
+  // A fixed number of steps keeps the result a pure function of the map and options.
+  double low = 0.0, high = 40.0;
+  for (int step = 0; step < 60; ++step) {
+    const double middle = 0.5 * (low + high);
+    (perplexity(tempered(logits, std::exp(middle), options.floor)) >= wanted ? high : low) = middle;
+  }
+  if (temperature) *temperature = std::exp(high);
+  return tempered(logits, std::exp(high), options.floor);
 }
 
 GraspMapSampler::GraspMapSampler(const GraspMap& map, const TriangleMesh& mesh,

@@ -119,6 +119,8 @@ PlanResult GraspPlanner::plan(const PlannerOptions& options) const {
       result.funnel[s].counters.push_back({std::move(name), 0});
   }
   std::vector<AttemptRecord> records;
+  const bool keep_faces = static_cast<bool>(options.on_round);
+  std::vector<std::vector<std::size_t>> faces;  // per attempt of the round (with on_round)
   // Funnel counts since the last accepted grasp, for the per-grasp funnel.
   std::vector<StageCount> since_last(result.funnel);
 
@@ -127,6 +129,7 @@ PlanResult GraspPlanner::plan(const PlannerOptions& options) const {
     const std::uint64_t size =
         std::min(next_round_size(begin, result.grasps.size(), options.count), max_attempts - begin);
     records.assign(size, AttemptRecord{});
+    if (keep_faces && faces.size() < size) faces.resize(size);
     const std::size_t tasks = (size + kAttemptsPerTask - 1) / kAttemptsPerTask;
     parallel_for(tasks, threads, [&](std::size_t task, std::size_t thread) {
       Worker& worker = workers[thread];
@@ -147,6 +150,12 @@ PlanResult GraspPlanner::plan(const PlannerOptions& options) const {
           previous = now;
           for (std::size_t c = 0; c < counted; ++c)
             record.counts[counter_offsets_[s] + c] = worker.candidate.stage_counters[c];
+          if (s == 0 && keep_faces) {
+            faces[local].clear();
+            if (passed)
+              for (const Contact& contact : worker.candidate.contacts)
+                faces[local].push_back(contact.face);
+          }
           if (!passed) break;
         }
         record.passed = static_cast<std::uint8_t>(s);
@@ -176,6 +185,7 @@ PlanResult GraspPlanner::plan(const PlannerOptions& options) const {
     const std::uint64_t counted =
         result.grasps.size() + take == options.count ? round[take - 1].attempt - begin + 1 : size;
     std::size_t next_grasp = 0;
+    const std::size_t grasps_before = result.grasps.size();
     for (std::uint64_t local = 0; local < counted; ++local) {
       const AttemptRecord& record = records[local];
       // Stages before `passed` let the attempt through; stage `passed` (if any) rejected it.
@@ -203,6 +213,13 @@ PlanResult GraspPlanner::plan(const PlannerOptions& options) const {
       }
     }
     result.attempts = begin + counted;
+    if (keep_faces) {
+      PlannerRound report;
+      report.first_attempt = begin;
+      report.candidate_faces = std::span(faces).first(counted);
+      report.grasps = std::span(result.grasps).subspan(grasps_before);
+      options.on_round(report);
+    }
     begin += size;
     result.attempts_run = begin;
     if (options.on_progress) options.on_progress(result.grasps.size(), begin);

@@ -3,7 +3,7 @@ set(GRASPMAP_MAP_TESTS test_grasp_map.cpp test_grasp_map_file.cpp test_grasp_map
     test_graspmap_cli.cpp)
 if(TARGET graspmap_planner AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_grasp_map_builder.cpp)
   list(APPEND GRASPMAP_MAP_TESTS test_grasp_map_builder.cpp test_grasp_map_cache.cpp
-       test_map_planner.cpp)
+       test_map_planner.cpp test_online_map.cpp)
 endif()
 graspmap_add_test(test_graspmap SOURCES ${GRASPMAP_MAP_TESTS} LIBS graspmap::graspmap HDF5::HDF5)
 if(TARGET graspmap_planner)

@@ -125,12 +125,12 @@ TEST_F(GraspMapFileTest, CorruptedBytesAreDetectedNeverMisread) {
 TEST_F(GraspMapFileTest, RefusesAnotherFormatVersion) {
   const fs::path path = saved("version.h5");
   std::string bytes = read_file(path);
-  const std::string key = "format_version 2\n";
+  const std::string key = "format_version 3\n";
   const std::size_t at = bytes.find(key);
   ASSERT_LT(at, 512u);
-  bytes[at + key.size() - 2] = '3';
+  bytes[at + key.size() - 2] = '4';
   test::write_bytes(path, bytes);
-  expect_refused(path, "format version 3, this graspmap reads 1 to 2");
+  expect_refused(path, "format version 4, this graspmap reads 1 to 3");
 }
 
 // A file edited after writing (here its mu attribute, through HDF5 itself) no longer matches its

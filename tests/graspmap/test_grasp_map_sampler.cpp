@@ -21,6 +21,23 @@ double sum(const std::vector<double>& values) {
   return std::accumulate(values.begin(), values.end(), 0.0);
 }
 
+/// The map and weights of ProbabilitiesDerivedByHand (on grid_mesh(2)).
+GraspMap hand_derivation_map(const TriangleMesh& mesh) {
+  GraspMap map(mesh, test_parameters());
+  map.add_grasp(std::vector<std::size_t>{0}, 0.5);
+  map.add_grasp(std::vector<std::size_t>{0}, 0.25);
+  map.add_grasp(std::vector<std::size_t>{1}, 1.0);
+  return map;
+}
+GraspMapSamplerOptions hand_derivation_options() {
+  GraspMapSamplerOptions options;
+  options.theta_max_quality = 2.0;
+  options.theta_frequency = 2.0;
+  options.theta_mean_quality = 0.0;  // the two features of the hand derivation only
+  options.min_perplexity = 0.0;      // the paper's form
+  return options;
+}
+
 TEST(GraspMapSampler, AllZeroMapIsUniformAndSamplesEveryFace) {
   const TriangleMesh mesh = grid_mesh(4);  // 32 faces
   const GraspMap empty(mesh, test_parameters());
@@ -39,14 +56,8 @@ TEST(GraspMapSampler, AllZeroMapIsUniformAndSamplesEveryFace) {
 // faces 2..7: logit 0. Z = 2 e^3 + 6; p = 0.9 w / Z + 0.1 / 8.
 TEST(GraspMapSampler, ProbabilitiesDerivedByHand) {
   const TriangleMesh mesh = grid_mesh(2);
-  GraspMap map(mesh, test_parameters());
-  map.add_grasp(std::vector<std::size_t>{0}, 0.5);
-  map.add_grasp(std::vector<std::size_t>{0}, 0.25);
-  map.add_grasp(std::vector<std::size_t>{1}, 1.0);
-  GraspMapSamplerOptions options;
-  options.theta_max_quality = 2.0;
-  options.theta_frequency = 2.0;
-  options.theta_mean_quality = 0.0;  // the two features of the hand derivation only
+  const GraspMap map = hand_derivation_map(mesh);
+  GraspMapSamplerOptions options = hand_derivation_options();
   options.floor = 0.1;
   const std::vector<double> p = grasp_map_probabilities(map, mesh, options);
   const double z = 2 * std::exp(3.0) + 6;
@@ -63,6 +74,46 @@ TEST(GraspMapSampler, ProbabilitiesDerivedByHand) {
   options.theta_mean_quality = 1.0;
   const std::vector<double> with_mean = grasp_map_probabilities(map, mesh, options);
   EXPECT_GT(with_mean[1], with_mean[0]);  // mean quality 1.0 vs 0.375 decides a tie
+}
+
+// The map of ProbabilitiesDerivedByHand: faces 0 and 1 with logit 3, six faces with 0, floor
+// 0.1. At temperature T: p(0) = p(1) = 0.9 e^(3/T) / (2 e^(3/T) + 6) + 0.0125, the others
+// 0.9 / (2 e^(3/T) + 6) + 0.0125. Its perplexity at T = 1 is 4.03 (of 8 faces); a bound of
+// 0.75 (6 faces) must be met with equality by the smallest T, and the distribution must be
+// that formula at the T reported.
+TEST(GraspMapSampler, PerplexityBoundTempersToTheSmallestTemperatureByHand) {
+  const TriangleMesh mesh = grid_mesh(2);
+  const GraspMap map = hand_derivation_map(mesh);
+  GraspMapSamplerOptions options = hand_derivation_options();
+  options.floor = 0.1;
+  const auto at = [](double t) {
+    const double z = 2 * std::exp(3.0 / t) + 6;
+    std::vector<double> p(8, 0.9 / z + 0.0125);
+    p[0] = p[1] = 0.9 * std::exp(3.0 / t) / z + 0.0125;
+    return p;
+  };
+  EXPECT_NEAR(perplexity(at(1.0)), 4.02724, 1e-5);  // exp(entropy), computed once by hand
+  EXPECT_NEAR(perplexity(std::vector<double>(8, 0.125)), 8.0, 1e-12);
+  double t = 0.0;
+  // A bound already met leaves the paper's distribution, bit for bit.
+  options.min_perplexity = 0.4;  // 3.2 faces
+  EXPECT_EQ(
+      grasp_map_probabilities(map, mesh, options, &t),
+      grasp_map_probabilities(map, mesh, {2.0, 2.0, 0.0, FrequencyFeature::Absolute, 0.1, 0, 0.0}));
+  EXPECT_EQ(t, 1.0);
+  options.min_perplexity = 0.75;
+  const std::vector<double> p = grasp_map_probabilities(map, mesh, options, &t);
+  EXPECT_GT(t, 1.0);
+  EXPECT_NEAR(perplexity(p), 6.0, 1e-9);
+  const std::vector<double> expected = at(t);
+  for (std::size_t f = 0; f < 8; ++f) EXPECT_NEAR(p[f], expected[f], 1e-12) << f;
+  EXPECT_LT(perplexity(at(t * (1 - 1e-6))), 6.0);  // the smallest such temperature
+  EXPECT_GT(p[0], p[2]);                           // tempered, not reordered
+  // The largest bound gives the uniform distribution.
+  options.min_perplexity = 1.0;
+  for (double q : grasp_map_probabilities(map, mesh, options)) EXPECT_NEAR(q, 0.125, 1e-12);
+  options.min_perplexity = 1.5;
+  EXPECT_THROW(options.validate(), InputError);
 }
 
 TEST(GraspMapSampler, FloorKeepsEveryFaceReachable) {

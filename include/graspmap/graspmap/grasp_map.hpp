@@ -26,10 +26,15 @@ struct GraspMapParameters {
   std::string difference(const GraspMapParameters& other) const;
 };
 
-/// One planner run folded into a map: its seed and the attempts it made.
+/// One planner run folded into a map: its seed, the attempts it made, the grasps it added and
+/// whether it was a learning run (`plan --map --learn`: its sampler was the map itself, updated
+/// between rounds) rather than an offline build.
 struct GraspMapRun {
   std::uint64_t seed = 0;
   std::uint64_t attempts = 0;
+  /// 0 for runs read from files before format 3 (which did not record it).
+  std::uint64_t grasps = 0;
+  bool learning = false;
   bool operator==(const GraspMapRun&) const = default;
 };
 
@@ -81,6 +86,8 @@ class GraspMap {
   std::uint64_t grasps() const { return grasps_; }
   std::uint64_t candidates() const { return candidate_total_; }
   std::uint64_t attempts() const;
+  /// Grasps of the learning runs (GraspMapRun::learning).
+  std::uint64_t learned_grasps() const;
 
   const std::vector<std::uint64_t>& frequency() const { return frequency_; }
   const std::vector<std::uint64_t>& face_candidates() const { return face_candidates_; }

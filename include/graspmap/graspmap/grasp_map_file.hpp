@@ -8,8 +8,9 @@
 namespace graspmap {
 
 /// Version of the grasp-map HDF5 layout this build writes; it reads versions 1 (before the `gws`
-/// and `ows` attributes: read as "l1" and "cone") to this one. 2: `gws` and `ows`.
-inline constexpr int kGraspMapFormatVersion = 2;
+/// and `ows` attributes: read as "l1" and "cone") to this one. 2: `gws` and `ows`. 3:
+/// `runs/grasps` and `runs/learning` (read as 0 and false from older files).
+inline constexpr int kGraspMapFormatVersion = 3;
 
 /// Writes the map as HDF5, atomically (a crash leaves the old file or the new one).
 ///
@@ -19,7 +20,8 @@ inline constexpr int kGraspMapFormatVersion = 2;
 /// grasp map", `format_version` (int32), `mesh_hash` (uint64, TriangleMesh::content_hash),
 /// `num_faces`, `hand_name`, `hand_fingerprint` (uint64), `mu`, `friction_edges` (int32), `metric`,
 /// `gws` ("l1" or "linf"), `ows` ("cone" or "normal"), `grasps`, `candidates`, `attempts` (uint64),
-/// `quality_scale` (2^32); datasets `runs/seed` and `runs/attempts` (uint64, one per run) and, one
+/// `quality_scale` (2^32); datasets `runs/seed`, `runs/attempts`, `runs/grasps` and
+/// `runs/learning` (uint64, one per run; learning 1 for a `plan --learn` run, else 0) and, one
 /// value per face, `faces/frequency`, `faces/candidates` (uint64), `faces/min_quality`,
 /// `faces/max_quality`, `faces/mean_quality` (float64) and `faces/quality_sum_fixed` (int64; the
 /// exact sum of round(quality * 2^32)). Per-face datasets carry Fletcher-32 checksums.

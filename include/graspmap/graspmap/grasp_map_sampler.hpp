@@ -41,6 +41,16 @@ struct GraspMapSamplerOptions {
   /// Features are averaged (area-weighted) over the faces within this many vertex-sharing rings
   /// before normalising; 0 = no smoothing. For meshes with many more faces than grasps.
   int smoothing_rings = 0;
+  /// The spread the distribution keeps however few grasps the map has: a lower bound on its
+  /// perplexity exp(entropy), as a fraction of the faces (a perplexity of k is that of a
+  /// uniform distribution over k faces), in [0, 1]. When the Boltzmann distribution is more
+  /// concentrated, its logits theta . f are divided by the smallest temperature T >= 1 that
+  /// reaches the bound (bisection on log T; the entropy grows with T). A map of 10 grasps
+  /// otherwise puts nearly all mass on the dozen faces of its grasps and the planner finds the
+  /// same grasps again. 0 = off (the paper's form). Default by measurement (docs/BENCHMARKS.md,
+  /// "A sampler that cannot collapse"): 0.1 was the smallest bound whose 50 mug grasps kept at
+  /// least 0.8 of the uniform planner's palm-pose clusters with maps of both 10 and 300 grasps.
+  double min_perplexity = 0.1;
 
   /// InputError on a non-finite theta, a floor outside [0, 1] or negative rings.
   void validate() const;
@@ -61,8 +71,14 @@ std::vector<double> smooth_over_rings(const TriangleMesh& mesh, const std::vecto
                                       int rings);
 
 /// The probabilities p(face) of GraspMapSamplerOptions (sum 1, each >= floor / faces).
+/// `temperature`, when given, receives the temperature the perplexity bound chose (1 when the
+/// bound is off or already met).
 std::vector<double> grasp_map_probabilities(const GraspMap& map, const TriangleMesh& mesh,
-                                            const GraspMapSamplerOptions& options = {});
+                                            const GraspMapSamplerOptions& options = {},
+                                            double* temperature = nullptr);
+
+/// exp(-sum p log p) of a distribution (terms with p = 0 count 0).
+double perplexity(const std::vector<double>& probabilities);
 
 /// Draws faces from grasp_map_probabilities in O(1) per draw (alias method, built once).
 /// Immutable and shareable between threads like every FaceSampler.

@@ -3,12 +3,22 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "graspmap/planner/grasp_candidate.hpp"
 #include "graspmap/planner/planner_stage.hpp"
 
 namespace graspmap {
+
+/// What one planner round drew and accepted, for samplers that learn while planning.
+struct PlannerRound {
+  std::uint64_t first_attempt = 0;  ///< attempt number of candidate_faces[0]
+  /// Per attempt of the round that the funnel counts (attempt first_attempt + i, in order): the
+  /// faces of the contacts the first stage drew; empty when it drew none (it rejected).
+  std::span<const std::vector<std::size_t>> candidate_faces;
+  std::span<const Grasp> grasps;  ///< the grasps the round added to the result, in attempt order
+};
 
 struct PlannerOptions {
   std::size_t count = 10;          ///< grasps wanted
@@ -17,6 +27,11 @@ struct PlannerOptions {
   std::uint64_t max_attempts = 0;  ///< 0 = max(200000, 20000 * count)
   /// Called from the planning thread with (grasps found so far, attempts made) after each round.
   std::function<void(std::size_t, std::uint64_t)> on_progress;
+  /// Called from the planning thread after each round, before the next one starts: no attempt
+  /// runs meanwhile, so a stage's sampler may change its distribution here, and the rounds'
+  /// sizes and contents do not depend on the thread count, so neither does what it learns.
+  /// Setting it makes the planner keep each attempt's contact faces.
+  std::function<void(const PlannerRound&)> on_round;
 };
 
 struct PlanResult {
