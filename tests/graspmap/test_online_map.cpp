@@ -183,9 +183,9 @@ TEST(OnlineGraspMap, CheckpointsAndTheFinalFileHoldTheRunSoFar) {
 
 // The demo's case on the mug: a map of 10 grasps of the original planner. Without the
 // perplexity bound the 50 grasps planned with it touched 8 faces in 15 palm-pose clusters
-// (docs/BENCHMARKS.md); with the default bound they must touch at least 60 faces in at least
-// 35 clusters (measured: 74 faces, 40 clusters; the uniform planner's 50: 192 faces, 49
-// clusters).
+// (docs/BENCHMARKS.md); with the default bound they must touch at least 100 faces in at least
+// 40 clusters, 0.8 of the uniform planner's 49 (measured: 127 faces, 46 clusters; the uniform
+// planner's 50: 192 faces).
 // And a map learned online from empty over the same 10 grasps must give at least half the
 // offline map's saving in attempts per grasp (the uniform planner's attempts cancel).
 TEST(OnlineGraspMap, MugSmallMapsStaySpreadAndLearningReachesHalfTheOfflineSaving) {
@@ -210,8 +210,8 @@ TEST(OnlineGraspMap, MugSmallMapsStaySpreadAndLearningReachesHalfTheOfflineSavin
           .plan(plan);
   ASSERT_EQ(with_offline.grasps.size(), 50u);
   const GraspDiversity spread = grasp_diversity(with_offline.grasps);
-  EXPECT_GE(spread.distinct_faces, 60u);
-  EXPECT_GE(spread.palm_pose_clusters, 35u);
+  EXPECT_GE(spread.distinct_faces, 100u);
+  EXPECT_GE(spread.palm_pose_clusters, 40u);
   const QualityEvaluator reference = test::reference_evaluator(context);
   for (std::size_t g = 0; g < with_offline.grasps.size(); g += 10)
     test::verify_grasp(with_offline.grasps[g], *mesh, *context.hand, reference, *context.locator,
