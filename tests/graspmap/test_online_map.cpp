@@ -290,10 +290,8 @@ TEST(OnlineGraspMapCli, LearnsIntoANewFileThenPlansWithItAndRefusesBadMaps) {
   EXPECT_EQ(read_file(corrupted), damaged);
   // A map of the sphere at its default resolution is foreign to the 16-segment sphere.
   const fs::path foreign = dir / "foreign.h5";
-  const test::CommandResult other =
-      test::run_cli({"plan", "--object", "sphere", "--count", "1", "--sampler", "uniform", "--map",
-                     foreign.string(), "--learn"});
-  ASSERT_EQ(other.exit_code, 0) << other.err;
+  save_grasp_map(GraspMap(make_builtin_object("sphere"), grasp_map_parameters(*sphere16_context())),
+                 foreign);
   const std::string foreign_bytes = read_file(foreign);
   const test::CommandResult wrong_mesh =
       plan({"--map", foreign.string(), "--learn", "--seed", "9"});
