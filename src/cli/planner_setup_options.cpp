@@ -75,7 +75,11 @@ void PlannerSetupOptions::add_to(CLI::App& command, ContactSampling sampling) {
                   "(0 = no clearance phase)")
       ->check(CLI::Range(0, 1000))
       ->capture_default_str();
-  command.add_flag("--no-collision", no_collision, "skip the hand-object collision check");
+  command.add_flag("--no-collision", no_collision,
+                   "skip the hand-object and finger-finger collision checks");
+  command.add_flag("--self-collision", self_collision,
+                   "also reject grasps whose fingers intersect each other (off by default: "
+                   "slow on objects large for the hand)");
 }
 
 PlannerSetup PlannerSetupOptions::to_planner_setup() const {
@@ -89,6 +93,7 @@ PlannerSetup PlannerSetupOptions::to_planner_setup() const {
   resolved.gws = parse_gws(gws);
   resolved.ows.forces = parse_ows_forces(ows);
   resolved.collision_check = !no_collision;
+  resolved.self_collision_check = self_collision;
   return resolved;
 }
 

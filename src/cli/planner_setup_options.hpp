@@ -28,6 +28,7 @@ struct PlannerSetupOptions {
   std::string gws = "l1";
   std::string ows = "cone";
   bool no_collision = false;
+  bool self_collision = false;
   /// The numeric options are bound to these fields, so their defaults are the library's.
   PlannerSetup setup;
 

@@ -55,7 +55,7 @@ std::string grasp_map_cache_key(const PlanningContext& context,
       << s.distance_field.max_nodes << "\nfinger_pairs " << s.finger_pairs.postures_per_finger
       << ' ' << s.finger_pairs.distance_bin << ' ' << s.finger_pairs.angle_bin << ' '
       << s.finger_pairs.gap_cells << ' ' << s.finger_pairs.seed << "\nplanner_revision "
-      << kPlannerRevision << "\nassignment " << s.assignment.search << ' '
+      << planner_revision(s) << "\nassignment " << s.assignment.search << ' '
       << s.assignment.max_search_fingers << ' ' << s.assignment.max_configurations << "\ncollision "
       << s.collision_check << "\ngrasps " << options.grasps << "\nseed " << options.seed
       << "\nmax_attempts " << options.max_attempts << '\n';

@@ -57,55 +57,26 @@ double bounding_radius(const LinkShape& shape, const TriangleMesh* mesh) {
   return 0.0;
 }
 
-}  // namespace
-
-struct HandObjectCollision::Impl {
-  struct Shape {
-    std::size_t link = 0;
-    Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  ///< shape in link frame
-    std::shared_ptr<fcl::CollisionGeometryd> geometry;
-    double bounding_radius = 0.0;
-    int finger = -1;  ///< the finger whose tip link carries this shape, or -1
-  };
-  std::shared_ptr<Bvh> object;
-  Eigen::AlignedBox3d object_bounds;
-  std::vector<Shape> shapes;
-  CollisionOptions options;
+/// One FCL shape of a hand link.
+struct CollisionShape {
+  std::size_t link = 0;
+  Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  ///< shape in link frame
+  std::shared_ptr<fcl::CollisionGeometryd> geometry;
+  double bounding_radius = 0.0;
+  int finger = -1;  ///< the finger whose tip link carries this shape, or -1
 };
 
-struct CollisionScratch::Data {
-  Eigen::VectorXd positions;
-  std::vector<Eigen::Isometry3d> link_frames;
-  fcl::CollisionResultd result;
-};
-
-CollisionScratch::CollisionScratch() : data_(std::make_unique<Data>()) {}
-CollisionScratch::~CollisionScratch() = default;
-CollisionScratch::CollisionScratch(CollisionScratch&&) noexcept = default;
-CollisionScratch& CollisionScratch::operator=(CollisionScratch&&) noexcept = default;
-
-HandObjectCollision::HandObjectCollision(std::shared_ptr<const HandModel> hand,
-                                         const TriangleMesh& object, CollisionOptions options)
-    : hand_(std::move(hand)) {
-  if (!hand_) throw InputError("hand collision: no hand model");
-  if (object.num_faces() == 0) throw InputError("hand collision: the object mesh is empty");
-  if (!(options.patch_radius_factor >= 0.0))
-    throw InputError("hand collision: patch_radius_factor must be >= 0");
-  auto impl = std::make_unique<Impl>();
-  impl->options = options;
-  impl->object = make_bvh(object, Eigen::Vector3d::Ones());
-  impl->object_bounds = object.bounds();
-
-  std::vector<int> tip_finger(hand_->model().links().size(), -1);
-  for (std::size_t f = 0; f < hand_->num_fingers(); ++f)
-    tip_finger[hand_->model().link_index(hand_->fingers()[f].chain.tip_link())] =
-        static_cast<int>(f);
-
+/// Every link's geometry (the descriptor's source) as FCL shapes, meshes loaded once.
+std::vector<CollisionShape> collision_shapes(const HandModel& hand) {
+  std::vector<int> tip_finger(hand.model().links().size(), -1);
+  for (std::size_t f = 0; f < hand.num_fingers(); ++f)
+    tip_finger[hand.model().link_index(hand.fingers()[f].chain.tip_link())] = static_cast<int>(f);
+  std::vector<CollisionShape> shapes;
   std::map<std::pair<std::string, std::array<double, 3>>, std::pair<std::shared_ptr<Bvh>, double>>
       meshes;
-  for (std::size_t link = 0; link < hand_->model().links().size(); ++link) {
-    for (const LinkShape& s : hand_detail::link_shapes(*hand_, link)) {
-      Impl::Shape shape;
+  for (std::size_t link = 0; link < hand.model().links().size(); ++link) {
+    for (const LinkShape& s : hand_detail::link_shapes(hand, link)) {
+      CollisionShape shape;
       shape.link = link;
       shape.origin = s.origin;
       shape.finger = tip_finger[link];
@@ -140,9 +111,45 @@ HandObjectCollision::HandObjectCollision(std::shared_ptr<const HandModel> hand,
           break;
         }
       }
-      impl->shapes.push_back(std::move(shape));
+      shapes.push_back(std::move(shape));
     }
   }
+  return shapes;
+}
+
+}  // namespace
+
+struct HandObjectCollision::Impl {
+  std::shared_ptr<Bvh> object;
+  Eigen::AlignedBox3d object_bounds;
+  std::vector<CollisionShape> shapes;
+  CollisionOptions options;
+};
+
+struct CollisionScratch::Data {
+  Eigen::VectorXd positions;
+  std::vector<Eigen::Isometry3d> link_frames;
+  fcl::CollisionResultd result;
+};
+
+CollisionScratch::CollisionScratch() : data_(std::make_unique<Data>()) {}
+CollisionScratch::~CollisionScratch() = default;
+CollisionScratch::CollisionScratch(CollisionScratch&&) noexcept = default;
+CollisionScratch& CollisionScratch::operator=(CollisionScratch&&) noexcept = default;
+
+HandObjectCollision::HandObjectCollision(std::shared_ptr<const HandModel> hand,
+                                         const TriangleMesh& object, CollisionOptions options)
+    : hand_(std::move(hand)) {
+  if (!hand_) throw InputError("hand collision: no hand model");
+  if (object.num_faces() == 0) throw InputError("hand collision: the object mesh is empty");
+  if (!(options.patch_radius_factor >= 0.0))
+    throw InputError("hand collision: patch_radius_factor must be >= 0");
+  auto impl = std::make_unique<Impl>();
+  impl->options = options;
+  impl->object = make_bvh(object, Eigen::Vector3d::Ones());
+  impl->object_bounds = object.bounds();
+
+  impl->shapes = collision_shapes(*hand_);
   impl_ = std::move(impl);
 }
 
@@ -166,7 +173,7 @@ bool HandObjectCollision::in_collision(const HandConfiguration& configuration,
 
   const fcl::CollisionRequestd any_contact(1, false);
   const fcl::CollisionRequestd tip_contacts(kMaxTipContacts, true);
-  for (const Impl::Shape& shape : impl_->shapes) {
+  for (const CollisionShape& shape : impl_->shapes) {
     const Eigen::Isometry3d pose = configuration.palm_in_object * palm_in_root_inverse *
                                    s.link_frames[shape.link] * shape.origin;
     // Cheap reject: the shape's bounding ball misses the object's bounding box.
@@ -187,6 +194,83 @@ bool HandObjectCollision::in_collision(const HandConfiguration& configuration,
     const double patch_radius = impl_->options.patch_radius_factor * hand_->fingers()[f].tip.radius;
     for (std::size_t c = 0; c < s.result.numContacts(); ++c)
       if ((s.result.getContact(c).pos - patch_center).norm() > patch_radius) return true;
+  }
+  return false;
+}
+
+}  // namespace graspmap
+
+namespace graspmap {
+
+struct HandSelfCollision::Impl {
+  std::vector<CollisionShape> shapes;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;  ///< shapes of different fingers
+  std::size_t excused = 0;
+};
+
+HandSelfCollision::HandSelfCollision(std::shared_ptr<const HandModel> hand)
+    : hand_(std::move(hand)) {
+  if (!hand_) throw InputError("hand self-collision: no hand model");
+  auto impl = std::make_unique<Impl>();
+  // A link belongs to the finger whose chain moves it (its path below the chain's base).
+  std::vector<int> owner(hand_->model().links().size(), -1);
+  for (std::size_t f = 0; f < hand_->num_fingers(); ++f) {
+    const std::vector<std::string>& path = hand_->fingers()[f].chain.path_links();
+    for (std::size_t i = 1; i < path.size(); ++i)
+      owner[hand_->model().link_index(path[i])] = static_cast<int>(f);
+  }
+  for (CollisionShape& shape : collision_shapes(*hand_)) {
+    shape.finger = owner[shape.link];
+    if (shape.finger >= 0) impl->shapes.push_back(std::move(shape));
+  }
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
+  for (std::size_t i = 0; i < impl->shapes.size(); ++i)
+    for (std::size_t j = i + 1; j < impl->shapes.size(); ++j)
+      if (impl->shapes[i].finger != impl->shapes[j].finger)
+        pairs.emplace_back(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j));
+  impl_ = std::move(impl);
+  // Pairs that already touch with every joint at zero are part of the hand's build (knuckles
+  // side by side), not a grasp's fault: they are excused, as an SRDF would disable them.
+  CollisionScratch scratch;
+  const HandConfiguration zero = named_posture(*hand_, "zero");
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> kept;
+  for (const auto& pair : pairs) {
+    impl_->pairs = {pair};
+    if (in_collision(zero, scratch))
+      ++excused_;
+    else
+      kept.push_back(pair);
+  }
+  impl_->pairs = std::move(kept);
+}
+
+HandSelfCollision::~HandSelfCollision() = default;
+HandSelfCollision::HandSelfCollision(HandSelfCollision&&) noexcept = default;
+HandSelfCollision& HandSelfCollision::operator=(HandSelfCollision&&) noexcept = default;
+
+std::size_t HandSelfCollision::num_pairs() const {
+  return impl_->pairs.size();
+}
+
+bool HandSelfCollision::in_collision(const HandConfiguration& configuration,
+                                     CollisionScratch& scratch) const {
+  CollisionScratch::Data& s = scratch.data();
+  if (configuration.finger_joints.size() != hand_->num_fingers())
+    throw InputError("hand self-collision: the configuration does not match the hand's fingers");
+  configuration.model_positions(*hand_, s.positions);
+  hand_->model().link_frames(s.positions, s.link_frames);
+  const fcl::CollisionRequestd any_contact(1, false);
+  for (const auto& [i, j] : impl_->pairs) {
+    const CollisionShape& a = impl_->shapes[i];
+    const CollisionShape& b = impl_->shapes[j];
+    const Eigen::Isometry3d pose_a = s.link_frames[a.link] * a.origin;
+    const Eigen::Isometry3d pose_b = s.link_frames[b.link] * b.origin;
+    if ((pose_a.translation() - pose_b.translation()).norm() >
+        a.bounding_radius + b.bounding_radius)
+      continue;
+    s.result.clear();
+    fcl::collide(a.geometry.get(), pose_a, b.geometry.get(), pose_b, any_contact, s.result);
+    if (s.result.isCollision()) return true;
   }
   return false;
 }

@@ -169,8 +169,15 @@ class Refinement {
  public:
   Refinement(const HandModel& hand, const ConfiguratorOptions& options,
              ConfiguratorScratch::Data& s, const std::vector<ClearanceProxy>& proxies,
-             const SignedDistanceField* obstacle)
-      : hand_(hand), options_(options), s_(s), proxies_(proxies), obstacle_(obstacle) {
+             const SignedDistanceField* obstacle, const std::vector<ClearanceProxy>& finger_spheres,
+             const std::vector<std::array<std::uint32_t, 2>>& separated_pairs)
+      : hand_(hand),
+        options_(options),
+        s_(s),
+        proxies_(proxies),
+        obstacle_(obstacle),
+        finger_spheres_(finger_spheres),
+        separated_pairs_(separated_pairs) {
     cone_ = std::atan(options.mu);
     aim_ = std::max(0.0, cone_ - options.direction_margin);
     cos_cone_ = std::cos(cone_);
@@ -306,6 +313,36 @@ class Refinement {
             -weight * (point_jacobian.transpose() * (palm.linear().transpose() * gradient));
       }
       s_.intrusions.push_back(intrusion);
+    }
+    for (const auto& [a, b] : separated_pairs_) {
+      const ClearanceProxy& first = finger_spheres_[a];
+      const ClearanceProxy& second = finger_spheres_[b];
+      const auto fa = static_cast<std::size_t>(first.finger);
+      const auto fb = static_cast<std::size_t>(second.finger);
+      const Eigen::Vector3d ca = s_.link_frames[fa][first.path_link] * first.center;
+      const Eigen::Vector3d cb = s_.link_frames[fb][second.path_link] * second.center;
+      const double distance = (ca - cb).norm();
+      s_.max_intrusion = std::max(s_.max_intrusion, first.radius + second.radius - distance);
+      const double overlap = first.radius + second.radius + options_.clearance_margin - distance;
+      if (overlap <= 0.0 || !(distance > 0.0)) continue;
+      const double residual = weight * overlap;
+      cost += 0.5 * residual * residual;
+      if (!with_jacobian) continue;
+      // r = w (ra + rb + margin - |ca - cb|): the palm moves both alike (no palm term); each
+      // finger's joints move its own sphere. The two fingers' cross term of J^T J is left out
+      // (the normal matrix keeps its arrow shape); the gradient is exact.
+      const Eigen::Vector3d away = (ca - cb) / distance;
+      for (const auto& [sphere, centre, sign] :
+           {std::tuple{&first, ca, 1.0}, std::tuple{&second, cb, -1.0}}) {
+        const auto f = static_cast<std::size_t>(sphere->finger);
+        hand_.fingers()[f].chain.point_jacobian(s_.link_frames[f], sphere->path_link, centre,
+                                                point_jacobian);
+        ConfiguratorScratch::Data::Intrusion intrusion;
+        intrusion.finger = sphere->finger;
+        intrusion.residual = residual;
+        intrusion.joints = -weight * sign * (point_jacobian.transpose() * away);
+        s_.intrusions.push_back(intrusion);
+      }
     }
     return cost;
   }
@@ -481,6 +518,8 @@ class Refinement {
   ConfiguratorScratch::Data& s_;
   const std::vector<ClearanceProxy>& proxies_;
   const SignedDistanceField* obstacle_ = nullptr;
+  const std::vector<ClearanceProxy>& finger_spheres_;
+  const std::vector<std::array<std::uint32_t, 2>>& separated_pairs_;
   bool clearance_ = false;
   double cone_ = 0.0;
   double aim_ = 0.0;
@@ -508,6 +547,39 @@ HandConfigurator::HandConfigurator(std::shared_ptr<const HandModel> hand,
   library_ = std::make_unique<const hand_detail::PostureLibrary>(
       *hand_, static_cast<std::size_t>(options_.library_size), options_.library_seed);
   if (obstacle_) proxies_ = clearance_proxies(*hand_);
+  if (obstacle_ && options_.separate_fingers) separate_fingers();
+}
+
+void HandConfigurator::separate_fingers() {
+  for (const ClearanceProxy& proxy : proxies_)
+    if (proxy.finger >= 0) finger_spheres_.push_back(proxy);
+  for (std::size_t f = 0; f < hand_->num_fingers(); ++f) {
+    const Finger& finger = hand_->fingers()[f];
+    ClearanceProxy tip;
+    tip.finger = static_cast<int>(f);
+    tip.path_link = finger.chain.path_links().size() - 1;
+    tip.center = finger.tip.center;
+    tip.radius = finger.tip.radius;
+    finger_spheres_.push_back(tip);
+  }
+  // Sphere centres with every joint at zero (clamped to the limits), palm frame.
+  std::vector<std::vector<Eigen::Isometry3d>> frames(hand_->num_fingers());
+  for (std::size_t f = 0; f < hand_->num_fingers(); ++f) {
+    const KinematicChain& chain = hand_->fingers()[f].chain;
+    chain.forward_links(chain.clamp_to_limits(JointVector::Zero(chain.dof())), frames[f]);
+  }
+  for (std::size_t a = 0; a < finger_spheres_.size(); ++a)
+    for (std::size_t b = a + 1; b < finger_spheres_.size(); ++b) {
+      const ClearanceProxy& first = finger_spheres_[a];
+      const ClearanceProxy& second = finger_spheres_[b];
+      if (first.finger == second.finger) continue;
+      const Eigen::Vector3d ca =
+          frames[static_cast<std::size_t>(first.finger)][first.path_link] * first.center;
+      const Eigen::Vector3d cb =
+          frames[static_cast<std::size_t>(second.finger)][second.path_link] * second.center;
+      if ((ca - cb).norm() <= first.radius + second.radius) continue;
+      separated_pairs_.push_back({static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(b)});
+    }
 }
 
 HandConfigurator::~HandConfigurator() = default;
@@ -669,7 +741,8 @@ std::optional<HandConfiguration> HandConfigurator::configure(
                     s.library_scan);
   for (std::size_t b = nearest; b < starts; ++b) s.best[b] = rng.below(library_->size());
 
-  Refinement refinement(*hand_, options_, s, proxies_, obstacle_.get());
+  Refinement refinement(*hand_, options_, s, proxies_, obstacle_.get(), finger_spheres_,
+                        separated_pairs_);
   s.q.resize(hand_->total_finger_dof());
   for (std::size_t b = 0; b < starts; ++b) {
     const std::size_t k = s.best[b];
@@ -691,7 +764,8 @@ std::optional<HandConfiguration> HandConfigurator::configure_from(
                      " finger variables");
   ConfiguratorScratch::Data& s = scratch.data();
   if (!prepare(*hand_, contacts, s)) return std::nullopt;
-  Refinement refinement(*hand_, options_, s, proxies_, obstacle_.get());
+  Refinement refinement(*hand_, options_, s, proxies_, obstacle_.get(), finger_spheres_,
+                        separated_pairs_);
   s.q = Eigen::Map<const Eigen::VectorXd>(start.joints.data(),
                                           static_cast<Eigen::Index>(start.joints.size()));
   Eigen::Isometry3d palm = start.palm_in_object;

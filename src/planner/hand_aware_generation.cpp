@@ -16,11 +16,27 @@ enum Counter : std::size_t { kPalmInObject, kNoContact };
 constexpr double kConeSlack = 0.9;
 /// Below this many anchors from grasp postures, anchors come from every posture and finger.
 constexpr std::size_t kMinAnchorPostures = 16;
+/// Integer coordinates of the grid cell of edge `size` holding p, packed in 64 bits (21 bits per
+/// axis, wrapping far outside: only equality within one object's bounds matters).
+std::uint64_t cell_key(const Eigen::Vector3d& p, double size) {
+  std::uint64_t key = 0;
+  for (int axis = 0; axis < 3; ++axis) {
+    const auto index = static_cast<std::int64_t>(std::floor(p[axis] / size));
+    key = (key << 21) | (static_cast<std::uint64_t>(index) & ((1u << 21) - 1));
+  }
+  return key;
+}
 
 struct TouchScratch final : StageScratch {
-  std::vector<std::uint32_t> touching;   ///< library samples that pass the distance-field screen
-  std::vector<std::size_t> samples;      ///< the sample chosen per finger
-  std::vector<Eigen::Vector3d> proxies;  ///< proxy centres in the object frame
+  /// Library samples that pass the distance-field screen, each with the key of the surface
+  /// patch below it.
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> touching;
+  std::vector<std::uint32_t> patch_starts;  ///< where each patch's samples start in `touching`
+  std::vector<std::size_t> samples;         ///< the sample chosen per finger
+  std::vector<Eigen::Vector3d> proxies;     ///< proxy centres in the object frame
+  /// Per finger chosen so far: its spheres (link proxies, then the fingertip) in the object
+  /// frame; empty for fingers not chosen yet.
+  std::vector<std::vector<Eigen::Vector3d>> chosen;
 };
 }  // namespace
 
@@ -74,6 +90,7 @@ HandAwareGenerationStage::HandAwareGenerationStage(
       pads_[f].push_back(posture.pads[f]);
     }
   }
+  patch_size_ = 0.5 * largest_radius;
   // The link proxies: those rigid with the palm once, each finger's per library sample.
   std::vector<std::vector<ClearanceProxy>> per_finger(hand.num_fingers());
   finger_proxy_radii_.resize(hand.num_fingers());
@@ -119,6 +136,27 @@ HandAwareGenerationStage::HandAwareGenerationStage(
         finger_proxies_[f].push_back(frames[proxy.path_link] * proxy.center);
     }
   }
+  // The fingers' spheres kept apart (as the configurator keeps them): link proxies and the
+  // fingertip; pairs that overlap with every joint at zero are part of the hand's build.
+  apart_ = configurator_->options().separate_fingers;
+  finger_sphere_radii_.resize(hand.num_fingers());
+  std::vector<std::vector<Eigen::Vector3d>> at_zero(hand.num_fingers());
+  for (std::size_t f = 0; f < hand.num_fingers(); ++f) {
+    const Finger& finger = hand.fingers()[f];
+    finger_sphere_radii_[f] = finger_proxy_radii_[f];
+    finger_sphere_radii_[f].push_back(finger.tip.radius);
+    finger.chain.forward_links(finger.chain.clamp_to_limits(finger.chain.zero()), frames);
+    for (const ClearanceProxy& proxy : per_finger[f])
+      at_zero[f].push_back(frames[proxy.path_link] * proxy.center);
+    at_zero[f].push_back(frames.back() * finger.tip.center);
+  }
+  touch_at_zero_.assign(hand.num_fingers(), std::vector<std::vector<bool>>(hand.num_fingers()));
+  for (std::size_t f = 0; f < hand.num_fingers(); ++f)
+    for (std::size_t g = 0; g < hand.num_fingers(); ++g)
+      for (std::size_t i = 0; i < at_zero[f].size(); ++i)
+        for (std::size_t j = 0; j < at_zero[g].size(); ++j)
+          touch_at_zero_[f][g].push_back((at_zero[f][i] - at_zero[g][j]).norm() <
+                                         finger_sphere_radii_[f][i] + finger_sphere_radii_[g][j]);
   const Eigen::Vector3d grow = Eigen::Vector3d::Constant(largest_radius + options_.touch_tolerance);
   reach_box_ = Eigen::AlignedBox3d(mesh_->bounds().min() - grow, mesh_->bounds().max() + grow);
 }
@@ -141,7 +179,8 @@ std::unique_ptr<StageScratch> HandAwareGenerationStage::make_scratch() const {
 bool HandAwareGenerationStage::touch(std::size_t finger, const Eigen::Isometry3d& palm,
                                      Contact& contact, std::size_t& sample, StageScratch* scratch,
                                      Rng& rng) const {
-  auto& touching = static_cast<TouchScratch*>(scratch)->touching;
+  auto& work = *static_cast<TouchScratch*>(scratch);
+  auto& touching = work.touching;
   touching.clear();
   const double radius = configurator_->hand().fingers()[finger].tip.radius;
   const double tolerance = options_.touch_tolerance;
@@ -169,15 +208,27 @@ bool HandAwareGenerationStage::touch(std::size_t finger, const Eigen::Isometry3d
     // The field's gradient points away from the surface, along the outward normal there: the
     // pad must push against it, within the cone (with slack for the gradient's error).
     const double length = gradient.norm();
-    if (length > 0.0 && -(palm.linear() * pads[k]).dot(gradient) < kConeSlack * cos_cone_ * length)
+    if (!(length > 0.0) ||
+        -(palm.linear() * pads[k]).dot(gradient) < kConeSlack * cos_cone_ * length)
       continue;
-    touching.push_back(static_cast<std::uint32_t>(k));
+    touching.emplace_back(cell_key(center - (distance / length) * gradient, patch_size_),
+                          static_cast<std::uint32_t>(k));
   }
-  for (int tries = 0; tries < options_.contact_tries && !touching.empty(); ++tries) {
-    const std::size_t pick = rng.below(touching.size());
-    const std::size_t k = touching[pick];
-    touching[pick] = touching.back();
-    touching.pop_back();
+  // Group the touching samples by the surface patch below them: a draw picks a patch, then a
+  // sample in it.
+  std::sort(touching.begin(), touching.end());
+  auto& starts = work.patch_starts;
+  starts.clear();
+  for (std::size_t i = 0; i < touching.size(); ++i)
+    if (i == 0 || touching[i].first != touching[i - 1].first)
+      starts.push_back(static_cast<std::uint32_t>(i));
+  for (int tries = 0; tries < options_.contact_tries && !starts.empty(); ++tries) {
+    const std::size_t patch = rng.below(starts.size());
+    const std::size_t begin = starts[patch];
+    const std::size_t end = patch + 1 < starts.size() ? starts[patch + 1] : touching.size();
+    const std::size_t k = touching[begin + rng.below(end - begin)].second;
+    // A patch is tried once: its samples are a few millimetres apart.
+    starts.erase(starts.begin() + static_cast<std::ptrdiff_t>(patch));
     const Eigen::Vector3d center = palm * centers[k];
     // Down the field's gradient to (nearly) the surface, then the exact surface point there: a
     // query next to the surface costs a fraction of a nearest-point search from the centre.
@@ -198,11 +249,31 @@ bool HandAwareGenerationStage::touch(std::size_t finger, const Eigen::Isometry3d
     for (std::size_t j = 0; j < radii.size(); ++j)
       proxies[j] = palm * finger_proxies_[finger][k * radii.size() + j];
     if (!clear(proxies, radii)) continue;
+    proxies.push_back(center);
+    if (apart_ && !apart(finger, proxies, work.chosen)) continue;
+    work.chosen[finger] = proxies;
     contact = {nearest.point, normal, nearest.face};
     sample = k;
     return true;
   }
   return false;
+}
+
+bool HandAwareGenerationStage::apart(
+    std::size_t finger, std::span<const Eigen::Vector3d> spheres,
+    const std::vector<std::vector<Eigen::Vector3d>>& chosen) const {
+  const std::vector<double>& radii = finger_sphere_radii_[finger];
+  for (std::size_t other = 0; other < chosen.size(); ++other) {
+    if (other == finger || chosen[other].empty()) continue;
+    const std::vector<double>& other_radii = finger_sphere_radii_[other];
+    for (std::size_t i = 0; i < spheres.size(); ++i)
+      for (std::size_t j = 0; j < chosen[other].size(); ++j)
+        if ((spheres[i] - chosen[other][j]).norm() <
+                radii[i] + other_radii[j] - options_.clearance_slack &&
+            !touch_at_zero_[finger][other][i * other_radii.size() + j])
+          return false;
+  }
+  return true;
 }
 
 bool HandAwareGenerationStage::process(GraspCandidate& candidate, StageScratch* scratch,
@@ -244,6 +315,14 @@ bool HandAwareGenerationStage::process(GraspCandidate& candidate, StageScratch* 
     return false;
   };
   if (!clear(proxies, palm_proxy_radii_)) return reject(kPalmInObject);
+  auto& chosen = static_cast<TouchScratch*>(scratch)->chosen;
+  chosen.assign(fingers, {});
+  if (apart_) {
+    const std::vector<double>& radii = finger_proxy_radii_[anchor];
+    for (std::size_t j = 0; j < radii.size(); ++j)
+      chosen[anchor].push_back(palm * finger_proxies_[anchor][anchor_sample * radii.size() + j]);
+    chosen[anchor].push_back(palm * centers_[anchor][anchor_sample]);
+  }
   for (std::size_t f = 0; f < fingers; ++f) {
     if (f == anchor) {
       candidate.contacts[f] = {point, normal, face};

@@ -228,6 +228,21 @@ bool CollisionCheck::accept(const HandConfiguration& configuration, StageScratch
                                    static_cast<CollisionStageScratch*>(scratch)->scratch);
 }
 
+SelfCollisionCheck::SelfCollisionCheck(std::shared_ptr<const HandSelfCollision> collision)
+    : collision_(std::move(collision)) {
+  if (!collision_) throw InputError("the self-collision check needs a self-collision model");
+}
+
+std::unique_ptr<StageScratch> SelfCollisionCheck::make_scratch() const {
+  return std::make_unique<CollisionStageScratch>();
+}
+
+bool SelfCollisionCheck::accept(const HandConfiguration& configuration,
+                                StageScratch* scratch) const {
+  return !collision_->in_collision(configuration,
+                                   static_cast<CollisionStageScratch*>(scratch)->scratch);
+}
+
 HandConfigurationStage::HandConfigurationStage(std::shared_ptr<const HandConfigurator> configurator,
                                                FingerAssignment options, ConfigurationChecks checks,
                                                std::shared_ptr<const FingerPairFilter> pairs)

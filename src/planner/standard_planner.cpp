@@ -44,6 +44,8 @@ PlanningContext PlanningContext::create(std::shared_ptr<const TriangleMesh> mesh
   context.locator = std::make_shared<const SurfaceLocator>(*mesh);
   ConfiguratorOptions configurator = setup.configurator;
   configurator.mu = setup.friction.mu;
+  // The configurator keeps fingers apart when the plan checks that they are.
+  configurator.separate_fingers = setup.collision_check && setup.self_collision_check;
   const bool clearance = setup.collision_check && configurator.clearance_iterations > 0;
   if (clearance || setup.sampling == ContactSampling::Hand) {
     // The field is clamped at its band: a link proxy larger than the band would look cut into
@@ -64,13 +66,22 @@ PlanningContext PlanningContext::create(std::shared_ptr<const TriangleMesh> mesh
   context.finger_pairs = std::make_shared<const FingerPairFilter>(*hand, pairs);
   if (setup.collision_check)
     context.collision = std::make_shared<const HandObjectCollision>(hand, *mesh);
+  if (setup.collision_check && setup.self_collision_check)
+    context.self_collision = std::make_shared<const HandSelfCollision>(hand);
   return context;
+}
+
+int planner_revision(const PlannerSetup& setup) {
+  return setup.collision_check && setup.self_collision_check ? kPlannerRevision : 4;
 }
 
 std::vector<std::shared_ptr<const PlannerStage>> standard_stages(
     const PlanningContext& context, std::shared_ptr<const FaceSampler> sampler,
     ConfigurationChecks checks) {
   if (!sampler) sampler = std::make_shared<const UniformFaceSampler>(*context.mesh);
+  // The self-collision first: a few shape pairs, most a bounding-ball test apart.
+  if (context.self_collision)
+    checks.push_back(std::make_shared<SelfCollisionCheck>(context.self_collision));
   if (context.collision) checks.push_back(std::make_shared<CollisionCheck>(context.collision));
   const QualityMetric metric = context.setup.metric;
   const bool hand_aware = context.setup.sampling == ContactSampling::Hand;

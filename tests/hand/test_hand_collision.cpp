@@ -67,6 +67,35 @@ TEST(HandCollision, PalmInsideTheObjectCollidesAndAFarHandDoesNot) {
   EXPECT_TRUE(collision.in_collision(straight_hand(*hand, translation(-0.041, 0, -0.05)), scratch));
 }
 
+TEST(HandSelfCollision, StraightFingersAreFreeAndFingersAbductedIntoEachOtherCollide) {
+  const auto hand = HandModel::load_default();
+  const HandSelfCollision self(hand);
+  CollisionScratch scratch;
+  // 4 fingers of 5 shapes (knuckle, 2 phalanges, distal x2): 20 choose 2 minus 4 x (5 choose 2)
+  // pairs on different fingers; the knuckles are 32 mm apart (radius 10 mm): none excused.
+  EXPECT_EQ(self.num_pairs(), 190u - 40u);
+  EXPECT_EQ(self.excused_pairs(), 0u);
+  HandConfiguration c = straight_hand(*hand, Eigen::Isometry3d::Identity());
+  EXPECT_FALSE(self.in_collision(c, scratch));
+  // Abduction turns about +x: +0.524 swings the index (y = +32 mm) towards -y, the middle's
+  // -0.524 towards +y; 11 cm long, they meet well before their tips (sin 0.524 * 11 cm = 5.5 cm
+  // against 32 mm). Turned the other way they spread apart, the ring turned as far as the
+  // middle (parallel, 32 mm * cos 0.524 = 28 mm apart). Fingers: thumb, index, middle, ring.
+  c.finger_joints[1][0] = 0.524;
+  c.finger_joints[2][0] = -0.524;
+  EXPECT_TRUE(self.in_collision(c, scratch));
+  c.finger_joints[1][0] = -0.524;
+  c.finger_joints[2][0] = 0.524;
+  c.finger_joints[3][0] = 0.524;
+  EXPECT_FALSE(self.in_collision(c, scratch));
+  c.finger_joints[3][0] = 0.0;
+  // The palm pose plays no part.
+  c.palm_in_object = translation(0.0, 0.0, 0.04);
+  c.finger_joints[1][0] = 0.524;
+  c.finger_joints[2][0] = -0.524;
+  EXPECT_TRUE(self.in_collision(c, scratch));
+}
+
 TEST(HandCollision, FingertipPatchIsExcusedAndNothingElse) {
   const auto hand = HandModel::load_default();
   const std::size_t index = hand->finger_index("index");

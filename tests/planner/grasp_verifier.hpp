@@ -99,12 +99,33 @@ inline QualityEvaluator reference_evaluator(const PlanningContext& context) {
                           context.evaluator->object_wrench_space());
 }
 
+/// Whether `p` (link frame) lies inside a primitive link shape by more than `depth`; meshes are
+/// not judged (false).
+inline bool inside_shape(const LinkShape& shape, const Eigen::Vector3d& p, double depth) {
+  const Eigen::Vector3d q = shape.origin.inverse() * p;
+  switch (shape.kind) {
+    case LinkShape::Kind::Sphere:
+      return q.norm() < shape.radius - depth;
+    case LinkShape::Kind::Cylinder:
+      return q.head<2>().norm() < shape.radius - depth &&
+             std::abs(q.z()) < 0.5 * shape.length - depth;
+    case LinkShape::Kind::Box:
+      return (q.cwiseAbs() - 0.5 * shape.box_size).maxCoeff() < -depth;
+    case LinkShape::Kind::Mesh:
+      return false;
+  }
+  return false;
+}
+
 struct VerificationOptions {
   double mu = 0.5;
   int edges = 8;
   double position_tolerance = 0.002;
   double patch_radius_factor = 1.0;  ///< the collision stage's excused contact patch
   bool check_collision = true;
+  /// No surface point of one finger's link shapes deeper than 0.5 mm inside another finger's
+  /// (primitive shapes: spheres, cylinders, boxes; the planner's check is FCL's).
+  bool check_fingers_apart = false;
 };
 
 /// Re-verifies one grasp: contacts on the surface; force closure and quality by the reference
@@ -157,6 +178,28 @@ inline void verify_grasp(const Grasp& grasp, const TriangleMesh& mesh, const Han
     patch_centers.push_back(contact.point);
     patch_radii.push_back(options.patch_radius_factor * finger.tip.radius);
     tip_links.push_back(tip_link);
+  }
+  if (options.check_fingers_apart) {
+    std::vector<int> owner(model.links().size(), -1);
+    for (std::size_t f = 0; f < hand.num_fingers(); ++f) {
+      const std::vector<std::string>& path = hand.fingers()[f].chain.path_links();
+      for (std::size_t i = 1; i < path.size(); ++i)
+        owner[model.link_index(path[i])] = static_cast<int>(f);
+    }
+    auto shapes_of = [&](std::size_t l) -> const std::vector<LinkShape>& {
+      const Link& link = model.links()[l];
+      return hand.geometry_source() == HandGeometrySource::Visual ? link.visual : link.collision;
+    };
+    for (std::size_t a = 0; a < model.links().size(); ++a)
+      for (std::size_t b = 0; b < model.links().size(); ++b) {
+        if (owner[a] < 0 || owner[b] < 0 || owner[a] == owner[b]) continue;
+        const Eigen::Isometry3d a_in_b = frames[b].inverse() * frames[a];
+        for (const LinkShape& shape : shapes_of(a))
+          for (const Eigen::Vector3d& local : shape_surface_points(shape))
+            for (const LinkShape& other : shapes_of(b))
+              EXPECT_FALSE(inside_shape(other, a_in_b * local, 5e-4))
+                  << "link " << model.links()[a].name << " inside link " << model.links()[b].name;
+      }
   }
   if (!options.check_collision) return;
   for (std::size_t l = 0; l < model.links().size(); ++l) {

@@ -43,15 +43,19 @@ PlanResult plan(const PlanningContext& context, std::size_t count, std::uint64_t
 }
 
 void plan_and_verify(std::shared_ptr<const TriangleMesh> mesh, const std::string& hand_name,
-                     std::size_t count) {
+                     std::size_t count, bool self_collision = false) {
   const auto hand = HandModel::load_named(hand_name);
-  const PlanningContext context = PlanningContext::create(mesh, hand, hand_setup());
+  PlannerSetup setup = hand_setup();
+  setup.self_collision_check = self_collision;
+  const PlanningContext context = PlanningContext::create(mesh, hand, setup);
   const PlanResult result = plan(context, count, 5, 2);
   ASSERT_EQ(result.grasps.size(), count) << "attempts " << result.attempts;
   const QualityEvaluator reference = test::reference_evaluator(context);
+  test::VerificationOptions verification;
+  verification.check_fingers_apart = self_collision;
   for (const Grasp& grasp : result.grasps) {
     SCOPED_TRACE("attempt " + std::to_string(grasp.attempt));
-    test::verify_grasp(grasp, *mesh, *hand, reference, *context.locator, {});
+    test::verify_grasp(grasp, *mesh, *hand, reference, *context.locator, verification);
   }
   // The funnel is a chain from the generator on, and every attempt enters the generator.
   ASSERT_EQ(result.funnel.front().stage, "hand_aware_generation");
@@ -72,6 +76,38 @@ TEST(HandAware, MugSphereMartiniGraspsPassReverification) {
   plan_and_verify(builtin("mug"), "default", test::scaled_count(10, 5));
   plan_and_verify(builtin("sphere"), "default", test::scaled_count(5, 5));
   plan_and_verify(builtin("martini"), "default", test::scaled_count(5, 5));
+}
+
+TEST(HandAware, WithTheSelfCollisionCheckNoFingerIsInsideAnother) {
+  plan_and_verify(builtin("mug"), "default", test::scaled_count(10, 5), true);
+  plan_and_verify(builtin("martini"), "default", test::scaled_count(5, 5), true);
+}
+
+TEST(HandAware, WithoutTheSelfCollisionCheckFingersDoIntersect) {
+  // The reason the check exists: on the sphere nearly every unchecked grasp has two fingers in
+  // one place. Counted by the verifier's own test (fingertip spheres deeper than 0.5 mm into
+  // each other, from the hand model's tree kinematics).
+  const auto mesh = builtin("sphere");
+  const auto hand = HandModel::load_default();
+  const PlanningContext context = PlanningContext::create(mesh, hand, hand_setup());
+  const PlanResult result = plan(context, test::scaled_count(10, 5), 5, 2);
+  std::size_t intersecting = 0;
+  for (const Grasp& grasp : result.grasps) {
+    Eigen::VectorXd positions;
+    grasp.hand.model_positions(*hand, positions);
+    std::vector<Eigen::Isometry3d> frames;
+    hand->model().link_frames(positions, frames);
+    std::vector<Eigen::Vector3d> tips;
+    for (const Finger& finger : hand->fingers())
+      tips.push_back(frames[hand->model().link_index(finger.chain.tip_link())] * finger.tip.center);
+    bool any = false;
+    for (std::size_t a = 0; a < tips.size(); ++a)
+      for (std::size_t b = a + 1; b < tips.size(); ++b)
+        any |= (tips[a] - tips[b]).norm() <
+               hand->fingers()[a].tip.radius + hand->fingers()[b].tip.radius - 5e-4;
+    intersecting += any ? 1 : 0;
+  }
+  EXPECT_GE(2 * intersecting, result.grasps.size()) << "of " << result.grasps.size();
 }
 
 TEST(HandAware, AllegroOnTheMugPassesReverification) {

@@ -62,4 +62,30 @@ class HandObjectCollision {
   std::unique_ptr<const Impl> impl_;
 };
 
+/// Collision between the links of different fingers with FCL (the same geometry as
+/// HandObjectCollision): two fingertips in one place, or a finger through another, make no
+/// grasp a real hand can take. Links rigid with the palm are not checked against the fingers,
+/// and pairs of shapes that already intersect with every joint at zero (knuckles built side by
+/// side) are excused. Immutable and shared between threads.
+class HandSelfCollision {
+ public:
+  explicit HandSelfCollision(std::shared_ptr<const HandModel> hand);
+  ~HandSelfCollision();
+  HandSelfCollision(HandSelfCollision&&) noexcept;
+  HandSelfCollision& operator=(HandSelfCollision&&) noexcept;
+
+  /// True if a link of one finger intersects a link of another (the palm pose plays no part).
+  bool in_collision(const HandConfiguration& configuration, CollisionScratch& scratch) const;
+  /// Shape pairs checked per call, and those excused because they touch at the zero posture.
+  std::size_t num_pairs() const;
+  std::size_t excused_pairs() const { return excused_; }
+
+  struct Impl;
+
+ private:
+  std::shared_ptr<const HandModel> hand_;
+  std::unique_ptr<Impl> impl_;
+  std::size_t excused_ = 0;
+};
+
 }  // namespace graspmap

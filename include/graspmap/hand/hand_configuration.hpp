@@ -1,6 +1,8 @@
 #pragma once
 
+#include <array>
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -89,6 +91,12 @@ struct ConfiguratorOptions {
   double clearance_margin = 0.001;  ///< m kept between the proxies and the surface
   double clearance_weight = 1.0;    ///< per metre of overlap, like a metre of fingertip error
   int clearance_iterations = 30;
+  /// The clearance phase also pushes apart the links of different fingers where their proxy
+  /// spheres (and fingertip spheres) overlap, with the same weight and margin: two fingers in
+  /// one place make no grasp (HandSelfCollision checks it exactly). Pairs of spheres that
+  /// overlap with every joint at zero are left alone. A configuration with such an overlap
+  /// also enters the clearance phase.
+  bool separate_fingers = false;
   /// Throws InputError for values out of range.
   void validate() const;
 };
@@ -173,7 +181,12 @@ class HandConfigurator {
   ConfiguratorOptions options_;
   std::unique_ptr<const hand_detail::PostureLibrary> library_;
   std::shared_ptr<const SignedDistanceField> obstacle_;
+  void separate_fingers();
   std::vector<ClearanceProxy> proxies_;
+  /// With separate_fingers: the finger spheres (proxies on finger links and the fingertip
+  /// spheres) and the pairs of them on different fingers the clearance phase keeps apart.
+  std::vector<ClearanceProxy> finger_spheres_;
+  std::vector<std::array<std::uint32_t, 2>> separated_pairs_;
 };
 
 /// Rigid transform T minimising sum_k |T * source_k - target_k|^2 over the first

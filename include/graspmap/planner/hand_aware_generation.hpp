@@ -42,10 +42,13 @@ struct HandAwareOptions {
 ///    closure) and an anchor finger, both uniform, and the palm pose that puts the anchor
 ///    fingertip's sphere on the anchor contact with its pad pushing along the inward normal,
 ///    rolled uniformly about the normal;
-///  - for every other finger, with the palm there: a uniform choice among its library samples
+///  - for every other finger, with the palm there: among its library samples
 ///    (HandAwareOptions::finger_samples of them) whose fingertip sphere nearly touches the
 ///    surface from outside (screened by the object's distance field) with the pad inside the
-///    friction cone and the finger's links clear of the object; the contact is the surface
+///    friction cone, one drawn uniformly over the surface they touch (a uniform patch of it,
+///    then a uniform sample there: library samples crowd where the finger's joints map densely,
+///    and a draw over samples bunched the fingers together), with the finger's links clear of
+///    the object; the contact is the surface
 ///    point below the sphere's centre (down the field's gradient, then the exact nearest
 ///    surface point there), within touch_tolerance of touching. The proposal is rejected when the
 ///    palm itself cuts into the object ("palm_in_object") or a finger has no such sample
@@ -91,6 +94,9 @@ class HandAwareGenerationStage final : public PlannerStage {
   Eigen::AlignedBox3d reach_box_;
   /// Per finger: the library's sphere centres and pad directions (palm frame), sample-major.
   std::vector<std::vector<Eigen::Vector3d>> centers_;
+  /// Edge (m) of the cells on the surface over which a finger's touching samples are drawn
+  /// uniformly.
+  double patch_size_ = 0.0;
   std::vector<std::vector<Eigen::Vector3d>> pads_;
   std::vector<std::size_t> joint_offsets_;  ///< where finger f's variables start in a posture
   /// (library posture, anchor finger) pairs anchors are drawn from: every finger of the
@@ -103,7 +109,18 @@ class HandAwareGenerationStage final : public PlannerStage {
   /// sample-major (sample k's at [k * count, (k + 1) * count)).
   std::vector<std::vector<double>> finger_proxy_radii_;
   std::vector<std::vector<Eigen::Vector3d>> finger_proxies_;
+  /// Fingers are kept apart when the configurator keeps them apart (and the plan checks it).
+  bool apart_ = false;
+  /// Per finger: its proxies' radii, then its fingertip's.
+  std::vector<std::vector<double>> finger_sphere_radii_;
+  /// [f][g][i * spheres of g + j]: sphere i of finger f and sphere j of finger g overlap with
+  /// every joint at zero (never a reason to reject).
+  std::vector<std::vector<std::vector<bool>>> touch_at_zero_;
 
+  /// Whether `spheres` of `finger` (its link proxies and its fingertip, object frame) keep
+  /// clear of the spheres of the fingers already `chosen` (up to clearance_slack).
+  bool apart(std::size_t finger, std::span<const Eigen::Vector3d> spheres,
+             const std::vector<std::vector<Eigen::Vector3d>>& chosen) const;
   /// Whether sphere proxies at `centers` (already in the object frame) with `radii` are clear
   /// of the object up to clearance_slack.
   bool clear(std::span<const Eigen::Vector3d> centers, std::span<const double> radii) const;

@@ -173,6 +173,18 @@ class CollisionCheck final : public ConfigurationCheck {
   std::shared_ptr<const HandObjectCollision> collision_;
 };
 
+/// No two fingers' links intersect (HandSelfCollision) as a configuration check.
+class SelfCollisionCheck final : public ConfigurationCheck {
+ public:
+  explicit SelfCollisionCheck(std::shared_ptr<const HandSelfCollision> collision);
+  std::string name() const override { return "self_collision"; }
+  std::unique_ptr<StageScratch> make_scratch() const override;
+  bool accept(const HandConfiguration& configuration, StageScratch* scratch) const override;
+
+ private:
+  std::shared_ptr<const HandSelfCollision> collision_;
+};
+
 using ConfigurationChecks = std::vector<std::shared_ptr<const ConfigurationCheck>>;
 
 /// 4. Hand configuration: assigns contacts to fingers and finds the palm pose and finger joints

@@ -21,7 +21,8 @@ namespace graspmap {
 /// planner output (grasp maps) notice the change. 2: finger-pair filter, ranked assignments,
 /// block LM with stall detection. 3: the configurator's clearance phase. 4: one start per
 /// assignment and four assignments (planner_configurator_options), hand-written small solves.
-inline constexpr int kPlannerRevision = 4;
+/// 5: the finger-finger collision check (PlannerSetup::self_collision_check).
+inline constexpr int kPlannerRevision = 5;
 
 /// The configurator's options as the planner uses them: one start pose per finger assignment
 /// (the configurator's own default is 8). A generate-and-test planner does better to try more
@@ -40,6 +41,11 @@ enum class ContactSampling {
 ContactSampling parse_contact_sampling(const std::string& name);  ///< "uniform" or "hand"
 std::string to_string(ContactSampling sampling);
 
+struct PlannerSetup;
+/// The revision whose grasps `setup` gives: kPlannerRevision, or 4 without the finger-finger
+/// check (the only change since), so caches of such setups stay valid.
+int planner_revision(const PlannerSetup& setup);
+
 /// Everything the paper's planner (section 2.1) is built from. Defaults are the paper's.
 struct PlannerSetup {
   /// The paper's blind contact sampling by default (Tables 1 and 2 compare against it); the
@@ -56,6 +62,12 @@ struct PlannerSetup {
   FingerAssignment assignment;           ///< which finger touches which contact
   FingerPairFilterOptions finger_pairs;  ///< mu and tolerance are taken from the above
   bool collision_check = true;
+  /// With the collision check: links of different fingers must not intersect either
+  /// (HandSelfCollision); the configurator then keeps them apart and the hand-aware sampler
+  /// proposes them apart. Off by default for now: both samplers rarely find such grasps on
+  /// objects large for the hand (the sphere), see docs/BENCHMARKS.md. Off gives the grasps of
+  /// planner revision 4.
+  bool self_collision_check = false;
   /// The object's signed distance field for the configurator's clearance phase (built when the
   /// collision check is on and configurator.clearance_iterations > 0).
   DistanceFieldOptions distance_field;
@@ -71,7 +83,8 @@ struct PlanningContext {
   std::shared_ptr<const SurfaceLocator> locator;
   std::shared_ptr<const HandConfigurator> configurator;
   std::shared_ptr<const HandObjectCollision> collision;
-  std::shared_ptr<const FingerPairFilter> finger_pairs;  ///< ranks finger assignments
+  std::shared_ptr<const HandSelfCollision> self_collision;  ///< null when not checked
+  std::shared_ptr<const FingerPairFilter> finger_pairs;     ///< ranks finger assignments
   /// The object's distance field: for the configurator's clearance phase and the hand-aware
   /// sampler (null when neither is used).
   std::shared_ptr<const SignedDistanceField> distance_field;
