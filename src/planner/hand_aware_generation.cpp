@@ -226,9 +226,16 @@ bool HandAwareGenerationStage::touch(std::size_t finger, const Eigen::Isometry3d
     const std::size_t patch = rng.below(starts.size());
     const std::size_t begin = starts[patch];
     const std::size_t end = patch + 1 < starts.size() ? starts[patch + 1] : touching.size();
-    const std::size_t k = touching[begin + rng.below(end - begin)].second;
-    // A patch is tried once: its samples are a few millimetres apart.
-    starts.erase(starts.begin() + static_cast<std::ptrdiff_t>(patch));
+    const std::size_t pick = begin + rng.below(end - begin);
+    const std::size_t k = touching[pick].second;
+    // A patch stays in the draw while it has untried samples (dropping it after one failed
+    // sample doubled the martini's attempts per grasp).
+    if (end - begin > 1) {
+      touching.erase(touching.begin() + static_cast<std::ptrdiff_t>(pick));
+      for (std::size_t later = patch + 1; later < starts.size(); ++later) --starts[later];
+    } else {
+      starts.erase(starts.begin() + static_cast<std::ptrdiff_t>(patch));
+    }
     const Eigen::Vector3d center = palm * centers[k];
     // Down the field's gradient to (nearly) the surface, then the exact surface point there: a
     // query next to the surface costs a fraction of a nearest-point search from the centre.
