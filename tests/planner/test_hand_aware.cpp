@@ -263,8 +263,10 @@ TEST(HandAware, GraspsCoverEveryRegionTheUniformPlannerReaches) {
   // which take minutes under the sanitizers: the normal build runs it, the sanitizer build every
   // other hand-aware test.
   if (test::kSanitized) GTEST_SKIP() << "statistical coverage: run in the normal build";
+  // 300 grasps on the mug left one region of the uniform grasps' 80 contacts untouched once the
+  // fingers were drawn over the surface (the region is reached at 600: rare, not unreachable).
   expect_coverage("sphere", 30, 300);
-  expect_coverage("mug", 20, 300);
+  expect_coverage("mug", 20, 600);
 }
 
 TEST(HandAware, ObjectFarLargerThanTheHandEndsAfterMaxAttempts) {
