@@ -33,7 +33,8 @@ struct TouchScratch final : StageScratch {
   std::vector<std::pair<std::uint64_t, std::uint32_t>> touching;
   std::vector<std::uint32_t> patch_starts;  ///< where each patch's samples start in `touching`
   std::vector<std::size_t> samples;         ///< the sample chosen per finger
-  std::vector<Eigen::Vector3d> proxies;     ///< proxy centres in the object frame
+  std::vector<Eigen::Vector3d> proxies;     ///< the palm's proxy centres in the object frame
+  std::vector<Eigen::Vector3d> spheres;     ///< a finger sample's spheres in the object frame
   /// Per finger chosen so far: its spheres (link proxies, then the fingertip) in the object
   /// frame; empty for fingers not chosen yet.
   std::vector<std::vector<Eigen::Vector3d>> chosen;
@@ -211,6 +212,11 @@ bool HandAwareGenerationStage::touch(std::size_t finger, const Eigen::Isometry3d
     if (!(length > 0.0) ||
         -(palm.linear() * pads[k]).dot(gradient) < kConeSlack * cos_cone_ * length)
       continue;
+    // Samples that cut into a finger chosen before are no candidates: dropping them here, not
+    // after the draw, keeps every try on a sample the hand can take (the ring finger, chosen
+    // last, found none in its tries on the sphere).
+    if (apart_ && !apart(finger, finger_spheres(finger, k, palm, work.spheres), work.chosen))
+      continue;
     touching.emplace_back(cell_key(center - (distance / length) * gradient, patch_size_),
                           static_cast<std::uint32_t>(k));
   }
@@ -250,20 +256,26 @@ bool HandAwareGenerationStage::touch(std::size_t finger, const Eigen::Isometry3d
     if ((center - nearest.point).dot(normal) <= 0.0) continue;
     const Eigen::Vector3d push = palm.linear() * pads[k];
     if (-push.dot(normal) < cos_cone_) continue;
-    const std::vector<double>& radii = finger_proxy_radii_[finger];
-    auto& proxies = static_cast<TouchScratch*>(scratch)->proxies;
-    proxies.resize(radii.size());
-    for (std::size_t j = 0; j < radii.size(); ++j)
-      proxies[j] = palm * finger_proxies_[finger][k * radii.size() + j];
-    if (!clear(proxies, radii)) continue;
-    proxies.push_back(center);
-    if (apart_ && !apart(finger, proxies, work.chosen)) continue;
-    work.chosen[finger] = proxies;
+    const std::vector<Eigen::Vector3d>& spheres = finger_spheres(finger, k, palm, work.spheres);
+    if (!clear(std::span(spheres).first(spheres.size() - 1), finger_proxy_radii_[finger]))
+      continue;
+    if (apart_) work.chosen[finger] = spheres;
     contact = {nearest.point, normal, nearest.face};
     sample = k;
     return true;
   }
   return false;
+}
+
+const std::vector<Eigen::Vector3d>& HandAwareGenerationStage::finger_spheres(
+    std::size_t finger, std::size_t sample, const Eigen::Isometry3d& palm,
+    std::vector<Eigen::Vector3d>& spheres) const {
+  const std::size_t count = finger_proxy_radii_[finger].size();
+  spheres.resize(count + 1);
+  for (std::size_t j = 0; j < count; ++j)
+    spheres[j] = palm * finger_proxies_[finger][sample * count + j];
+  spheres[count] = palm * centers_[finger][sample];
+  return spheres;
 }
 
 bool HandAwareGenerationStage::apart(
@@ -324,12 +336,7 @@ bool HandAwareGenerationStage::process(GraspCandidate& candidate, StageScratch* 
   if (!clear(proxies, palm_proxy_radii_)) return reject(kPalmInObject);
   auto& chosen = static_cast<TouchScratch*>(scratch)->chosen;
   chosen.assign(fingers, {});
-  if (apart_) {
-    const std::vector<double>& radii = finger_proxy_radii_[anchor];
-    for (std::size_t j = 0; j < radii.size(); ++j)
-      chosen[anchor].push_back(palm * finger_proxies_[anchor][anchor_sample * radii.size() + j]);
-    chosen[anchor].push_back(palm * centers_[anchor][anchor_sample]);
-  }
+  if (apart_) finger_spheres(anchor, anchor_sample, palm, chosen[anchor]);
   for (std::size_t f = 0; f < fingers; ++f) {
     if (f == anchor) {
       candidate.contacts[f] = {point, normal, face};

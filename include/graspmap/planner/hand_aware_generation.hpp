@@ -117,6 +117,11 @@ class HandAwareGenerationStage final : public PlannerStage {
   /// every joint at zero (never a reason to reject).
   std::vector<std::vector<std::vector<bool>>> touch_at_zero_;
 
+  /// The spheres of `finger`'s library `sample` (its link proxies, then its fingertip) with the
+  /// palm at `palm`, written to and returned as `spheres`.
+  const std::vector<Eigen::Vector3d>& finger_spheres(std::size_t finger, std::size_t sample,
+                                                     const Eigen::Isometry3d& palm,
+                                                     std::vector<Eigen::Vector3d>& spheres) const;
   /// Whether `spheres` of `finger` (its link proxies and its fingertip, object frame) keep
   /// clear of the spheres of the fingers already `chosen` (up to clearance_slack).
   bool apart(std::size_t finger, std::span<const Eigen::Vector3d> spheres,
