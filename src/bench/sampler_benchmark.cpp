@@ -83,6 +83,7 @@ std::vector<SamplerBenchmarkRow> run_sampler_benchmark(const SamplerBenchmarkOpt
       SamplerBenchmarkRow row;
       row.object = spec;
       row.sampler = sampler;
+      row.self_collision = setup.self_collision_check;
       row.setup_seconds = context_seconds + stage_clock.seconds();
       row.result = planner.plan(plan);
       row.quartiles = quality_quartiles(row.result.grasps);
@@ -125,6 +126,9 @@ double clusters_per_100(const SamplerBenchmarkRow& row) {
 std::string sampler_benchmark_markdown(const std::vector<SamplerBenchmarkRow>& rows) {
   std::ostringstream out;
   char line[500];
+  if (!rows.empty())
+    out << "Finger-finger collision check: " << (rows.front().self_collision ? "on" : "off")
+        << " (both samplers).\n\n";
   out << "| object | sampler | grasps | ms per grasp | attempts per grasp | configured yield | "
          "mean quality | q25 | median | q75 | palm-pose clusters | distinct faces | setup s |\n"
       << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
@@ -170,6 +174,7 @@ nlohmann::json sampler_benchmark_json(const std::vector<SamplerBenchmarkRow>& ro
     nlohmann::json entry = plan_stats_to_json(row.result);
     entry["object"] = row.object;
     entry["sampler"] = to_string(row.sampler);
+    entry["self_collision_check"] = row.self_collision;
     entry["setup_seconds"] = row.setup_seconds;
     entry["attempts_per_grasp"] = row.attempts_per_grasp();
     entry["configured_yield"] = row.configured_yield;

@@ -40,6 +40,7 @@ struct SamplerBenchArgs {
   int threads = 1;
   std::uint64_t seed = 1;
   std::string out;
+  bool self_collision = true;
 };
 
 void register_samplers_command(CLI::App& bench) {
@@ -62,8 +63,14 @@ void register_samplers_command(CLI::App& bench) {
       ->capture_default_str();
   command->add_option("--seed", args->seed, "random seed")->capture_default_str();
   command->add_option("--out", args->out, "write the rows as JSON to this file");
+  command
+      ->add_flag("--self-collision,!--no-self-collision", args->self_collision,
+                 "both samplers reject grasps whose fingers intersect (as `plan` does by "
+                 "default)")
+      ->capture_default_str();
   command->callback([args] {
     SamplerBenchmarkOptions options;
+    options.setup.self_collision_check = args->self_collision;
     options.objects = args->objects;
     options.hand = args->hand;
     options.grasps = args->grasps;

@@ -77,9 +77,12 @@ void PlannerSetupOptions::add_to(CLI::App& command, ContactSampling sampling) {
       ->capture_default_str();
   command.add_flag("--no-collision", no_collision,
                    "skip the hand-object and finger-finger collision checks");
-  command.add_flag("--self-collision", self_collision,
-                   "also reject grasps whose fingers intersect each other (off by default: "
-                   "slow on objects large for the hand)");
+  command
+      .add_flag("--self-collision,!--no-self-collision", self_collision,
+                "reject grasps whose fingers intersect each other (on by default; "
+                "--no-self-collision checks the hand against the object only, as the paper's "
+                "planner and the library's PlannerSetup default do)")
+      ->capture_default_str();
 }
 
 PlannerSetup PlannerSetupOptions::to_planner_setup() const {

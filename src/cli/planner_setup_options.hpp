@@ -18,7 +18,7 @@ namespace graspmap::cli {
 /// --object --units --scale --resolution, --hand, --sampler --touch-tolerance --finger-samples,
 /// --metric --backend --gws --ows --mu --edges,
 /// --robust-radius --robust-samples, --tolerance --estimate-tolerance --configurations,
-/// --no-collision.
+/// --no-collision --self-collision/--no-self-collision.
 struct PlannerSetupOptions {
   ObjectOptions object;
   std::string hand = "default";
@@ -28,7 +28,9 @@ struct PlannerSetupOptions {
   std::string gws = "l1";
   std::string ows = "cone";
   bool no_collision = false;
-  bool self_collision = false;
+  /// On for users (a grasp whose fingers intersect cannot be taken); the library's PlannerSetup
+  /// keeps the paper's hand-object check only.
+  bool self_collision = true;
   /// The numeric options are bound to these fields, so their defaults are the library's.
   PlannerSetup setup;
 

@@ -257,8 +257,7 @@ bool HandAwareGenerationStage::touch(std::size_t finger, const Eigen::Isometry3d
     const Eigen::Vector3d push = palm.linear() * pads[k];
     if (-push.dot(normal) < cos_cone_) continue;
     const std::vector<Eigen::Vector3d>& spheres = finger_spheres(finger, k, palm, work.spheres);
-    if (!clear(std::span(spheres).first(spheres.size() - 1), finger_proxy_radii_[finger]))
-      continue;
+    if (!clear(std::span(spheres).first(spheres.size() - 1), finger_proxy_radii_[finger])) continue;
     if (apart_) work.chosen[finger] = spheres;
     contact = {nearest.point, normal, nearest.face};
     sample = k;

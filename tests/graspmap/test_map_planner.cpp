@@ -95,10 +95,27 @@ TEST_F(MapPlannerTest, GraspsPassReverificationAndTheCliPlansTheSame) {
   const std::string with_map = lines_of(result);
   EXPECT_NE(with_map.substr(0, with_map.find('\n') + 1), lines_of(plan(nullptr, 1)));
 
-  const test::CommandResult cli = test::run_cli(
-      {"plan", "--object", "sphere", "--resolution", "16", "--count", std::to_string(count),
-       "--seed", std::to_string(kSeed), "--threads", "1", "--map", (*dir_ / "sphere16.h5").string(),
-       "--theta-quality", "3", "--floor", "0.1", "--sampler", "uniform"});
+  // --no-self-collision: the library's paper set-up it is compared with.
+  const test::CommandResult cli = test::run_cli({"plan",
+                                                 "--object",
+                                                 "sphere",
+                                                 "--resolution",
+                                                 "16",
+                                                 "--count",
+                                                 std::to_string(count),
+                                                 "--seed",
+                                                 std::to_string(kSeed),
+                                                 "--threads",
+                                                 "1",
+                                                 "--map",
+                                                 (*dir_ / "sphere16.h5").string(),
+                                                 "--theta-quality",
+                                                 "3",
+                                                 "--floor",
+                                                 "0.1",
+                                                 "--sampler",
+                                                 "uniform",
+                                                 "--no-self-collision"});
   ASSERT_EQ(cli.exit_code, 0) << cli.err;
   EXPECT_EQ(without_times(cli.out), with_map);
 }

@@ -302,10 +302,20 @@ TEST(HandAware, CliDefaultsToTheHandSamplerAndNamesItsFunnelStage) {
   EXPECT_GE(json["diversity"]["palm_pose_clusters"].get<int>(), 1);
   EXPECT_LE(json["diversity"]["palm_pose_clusters"].get<int>(), 3);
   EXPECT_GE(json["diversity"]["distinct_faces"].get<int>(), 4);
-  const auto uniform = test::run_cli({"plan", "--object", "mug", "--count", "1", "--sampler",
-                                      "uniform", "--out", "-", "--stats", stats});
+  // The finger-finger check is on by default (its counters are on the configuration's line)
+  // and --no-self-collision drops it.
+  const auto configuration_counters = [](const nlohmann::json& stats_json) {
+    for (const auto& line : stats_json["funnel"])
+      if (line["stage"] == "hand_configuration") return line.value("counters", nlohmann::json{});
+    return nlohmann::json{};
+  };
+  EXPECT_TRUE(configuration_counters(json).contains("self_collision_rejected")) << json.dump();
+  const auto uniform =
+      test::run_cli({"plan", "--object", "mug", "--count", "1", "--sampler", "uniform",
+                     "--no-self-collision", "--out", "-", "--stats", stats});
   ASSERT_EQ(uniform.exit_code, 0) << uniform.err;
   EXPECT_EQ(read_json(stats)["funnel"][0]["stage"], "contact_generation");
+  EXPECT_FALSE(configuration_counters(read_json(stats)).contains("self_collision_rejected"));
   const auto bad = test::run_cli({"plan", "--object", "mug", "--sampler", "eigengrasp"});
   EXPECT_EQ(bad.exit_code, 1);
   EXPECT_NE(bad.err.find("--sampler"), std::string::npos) << bad.err;

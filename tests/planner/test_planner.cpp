@@ -199,7 +199,7 @@ TEST(PlanCli, StatsCountTheAttemptsRunAfterTheLastGrasp) {
   const auto dir = test::temp_dir("plan-stats");
   const std::string stats = (dir / "stats.json").string();
   const test::CommandResult result =
-      test::run_cli({"plan", "--object", "sphere", "--count", "2", "--starts", "2", "--seed", "3",
+      test::run_cli({"plan", "--object", "mug", "--count", "2", "--starts", "2", "--seed", "3",
                      "--threads", "1", "--out", (dir / "g.jsonl").string(), "--stats", stats});
   ASSERT_EQ(result.exit_code, 0) << result.err;
   std::ifstream in(stats);

@@ -45,7 +45,8 @@ QualityQuartiles quality_quartiles(const std::vector<Grasp>& grasps);
 struct SamplerBenchmarkRow {
   std::string object;
   ContactSampling sampler = ContactSampling::Uniform;
-  double setup_seconds = 0.0;  ///< the planning context (shared by both samplers) and stages
+  bool self_collision = false;  ///< whether the finger-finger collision check was on
+  double setup_seconds = 0.0;   ///< the planning context (shared by both samplers) and stages
   PlanResult result;
   QualityQuartiles quartiles;
   GraspDiversity diversity;
