@@ -30,6 +30,12 @@ void PlannerSetupOptions::add_to(CLI::App& command, ContactSampling sampling) {
                   "hand sampler: library samples searched per finger and proposal")
       ->check(CLI::Range(1, 1000000))
       ->capture_default_str();
+  command
+      .add_option("--anchor-fraction", setup.hand_aware.anchor_fraction,
+                  "hand sampler: anchor postures are this best-opposed fraction of the library "
+                  "postures that are grasps in themselves (1 = all)")
+      ->check(finite_range(1e-3, 1.0))
+      ->capture_default_str();
   command.add_option("--metric", metric, "grasp quality: ows (object wrench space) or epsilon")
       ->check(CLI::IsMember({"ows", "epsilon"}))
       ->capture_default_str();

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <numbers>
 
 #include "graspmap/core/error.hpp"
@@ -50,6 +51,8 @@ void HandAwareOptions::validate() const {
     throw InputError("hand-aware sampler: contact_tries must be in [1, 1000]");
   if (!std::isfinite(clearance_slack) || clearance_slack < 0.0 || clearance_slack > 0.05)
     throw InputError("hand-aware sampler: clearance_slack must be in [0, 0.05] m");
+  if (!std::isfinite(anchor_fraction) || anchor_fraction <= 0.0 || anchor_fraction > 1.0)
+    throw InputError("hand-aware sampler: anchor_fraction must be in (0, 1]");
 }
 
 HandAwareGenerationStage::HandAwareGenerationStage(
@@ -110,8 +113,12 @@ HandAwareGenerationStage::HandAwareGenerationStage(
   // the palm, and the mug's grasps per attempt fell 8-fold.)
   std::vector<Contact> pads(hand.num_fingers());
   QualityWorkspace workspace;
+  QualityOptions pad_options;  // epsilon alone
+  pad_options.friction = evaluator.options().friction;
+  std::vector<double> posture_epsilon;  ///< per grasp posture, in anchor order
   for (int all = 0; all < 2 && anchors_.size() < kMinAnchorPostures; ++all) {
     anchors_.clear();
+    posture_epsilon.clear();
     for (std::size_t k = 0; k < size; ++k) {
       const LibraryPosture posture = configurator_->library_posture(k);
       for (std::size_t f = 0; f < hand.num_fingers(); ++f)
@@ -119,8 +126,36 @@ HandAwareGenerationStage::HandAwareGenerationStage(
                    -posture.pads[f], 0};
       // A hand whose sampled postures hardly ever oppose their pads gets anchors from all.
       if (all == 0 && !evaluator.force_closure(pads, workspace)) continue;
+      if (all == 0) {
+        // How well the pads hold in place: epsilon about their centroid, torques scaled by the
+        // object's rho.
+        Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+        for (const Contact& pad : pads) centroid += pad.point;
+        centroid /= static_cast<double>(pads.size());
+        const QualityEvaluator posture_quality(TorqueReference{centroid, evaluator.reference().rho},
+                                               pad_options);
+        posture_epsilon.push_back(posture_quality.evaluate(pads, workspace).epsilon);
+      }
       for (std::size_t a = 0; a < hand.num_fingers(); ++a)
         anchors_.emplace_back(static_cast<std::uint32_t>(k), static_cast<std::uint32_t>(a));
+    }
+  }
+  // Of the grasp postures, the best-opposed fraction: their palm poses spread the other fingers
+  // as a good grasp does (on the mug a quarter fewer attempts per grasp and a fifth more mean
+  // quality with half of them, docs/BENCHMARKS.md).
+  if (!posture_epsilon.empty() && options_.anchor_fraction < 1.0) {
+    std::vector<double> sorted = posture_epsilon;
+    const auto keep = std::max(kMinAnchorPostures,
+                               static_cast<std::size_t>(std::ceil(
+                                   options_.anchor_fraction * static_cast<double>(sorted.size()))));
+    if (keep < sorted.size()) {
+      std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(keep - 1),
+                       sorted.end(), std::greater<>());
+      const double cut = sorted[keep - 1];
+      std::vector<std::pair<std::uint32_t, std::uint32_t>> kept;
+      for (std::size_t i = 0; i < anchors_.size(); ++i)
+        if (posture_epsilon[i / hand.num_fingers()] >= cut) kept.push_back(anchors_[i]);
+      anchors_ = std::move(kept);
     }
   }
   std::vector<Eigen::Isometry3d> frames;

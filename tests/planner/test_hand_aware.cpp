@@ -334,6 +334,12 @@ TEST(HandAware, RejectsBadOptions) {
   setup.hand_aware.touch_tolerance = 0.003;
   setup.hand_aware.finger_samples = 0;
   EXPECT_THROW(PlanningContext::create(mesh, HandModel::load_default(), setup), InputError);
+  setup.hand_aware.finger_samples = 512;
+  for (const double fraction : {0.0, -0.5, 1.5, std::nan("")}) {
+    setup.hand_aware.anchor_fraction = fraction;
+    EXPECT_THROW(PlanningContext::create(mesh, HandModel::load_default(), setup), InputError)
+        << fraction;
+  }
   EXPECT_THROW(parse_contact_sampling("blind"), InputError);
   EXPECT_EQ(parse_contact_sampling(to_string(ContactSampling::Hand)), ContactSampling::Hand);
 }

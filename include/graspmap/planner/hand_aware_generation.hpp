@@ -30,6 +30,9 @@ struct HandAwareOptions {
   /// into the object rejects the palm pose (a proxy rigid with the palm) or a finger's sample:
   /// the configurator's clearance phase pushes out shallower cuts.
   double clearance_slack = 0.002;
+  /// Anchor postures: of the library postures that are grasps in themselves, this fraction with
+  /// the largest epsilon of their own pads (at least 16 postures; 1 = all).
+  double anchor_fraction = 0.5;
   /// Throws InputError for values out of range.
   void validate() const;
 };
@@ -39,7 +42,8 @@ struct HandAwareOptions {
 ///  - an anchor contact: a face from the stage's face sampler (uniform, or a grasp map's
 ///    distribution) and a uniform point on it;
 ///  - a library posture that is a grasp in itself (its pads, pushing where they are, in force
-///    closure) and an anchor finger, both uniform, and the palm pose that puts the anchor
+///    closure; of those the HandAwareOptions::anchor_fraction best by their pads' own epsilon)
+///    and an anchor finger, both uniform, and the palm pose that puts the anchor
 ///    fingertip's sphere on the anchor contact with its pad pushing along the inward normal,
 ///    rolled uniformly about the normal;
 ///  - for every other finger, with the palm there: among its library samples
