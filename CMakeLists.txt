@@ -37,7 +37,7 @@ endif()
 # The library, one module per folder; each links only the modules below it.
 add_subdirectory(src/core)
 add_subdirectory(src/mesh)
-foreach(module wrench kinematics capability hand planner graspmap bench)
+foreach(module wrench kinematics capability hand planner grasp_map bench)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${module}/CMakeLists.txt)
     add_subdirectory(src/${module})
   endif()

@@ -24,9 +24,9 @@ if(TARGET graspmap_hand)
   target_link_libraries(bench_hand PRIVATE graspmap::hand benchmark::benchmark)
 endif()
 
-if(TARGET graspmap_graspmap)
+if(TARGET graspmap_grasp_map)
   add_executable(bench_graspmap bench_graspmap.cpp)
-  target_link_libraries(bench_graspmap PRIVATE graspmap::graspmap benchmark::benchmark)
+  target_link_libraries(bench_graspmap PRIVATE graspmap::grasp_map benchmark::benchmark)
 endif()
 
 if(TARGET graspmap_mesh)

@@ -18,14 +18,12 @@
 #include <string>
 #include <vector>
 
-#include "graspmap/graspmap/grasp_map.hpp"
-#include "graspmap/graspmap/grasp_map_sampler.hpp"
-#include "graspmap/mesh/builtin_objects.hpp"
-#ifdef GRASPMAP_HAVE_MAP_BUILDER
-#include "graspmap/graspmap/grasp_map_builder.hpp"
-#include "graspmap/graspmap/grasp_map_cache.hpp"
+#include "graspmap/grasp_map/grasp_map.hpp"
+#include "graspmap/grasp_map/grasp_map_builder.hpp"
+#include "graspmap/grasp_map/grasp_map_cache.hpp"
+#include "graspmap/grasp_map/grasp_map_sampler.hpp"
 #include "graspmap/hand/hand_model.hpp"
-#endif
+#include "graspmap/mesh/builtin_objects.hpp"
 
 namespace graspmap {
 namespace {
@@ -93,7 +91,6 @@ BENCHMARK(BM_GraspMapSamplerBuild)
     ->Args({256, 2})
     ->Unit(benchmark::kMillisecond);
 
-#ifdef GRASPMAP_HAVE_MAP_BUILDER
 struct Row {
   std::string name;
   double ms_per_grasp = 0.0;
@@ -177,23 +174,17 @@ int theta_sweep(const std::string& object, std::size_t map_grasps, std::size_t g
               << std::setprecision(3) << row.mean_quality / rows[0].mean_quality << " |\n";
   return 0;
 }
-#endif
 
 }  // namespace
 }  // namespace graspmap
 
 int main(int argc, char** argv) {
   if (argc >= 3 && std::strcmp(argv[1], "--theta-sweep") == 0) {
-#ifdef GRASPMAP_HAVE_MAP_BUILDER
     const std::size_t map_grasps = argc > 3 ? std::stoul(argv[3]) : 2000;
     const std::size_t grasps = argc > 4 ? std::stoul(argv[4]) : 200;
     const int threads = argc > 5 ? std::stoi(argv[5]) : 2;
     const std::string cache_dir = argc > 6 ? argv[6] : graspmap::kDefaultGraspMapCacheDir;
     return graspmap::theta_sweep(argv[2], map_grasps, grasps, threads, cache_dir);
-#else
-    std::cerr << "bench_graspmap: --theta-sweep needs the planner module\n";
-    return 1;
-#endif
   }
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;

@@ -6,4 +6,4 @@ graspmap_add_module(bench
   SOURCES paper_figures.cpp planner_benchmark.cpp sampler_benchmark.cpp table1_benchmark.cpp
           configurability_benchmark.cpp
           reachability_benchmark.cpp diversity_comparison.cpp
-  DEPENDS graspmap::planner graspmap::graspmap)
+  DEPENDS graspmap::planner graspmap::grasp_map)

@@ -11,8 +11,8 @@
 #include "graspmap/core/error.hpp"
 #include "graspmap/core/pose.hpp"
 #include "graspmap/core/timing.hpp"
-#include "graspmap/graspmap/grasp_map_cache.hpp"
-#include "graspmap/graspmap/grasp_map_sampler.hpp"
+#include "graspmap/grasp_map/grasp_map_cache.hpp"
+#include "graspmap/grasp_map/grasp_map_sampler.hpp"
 #include "graspmap/mesh/mesh_io.hpp"
 #include "graspmap/planner/grasp_io.hpp"
 

@@ -8,8 +8,8 @@
 #include <memory>
 #include <string>
 
-#include "graspmap/graspmap/grasp_map_sampler.hpp"
-#include "graspmap/graspmap/online_grasp_map.hpp"
+#include "graspmap/grasp_map/grasp_map_sampler.hpp"
+#include "graspmap/grasp_map/online_grasp_map.hpp"
 #include "graspmap/planner/standard_planner.hpp"
 
 namespace graspmap::cli {

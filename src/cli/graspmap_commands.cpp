@@ -7,15 +7,13 @@
 #include "cli_common.hpp"
 #include "graspmap/core/error.hpp"
 #include "graspmap/core/progress.hpp"
-#include "graspmap/graspmap/grasp_map.hpp"
-#include "graspmap/graspmap/grasp_map_file.hpp"
-#include "graspmap/graspmap/grasp_map_sampler.hpp"
+#include "graspmap/grasp_map/grasp_map.hpp"
+#include "graspmap/grasp_map/grasp_map_builder.hpp"
+#include "graspmap/grasp_map/grasp_map_file.hpp"
+#include "graspmap/grasp_map/grasp_map_sampler.hpp"
 #include "graspmap/mesh/mesh_io.hpp"
 #include "graspmap_cli.hpp"
-#ifdef GRASPMAP_HAVE_MAP_BUILDER
-#include "graspmap/graspmap/grasp_map_builder.hpp"
 #include "planner_setup_options.hpp"
-#endif
 
 namespace graspmap::cli {
 
@@ -194,7 +192,6 @@ void run_export(const ExportArgs& args) {
        property + ")");
 }
 
-#ifdef GRASPMAP_HAVE_MAP_BUILDER
 struct BuildArgs {
   PlannerSetupOptions setup;
   std::size_t grasps = 20000;
@@ -309,7 +306,6 @@ void add_build_command(CLI::App& map_command) {
   build->add_option("--out", args->out, "grasp map file (HDF5)")->required();
   build->callback([args] { run_build(*args); });
 }
-#endif
 
 }  // namespace
 
@@ -317,9 +313,7 @@ void register_graspmap_commands(CLI::App& app) {
   CLI::App* map = app.add_subcommand("map", "object-specific grasp maps (per-face statistics)");
   map->require_subcommand(1);
 
-#ifdef GRASPMAP_HAVE_MAP_BUILDER
   add_build_command(*map);
-#endif
 
   auto info_args = std::make_shared<InfoArgs>();
   CLI::App* info = map->add_subcommand(

@@ -15,7 +15,7 @@
 #include "graspmap/bench/diversity_comparison.hpp"
 #include "graspmap/bench/paper_figures.hpp"
 #include "graspmap/capability/reachability_sphere_map.hpp"
-#include "graspmap/graspmap/grasp_map_cache.hpp"
+#include "graspmap/grasp_map/grasp_map_cache.hpp"
 #include "graspmap/planner/reachability_stages.hpp"
 #include "graspmap/planner/standard_planner.hpp"
 #include "graspmap/planner/workspace_placement.hpp"

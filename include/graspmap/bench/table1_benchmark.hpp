@@ -13,8 +13,8 @@
 
 #include "graspmap/bench/diversity_comparison.hpp"
 #include "graspmap/bench/paper_figures.hpp"
-#include "graspmap/graspmap/grasp_map_cache.hpp"
-#include "graspmap/graspmap/grasp_map_sampler.hpp"
+#include "graspmap/grasp_map/grasp_map_cache.hpp"
+#include "graspmap/grasp_map/grasp_map_sampler.hpp"
 #include "graspmap/planner/standard_planner.hpp"
 
 namespace graspmap {

@@ -1,10 +1,10 @@
-#include "graspmap/graspmap/grasp_map_sampler.hpp"
+#include "graspmap/grasp_map/grasp_map_sampler.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 #include "graspmap/core/error.hpp"
-#include "graspmap/graspmap/grasp_map_file.hpp"
+#include "graspmap/grasp_map/grasp_map_file.hpp"
 
 namespace graspmap {
 

@@ -4,7 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "graspmap/core/atomic_file.hpp"
-#include "graspmap/graspmap/grasp_map_file.hpp"
+#include "graspmap/grasp_map/grasp_map_file.hpp"
 #include "graspmap/mesh/mesh_io.hpp"
 #include "graspmap_fixtures.hpp"
 #include "test_support.hpp"

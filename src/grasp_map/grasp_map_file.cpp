@@ -1,4 +1,4 @@
-#include "graspmap/graspmap/grasp_map_file.hpp"
+#include "graspmap/grasp_map/grasp_map_file.hpp"
 
 #include <cmath>
 #include <fstream>

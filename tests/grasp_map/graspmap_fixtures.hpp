@@ -4,7 +4,7 @@
 #include <vector>
 
 #include "graspmap/core/random.hpp"
-#include "graspmap/graspmap/grasp_map.hpp"
+#include "graspmap/grasp_map/grasp_map.hpp"
 #include "graspmap/mesh/triangle_mesh.hpp"
 
 namespace graspmap::test {

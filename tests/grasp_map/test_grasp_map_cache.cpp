@@ -1,11 +1,11 @@
 // The grasp-map cache of the benchmarks: reuse, rebuild of damaged and stale files, the key.
-#include "graspmap/graspmap/grasp_map_cache.hpp"
+#include "graspmap/grasp_map/grasp_map_cache.hpp"
 
 #include <gtest/gtest.h>
 
 #include "graspmap/core/atomic_file.hpp"
 #include "graspmap/core/error.hpp"
-#include "graspmap/graspmap/grasp_map_file.hpp"
+#include "graspmap/grasp_map/grasp_map_file.hpp"
 #include "graspmap/hand/hand_model.hpp"
 #include "graspmap/mesh/builtin_objects.hpp"
 #include "test_support.hpp"

@@ -1,4 +1,4 @@
-#include "graspmap/graspmap/grasp_map.hpp"
+#include "graspmap/grasp_map/grasp_map.hpp"
 
 #include <algorithm>
 #include <cmath>

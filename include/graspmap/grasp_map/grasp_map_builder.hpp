@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <functional>
 
-#include "graspmap/graspmap/grasp_map.hpp"
+#include "graspmap/grasp_map/grasp_map.hpp"
 #include "graspmap/planner/grasp_planner.hpp"
 #include "graspmap/planner/standard_planner.hpp"
 

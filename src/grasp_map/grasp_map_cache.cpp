@@ -1,11 +1,11 @@
-#include "graspmap/graspmap/grasp_map_cache.hpp"
+#include "graspmap/grasp_map/grasp_map_cache.hpp"
 
 #include <sstream>
 
 #include "graspmap/core/error.hpp"
 #include "graspmap/core/fnv1a.hpp"
 #include "graspmap/core/timing.hpp"
-#include "graspmap/graspmap/grasp_map_file.hpp"
+#include "graspmap/grasp_map/grasp_map_file.hpp"
 
 namespace graspmap {
 

@@ -6,8 +6,8 @@
 #include <filesystem>
 #include <string>
 
-#include "graspmap/graspmap/grasp_map.hpp"
-#include "graspmap/graspmap/grasp_map_builder.hpp"
+#include "graspmap/grasp_map/grasp_map.hpp"
+#include "graspmap/grasp_map/grasp_map_builder.hpp"
 #include "graspmap/planner/standard_planner.hpp"
 
 namespace graspmap {

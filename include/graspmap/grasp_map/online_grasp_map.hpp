@@ -8,8 +8,8 @@
 #include <filesystem>
 #include <memory>
 
-#include "graspmap/graspmap/grasp_map.hpp"
-#include "graspmap/graspmap/grasp_map_sampler.hpp"
+#include "graspmap/grasp_map/grasp_map.hpp"
+#include "graspmap/grasp_map/grasp_map_sampler.hpp"
 #include "graspmap/mesh/face_sampler.hpp"
 #include "graspmap/planner/grasp_planner.hpp"
 

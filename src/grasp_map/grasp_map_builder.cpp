@@ -1,4 +1,4 @@
-#include "graspmap/graspmap/grasp_map_builder.hpp"
+#include "graspmap/grasp_map/grasp_map_builder.hpp"
 
 #include <algorithm>
 #include <thread>

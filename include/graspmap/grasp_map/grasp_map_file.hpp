@@ -2,7 +2,7 @@
 
 #include <filesystem>
 
-#include "graspmap/graspmap/grasp_map.hpp"
+#include "graspmap/grasp_map/grasp_map.hpp"
 #include "graspmap/mesh/triangle_mesh.hpp"
 
 namespace graspmap {

@@ -1,5 +1,5 @@
 // Grasp maps built by running the planner (compiled only when the planner module exists).
-#include "graspmap/graspmap/grasp_map_builder.hpp"
+#include "graspmap/grasp_map/grasp_map_builder.hpp"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 #include <set>
 
 #include "graspmap/core/error.hpp"
-#include "graspmap/graspmap/grasp_map_sampler.hpp"
+#include "graspmap/grasp_map/grasp_map_sampler.hpp"
 #include "graspmap/hand/hand_model.hpp"
 #include "graspmap/mesh/builtin_objects.hpp"
 #include "test_support.hpp"

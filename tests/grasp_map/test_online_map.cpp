@@ -1,6 +1,6 @@
 // Grasp maps learned while planning (`plan --map --learn`, OnlineGraspMap) and the sampler's
 // spread on small maps. Planner output is re-verified independently (grasp_verifier.hpp).
-#include "graspmap/graspmap/online_grasp_map.hpp"
+#include "graspmap/grasp_map/online_grasp_map.hpp"
 
 #include <gtest/gtest.h>
 
@@ -12,8 +12,8 @@
 #include "grasp_verifier.hpp"
 #include "graspmap/core/atomic_file.hpp"
 #include "graspmap/core/error.hpp"
-#include "graspmap/graspmap/grasp_map_builder.hpp"
-#include "graspmap/graspmap/grasp_map_file.hpp"
+#include "graspmap/grasp_map/grasp_map_builder.hpp"
+#include "graspmap/grasp_map/grasp_map_file.hpp"
 #include "graspmap/mesh/builtin_objects.hpp"
 #include "graspmap/planner/grasp_diversity.hpp"
 #include "test_support.hpp"

@@ -1,7 +1,7 @@
-#include "graspmap/graspmap/online_grasp_map.hpp"
+#include "graspmap/grasp_map/online_grasp_map.hpp"
 
 #include "graspmap/core/error.hpp"
-#include "graspmap/graspmap/grasp_map_file.hpp"
+#include "graspmap/grasp_map/grasp_map_file.hpp"
 
 namespace graspmap {
 

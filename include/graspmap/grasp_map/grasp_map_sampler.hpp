@@ -5,7 +5,7 @@
 #include <memory>
 #include <vector>
 
-#include "graspmap/graspmap/grasp_map.hpp"
+#include "graspmap/grasp_map/grasp_map.hpp"
 #include "graspmap/mesh/face_sampler.hpp"
 #include "graspmap/mesh/triangle_mesh.hpp"
 

@@ -1,4 +1,4 @@
-#include "graspmap/graspmap/grasp_map_sampler.hpp"
+#include "graspmap/grasp_map/grasp_map_sampler.hpp"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 #include <set>
 
 #include "graspmap/core/error.hpp"
-#include "graspmap/graspmap/grasp_map_file.hpp"
+#include "graspmap/grasp_map/grasp_map_file.hpp"
 #include "graspmap_fixtures.hpp"
 #include "test_support.hpp"
 
