@@ -46,6 +46,8 @@ endforeach()
 # Umbrella target: everything the library has been built with.
 add_library(graspmap_all INTERFACE)
 target_link_libraries(graspmap_all INTERFACE ${GRASPMAP_MODULE_TARGETS})
+# The JSON forms of results, for the CLI and the tests only (not part of the library's API).
+add_subdirectory(src/io)
 
 add_subdirectory(src/cli)
 

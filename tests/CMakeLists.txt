@@ -2,7 +2,7 @@ include(GoogleTest)
 
 add_library(graspmap_test_support STATIC support/test_support.cpp)
 target_include_directories(graspmap_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
-target_link_libraries(graspmap_test_support PUBLIC GTest::gtest)
+target_link_libraries(graspmap_test_support PUBLIC GTest::gtest nlohmann_json::nlohmann_json)
 target_compile_definitions(graspmap_test_support PUBLIC
   GRASPMAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   GRASPMAP_CLI_PATH="$<TARGET_FILE:graspmap_cli>")

@@ -157,22 +157,4 @@ std::string configurability_markdown(const std::vector<ConfigurabilityResult>& r
   return out.str();
 }
 
-nlohmann::json configurability_json(const ConfigurabilityResult& r) {
-  return {{"object", r.object},
-          {"hand", r.hand},
-          {"starts", r.starts},
-          {"assignments", r.assignments},
-          {"attempts", r.attempts},
-          {"candidates", r.candidates},
-          {"planner_configured", r.planner_configured},
-          {"exhaustive_configured", r.exhaustive_configured},
-          {"planner_only", r.planner_only},
-          {"exhaustive_calls", r.exhaustive_calls},
-          {"exhaustive_successes", r.exhaustive_successes},
-          {"strict_pairs_admitted", r.strict_pairs_admitted},
-          {"strict_pairs_lost", r.strict_pairs_lost},
-          {"planner_seconds", r.planner_seconds},
-          {"exhaustive_seconds", r.exhaustive_seconds}};
-}
-
 }  // namespace graspmap

@@ -33,12 +33,4 @@ std::string diversity_header(const std::string& original, const std::string& imp
          " clusters / faces | cluster ratio | family recall |";
 }
 
-nlohmann::json diversity_comparison_json(const DiversityComparison& c) {
-  return {{"cluster_ratio", c.cluster_ratio()},
-          {"family_recall", c.recall.reference_share > 0.0 ? nlohmann::json(c.recall.recall())
-                                                           : nlohmann::json(nullptr)},
-          {"family_recall_shares",
-           {{"improved", c.recall.planner_share}, {"second_original", c.recall.reference_share}}}};
-}
-
 }  // namespace graspmap

@@ -1,8 +1,23 @@
 #include "graspmap/bench/paper_figures.hpp"
 
+#include <cmath>
 #include <map>
 
 namespace graspmap {
+
+double positive_ratio(double numerator, double denominator) {
+  const bool valid = numerator > 0.0 && denominator > 0.0 && std::isfinite(numerator) &&
+                     std::isfinite(denominator);
+  return valid ? numerator / denominator : 0.0;
+}
+
+double PaperFigures::speedup() const {
+  return positive_ratio(original_ms, improved_ms);
+}
+
+double PaperFigures::quality_ratio() const {
+  return positive_ratio(improved_quality, original_quality);
+}
 
 bool paper_table1(const std::string& object, PaperFigures& figures) {
   static const std::map<std::string, PaperFigures> table = {{"sphere", {22, 0.59, 26, 0.575}},

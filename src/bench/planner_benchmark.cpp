@@ -88,20 +88,4 @@ std::string planner_benchmark_markdown(const std::vector<PlannerBenchmarkRow>& r
   return out.str();
 }
 
-nlohmann::json planner_benchmark_json(const std::vector<PlannerBenchmarkRow>& rows) {
-  nlohmann::json json = nlohmann::json::array();
-  for (const auto& row : rows) {
-    nlohmann::json entry = plan_stats_to_json(row.result);
-    entry["object"] = row.object;
-    entry["threads"] = row.threads;
-    entry["setup_seconds"] = row.setup_seconds;
-    entry["paper_ms"] = row.paper_ms;
-    entry["paper_quality"] = row.paper_quality;
-    entry["gws"] = to_string(row.gws);
-    entry["ows"] = to_string(row.ows);
-    json.push_back(entry);
-  }
-  return json;
-}
-
 }  // namespace graspmap

@@ -170,10 +170,6 @@ std::string audit_text(const PlanResult& result) {
   return text;
 }
 
-nlohmann::json number_or_null(double value) {
-  return std::isfinite(value) && value > 0.0 ? nlohmann::json(value) : nlohmann::json(nullptr);
-}
-
 }  // namespace
 
 double ReachabilityRow::speedup() const {
@@ -339,39 +335,6 @@ std::string sweep_markdown(const std::vector<ReachabilityRow>& rows) {
          "configured hands the map rejected inside the hand configuration, lost: candidates "
          "left without a configuration after such a rejection.)\n";
   return out.str();
-}
-
-nlohmann::json reachability_json(const std::vector<ReachabilityRow>& rows,
-                                 const ReachabilityScene& scene) {
-  nlohmann::json placements = nlohmann::json::array();
-  for (const auto& row : rows) {
-    nlohmann::json entry = {{"object", row.object},
-                            {"object_pose", pose_to_xyz_quat(row.object_in_base)},
-                            {"position_index", row.position},
-                            {"yaw", row.yaw},
-                            {"distance_from_centre", row.distance_from_centre},
-                            {"mean_reachability", row.mean_reachability},
-                            {"original", plan_stats_to_json(row.original)},
-                            {"improved", plan_stats_to_json(row.improved)},
-                            {"second_original", plan_stats_to_json(row.second_original)},
-                            {"diversity", diversity_comparison_json(row.diversity())},
-                            {"speedup", number_or_null(row.speedup())},
-                            {"quality_ratio", number_or_null(row.quality_ratio())}};
-    if (row.has_paper)
-      entry["paper"] = {{"original_ms", row.paper.original_ms},
-                        {"original_quality", row.paper.original_quality},
-                        {"improved_ms", row.paper.improved_ms},
-                        {"improved_quality", row.paper.improved_quality},
-                        {"speedup", row.paper.original_ms / row.paper.improved_ms}};
-    placements.push_back(entry);
-  }
-  const Eigen::Vector3d& c = scene.centre.position;
-  return {{"capability_map", scene.capability_file.string()},
-          {"voxel_size", scene.capability ? scene.capability->grid().edge() : 0.0},
-          {"hand_reach", scene.hand_radius},
-          {"workspace_centre", {c.x(), c.y(), c.z()}},
-          {"workspace_centre_mean_reachability", scene.centre.mean_index},
-          {"placements", placements}};
 }
 
 std::string sweep_csv(const std::vector<ReachabilityRow>& rows) {

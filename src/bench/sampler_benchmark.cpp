@@ -164,20 +164,4 @@ std::string sampler_benchmark_markdown(const std::vector<SamplerBenchmarkRow>& r
   return out.str();
 }
 
-nlohmann::json sampler_benchmark_json(const std::vector<SamplerBenchmarkRow>& rows) {
-  nlohmann::json json = nlohmann::json::array();
-  for (const auto& row : rows) {
-    nlohmann::json entry = plan_stats_to_json(row.result);
-    entry["object"] = row.object;
-    entry["sampler"] = to_string(row.sampler);
-    entry["setup_seconds"] = row.setup_seconds;
-    entry["attempts_per_grasp"] = row.attempts_per_grasp();
-    entry["configured_yield"] = row.configured_yield;
-    entry["quality_quartiles"] = {
-        {"q25", row.quartiles.q25}, {"median", row.quartiles.median}, {"q75", row.quartiles.q75}};
-    json.push_back(entry);
-  }
-  return json;
-}
-
 }  // namespace graspmap

@@ -6,19 +6,10 @@
 
 #include "graspmap/core/error.hpp"
 #include "graspmap/mesh/mesh_io.hpp"
-#include "graspmap/planner/grasp_io.hpp"
 
 namespace graspmap {
 
 namespace {
-
-/// numerator / denominator, 0 unless both are positive and finite (a planner without grasps has
-/// an infinite time per grasp and no quality).
-double ratio(double numerator, double denominator) {
-  const bool valid = numerator > 0.0 && denominator > 0.0 && std::isfinite(numerator) &&
-                     std::isfinite(denominator);
-  return valid ? numerator / denominator : 0.0;
-}
 
 double attempts_per_grasp(const PlanResult& result) {
   return result.grasps.empty()
@@ -54,13 +45,13 @@ std::string result_line(const std::string& what, const PlanResult& result) {
 }  // namespace
 
 double Table1Row::speedup() const {
-  return ratio(original.time_per_grasp_ms(), with_map.time_per_grasp_ms());
+  return positive_ratio(original.time_per_grasp_ms(), with_map.time_per_grasp_ms());
 }
 double Table1Row::quality_ratio() const {
-  return ratio(with_map.mean_quality(), original.mean_quality());
+  return positive_ratio(with_map.mean_quality(), original.mean_quality());
 }
 double Table1Row::attempt_ratio() const {
-  return ratio(attempts_per_grasp(original), attempts_per_grasp(with_map));
+  return positive_ratio(attempts_per_grasp(original), attempts_per_grasp(with_map));
 }
 DiversityComparison Table1Row::diversity() const {
   return compare_diversity(original, with_map, second_original);
@@ -144,9 +135,8 @@ std::string table1_markdown(const std::vector<Table1Row>& rows, const Table1Opti
     if (row.has_paper) {
       const PaperFigures& p = row.paper;
       std::snprintf(line, sizeof line, " %.0f, %.3f | %.0f, %.3f | %.2fx | %.3f |\n", p.original_ms,
-                    p.original_quality, p.improved_ms, p.improved_quality,
-                    ratio(p.original_ms, p.improved_ms),
-                    ratio(p.improved_quality, p.original_quality));
+                    p.original_quality, p.improved_ms, p.improved_quality, p.speedup(),
+                    p.quality_ratio());
       out << line;
     } else {
       out << " | | | |\n";
@@ -176,63 +166,6 @@ std::string table1_markdown(const std::vector<Table1Row>& rows, const Table1Opti
          "the original planner's clusters the grasp-map planner hits over the share its seed + 2 "
          "run hits.)\n";
   return out.str();
-}
-
-nlohmann::json table1_json(const std::vector<Table1Row>& rows, const Table1Options& options) {
-  const GraspMapSamplerOptions& s = options.sampler;
-  nlohmann::json json = {
-      {"options",
-       {{"objects", options.objects},
-        {"hand", options.hand},
-        {"map_grasps", options.map_grasps},
-        {"grasps", options.grasps},
-        {"map_seed", options.seed},
-        {"planner_seed", options.seed + 1},
-        {"second_original_seed", options.seed + 2},
-        {"threads", options.threads},
-        {"metric", to_string(options.setup.metric)},
-        {"gws", to_string(options.setup.gws)},
-        {"ows", to_string(options.setup.ows.forces)},
-        {"cache_dir", options.cache_dir.string()},
-        {"sampler",
-         {{"theta_max_quality", s.theta_max_quality},
-          {"theta_frequency", s.theta_frequency},
-          {"theta_mean_quality", s.theta_mean_quality},
-          {"frequency_feature",
-           s.frequency_feature == FrequencyFeature::PerUnitArea ? "per-area" : "absolute"},
-          {"floor", s.floor},
-          {"min_perplexity", s.min_perplexity},
-          {"smoothing_rings", s.smoothing_rings}}}}},
-      {"rows", nlohmann::json::array()}};
-  for (const Table1Row& row : rows) {
-    nlohmann::json entry = {{"object", row.object},
-                            {"faces", row.faces},
-                            {"map",
-                             {{"file", row.map_file.file.string()},
-                              {"built", row.map_file.built},
-                              {"rebuild_reason", row.map_file.rebuild_reason},
-                              {"build_seconds", row.map_file.build_seconds},
-                              {"grasps", row.map_grasps},
-                              {"attempts", row.map_attempts},
-                              {"coverage", row.map_coverage}}},
-                            {"original", plan_stats_to_json(row.original)},
-                            {"grasp_map", plan_stats_to_json(row.with_map)},
-                            {"second_original", plan_stats_to_json(row.second_original)},
-                            {"diversity", diversity_comparison_json(row.diversity())},
-                            {"speedup", row.speedup()},
-                            {"quality_ratio", row.quality_ratio()},
-                            {"attempt_ratio", row.attempt_ratio()}};
-    if (row.has_paper)
-      entry["paper"] = {
-          {"original_ms", row.paper.original_ms},
-          {"original_quality", row.paper.original_quality},
-          {"grasp_map_ms", row.paper.improved_ms},
-          {"grasp_map_quality", row.paper.improved_quality},
-          {"speedup", ratio(row.paper.original_ms, row.paper.improved_ms)},
-          {"quality_ratio", ratio(row.paper.improved_quality, row.paper.original_quality)}};
-    json["rows"].push_back(entry);
-  }
-  return json;
 }
 
 }  // namespace graspmap

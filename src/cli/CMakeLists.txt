@@ -3,5 +3,5 @@
 file(GLOB GRASPMAP_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(graspmap_cli ${GRASPMAP_CLI_SOURCES})
 set_target_properties(graspmap_cli PROPERTIES OUTPUT_NAME graspmap)
-target_link_libraries(graspmap_cli PRIVATE graspmap_all CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(graspmap_cli PRIVATE graspmap_all graspmap_io CLI11::CLI11)
 target_compile_options(graspmap_cli PRIVATE ${GRASPMAP_WARNINGS})

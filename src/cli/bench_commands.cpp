@@ -2,6 +2,7 @@
 #include <memory>
 #include <sstream>
 
+#include "bench_json.hpp"
 #include "cli_common.hpp"
 #include "graspmap/bench/configurability_benchmark.hpp"
 #include "graspmap/bench/planner_benchmark.hpp"

@@ -5,11 +5,11 @@
 
 #include "arm_scene_options.hpp"
 #include "cli_common.hpp"
+#include "grasp_json.hpp"
 #include "graspmap/core/atomic_file.hpp"
 #include "graspmap/core/error.hpp"
 #include "graspmap/core/progress.hpp"
 #include "graspmap/hand/scene_export.hpp"
-#include "graspmap/planner/grasp_io.hpp"
 #include "graspmap/planner/standard_planner.hpp"
 #include "graspmap_cli.hpp"
 #include "planner_setup_options.hpp"

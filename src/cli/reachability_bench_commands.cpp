@@ -3,6 +3,7 @@
 #include <optional>
 #include <utility>
 
+#include "bench_json.hpp"
 #include "cli_common.hpp"
 #include "graspmap/bench/reachability_benchmark.hpp"
 #include "graspmap/core/atomic_file.hpp"

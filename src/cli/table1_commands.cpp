@@ -1,6 +1,7 @@
 // graspmap bench table1: the paper's Table 1 (original vs grasp-map planner).
 #include <memory>
 
+#include "bench_json.hpp"
 #include "cli_common.hpp"
 #include "graspmap/bench/table1_benchmark.hpp"
 #include "graspmap/core/progress.hpp"

@@ -5,4 +5,4 @@ endif()
 graspmap_add_module(planner
   SOURCES stages.cpp hand_aware_generation.cpp grasp_planner.cpp standard_planner.cpp grasp_io.cpp
           grasp_diversity.cpp reachability_stages.cpp workspace_placement.cpp
-  DEPENDS graspmap::wrench graspmap::hand graspmap::capability nlohmann_json::nlohmann_json)
+  DEPENDS graspmap::wrench graspmap::hand graspmap::capability)

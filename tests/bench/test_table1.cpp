@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "bench_json.hpp"
 #include "graspmap/core/atomic_file.hpp"
 #include "graspmap/mesh/builtin_objects.hpp"
 #include "graspmap/mesh/mesh_io.hpp"

@@ -7,12 +7,12 @@
 
 #include <sstream>
 
+#include "grasp_json.hpp"
 #include "grasp_verifier.hpp"
 #include "graspmap/grasp_map/grasp_map_builder.hpp"
 #include "graspmap/grasp_map/grasp_map_file.hpp"
 #include "graspmap/grasp_map/grasp_map_sampler.hpp"
 #include "graspmap/mesh/builtin_objects.hpp"
-#include "graspmap/planner/grasp_io.hpp"
 #include "test_support.hpp"
 
 namespace graspmap {

@@ -12,13 +12,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include "grasp_json.hpp"
 #include "grasp_verifier.hpp"
 #include "graspmap/core/error.hpp"
 #include "graspmap/mesh/builtin_objects.hpp"
 #include "graspmap/mesh/closest_point.hpp"
 #include "graspmap/mesh/mesh_io.hpp"
 #include "graspmap/planner/grasp_diversity.hpp"
-#include "graspmap/planner/grasp_io.hpp"
 #include "graspmap/planner/hand_aware_generation.hpp"
 #include "graspmap/planner/standard_planner.hpp"
 #include "test_support.hpp"

@@ -7,10 +7,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "grasp_json.hpp"
 #include "grasp_verifier.hpp"
 #include "graspmap/core/error.hpp"
 #include "graspmap/mesh/builtin_objects.hpp"
-#include "graspmap/planner/grasp_io.hpp"
 #include "graspmap/planner/standard_planner.hpp"
 #include "test_support.hpp"
 

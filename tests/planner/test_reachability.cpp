@@ -7,6 +7,7 @@
 #include <fstream>
 #include <numbers>
 
+#include "grasp_json.hpp"
 #include "grasp_verifier.hpp"
 #include "graspmap/capability/arm_reachability_oracle.hpp"
 #include "graspmap/capability/map_file.hpp"

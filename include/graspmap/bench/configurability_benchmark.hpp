@@ -5,8 +5,6 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "graspmap/planner/standard_planner.hpp"
 
 namespace graspmap {
@@ -59,6 +57,5 @@ ConfigurabilityResult run_configurability_benchmark(const ConfigurabilityOptions
 
 /// A Markdown table of the results, one row per result.
 std::string configurability_markdown(const std::vector<ConfigurabilityResult>& results);
-nlohmann::json configurability_json(const ConfigurabilityResult& result);
 
 }  // namespace graspmap

@@ -6,8 +6,6 @@
 
 #include <string>
 
-#include <nlohmann/json.hpp>
-
 #include "graspmap/planner/grasp_diversity.hpp"
 #include "graspmap/planner/grasp_planner.hpp"
 
@@ -30,9 +28,5 @@ DiversityComparison compare_diversity(const PlanResult& original, const PlanResu
 std::string diversity_cells(const DiversityComparison& comparison);
 /// The header cells matching diversity_cells ("| original clusters / faces | ... |").
 std::string diversity_header(const std::string& original, const std::string& improved);
-
-/// {"cluster_ratio", "family_recall", "family_recall_shares": {"improved", "second_original"}}
-/// (family_recall null when undefined).
-nlohmann::json diversity_comparison_json(const DiversityComparison& comparison);
 
 }  // namespace graspmap

@@ -10,7 +10,16 @@ struct PaperFigures {
   double original_quality;
   double improved_ms;
   double improved_quality;
+
+  /// original_ms / improved_ms, 0 unless both are positive and finite.
+  double speedup() const;
+  /// improved_quality / original_quality, 0 unless both are positive and finite.
+  double quality_ratio() const;
 };
+
+/// numerator / denominator, 0 unless both are positive and finite (a planner without grasps has
+/// an infinite time per grasp and no quality).
+double positive_ratio(double numerator, double denominator);
 
 /// Table 1 (original vs grasp-map planner) for sphere, banana, martini and mug; false if the
 /// object is not in the table.

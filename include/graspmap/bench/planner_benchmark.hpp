@@ -4,8 +4,6 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "graspmap/planner/standard_planner.hpp"
 
 namespace graspmap {
@@ -39,6 +37,5 @@ std::vector<PlannerBenchmarkRow> run_planner_benchmark(const PlannerBenchmarkOpt
 /// A Markdown table: object, threads, grasps, ms per grasp, mean quality, attempts, the paper's
 /// figures and the speed-up over them; then the funnel of every row.
 std::string planner_benchmark_markdown(const std::vector<PlannerBenchmarkRow>& rows);
-nlohmann::json planner_benchmark_json(const std::vector<PlannerBenchmarkRow>& rows);
 
 }  // namespace graspmap

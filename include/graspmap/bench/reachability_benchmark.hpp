@@ -10,8 +10,6 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "graspmap/bench/diversity_comparison.hpp"
 #include "graspmap/bench/paper_figures.hpp"
 #include "graspmap/capability/reachability_sphere_map.hpp"
@@ -110,8 +108,6 @@ std::vector<ReachabilityRow> run_sweep(const ReachabilityBenchmarkOptions& optio
 std::string table2_markdown(const std::vector<ReachabilityRow>& rows);
 /// The sweep as a Markdown table (speed-up per position and orientation).
 std::string sweep_markdown(const std::vector<ReachabilityRow>& rows);
-nlohmann::json reachability_json(const std::vector<ReachabilityRow>& rows,
-                                 const ReachabilityScene& scene);
 /// The sweep's heat map: one CSV line per placement, "x,y,z,yaw,distance,speedup,...".
 std::string sweep_csv(const std::vector<ReachabilityRow>& rows);
 

@@ -7,8 +7,6 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "graspmap/mesh/mesh_io.hpp"
 #include "graspmap/planner/grasp_diversity.hpp"
 #include "graspmap/planner/standard_planner.hpp"
@@ -59,6 +57,5 @@ std::vector<SamplerBenchmarkRow> run_sampler_benchmark(const SamplerBenchmarkOpt
 /// A Markdown table of every row, then per object the hand-aware sampler against the uniform
 /// one: speed-up, attempts ratio, quality ratios (mean, median) and palm-pose cluster ratio.
 std::string sampler_benchmark_markdown(const std::vector<SamplerBenchmarkRow>& rows);
-nlohmann::json sampler_benchmark_json(const std::vector<SamplerBenchmarkRow>& rows);
 
 }  // namespace graspmap

@@ -9,8 +9,6 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "graspmap/bench/diversity_comparison.hpp"
 #include "graspmap/bench/paper_figures.hpp"
 #include "graspmap/grasp_map/grasp_map_cache.hpp"
@@ -71,6 +69,5 @@ std::vector<Table1Row> run_table1_benchmark(const Table1Options& options);
 /// ratio), then the maps and the attempts per grasp, then both planners' diversity and the
 /// family recall.
 std::string table1_markdown(const std::vector<Table1Row>& rows, const Table1Options& options);
-nlohmann::json table1_json(const std::vector<Table1Row>& rows, const Table1Options& options);
 
 }  // namespace graspmap

@@ -1,7 +1,8 @@
 #pragma once
 
 // Text that comes from input files and ends up in JSON output or error messages: JSON needs
-// valid UTF-8 (nlohmann throws on anything else), and a message must stay one printable line.
+// valid UTF-8 (the JSON writer throws on anything else), and a message must stay one printable
+// line.
 
 #include <cstddef>
 #include <optional>
