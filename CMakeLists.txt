@@ -5,25 +5,30 @@ project(graspmap VERSION 0.1.0 LANGUAGES C CXX)
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
-set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
-# ccache only speeds up rebuilds (graspmap.sh points its base directory at the source tree, so
-# clones in other folders share the cache); the build is the same without it.
-find_program(GRASPMAP_CCACHE ccache)
-if(GRASPMAP_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
-  set(CMAKE_C_COMPILER_LAUNCHER ${GRASPMAP_CCACHE})
-  set(CMAKE_CXX_COMPILER_LAUNCHER ${GRASPMAP_CCACHE})
-endif()
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
-  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+
+# Build-wide choices are made only when graspmap is the top-level project: under
+# add_subdirectory or FetchContent the parent's build type, launchers and output folders stay.
+if(PROJECT_IS_TOP_LEVEL)
+  set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+  # ccache only speeds up rebuilds (graspmap.sh points its base directory at the source tree,
+  # so clones in other folders share the cache); the build is the same without it.
+  find_program(GRASPMAP_CCACHE ccache)
+  if(GRASPMAP_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+    set(CMAKE_C_COMPILER_LAUNCHER ${GRASPMAP_CCACHE})
+    set(CMAKE_CXX_COMPILER_LAUNCHER ${GRASPMAP_CCACHE})
+  endif()
+  if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+    set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+  endif()
+  set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+  set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+  set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
 endif()
 
 option(GRASPMAP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-option(GRASPMAP_BUILD_TESTS "Build the test suite" ON)
-option(GRASPMAP_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
-
-set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
-set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
-set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+option(GRASPMAP_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
+option(GRASPMAP_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ${PROJECT_IS_TOP_LEVEL})
+option(GRASPMAP_INSTALL "Install the library, headers, data and CMake package" ON)
 
 include(cmake/Dependencies.cmake)
 include(cmake/GraspmapModule.cmake)
@@ -35,21 +40,24 @@ if(GRASPMAP_SANITIZE)
 endif()
 
 # The library, one module per folder; each links only the modules below it.
-add_subdirectory(src/core)
-add_subdirectory(src/mesh)
-foreach(module wrench kinematics capability hand planner grasp_map bench)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${module}/CMakeLists.txt)
-    add_subdirectory(src/${module})
-  endif()
+foreach(module core mesh wrench kinematics capability hand planner grasp_map bench)
+  add_subdirectory(src/${module})
 endforeach()
 
-# Umbrella target: everything the library has been built with.
-add_library(graspmap_all INTERFACE)
-target_link_libraries(graspmap_all INTERFACE ${GRASPMAP_MODULE_TARGETS})
+# Umbrella target graspmap::graspmap: every module.
+add_library(graspmap_graspmap INTERFACE)
+add_library(graspmap::graspmap ALIAS graspmap_graspmap)
+set_target_properties(graspmap_graspmap PROPERTIES EXPORT_NAME graspmap)
+target_link_libraries(graspmap_graspmap INTERFACE ${GRASPMAP_MODULE_TARGETS})
+add_library(graspmap_all ALIAS graspmap_graspmap)  # the umbrella's former name
+
 # The JSON forms of results, for the CLI and the tests only (not part of the library's API).
 add_subdirectory(src/io)
-
 add_subdirectory(src/cli)
+
+if(GRASPMAP_INSTALL)
+  include(cmake/Install.cmake)
+endif()
 
 if(GRASPMAP_BUILD_TESTS)
   enable_testing()

@@ -45,6 +45,21 @@ run_tests() {  # dir
   (cd "$1" && ctest --output-on-failure -j "$JOBS" --timeout 1500)
 }
 
+# The installed package as another project sees it: install the Release build into a fresh
+# prefix, build examples/consumer (find_package(graspmap)) against it and run it; it plans five
+# grasps on the mug and fails unless it found the shipped data under the prefix.
+consumer_test() {
+  local root=$PWD/build/consumer-test
+  rm -rf "$root"
+  log "installing into $root/prefix and building examples/consumer against it"
+  cmake --install build --prefix "$root/prefix" >/dev/null
+  cmake -S examples/consumer -B "$root/build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
+    -DCMAKE_PREFIX_PATH="$root/prefix" >/dev/null
+  cmake --build "$root/build" -j "$JOBS"
+  env -u GRASPMAP_DATA_DIR -u GRASPMAP_HANDS_DIR "$root/build/graspmap_consumer" "$root/prefix"
+  log "consumer test passed"
+}
+
 demo() {
   local cli=build/bin/graspmap
   mkdir -p out
@@ -84,6 +99,7 @@ case "${1:-}" in
     deps
     build
     run_tests build
+    consumer_test
     log "sanitizer build (AddressSanitizer + UndefinedBehaviorSanitizer)"
     configure_and_build build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGRASPMAP_SANITIZE=ON \
       -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1"

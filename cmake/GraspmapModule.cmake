@@ -1,6 +1,11 @@
 # graspmap_add_module(NAME SOURCES src... DEPENDS targets...)
-# Defines the static library graspmap_NAME with the public include dir and warnings,
-# and records it in GRASPMAP_MODULE_TARGETS for the umbrella target.
+# Defines the shared library graspmap_NAME (graspmap::NAME, exported as graspmap::NAME) with the
+# public include dir and warnings, installs it into the export set graspmap-targets, and records
+# it in GRASPMAP_MODULE_TARGETS for the umbrella target graspmap::graspmap. DEPENDS are public
+# (the module's headers use them); a module links its third-party libraries PRIVATE itself.
+include(GNUInstallDirs)
+# The shipped data (data/hands, data/arms) in an installed tree.
+set(GRASPMAP_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/graspmap)
 set(GRASPMAP_MODULE_TARGETS "" CACHE INTERNAL "")
 set(GRASPMAP_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wconversion
     -Wno-sign-conversion)
@@ -8,12 +13,23 @@ set(GRASPMAP_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wcon
 function(graspmap_add_module name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS" ${ARGN})
   set(target graspmap_${name})
-  add_library(${target} STATIC ${ARG_SOURCES})
+  add_library(${target} SHARED ${ARG_SOURCES})
   add_library(graspmap::${name} ALIAS ${target})
-  target_include_directories(${target} PUBLIC ${PROJECT_SOURCE_DIR}/include)
+  target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(${target} PUBLIC ${ARG_DEPENDS})
   target_compile_options(${target} PRIVATE ${GRASPMAP_WARNINGS})
-  set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  set_target_properties(${target} PROPERTIES
+    POSITION_INDEPENDENT_CODE ON
+    EXPORT_NAME ${name}
+    VERSION ${PROJECT_VERSION}
+    SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
+    # The installed libraries find each other next to themselves.
+    INSTALL_RPATH "$ORIGIN")
+  install(TARGETS ${target} EXPORT graspmap-targets
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   set(GRASPMAP_MODULE_TARGETS ${GRASPMAP_MODULE_TARGETS} ${target} CACHE INTERNAL "")
 endfunction()
 

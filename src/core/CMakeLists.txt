@@ -1,7 +1,16 @@
 graspmap_add_module(core
-  SOURCES alias_table.cpp atomic_file.cpp pose.cpp progress.cpp random.cpp text.cpp version.cpp
+  SOURCES alias_table.cpp atomic_file.cpp data_dir.cpp pose.cpp progress.cpp random.cpp text.cpp
+          version.cpp
   DEPENDS Eigen3::Eigen Threads::Threads)
-target_compile_definitions(graspmap_core PRIVATE GRASPMAP_VERSION_STRING="${PROJECT_VERSION}")
+target_link_libraries(graspmap_core PRIVATE ${CMAKE_DL_LIBS})
+# data_dir(): the installed data folder relative to the installed library's folder (computed
+# from the install layout, so the installed tree can be moved), and the source tree's data/ as
+# the build tree's fallback.
+file(RELATIVE_PATH GRASPMAP_DATA_DIR_FROM_LIBRARY ${CMAKE_INSTALL_FULL_LIBDIR}
+     ${CMAKE_INSTALL_PREFIX}/${GRASPMAP_INSTALL_DATADIR})
+target_compile_definitions(graspmap_core PRIVATE GRASPMAP_VERSION_STRING="${PROJECT_VERSION}"
+  GRASPMAP_DATA_DIR_FROM_LIBRARY="${GRASPMAP_DATA_DIR_FROM_LIBRARY}"
+  GRASPMAP_BUILD_TREE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 
 # The HDF5 layer of the file formats (capability and grasp maps): a library of its own, so only
 # the modules that write HDF5 files link HDF5. The C API stays private to it.

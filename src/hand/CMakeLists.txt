@@ -5,5 +5,3 @@ graspmap_add_module(hand
           hand_collision.cpp scene_export.cpp clearance_proxies.cpp hand_diagnostics.cpp
   DEPENDS graspmap::kinematics graspmap::wrench graspmap::mesh graspmap::core)
 target_link_libraries(graspmap_hand PRIVATE fcl nlohmann_json::nlohmann_json)
-# The shipped descriptors (data/hands) are found here unless $GRASPMAP_HANDS_DIR is set.
-target_compile_definitions(graspmap_hand PRIVATE GRASPMAP_HANDS_DIR="${PROJECT_SOURCE_DIR}/data/hands")

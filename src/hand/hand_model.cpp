@@ -10,13 +10,10 @@
 #include <nlohmann/json.hpp>
 
 #include "graspmap/core/atomic_file.hpp"
+#include "graspmap/core/data_dir.hpp"
 #include "graspmap/core/error.hpp"
 #include "graspmap/core/fnv1a.hpp"
 #include "graspmap/core/text.hpp"
-
-#ifndef GRASPMAP_HANDS_DIR
-#error "GRASPMAP_HANDS_DIR must be defined by the build (the shipped data/hands folder)"
-#endif
 
 namespace graspmap {
 
@@ -280,7 +277,7 @@ std::shared_ptr<const HandModel> HandModel::load(const fs::path& descriptor_json
 fs::path HandModel::shipped_hands_dir() {
   if (const char* env = std::getenv("GRASPMAP_HANDS_DIR"); env != nullptr && *env != '\0')
     return fs::path(env);
-  return fs::path(GRASPMAP_HANDS_DIR);
+  return data_dir() / "hands";
 }
 
 std::shared_ptr<const HandModel> HandModel::load_default() {

@@ -57,11 +57,13 @@ class HandModel {
   /// Throws FileError for a missing or malformed descriptor, URDF or mesh file, InputError for
   /// unknown link names, a descriptor without fingers, bad fingertip geometry or coupling.
   static std::shared_ptr<const HandModel> load(const std::filesystem::path& descriptor_json);
-  /// The project's default hand (data/hands/default/hand.json).
+  /// The shipped default hand (hands/default/hand.json of the data folder, core/data_dir.hpp).
   static std::shared_ptr<const HandModel> load_default();
-  /// "default", "allegro" (the shipped descriptor for ../shared's Allegro) or a descriptor path.
+  /// "default", "allegro" (the shipped descriptor of the third-party Allegro URDF, which is not
+  /// in the repository) or a descriptor path.
   static std::shared_ptr<const HandModel> load_named(const std::string& name_or_path);
-  /// The folder holding the shipped hand descriptors ($GRASPMAP_HANDS_DIR overrides it).
+  /// The folder holding the shipped hand descriptors: `$GRASPMAP_HANDS_DIR` if set, else
+  /// data_dir() / "hands".
   static std::filesystem::path shipped_hands_dir();
 
   const std::string& name() const { return name_; }

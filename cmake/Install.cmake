@@ -1,0 +1,23 @@
+# The installed package: libraries (export set graspmap-targets, namespace graspmap::), public
+# headers, the shipped hands and arms under share/graspmap (found at run time relative to the
+# installed libraries, core/data_dir.hpp), the graspmap command, and the CMake package files
+# (find_package(graspmap)).
+include(CMakePackageConfigHelpers)
+set(GRASPMAP_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/graspmap)
+
+install(TARGETS graspmap_graspmap EXPORT graspmap-targets)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/graspmap DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/hands ${PROJECT_SOURCE_DIR}/data/arms
+        DESTINATION ${GRASPMAP_INSTALL_DATADIR})
+install(TARGETS graspmap_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(EXPORT graspmap-targets NAMESPACE graspmap:: DESTINATION ${GRASPMAP_CMAKE_DIR}
+        FILE graspmap-targets.cmake)
+
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/graspmap-config.cmake.in
+  ${PROJECT_BINARY_DIR}/graspmap-config.cmake INSTALL_DESTINATION ${GRASPMAP_CMAKE_DIR})
+# 0.x: a minor version may change the API, so only the same minor version is compatible.
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/graspmap-config-version.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/graspmap-config.cmake
+              ${PROJECT_BINARY_DIR}/graspmap-config-version.cmake
+        DESTINATION ${GRASPMAP_CMAKE_DIR})
