@@ -3,6 +3,8 @@
 #include <cmath>
 #include <map>
 
+#include "graspmap/mesh/builtin_objects.hpp"
+
 namespace graspmap {
 
 double positive_ratio(double numerator, double denominator) {
@@ -39,6 +41,17 @@ bool paper_table2(const std::string& object, PaperFigures& figures) {
   if (it == table.end()) return false;
   figures = it->second;
   return true;
+}
+
+const std::vector<std::string>& paper_objects() {
+  static const std::vector<std::string> objects = [] {
+    std::vector<std::string> names;
+    PaperFigures figures{};
+    for (const std::string& name : builtin_object_names())
+      if (paper_table1(name, figures)) names.push_back(name);
+    return names;
+  }();
+  return objects;
 }
 
 }  // namespace graspmap

@@ -7,11 +7,9 @@
 namespace graspmap::cli {
 
 void ArmSceneOptions::add_to(CLI::App& command) {
-  command.add_option("--arm", arm,
-                     "plan reachable grasps for a hand on this arm: default (the shipped iiwa "
-                     "14) or a URDF file");
-  command.add_option("--base", base, "base link of a URDF arm");
-  command.add_option("--tip", tip, "tip link (flange) of a URDF arm");
+  arm.add_to(command,
+             "plan reachable grasps for a hand on this arm: default (the shipped iiwa 14) or a "
+             "URDF file");
   command.add_option("--capmap", capmap,
                      "capability map of the arm (capmap build): rejects configured hands whose "
                      "pose it says the arm cannot reach (the configurator then tries other "
@@ -34,8 +32,9 @@ std::optional<LoadedArmScene> ArmSceneOptions::load() const {
   } catch (const InputError& e) {
     throw InputError(std::string("--object-pose: ") + e.what());
   }
-  loaded.scene.arm =
-      std::make_shared<const ArmModel>(ArmModel::select(arm.empty() ? "default" : arm, base, tip));
+  ArmOptions chosen = arm;
+  if (chosen.arm.empty()) chosen.arm = "default";
+  loaded.scene.arm = std::make_shared<const ArmModel>(chosen.load());
   if (!capmap.empty()) {
     auto map = std::make_shared<const CapabilityMap>(load_capability_map(capmap));
     require_map_for_arm(capmap, *map, *loaded.scene.arm);

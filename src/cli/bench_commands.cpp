@@ -5,6 +5,7 @@
 #include "bench_json.hpp"
 #include "cli_common.hpp"
 #include "graspmap/bench/configurability_benchmark.hpp"
+#include "graspmap/bench/paper_figures.hpp"
 #include "graspmap/bench/planner_benchmark.hpp"
 #include "graspmap/bench/sampler_benchmark.hpp"
 #include "graspmap/core/error.hpp"
@@ -14,33 +15,40 @@ namespace graspmap::cli {
 
 namespace {
 
-struct PlannerBenchArgs {
-  std::vector<std::string> objects = {"sphere", "banana", "martini", "mug"};
+/// The options every `bench` command of this file shares: --objects and --hand (added first),
+/// --seed and --out (added last).
+struct BenchArgs {
+  std::vector<std::string> objects = paper_objects();
   std::string hand = "default";
+  std::uint64_t seed = 1;
+  std::string out;
+
+  void add_object_options(CLI::App& command, const std::string& objects_help) {
+    add_objects_option(command, objects, objects_help);
+    add_hand_option(command, hand);
+  }
+  void add_run_options(CLI::App& command, const std::string& seed_help,
+                       const std::string& out_help) {
+    add_seed_option(command, seed, seed_help);
+    add_out_option(command, out, out_help);
+  }
+};
+
+struct PlannerBenchArgs : BenchArgs {
   std::size_t grasps = 100;
   std::vector<int> threads = {1, 2};
-  std::uint64_t seed = 1;
   std::string gws = "l1";
   std::string ows = "cone";
-  std::string out;
 };
 
-struct ConfigurabilityArgs {
-  std::vector<std::string> objects = {"sphere", "banana", "martini", "mug"};
-  std::string hand = "default";
+struct ConfigurabilityArgs : BenchArgs {
   std::size_t candidates = 300;
   int starts = 8;
-  std::uint64_t seed = 1;
-  std::string out;
 };
 
-struct SamplerBenchArgs {
-  std::vector<std::string> objects = {"sphere", "banana", "martini", "mug"};
-  std::string hand = "default";
+struct SamplerBenchArgs : BenchArgs {
   std::size_t grasps = 100;
   int threads = 1;
-  std::uint64_t seed = 1;
-  std::string out;
 };
 
 void register_samplers_command(CLI::App& bench) {
@@ -49,20 +57,14 @@ void register_samplers_command(CLI::App& bench) {
       "samplers",
       "the uniform (original) and the hand-aware contact sampler on the same objects: time and "
       "attempts per grasp, quality quartiles, diversity");
-  command
-      ->add_option("--objects", args->objects,
-                   "objects: built-in names or mesh files, a file's units after a colon "
-                   "(scan.obj:cm, part.stl:mm)")
-      ->capture_default_str();
-  add_hand_option(*command, args->hand);
+  args->add_object_options(*command,
+                           "objects: built-in names or mesh files, a file's units after a colon "
+                           "(scan.obj:cm, part.stl:mm)");
   command->add_option("--grasps", args->grasps, "grasps per object and sampler")
       ->check(CLI::Range(1, 1000000))
       ->capture_default_str();
-  command->add_option("--threads", args->threads, "worker threads")
-      ->check(CLI::Range(1, 1024))
-      ->capture_default_str();
-  command->add_option("--seed", args->seed, "random seed")->capture_default_str();
-  command->add_option("--out", args->out, "write the rows as JSON to this file");
+  add_threads_option(*command, args->threads, "worker threads", Threads::at_least_one);
+  args->add_run_options(*command, "random seed", "write the rows as JSON to this file");
   command->callback([args] {
     SamplerBenchmarkOptions options;
     options.objects = args->objects;
@@ -83,9 +85,7 @@ void register_configurability_command(CLI::App& bench) {
       "configurability",
       "how many of the original planner's candidates any hand configuration could configure "
       "(every finger assignment from several starts) and how many pair tables could reject");
-  command->add_option("--objects", args->objects, "objects (built-in names or mesh files)")
-      ->capture_default_str();
-  add_hand_option(*command, args->hand);
+  args->add_object_options(*command, "objects (built-in names or mesh files)");
   command
       ->add_option("--candidates", args->candidates,
                    "candidates reaching the hand configuration to examine per object")
@@ -94,9 +94,8 @@ void register_configurability_command(CLI::App& bench) {
   command->add_option("--starts", args->starts, "library starts per assignment (exhaustive)")
       ->check(CLI::Range(1, 4096))
       ->capture_default_str();
-  command->add_option("--seed", args->seed, "random seed (the planner's attempts)")
-      ->capture_default_str();
-  command->add_option("--out", args->out, "write the results as JSON to this file");
+  args->add_run_options(*command, "random seed (the planner's attempts)",
+                        "write the results as JSON to this file");
   command->callback([args] {
     std::vector<ConfigurabilityResult> results;
     nlohmann::json rows = nlohmann::json::array();
@@ -129,16 +128,13 @@ void register_bench_commands(CLI::App& app) {
   auto args = std::make_shared<PlannerBenchArgs>();
   CLI::App* planner = bench->add_subcommand(
       "planner", "the original planner on the paper's objects: time per grasp, quality, funnel");
-  planner->add_option("--objects", args->objects, "objects (built-in names or mesh files)")
-      ->capture_default_str();
-  add_hand_option(*planner, args->hand);
+  args->add_object_options(*planner, "objects (built-in names or mesh files)");
   planner->add_option("--grasps", args->grasps, "grasps per object and thread count")
       ->check(CLI::Range(1, 1000000))
       ->capture_default_str();
-  planner->add_option("--threads", args->threads, "thread counts to run")->capture_default_str();
-  planner->add_option("--seed", args->seed, "random seed")->capture_default_str();
+  add_threads_option(*planner, args->threads, "thread counts to run", Threads::at_least_one);
   add_quality_convention_options(*planner, args->gws, args->ows);
-  planner->add_option("--out", args->out, "write the rows as JSON to this file");
+  args->add_run_options(*planner, "random seed", "write the rows as JSON to this file");
   planner->callback([args] {
     PlannerBenchmarkOptions options;
     options.objects = args->objects;
@@ -148,8 +144,6 @@ void register_bench_commands(CLI::App& app) {
     options.seed = args->seed;
     options.setup.gws = parse_gws(args->gws);
     options.setup.ows.forces = parse_ows_forces(args->ows);
-    for (int t : options.threads)
-      if (t < 1) throw InputError("--threads: thread counts must be at least 1");
     options.on_row = [](const std::string& line) { note(line); };
     const auto rows = run_planner_benchmark(options);
     std::cout << planner_benchmark_markdown(rows) << std::flush;

@@ -5,6 +5,7 @@
 #include <memory>
 #include <numbers>
 
+#include "arm_options.hpp"
 #include "cli_common.hpp"
 #include "graspmap/capability/arm_reachability_oracle.hpp"
 #include "graspmap/capability/capability_map.hpp"
@@ -21,35 +22,10 @@ namespace graspmap::cli {
 
 namespace {
 
-/// --arm default|URDF --base LINK --tip LINK
-struct ArmOptions {
-  std::string arm = "default";
-  std::string base;
-  std::string tip;
-
-  void add_to(CLI::App& command, bool from_map) {
-    command.add_option("--arm", arm,
-                       from_map ? "arm to check against: default or a URDF file (default: the "
-                                  "arm the map was built for)"
-                                : "arm: default (the shipped iiwa 14) or a URDF file");
-    command.add_option("--base", base, "base link of the arm chain (URDF arms)");
-    command.add_option("--tip", tip, "tip link (flange) of the arm chain (URDF arms)");
-  }
-
-  ArmReachabilityOracle oracle() const {
-    if (arm == "default") {
-      if ((!base.empty() && base != ArmModel::kDefaultBaseLink) ||
-          (!tip.empty() && tip != ArmModel::kDefaultTipLink))
-        throw InputError("--base and --tip choose links of a URDF arm; the default arm is " +
-                         std::string(ArmModel::kDefaultBaseLink) + " -> " +
-                         std::string(ArmModel::kDefaultTipLink));
-      return ArmReachabilityOracle(ArmModel::default_arm(), "default");
-    }
-    if (base.empty() || tip.empty())
-      throw InputError("a URDF arm needs --base LINK and --tip LINK");
-    return ArmReachabilityOracle(ArmModel::load(arm, base, tip), arm);
-  }
-};
+/// The reachability oracle of the arm the options name, labelled with --arm.
+ArmReachabilityOracle arm_oracle(const ArmOptions& options) {
+  return ArmReachabilityOracle(options.load(), options.arm);
+}
 
 nlohmann::json vector_json(const Eigen::Vector3d& v) {
   return {v.x(), v.y(), v.z()};
@@ -102,7 +78,7 @@ ArmReachabilityOracle oracle_for_map(const ArmOptions& options, const std::strin
       if (chosen.tip.empty()) chosen.tip = header.arm.tip_link;
     }
   }
-  ArmReachabilityOracle oracle = chosen.oracle();
+  ArmReachabilityOracle oracle = arm_oracle(chosen);
   require_same_arm(path, header, oracle.description());
   return oracle;
 }
@@ -145,23 +121,23 @@ void register_build(CLI::App& capmap) {
   auto args = std::make_shared<Args>();
   CLI::App* build = capmap.add_subcommand(
       "build", "build the capability map of an arm (resumes from OUT.checkpoint if present)");
-  args->arm.add_to(*build, false);
+  args->arm.add_to(*build);
   build->add_option("--voxel", args->settings.voxel_edge, "voxel edge in metres (default 0.05)");
   build->add_option("--points", args->settings.points,
                     "points per reachability sphere (default 200)");
   build->add_option("--rolls", args->settings.rolls,
                     "TCP rotations about the approach axis (default 8)");
-  build->add_option("--threads", args->threads, "build threads (default: all cores)");
+  add_threads_option(*build, args->threads, "build threads (0 = all cores)");
   build
       ->add_option("--checkpoint-seconds", args->checkpoint_seconds,
                    "seconds between checkpoints (default 30)")
       ->check(finite_range(0.01, 1e6));
   build->add_flag("--progress", args->progress,
                   "draw the progress bar even when stderr is not a terminal");
-  build->add_option("--out", args->out, "output map file (HDF5)")->required();
+  add_out_option(*build, args->out, "output map file (HDF5)")->required();
   build->callback([args] {
     args->settings.validate();
-    const ArmReachabilityOracle oracle = args->arm.oracle();
+    const ArmReachabilityOracle oracle = arm_oracle(args->arm);
     BuildOptions options;
     options.threads = args->threads;
     options.checkpoint = args->out + ".checkpoint";
@@ -276,11 +252,13 @@ void register_eval(CLI::App& capmap) {
   CLI::App* eval = capmap.add_subcommand(
       "eval", "agreement of the map with exact IK over random frames in the map's cube");
   eval->add_option("map", args->path, "capability map (HDF5)")->required();
-  args->arm.add_to(*eval, true);
+  args->arm.add_to(*eval,
+                   "arm to check against: default or a URDF file (default: the arm the map was "
+                   "built for)");
   eval->add_option("--samples", args->samples, "random frames (default 1000000)")
       ->check(CLI::PositiveNumber);
-  eval->add_option("--seed", args->seed, "random seed (default 1)");
-  eval->add_option("--threads", args->threads, "threads (default: all cores)");
+  add_seed_option(*eval, args->seed);
+  add_threads_option(*eval, args->threads, "threads (0 = all cores)");
   eval->callback([args] {
     const CapabilityMap map = load_capability_map(args->path);
     const ArmReachabilityOracle oracle = oracle_for_map(args->arm, args->path, map.header());
@@ -309,7 +287,7 @@ void register_export(CLI::App& capmap) {
   exporter->add_option("--what", args->what, "colour by: shapes, sfe or index (default shapes)")
       ->check(CLI::IsMember({"shapes", "sfe", "index"}));
   exporter->add_flag("--cubes", args->cubes, "a cube per voxel instead of its shape (Fig. 7)");
-  exporter->add_option("--out", args->out, "output mesh (.ply keeps the colours)")->required();
+  add_out_option(*exporter, args->out, "output mesh (.ply keeps the colours)")->required();
   exporter->callback([args] {
     const CapabilityMap map = load_capability_map(args->path);
     GlyphOptions options;

@@ -137,6 +137,29 @@ void add_quality_convention_options(CLI::App& command, std::string& gws, std::st
       ->capture_default_str();
 }
 
+template <class Count>
+CLI::Option* add_threads_option(CLI::App& command, Count& threads, const std::string& help,
+                                Threads lowest) {
+  return command.add_option("--threads", threads, help)
+      ->check(CLI::Range(lowest == Threads::at_least_one ? 1 : 0, kMaxThreads))
+      ->capture_default_str();
+}
+template CLI::Option* add_threads_option(CLI::App&, int&, const std::string&, Threads);
+template CLI::Option* add_threads_option(CLI::App&, std::vector<int>&, const std::string&, Threads);
+
+CLI::Option* add_seed_option(CLI::App& command, std::uint64_t& seed, const std::string& help) {
+  return command.add_option("--seed", seed, help)->capture_default_str();
+}
+
+CLI::Option* add_out_option(CLI::App& command, std::string& out, const std::string& help) {
+  return command.add_option("--out", out, help);
+}
+
+CLI::Option* add_objects_option(CLI::App& command, std::vector<std::string>& objects,
+                                const std::string& help) {
+  return command.add_option("--objects", objects, help)->capture_default_str();
+}
+
 CLI::Option* add_hand_option(CLI::App& command, std::string& hand) {
   return command.add_option("--hand", hand, "default, allegro or a hand descriptor (JSON file)")
       ->capture_default_str();

@@ -1,6 +1,8 @@
 #pragma once
 
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -53,6 +55,30 @@ nlohmann::json pose_json(const Eigen::Isometry3d& pose);
 
 /// The chain's variables: [{"name", "type", "lower", "upper"}] (null for no limit).
 nlohmann::json chain_joints_json(const KinematicChain& chain);
+
+/// The largest --threads any command accepts.
+inline constexpr int kMaxThreads = 1024;
+
+/// How a command counts threads: 0 = all cores allowed, or at least one.
+enum class Threads { all_cores_allowed, at_least_one };
+
+/// --threads T, checked to lie in [0 or 1, kMaxThreads]: the one definition every command uses.
+/// `Count` is int, or std::vector<int> for a list of thread counts (each checked).
+template <class Count>
+CLI::Option* add_threads_option(CLI::App& command, Count& threads, const std::string& help,
+                                Threads lowest = Threads::all_cores_allowed);
+
+/// --seed S (an unsigned 64-bit integer; the same seed gives the same output).
+CLI::Option* add_seed_option(CLI::App& command, std::uint64_t& seed,
+                             const std::string& help = "random seed");
+
+/// --out FILE.
+CLI::Option* add_out_option(CLI::App& command, std::string& out, const std::string& help);
+
+/// --objects NAME|FILE...: defaulting to the paper's objects, the library's built-in objects
+/// (builtin_object_names) the paper's tables use.
+CLI::Option* add_objects_option(CLI::App& command, std::vector<std::string>& objects,
+                                const std::string& help);
 
 /// --hand: a shipped hand ("default", "allegro") or a hand descriptor file.
 CLI::Option* add_hand_option(CLI::App& command, std::string& hand);

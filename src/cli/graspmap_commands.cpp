@@ -6,6 +6,7 @@
 
 #include "cli_common.hpp"
 #include "graspmap/core/error.hpp"
+#include "graspmap/core/fnv1a.hpp"
 #include "graspmap/core/progress.hpp"
 #include "graspmap/grasp_map/grasp_map.hpp"
 #include "graspmap/grasp_map/grasp_map_builder.hpp"
@@ -63,12 +64,6 @@ GraspMapSamplerOptions SamplerArgs::resolved() const {
 
 namespace {
 
-std::string hex(std::uint64_t value) {
-  std::ostringstream out;
-  out << std::hex << value;
-  return out.str();
-}
-
 nlohmann::json map_info(const GraspMap& map) {
   const auto& frequency = map.frequency();
   const std::uint64_t most = *std::max_element(frequency.begin(), frequency.end());
@@ -93,10 +88,10 @@ nlohmann::json map_info(const GraspMap& map) {
            static_cast<double>(with_candidates) / static_cast<double>(map.num_faces())},
           {"max_face_frequency", most},
           {"max_quality", *std::max_element(map.max_quality().begin(), map.max_quality().end())},
-          {"mesh_hash", hex(map.mesh_hash())},
+          {"mesh_hash", hex16(map.mesh_hash())},
           {"parameters",
            {{"hand", p.hand_name},
-            {"hand_fingerprint", hex(p.hand_fingerprint)},
+            {"hand_fingerprint", hex16(p.hand_fingerprint)},
             {"mu", p.mu},
             {"friction_edges", p.friction_edges},
             {"metric", p.metric},
@@ -294,16 +289,13 @@ void add_build_command(CLI::App& map_command) {
   build->add_option("--grasps", args->grasps, "accepted grasps folded into the map")
       ->check(CLI::Range(1, 100000000))
       ->capture_default_str();
-  build->add_option("--seed", args->seed, "planner seed (a map holds each seed once)")
-      ->capture_default_str();
-  build->add_option("--threads", args->threads, "worker threads (0 = all cores)")
-      ->check(CLI::Range(0, 1024))
-      ->capture_default_str();
+  add_seed_option(*build, args->seed, "planner seed (a map holds each seed once)");
+  add_threads_option(*build, args->threads, "worker threads (0 = all cores)");
   build
       ->add_option("--max-attempts", args->max_attempts,
                    "give up after this many attempts (0 = the planner's default)")
       ->capture_default_str();
-  build->add_option("--out", args->out, "grasp map file (HDF5)")->required();
+  add_out_option(*build, args->out, "grasp map file (HDF5)")->required();
   build->callback([args] { run_build(*args); });
 }
 
@@ -333,7 +325,7 @@ void register_graspmap_commands(CLI::App& app) {
   exporter->add_option("--attribute", export_args->attribute, "per-face value shown")
       ->check(CLI::IsMember({"frequency", "mean", "max", "min", "probability"}))
       ->capture_default_str();
-  exporter->add_option("--out", export_args->out, "output PLY file")->required();
+  add_out_option(*exporter, export_args->out, "output PLY file")->required();
   export_args->sampler.add_to(*exporter);
   exporter->callback([export_args] { run_export(*export_args); });
 
@@ -347,7 +339,7 @@ void register_graspmap_commands(CLI::App& app) {
   merge->add_option("maps", merge_args->maps, "grasp map files (HDF5)")
       ->required()
       ->expected(2, -1);
-  merge->add_option("--out", merge_args->out, "merged grasp map file")->required();
+  add_out_option(*merge, merge_args->out, "merged grasp map file")->required();
   merge->callback([merge_args] {
     GraspMap merged = load_grasp_map(merge_args->maps.front());
     for (std::size_t i = 1; i < merge_args->maps.size(); ++i) {

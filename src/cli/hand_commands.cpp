@@ -114,7 +114,7 @@ void register_hand_commands(CLI::App& app) {
   exporter->add_option("--posture", export_args->posture, "zero, middle, lower or upper")
       ->check(CLI::IsMember({"zero", "middle", "lower", "upper"}))
       ->capture_default_str();
-  exporter->add_option("--out", export_args->out, "the PLY file to write")->required();
+  add_out_option(*exporter, export_args->out, "the PLY file to write")->required();
   exporter->callback([export_args] { hand_export(*export_args); });
 }
 

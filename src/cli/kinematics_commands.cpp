@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "arm_options.hpp"
 #include "cli_common.hpp"
 #include "graspmap/core/error.hpp"
 #include "graspmap/core/fnv1a.hpp"
@@ -14,19 +15,6 @@ namespace graspmap::cli {
 
 namespace {
 
-/// --arm default|URDF --base LINK --tip LINK
-struct ArmChoice {
-  std::string arm = "default";
-  std::string base;
-  std::string tip;
-  void add_to(CLI::App& command) {
-    command.add_option("--arm", arm, "arm: default (the shipped iiwa 14) or a URDF file");
-    command.add_option("--base", base, "base link of the arm chain (URDF arms)");
-    command.add_option("--tip", tip, "tip link (flange) of the arm chain (URDF arms)");
-  }
-  ArmModel load() const { return ArmModel::select(arm, base, tip); }
-};
-
 nlohmann::json joints_json(const KinematicChain& chain, const JointVector& q) {
   nlohmann::json out = nlohmann::json::object();
   const auto names = chain.variable_names();
@@ -34,7 +22,7 @@ nlohmann::json joints_json(const KinematicChain& chain, const JointVector& q) {
   return out;
 }
 
-void arm_info(const ArmChoice& choice) {
+void arm_info(const ArmOptions& choice) {
   const ArmModel arm = choice.load();
   const KinematicChain& chain = arm.chain();
   const nlohmann::json joints = chain_joints_json(chain);
@@ -86,7 +74,7 @@ void arm_info(const ArmChoice& choice) {
   print_json(out);
 }
 
-void arm_fk(const ArmChoice& choice, const std::vector<double>& values) {
+void arm_fk(const ArmOptions& choice, const std::vector<double>& values) {
   const ArmModel arm = choice.load();
   const KinematicChain& chain = arm.chain();
   if (static_cast<int>(values.size()) != chain.dof()) {
@@ -102,7 +90,7 @@ void arm_fk(const ArmChoice& choice, const std::vector<double>& values) {
   print_json(out);
 }
 
-void arm_ik(const ArmChoice& choice, const std::vector<double>& pose_values,
+void arm_ik(const ArmOptions& choice, const std::vector<double>& pose_values,
             const std::string& solver_name, std::uint64_t seed) {
   const ArmModel arm = choice.load();
   const Eigen::Isometry3d target = pose_from_xyz_quat(pose_values);
@@ -153,20 +141,20 @@ void register_kinematics_commands(CLI::App& app) {
       app.add_subcommand("arm", "robot arm models: info, forward and inverse kinematics");
   arm->require_subcommand(1);
 
-  auto info_choice = std::make_shared<ArmChoice>();
+  auto info_choice = std::make_shared<ArmOptions>();
   CLI::App* info =
       arm->add_subcommand("info", "the arm's chain, joint limits and IK solver (JSON)");
   info_choice->add_to(*info);
   info->callback([info_choice] { arm_info(*info_choice); });
 
-  auto fk_choice = std::make_shared<ArmChoice>();
+  auto fk_choice = std::make_shared<ArmOptions>();
   auto fk_joints = std::make_shared<std::vector<double>>();
   CLI::App* fk = arm->add_subcommand("fk", "flange pose for joint values (rad; m for prismatic)");
   fk_choice->add_to(*fk);
   fk->add_option("--joints", *fk_joints, "one value per joint, in chain order")->required();
   fk->callback([fk_choice, fk_joints] { arm_fk(*fk_choice, *fk_joints); });
 
-  auto ik_choice = std::make_shared<ArmChoice>();
+  auto ik_choice = std::make_shared<ArmOptions>();
   auto ik_pose = std::make_shared<std::vector<double>>();
   auto ik_solver = std::make_shared<std::string>("auto");
   auto ik_seed = std::make_shared<std::uint64_t>(1);
@@ -176,7 +164,7 @@ void register_kinematics_commands(CLI::App& app) {
       ->required()
       ->expected(7);
   ik->add_option("--solver", *ik_solver, "auto (analytic when the arm is SRS), analytic, numeric");
-  ik->add_option("--seed", *ik_seed, "seed of the numeric solver's random restarts");
+  add_seed_option(*ik, *ik_seed, "seed of the numeric solver's random restarts");
   ik->callback([ik_choice, ik_pose, ik_solver, ik_seed] {
     arm_ik(*ik_choice, *ik_pose, *ik_solver, *ik_seed);
   });

@@ -58,7 +58,7 @@ void register_object_commands(CLI::App& app) {
   make->add_option("name", make_args->name, "built-in object name")
       ->required()
       ->check(CLI::IsMember(builtin_object_names()));
-  make->add_option("--out", make_args->out, "output file: .obj, .stl or .ply")->required();
+  add_out_option(*make, make_args->out, "output file: .obj, .stl or .ply")->required();
   make->add_option("--resolution", make_args->resolution,
                    "segments around the circumference (8-512, default 48)")
       ->check(CLI::Range(8, 512));

@@ -113,15 +113,13 @@ void register_planner_commands(CLI::App& app) {
   plan->add_option("--count", args->count, "grasps to find")
       ->check(CLI::Range(1, 10000000))
       ->capture_default_str();
-  plan->add_option("--seed", args->seed, "random seed")->capture_default_str();
-  plan->add_option("--threads", args->threads, "worker threads (0 = all cores)")
-      ->check(CLI::Range(0, 1024))
-      ->capture_default_str();
+  add_seed_option(*plan, args->seed);
+  add_threads_option(*plan, args->threads, "worker threads (0 = all cores)");
   plan->add_option("--max-attempts", args->max_attempts,
                    "give up after this many attempts (0 = max(200000, 20000 * count))")
       ->capture_default_str();
   args->arm_scene.add_to(*plan);
-  plan->add_option("--out", args->out, "grasps as JSON Lines (default: stdout)");
+  add_out_option(*plan, args->out, "grasps as JSON Lines (default: stdout)");
   plan->add_option("--stats", args->stats, "timing, mean quality and the stage funnel as JSON");
   plan->add_option("--export-scene", args->export_scene,
                    "PLY with the object and the hand in the first grasps' configurations");

@@ -1,4 +1,4 @@
-// graspmap bench table2 | sweep: reachable grasps, original vs improved planner (issue 7).
+// graspmap bench table2 | sweep: reachable grasps, original vs improved planner.
 #include <memory>
 #include <optional>
 #include <utility>
@@ -49,10 +49,8 @@ void add_common(CLI::App& command, ReachabilityBenchArgs& args, std::size_t defa
       ->check([](const std::string& text) {
         return parse_object_grasps(text) ? std::string() : "expected NAME=N with N >= 1";
       });
-  command.add_option("--seed", args.options.seed, "random seed")->capture_default_str();
-  command.add_option("--threads", args.options.threads, "worker threads (0 = all cores)")
-      ->check(CLI::Range(0, 1024))
-      ->capture_default_str();
+  add_seed_option(command, args.options.seed);
+  add_threads_option(command, args.options.threads, "worker threads (0 = all cores)");
   command
       .add_option("--max-attempts", args.options.max_attempts,
                   "attempts per planner and placement before giving up (0 = the planner's "
@@ -73,7 +71,7 @@ void add_common(CLI::App& command, ReachabilityBenchArgs& args, std::size_t defa
                   "original-planner grasps in each object's grasp map (built once, cached)")
       ->check(CLI::Range(1, 10000000))
       ->capture_default_str();
-  command.add_option("--out", args.out, "write the results as JSON to this file");
+  add_out_option(command, args.out, "write the results as JSON to this file");
   command.add_option("--markdown", args.markdown, "also write the Markdown tables to this file");
 }
 
@@ -103,8 +101,7 @@ void register_reachability_bench_commands(CLI::App& bench) {
       "the paper's Table 2: time per reachable grasp, original vs grasp map + capability map, "
       "objects at the centre of the arm's workspace");
   add_common(*t2, *table2, 1000);
-  t2->add_option("--objects", table2->options.objects, "objects (built-in names or mesh files)")
-      ->capture_default_str();
+  add_objects_option(*t2, table2->options.objects, "objects (built-in names or mesh files)");
   t2->callback([table2] {
     prepare(*table2);
     ReachabilityScene scene;

@@ -71,8 +71,7 @@ void register_table1_command(CLI::App& bench) {
       "table1",
       "the paper's Table 1: time per grasp and mean quality of the original and the grasp-map "
       "planner per object, maps built once and cached");
-  table1->add_option("--objects", o.objects, "objects (built-in names or mesh files)")
-      ->capture_default_str();
+  add_objects_option(*table1, o.objects, "objects (built-in names or mesh files)");
   add_hand_option(*table1, o.hand);
   table1->add_option("--map-grasps", o.map_grasps, "original-planner grasps per grasp map")
       ->check(CLI::Range(1, 100000000))
@@ -80,14 +79,11 @@ void register_table1_command(CLI::App& bench) {
   table1->add_option("--grasps", o.grasps, "grasps measured per object and planner")
       ->check(CLI::Range(1, 10000000))
       ->capture_default_str();
-  table1->add_option("--seed", o.seed, "map seed; the measured planners use seed + 1")
-      ->capture_default_str();
-  table1->add_option("--threads", o.threads, "worker threads")
-      ->check(CLI::Range(1, 1024))
-      ->capture_default_str();
+  add_seed_option(*table1, o.seed, "map seed; the measured planners use seed + 1");
+  add_threads_option(*table1, o.threads, "worker threads", Threads::at_least_one);
   table1->add_option("--cache-dir", args->cache_dir, "folder of cached grasp maps")
       ->capture_default_str();
-  table1->add_option("--out", args->out, "write the results as JSON to this file");
+  add_out_option(*table1, args->out, "write the results as JSON to this file");
   add_quality_convention_options(*table1, args->gws, args->ows);
   args->sampler.add_to(*table1);
   table1->callback([args] { run_table1(*args); });

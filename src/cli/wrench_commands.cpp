@@ -165,7 +165,7 @@ void register_wrench_commands(CLI::App& app) {
   quality->add_option("--ows-samples", args->ows_samples, "surface samples of the OWS")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000000));
-  quality->add_option("--seed", args->seed, "seed of the OWS samples")->capture_default_str();
+  add_seed_option(*quality, args->seed, "seed of the OWS samples");
   quality->callback([args] { run_quality(*args); });
 }
 

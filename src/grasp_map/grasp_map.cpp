@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "graspmap/core/error.hpp"
+#include "graspmap/core/fnv1a.hpp"
 
 namespace graspmap {
 
@@ -20,12 +21,6 @@ std::vector<std::size_t> distinct_faces(std::span<const std::size_t> faces) {
   return unique;
 }
 
-std::string hex(std::uint64_t value) {
-  std::ostringstream out;
-  out << std::hex << value;
-  return out.str();
-}
-
 }  // namespace
 
 std::string GraspMapParameters::difference(const GraspMapParameters& other) const {
@@ -33,8 +28,8 @@ std::string GraspMapParameters::difference(const GraspMapParameters& other) cons
   if (hand_name != other.hand_name)
     out << "hand '" << hand_name << "' vs '" << other.hand_name << "'";
   else if (hand_fingerprint != other.hand_fingerprint)
-    out << "hand '" << hand_name << "' fingerprint " << hex(hand_fingerprint) << " vs "
-        << hex(other.hand_fingerprint);
+    out << "hand '" << hand_name << "' fingerprint " << hex16(hand_fingerprint) << " vs "
+        << hex16(other.hand_fingerprint);
   else if (mu != other.mu)
     out << "mu " << mu << " vs " << other.mu;
   else if (friction_edges != other.friction_edges)
@@ -118,9 +113,9 @@ void GraspMap::add_run(const GraspMapRun& run) {
 
 void GraspMap::merge(const GraspMap& other) {
   if (other.mesh_hash_ != mesh_hash_ || other.num_faces() != num_faces())
-    throw InputError("cannot merge grasp maps of different meshes (mesh hash " + hex(mesh_hash_) +
-                     " with " + std::to_string(num_faces()) + " faces vs " + hex(other.mesh_hash_) +
-                     " with " + std::to_string(other.num_faces()) + ")");
+    throw InputError("cannot merge grasp maps of different meshes (mesh hash " + hex16(mesh_hash_) +
+                     " with " + std::to_string(num_faces()) + " faces vs " +
+                     hex16(other.mesh_hash_) + " with " + std::to_string(other.num_faces()) + ")");
   if (const std::string why = parameters_.difference(other.parameters_); !why.empty())
     throw InputError("cannot merge grasp maps built with different parameters: " + why);
   for (std::size_t f = 0; f < num_faces(); ++f) {
@@ -154,8 +149,8 @@ void GraspMap::check_mesh(const TriangleMesh& mesh) const {
     throw InputError("the grasp map was built for a mesh of " + std::to_string(num_faces()) +
                      " faces, this mesh has " + std::to_string(mesh.num_faces()));
   if (mesh.content_hash() != mesh_hash_)
-    throw InputError("the grasp map was built for another mesh (mesh hash " + hex(mesh_hash_) +
-                     ", this mesh " + hex(mesh.content_hash()) + ")");
+    throw InputError("the grasp map was built for another mesh (mesh hash " + hex16(mesh_hash_) +
+                     ", this mesh " + hex16(mesh.content_hash()) + ")");
 }
 
 std::uint64_t GraspMap::learned_grasps() const {

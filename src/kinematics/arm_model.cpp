@@ -28,22 +28,6 @@ ArmModel ArmModel::default_arm() {
   return ArmModel(KinematicChain(model, kDefaultBaseLink, kDefaultTipLink));
 }
 
-ArmModel ArmModel::select(const std::string& arm, const std::string& base_link,
-                          const std::string& tip_link) {
-  if (arm == "default") {
-    if ((!base_link.empty() && base_link != kDefaultBaseLink) ||
-        (!tip_link.empty() && tip_link != kDefaultTipLink)) {
-      throw InputError("--base and --tip choose links of a URDF arm; the default arm is " +
-                       std::string(kDefaultBaseLink) + " -> " + std::string(kDefaultTipLink));
-    }
-    return default_arm();
-  }
-  if (base_link.empty() || tip_link.empty()) {
-    throw InputError("a URDF arm needs --base LINK and --tip LINK");
-  }
-  return load(arm, base_link, tip_link);
-}
-
 ArmModel::ArmModel(const KinematicChain& chain)
     : chain_(std::make_shared<const KinematicChain>(chain)),
       numeric_(std::make_shared<const NumericIkSolver>(chain)) {

@@ -1,6 +1,6 @@
 #pragma once
 
-#include "graspmap/capability/synthetic_oracle.hpp"
+#include "synthetic_oracle.hpp"
 
 namespace graspmap::test {
 

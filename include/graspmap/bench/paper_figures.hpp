@@ -1,6 +1,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace graspmap {
 
@@ -20,6 +21,10 @@ struct PaperFigures {
 /// numerator / denominator, 0 unless both are positive and finite (a planner without grasps has
 /// an infinite time per grasp and no quality).
 double positive_ratio(double numerator, double denominator);
+
+/// The built-in objects (builtin_object_names) the paper's tables have figures for, in the
+/// library's order: sphere, banana, martini, mug. The benchmarks' default objects.
+const std::vector<std::string>& paper_objects();
 
 /// Table 1 (original vs grasp-map planner) for sphere, banana, martini and mug; false if the
 /// object is not in the table.

@@ -4,12 +4,13 @@
 #include <string>
 #include <vector>
 
+#include "graspmap/bench/paper_figures.hpp"
 #include "graspmap/planner/standard_planner.hpp"
 
 namespace graspmap {
 
 struct PlannerBenchmarkOptions {
-  std::vector<std::string> objects = {"sphere", "banana", "martini", "mug"};
+  std::vector<std::string> objects = paper_objects();
   std::string hand = "default";
   std::size_t grasps = 100;  ///< grasps per object and thread count
   std::vector<int> threads = {1, 2};
@@ -31,7 +32,7 @@ struct PlannerBenchmarkRow {
 };
 
 /// The original planner (uniform face sampling, full pipeline) on each object with each thread
-/// count: the benchmark of issue 4 and the baseline of Table 1.
+/// count: the planner's own benchmark and the baseline of Table 1.
 std::vector<PlannerBenchmarkRow> run_planner_benchmark(const PlannerBenchmarkOptions& options);
 
 /// A Markdown table: object, threads, grasps, ms per grasp, mean quality, attempts, the paper's

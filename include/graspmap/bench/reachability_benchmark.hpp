@@ -21,7 +21,7 @@
 namespace graspmap {
 
 struct ReachabilityBenchmarkOptions {
-  std::vector<std::string> objects = {"sphere", "banana", "martini", "mug"};
+  std::vector<std::string> objects = paper_objects();
   std::string hand = "default";
   std::size_t grasps = 1000;  ///< reachable grasps per planner and placement
   /// Per-object overrides of `grasps` (by object name as in `objects`): fast planners (sphere,

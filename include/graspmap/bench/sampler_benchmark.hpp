@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "graspmap/bench/paper_figures.hpp"
 #include "graspmap/mesh/mesh_io.hpp"
 #include "graspmap/planner/grasp_diversity.hpp"
 #include "graspmap/planner/standard_planner.hpp"
@@ -24,7 +25,7 @@ ObjectSpec parse_object_spec(const std::string& spec);
 LoadedMesh load_object_spec(const ObjectSpec& spec);
 
 struct SamplerBenchmarkOptions {
-  std::vector<std::string> objects = {"sphere", "banana", "martini", "mug"};  ///< object specs
+  std::vector<std::string> objects = paper_objects();  ///< object specs
   std::string hand = "default";
   std::size_t grasps = 100;  ///< per object and sampler
   int threads = 1;

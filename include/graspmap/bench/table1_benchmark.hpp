@@ -18,7 +18,7 @@
 namespace graspmap {
 
 struct Table1Options {
-  std::vector<std::string> objects = {"sphere", "banana", "martini", "mug"};
+  std::vector<std::string> objects = paper_objects();
   std::string hand = "default";
   std::size_t map_grasps = 20000;  ///< grasps of the original planner per map (the paper's n)
   std::size_t grasps = 1000;       ///< grasps measured per object and planner

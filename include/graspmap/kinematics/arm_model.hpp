@@ -30,10 +30,6 @@ class ArmModel {
   /// The shipped default arm (data/arms/iiwa14.urdf, compiled into the library): KUKA LBR iiwa
   /// 14 R820 parameters, base link "base_link", tip link "flange".
   static ArmModel default_arm();
-  /// The arm a command line names: "default" (then base and tip must be empty or the default
-  /// arm's links) or a URDF file (then both links are required). InputError otherwise.
-  static ArmModel select(const std::string& arm, const std::string& base_link,
-                         const std::string& tip_link);
   /// The text of data/arms/iiwa14.urdf as compiled in.
   static const std::string& default_arm_urdf();
   static constexpr std::string_view kDefaultBaseLink = "base_link";
