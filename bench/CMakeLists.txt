@@ -20,7 +20,7 @@ endif()
 
 if(TARGET graspmap_hand)
   add_executable(bench_hand bench_hand.cpp)
-  target_include_directories(bench_hand PRIVATE ${PROJECT_SOURCE_DIR}/tests/hand)
+  target_include_directories(bench_hand PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
   target_link_libraries(bench_hand PRIVATE graspmap::hand benchmark::benchmark)
 endif()
 

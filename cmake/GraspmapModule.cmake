@@ -33,13 +33,40 @@ function(graspmap_add_module name)
   set(GRASPMAP_MODULE_TARGETS ${GRASPMAP_MODULE_TARGETS} ${target} CACHE INTERNAL "")
 endfunction()
 
-# graspmap_add_test(NAME SOURCES src... LIBS targets...)
-# One GoogleTest binary per module; every TEST becomes its own CTest test.
+# graspmap_add_test(NAME SOURCES src... LIBS targets... [E2E filter] [STATISTICAL filter])
+# One GoogleTest binary per module; every TEST becomes its own CTest test, labelled by kind:
+#   e2e          the tests matching the E2E filter (gtest --gtest_filter syntax): they run the
+#                graspmap command or a whole benchmark;
+#   statistical  the tests matching STATISTICAL: distributions and agreement over many random
+#                samples;
+#   unit         every other test, with a short timeout.
+# `ctest -L unit` runs the quick ones; `./graspmap.sh test` runs every label.
+if(GRASPMAP_SANITIZE)
+  set(GRASPMAP_UNIT_TIMEOUT 900)  # ASan + UBSan run the planner tests several times slower
+else()
+  set(GRASPMAP_UNIT_TIMEOUT 300)
+endif()
 function(graspmap_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "E2E;STATISTICAL" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} graspmap_test_support GTest::gtest_main)
   target_compile_options(${name} PRIVATE ${GRASPMAP_WARNINGS})
+  set(others "")
+  foreach(kind E2E STATISTICAL)
+    if(ARG_${kind})
+      string(TOLOWER ${kind} label)
+      gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+                           TEST_FILTER "${ARG_${kind}}" PROPERTIES LABELS ${label} TIMEOUT 1500)
+      string(APPEND others ":${ARG_${kind}}")
+    endif()
+  endforeach()
+  if(others STREQUAL "")
+    set(unit_filter "*")
+  else()
+    string(SUBSTRING "${others}" 1 -1 others)
+    set(unit_filter "-${others}")
+  endif()
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
-                       PROPERTIES TIMEOUT 900)
+                       TEST_FILTER "${unit_filter}"
+                       PROPERTIES LABELS unit TIMEOUT ${GRASPMAP_UNIT_TIMEOUT})
 endfunction()

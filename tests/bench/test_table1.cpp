@@ -120,10 +120,12 @@ TEST(Table1, SmallRunThroughLibraryAndCliSharesTheCache) {
                      std::to_string(options.map_grasps), "--grasps", "1", "--threads", "1",
                      "--cache-dir", options.cache_dir.string(), "--out", json_file.string()});
   ASSERT_EQ(cli.exit_code, 0) << cli.err;
-  EXPECT_NE(cli.out.find("| " + object.string() + " |"), std::string::npos) << cli.out;
+  EXPECT_FALSE(cli.out.empty());  // the Markdown table (its layout: RatiosAndTableOnKnownFigures)
   EXPECT_NE(cli.err.find("reused the cached map"), std::string::npos) << cli.err;
   const nlohmann::json json = nlohmann::json::parse(read_file(json_file));
+  ASSERT_EQ(json.at("rows").size(), 1u);
   const nlohmann::json& entry = json["rows"][0];
+  EXPECT_EQ(entry.at("object"), object.string());
   EXPECT_EQ(entry["map"]["built"], false);
   EXPECT_EQ(entry["map"]["file"], row.map_file.file.string());
   // Same seeds, other thread count: the same attempts and qualities.

@@ -1,8 +1,8 @@
 find_package(HDF5 REQUIRED COMPONENTS C)
 graspmap_add_test(test_grasp_map
   SOURCES test_grasp_map.cpp test_grasp_map_file.cpp test_grasp_map_sampler.cpp
-          test_graspmap_cli.cpp test_grasp_map_builder.cpp test_grasp_map_cache.cpp
+          test_grasp_map_builder.cpp test_grasp_map_cache.cpp
           test_map_planner.cpp test_online_map.cpp
-  LIBS graspmap::grasp_map graspmap_io HDF5::HDF5)
-# The map planner's grasps are checked by the planner tests' independent verifier.
-target_include_directories(test_grasp_map PRIVATE ${PROJECT_SOURCE_DIR}/tests/planner)
+  LIBS graspmap::grasp_map graspmap_io HDF5::HDF5
+  E2E "OnlineGraspMapCli.*:MapPlannerTest.*:MapPlanner.Cli*"
+  STATISTICAL "GraspMapSampler.EmpiricalFrequenciesMatchProbabilities")

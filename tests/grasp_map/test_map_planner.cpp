@@ -1,6 +1,6 @@
 // The grasp-map planner (`plan --map`): the planner with the biased sampler, in the library and
 // on the command line. Its grasps must pass the same independent re-verification as the
-// original planner's (tests/planner/grasp_verifier.hpp).
+// original planner's (tests/support/grasp_verifier.hpp).
 #include <gtest/gtest.h>
 
 #include <tuple>
