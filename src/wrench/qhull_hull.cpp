@@ -126,7 +126,7 @@ Hull qhull_hull(std::span<const Wrench> points, const HullRequest& request) {
   // Qhull's defaults (merged facets, exact pre-merges 'Qx' in 6-D) are robust on the coplanar
   // wrenches of flat faces, where 'Q0' fails. Very thin sets (pyramids with mu ~ 1e-8) can end in
   // a "wide merge due to dupridge" topology error; Qhull's advice is 'Q12', which allows it, then
-  // 'Q14' (merge pinched vertices). No 'QJ' (joggle moves epsilon, see DESIGN.md) and no 'Qt'
+  // 'Q14' (merge pinched vertices). No 'QJ' (joggle moves epsilon) and no 'Qt'
   // (twice as slow; merged facets have the same planes). 'Pp': no precision warnings.
   static constexpr const char* kAttempts[] = {"qhull Pp", "qhull Q12 Pp", "qhull Q12 Q14 Pp"};
   Hull hull;

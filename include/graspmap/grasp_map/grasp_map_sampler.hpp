@@ -47,10 +47,9 @@ struct GraspMapSamplerOptions {
   /// concentrated, its logits theta . f are divided by the smallest temperature T >= 1 that
   /// reaches the bound (bisection on log T; the entropy grows with T). A map of 10 grasps
   /// otherwise puts nearly all mass on the dozen faces of its grasps and the planner finds the
-  /// same grasps again. 0 = off (the paper's form). Default by measurement (docs/BENCHMARKS.md,
-  /// "A sampler that cannot collapse"): 0.4 was the smallest bound tried whose 50 grasps kept at
-  /// least 0.8 of the uniform planner's palm-pose clusters on the mug (maps of 10 and 300
-  /// grasps) and the martini (a map of 10 grasps); 0.1 sufficed for the mug alone.
+  /// same grasps again. 0 = off (the paper's form). The default is the smallest bound measured
+  /// to keep small maps' grasps about as diverse as the uniform planner's (docs/BENCHMARKS.md,
+  /// "A sampler that cannot collapse").
   double min_perplexity = 0.4;
 
   /// InputError on a non-finite theta, a floor outside [0, 1] or negative rings.

@@ -23,7 +23,7 @@ struct FrictionModel {
   void validate() const;
 };
 
-/// The tangent basis of DESIGN.md: a = (1,0,0) if |n.x| < 0.9 else (0,1,0), t1 = normalize(a x n),
+/// The project's tangent basis: a = (1,0,0) if |n.x| < 0.9 else (0,1,0), t1 = normalize(a x n),
 /// t2 = n x t1, with n the inward unit normal. Every part of the library (and the OWS) must use
 /// the same basis so pyramids are comparable.
 void tangent_basis(const Eigen::Vector3d& inward_normal, Eigen::Vector3d& t1, Eigen::Vector3d& t2);

@@ -89,8 +89,8 @@ class QualityEvaluator {
   /// Quality of one grasp; contacts are on the object, in its frame, with outward normals.
   /// Allocates nothing once `workspace` has seen a grasp of this size (Fast backend).
   QualityResult evaluate(std::span<const Contact> contacts, QualityWorkspace& workspace) const;
-  /// Force closure alone, decided exactly as evaluate() decides it, without the measures (on
-  /// force-closure grasps 7-17 times cheaper than the OWS measure with the fast backend).
+  /// Force closure alone, decided exactly as evaluate() decides it, without the measures (much
+  /// cheaper than the OWS measure on force-closure grasps: docs/BENCHMARKS.md).
   bool force_closure(std::span<const Contact> contacts, QualityWorkspace& workspace) const;
 
   const QualityOptions& options() const { return options_; }

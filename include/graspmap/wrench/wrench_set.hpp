@@ -14,8 +14,8 @@ namespace graspmap {
 
 using Wrench = Eigen::Matrix<double, 6, 1>;
 
-/// Which grasp wrench space the measures are taken on (ALGORITHMS.md, Ferrari and Canny's two
-/// norms). With W_i the wrenches of contact i's pyramid edges (unit normal force each):
+/// Which grasp wrench space the measures are taken on (Ferrari and Canny's two norms). With W_i the
+/// wrenches of contact i's pyramid edges (unit normal force each):
 enum class GwsNorm {
   L1,    ///< conv(W_1 u ... u W_k): the contacts' normal forces sum to at most 1
   Linf,  ///< conv({0} u W_1) + ... + conv({0} u W_k) (Minkowski sum): each at most 1
