@@ -4,18 +4,16 @@
 #include <string>
 #include <vector>
 
+#include "graspmap/bench/benchmark_options.hpp"
 #include "graspmap/bench/paper_figures.hpp"
 #include "graspmap/planner/standard_planner.hpp"
 
 namespace graspmap {
 
-struct PlannerBenchmarkOptions {
-  std::vector<std::string> objects = paper_objects();
-  std::string hand = "default";
+/// `seed` seeds the planner.
+struct PlannerBenchmarkOptions : BenchmarkOptions {
   std::size_t grasps = 100;  ///< grasps per object and thread count
   std::vector<int> threads = {1, 2};
-  std::uint64_t seed = 1;
-  PlannerSetup setup;
   /// Called with a line of progress for a person (object, threads, result).
   std::function<void(const std::string&)> on_row;
 };

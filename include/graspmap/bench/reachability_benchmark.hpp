@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "graspmap/bench/benchmark_options.hpp"
 #include "graspmap/bench/diversity_comparison.hpp"
 #include "graspmap/bench/paper_figures.hpp"
 #include "graspmap/capability/reachability_sphere_map.hpp"
@@ -20,9 +21,10 @@
 
 namespace graspmap {
 
-struct ReachabilityBenchmarkOptions {
-  std::vector<std::string> objects = paper_objects();
-  std::string hand = "default";
+/// The grasp maps are built with `seed`, both measured planners run with seed + 1 (as in
+/// `bench table1`, whose cached maps are shared); the original runs again with seed + 2 for the
+/// family recall.
+struct ReachabilityBenchmarkOptions : BenchmarkOptions {
   std::size_t grasps = 1000;  ///< reachable grasps per planner and placement
   /// Per-object overrides of `grasps` (by object name as in `objects`): fast planners (sphere,
   /// banana) need more grasps than slow ones for the same statistical error in the time.
@@ -31,13 +33,8 @@ struct ReachabilityBenchmarkOptions {
     const auto it = object_grasps.find(object);
     return it == object_grasps.end() ? grasps : it->second;
   }
-  /// The grasp maps are built with this seed, both measured planners run with seed + 1 (as in
-  /// `bench table1`, whose cached maps are shared); the original runs again with seed + 2 for
-  /// the family recall.
-  std::uint64_t seed = 1;
   int threads = 0;                 ///< 0 = all cores
   std::uint64_t max_attempts = 0;  ///< per planner and placement; 0 = the planner's default
-  PlannerSetup setup;
   /// Where the capability map and the grasp maps are kept between runs (created if missing).
   std::filesystem::path cache_dir = kDefaultGraspMapCacheDir;
   /// A capability map of the default arm to use instead of the cached one (not rebuilt).

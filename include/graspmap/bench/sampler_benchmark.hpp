@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "graspmap/bench/paper_figures.hpp"
+#include "graspmap/bench/benchmark_options.hpp"
 #include "graspmap/mesh/mesh_io.hpp"
 #include "graspmap/planner/grasp_diversity.hpp"
 #include "graspmap/planner/standard_planner.hpp"
@@ -24,14 +24,12 @@ struct ObjectSpec {
 ObjectSpec parse_object_spec(const std::string& spec);
 LoadedMesh load_object_spec(const ObjectSpec& spec);
 
-struct SamplerBenchmarkOptions {
-  std::vector<std::string> objects = paper_objects();  ///< object specs
-  std::string hand = "default";
+/// `objects` are object specs (parse_object_spec); `seed` seeds both samplers' planners;
+/// `setup.sampling` is replaced by each of `samplers`.
+struct SamplerBenchmarkOptions : BenchmarkOptions {
   std::size_t grasps = 100;  ///< per object and sampler
   int threads = 1;
-  std::uint64_t seed = 1;
   std::vector<ContactSampling> samplers = {ContactSampling::Uniform, ContactSampling::Hand};
-  PlannerSetup setup;  ///< its `sampling` is replaced by each of `samplers`
   std::function<void(const std::string&)> on_row;
 };
 

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "graspmap/bench/benchmark_options.hpp"
 #include "graspmap/bench/diversity_comparison.hpp"
 #include "graspmap/bench/paper_figures.hpp"
 #include "graspmap/grasp_map/grasp_map_cache.hpp"
@@ -17,18 +18,14 @@
 
 namespace graspmap {
 
-struct Table1Options {
-  std::vector<std::string> objects = paper_objects();
-  std::string hand = "default";
+/// The maps are built with `seed`, both measured planners run with seed + 1: the measured grasps
+/// are not the ones the map was made of. The original planner runs a second time with seed + 2
+/// for the family recall (DiversityComparison).
+struct Table1Options : BenchmarkOptions {
   std::size_t map_grasps = 20000;  ///< grasps of the original planner per map (the paper's n)
   std::size_t grasps = 1000;       ///< grasps measured per object and planner
-  /// The maps are built with this seed, both measured planners run with seed + 1: the measured
-  /// grasps are not the ones the map was made of. The original planner runs a second time with
-  /// seed + 2 for the family recall (DiversityComparison).
-  std::uint64_t seed = 1;
   int threads = 1;
   std::filesystem::path cache_dir = kDefaultGraspMapCacheDir;
-  PlannerSetup setup;
   GraspMapSamplerOptions sampler;
   /// A line for a person: which map is built or reused, each planner's result.
   std::function<void(const std::string&)> on_note;
