@@ -20,13 +20,13 @@ endif()
 
 if(TARGET graspmap_hand)
   add_executable(bench_hand bench_hand.cpp)
-  target_include_directories(bench_hand PRIVATE ${PROJECT_SOURCE_DIR}/tests/hand)
+  target_include_directories(bench_hand PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
   target_link_libraries(bench_hand PRIVATE graspmap::hand benchmark::benchmark)
 endif()
 
-if(TARGET graspmap_graspmap)
+if(TARGET graspmap_grasp_map)
   add_executable(bench_graspmap bench_graspmap.cpp)
-  target_link_libraries(bench_graspmap PRIVATE graspmap::graspmap benchmark::benchmark)
+  target_link_libraries(bench_graspmap PRIVATE graspmap::grasp_map benchmark::benchmark)
 endif()
 
 if(TARGET graspmap_mesh)

@@ -1,8 +1,25 @@
 #include "graspmap/bench/paper_figures.hpp"
 
+#include <cmath>
 #include <map>
 
+#include "graspmap/mesh/builtin_objects.hpp"
+
 namespace graspmap {
+
+double positive_ratio(double numerator, double denominator) {
+  const bool valid = numerator > 0.0 && denominator > 0.0 && std::isfinite(numerator) &&
+                     std::isfinite(denominator);
+  return valid ? numerator / denominator : 0.0;
+}
+
+double PaperFigures::speedup() const {
+  return positive_ratio(original_ms, improved_ms);
+}
+
+double PaperFigures::quality_ratio() const {
+  return positive_ratio(improved_quality, original_quality);
+}
 
 bool paper_table1(const std::string& object, PaperFigures& figures) {
   static const std::map<std::string, PaperFigures> table = {{"sphere", {22, 0.59, 26, 0.575}},
@@ -24,6 +41,17 @@ bool paper_table2(const std::string& object, PaperFigures& figures) {
   if (it == table.end()) return false;
   figures = it->second;
   return true;
+}
+
+const std::vector<std::string>& paper_objects() {
+  static const std::vector<std::string> objects = [] {
+    std::vector<std::string> names;
+    PaperFigures figures{};
+    for (const std::string& name : builtin_object_names())
+      if (paper_table1(name, figures)) names.push_back(name);
+    return names;
+  }();
+  return objects;
 }
 
 }  // namespace graspmap

@@ -4,19 +4,16 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
+#include "graspmap/bench/benchmark_options.hpp"
+#include "graspmap/bench/paper_figures.hpp"
 #include "graspmap/planner/standard_planner.hpp"
 
 namespace graspmap {
 
-struct PlannerBenchmarkOptions {
-  std::vector<std::string> objects = {"sphere", "banana", "martini", "mug"};
-  std::string hand = "default";
+/// `seed` seeds the planner.
+struct PlannerBenchmarkOptions : BenchmarkOptions {
   std::size_t grasps = 100;  ///< grasps per object and thread count
   std::vector<int> threads = {1, 2};
-  std::uint64_t seed = 1;
-  PlannerSetup setup;
   /// Called with a line of progress for a person (object, threads, result).
   std::function<void(const std::string&)> on_row;
 };
@@ -33,12 +30,11 @@ struct PlannerBenchmarkRow {
 };
 
 /// The original planner (uniform face sampling, full pipeline) on each object with each thread
-/// count: the benchmark of issue 4 and the baseline of Table 1.
+/// count: the planner's own benchmark and the baseline of Table 1.
 std::vector<PlannerBenchmarkRow> run_planner_benchmark(const PlannerBenchmarkOptions& options);
 
 /// A Markdown table: object, threads, grasps, ms per grasp, mean quality, attempts, the paper's
 /// figures and the speed-up over them; then the funnel of every row.
 std::string planner_benchmark_markdown(const std::vector<PlannerBenchmarkRow>& rows);
-nlohmann::json planner_benchmark_json(const std::vector<PlannerBenchmarkRow>& rows);
 
 }  // namespace graspmap

@@ -10,21 +10,21 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
+#include "graspmap/bench/benchmark_options.hpp"
 #include "graspmap/bench/diversity_comparison.hpp"
 #include "graspmap/bench/paper_figures.hpp"
 #include "graspmap/capability/reachability_sphere_map.hpp"
-#include "graspmap/graspmap/grasp_map_cache.hpp"
+#include "graspmap/grasp_map/grasp_map_cache.hpp"
 #include "graspmap/planner/reachability_stages.hpp"
 #include "graspmap/planner/standard_planner.hpp"
 #include "graspmap/planner/workspace_placement.hpp"
 
 namespace graspmap {
 
-struct ReachabilityBenchmarkOptions {
-  std::vector<std::string> objects = {"sphere", "banana", "martini", "mug"};
-  std::string hand = "default";
+/// The grasp maps are built with `seed`, both measured planners run with seed + 1 (as in
+/// `bench table1`, whose cached maps are shared); the original runs again with seed + 2 for the
+/// family recall.
+struct ReachabilityBenchmarkOptions : BenchmarkOptions {
   std::size_t grasps = 1000;  ///< reachable grasps per planner and placement
   /// Per-object overrides of `grasps` (by object name as in `objects`): fast planners (sphere,
   /// banana) need more grasps than slow ones for the same statistical error in the time.
@@ -33,13 +33,8 @@ struct ReachabilityBenchmarkOptions {
     const auto it = object_grasps.find(object);
     return it == object_grasps.end() ? grasps : it->second;
   }
-  /// The grasp maps are built with this seed, both measured planners run with seed + 1 (as in
-  /// `bench table1`, whose cached maps are shared); the original runs again with seed + 2 for
-  /// the family recall.
-  std::uint64_t seed = 1;
   int threads = 0;                 ///< 0 = all cores
   std::uint64_t max_attempts = 0;  ///< per planner and placement; 0 = the planner's default
-  PlannerSetup setup;
   /// Where the capability map and the grasp maps are kept between runs (created if missing).
   std::filesystem::path cache_dir = kDefaultGraspMapCacheDir;
   /// A capability map of the default arm to use instead of the cached one (not rebuilt).
@@ -110,8 +105,6 @@ std::vector<ReachabilityRow> run_sweep(const ReachabilityBenchmarkOptions& optio
 std::string table2_markdown(const std::vector<ReachabilityRow>& rows);
 /// The sweep as a Markdown table (speed-up per position and orientation).
 std::string sweep_markdown(const std::vector<ReachabilityRow>& rows);
-nlohmann::json reachability_json(const std::vector<ReachabilityRow>& rows,
-                                 const ReachabilityScene& scene);
 /// The sweep's heat map: one CSV line per placement, "x,y,z,yaw,distance,speedup,...".
 std::string sweep_csv(const std::vector<ReachabilityRow>& rows);
 

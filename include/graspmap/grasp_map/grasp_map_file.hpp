@@ -1,0 +1,37 @@
+#pragma once
+
+#include <filesystem>
+
+#include "graspmap/grasp_map/grasp_map.hpp"
+#include "graspmap/mesh/triangle_mesh.hpp"
+
+namespace graspmap {
+
+/// Version of the grasp-map HDF5 layout this build writes; it reads versions 1 (before the `gws`
+/// and `ows` attributes: read as "l1" and "cone") to this one. 2: `gws` and `ows`. 3:
+/// `runs/grasps` and `runs/learning` (read as 0 and false from older files).
+inline constexpr int kGraspMapFormatVersion = 3;
+
+/// Writes the map as HDF5, atomically (a crash leaves the old file or the new one).
+///
+/// Layout (h5py: `f = h5py.File(path)`): a 512-byte HDF5 user block holds a text seal (format
+/// name, `format_version`, file size and an FNV-1a 64 hash of every later byte) that loading
+/// checks before HDF5 parses the file; HDF5 readers skip it. Root attributes `format` = "graspmap
+/// grasp map", `format_version` (int32), `mesh_hash` (uint64, TriangleMesh::content_hash),
+/// `num_faces`, `hand_name`, `hand_fingerprint` (uint64), `mu`, `friction_edges` (int32), `metric`,
+/// `gws` ("l1" or "linf"), `ows` ("cone" or "normal"), `grasps`, `candidates`, `attempts` (uint64),
+/// `quality_scale` (2^32); datasets `runs/seed`, `runs/attempts`, `runs/grasps` and
+/// `runs/learning` (uint64, one per run; learning 1 for a `plan --learn` run, else 0) and, one
+/// value per face, `faces/frequency`, `faces/candidates` (uint64), `faces/min_quality`,
+/// `faces/max_quality`, `faces/mean_quality` (float64) and `faces/quality_sum_fixed` (int64; the
+/// exact sum of round(quality * 2^32)). Per-face datasets carry Fletcher-32 checksums.
+void save_grasp_map(const GraspMap& map, const std::filesystem::path& path);
+
+/// Reads a map; FileError (naming the file) when it is missing, not a grasp map, of a format
+/// version it does not read, truncated, corrupted or inconsistent.
+GraspMap load_grasp_map(const std::filesystem::path& path);
+
+/// Reads a map and checks that it belongs to `mesh` (FileError otherwise).
+GraspMap load_grasp_map(const std::filesystem::path& path, const TriangleMesh& mesh);
+
+}  // namespace graspmap

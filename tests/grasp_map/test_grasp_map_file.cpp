@@ -1,0 +1,295 @@
+#include "graspmap/grasp_map/grasp_map_file.hpp"
+
+#include <gtest/gtest.h>
+
+#include <hdf5.h>
+
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <string_view>
+
+#include "graspmap/core/atomic_file.hpp"
+#include "graspmap/core/error.hpp"
+#include "graspmap/core/fnv1a.hpp"
+#include "graspmap_fixtures.hpp"
+#include "test_support.hpp"
+
+namespace graspmap {
+namespace {
+
+namespace fs = std::filesystem;
+
+class GraspMapFileTest : public ::testing::Test {
+ protected:
+  GraspMapFileTest() : mesh_(test::grid_mesh(5)), map_(test::random_map(mesh_, 500, 3)) {
+    GraspMap more = test::random_map(mesh_, 200, 4);
+    map_.merge(more);  // two runs
+  }
+  fs::path saved(const std::string& name) const {
+    const fs::path path = test::temp_dir("grasp-maps") / name;
+    save_grasp_map(map_, path);
+    return path;
+  }
+  /// Expects a FileError naming the file whose message contains `words`.
+  static void expect_refused(const fs::path& path, const std::string& words) {
+    try {
+      load_grasp_map(path);
+      ADD_FAILURE() << "loaded a broken file: " << path;
+    } catch (const FileError& e) {
+      EXPECT_NE(std::string(e.what()).find(path.string()), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+    }
+  }
+  TriangleMesh mesh_;
+  GraspMap map_;
+};
+
+TEST_F(GraspMapFileTest, RoundTripIsExact) {
+  const fs::path path = saved("map.h5");
+  const GraspMap loaded = load_grasp_map(path, mesh_);
+  EXPECT_TRUE(loaded == map_);
+  EXPECT_EQ(loaded.runs().size(), 2u);
+  EXPECT_EQ(loaded.mean_quality(), map_.mean_quality());
+  // Saving the loaded map again gives the same bytes' meaning: it loads equal once more.
+  const fs::path again = test::temp_dir("grasp-maps") / "again.h5";
+  save_grasp_map(loaded, again);
+  EXPECT_TRUE(load_grasp_map(again) == map_);
+}
+
+TEST_F(GraspMapFileTest, DerivedMeanQualityIsStoredForReaders) {
+  const fs::path path = saved("mean.h5");
+  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(file, 0);
+  const hid_t set = H5Dopen2(file, "faces/mean_quality", H5P_DEFAULT);
+  ASSERT_GE(set, 0);
+  std::vector<double> mean(map_.num_faces());
+  ASSERT_GE(H5Dread(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, mean.data()), 0);
+  H5Dclose(set);
+  H5Fclose(file);
+  EXPECT_EQ(mean, map_.mean_quality());
+}
+
+TEST_F(GraspMapFileTest, RefusesTheWrongMesh) {
+  const fs::path path = saved("mesh.h5");
+  try {
+    load_grasp_map(path, test::grid_mesh(5, 0.2));
+    FAIL() << "loaded a map against another mesh";
+  } catch (const FileError& e) {
+    EXPECT_NE(std::string(e.what()).find("another mesh"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(load_grasp_map(path, test::grid_mesh(4)), FileError);
+}
+
+TEST_F(GraspMapFileTest, RefusesTruncatedFiles) {
+  const fs::path path = saved("whole.h5");
+  const std::string bytes = read_file(path);
+  ASSERT_GT(bytes.size(), 1000u);
+  for (double fraction : {0.0, 0.01, 0.1, 0.3, 0.5, 0.7, 0.9, 0.99}) {
+    const fs::path cut = test::temp_dir("grasp-maps") / "cut.h5";
+    const auto size = static_cast<std::size_t>(fraction * static_cast<double>(bytes.size()));
+    test::write_bytes(cut, bytes.substr(0, size));
+    EXPECT_THROW(load_grasp_map(cut), FileError) << "kept " << size << " bytes";
+  }
+  const fs::path cut = test::temp_dir("grasp-maps") / "last.h5";
+  test::write_bytes(cut, bytes.substr(0, bytes.size() - 1));
+  EXPECT_THROW(load_grasp_map(cut), FileError);
+}
+
+// Every flipped byte is either detected or lands in bytes the file does not use: a damaged file
+// never loads as a different map.
+TEST_F(GraspMapFileTest, CorruptedBytesAreDetectedNeverMisread) {
+  const fs::path path = saved("flip.h5");
+  const std::string bytes = read_file(path);
+  // About 150 flips (writing each broken copy dominates the time), at an odd stride so they
+  // land at every alignment.
+  const std::size_t stride = bytes.size() / test::scaled_count(150, 5) | 1;
+  std::size_t detected = 0, tried = 0;
+  const fs::path broken = test::temp_dir("grasp-maps") / "broken.h5";
+  for (std::size_t offset = 0; offset < bytes.size(); offset += stride) {
+    std::string copy = bytes;
+    copy[offset] = static_cast<char>(copy[offset] ^ 0x5a);
+    test::write_bytes(broken, copy);
+    ++tried;
+    try {
+      const GraspMap loaded = load_grasp_map(broken);
+      EXPECT_TRUE(loaded == map_) << "a flip at byte " << offset << " changed the map silently";
+    } catch (const FileError&) {
+      ++detected;
+    }
+  }
+  // Only the seal's padding is unchecked: everything after the first 512 bytes is hashed.
+  EXPECT_GE(detected, tried - 512 / stride - 1) << detected << " of " << tried;
+}
+
+TEST_F(GraspMapFileTest, RefusesAnotherFormatVersion) {
+  const fs::path path = saved("version.h5");
+  std::string bytes = read_file(path);
+  const std::string key = "format_version 3\n";
+  const std::size_t at = bytes.find(key);
+  ASSERT_LT(at, 512u);
+  bytes[at + key.size() - 2] = '4';
+  test::write_bytes(path, bytes);
+  expect_refused(path, "format version 4, this graspmap reads 1 to 3");
+}
+
+// A file edited after writing (here its mu attribute, through HDF5 itself) no longer matches its
+// seal: refused rather than used with parameters it was not built with.
+TEST_F(GraspMapFileTest, RefusesAFileModifiedAfterWriting) {
+  const fs::path path = saved("edited.h5");
+  {
+    const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(file, 0);
+    const hid_t attribute = H5Aopen(file, "mu", H5P_DEFAULT);
+    ASSERT_GE(attribute, 0);
+    const double mu = 0.9;
+    ASSERT_GE(H5Awrite(attribute, H5T_NATIVE_DOUBLE, &mu), 0);
+    H5Aclose(attribute);
+    H5Fclose(file);
+  }
+  expect_refused(path, "checksum mismatch");
+  std::string bytes = read_file(saved("extended.h5"));
+  test::write_bytes(path, bytes + "tail");
+  expect_refused(path, "truncated or extended");
+}
+
+TEST_F(GraspMapFileTest, RefusesFilesThatAreNotGraspMaps) {
+  const fs::path dir = test::temp_dir("grasp-maps");
+  expect_refused(dir / "missing.h5", "no such file");
+  expect_refused(dir, "is a directory");
+  test::write_bytes(dir / "text.h5", "not hdf5 at all\n");
+  expect_refused(dir / "text.h5", "not a graspmap grasp map");
+  test::write_bytes(dir / "empty.h5", "");
+  expect_refused(dir / "empty.h5", "empty file");
+  // A valid HDF5 file of something else.
+  const fs::path other = dir / "other.h5";
+  const hid_t file = H5Fcreate(other.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  ASSERT_GE(file, 0);
+  H5Fclose(file);
+  expect_refused(other, "not a graspmap grasp map");
+}
+
+// ---- hostile content behind a valid seal ----
+// The seal detects damage, not intent: a file edited and resealed (as anyone can) must still be
+// checked for values the planner cannot use.
+
+/// Rewrites the 512-byte seal for the file's current bytes.
+void reseal(const fs::path& path, int version = kGraspMapFormatVersion) {
+  std::string bytes = read_file(path);
+  std::string seal = "graspmap grasp map\nformat_version " + std::to_string(version) + "\nbytes " +
+                     std::to_string(bytes.size()) + "\nfnv1a64 " +
+                     hex16(fnv1a(std::string_view(bytes).substr(512))) + "\n";
+  seal.resize(512, '\0');
+  bytes.replace(0, 512, seal);
+  test::write_bytes(path, bytes);
+}
+
+/// Replaces a root attribute with a scalar of `type` holding `value`, then reseals.
+void replace_attribute(const fs::path& path, const char* name, hid_t type, const void* value) {
+  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(file, 0);
+  ASSERT_GE(H5Adelete(file, name), 0);
+  const hid_t space = H5Screate(H5S_SCALAR);
+  const hid_t attribute = H5Acreate2(file, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
+  ASSERT_GE(attribute, 0);
+  ASSERT_GE(H5Awrite(attribute, type, value), 0);
+  H5Aclose(attribute);
+  H5Sclose(space);
+  H5Fclose(file);
+  reseal(path);
+}
+
+void replace_string_attribute(const fs::path& path, const char* name, const std::string& value) {
+  const hid_t type = H5Tcopy(H5T_C_S1);
+  H5Tset_size(type, H5T_VARIABLE);
+  const char* data = value.c_str();
+  replace_attribute(path, name, type, &data);
+  H5Tclose(type);
+}
+
+TEST_F(GraspMapFileTest, ResealedHugeFaceCountIsRefusedBeforeAllocating) {
+  // 2^40 faces with 50 stored: the per-face arrays were allocated first (bad_alloc, exit 3).
+  const fs::path path = saved("faces.h5");
+  const std::uint64_t faces = std::uint64_t{1} << 40;
+  replace_attribute(path, "num_faces", H5T_NATIVE_UINT64, &faces);
+  expect_refused(path, "num_faces is 1099511627776 but faces/frequency holds 50 values");
+}
+
+TEST_F(GraspMapFileTest, ResealedParametersThePlannerCannotHaveAreRefused) {
+  const fs::path nan_mu = saved("nan_mu.h5");
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  replace_attribute(nan_mu, "mu", H5T_NATIVE_DOUBLE, &nan);
+  expect_refused(nan_mu, "mu must be a finite number >= 0");
+  const fs::path edges = saved("edges.h5");
+  const std::int32_t minus_five = -5;
+  replace_attribute(edges, "friction_edges", H5T_NATIVE_INT32, &minus_five);
+  expect_refused(edges, "friction_edges must be within [3, 1024], got -5");
+  const fs::path metric = saved("metric.h5");
+  replace_string_attribute(metric, "metric", "banana");
+  expect_refused(metric, "unknown metric 'banana'");
+  const fs::path gws = saved("gws.h5");
+  replace_string_attribute(gws, "gws", "l2");
+  expect_refused(gws, "unknown gws 'l2' (l1 or linf)");
+  const fs::path ows = saved("ows.h5");
+  replace_string_attribute(ows, "ows", "");
+  expect_refused(ows, "unknown ows '' (cone or normal)");
+  // Printed by map info as JSON, where nlohmann threw on it (internal error, exit 3).
+  const fs::path hand = saved("hand.h5");
+  replace_string_attribute(hand, "hand_name", "h\xff");
+  expect_refused(hand, "attribute hand_name is not valid UTF-8 text (byte 1)");
+}
+
+// Format version 1 (written before the quality conventions existed) has no gws and ows
+// attributes; its qualities are all L1 / friction-cone ones, so it loads with those values.
+TEST_F(GraspMapFileTest, VersionOneFilesLoadAsL1AndCone) {
+  const fs::path path = saved("version1.h5");
+  {
+    const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(file, 0);
+    ASSERT_GE(H5Adelete(file, "gws"), 0);
+    ASSERT_GE(H5Adelete(file, "ows"), 0);
+    const hid_t attribute = H5Aopen(file, "format_version", H5P_DEFAULT);
+    ASSERT_GE(attribute, 0);
+    const std::int32_t one = 1;
+    ASSERT_GE(H5Awrite(attribute, H5T_NATIVE_INT32, &one), 0);
+    H5Aclose(attribute);
+    H5Fclose(file);
+  }
+  reseal(path, 1);
+  const GraspMap loaded = load_grasp_map(path);
+  EXPECT_EQ(loaded.parameters().gws, "l1");
+  EXPECT_EQ(loaded.parameters().ows, "cone");
+  EXPECT_TRUE(loaded == map_);
+  // A version 2 file without them is damaged, not old.
+  const fs::path missing = saved("missing_gws.h5");
+  {
+    const hid_t file = H5Fopen(missing.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(file, 0);
+    ASSERT_GE(H5Adelete(file, "gws"), 0);
+    H5Fclose(file);
+  }
+  reseal(missing);
+  expect_refused(missing, "gws");
+}
+
+TEST_F(GraspMapFileTest, QualityConventionsRoundTrip) {
+  GraspMapParameters parameters = map_.parameters();
+  EXPECT_EQ(parameters.gws, "l1");
+  EXPECT_EQ(parameters.ows, "cone");
+  parameters.gws = "linf";
+  parameters.ows = "normal";
+  const GraspMap map(mesh_, parameters);
+  const fs::path path = test::temp_dir("grasp-maps") / "conventions.h5";
+  save_grasp_map(map, path);
+  EXPECT_EQ(load_grasp_map(path).parameters(), parameters);
+  EXPECT_EQ(map_.parameters().difference(parameters), "gws l1 vs linf");
+}
+
+TEST_F(GraspMapFileTest, SavingIntoAMissingDirectoryFailsCleanly) {
+  const fs::path path = test::temp_dir("grasp-maps") / "no" / "such" / "dir" / "map.h5";
+  EXPECT_THROW(save_grasp_map(map_, path), FileError);
+  EXPECT_FALSE(fs::exists(path));
+}
+
+}  // namespace
+}  // namespace graspmap
