@@ -64,6 +64,21 @@ void BM_CapabilityQuery(benchmark::State& state) {
 }
 BENCHMARK(BM_CapabilityQuery);
 
+/// The single-voxel test (the query before the blend of neighbouring voxels).
+void BM_CapabilityQueryInVoxel(benchmark::State& state) {
+  const CapabilityMap& m = map();
+  const auto& poses = frames();
+  std::size_t i = 0;
+  std::size_t reachable = 0;
+  for (auto _ : state) {
+    reachable += m.reachable_in_voxel(poses[i]);
+    i = (i + 1) & (poses.size() - 1);
+  }
+  benchmark::DoNotOptimize(reachable);
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+}
+BENCHMARK(BM_CapabilityQueryInVoxel);
+
 void BM_CapabilityQueryHandFrame(benchmark::State& state) {
   Eigen::Isometry3d flange_in_hand = Eigen::Isometry3d::Identity();
   flange_in_hand.translate(Eigen::Vector3d(0.0, 0.0, -0.1));

@@ -1,5 +1,7 @@
 #include "graspmap/capability/capability_map.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -37,6 +39,7 @@ CapabilityMap::CapabilityMap(MapHeader header, std::vector<Shape> shapes, std::v
                              std::vector<float> sfe)
     : header_(std::move(header)),
       half_edge_(0.5 * header_.grid.edge()),
+      inverse_edge_(1.0 / header_.grid.edge()),
       shapes_(std::move(shapes)),
       index_(std::move(index)),
       sfe_(std::move(sfe)) {
@@ -65,6 +68,9 @@ void CapabilityMap::build_cells() {
     QueryCell& cell = cells_[v];
     for (int c = 0; c < 3; ++c) cell.axis[c] = static_cast<float>(shape.axis[c]);
     cell.absolute = 0;
+    cell.sin_angle = static_cast<float>(std::sin(shape.angle));
+    cell.cos_angle = static_cast<float>(std::cos(shape.angle));
+    cell.kind = static_cast<std::uint32_t>(shape.kind);
     cell.low = -kInfinity;
     cell.high = kInfinity;
     switch (shape.kind) {
@@ -86,6 +92,80 @@ void CapabilityMap::build_cells() {
         break;
     }
   }
+}
+
+double CapabilityMap::cell_margin(const QueryCell& cell, const Eigen::Vector3d& z) {
+  // sin(clamp(a - phi, -M, M)) for the shape's angle a and z's angle phi from the shape's border
+  // reference (cone: from the axis, cylinder: from the nearer end of it, band: from the equator),
+  // without acos: sin(a - phi) = sin a cos phi - cos a sin phi, and |a - phi| > pi / 2 exactly
+  // when cos(a - phi) = cos a cos phi + sin a sin phi < 0 (then the clamp decides by the sign).
+  const double sin_m = std::sin(kInterpolationMargin);
+  const auto kind = static_cast<ShapeKind>(cell.kind);
+  if (kind == ShapeKind::empty) return -sin_m;
+  if (kind == ShapeKind::sphere) return sin_m;
+  const double c =
+      std::clamp(z.x() * cell.axis[0] + z.y() * cell.axis[1] + z.z() * cell.axis[2], -1.0, 1.0);
+  const double s = std::sqrt(std::max(0.0, 1.0 - c * c));
+  double cos_phi = c, sin_phi = s;
+  if (kind == ShapeKind::cylinder) {
+    cos_phi = std::abs(c);
+  } else if (kind == ShapeKind::band) {
+    cos_phi = s;
+    sin_phi = std::abs(c);
+  }
+  const double sin_margin = cell.sin_angle * cos_phi - cell.cos_angle * sin_phi;
+  const double cos_margin = cell.cos_angle * cos_phi + cell.sin_angle * sin_phi;
+  if (cos_margin < 0.0) return sin_margin >= 0.0 || cos_phi < cell.cos_angle ? sin_m : -sin_m;
+  return std::clamp(sin_margin, -sin_m, sin_m);
+}
+
+bool CapabilityMap::reachable(const Eigen::Isometry3d& tip_in_base) const {
+  const Eigen::Vector3d z = tip_in_base.linear().col(2);
+  const VoxelGrid& grid = header_.grid;
+  // Position of q in voxel-centre coordinates: centre (i, j, k) at integer (i, j, k).
+  const Eigen::Vector3d u =
+      (tip_in_base.translation() + half_edge_ * z - grid.origin()) * inverse_edge_ -
+      Eigen::Vector3d::Constant(0.5);
+  const auto& dims = grid.dims();
+  // Entirely outside the grid's centres (beyond one voxel, or NaN): nothing reachable.
+  if (!(u.x() >= -1.0 && u.y() >= -1.0 && u.z() >= -1.0 && u.x() < dims[0] && u.y() < dims[1] &&
+        u.z() < dims[2]))
+    return false;
+  const double fx = std::floor(u.x()), fy = std::floor(u.y()), fz = std::floor(u.z());
+  const int bx = static_cast<int>(fx), by = static_cast<int>(fy), bz = static_cast<int>(fz);
+  const double tx = u.x() - fx, ty = u.y() - fy, tz = u.z() - fz;
+  const std::array<double, 2> wx{1.0 - tx, tx}, wy{1.0 - ty, ty}, wz{1.0 - tz, tz};
+  const bool interior =
+      bx >= 0 && by >= 0 && bz >= 0 && bx + 1 < dims[0] && by + 1 < dims[1] && bz + 1 < dims[2];
+  const std::size_t sy = static_cast<std::size_t>(dims[2]);
+  const std::size_t sx = static_cast<std::size_t>(dims[1]) * sy;
+  std::array<const QueryCell*, 8> cells{};
+  std::array<double, 8> weights{};
+  int inside = 0, voting = 0;
+  for (int n = 0; n < 8; ++n) {
+    const int ix = n >> 2, iy = (n >> 1) & 1, iz = n & 1;
+    const auto un = static_cast<std::size_t>(n);
+    weights[un] = wx[static_cast<std::size_t>(ix)] * wy[static_cast<std::size_t>(iy)] *
+                  wz[static_cast<std::size_t>(iz)];
+    if (weights[un] <= 0.0) continue;
+    const int cx = bx + ix, cy = by + iy, cz = bz + iz;
+    if (interior ||
+        (cx >= 0 && cy >= 0 && cz >= 0 && cx < dims[0] && cy < dims[1] && cz < dims[2])) {
+      cells[un] = &cells_[static_cast<std::size_t>(cx) * sx + static_cast<std::size_t>(cy) * sy +
+                          static_cast<std::size_t>(cz)];
+      inside += cell_contains(*cells[un], z);
+    }
+    ++voting;
+  }
+  if (inside == 0) return false;
+  if (inside == voting) return true;
+  double blend = 0.0;
+  for (std::size_t n = 0; n < 8; ++n) {
+    if (weights[n] <= 0.0) continue;
+    blend += weights[n] *
+             (cells[n] != nullptr ? cell_margin(*cells[n], z) : -std::sin(kInterpolationMargin));
+  }
+  return blend >= 0.0;
 }
 
 CapabilityAnswer CapabilityMap::query(const Eigen::Isometry3d& tip_in_base) const {

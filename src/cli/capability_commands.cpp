@@ -270,6 +270,7 @@ void register_eval(CLI::App& capmap) {
     std::uint64_t samples = 1000000;
     std::uint64_t seed = 1;
     int threads = 0;
+    bool breakdown = false;
   };
   auto args = std::make_shared<Args>();
   args->arm.arm.clear();
@@ -281,19 +282,49 @@ void register_eval(CLI::App& capmap) {
       ->check(CLI::PositiveNumber);
   eval->add_option("--seed", args->seed, "random seed (default 1)");
   eval->add_option("--threads", args->threads, "threads (default: all cores)");
+  eval->add_flag("--breakdown", args->breakdown,
+                 "also measure each error source's share inside the reach sphere (rolls, "
+                 "voxel position, directions, shape fit, blend of neighbouring voxels; up to 2 x "
+                 "rolls + 1 IK calls a frame)");
   eval->callback([args] {
     const CapabilityMap map = load_capability_map(args->path);
     const ArmReachabilityOracle oracle = oracle_for_map(args->arm, args->path, map.header());
     const MapEvaluation result =
         evaluate_map(map, oracle, args->samples, args->seed, args->threads);
-    print_json({{"map", args->path},
-                {"solver", std::string(oracle.solver().name())},
-                {"solver_exact", oracle.solver().exact()},
-                {"voxel_size", map.grid().edge()},
-                {"seed", args->seed},
-                {"cube", counts_json(result.cube)},
-                {"inside_reach_sphere", counts_json(result.reach_sphere)},
-                {"seconds", result.seconds}});
+    const AgreementCounts& inside = result.reach_sphere;
+    nlohmann::json out = {{"map", args->path},
+                          {"solver", std::string(oracle.solver().name())},
+                          {"solver_exact", oracle.solver().exact()},
+                          {"voxel_size", map.grid().edge()},
+                          {"seed", args->seed},
+                          {"headline",
+                           {{"region", "inside the reach sphere"},
+                            {"agreement", inside.agreement()},
+                            {"false_positives", inside.false_positive_rate()},
+                            {"false_negatives", inside.false_negative_rate()}}},
+                          {"cube", counts_json(result.cube)},
+                          {"inside_reach_sphere", counts_json(inside)},
+                          {"seconds", result.seconds}};
+    if (args->breakdown) {
+      const ReachabilitySphereMap spheres = load_sphere_map(args->path);
+      const ErrorBreakdown sources =
+          evaluate_error_sources(map, spheres, oracle, args->samples, args->seed, args->threads);
+      static constexpr const char* kStages[] = {"exact",      "rolls", "position",
+                                                "directions", "fit",   "blend"};
+      nlohmann::json stages = nlohmann::json::array();
+      for (std::size_t k = 0; k < ErrorBreakdown::kStages; ++k) {
+        nlohmann::json stage = counts_json(sources.stage[k]);
+        stage["stage"] = kStages[k];
+        if (k > 0) {
+          stage["step_changed"] = 1.0 - sources.step[k].agreement();
+          stage["step_turned_reachable"] = sources.step[k].false_positive_rate();
+          stage["step_turned_unreachable"] = sources.step[k].false_negative_rate();
+        }
+        stages.push_back(stage);
+      }
+      out["error_sources"] = {{"stages", stages}, {"seconds", sources.seconds}};
+    }
+    print_json(out);
   });
 }
 

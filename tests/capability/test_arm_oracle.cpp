@@ -103,6 +103,23 @@ TEST(ArmReachabilityOracle, TenCentimetreMapsOfTheShippedArms) {
     const MapEvaluation evaluation = evaluate_map(map, *oracle, test::scaled_count(20000), 3);
     EXPECT_GT(evaluation.cube.agreement(), 0.9) << arm.label;
     EXPECT_GT(evaluation.reach_sphere.agreement(), 0.8) << arm.label;
+    // The blend of neighbouring voxels beats the single voxel's shape inside the reach sphere
+    // (iiwa at 10 cm, 200 points, 8 rolls: 92.6 % -> 97.3 %, docs/BENCHMARKS.md).
+    std::uint64_t voxel_agree = 0, blend_agree = 0;
+    Rng rng(17);
+    const std::uint64_t frames = test::scaled_count(20000);
+    for (std::uint64_t s = 0; s < frames; ++s) {
+      Eigen::Isometry3d tip = Eigen::Isometry3d::Identity();
+      tip.translation() =
+          oracle->reach().center +
+          oracle->reach().radius * 0.57 *
+              Eigen::Vector3d(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+      tip.linear() = random_rotation(rng);
+      const bool exact = oracle->reachable(tip);
+      voxel_agree += map.reachable_in_voxel(tip) == exact;
+      blend_agree += map.reachable(tip) == exact;
+    }
+    EXPECT_GT(blend_agree, voxel_agree) << arm.label;
     EXPECT_GT(evaluation.cube.ik_reachable, evaluation.cube.samples / 20) << arm.label;
   }
 }

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <numbers>
@@ -180,7 +181,17 @@ TEST_F(CapabilityMapTest, SampleFramesGetTheirOwnAnswer) {
   EXPECT_GT(checked, 1000u);
 }
 
-TEST_F(CapabilityMapTest, FastQueryAgreesWithBruteForce) {
+/// A frame uniform in the grid's cube grown by half a 10 cm voxel, of uniform orientation.
+Eigen::Isometry3d frame_around(const VoxelGrid& grid, Rng& rng) {
+  Eigen::Isometry3d tip = Eigen::Isometry3d::Identity();
+  for (int c = 0; c < 3; ++c)
+    tip.translation()[c] =
+        grid.origin()[c] - 0.05 + (grid.dims()[c] * grid.edge() + 0.1) * rng.uniform();
+  tip.linear() = random_rotation(rng);
+  return tip;
+}
+
+TEST_F(CapabilityMapTest, SingleVoxelQueryAgreesWithBruteForce) {
   // Brute force: find the voxel by testing every voxel's bounds, then the shape's own
   // angle-based membership test (acos, in double) instead of the flattened float cells.
   const VoxelGrid& grid = map_->grid();
@@ -188,11 +199,7 @@ TEST_F(CapabilityMapTest, FastQueryAgreesWithBruteForce) {
   const std::size_t samples = test::scaled_count(5000);
   std::size_t reachable = 0;
   for (std::size_t s = 0; s < samples; ++s) {
-    Eigen::Isometry3d tip = Eigen::Isometry3d::Identity();
-    for (int c = 0; c < 3; ++c)
-      tip.translation()[c] =
-          grid.origin()[c] - 0.05 + (grid.dims()[c] * grid.edge() + 0.1) * rng.uniform();
-    tip.linear() = random_rotation(rng);
+    const Eigen::Isometry3d tip = frame_around(grid, rng);
     const Eigen::Vector3d z = tip.linear().col(2);
     const Eigen::Vector3d lookup = tip.translation() + 0.05 * z;
     bool expected = false;
@@ -203,10 +210,140 @@ TEST_F(CapabilityMapTest, FastQueryAgreesWithBruteForce) {
         break;
       }
     }
-    EXPECT_EQ(map_->reachable(tip), expected) << s;
+    EXPECT_EQ(map_->reachable_in_voxel(tip), expected) << s;
     reachable += expected;
   }
   EXPECT_GT(reachable, samples / 20);
+}
+
+/// The blended query written out from its definition: the 8 voxel centres nearest q found by
+/// distance (|q - c| within one edge per axis), trilinear weights 1 - |q - c| / edge per axis,
+/// angular margins from the Shape's axis and angle (acos in double), clamped, their sines.
+bool brute_force_blend(const CapabilityMap& map, const Eigen::Isometry3d& tip) {
+  const VoxelGrid& grid = map.grid();
+  const double edge = grid.edge();
+  const double m = CapabilityMap::kInterpolationMargin;
+  const Eigen::Vector3d z = tip.linear().col(2);
+  const Eigen::Vector3d q = tip.translation() + 0.5 * edge * z;
+  double blend = 0.0, total_weight = 0.0;
+  for (std::size_t v = 0; v < grid.size(); ++v) {
+    const Eigen::Vector3d d = (q - grid.center(v)).cwiseAbs() / edge;
+    if ((d.array() >= 1.0).any()) continue;
+    const double weight = (1.0 - d.x()) * (1.0 - d.y()) * (1.0 - d.z());
+    const Shape& shape = map.shape(v);
+    const double angle = std::acos(std::clamp(z.dot(shape.axis), -1.0, 1.0));
+    double margin = 0.0;
+    switch (shape.kind) {
+      case ShapeKind::empty:
+        margin = -m;
+        break;
+      case ShapeKind::sphere:
+        margin = m;
+        break;
+      case ShapeKind::cone:
+        margin = shape.angle - angle;
+        break;
+      case ShapeKind::cylinder:
+        margin = shape.angle - std::min(angle, std::numbers::pi - angle);
+        break;
+      case ShapeKind::band:
+        margin = shape.angle - std::abs(std::numbers::pi / 2 - angle);
+        break;
+    }
+    blend += weight * std::sin(std::clamp(margin, -m, m));
+    total_weight += weight;
+  }
+  // Centres missing around q (outside the grid) count as empty.
+  blend -= (1.0 - total_weight) * std::sin(m);
+  return blend >= 0.0;
+}
+
+TEST_F(CapabilityMapTest, BlendedQueryAgreesWithBruteForce) {
+  const VoxelGrid& grid = map_->grid();
+  Rng rng(6);
+  const std::size_t samples = test::scaled_count(3000);
+  std::size_t reachable = 0, differs_from_voxel = 0;
+  for (std::size_t s = 0; s < samples; ++s) {
+    const Eigen::Isometry3d tip = frame_around(grid, rng);
+    const bool expected = brute_force_blend(*map_, tip);
+    EXPECT_EQ(map_->reachable(tip), expected) << s;
+    EXPECT_EQ(map_->query(tip).reachable, expected) << s;
+    reachable += expected;
+    differs_from_voxel += expected != map_->reachable_in_voxel(tip);
+  }
+  EXPECT_GT(reachable, samples / 20);
+  EXPECT_GT(differs_from_voxel, 0u);  // the blend is not the single-voxel test
+}
+
+TEST(CapabilityMapBlend, HandComputedTwoVoxels) {
+  // Voxel 0 (centre x = 0.5): a cone about +z of 0.5 rad; voxel 1 (centre x = 1.5): empty. A frame
+  // whose q = p + z / 2 lies at x = 0.5 + t, y = z = 0.5 (on the centres' line) blends
+  // (1 - t) sin(min(0.5 - theta, M)) - t sin M, M = 0.3: reachable iff t <= s / (s + sin M),
+  // s = sin(min(0.5 - theta, M)), theta the angle of z from +z.
+  MapHeader header;
+  header.grid = VoxelGrid(Eigen::Vector3d::Zero(), 1.0, {2, 1, 1});
+  header.points = 1;
+  header.rolls = 1;
+  std::vector<Shape> shapes(2);
+  shapes[0] = {ShapeKind::cone, Eigen::Vector3d::UnitZ(), 0.5};
+  const CapabilityMap map(header, shapes, {50.0f, 0.0f}, {0.0f, 0.0f});
+  ASSERT_DOUBLE_EQ(CapabilityMap::kInterpolationMargin, 0.3);
+  const auto frame = [](double t, double theta) {
+    Eigen::Isometry3d tip = Eigen::Isometry3d::Identity();
+    tip.linear() = Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    tip.translation() = Eigen::Vector3d(0.5 + t, 0.5, 0.5) - 0.5 * tip.linear().col(2);
+    return tip;
+  };
+  // theta = 0: margin min(0.5, 0.3) = 0.3, limit t = 0.5.
+  EXPECT_TRUE(map.reachable(frame(0.45, 0.0)));
+  EXPECT_FALSE(map.reachable(frame(0.55, 0.0)));
+  EXPECT_TRUE(map.reachable_in_voxel(frame(0.45, 0.0)));
+  // theta = 0.4: s = sin 0.1, limit t = 0.0998 / (0.0998 + 0.2955) = 0.2525.
+  EXPECT_TRUE(map.reachable(frame(0.24, 0.4)));
+  EXPECT_FALSE(map.reachable(frame(0.27, 0.4)));
+  EXPECT_TRUE(map.reachable_in_voxel(frame(0.3, 0.4)));  // the single voxel says yes
+  // theta = 0.6: outside the cone everywhere.
+  EXPECT_FALSE(map.reachable(frame(0.0, 0.6)));
+  // Towards -x, the missing neighbour outside the grid counts as empty: limit t = -0.2525.
+  EXPECT_TRUE(map.reachable(frame(-0.2, 0.4)));
+  EXPECT_FALSE(map.reachable(frame(-0.3, 0.4)));
+  // Beyond the grid's centres by more than a voxel: nothing.
+  EXPECT_FALSE(map.reachable(frame(-1.2, 0.0)));
+}
+
+TEST_F(CapabilityMapTest, ErrorSourcesAddUpAndMatchTheEvaluation) {
+  const auto oracle = test::tilted_cone_oracle();
+  const std::uint64_t samples = test::scaled_count(20000);
+  const MapEvaluation evaluation = evaluate_map(*map_, oracle, samples, 11, 2);
+  const ErrorBreakdown one = evaluate_error_sources(*map_, *spheres_, oracle, samples, 11, 1);
+  const ErrorBreakdown two = evaluate_error_sources(*map_, *spheres_, oracle, samples, 11, 2);
+  const AgreementCounts& last = one.stage[ErrorBreakdown::kStages - 1];
+  // The last stage is the map itself, on the same frames as the evaluation's reach-sphere counts.
+  EXPECT_EQ(last.samples, evaluation.reach_sphere.samples);
+  EXPECT_EQ(last.agree, evaluation.reach_sphere.agree);
+  EXPECT_EQ(last.false_positives, evaluation.reach_sphere.false_positives);
+  EXPECT_EQ(last.false_negatives, evaluation.reach_sphere.false_negatives);
+  EXPECT_EQ(one.stage[0].agree, one.stage[0].samples);
+  // The cone oracle ignores the roll: the rolls stage changes nothing.
+  EXPECT_EQ(one.step[1].agree, one.step[1].samples);
+  for (std::size_t k = 0; k < ErrorBreakdown::kStages; ++k) {
+    EXPECT_EQ(one.stage[k].samples, last.samples);
+    EXPECT_EQ(one.stage[k].agree + one.stage[k].false_positives + one.stage[k].false_negatives,
+              one.stage[k].samples);
+    EXPECT_EQ(one.stage[k].agree, two.stage[k].agree) << k;
+    EXPECT_EQ(one.step[k].agree, two.step[k].agree) << k;
+    // A stage can differ from the exact answer at most by the steps that led to it.
+    if (k > 0) {
+      EXPECT_LE(one.stage[k].samples - one.stage[k].agree,
+                one.stage[k - 1].samples - one.stage[k - 1].agree + one.step[k].samples -
+                    one.step[k].agree);
+    }
+  }
+  // A sphere map of other settings is refused.
+  MapSettings other = coarse_settings();
+  other.rolls = 2;
+  const ReachabilitySphereMap foreign = build_sphere_map(oracle, other);
+  EXPECT_THROW(evaluate_error_sources(*map_, foreign, oracle, 10), InputError);
 }
 
 TEST_F(CapabilityMapTest, HandQueryAppliesTheMountTransform) {

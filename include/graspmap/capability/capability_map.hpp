@@ -51,19 +51,25 @@ class CapabilityMap {
   double mean_sfe() const;
   std::size_t nonempty_voxels() const;
 
-  /// The fast test: is the tip frame reachable according to the map?
-  bool reachable(const Eigen::Isometry3d& tip_in_base) const {
+  /// The fast test: is the tip frame reachable according to the map? The shapes of the 8 voxels
+  /// whose centres surround q = p + (edge / 2) z are blended: each voxel's signed angular margin
+  /// of z (inside its shape: positive, the angle to the shape's border; empty voxels -M, full
+  /// spheres +M, every margin clamped to [-M, M], M = kInterpolationMargin), as its sine,
+  /// weighted trilinearly by q's position between the centres; reachable when the blend is >= 0.
+  /// When the 8 voxels agree (the usual case) their common answer is returned without computing
+  /// margins. Voxels outside the grid count as empty.
+  bool reachable(const Eigen::Isometry3d& tip_in_base) const;
+  /// The clamp M of the blended margins, radians (chosen by measurement, docs/BENCHMARKS.md).
+  static constexpr double kInterpolationMargin = 0.3;
+  /// The single-voxel test (the map's query before the blend): only the shape of the voxel
+  /// holding q = p + (edge / 2) z decides.
+  bool reachable_in_voxel(const Eigen::Isometry3d& tip_in_base) const {
     const Eigen::Vector3d z = tip_in_base.linear().col(2);
     const std::int64_t voxel = header_.grid.locate(tip_in_base.translation() + half_edge_ * z);
     if (voxel < 0) return false;
-    const QueryCell& cell = cells_[static_cast<std::size_t>(voxel)];
-    const float cosine = static_cast<float>(z.x()) * cell.axis[0] +
-                         static_cast<float>(z.y()) * cell.axis[1] +
-                         static_cast<float>(z.z()) * cell.axis[2];
-    const float measure = cell.absolute ? std::abs(cosine) : cosine;
-    return measure >= cell.low && measure <= cell.high;
+    return cell_contains(cells_[static_cast<std::size_t>(voxel)], z);
   }
-  /// The same decision, with the voxel, shape and inner product behind it.
+  /// The decision of reachable(), with the voxel holding q, its shape and the inner product.
   CapabilityAnswer query(const Eigen::Isometry3d& tip_in_base) const;
 
   /// The voxel containing `position` (-1 outside), and its reachability index (0 outside).
@@ -82,11 +88,24 @@ class CapabilityMap {
     float low;
     float high;
     std::uint32_t absolute;
+    float sin_angle;     ///< of the shape's opening angle
+    float cos_angle;
+    std::uint32_t kind;  ///< ShapeKind
   };
+  static bool cell_contains(const QueryCell& cell, const Eigen::Vector3d& z) {
+    const float cosine = static_cast<float>(z.x()) * cell.axis[0] +
+                         static_cast<float>(z.y()) * cell.axis[1] +
+                         static_cast<float>(z.z()) * cell.axis[2];
+    const float measure = cell.absolute ? std::abs(cosine) : cosine;
+    return measure >= cell.low && measure <= cell.high;
+  }
+  /// sin of the signed angular margin of z in the cell's shape clamped to +-kInterpolationMargin.
+  static double cell_margin(const QueryCell& cell, const Eigen::Vector3d& z);
   void build_cells();
 
   MapHeader header_;
   double half_edge_ = 0.0;
+  double inverse_edge_ = 1.0;
   std::vector<Shape> shapes_;
   std::vector<float> index_;
   std::vector<float> sfe_;
