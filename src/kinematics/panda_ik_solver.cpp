@@ -31,14 +31,86 @@ ReachSinusoid reach_sinusoid(const PandaGeometry& g, const Eigen::Isometry3d& ti
   return {2.0 * a0.dot(a2), 2.0 * a0.dot(a1), a0.squaredNorm() + a1.squaredNorm()};
 }
 
-/// The q7 of sample j of the sweep (continuous joints: one turn).
-double sweep_value(const PandaGeometry& g, int j) {
-  const double lo = std::isfinite(g.lower[6]) ? g.lower[6] : -detail::kPi;
-  const double hi = std::isfinite(g.upper[6]) ? g.upper[6] : detail::kPi;
-  return lo + (j + 0.5) * (hi - lo) / PandaIkSolver::kSweepSamples;
-}
-
 }  // namespace
+
+namespace detail {
+
+/// The q7 values the sweep solves at: the q7 range (continuous joints: one turn) cut to where
+/// |W(q7) - S|^2 = c + b cos q7 + a sin q7 lies within the elbow's range [lo, hi] (elsewhere no
+/// q7 solves), then `count` evenly spaced midpoints over what is left, count = kSweepSamples x the
+/// fraction left, at least kMinSweepSamples: a frame whose feasible q7 set is narrow (near the
+/// workspace border) is sampled as densely as a wide one, not skipped between two samples.
+class Q7Sweep {
+ public:
+  Q7Sweep(const PandaGeometry& g, const ReachSinusoid& reach, double lo, double hi) {
+    const double lower = std::isfinite(g.lower[6]) ? g.lower[6] : -detail::kPi;
+    const double upper = std::isfinite(g.upper[6]) ? g.upper[6] : detail::kPi;
+    const double amplitude = std::hypot(reach.a, reach.b);
+    if (amplitude < 1e-12) {
+      if (reach.c >= lo && reach.c <= hi) add(lower, upper);
+    } else {
+      // c + A cos(q7 - phase) in [lo, hi]: cos(theta) in [alpha, beta], theta = q7 - phase, i.e.
+      // theta in [acos beta, acos alpha] or [-acos alpha, -acos beta] (mod 2 pi).
+      const double phase = std::atan2(reach.a, reach.b);
+      const double alpha = std::clamp((lo - reach.c) / amplitude, -1.0, 1.0);
+      const double beta = std::clamp((hi - reach.c) / amplitude, -1.0, 1.0);
+      if (alpha <= beta) {
+        const double inner = std::acos(beta), outer = std::acos(alpha);
+        for (int k = -2; k <= 2; ++k) {
+          const double shift = phase + k * 2.0 * detail::kPi;
+          if (inner <= 0.0) {  // the two arcs meet at theta = 0
+            clip(shift - outer, shift + outer, lower, upper);
+          } else {
+            clip(shift + inner, shift + outer, lower, upper);
+            clip(shift - outer, shift - inner, lower, upper);
+          }
+        }
+      }
+    }
+    double length = 0.0;
+    for (int i = 0; i < intervals_; ++i) length += end_[i] - begin_[i];
+    length_ = length;
+    if (length <= 0.0) return;
+    count_ = std::clamp(
+        static_cast<int>(std::ceil(PandaIkSolver::kSweepSamples * length / (upper - lower) - 1e-9)),
+        PandaIkSolver::kMinSweepSamples, PandaIkSolver::kSweepSamples);
+  }
+  int count() const { return count_; }
+  /// The distance between neighbouring samples.
+  double spacing() const { return count_ > 0 ? length_ / count_ : 0.0; }
+  /// Sample j of count(): the midpoint of the j-th of count() equal parts of the feasible set.
+  double value(int j) const {
+    double at = (j + 0.5) * length_ / count_;
+    for (int i = 0; i < intervals_; ++i) {
+      const double width = end_[i] - begin_[i];
+      if (at <= width || i + 1 == intervals_) return begin_[i] + std::min(at, width);
+      at -= width;
+    }
+    return 0.0;  // not reached: count() is 0 without intervals
+  }
+
+ private:
+  void clip(double begin, double end, double lower, double upper) {
+    begin = std::max(begin, lower);
+    end = std::min(end, upper);
+    if (end > begin) add(begin, end);
+  }
+  void add(double begin, double end) {
+    if (intervals_ < kMaxIntervals) {
+      begin_[intervals_] = begin;
+      end_[intervals_] = end;
+      ++intervals_;
+    }
+  }
+  static constexpr int kMaxIntervals = 10;
+  std::array<double, kMaxIntervals> begin_{};
+  std::array<double, kMaxIntervals> end_{};
+  int intervals_ = 0;
+  int count_ = 0;
+  double length_ = 0.0;
+};
+
+}  // namespace detail
 
 std::optional<PandaGeometry> PandaIkSolver::analyse(const KinematicChain& chain,
                                                     std::string* why_not, double tolerance) {
@@ -202,6 +274,74 @@ PandaSolutions PandaIkSolver::solutions_at(const Eigen::Isometry3d& tip_in_base,
   return out;
 }
 
+double PandaIkSolver::limit_violation(const Eigen::Isometry3d& tip_in_base, double q7) const {
+  const PandaSolutions solutions = solutions_at(tip_in_base, q7);
+  double best = kNoSolution;
+  for (int k = 0; k < solutions.count; ++k) {
+    double worst = -std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < 7; ++i) {
+      const double lo = geometry_.lower[i], hi = geometry_.upper[i];
+      if (!std::isfinite(lo) || !std::isfinite(hi)) continue;
+      // The nearest turn of the angle to the range's middle decides.
+      const double x = solutions.q[static_cast<std::size_t>(k)][i];
+      const double mid = 0.5 * (lo + hi);
+      const double turned = mid + wrap_angle(x - mid);
+      worst = std::max(worst, std::max(lo - turned, turned - hi));
+    }
+    best = std::min(best, worst);
+  }
+  return best;
+}
+
+template <class Visit>
+bool PandaIkSolver::refine(const Eigen::Isometry3d& tip_in_base, const detail::Q7Sweep& q7s,
+                           const JointVector* preferred, const Visit& visit) const {
+  // The sample nearest to a solution within the limits.
+  int best_j = -1;
+  double best_violation = kRefineBelow;
+  for (int j = 0; j < q7s.count(); ++j) {
+    const double violation = limit_violation(tip_in_base, q7s.value(j));
+    if (violation < best_violation) {
+      best_violation = violation;
+      best_j = j;
+    }
+  }
+  if (best_j < 0) return false;
+  const double lower = std::isfinite(geometry_.lower[6]) ? geometry_.lower[6] : -detail::kPi;
+  const double upper = std::isfinite(geometry_.upper[6]) ? geometry_.upper[6] : detail::kPi;
+  const double at = q7s.value(best_j);
+  const double spacing = q7s.spacing();
+  // Golden-section search of the smallest violation between the neighbouring samples (clipped to
+  // q7's limits, which are tried themselves first: feasible sets often end on them).
+  for (const double end : {lower, upper}) {
+    if (std::abs(end - at) <= spacing && limit_violation(tip_in_base, end) <= 0.0 &&
+        for_each_verified(tip_in_base, end, preferred, visit))
+      return true;
+  }
+  double a = std::max(lower, at - spacing), b = std::min(upper, at + spacing);
+  constexpr double kInverseGolden = 0.6180339887498949;
+  double x1 = b - kInverseGolden * (b - a), x2 = a + kInverseGolden * (b - a);
+  double f1 = limit_violation(tip_in_base, x1), f2 = limit_violation(tip_in_base, x2);
+  for (int iteration = 0; iteration < kRefineIterations; ++iteration) {
+    if (f1 <= 0.0 && for_each_verified(tip_in_base, x1, preferred, visit)) return true;
+    if (f2 <= 0.0 && for_each_verified(tip_in_base, x2, preferred, visit)) return true;
+    if (f1 < f2) {
+      b = x2;
+      x2 = x1;
+      f2 = f1;
+      x1 = b - kInverseGolden * (b - a);
+      f1 = limit_violation(tip_in_base, x1);
+    } else {
+      a = x1;
+      x1 = x2;
+      f1 = f2;
+      x2 = a + kInverseGolden * (b - a);
+      f2 = limit_violation(tip_in_base, x2);
+    }
+  }
+  return false;
+}
+
 template <class Visit>
 bool PandaIkSolver::for_each_verified(const Eigen::Isometry3d& tip_in_base, double q7,
                                       const JointVector* preferred, const Visit& visit) const {
@@ -225,21 +365,21 @@ bool PandaIkSolver::for_each_verified(const Eigen::Isometry3d& tip_in_base, doub
   return false;
 }
 
-bool PandaIkSolver::reachable(const Eigen::Isometry3d& tip_in_base, IkScratch&) const {
+detail::Q7Sweep PandaIkSolver::sweep(const Eigen::Isometry3d& tip_in_base) const {
   const PandaGeometry& g = geometry_;
   const ReachSinusoid reach = reach_sinusoid(g, tip_in_base * g.home.inverse());
   // Rounding margin on the squared reach; the FK check decides at the border.
-  const double lo = g.min_reach * g.min_reach - 1e-9, hi = g.max_reach * g.max_reach + 1e-9;
-  const double amplitude = std::hypot(reach.a, reach.b);
-  if (reach.c + amplitude < lo || reach.c - amplitude > hi) return false;
-  for (int j = 0; j < kSweepSamples; ++j) {
-    const double q7 = sweep_value(g, j);
-    const double d2 = reach.c + reach.b * std::cos(q7) + reach.a * std::sin(q7);
-    if (d2 < lo || d2 > hi) continue;
-    if (for_each_verified(tip_in_base, q7, nullptr, [](const JointVector&) { return true; }))
-      return true;
+  return detail::Q7Sweep(g, reach, g.min_reach * g.min_reach - 1e-9,
+                         g.max_reach * g.max_reach + 1e-9);
+}
+
+bool PandaIkSolver::reachable(const Eigen::Isometry3d& tip_in_base, IkScratch&) const {
+  const detail::Q7Sweep q7s = sweep(tip_in_base);
+  const auto stop = [](const JointVector&) { return true; };
+  for (int j = 0; j < q7s.count(); ++j) {
+    if (for_each_verified(tip_in_base, q7s.value(j), nullptr, stop)) return true;
   }
-  return false;
+  return refine(tip_in_base, q7s, nullptr, stop);
 }
 
 std::optional<JointVector> PandaIkSolver::solve(const Eigen::Isometry3d& tip_in_base, IkScratch&,
@@ -266,8 +406,15 @@ std::optional<JointVector> PandaIkSolver::solve(const Eigen::Isometry3d& tip_in_
     return false;  // look at every solution
   };
   if (seed != nullptr) for_each_verified(tip_in_base, (*seed)[6], seed, consider);
-  for (int j = 0; j < kSweepSamples; ++j)
-    for_each_verified(tip_in_base, sweep_value(geometry_, j), seed, consider);
+  const detail::Q7Sweep q7s = sweep(tip_in_base);
+  for (int j = 0; j < q7s.count(); ++j)
+    for_each_verified(tip_in_base, q7s.value(j), seed, consider);
+  if (!best) {
+    refine(tip_in_base, q7s, seed, [&](const JointVector& q) {
+      consider(q);
+      return true;
+    });
+  }
   return best;
 }
 

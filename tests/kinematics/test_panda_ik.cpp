@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -88,6 +89,36 @@ TEST(PandaIk, ForwardKinematicsFramesAreSolved) {
   const std::size_t checked = (count + 9) / 10;
   EXPECT_GE(static_cast<double>(swept), 0.99 * static_cast<double>(checked))
       << swept << " of " << checked;
+}
+
+// Frames of joint vectors with joint 2, 4 or 7 on a limit: their feasible q7 form narrow intervals
+// (bounded by that limit), most narrower than the sweep's spacing (0.09 rad): the numeric
+// solver's misses of the plain sweep were such frames. The refinement (golden-section search of
+// the limit violation next to the best sample, the q7 limits tried themselves) finds them.
+TEST(PandaIk, FramesWithAJointOnItsLimitAreFound) {
+  GRASPMAP_REQUIRE_SHARED(urdf, kPanda);
+  const ArmModel arm = panda(urdf);
+  const PandaIkSolver& solver = *arm.panda_solver();
+  const KinematicChain& chain = arm.chain();
+  IkScratch scratch;
+  Rng rng(43);
+  const std::size_t count = test::scaled_count(3000);
+  std::size_t found = 0;
+  for (std::size_t trial = 0; trial < count; ++trial) {
+    JointVector q = test::random_joints(chain, rng);
+    const int joint = std::array<int, 3>{1, 3, 6}[trial % 3];
+    q[joint] = trial % 2 == 0 ? chain.lower()[joint] : chain.upper()[joint];
+    const Eigen::Isometry3d target = chain.forward(q);
+    const bool yes = solver.reachable(target, scratch);
+    found += yes;
+    if (yes && trial % 5 == 0) {
+      const auto solution = solver.solve(target, scratch);
+      ASSERT_TRUE(solution.has_value()) << trial;
+      EXPECT_TRUE(test::solves(chain, *solution, target, solver.tolerance()));
+    }
+  }
+  EXPECT_GE(static_cast<double>(found), 0.995 * static_cast<double>(count))
+      << found << " of " << count;
 }
 
 TEST(PandaIk, SeedReturnsTheSeedForItsOwnFrame) {

@@ -50,13 +50,22 @@ struct PandaSolutions {
 /// roots), (3) q5 and q6 by one rotation each, (4) q1, q2 from R_s w3 (two intersecting axes:
 /// Paden-Kahan 2, two signs) and q3 by one rotation.
 ///
-/// Redundancy: solve() and reachable() sweep q7 over its limits at kSweepSamples evenly spaced
-/// values (frames whose |W - S| is out of the elbow's range for a q7 are skipped without solving),
-/// so reachable() is not exact: a frame reachable only in q7 intervals narrower than the spacing
-/// can be missed (a false negative, never a false positive: every answer is verified by FK).
+/// Redundancy: solve() and reachable() sweep q7 over the part of its limits where |W - S| is
+/// within the elbow's range (closed form: |W(q7) - S|^2 is a sinusoid in q7), at kSweepSamples x
+/// that part's fraction of the range evenly spaced values, at least kMinSweepSamples. So
+/// reachable() is not exact: a frame reachable only in q7 intervals narrower than the spacing
+/// (made narrow by the other joints' limits) would be missed; when the sweep finds nothing, the
+/// sample whose solutions come nearest the joint limits is refined (the q7 limits next to it, then
+/// a golden-section search of the limit violation between its neighbours), which finds most of
+/// them. Misses are false negatives, never false positives: every answer is verified by FK.
+namespace detail {
+class Q7Sweep;
+}
+
 class PandaIkSolver final : public IkSolver {
  public:
   static constexpr int kSweepSamples = 64;
+  static constexpr int kMinSweepSamples = 16;
 
   /// The chain's layout, or nothing with the reason in `why_not`.
   static std::optional<PandaGeometry> analyse(const KinematicChain& chain, std::string* why_not,
@@ -85,6 +94,20 @@ class PandaIkSolver final : public IkSolver {
  private:
   /// Calls visit(q) for each solution at q7 within the limits and verified by FK, until it
   /// returns true; returns whether one did.
+  /// The q7 values to solve at for this frame.
+  detail::Q7Sweep sweep(const Eigen::Isometry3d& tip_in_base) const;
+  /// The least, over the closed-form solutions at q7, of the largest signed limit violation of
+  /// their joints (<= 0: within the limits; kNoSolution without solutions).
+  double limit_violation(const Eigen::Isometry3d& tip_in_base, double q7) const;
+  static constexpr double kNoSolution = 10.0;
+  /// After a sweep without a solution: when a sample's limit violation is below kRefineBelow
+  /// (rad), the q7 limits near it and a golden-section search of kRefineIterations steps between
+  /// its neighbours look for a q7 within the limits; calls visit like for_each_verified.
+  template <class Visit>
+  bool refine(const Eigen::Isometry3d& tip_in_base, const detail::Q7Sweep& q7s,
+              const JointVector* preferred, const Visit& visit) const;
+  static constexpr double kRefineBelow = 0.25;
+  static constexpr int kRefineIterations = 12;
   template <class Visit>
   bool for_each_verified(const Eigen::Isometry3d& tip_in_base, double q7,
                          const JointVector* preferred, const Visit& visit) const;
