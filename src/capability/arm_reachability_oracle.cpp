@@ -2,6 +2,7 @@
 
 #include <cstring>
 
+#include "graspmap/core/error.hpp"
 #include "graspmap/core/fnv1a.hpp"
 
 namespace graspmap {
@@ -24,11 +25,24 @@ std::uint64_t frame_key(const Eigen::Isometry3d& frame) {
 
 }  // namespace
 
+ArmReachabilityOracle::SolverChoice ArmReachabilityOracle::choice_from_name(
+    const std::string& name) {
+  if (name == "auto") return SolverChoice::automatic;
+  if (name == "analytic") return SolverChoice::analytic;
+  if (name == "numeric") return SolverChoice::numeric;
+  throw InputError("unknown solver '" + name + "' (auto, analytic or numeric)");
+}
+
 ArmReachabilityOracle::ArmReachabilityOracle(ArmModel arm, std::string arm_label,
                                              SolverChoice choice)
-    : arm_(std::move(arm)),
-      label_(std::move(arm_label)),
-      solver_(choice == SolverChoice::numeric ? &arm_.numeric_solver() : &arm_.solver()) {}
+    : arm_(std::move(arm)), label_(std::move(arm_label)), solver_(&arm_.solver()) {
+  if (choice == SolverChoice::numeric) solver_ = &arm_.numeric_solver();
+  if (choice == SolverChoice::analytic) {
+    solver_ = arm_.analytic_solver();
+    if (solver_ == nullptr)
+      throw InputError("the arm has no analytic IK solver: " + arm_.analytic_unavailable_reason());
+  }
+}
 
 bool ArmReachabilityOracle::reachable(const Eigen::Isometry3d& tip_in_base) const {
   thread_local IkScratch scratch;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <condition_variable>
+#include <ctime>
 #include <exception>
 #include <mutex>
 #include <thread>
@@ -10,7 +11,9 @@
 #include "graspmap/capability/map_file.hpp"
 #include "graspmap/capability/sphere_sampling.hpp"
 #include "graspmap/core/error.hpp"
+#include "graspmap/core/parallel_for.hpp"
 #include "graspmap/core/progress.hpp"
+#include "graspmap/core/random.hpp"
 #include "graspmap/core/timing.hpp"
 
 namespace graspmap {
@@ -187,6 +190,52 @@ ReachabilitySphereMap build_sphere_map(const ReachabilityOracle& oracle,
   local.seconds = clock.seconds();
   if (report) *report = local;
   return map;
+}
+
+double BuildEstimate::extrapolated_seconds() const {
+  return voxels_timed == 0
+             ? 0.0
+             : seconds * static_cast<double>(voxels_to_sample) / static_cast<double>(voxels_timed);
+}
+
+double BuildEstimate::extrapolated_cpu_seconds_per_thread() const {
+  return voxels_timed == 0 ? 0.0
+                           : cpu_seconds / threads * static_cast<double>(voxels_to_sample) /
+                                 static_cast<double>(voxels_timed);
+}
+
+BuildEstimate estimate_build(const ReachabilityOracle& oracle, const MapSettings& settings,
+                             std::size_t voxels, std::uint64_t seed, int threads) {
+  if (voxels == 0) throw InputError("a build estimate needs at least one voxel");
+  const MapHeader header = MapHeader::for_oracle(oracle, settings);
+  const VoxelSampler sampler(header);
+  std::vector<std::size_t> inside;
+  for (std::size_t v = 0; v < header.grid.size(); ++v)
+    if (!sampler.outside_reach(header.grid.center(v))) inside.push_back(v);
+  BuildEstimate estimate;
+  estimate.voxels_to_sample = inside.size();
+  // A seeded partial Fisher-Yates shuffle: the first `voxels` are a uniform sample.
+  Rng rng(seed);
+  const std::size_t n = std::min(voxels, inside.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto j =
+        i + static_cast<std::size_t>(rng.uniform() * static_cast<double>(inside.size() - i));
+    std::swap(inside[i], inside[std::min(j, inside.size() - 1)]);
+  }
+  estimate.voxels_timed = n;
+  estimate.threads = resolve_thread_count(threads);
+  const std::size_t words = (static_cast<std::size_t>(header.points) + 63) / 64;
+  std::vector<std::uint64_t> calls(n, 0);
+  Stopwatch clock;
+  const std::clock_t cpu_start = std::clock();
+  parallel_for(n, estimate.threads, [&](std::size_t t, std::size_t) {
+    std::vector<std::uint64_t> bits(words);
+    calls[t] = sampler.sample(oracle, header.grid.center(inside[t]), bits);
+  });
+  estimate.cpu_seconds = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
+  estimate.seconds = clock.seconds();
+  for (const auto c : calls) estimate.oracle_calls += c;
+  return estimate;
 }
 
 }  // namespace graspmap

@@ -26,6 +26,7 @@ struct ArmOptions {
   std::string arm = "default";
   std::string base;
   std::string tip;
+  std::string solver = "auto";
 
   void add_to(CLI::App& command, bool from_map) {
     command.add_option("--arm", arm,
@@ -34,6 +35,13 @@ struct ArmOptions {
                                 : "arm: default (the shipped iiwa 14) or a URDF file");
     command.add_option("--base", base, "base link of the arm chain (URDF arms)");
     command.add_option("--tip", tip, "tip link (flange) of the arm chain (URDF arms)");
+    command
+        .add_option("--solver", solver,
+                    from_map ? "IK to check against: auto, analytic or numeric (default: the "
+                               "solver the map was built with)"
+                             : "IK deciding reachability: auto (analytic when the arm has one, "
+                               "else numeric; the default), analytic or numeric")
+        ->check(CLI::IsMember({"auto", "analytic", "numeric"}));
   }
 
   ArmReachabilityOracle oracle() const {
@@ -43,11 +51,13 @@ struct ArmOptions {
         throw InputError("--base and --tip choose links of a URDF arm; the default arm is " +
                          std::string(ArmModel::kDefaultBaseLink) + " -> " +
                          std::string(ArmModel::kDefaultTipLink));
-      return ArmReachabilityOracle(ArmModel::default_arm(), "default");
+      return ArmReachabilityOracle(ArmModel::default_arm(), "default",
+                                   ArmReachabilityOracle::choice_from_name(solver));
     }
     if (base.empty() || tip.empty())
       throw InputError("a URDF arm needs --base LINK and --tip LINK");
-    return ArmReachabilityOracle(ArmModel::load(arm, base, tip), arm);
+    return ArmReachabilityOracle(ArmModel::load(arm, base, tip), arm,
+                                 ArmReachabilityOracle::choice_from_name(solver));
   }
 };
 
@@ -95,6 +105,9 @@ nlohmann::json counts_json(const AgreementCounts& counts) {
 ArmReachabilityOracle oracle_for_map(const ArmOptions& options, const std::string& path,
                                      const MapHeader& header) {
   ArmOptions chosen = options;
+  // Without --solver: the solver the map was built with (numeric for numeric maps).
+  if (chosen.solver.empty())
+    chosen.solver = header.arm.solver == "numeric-dls" ? "numeric" : "auto";
   if (chosen.arm.empty()) {
     chosen.arm = header.arm.arm;
     if (chosen.arm != "default") {
@@ -140,6 +153,7 @@ void register_build(CLI::App& capmap) {
     int threads = 0;
     double checkpoint_seconds = 30.0;
     bool progress = false;
+    std::size_t estimate_voxels = 0;
     std::string out;
   };
   auto args = std::make_shared<Args>();
@@ -158,10 +172,34 @@ void register_build(CLI::App& capmap) {
       ->check(finite_range(0.01, 1e6));
   build->add_flag("--progress", args->progress,
                   "draw the progress bar even when stderr is not a terminal");
-  build->add_option("--out", args->out, "output map file (HDF5)")->required();
+  CLI::Option* out =
+      build->add_option("--out", args->out, "output map file (HDF5; required unless --estimate)");
+  build
+      ->add_option("--estimate", args->estimate_voxels,
+                   "time N voxels drawn at random among those inside the reach and extrapolate "
+                   "the build's sampling time; writes no map")
+      ->check(CLI::PositiveNumber)
+      ->excludes(out);
   build->callback([args] {
     args->settings.validate();
     const ArmReachabilityOracle oracle = args->arm.oracle();
+    if (args->estimate_voxels > 0) {
+      const BuildEstimate estimate =
+          estimate_build(oracle, args->settings, args->estimate_voxels, 1, args->threads);
+      print_json({{"arm", oracle.description().arm},
+                  {"solver", oracle.description().solver},
+                  {"voxels_inside_reach", estimate.voxels_to_sample},
+                  {"voxels_timed", estimate.voxels_timed},
+                  {"ik_calls", estimate.oracle_calls},
+                  {"threads", estimate.threads},
+                  {"seconds", estimate.seconds},
+                  {"cpu_seconds", estimate.cpu_seconds},
+                  {"extrapolated_sampling_seconds", estimate.extrapolated_seconds()},
+                  {"extrapolated_sampling_seconds_on_idle_cores",
+                   estimate.extrapolated_cpu_seconds_per_thread()}});
+      return;
+    }
+    if (args->out.empty()) throw InputError("capmap build needs --out FILE (or --estimate N)");
     BuildOptions options;
     options.threads = args->threads;
     options.checkpoint = args->out + ".checkpoint";
@@ -274,6 +312,7 @@ void register_eval(CLI::App& capmap) {
   };
   auto args = std::make_shared<Args>();
   args->arm.arm.clear();
+  args->arm.solver.clear();
   CLI::App* eval = capmap.add_subcommand(
       "eval", "agreement of the map with exact IK over random frames in the map's cube");
   eval->add_option("map", args->path, "capability map (HDF5)")->required();

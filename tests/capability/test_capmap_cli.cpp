@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "graspmap/capability/map_file.hpp"
+#include "graspmap/kinematics/arm_model.hpp"
 #include "test_support.hpp"
 
 namespace graspmap {
@@ -85,6 +86,55 @@ TEST(CapmapCli, BadInputIsAClearError) {
   const auto bad_pose =
       run_cli({"capmap", "query", map.string(), "--pose", "0", "0", "0", "0", "0", "0", "0"});
   EXPECT_EQ(bad_pose.exit_code, 1) << bad_pose.err;
+}
+
+TEST(CapmapCli, SolverChoiceAndBuildEstimate) {
+  const fs::path dir = test::temp_dir("cli-solver");
+  const fs::path urdf = dir / "iiwa14.urdf";
+  test::write_bytes(urdf, ArmModel::default_arm_urdf());
+  // --solver numeric: the map records the numeric solver and eval checks against it by default;
+  // --solver analytic checks the same map against the exact SRS IK instead.
+  const fs::path numeric = dir / "numeric.h5";
+  const auto build = run_cli({"capmap", "build", "--voxel", "0.3", "--points", "8", "--rolls", "1",
+                              "--solver", "numeric", "--out", numeric.string()});
+  ASSERT_EQ(build.exit_code, 0) << build.err;
+  EXPECT_EQ(nlohmann::json::parse(build.out)["arm"]["solver"], "numeric-dls");
+  const auto eval = run_cli({"capmap", "eval", numeric.string(), "--samples", "300"});
+  ASSERT_EQ(eval.exit_code, 0) << eval.err;
+  EXPECT_EQ(nlohmann::json::parse(eval.out)["solver"], "numeric-dls");
+  const auto exact =
+      run_cli({"capmap", "eval", numeric.string(), "--samples", "300", "--solver", "analytic"});
+  ASSERT_EQ(exact.exit_code, 0) << exact.err;
+  const auto exact_json = nlohmann::json::parse(exact.out);
+  EXPECT_EQ(exact_json["solver"], "srs-analytic");
+  EXPECT_EQ(exact_json["headline"]["agreement"], exact_json["inside_reach_sphere"]["agreement"]);
+  // The estimate times voxels and writes nothing.
+  const auto estimate =
+      run_cli({"capmap", "build", "--voxel", "0.1", "--estimate", "30", "--threads", "2"});
+  ASSERT_EQ(estimate.exit_code, 0) << estimate.err;
+  const auto figures = nlohmann::json::parse(estimate.out);
+  EXPECT_EQ(figures["voxels_timed"], 30);
+  EXPECT_EQ(figures["solver"], "srs-analytic");
+  // The 10 cm map of the iiwa has 4,139 voxels inside the reach (docs/BENCHMARKS.md).
+  EXPECT_EQ(figures["voxels_inside_reach"], 4139);
+  EXPECT_GT(figures["ik_calls"].get<int>(), 0);
+  EXPECT_GE(figures["extrapolated_sampling_seconds"].get<double>(),
+            figures["seconds"].get<double>());
+  // Bad choices are clear errors: an unknown solver, --analytic on a chain without one, --out
+  // with --estimate.
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"capmap", "build", "--solver", "fast", "--out",
+                                 (dir / "x.h5").string()},
+        std::vector<std::string>{"capmap", "build", "--arm", urdf.string(), "--base", "base_link",
+                                 "--tip", "link_4", "--solver", "analytic", "--out",
+                                 (dir / "x.h5").string()},
+        std::vector<std::string>{"capmap", "build", "--estimate", "3", "--out",
+                                 (dir / "x.h5").string()}}) {
+    const auto result = run_cli(args);
+    EXPECT_EQ(result.exit_code, 1) << args[2] << ": " << result.err;
+    EXPECT_NE(result.err.find("error"), std::string::npos) << result.err;
+  }
+  EXPECT_FALSE(fs::exists(dir / "x.h5"));
 }
 
 TEST(CapmapCli, KilledBuildResumesFromItsCheckpoint) {

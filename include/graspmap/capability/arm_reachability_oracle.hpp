@@ -16,7 +16,11 @@ namespace graspmap {
 /// order.
 class ArmReachabilityOracle final : public ReachabilityOracle {
  public:
-  enum class SolverChoice { automatic, numeric };
+  /// automatic: the analytic solver when the arm has one, else the numeric one; analytic: the
+  /// analytic one (InputError with the reason when the arm has none); numeric: always numeric.
+  enum class SolverChoice { automatic, analytic, numeric };
+  /// "auto", "analytic" or "numeric" (InputError otherwise).
+  static SolverChoice choice_from_name(const std::string& name);
 
   /// `arm_label` names the arm in map files: "default" or the URDF path.
   ArmReachabilityOracle(ArmModel arm, std::string arm_label,

@@ -88,7 +88,7 @@ class CapabilityMap {
     float low;
     float high;
     std::uint32_t absolute;
-    float sin_angle;     ///< of the shape's opening angle
+    float sin_angle;  ///< of the shape's opening angle
     float cos_angle;
     std::uint32_t kind;  ///< ShapeKind
   };

@@ -64,6 +64,25 @@ ReachabilitySphereMap build_sphere_map(const ReachabilityOracle& oracle,
                                        const BuildOptions& options = {},
                                        BuildReport* report = nullptr);
 
+/// What a build of the whole map would cost, from a sample of its voxels.
+struct BuildEstimate {
+  std::size_t voxels_to_sample = 0;  ///< voxels of the map not wholly outside the reach
+  std::size_t voxels_timed = 0;
+  std::uint64_t oracle_calls = 0;  ///< made for the timed voxels
+  double seconds = 0.0;            ///< wall time of the timed voxels
+  double cpu_seconds = 0.0;        ///< process CPU time of the timed voxels
+  int threads = 1;
+  /// The whole map's sampling time extrapolated from the timed voxels: wall time, and CPU
+  /// time divided over the threads (the wall time on otherwise idle cores).
+  double extrapolated_seconds() const;
+  double extrapolated_cpu_seconds_per_thread() const;
+};
+
+/// Samples `voxels` of the map's voxels inside the reach, drawn uniformly without replacement
+/// (seeded), on `threads` threads, and extrapolates the build's sampling time. Builds no map.
+BuildEstimate estimate_build(const ReachabilityOracle& oracle, const MapSettings& settings,
+                             std::size_t voxels, std::uint64_t seed = 1, int threads = 0);
+
 /// The number of build threads for a request (0 = hardware concurrency, at least 1).
 int resolve_thread_count(int requested);
 
