@@ -274,8 +274,7 @@ PandaSolutions PandaIkSolver::solutions_at(const Eigen::Isometry3d& tip_in_base,
   return out;
 }
 
-double PandaIkSolver::limit_violation(const Eigen::Isometry3d& tip_in_base, double q7) const {
-  const PandaSolutions solutions = solutions_at(tip_in_base, q7);
+double PandaIkSolver::least_violation(const PandaSolutions& solutions) const {
   double best = kNoSolution;
   for (int k = 0; k < solutions.count; ++k) {
     double worst = -std::numeric_limits<double>::infinity();
@@ -293,20 +292,16 @@ double PandaIkSolver::limit_violation(const Eigen::Isometry3d& tip_in_base, doub
   return best;
 }
 
+double PandaIkSolver::limit_violation(const Eigen::Isometry3d& tip_in_base, double q7) const {
+  return least_violation(solutions_at(tip_in_base, q7));
+}
+
 template <class Visit>
 bool PandaIkSolver::refine(const Eigen::Isometry3d& tip_in_base, const detail::Q7Sweep& q7s,
-                           const JointVector* preferred, const Visit& visit) const {
-  // The sample nearest to a solution within the limits.
-  int best_j = -1;
-  double best_violation = kRefineBelow;
-  for (int j = 0; j < q7s.count(); ++j) {
-    const double violation = limit_violation(tip_in_base, q7s.value(j));
-    if (violation < best_violation) {
-      best_violation = violation;
-      best_j = j;
-    }
-  }
-  if (best_j < 0) return false;
+                           const SweepNearest& nearest, const JointVector* preferred,
+                           const Visit& visit) const {
+  if (nearest.sample < 0 || !(nearest.violation < kRefineBelow)) return false;
+  const int best_j = nearest.sample;
   const double lower = std::isfinite(geometry_.lower[6]) ? geometry_.lower[6] : -detail::kPi;
   const double upper = std::isfinite(geometry_.upper[6]) ? geometry_.upper[6] : detail::kPi;
   const double at = q7s.value(best_j);
@@ -344,8 +339,13 @@ bool PandaIkSolver::refine(const Eigen::Isometry3d& tip_in_base, const detail::Q
 
 template <class Visit>
 bool PandaIkSolver::for_each_verified(const Eigen::Isometry3d& tip_in_base, double q7,
-                                      const JointVector* preferred, const Visit& visit) const {
+                                      const JointVector* preferred, const Visit& visit,
+                                      SweepNearest* nearest, int sample) const {
   const PandaSolutions solutions = solutions_at(tip_in_base, q7);
+  if (nearest != nullptr) {
+    const double violation = least_violation(solutions);
+    if (violation < nearest->violation) *nearest = {sample, violation};
+  }
   JointVector q(7);
   for (int k = 0; k < solutions.count; ++k) {
     bool inside = true;
@@ -376,10 +376,11 @@ detail::Q7Sweep PandaIkSolver::sweep(const Eigen::Isometry3d& tip_in_base) const
 bool PandaIkSolver::reachable(const Eigen::Isometry3d& tip_in_base, IkScratch&) const {
   const detail::Q7Sweep q7s = sweep(tip_in_base);
   const auto stop = [](const JointVector&) { return true; };
+  SweepNearest nearest;
   for (int j = 0; j < q7s.count(); ++j) {
-    if (for_each_verified(tip_in_base, q7s.value(j), nullptr, stop)) return true;
+    if (for_each_verified(tip_in_base, q7s.value(j), nullptr, stop, &nearest, j)) return true;
   }
-  return refine(tip_in_base, q7s, nullptr, stop);
+  return refine(tip_in_base, q7s, nearest, nullptr, stop);
 }
 
 std::optional<JointVector> PandaIkSolver::solve(const Eigen::Isometry3d& tip_in_base, IkScratch&,
@@ -407,10 +408,11 @@ std::optional<JointVector> PandaIkSolver::solve(const Eigen::Isometry3d& tip_in_
   };
   if (seed != nullptr) for_each_verified(tip_in_base, (*seed)[6], seed, consider);
   const detail::Q7Sweep q7s = sweep(tip_in_base);
+  SweepNearest nearest;
   for (int j = 0; j < q7s.count(); ++j)
-    for_each_verified(tip_in_base, q7s.value(j), seed, consider);
+    for_each_verified(tip_in_base, q7s.value(j), seed, consider, &nearest, j);
   if (!best) {
-    refine(tip_in_base, q7s, seed, [&](const JointVector& q) {
+    refine(tip_in_base, q7s, nearest, seed, [&](const JointVector& q) {
       consider(q);
       return true;
     });

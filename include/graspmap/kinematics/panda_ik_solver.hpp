@@ -92,25 +92,33 @@ class PandaIkSolver final : public IkSolver {
   PandaSolutions solutions_at(const Eigen::Isometry3d& tip_in_base, double q7) const;
 
  private:
-  /// Calls visit(q) for each solution at q7 within the limits and verified by FK, until it
-  /// returns true; returns whether one did.
   /// The q7 values to solve at for this frame.
   detail::Q7Sweep sweep(const Eigen::Isometry3d& tip_in_base) const;
+  static constexpr double kNoSolution = 10.0;
   /// The least, over the closed-form solutions at q7, of the largest signed limit violation of
   /// their joints (<= 0: within the limits; kNoSolution without solutions).
   double limit_violation(const Eigen::Isometry3d& tip_in_base, double q7) const;
-  static constexpr double kNoSolution = 10.0;
+  double least_violation(const PandaSolutions& solutions) const;
+  /// The sweep's sample of least limit violation (-1: none yet).
+  struct SweepNearest {
+    int sample = -1;
+    double violation = kNoSolution;
+  };
   /// After a sweep without a solution: when a sample's limit violation is below kRefineBelow
   /// (rad), the q7 limits near it and a golden-section search of kRefineIterations steps between
   /// its neighbours look for a q7 within the limits; calls visit like for_each_verified.
   template <class Visit>
   bool refine(const Eigen::Isometry3d& tip_in_base, const detail::Q7Sweep& q7s,
-              const JointVector* preferred, const Visit& visit) const;
+              const SweepNearest& nearest, const JointVector* preferred, const Visit& visit) const;
   static constexpr double kRefineBelow = 0.25;
   static constexpr int kRefineIterations = 12;
+  /// Calls visit(q) for each solution at q7 within the limits and verified by FK, until it
+  /// returns true; returns whether one did. With `nearest`, records sample `sample`'s least
+  /// limit violation there when it is the least so far.
   template <class Visit>
   bool for_each_verified(const Eigen::Isometry3d& tip_in_base, double q7,
-                         const JointVector* preferred, const Visit& visit) const;
+                         const JointVector* preferred, const Visit& visit,
+                         SweepNearest* nearest = nullptr, int sample = -1) const;
 
   KinematicChain chain_;
   PandaGeometry geometry_;
