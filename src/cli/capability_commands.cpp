@@ -22,10 +22,30 @@ namespace graspmap::cli {
 
 namespace {
 
-/// The reachability oracle of the arm the options name, labelled with --arm.
-ArmReachabilityOracle arm_oracle(const ArmOptions& options) {
-  return ArmReachabilityOracle(options.load(), options.arm);
-}
+/// --arm --base --tip (the CLI's ArmOptions) and --solver: the arm and IK a capability command
+/// decides reachability with.
+struct ArmSolverOptions {
+  ArmOptions arm;
+  std::string solver = "auto";
+
+  void add_to(CLI::App& command, bool from_map) {
+    arm.add_to(command, from_map ? "arm to check against: default or a URDF file (default: the "
+                                   "arm the map was built for)"
+                                 : "arm: default (the shipped iiwa 14) or a URDF file");
+    command
+        .add_option("--solver", solver,
+                    from_map ? "IK to check against: auto, analytic or numeric (default: the "
+                               "solver the map was built with)"
+                             : "IK deciding reachability: auto (analytic when the arm has one, "
+                               "else numeric; the default), analytic or numeric")
+        ->check(CLI::IsMember({"auto", "analytic", "numeric"}));
+  }
+
+  ArmReachabilityOracle oracle() const {
+    return ArmReachabilityOracle(arm.load(), arm.arm,
+                                 ArmReachabilityOracle::choice_from_name(solver));
+  }
+};
 
 nlohmann::json vector_json(const Eigen::Vector3d& v) {
   return {v.x(), v.y(), v.z()};
@@ -68,17 +88,20 @@ nlohmann::json counts_json(const AgreementCounts& counts) {
 }
 
 /// The arm a map is checked against: --arm if given, else the one recorded in the map.
-ArmReachabilityOracle oracle_for_map(const ArmOptions& options, const std::string& path,
+ArmReachabilityOracle oracle_for_map(const ArmSolverOptions& options, const std::string& path,
                                      const MapHeader& header) {
-  ArmOptions chosen = options;
-  if (chosen.arm.empty()) {
-    chosen.arm = header.arm.arm;
-    if (chosen.arm != "default") {
-      if (chosen.base.empty()) chosen.base = header.arm.base_link;
-      if (chosen.tip.empty()) chosen.tip = header.arm.tip_link;
+  ArmSolverOptions chosen = options;
+  // Without --solver: the solver the map was built with (numeric for numeric maps).
+  if (chosen.solver.empty())
+    chosen.solver = header.arm.solver == "numeric-dls" ? "numeric" : "auto";
+  if (chosen.arm.arm.empty()) {
+    chosen.arm.arm = header.arm.arm;
+    if (chosen.arm.arm != "default") {
+      if (chosen.arm.base.empty()) chosen.arm.base = header.arm.base_link;
+      if (chosen.arm.tip.empty()) chosen.arm.tip = header.arm.tip_link;
     }
   }
-  ArmReachabilityOracle oracle = arm_oracle(chosen);
+  ArmReachabilityOracle oracle = chosen.oracle();
   require_same_arm(path, header, oracle.description());
   return oracle;
 }
@@ -111,17 +134,18 @@ class StopOnSignal {
 
 void register_build(CLI::App& capmap) {
   struct Args {
-    ArmOptions arm;
+    ArmSolverOptions arm;
     MapSettings settings;
     int threads = 0;
     double checkpoint_seconds = 30.0;
     bool progress = false;
+    std::size_t estimate_voxels = 0;
     std::string out;
   };
   auto args = std::make_shared<Args>();
   CLI::App* build = capmap.add_subcommand(
       "build", "build the capability map of an arm (resumes from OUT.checkpoint if present)");
-  args->arm.add_to(*build);
+  args->arm.add_to(*build, false);
   build->add_option("--voxel", args->settings.voxel_edge, "voxel edge in metres (default 0.05)");
   build->add_option("--points", args->settings.points,
                     "points per reachability sphere (default 200)");
@@ -134,10 +158,34 @@ void register_build(CLI::App& capmap) {
       ->check(finite_range(0.01, 1e6));
   build->add_flag("--progress", args->progress,
                   "draw the progress bar even when stderr is not a terminal");
-  add_out_option(*build, args->out, "output map file (HDF5)")->required();
+  CLI::Option* out =
+      add_out_option(*build, args->out, "output map file (HDF5; required unless --estimate)");
+  build
+      ->add_option("--estimate", args->estimate_voxels,
+                   "time N voxels drawn at random among those inside the reach and extrapolate "
+                   "the build's sampling time; writes no map")
+      ->check(CLI::PositiveNumber)
+      ->excludes(out);
   build->callback([args] {
     args->settings.validate();
-    const ArmReachabilityOracle oracle = arm_oracle(args->arm);
+    const ArmReachabilityOracle oracle = args->arm.oracle();
+    if (args->estimate_voxels > 0) {
+      const BuildEstimate estimate =
+          estimate_build(oracle, args->settings, args->estimate_voxels, 1, args->threads);
+      print_json({{"arm", oracle.description().arm},
+                  {"solver", oracle.description().solver},
+                  {"voxels_inside_reach", estimate.voxels_to_sample},
+                  {"voxels_timed", estimate.voxels_timed},
+                  {"ik_calls", estimate.oracle_calls},
+                  {"threads", estimate.threads},
+                  {"seconds", estimate.seconds},
+                  {"cpu_seconds", estimate.cpu_seconds},
+                  {"extrapolated_sampling_seconds", estimate.extrapolated_seconds()},
+                  {"extrapolated_sampling_seconds_on_idle_cores",
+                   estimate.extrapolated_cpu_seconds_per_thread()}});
+      return;
+    }
+    if (args->out.empty()) throw InputError("capmap build needs --out FILE (or --estimate N)");
     BuildOptions options;
     options.threads = args->threads;
     options.checkpoint = args->out + ".checkpoint";
@@ -242,36 +290,66 @@ void register_query(CLI::App& capmap) {
 void register_eval(CLI::App& capmap) {
   struct Args {
     std::string path;
-    ArmOptions arm;
+    ArmSolverOptions arm;
     std::uint64_t samples = 1000000;
     std::uint64_t seed = 1;
     int threads = 0;
+    bool breakdown = false;
   };
   auto args = std::make_shared<Args>();
-  args->arm.arm.clear();
+  args->arm.arm.arm.clear();
+  args->arm.solver.clear();
   CLI::App* eval = capmap.add_subcommand(
       "eval", "agreement of the map with exact IK over random frames in the map's cube");
   eval->add_option("map", args->path, "capability map (HDF5)")->required();
-  args->arm.add_to(*eval,
-                   "arm to check against: default or a URDF file (default: the arm the map was "
-                   "built for)");
+  args->arm.add_to(*eval, true);
   eval->add_option("--samples", args->samples, "random frames (default 1000000)")
       ->check(CLI::PositiveNumber);
   add_seed_option(*eval, args->seed);
   add_threads_option(*eval, args->threads, "threads (0 = all cores)");
+  eval->add_flag("--breakdown", args->breakdown,
+                 "also measure each error source's share inside the reach sphere (rolls, "
+                 "voxel position, directions, shape fit, blend of neighbouring voxels; up to 2 x "
+                 "rolls + 1 IK calls a frame)");
   eval->callback([args] {
     const CapabilityMap map = load_capability_map(args->path);
     const ArmReachabilityOracle oracle = oracle_for_map(args->arm, args->path, map.header());
     const MapEvaluation result =
         evaluate_map(map, oracle, args->samples, args->seed, args->threads);
-    print_json({{"map", args->path},
-                {"solver", std::string(oracle.solver().name())},
-                {"solver_exact", oracle.solver().exact()},
-                {"voxel_size", map.grid().edge()},
-                {"seed", args->seed},
-                {"cube", counts_json(result.cube)},
-                {"inside_reach_sphere", counts_json(result.reach_sphere)},
-                {"seconds", result.seconds}});
+    const AgreementCounts& inside = result.reach_sphere;
+    nlohmann::json out = {{"map", args->path},
+                          {"solver", std::string(oracle.solver().name())},
+                          {"solver_exact", oracle.solver().exact()},
+                          {"voxel_size", map.grid().edge()},
+                          {"seed", args->seed},
+                          {"headline",
+                           {{"region", "inside the reach sphere"},
+                            {"agreement", inside.agreement()},
+                            {"false_positives", inside.false_positive_rate()},
+                            {"false_negatives", inside.false_negative_rate()}}},
+                          {"cube", counts_json(result.cube)},
+                          {"inside_reach_sphere", counts_json(inside)},
+                          {"seconds", result.seconds}};
+    if (args->breakdown) {
+      const ReachabilitySphereMap spheres = load_sphere_map(args->path);
+      const ErrorBreakdown sources =
+          evaluate_error_sources(map, spheres, oracle, args->samples, args->seed, args->threads);
+      static constexpr const char* kStages[] = {"exact",      "rolls", "position",
+                                                "directions", "fit",   "blend"};
+      nlohmann::json stages = nlohmann::json::array();
+      for (std::size_t k = 0; k < ErrorBreakdown::kStages; ++k) {
+        nlohmann::json stage = counts_json(sources.stage[k]);
+        stage["stage"] = kStages[k];
+        if (k > 0) {
+          stage["step_changed"] = 1.0 - sources.step[k].agreement();
+          stage["step_turned_reachable"] = sources.step[k].false_positive_rate();
+          stage["step_turned_unreachable"] = sources.step[k].false_negative_rate();
+        }
+        stages.push_back(stage);
+      }
+      out["error_sources"] = {{"stages", stages}, {"seconds", sources.seconds}};
+    }
+    print_json(out);
   });
 }
 
