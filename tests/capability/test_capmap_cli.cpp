@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <fstream>
 #include <thread>
 
 #include <nlohmann/json.hpp>
@@ -135,6 +136,62 @@ TEST(CapmapCli, SolverChoiceAndBuildEstimate) {
     EXPECT_NE(result.err.find("error"), std::string::npos) << result.err;
   }
   EXPECT_FALSE(fs::exists(dir / "x.h5"));
+}
+
+// The planner with the default hand on the Panda's flange (panda_link8) and the UR5's tool0, each
+// with a coarse capability map of its own built by the CLI: the grasps come out, and the arm's IK
+// check after the map (the arm_ik stage) confirms every one.
+TEST(CapmapCli, PlanOnThePandaAndTheUr5WithTheirMaps) {
+  struct Arm {
+    std::string urdf, base, tip;
+  };
+  const std::vector<Arm> arms{
+      {"arms/example-robot-data/robots/panda_description/urdf/panda.urdf", "panda_link0",
+       "panda_link8"},
+      {"arms/example-robot-data/robots/ur_description/urdf/ur5_robot.urdf", "base_link", "tool0"}};
+  const fs::path dir = test::temp_dir("cli-plan-arms");
+  for (const Arm& arm : arms) {
+    GRASPMAP_REQUIRE_SHARED(urdf, arm.urdf);
+    const fs::path map = dir / (arm.tip + ".h5");
+    const auto build = run_cli(
+        {"capmap", "build", "--arm", urdf.string(), "--base", arm.base, "--tip", arm.tip, "--voxel",
+         "0.1", "--points", test::kSanitized ? "12" : "40", "--rolls", "2", "--out", map.string()});
+    ASSERT_EQ(build.exit_code, 0) << build.err;
+    const fs::path stats = dir / (arm.tip + "_stats.json");
+    const auto plan = run_cli({"plan",
+                               "--object",
+                               "mug",
+                               "--count",
+                               "2",
+                               "--seed",
+                               "1",
+                               "--arm",
+                               urdf.string(),
+                               "--base",
+                               arm.base,
+                               "--tip",
+                               arm.tip,
+                               "--capmap",
+                               map.string(),
+                               "--object-pose",
+                               "0.5",
+                               "0",
+                               "0.25",
+                               "0",
+                               "0",
+                               "0",
+                               "1",
+                               "--out",
+                               (dir / (arm.tip + ".jsonl")).string(),
+                               "--stats",
+                               stats.string()});
+    ASSERT_EQ(plan.exit_code, 0) << arm.tip << ": " << plan.err;
+    std::ifstream in(stats);
+    const auto figures = nlohmann::json::parse(in);
+    EXPECT_EQ(figures["grasps"], 2) << arm.tip;
+    for (const auto& stage : figures["funnel"])
+      if (stage["stage"] == "arm_ik") EXPECT_EQ(stage["in"], stage["out"]) << arm.tip;
+  }
 }
 
 TEST(CapmapCli, KilledBuildResumesFromItsCheckpoint) {
