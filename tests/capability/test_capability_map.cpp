@@ -261,7 +261,9 @@ bool brute_force_blend(const CapabilityMap& map, const Eigen::Isometry3d& tip) {
 TEST_F(CapabilityMapTest, BlendedQueryAgreesWithBruteForce) {
   const VoxelGrid& grid = map_->grid();
   Rng rng(6);
-  const std::size_t samples = test::scaled_count(3000);
+  // Not scaled under the sanitizers: a few hundred frames may all fall where the blend and the
+  // single voxel agree (the check that they differ somewhere then fails).
+  const std::size_t samples = 3000;
   std::size_t reachable = 0, differs_from_voxel = 0;
   for (std::size_t s = 0; s < samples; ++s) {
     const Eigen::Isometry3d tip = frame_around(grid, rng);
