@@ -189,8 +189,19 @@ TEST(CapmapCli, PlanOnThePandaAndTheUr5WithTheirMaps) {
     std::ifstream in(stats);
     const auto figures = nlohmann::json::parse(in);
     EXPECT_EQ(figures["grasps"], 2) << arm.tip;
-    for (const auto& stage : figures["funnel"])
-      if (stage["stage"] == "arm_ik") EXPECT_EQ(stage["in"], stage["out"]) << arm.tip;
+    // Every grasp comes with the arm's joints (the exact IK's answer); the map may let through a
+    // candidate the IK then rejects (its false positives), so the arm_ik stage may reject some.
+    std::ifstream grasps(dir / (arm.tip + ".jsonl"));
+    std::string line;
+    int lines = 0;
+    while (std::getline(grasps, line)) {
+      const auto grasp = nlohmann::json::parse(line);
+      ASSERT_TRUE(grasp.contains("arm_joints")) << arm.tip;
+      EXPECT_EQ(grasp["arm_joints"].size(), arm.tip == "tool0" ? 6u : 7u) << arm.tip;
+      EXPECT_TRUE(grasp.contains("flange_pose")) << arm.tip;
+      ++lines;
+    }
+    EXPECT_EQ(lines, 2) << arm.tip;
   }
 }
 
