@@ -6,7 +6,9 @@
 #include <CLI/CLI.hpp>
 
 #include <memory>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "graspmap/grasp_map/grasp_map_sampler.hpp"
 #include "graspmap/grasp_map/online_grasp_map.hpp"
@@ -19,8 +21,13 @@ struct SamplerArgs {
   GraspMapSamplerOptions options;
   std::string frequency_feature = "absolute";
   void add_to(CLI::App& command);
-  /// The options with --frequency-feature applied (validated).
-  GraspMapSamplerOptions resolved() const;
+  /// The options with --frequency-feature applied (validated). With `stored` (a map's tuned
+  /// parameters), those, with only the options given on the command line applied over them.
+  GraspMapSamplerOptions resolved(
+      const std::optional<GraspMapSamplerOptions>& stored = std::nullopt) const;
+
+ private:
+  std::vector<CLI::Option*> given_;  ///< in the order of the fields they set, as add_to adds them
 };
 
 /// `plan --map MAP.h5 [--learn [--checkpoint K]]` and the sampler options that shape the map's

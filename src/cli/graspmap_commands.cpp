@@ -1,4 +1,4 @@
-// graspmap map build | info | export | merge
+// graspmap map build | tune | info | export | merge
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -12,6 +12,7 @@
 #include "graspmap/grasp_map/grasp_map_builder.hpp"
 #include "graspmap/grasp_map/grasp_map_file.hpp"
 #include "graspmap/grasp_map/grasp_map_sampler.hpp"
+#include "graspmap/grasp_map/sampler_tuning.hpp"
 #include "graspmap/mesh/mesh_io.hpp"
 #include "graspmap_cli.hpp"
 #include "planner_setup_options.hpp"
@@ -19,50 +20,79 @@
 namespace graspmap::cli {
 
 void SamplerArgs::add_to(CLI::App& command) {
-  command
-      .add_option("--theta-quality", options.theta_max_quality,
-                  "grasp-map sampler: weight of the face's maximum quality")
-      ->capture_default_str();
-  command
-      .add_option("--theta-frequency", options.theta_frequency,
-                  "grasp-map sampler: weight of the face's grasp frequency")
-      ->capture_default_str();
-  command
-      .add_option("--theta-mean", options.theta_mean_quality,
-                  "grasp-map sampler: weight of the face's mean quality")
-      ->capture_default_str();
-  command
-      .add_option("--frequency-feature", frequency_feature,
-                  "grasp-map sampler: frequency as absolute counts or per unit area")
-      ->check(CLI::IsMember({"absolute", "per-area"}))
-      ->capture_default_str();
-  command
-      .add_option("--floor", options.floor,
-                  "grasp-map sampler: probability spread uniformly over all faces")
-      ->check(finite_range(0.0, 1.0))
-      ->capture_default_str();
-  command
-      .add_option("--min-perplexity", options.min_perplexity,
-                  "grasp-map sampler: the distribution's perplexity (exp entropy) stays at least "
-                  "this fraction of the faces (tempered when more concentrated; 0 = off)")
-      ->check(finite_range(0.0, 1.0))
-      ->capture_default_str();
-  command
-      .add_option("--smoothing", options.smoothing_rings,
-                  "grasp-map sampler: average the features over this many rings of faces")
-      ->check(CLI::Range(0, 64))
-      ->capture_default_str();
+  given_.clear();
+  given_.push_back(command
+                       .add_option("--theta-quality", options.theta_max_quality,
+                                   "grasp-map sampler: weight of the face's maximum quality")
+                       ->capture_default_str());
+  given_.push_back(command
+                       .add_option("--theta-frequency", options.theta_frequency,
+                                   "grasp-map sampler: weight of the face's grasp frequency")
+                       ->capture_default_str());
+  given_.push_back(command
+                       .add_option("--theta-mean", options.theta_mean_quality,
+                                   "grasp-map sampler: weight of the face's mean quality")
+                       ->capture_default_str());
+  given_.push_back(
+      command
+          .add_option("--frequency-feature", frequency_feature,
+                      "grasp-map sampler: frequency as absolute counts or per unit area")
+          ->check(CLI::IsMember({"absolute", "per-area"}))
+          ->capture_default_str());
+  given_.push_back(command
+                       .add_option("--floor", options.floor,
+                                   "grasp-map sampler: probability spread uniformly over all faces")
+                       ->check(finite_range(0.0, 1.0))
+                       ->capture_default_str());
+  given_.push_back(
+      command
+          .add_option("--min-perplexity", options.min_perplexity,
+                      "grasp-map sampler: the distribution's perplexity (exp entropy) stays at "
+                      "least this fraction of the faces (tempered when more concentrated; 0 = off)")
+          ->check(finite_range(0.0, 1.0))
+          ->capture_default_str());
+  given_.push_back(
+      command
+          .add_option("--smoothing", options.smoothing_rings,
+                      "grasp-map sampler: average the features over this many rings of faces")
+          ->check(CLI::Range(0, 64))
+          ->capture_default_str());
 }
 
-GraspMapSamplerOptions SamplerArgs::resolved() const {
-  GraspMapSamplerOptions resolved_options = options;
-  resolved_options.frequency_feature =
+GraspMapSamplerOptions SamplerArgs::resolved(
+    const std::optional<GraspMapSamplerOptions>& stored) const {
+  GraspMapSamplerOptions given = options;
+  given.frequency_feature =
       frequency_feature == "per-area" ? FrequencyFeature::PerUnitArea : FrequencyFeature::Absolute;
-  resolved_options.validate();
-  return resolved_options;
+  GraspMapSamplerOptions result = stored.value_or(given);
+  if (stored) {
+    auto set = [&](std::size_t option, auto field) {
+      if (option < given_.size() && given_[option]->count() > 0) result.*field = given.*field;
+    };
+    set(0, &GraspMapSamplerOptions::theta_max_quality);
+    set(1, &GraspMapSamplerOptions::theta_frequency);
+    set(2, &GraspMapSamplerOptions::theta_mean_quality);
+    set(3, &GraspMapSamplerOptions::frequency_feature);
+    set(4, &GraspMapSamplerOptions::floor);
+    set(5, &GraspMapSamplerOptions::min_perplexity);
+    set(6, &GraspMapSamplerOptions::smoothing_rings);
+  }
+  result.validate();
+  return result;
 }
 
 namespace {
+
+nlohmann::json sampler_json(const GraspMapSamplerOptions& o) {
+  return {{"theta_quality", o.theta_max_quality},
+          {"theta_frequency", o.theta_frequency},
+          {"theta_mean", o.theta_mean_quality},
+          {"frequency_feature",
+           o.frequency_feature == FrequencyFeature::PerUnitArea ? "per-area" : "absolute"},
+          {"floor", o.floor},
+          {"min_perplexity", o.min_perplexity},
+          {"smoothing", o.smoothing_rings}};
+}
 
 nlohmann::json map_info(const GraspMap& map) {
   const auto& frequency = map.frequency();
@@ -97,7 +127,9 @@ nlohmann::json map_info(const GraspMap& map) {
             {"metric", p.metric},
             {"gws", p.gws},
             {"ows", p.ows}}},
-          {"runs", runs}};
+          {"runs", runs},
+          {"tuned_sampler",
+           map.tuned_sampler() ? sampler_json(*map.tuned_sampler()) : nlohmann::json(nullptr)}};
 }
 
 /// Per labelled part of the mesh: grasps and candidates per unit area and the part's success
@@ -254,8 +286,9 @@ GraspMap load_map_for(const std::string& file, const PlanningContext& context) {
 
 std::shared_ptr<const FaceSampler> PlanMapArgs::face_sampler(const PlanningContext& context) const {
   if (map.empty()) return nullptr;
-  return std::make_shared<const GraspMapSampler>(load_map_for(map, context), *context.mesh,
-                                                 sampler.resolved());
+  const GraspMap loaded = load_map_for(map, context);
+  return std::make_shared<const GraspMapSampler>(loaded, *context.mesh,
+                                                 sampler.resolved(loaded.tuned_sampler()));
 }
 
 std::unique_ptr<OnlineGraspMap> PlanMapArgs::online_map(const PlanningContext& context,
@@ -266,7 +299,7 @@ std::unique_ptr<OnlineGraspMap> PlanMapArgs::online_map(const PlanningContext& c
   GraspMap start =
       exists ? load_map_for(map, context) : GraspMap(*context.mesh, grasp_map_parameters(context));
   OnlineGraspMapOptions options;
-  options.sampler = sampler.resolved();
+  options.sampler = sampler.resolved(start.tuned_sampler());
   options.seed = seed;
   options.file = map;
   options.checkpoint_grasps = checkpoint;
@@ -299,6 +332,109 @@ void add_build_command(CLI::App& map_command) {
   build->callback([args] { run_build(*args); });
 }
 
+struct TuneArgs {
+  std::string map;
+  PlannerSetupOptions setup;
+  SamplerArgs sampler;
+  SamplerTuningOptions tuning;
+  std::string out;
+};
+
+nlohmann::json trial_json(const SamplerTrial& trial) {
+  return {{"seed", trial.seed},
+          {"grasps", trial.grasps},
+          {"attempts", trial.attempts},
+          {"attempts_per_grasp",
+           trial.grasps > 0 ? nlohmann::json(trial.attempts_per_grasp()) : nlohmann::json(nullptr)},
+          {"palm_pose_clusters", trial.palm_pose_clusters},
+          {"mean_quality", trial.mean_quality},
+          {"complete", trial.complete}};
+}
+
+void run_tune(const TuneArgs& args) {
+  const PlannerSetup setup = args.setup.to_planner_setup();
+  const auto mesh = args.setup.load_object();
+  const PlanningContext context = PlanningContext::create(mesh, args.setup.load_hand(), setup);
+  GraspMap map = load_map_for(args.map, context);
+  const GraspMapSamplerOptions start = args.sampler.resolved(map.tuned_sampler());
+  SamplerTuningOptions tuning = args.tuning;
+  ProgressBar progress("tuning", tuning.evaluations + 1 + 3 * tuning.held_out_runs);
+  tuning.on_progress = [&](std::size_t done, std::size_t) { progress.set(done); };
+  const SamplerTuningResult result = tune_grasp_map_sampler(context, map, start, tuning);
+  progress.finish();
+  nlohmann::json trials = nlohmann::json::array();
+  for (const SamplerTrial& trial : result.trials) {
+    nlohmann::json entry = trial_json(trial);
+    entry["sampler"] = sampler_json(trial.options);
+    trials.push_back(std::move(entry));
+  }
+  nlohmann::json held_out = nlohmann::json::array();
+  for (const SamplerTuningResult::HeldOut& run : result.held_out)
+    held_out.push_back({{"without_map", trial_json(run.without_map)},
+                        {"start", trial_json(run.start)},
+                        {"best", trial_json(run.best)},
+                        {"min_clusters", run.min_clusters}});
+  const std::string out = args.out.empty() ? args.map : args.out;
+  if (result.improved) {
+    map.set_tuned_sampler(result.best);
+    save_grasp_map(map, out);
+    note("graspmap: stored the tuned sampler parameters in " + out);
+  } else {
+    note("graspmap: the best parameters did not beat the start on the held-apart seeds; " + out +
+         (args.out.empty() ? " left unchanged" : " not written"));
+  }
+  print_json({{"method", "cross-entropy"},
+              {"start", sampler_json(result.start)},
+              {"best", sampler_json(result.best)},
+              {"stored", result.improved},
+              {"training",
+               {{"without_map", trial_json(result.uniform_training)},
+                {"min_clusters", result.min_clusters_training}}},
+              {"held_out",
+               {{"start_attempts_per_grasp", result.start_held_out_attempts_per_grasp()},
+                {"best_attempts_per_grasp", result.best_held_out_attempts_per_grasp()},
+                {"runs", held_out}}},
+              {"trials", trials}});
+}
+
+void add_tune_command(CLI::App& map_command) {
+  auto args = std::make_shared<TuneArgs>();
+  CLI::App* tune = map_command.add_subcommand(
+      "tune",
+      "search the grasp-map sampler's parameters for the fewest attempts per grasp with the "
+      "grasps kept diverse (cross-entropy method), and store them in the map");
+  tune->add_option("map", args->map, "grasp map file (HDF5) of --object")->required();
+  args->setup.add_to(*tune, ContactSampling::Hand);
+  args->sampler.add_to(*tune);
+  tune->add_option("--budget", args->tuning.evaluations, "planner runs in the search")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  tune->add_option("--population", args->tuning.population, "parameter sets per iteration")
+      ->check(CLI::Range(2, 1000))
+      ->capture_default_str();
+  tune->add_option("--grasps", args->tuning.grasps, "grasps per planner run")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  tune->add_option("--min-cluster-ratio", args->tuning.min_cluster_ratio,
+                   "diversity floor: palm-pose clusters at least this fraction of the planner's "
+                   "without the map, in as many grasps")
+      ->check(finite_range(0.0, 1.0))
+      ->capture_default_str();
+  add_seed_option(*tune, args->tuning.seed,
+                  "training seed of the search (the held-apart comparison uses seed + 1)");
+  add_threads_option(*tune, args->tuning.threads, "worker threads per planner run (0 = all cores)");
+  tune->add_option("--max-attempts", args->tuning.max_attempts,
+                   "attempts per planner run before it counts as incomplete (0 = the planner's "
+                   "default)")
+      ->capture_default_str();
+  tune->add_option("--held-out", args->tuning.held_out_runs,
+                   "runs on held-apart seeds (seed + 1 ...) comparing the start and the best")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  tune->add_option("--out", args->out, "write the tuned map here instead of over MAP");
+  tune->callback([args] { run_tune(*args); });
+}
+
 }  // namespace
 
 void register_graspmap_commands(CLI::App& app) {
@@ -306,6 +442,7 @@ void register_graspmap_commands(CLI::App& app) {
   map->require_subcommand(1);
 
   add_build_command(*map);
+  add_tune_command(*map);
 
   auto info_args = std::make_shared<InfoArgs>();
   CLI::App* info = map->add_subcommand(

@@ -111,6 +111,11 @@ void GraspMap::add_run(const GraspMapRun& run) {
   runs_.insert(at, run);
 }
 
+void GraspMap::set_tuned_sampler(std::optional<GraspMapSamplerOptions> options) {
+  if (options) options->validate();
+  tuned_sampler_ = std::move(options);
+}
+
 void GraspMap::merge(const GraspMap& other) {
   if (other.mesh_hash_ != mesh_hash_ || other.num_faces() != num_faces())
     throw InputError("cannot merge grasp maps of different meshes (mesh hash " + hex16(mesh_hash_) +
@@ -141,6 +146,7 @@ void GraspMap::merge(const GraspMap& other) {
   }
   merged.grasps_ += other.grasps_;
   merged.candidate_total_ += other.candidate_total_;
+  merged.tuned_sampler_.reset();
   *this = std::move(merged);
 }
 

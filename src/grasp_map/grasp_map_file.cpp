@@ -97,6 +97,7 @@ struct StoredMap {
   std::vector<double> min_quality;
   std::vector<double> max_quality;
   std::vector<std::int64_t> quality_sum_fixed;
+  std::optional<GraspMapSamplerOptions> tuned_sampler;
 };
 
 StoredMap stored_from(const GraspMap& map) {
@@ -118,6 +119,7 @@ StoredMap stored_from(const GraspMap& map) {
   stored.min_quality = map.min_quality();
   stored.max_quality = map.max_quality();
   stored.quality_sum_fixed = map.quality_sum_fixed();
+  stored.tuned_sampler = map.tuned_sampler();
   return stored;
 }
 
@@ -140,6 +142,17 @@ void write_map(const StoredMap& stored, const std::vector<double>& mean_quality,
   out.attribute<std::uint64_t>("candidates", stored.candidates);
   out.attribute<std::uint64_t>("attempts", stored.attempts);
   out.attribute<double>("quality_scale", GraspMap::kQualityScale);
+  if (const auto& tuned = stored.tuned_sampler) {
+    out.attribute<double>("sampler_theta_max_quality", tuned->theta_max_quality);
+    out.attribute<double>("sampler_theta_frequency", tuned->theta_frequency);
+    out.attribute<double>("sampler_theta_mean_quality", tuned->theta_mean_quality);
+    out.string_attribute(
+        "sampler_frequency_feature",
+        tuned->frequency_feature == FrequencyFeature::PerUnitArea ? "per-area" : "absolute");
+    out.attribute<double>("sampler_floor", tuned->floor);
+    out.attribute<double>("sampler_min_perplexity", tuned->min_perplexity);
+    out.attribute<std::int32_t>("sampler_smoothing_rings", tuned->smoothing_rings);
+  }
   out.group("runs");
   out.dataset("runs/seed", stored.run_seeds, kChecksummed);
   out.dataset("runs/attempts", stored.run_attempts, kChecksummed);
@@ -181,6 +194,21 @@ StoredMap read_map(const hdf5::Reader& in) {
   stored.attempts = in.attribute<std::uint64_t>("attempts");
   if (in.attribute<double>("quality_scale") != GraspMap::kQualityScale)
     in.fail("unexpected quality_scale (this graspmap sums qualities in units of 2^-32)");
+  if (version >= 4 && in.has_attribute("sampler_theta_max_quality")) {
+    GraspMapSamplerOptions tuned;
+    tuned.theta_max_quality = in.attribute<double>("sampler_theta_max_quality");
+    tuned.theta_frequency = in.attribute<double>("sampler_theta_frequency");
+    tuned.theta_mean_quality = in.attribute<double>("sampler_theta_mean_quality");
+    const std::string feature = in.string_attribute("sampler_frequency_feature");
+    if (feature != "absolute" && feature != "per-area")
+      in.fail("unknown sampler_frequency_feature '" + feature + "' (absolute or per-area)");
+    tuned.frequency_feature =
+        feature == "per-area" ? FrequencyFeature::PerUnitArea : FrequencyFeature::Absolute;
+    tuned.floor = in.attribute<double>("sampler_floor");
+    tuned.min_perplexity = in.attribute<double>("sampler_min_perplexity");
+    tuned.smoothing_rings = in.attribute<std::int32_t>("sampler_smoothing_rings");
+    stored.tuned_sampler = tuned;
+  }
   stored.run_seeds = in.dataset<std::uint64_t>("runs/seed");
   stored.run_attempts = in.dataset<std::uint64_t>("runs/attempts");
   if (version >= 3) {
@@ -235,6 +263,7 @@ GraspMap map_from(const StoredMap& stored, const hdf5::Reader& in) {
     map.restore(stored.grasps, stored.candidates, std::move(runs), stored.frequency,
                 stored.face_candidates, stored.min_quality, stored.max_quality,
                 stored.quality_sum_fixed);
+    map.set_tuned_sampler(stored.tuned_sampler);
     return map;
   } catch (const FileError&) {
     throw;

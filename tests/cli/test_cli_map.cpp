@@ -1,6 +1,10 @@
 // The map commands on the real binary: info and export of a saved map, and their errors.
 #include <gtest/gtest.h>
 
+#include <sstream>
+#include <string>
+#include <vector>
+
 #include <nlohmann/json.hpp>
 
 #include "graspmap/core/atomic_file.hpp"
@@ -57,6 +61,106 @@ TEST(GraspMapCli, ErrorsAreReportedNotCrashes) {
   const test::CommandResult broken = test::run_cli({"map", "info", (dir / "broken.h5").string()});
   EXPECT_EQ(broken.exit_code, 1);
   EXPECT_NE(broken.err.find("truncated"), std::string::npos) << broken.err;
+}
+
+namespace tuning {
+
+/// Per grasp line of `plan --out`: its attempt and contact faces (what the seed decides; the
+/// funnel's timings differ run to run).
+std::vector<std::string> grasp_keys(const fs::path& jsonl) {
+  std::vector<std::string> keys;
+  std::istringstream lines(read_file(jsonl));
+  for (std::string line; std::getline(lines, line);) {
+    const nlohmann::json grasp = nlohmann::json::parse(line);
+    keys.push_back(grasp["attempt"].dump() + grasp["faces"].dump());
+  }
+  return keys;
+}
+
+}  // namespace tuning
+
+TEST(GraspMapCli, TunedParametersAreStoredShownAndUsedUnlessOverridden) {
+  const fs::path dir = test::temp_dir("map-tune-cli");
+  const std::string plain = (dir / "mug.h5").string();
+  const test::CommandResult built =
+      test::run_cli({"map", "build", "--object", "mug", "--sampler", "hand", "--grasps", "30",
+                     "--seed", "5", "--out", plain});
+  ASSERT_EQ(built.exit_code, 0) << built.err;
+
+  // A search too small to matter still runs, reports and writes only when it beat the start.
+  const std::string searched = (dir / "searched.h5").string();
+  const test::CommandResult tune =
+      test::run_cli({"map", "tune", plain, "--object", "mug", "--budget", "4", "--population", "2",
+                     "--grasps", "5", "--held-out", "1", "--out", searched});
+  ASSERT_EQ(tune.exit_code, 0) << tune.err;
+  const nlohmann::json report = nlohmann::json::parse(tune.out);
+  EXPECT_EQ(report["method"], "cross-entropy");
+  EXPECT_EQ(report["trials"].size(), 4u);
+  EXPECT_EQ(report["held_out"]["runs"].size(), 1u);
+  EXPECT_EQ(fs::exists(searched), report["stored"].get<bool>());
+
+  // Parameters stored in the map are what `plan --map` uses, as if given as options.
+  GraspMap map = load_grasp_map(plain);
+  GraspMapSamplerOptions tuned;
+  tuned.theta_max_quality = 12.0;
+  tuned.theta_frequency = 2.0;
+  tuned.theta_mean_quality = 4.0;
+  tuned.floor = 0.1;
+  tuned.min_perplexity = 0.2;
+  tuned.smoothing_rings = 1;
+  map.set_tuned_sampler(tuned);
+  const std::string stored = (dir / "stored.h5").string();
+  save_grasp_map(map, stored);
+  const test::CommandResult info = test::run_cli({"map", "info", stored});
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  EXPECT_EQ(nlohmann::json::parse(info.out)["tuned_sampler"]["theta_quality"], 12.0);
+
+  auto plan = [&](const std::string& map_file, const std::string& out,
+                  std::vector<std::string> extra) {
+    std::vector<std::string> args = {
+        "plan",  "--object",          "mug", "--map", map_file, "--count", "4", "--seed", "3",
+        "--out", (dir / out).string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const test::CommandResult result = test::run_cli(args);
+    EXPECT_EQ(result.exit_code, 0) << result.err;
+    return tuning::grasp_keys(dir / out);
+  };
+  const auto with_stored = plan(stored, "stored.jsonl", {});
+  const auto as_options =
+      plan(plain, "options.jsonl",
+           {"--theta-quality", "12", "--theta-frequency", "2", "--theta-mean", "4", "--floor",
+            "0.1", "--min-perplexity", "0.2", "--smoothing", "1"});
+  const auto defaults = plan(plain, "defaults.jsonl", {});
+  ASSERT_EQ(with_stored.size(), 4u);
+  EXPECT_EQ(with_stored, as_options);
+  EXPECT_NE(with_stored, defaults) << "the stored parameters changed nothing: test is void";
+  // An option on the command line overrides the stored value; the others stay stored.
+  const auto overridden = plan(stored, "overridden.jsonl", {"--theta-quality", "8"});
+  const auto overridden_as_options =
+      plan(plain, "overridden_options.jsonl",
+           {"--theta-quality", "8", "--theta-frequency", "2", "--theta-mean", "4", "--floor", "0.1",
+            "--min-perplexity", "0.2", "--smoothing", "1"});
+  EXPECT_EQ(overridden, overridden_as_options);
+}
+
+TEST(GraspMapCli, TuneErrorsAreReportedNotCrashes) {
+  const fs::path dir = test::temp_dir("map-tune-cli");
+  const test::CommandResult missing =
+      test::run_cli({"map", "tune", (dir / "none.h5").string(), "--object", "mug"});
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_NE(missing.err.find("none.h5"), std::string::npos) << missing.err;
+  save_mesh(test::grid_mesh(3), dir / "grid.ply");
+  save_grasp_map(test::random_map(load_mesh(dir / "grid.ply").mesh, 10, 1), dir / "grid.h5");
+  const std::string bytes = read_file(dir / "grid.h5");
+  const test::CommandResult foreign =
+      test::run_cli({"map", "tune", (dir / "grid.h5").string(), "--object", "mug"});
+  EXPECT_EQ(foreign.exit_code, 1);
+  EXPECT_NE(foreign.err.find("graspmap: error:"), std::string::npos) << foreign.err;
+  EXPECT_EQ(read_file(dir / "grid.h5"), bytes) << "a refused map is left untouched";
+  const test::CommandResult budget = test::run_cli(
+      {"map", "tune", (dir / "grid.h5").string(), "--object", "mug", "--budget", "0"});
+  EXPECT_NE(budget.exit_code, 0);
+  EXPECT_NE(budget.err.find("budget"), std::string::npos) << budget.err;
 }
 
 }  // namespace

@@ -125,12 +125,14 @@ TEST_F(GraspMapFileTest, CorruptedBytesAreDetectedNeverMisread) {
 TEST_F(GraspMapFileTest, RefusesAnotherFormatVersion) {
   const fs::path path = saved("version.h5");
   std::string bytes = read_file(path);
-  const std::string key = "format_version 3\n";
+  const std::string key = "format_version " + std::to_string(kGraspMapFormatVersion) + "\n";
   const std::size_t at = bytes.find(key);
   ASSERT_LT(at, 512u);
-  bytes[at + key.size() - 2] = '4';
+  static_assert(kGraspMapFormatVersion < 9, "the edit below writes one digit");
+  bytes[at + key.size() - 2] = static_cast<char>('0' + kGraspMapFormatVersion + 1);
   test::write_bytes(path, bytes);
-  expect_refused(path, "format version 4, this graspmap reads 1 to 3");
+  expect_refused(path, "format version " + std::to_string(kGraspMapFormatVersion + 1) +
+                           ", this graspmap reads 1 to " + std::to_string(kGraspMapFormatVersion));
 }
 
 // A file edited after writing (here its mu attribute, through HDF5 itself) no longer matches its

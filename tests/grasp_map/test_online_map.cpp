@@ -256,7 +256,7 @@ TEST(OnlineGraspMapCli, LearnsIntoANewFileThenPlansWithItAndRefusesBadMaps) {
   const test::CommandResult info = test::run_cli({"map", "info", map});
   ASSERT_EQ(info.exit_code, 0) << info.err;
   const nlohmann::json json = nlohmann::json::parse(info.out);
-  EXPECT_EQ(json["format_version"], 3);
+  EXPECT_EQ(json["format_version"], kGraspMapFormatVersion);
   EXPECT_EQ(json["grasps"], 2);
   EXPECT_EQ(json["learned_grasps"], 2);
   ASSERT_EQ(json["runs"].size(), 1u);

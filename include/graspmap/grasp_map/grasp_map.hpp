@@ -2,10 +2,12 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
 
+#include "graspmap/grasp_map/grasp_map_sampler_options.hpp"
 #include "graspmap/mesh/triangle_mesh.hpp"
 
 namespace graspmap {
@@ -75,6 +77,13 @@ class GraspMap {
   /// parameters, or share a seed.
   void merge(const GraspMap& other);
 
+  /// Sampler parameters tuned for this map (`map tune`), which `plan --map` uses unless options
+  /// override them; empty for a map never tuned. A merge drops them (the statistics they were
+  /// tuned on change); learning keeps them.
+  const std::optional<GraspMapSamplerOptions>& tuned_sampler() const { return tuned_sampler_; }
+  /// InputError when the options are invalid.
+  void set_tuned_sampler(std::optional<GraspMapSamplerOptions> options);
+
   /// InputError unless this map was built for `mesh` (same face count and content hash).
   void check_mesh(const TriangleMesh& mesh) const;
 
@@ -124,6 +133,7 @@ class GraspMap {
   std::vector<double> min_quality_;
   std::vector<double> max_quality_;
   std::vector<std::int64_t> quality_sum_fixed_;
+  std::optional<GraspMapSamplerOptions> tuned_sampler_;
 };
 
 /// The quantised quality that GraspMap sums: round(quality * kQualityScale).

@@ -9,8 +9,9 @@ namespace graspmap {
 
 /// Version of the grasp-map HDF5 layout this build writes; it reads versions 1 (before the `gws`
 /// and `ows` attributes: read as "l1" and "cone") to this one. 2: `gws` and `ows`. 3:
-/// `runs/grasps` and `runs/learning` (read as 0 and false from older files).
-inline constexpr int kGraspMapFormatVersion = 3;
+/// `runs/grasps` and `runs/learning` (read as 0 and false from older files). 4: the `sampler_*`
+/// attributes of a tuned map (`map tune`; none in older files).
+inline constexpr int kGraspMapFormatVersion = 4;
 
 /// Writes the map as HDF5, atomically (a crash leaves the old file or the new one).
 ///
@@ -20,11 +21,15 @@ inline constexpr int kGraspMapFormatVersion = 3;
 /// grasp map", `format_version` (int32), `mesh_hash` (uint64, TriangleMesh::content_hash),
 /// `num_faces`, `hand_name`, `hand_fingerprint` (uint64), `mu`, `friction_edges` (int32), `metric`,
 /// `gws` ("l1" or "linf"), `ows` ("cone" or "normal"), `grasps`, `candidates`, `attempts` (uint64),
-/// `quality_scale` (2^32); datasets `runs/seed`, `runs/attempts`, `runs/grasps` and
-/// `runs/learning` (uint64, one per run; learning 1 for a `plan --learn` run, else 0) and, one
-/// value per face, `faces/frequency`, `faces/candidates` (uint64), `faces/min_quality`,
-/// `faces/max_quality`, `faces/mean_quality` (float64) and `faces/quality_sum_fixed` (int64; the
-/// exact sum of round(quality * 2^32)). Per-face datasets carry Fletcher-32 checksums.
+/// `quality_scale` (2^32), and for a tuned map (GraspMap::tuned_sampler)
+/// `sampler_theta_max_quality`, `sampler_theta_frequency`, `sampler_theta_mean_quality`,
+/// `sampler_floor`, `sampler_min_perplexity` (float64), `sampler_frequency_feature` ("absolute" or
+/// "per-area") and `sampler_smoothing_rings` (int32); datasets `runs/seed`, `runs/attempts`,
+/// `runs/grasps` and `runs/learning` (uint64, one per run; learning 1 for a `plan --learn` run,
+/// else 0) and, one value per face, `faces/frequency`, `faces/candidates` (uint64),
+/// `faces/min_quality`, `faces/max_quality`, `faces/mean_quality` (float64) and
+/// `faces/quality_sum_fixed` (int64; the exact sum of round(quality * 2^32)). Per-face datasets
+/// carry Fletcher-32 checksums.
 void save_grasp_map(const GraspMap& map, const std::filesystem::path& path);
 
 /// Reads a map; FileError (naming the file) when it is missing, not a grasp map, of a format

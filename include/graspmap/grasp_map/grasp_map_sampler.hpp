@@ -6,55 +6,11 @@
 #include <vector>
 
 #include "graspmap/grasp_map/grasp_map.hpp"
+#include "graspmap/grasp_map/grasp_map_sampler_options.hpp"
 #include "graspmap/mesh/face_sampler.hpp"
 #include "graspmap/mesh/triangle_mesh.hpp"
 
 namespace graspmap {
-
-/// How a face's grasp frequency enters the sampler's features.
-enum class FrequencyFeature {
-  /// Grasps the face took part in. The planner's original sampler draws faces uniformly, so this
-  /// estimates the face's chance of yielding a grasp when it is drawn: what a face sampler needs.
-  Absolute,
-  /// Grasps per unit area: the density on the surface (what the mug test compares); it favours
-  /// small faces, since with uniform face sampling small faces are hit as often as large ones.
-  PerUnitArea,
-};
-
-/// The biased distribution of section 2.3 in the Boltzmann form of Zucker, Kuffner and Bagnell:
-/// p(face) = (1 - floor) * exp(theta . f(face)) / Z + floor / faces.
-///
-/// Defaults by measurement (docs/BENCHMARKS.md, `bench_graspmap --theta-sweep mug`): 8 / 8 / 8
-/// with a 0.05 floor was the fastest setting whose mean quality was among the best; neither
-/// feature alone came close (the paper's point), and adding the mean quality helped most.
-struct GraspMapSamplerOptions {
-  /// Weight of the face's maximum quality, normalised to [0, 1] by the largest over the mesh.
-  double theta_max_quality = 8.0;
-  /// Weight of the face's frequency, normalised to [0, 1] by the largest over the mesh.
-  double theta_frequency = 8.0;
-  /// Weight of the face's mean quality (normalised the same way); 0 leaves it out.
-  double theta_mean_quality = 8.0;
-  FrequencyFeature frequency_feature = FrequencyFeature::Absolute;
-  /// Probability mass spread uniformly over all faces so that no face has zero chance (the
-  /// planner stays complete), in [0, 1].
-  double floor = 0.05;
-  /// Features are averaged (area-weighted) over the faces within this many vertex-sharing rings
-  /// before normalising; 0 = no smoothing. For meshes with many more faces than grasps.
-  int smoothing_rings = 0;
-  /// The spread the distribution keeps however few grasps the map has: a lower bound on its
-  /// perplexity exp(entropy), as a fraction of the faces (a perplexity of k is that of a
-  /// uniform distribution over k faces), in [0, 1]. When the Boltzmann distribution is more
-  /// concentrated, its logits theta . f are divided by the smallest temperature T >= 1 that
-  /// reaches the bound (bisection on log T; the entropy grows with T). A map of 10 grasps
-  /// otherwise puts nearly all mass on the dozen faces of its grasps and the planner finds the
-  /// same grasps again. 0 = off (the paper's form). The default is the smallest bound measured
-  /// to keep small maps' grasps about as diverse as the uniform planner's (docs/BENCHMARKS.md,
-  /// "A sampler that cannot collapse").
-  double min_perplexity = 0.4;
-
-  /// InputError on a non-finite theta, a floor outside [0, 1] or negative rings.
-  void validate() const;
-};
 
 /// The normalised features f(face) of GraspMapSamplerOptions, each in [0, 1].
 struct FaceFeatures {

@@ -1,0 +1,84 @@
+#pragma once
+
+// Learned sampler weights (the paper's section 5 and its ref. [14], Zucker et al.): the
+// grasp-map sampler's parameters searched per map for the fewest attempts per grasp, with a
+// floor on the grasps' diversity.
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "graspmap/grasp_map/grasp_map.hpp"
+#include "graspmap/grasp_map/grasp_map_sampler_options.hpp"
+#include "graspmap/planner/standard_planner.hpp"
+
+namespace graspmap {
+
+struct SamplerTuningOptions {
+  /// Planner runs the search makes (its budget), each of `grasps` grasps.
+  std::size_t evaluations = 40;
+  /// Parameter sets drawn per cross-entropy iteration; the best `elite_fraction` of them set
+  /// the next iteration's mean and spread.
+  std::size_t population = 8;
+  double elite_fraction = 0.25;
+  std::size_t grasps = 50;  ///< grasps per planner run
+  /// The search's draws and its training seed (seed); the held-apart runs take the seeds
+  /// seed + 1 .. seed + held_out_runs.
+  std::uint64_t seed = 1;
+  std::size_t held_out_runs = 2;
+  /// The diversity floor: palm-pose clusters at least this fraction of those of the planner
+  /// without the map in the same number of grasps.
+  double min_cluster_ratio = 0.8;
+  int threads = 0;                 ///< per planner run, 0 = all cores
+  std::uint64_t max_attempts = 0;  ///< per planner run, 0 = the planner's default
+  /// Called after each planner run with (runs done, runs in all).
+  std::function<void(std::size_t, std::size_t)> on_progress;
+  /// InputError for values out of range.
+  void validate() const;
+};
+
+/// One planner run with a parameter set.
+struct SamplerTrial {
+  GraspMapSamplerOptions options;
+  std::uint64_t seed = 0;
+  std::size_t grasps = 0;
+  std::uint64_t attempts = 0;
+  std::size_t palm_pose_clusters = 0;
+  double mean_quality = 0.0;
+  bool complete = false;  ///< found every grasp asked for within max_attempts
+  /// Attempts per grasp (infinity for a run that found none).
+  double attempts_per_grasp() const;
+};
+
+struct SamplerTuningResult {
+  GraspMapSamplerOptions start;      ///< where the search began (the map's or the given options)
+  GraspMapSamplerOptions best;       ///< the best feasible set of the search (training seed)
+  std::vector<SamplerTrial> trials;  ///< the search's runs, in order
+  SamplerTrial uniform_training;     ///< the planner without the map, training seed
+  std::size_t min_clusters_training = 0;  ///< clusters a training run needs (diversity floor)
+  /// Per held-apart seed: the planner without the map, the start and the best.
+  struct HeldOut {
+    SamplerTrial without_map, start, best;
+    std::size_t min_clusters = 0;  ///< the diversity floor on this seed
+  };
+  std::vector<HeldOut> held_out;
+  /// Attempts per grasp over all held-apart runs (total attempts / total grasps).
+  double start_held_out_attempts_per_grasp() const;
+  double best_held_out_attempts_per_grasp() const;
+  /// The best set beat the start over the held-apart seeds (fewer attempts per grasp, every run
+  /// complete and above its diversity floor): only then should it replace the start.
+  bool improved = false;
+};
+
+/// Cross-entropy search over the sampler's three thetas, floor, perplexity bound and smoothing
+/// rings (the frequency feature stays `start`'s), minimising attempts per grasp of the planner
+/// of `context` biased by `map`, subject to the diversity floor; every set is run on the same
+/// training seed (common random numbers), and the start and the best are compared again on
+/// held-apart seeds. Deterministic for any thread count. InputError for bad options or a map
+/// of another mesh.
+SamplerTuningResult tune_grasp_map_sampler(const PlanningContext& context, const GraspMap& map,
+                                           const GraspMapSamplerOptions& start,
+                                           const SamplerTuningOptions& options = {});
+
+}  // namespace graspmap
