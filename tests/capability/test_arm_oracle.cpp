@@ -81,7 +81,7 @@ TEST(ArmReachabilityOracle, TenCentimetreMapsOfTheShippedArms) {
       {"ur5", "arms/example-robot-data/robots/ur_description/urdf/ur5_robot.urdf", "base_link",
        "tool0", "ur-analytic"},
       {"panda", "arms/example-robot-data/robots/panda_description/urdf/panda.urdf", "panda_link0",
-       "panda_link8", "panda-analytic"}};
+       "panda_link8", "panda-analytic-2"}};
   for (const Arm& arm : arms) {
     std::optional<ArmReachabilityOracle> oracle;
     if (arm.urdf.empty()) {

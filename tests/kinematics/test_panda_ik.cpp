@@ -23,7 +23,7 @@ TEST(PandaIk, GeometryOfTheShippedPanda) {
   GRASPMAP_REQUIRE_SHARED(urdf, kPanda);
   const ArmModel arm = panda(urdf);
   ASSERT_NE(arm.panda_solver(), nullptr) << arm.analytic_unavailable_reason();
-  EXPECT_EQ(arm.solver().name(), "panda-analytic");
+  EXPECT_EQ(arm.solver().name(), "panda-analytic-2");
   EXPECT_NE(arm.solver_reason().find("He and Liu"), std::string::npos);
   const PandaGeometry& g = arm.panda_solver()->geometry();
   // From the URDF's origins: shoulder at d1 = 0.333, wrist point d3 + d5 = 0.316 + 0.384 above

@@ -74,7 +74,10 @@ class PandaIkSolver final : public IkSolver {
   /// InputError (with the reason) when the chain does not have the layout.
   explicit PandaIkSolver(const KinematicChain& chain, IkTolerance tolerance = {});
 
-  std::string_view name() const override { return "panda-analytic"; }
+  /// "-2": the q7 sweep over the elbow's range and the refinement near the joint limits changed
+  /// the answers of the first "panda-analytic" (a capability map records the name it was built
+  /// with, so `capmap info` tells the maps of the old sweep apart).
+  std::string_view name() const override { return "panda-analytic-2"; }
   const KinematicChain& chain() const override { return chain_; }
   const PandaGeometry& geometry() const { return geometry_; }
   /// False: the q7 sweep may miss narrow feasible q7 intervals.
