@@ -10,7 +10,7 @@ file(READ ${default_arm_urdf} GRASPMAP_DEFAULT_ARM_URDF_TEXT)
 configure_file(default_arm_urdf.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_arm_urdf.cpp @ONLY)
 
 graspmap_add_module(kinematics
-  SOURCES kinematic_model.cpp kinematic_chain.cpp ik_solver.cpp ik_math.cpp srs_ik_solver.cpp ur_ik_solver.cpp panda_ik_solver.cpp
+  SOURCES kinematic_model.cpp urdf_loader.cpp kinematic_chain.cpp ik_solver.cpp ik_math.cpp srs_ik_solver.cpp ur_ik_solver.cpp panda_ik_solver.cpp
           numeric_ik_solver.cpp arm_model.cpp ${CMAKE_CURRENT_BINARY_DIR}/default_arm_urdf.cpp
   DEPENDS graspmap::core Eigen3::Eigen)
 # urdfdom and TinyXML stay private: no public header includes them.
