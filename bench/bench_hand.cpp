@@ -15,7 +15,7 @@
 
 #include "graspmap/core/error.hpp"
 #include "graspmap/hand/hand_collision.hpp"
-#include "graspmap/hand/hand_configuration.hpp"
+#include "graspmap/hand/hand_configurator.hpp"
 #include "graspmap/mesh/builtin_objects.hpp"
 #include "hand_test_util.hpp"
 

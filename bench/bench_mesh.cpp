@@ -11,7 +11,7 @@
 
 #include "graspmap/core/random.hpp"
 #include "graspmap/mesh/builtin_objects.hpp"
-#include "graspmap/mesh/closest_point.hpp"
+#include "graspmap/mesh/surface_locator.hpp"
 
 namespace graspmap {
 namespace {

@@ -28,12 +28,15 @@ struct Candidate {
 std::vector<Candidate> collect_candidates(const PlanningContext& context,
                                           const ConfigurabilityOptions& options,
                                           ConfigurabilityResult& result) {
-  const auto stages = standard_stages(context);
-  std::size_t configuration = stages.size();
-  for (std::size_t k = 0; k < stages.size(); ++k)
-    if (stages[k]->name() == "hand_configuration") configuration = k;
-  if (configuration == stages.size())
-    throw Error("configurability: the standard pipeline has no hand configuration stage");
+  // The stages up to the hand configuration: the pipeline's slots before and at Configure.
+  const PlannerPipeline pipeline = standard_pipeline(context);
+  std::vector<std::shared_ptr<const PlannerStage>> stages;
+  for (const StageSlot slot : {StageSlot::Generate, StageSlot::Prefilter, StageSlot::Filter})
+    stages.insert(stages.end(), pipeline.slot(slot).begin(), pipeline.slot(slot).end());
+  const std::size_t configuration = stages.size();
+  if (pipeline.slot(StageSlot::Configure).size() != 1)
+    throw Error("configurability: the standard pipeline has no single hand configuration stage");
+  stages.push_back(pipeline.slot(StageSlot::Configure).front());
   std::vector<std::unique_ptr<StageScratch>> scratch;
   for (const auto& stage : stages) scratch.push_back(stage->make_scratch());
 
@@ -45,6 +48,7 @@ std::vector<Candidate> collect_candidates(const PlanningContext& context,
        candidates.size() < options.candidates && attempt < options.max_attempts; ++attempt) {
     Rng rng = Rng::stream(options.seed, attempt);
     result.attempts = attempt + 1;
+    candidate.reset();
     bool passed = true;
     for (std::size_t k = 0; k < configuration && passed; ++k)
       passed = stages[k]->process(candidate, scratch[k].get(), rng);

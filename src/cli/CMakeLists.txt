@@ -1,5 +1,7 @@
 # The CLI is a thin layer: every file here only parses options and calls the library.
-# Each module adds its subcommands in <module>_commands.cpp, registered from main.cpp.
+# One file per command, named after it: <command>_command.cpp, or <command>_commands.cpp for a
+# command with subcommands (bench_table1_command.cpp and bench_reachability_commands.cpp hold
+# subcommands of bench); each is registered from main.cpp.
 file(GLOB GRASPMAP_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(graspmap_cli ${GRASPMAP_CLI_SOURCES})
 set_target_properties(graspmap_cli PROPERTIES OUTPUT_NAME graspmap)

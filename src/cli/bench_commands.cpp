@@ -127,8 +127,8 @@ void register_configurability_command(CLI::App& bench) {
 void register_bench_commands(CLI::App& app) {
   CLI::App* bench = app.add_subcommand("bench", "the paper's experiments as benchmarks");
   bench->require_subcommand(1);
-  register_table1_command(*bench);
-  register_reachability_bench_commands(*bench);
+  register_bench_table1_command(*bench);
+  register_bench_reachability_commands(*bench);
   register_configurability_command(*bench);
   register_samplers_command(*bench);
 

@@ -93,14 +93,14 @@ void note(const std::string& message);
 
 // Each module's subcommands are registered by one function, defined in its own file.
 void register_object_commands(CLI::App& app);
-void register_wrench_commands(CLI::App& app);
-void register_planner_commands(CLI::App& app);
+void register_quality_command(CLI::App& app);
+void register_plan_command(CLI::App& app);
 void register_bench_commands(CLI::App& app);
 /// bench table2 and bench sweep, added to the `bench` subcommand by register_bench_commands.
-void register_reachability_bench_commands(CLI::App& bench);
-void register_capability_commands(CLI::App& app);
-void register_graspmap_commands(CLI::App& app);
-void register_kinematics_commands(CLI::App& app);
+void register_bench_reachability_commands(CLI::App& bench);
+void register_capmap_commands(CLI::App& app);
+void register_map_commands(CLI::App& app);
+void register_arm_commands(CLI::App& app);
 void register_hand_commands(CLI::App& app);
 
 }  // namespace graspmap::cli

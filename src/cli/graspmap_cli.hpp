@@ -43,7 +43,7 @@ struct PlanMapArgs {
   std::shared_ptr<const FaceSampler> face_sampler(const PlanningContext& context) const;
 };
 
-/// `bench table1` (src/cli/table1_commands.cpp), added to the `bench` command.
-void register_table1_command(CLI::App& bench);
+/// `bench table1` (src/cli/bench_table1_command.cpp), added to the `bench` command.
+void register_bench_table1_command(CLI::App& bench);
 
 }  // namespace graspmap::cli

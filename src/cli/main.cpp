@@ -18,12 +18,12 @@ int main(int argc, char** argv) {
   app.fallthrough(false);
 
   graspmap::cli::register_object_commands(app);
-  graspmap::cli::register_wrench_commands(app);
-  graspmap::cli::register_planner_commands(app);
+  graspmap::cli::register_quality_command(app);
+  graspmap::cli::register_plan_command(app);
   graspmap::cli::register_bench_commands(app);
-  graspmap::cli::register_capability_commands(app);
-  graspmap::cli::register_graspmap_commands(app);
-  graspmap::cli::register_kinematics_commands(app);
+  graspmap::cli::register_capmap_commands(app);
+  graspmap::cli::register_map_commands(app);
+  graspmap::cli::register_arm_commands(app);
   graspmap::cli::register_hand_commands(app);
 
   // Every failure is one printable line: messages can quote what a file holds.

@@ -69,6 +69,7 @@ void add_plan_result(GraspMap& map, const PlanResult& result, const GraspPlanner
     const std::uint64_t last = std::min<std::uint64_t>(result.attempts, first + kAttemptsPerTask);
     for (std::uint64_t attempt = first; attempt < last; ++attempt) {
       Rng rng = Rng::stream(seed, attempt);
+      candidate.reset();
       generation.process(candidate, scratch[thread].get(), rng);
       const std::vector<std::size_t> faces = sorted_faces_of(candidate.contacts);
       partial[thread].add_candidate(faces);

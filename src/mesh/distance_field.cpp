@@ -7,7 +7,7 @@
 
 #include "graspmap/core/error.hpp"
 #include "graspmap/core/parallel_for.hpp"
-#include "graspmap/mesh/closest_point.hpp"
+#include "graspmap/mesh/surface_locator.hpp"
 
 namespace graspmap {
 

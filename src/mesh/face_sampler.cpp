@@ -8,9 +8,9 @@ UniformFaceSampler::UniformFaceSampler(std::size_t num_faces) : num_faces_(num_f
   if (num_faces == 0) throw InputError("face sampler: the mesh has no faces");
 }
 
-std::vector<SurfaceSample> sample_surface(const TriangleMesh& mesh, std::size_t count, Rng& rng) {
+std::vector<SurfacePoint> sample_surface(const TriangleMesh& mesh, std::size_t count, Rng& rng) {
   const AreaWeightedFaceSampler faces(mesh);
-  std::vector<SurfaceSample> samples;
+  std::vector<SurfacePoint> samples;
   samples.reserve(count);
   for (std::size_t i = 0; i < count; ++i) {
     const std::size_t f = faces.sample(rng);

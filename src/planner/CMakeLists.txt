@@ -3,6 +3,7 @@ if(NOT TARGET graspmap_hand OR NOT TARGET graspmap_wrench OR NOT TARGET graspmap
   return()
 endif()
 graspmap_add_module(planner
-  SOURCES stages.cpp hand_aware_generation.cpp grasp_planner.cpp standard_planner.cpp grasp_io.cpp
+  SOURCES grasp_candidate.cpp planner_pipeline.cpp stages.cpp hand_aware_generation.cpp
+          grasp_planner.cpp standard_planner.cpp grasp_io.cpp
           grasp_diversity.cpp reachability_stages.cpp workspace_placement.cpp
   DEPENDS graspmap::wrench graspmap::hand graspmap::capability)

@@ -61,6 +61,125 @@ void add_to(StageCount& total, const StageCount& part) {
     total.counters[c].count += part.counters[c].count;
 }
 
+// Runs one attempt through the stages with its own random stream: records how far it got, and
+// the grasp when it passed them all.
+class AttemptRunner {
+ public:
+  AttemptRunner(const std::vector<std::shared_ptr<const PlannerStage>>& stages,
+                const std::vector<std::size_t>& counter_offsets, std::uint64_t seed)
+      : stages_(stages), counter_offsets_(counter_offsets), seed_(seed) {}
+
+  // `faces` (when not null) gets the faces of the contacts the first stage drew.
+  void run(std::uint64_t attempt, Worker& worker, AttemptRecord& record,
+           std::vector<std::size_t>* faces) const {
+    Rng rng = Rng::stream(seed_, attempt);
+    GraspCandidate& candidate = worker.candidate;
+    candidate.reset();
+    auto previous = std::chrono::steady_clock::now();
+    std::size_t s = 0;
+    for (; s < stages_.size(); ++s) {
+      const std::size_t counted = counter_offsets_[s + 1] - counter_offsets_[s];
+      if (counted > 0) candidate.stage_counters.fill(0);
+      const bool passed = stages_[s]->process(candidate, worker.scratch[s].get(), rng);
+      const auto now = std::chrono::steady_clock::now();
+      record.seconds[s] = std::chrono::duration<float>(now - previous).count();
+      previous = now;
+      for (std::size_t c = 0; c < counted; ++c)
+        record.counts[counter_offsets_[s] + c] = candidate.stage_counters[c];
+      if (s == 0 && faces) {
+        faces->clear();
+        if (passed)
+          for (const Contact& contact : candidate.contacts) faces->push_back(contact.face);
+      }
+      if (!passed) break;
+    }
+    record.passed = static_cast<std::uint8_t>(s);
+    if (s < stages_.size()) return;
+    Grasp grasp;
+    grasp.attempt = attempt;
+    grasp.contacts = candidate.contacts;
+    grasp.quality = candidate.quality;
+    grasp.robust_quality = candidate.robust_quality;
+    if (candidate.hand) grasp.hand = *candidate.hand;
+    grasp.arm_joints = candidate.arm_joints;
+    worker.accepted.push_back(std::move(grasp));
+  }
+
+ private:
+  const std::vector<std::shared_ptr<const PlannerStage>>& stages_;
+  const std::vector<std::size_t>& counter_offsets_;
+  std::uint64_t seed_;
+};
+
+// The funnel's bookkeeping: sums the attempts' records, in attempt order, into the counts since
+// the last accepted grasp (each grasp's own funnel) and into the whole plan's funnel.
+class FunnelTally {
+ public:
+  FunnelTally(const std::vector<std::shared_ptr<const PlannerStage>>& stages,
+              const std::vector<std::size_t>& counter_offsets)
+      : counter_offsets_(counter_offsets) {
+    total_.resize(stages.size());
+    for (std::size_t s = 0; s < stages.size(); ++s) {
+      total_[s].stage = stages[s]->name();
+      for (std::string& name : stages[s]->counters())
+        total_[s].counters.push_back({std::move(name), 0});
+    }
+    since_last_ = total_;
+  }
+
+  // Counts one attempt; true when it passed every stage (since_last() is then its funnel,
+  // until close_grasp()).
+  bool count(const AttemptRecord& record) {
+    const std::size_t stages = since_last_.size();
+    // Stages before `passed` let the attempt through; stage `passed` (if any) rejected it.
+    const std::size_t entered = std::min<std::size_t>(record.passed + 1, stages);
+    for (std::size_t s = 0; s < entered; ++s) {
+      StageCount& stage = since_last_[s];
+      ++stage.in;
+      stage.seconds += record.seconds[s];
+      if (s < record.passed) ++stage.out;
+      for (std::size_t c = 0; c < stage.counters.size(); ++c)
+        stage.counters[c].count += record.counts[counter_offsets_[s] + c];
+    }
+    return record.passed == stages;
+  }
+
+  const std::vector<StageCount>& since_last() const { return since_last_; }
+
+  // Moves the counts since the last grasp into the total.
+  void close_grasp() {
+    for (std::size_t s = 0; s < since_last_.size(); ++s) {
+      add_to(total_[s], since_last_[s]);
+      since_last_[s].in = since_last_[s].out = 0;
+      since_last_[s].seconds = 0.0;
+      for (StageCounter& counter : since_last_[s].counters) counter.count = 0;
+    }
+  }
+
+  // The whole funnel, with the attempts after the last accepted grasp.
+  std::vector<StageCount> finish() {
+    close_grasp();
+    return std::move(total_);
+  }
+
+ private:
+  const std::vector<std::size_t>& counter_offsets_;
+  std::vector<StageCount> total_;
+  std::vector<StageCount> since_last_;
+};
+
+// The accepted grasps of all workers, in attempt order (the workers' lists are emptied).
+std::vector<Grasp> collect_accepted(std::vector<Worker>& workers) {
+  std::vector<Grasp> round;
+  for (Worker& worker : workers) {
+    std::move(worker.accepted.begin(), worker.accepted.end(), std::back_inserter(round));
+    worker.accepted.clear();
+  }
+  std::sort(round.begin(), round.end(),
+            [](const Grasp& a, const Grasp& b) { return a.attempt < b.attempt; });
+  return round;
+}
+
 }  // namespace
 
 double PlanResult::time_per_grasp_ms() const {
@@ -105,24 +224,17 @@ PlanResult GraspPlanner::plan(const PlannerOptions& options) const {
                           ? options.threads
                           : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const Stopwatch clock;
-  const std::size_t num_stages = stages_.size();
 
   std::vector<Worker> workers(static_cast<std::size_t>(threads));
   for (Worker& worker : workers)
     for (const auto& stage : stages_) worker.scratch.push_back(stage->make_scratch());
 
+  const AttemptRunner runner(stages_, counter_offsets_, options.seed);
+  FunnelTally funnel(stages_, counter_offsets_);
   PlanResult result;
-  result.funnel.resize(num_stages);
-  for (std::size_t s = 0; s < num_stages; ++s) {
-    result.funnel[s].stage = stages_[s]->name();
-    for (std::string& name : stages_[s]->counters())
-      result.funnel[s].counters.push_back({std::move(name), 0});
-  }
   std::vector<AttemptRecord> records;
   const bool keep_faces = static_cast<bool>(options.on_round);
   std::vector<std::vector<std::size_t>> faces;  // per attempt of the round (with on_round)
-  // Funnel counts since the last accepted grasp, for the per-grasp funnel.
-  std::vector<StageCount> since_last(result.funnel);
 
   std::uint64_t begin = 0;
   while (result.grasps.size() < options.count && begin < max_attempts) {
@@ -132,54 +244,14 @@ PlanResult GraspPlanner::plan(const PlannerOptions& options) const {
     if (keep_faces && faces.size() < size) faces.resize(size);
     const std::size_t tasks = (size + kAttemptsPerTask - 1) / kAttemptsPerTask;
     parallel_for(tasks, threads, [&](std::size_t task, std::size_t thread) {
-      Worker& worker = workers[thread];
       const std::uint64_t first = task * kAttemptsPerTask;
       const std::uint64_t last = std::min(size, first + kAttemptsPerTask);
-      for (std::uint64_t local = first; local < last; ++local) {
-        const std::uint64_t attempt = begin + local;
-        Rng rng = Rng::stream(options.seed, attempt);
-        AttemptRecord& record = records[local];
-        auto previous = std::chrono::steady_clock::now();
-        std::size_t s = 0;
-        for (; s < num_stages; ++s) {
-          const std::size_t counted = counter_offsets_[s + 1] - counter_offsets_[s];
-          if (counted > 0) worker.candidate.stage_counters.fill(0);
-          const bool passed = stages_[s]->process(worker.candidate, worker.scratch[s].get(), rng);
-          const auto now = std::chrono::steady_clock::now();
-          record.seconds[s] = std::chrono::duration<float>(now - previous).count();
-          previous = now;
-          for (std::size_t c = 0; c < counted; ++c)
-            record.counts[counter_offsets_[s] + c] = worker.candidate.stage_counters[c];
-          if (s == 0 && keep_faces) {
-            faces[local].clear();
-            if (passed)
-              for (const Contact& contact : worker.candidate.contacts)
-                faces[local].push_back(contact.face);
-          }
-          if (!passed) break;
-        }
-        record.passed = static_cast<std::uint8_t>(s);
-        if (s == num_stages) {
-          const GraspCandidate& c = worker.candidate;
-          Grasp grasp;
-          grasp.attempt = attempt;
-          grasp.contacts = c.contacts;
-          grasp.quality = c.quality;
-          grasp.robust_quality = c.robust_quality;
-          if (c.hand) grasp.hand = *c.hand;
-          grasp.arm_joints = c.arm_joints;
-          worker.accepted.push_back(std::move(grasp));
-        }
-      }
+      for (std::uint64_t local = first; local < last; ++local)
+        runner.run(begin + local, workers[thread], records[local],
+                   keep_faces ? &faces[local] : nullptr);
     });
 
-    std::vector<Grasp> round;
-    for (Worker& worker : workers) {
-      std::move(worker.accepted.begin(), worker.accepted.end(), std::back_inserter(round));
-      worker.accepted.clear();
-    }
-    std::sort(round.begin(), round.end(),
-              [](const Grasp& a, const Grasp& b) { return a.attempt < b.attempt; });
+    std::vector<Grasp> round = collect_accepted(workers);
     const std::size_t take = std::min(round.size(), options.count - result.grasps.size());
     // Count attempts up to the last grasp taken when the request is complete, else all.
     const std::uint64_t counted =
@@ -187,30 +259,13 @@ PlanResult GraspPlanner::plan(const PlannerOptions& options) const {
     std::size_t next_grasp = 0;
     const std::size_t grasps_before = result.grasps.size();
     for (std::uint64_t local = 0; local < counted; ++local) {
-      const AttemptRecord& record = records[local];
-      // Stages before `passed` let the attempt through; stage `passed` (if any) rejected it.
-      const std::size_t entered = std::min<std::size_t>(record.passed + 1, num_stages);
-      for (std::size_t s = 0; s < entered; ++s) {
-        StageCount& stage = since_last[s];
-        ++stage.in;
-        stage.seconds += record.seconds[s];
-        if (s < record.passed) ++stage.out;
-        for (std::size_t c = 0; c < stage.counters.size(); ++c)
-          stage.counters[c].count += record.counts[counter_offsets_[s] + c];
+      if (!funnel.count(records[local])) continue;
+      if (next_grasp < take) {
+        Grasp& grasp = round[next_grasp++];
+        grasp.funnel = funnel.since_last();
+        result.grasps.push_back(std::move(grasp));
       }
-      if (record.passed == num_stages) {
-        if (next_grasp < take) {
-          Grasp& grasp = round[next_grasp++];
-          grasp.funnel = since_last;
-          result.grasps.push_back(std::move(grasp));
-        }
-        for (std::size_t s = 0; s < num_stages; ++s) {
-          add_to(result.funnel[s], since_last[s]);
-          since_last[s].in = since_last[s].out = 0;
-          since_last[s].seconds = 0.0;
-          for (StageCounter& counter : since_last[s].counters) counter.count = 0;
-        }
-      }
+      funnel.close_grasp();
     }
     result.attempts = begin + counted;
     if (keep_faces) {
@@ -224,8 +279,7 @@ PlanResult GraspPlanner::plan(const PlannerOptions& options) const {
     result.attempts_run = begin;
     if (options.on_progress) options.on_progress(result.grasps.size(), begin);
   }
-  // Attempts after the last accepted grasp (when the request was not met).
-  for (std::size_t s = 0; s < num_stages; ++s) add_to(result.funnel[s], since_last[s]);
+  result.funnel = funnel.finish();
   result.exhausted = result.grasps.size() < options.count;
   result.seconds = clock.seconds();
   return result;

@@ -331,12 +331,6 @@ bool HandAwareGenerationStage::apart(
 
 bool HandAwareGenerationStage::process(GraspCandidate& candidate, StageScratch* scratch,
                                        Rng& rng) const {
-  candidate.palm_estimate.reset();
-  candidate.assignments_screened = false;
-  candidate.hand.reset();
-  candidate.perturbed.clear();
-  candidate.arm_joints.reset();
-  candidate.hand_start.reset();
   const HandModel& hand = configurator_->hand();
   const std::size_t fingers = hand.num_fingers();
   candidate.contacts.resize(fingers);

@@ -92,30 +92,32 @@ bool ArmIkStage::process(GraspCandidate& candidate, StageScratch* scratch, Rng& 
   return reached;
 }
 
+PlannerPipeline reachable_pipeline(const PlanningContext& context,
+                                   std::shared_ptr<const FaceSampler> sampler,
+                                   const ArmScene& scene,
+                                   std::shared_ptr<const CapabilityMap> capability,
+                                   std::shared_ptr<const CapabilityMap> audit) {
+  if (!scene.arm) throw InputError("planning reachable grasps needs an arm");
+  if (capability) audit = capability;
+  ConfigurationChecks checks;
+  if (capability)  // a voxel lookup: before the collision checks
+    checks.push_back(std::make_shared<CapabilityCheck>(capability, scene, context.hand));
+  PlannerPipeline pipeline = standard_pipeline(context, std::move(sampler), std::move(checks));
+  if (capability)
+    pipeline.prefilter(std::make_shared<ReachPrefilterStage>(
+        std::move(capability), scene, *context.hand, context.mesh->center(), context.mesh->rho(),
+        context.setup.configurator.position_tolerance));
+  pipeline.check(std::make_shared<ArmIkStage>(scene, context.hand, std::move(audit)));
+  return pipeline;
+}
+
 std::vector<std::shared_ptr<const PlannerStage>> reachable_stages(
     const PlanningContext& context, std::shared_ptr<const FaceSampler> sampler,
     const ArmScene& scene, std::shared_ptr<const CapabilityMap> capability,
     std::shared_ptr<const CapabilityMap> audit) {
-  if (!scene.arm) throw InputError("planning reachable grasps needs an arm");
-  if (capability) audit = capability;
-  ConfigurationChecks checks;
-  if (capability)  // 15-30 ns: before the collision check
-    checks.push_back(std::make_shared<CapabilityCheck>(capability, scene, context.hand));
-  auto stages = standard_stages(context, std::move(sampler), std::move(checks));
-  if (capability) {
-    // Found by type, not by name or position, so new standard prefilters stay in front of it.
-    const auto quality = std::find_if(stages.begin(), stages.end(), [](const auto& stage) {
-      return dynamic_cast<const ForceClosureStage*>(stage.get()) != nullptr;
-    });
-    if (quality == stages.end()) throw Error("the standard pipeline has no force-closure stage");
-    stages.insert(quality, std::make_shared<ReachPrefilterStage>(
-                               std::move(capability), scene, *context.hand, context.mesh->center(),
-                               context.mesh->rho(), context.setup.configurator.position_tolerance));
-  }
-  // The arm check goes before the final quality measure, which only accepted grasps need.
-  stages.insert(stages.end() - 1,
-                std::make_shared<ArmIkStage>(scene, context.hand, std::move(audit)));
-  return stages;
+  return reachable_pipeline(context, std::move(sampler), scene, std::move(capability),
+                            std::move(audit))
+      .stages();
 }
 
 void require_map_for_arm(const std::filesystem::path& path, const CapabilityMap& map,

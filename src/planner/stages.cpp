@@ -24,12 +24,6 @@ ContactGenerationStage::ContactGenerationStage(std::shared_ptr<const TriangleMes
 
 bool ContactGenerationStage::process(GraspCandidate& candidate, StageScratch*, Rng& rng) const {
   candidate.contacts.resize(fingers_);
-  candidate.palm_estimate.reset();
-  candidate.hand_start.reset();
-  candidate.assignments_screened = false;
-  candidate.hand.reset();
-  candidate.perturbed.clear();
-  candidate.arm_joints.reset();
   for (Contact& contact : candidate.contacts) {
     contact.face = sampler_->sample(rng);
     contact.point = mesh_->sample_point(contact.face, rng);
@@ -192,28 +186,6 @@ std::vector<std::vector<std::size_t>> finger_assignments(std::size_t fingers,
   return all;
 }
 
-PalmEstimateStage::PalmEstimateStage(std::shared_ptr<const HandConfigurator> configurator,
-                                     FingerAssignment options)
-    : configurator_(std::move(configurator)),
-      assignments_(finger_assignments(configurator_->hand().num_fingers(), options)) {}
-
-std::unique_ptr<StageScratch> PalmEstimateStage::make_scratch() const {
-  return std::make_unique<ConfigurationScratch>();
-}
-
-bool PalmEstimateStage::process(GraspCandidate& candidate, StageScratch* scratch, Rng&) const {
-  auto& state = *static_cast<ConfigurationScratch*>(scratch);
-  for (const auto& order : assignments_) {
-    assign(candidate.contacts, order, state.assigned);
-    candidate.palm_estimate = configurator_->estimate_palm_pose(state.assigned, state.scratch);
-    if (candidate.palm_estimate) {
-      candidate.contacts.swap(state.assigned);
-      return true;
-    }
-  }
-  return false;
-}
-
 CollisionCheck::CollisionCheck(std::shared_ptr<const HandObjectCollision> collision)
     : collision_(std::move(collision)) {
   if (!collision_) throw InputError("the collision check needs a collision model");
@@ -308,8 +280,8 @@ bool HandConfigurationStage::configured(GraspCandidate& candidate, StageScratch*
 bool HandConfigurationStage::process(GraspCandidate& candidate, StageScratch* scratch,
                                      Rng& rng) const {
   auto& state = *static_cast<ConfigurationScratch*>(scratch);
-  // Assigned already: by PalmEstimateStage, or proposed with the posture that nearly takes it.
-  if (candidate.palm_estimate || candidate.hand_start) {
+  // Assigned already: proposed with the posture that nearly takes it.
+  if (candidate.hand_start) {
     candidate.hand = configure(candidate.contacts, candidate, scratch, rng);
     return configured(candidate, scratch);
   }
@@ -355,16 +327,6 @@ bool HandConfigurationStage::process(GraspCandidate& candidate, StageScratch* sc
     if (++configurations >= options_.max_configurations) break;
   }
   return configured(candidate, scratch);
-}
-
-std::unique_ptr<StageScratch> CollisionStage::make_scratch() const {
-  return std::make_unique<CollisionStageScratch>();
-}
-
-bool CollisionStage::process(GraspCandidate& candidate, StageScratch* scratch, Rng&) const {
-  if (!candidate.hand) throw Error("the collision stage needs a configured hand before it");
-  return !collision_->in_collision(*candidate.hand,
-                                   static_cast<CollisionStageScratch*>(scratch)->scratch);
 }
 
 }  // namespace graspmap

@@ -75,43 +75,47 @@ int planner_revision(const PlannerSetup& setup) {
   return setup.collision_check && setup.self_collision_check ? kPlannerRevision : 4;
 }
 
-std::vector<std::shared_ptr<const PlannerStage>> standard_stages(
-    const PlanningContext& context, std::shared_ptr<const FaceSampler> sampler,
-    ConfigurationChecks checks) {
+PlannerPipeline standard_pipeline(const PlanningContext& context,
+                                  std::shared_ptr<const FaceSampler> sampler,
+                                  ConfigurationChecks checks) {
   if (!sampler) sampler = std::make_shared<const UniformFaceSampler>(*context.mesh);
   // The self-collision first: a few shape pairs, most a bounding-ball test apart.
   if (context.self_collision)
     checks.push_back(std::make_shared<SelfCollisionCheck>(context.self_collision));
   if (context.collision) checks.push_back(std::make_shared<CollisionCheck>(context.collision));
-  const QualityMetric metric = context.setup.metric;
   const bool hand_aware = context.setup.sampling == ContactSampling::Hand;
-  std::vector<std::shared_ptr<const PlannerStage>> stages;
+  PlannerPipeline pipeline;
   if (hand_aware)
-    stages.push_back(std::make_shared<HandAwareGenerationStage>(
+    pipeline.generate(std::make_shared<HandAwareGenerationStage>(
         context.mesh, context.locator, context.distance_field, std::move(sampler),
         context.configurator, *context.evaluator, context.setup.hand_aware));
   else
-    stages.push_back(std::make_shared<ContactGenerationStage>(context.mesh, std::move(sampler),
-                                                              context.hand->num_fingers()));
-  stages.push_back(std::make_shared<ConeAnglePrefilterStage>(context.setup.friction.mu));
-  stages.push_back(std::make_shared<ForceClosureStage>(context.evaluator));
-  // Robustness before hand configuration: it rejects a quarter of the mug's and most of
-  // the martini glass's force-closure candidates (contacts on thin rims), each of which
-  // would otherwise cost several times its price in failed configurations.
-  stages.push_back(std::make_shared<RobustnessStage>(context.evaluator, context.locator,
-                                                     context.setup.robustness));
-  // The finger-pair tables last among the cheap tests: with the default hand they almost
-  // never reject (what they are for is the open assignments the configuration ranks), and
-  // at ~30 us per candidate they cost more than the force-closure test, which rejects 80 %
-  // of the martini's candidates.
+    pipeline.generate(std::make_shared<ContactGenerationStage>(context.mesh, std::move(sampler),
+                                                               context.hand->num_fingers()));
+  pipeline.prefilter(std::make_shared<ConeAnglePrefilterStage>(context.setup.friction.mu));
+  pipeline.filter(std::make_shared<ForceClosureStage>(context.evaluator));
+  // Robustness before hand configuration: it rejects a good share of the force-closure
+  // candidates on thin rims (docs/BENCHMARKS.md), each of which would otherwise cost several
+  // times its price in failed configurations.
+  pipeline.filter(std::make_shared<RobustnessStage>(context.evaluator, context.locator,
+                                                    context.setup.robustness));
+  // The finger-pair tables last among the tests of the contacts: with the default hand they
+  // rarely reject (what they are for is the open assignments the configuration ranks), and
+  // they cost more than the force-closure test, which rejects most candidates on some objects.
   if (!hand_aware)
-    stages.push_back(
+    pipeline.filter(
         std::make_shared<HandPairPrefilterStage>(context.finger_pairs, context.setup.assignment));
-  stages.push_back(std::make_shared<HandConfigurationStage>(
+  // The collision checks run inside the configuration, so no collision stage follows it.
+  pipeline.configure(std::make_shared<HandConfigurationStage>(
       context.configurator, context.setup.assignment, std::move(checks), context.finger_pairs));
-  if (context.collision) stages.push_back(std::make_shared<CollisionStage>(context.collision));
-  stages.push_back(std::make_shared<QualityStage>(context.evaluator, metric));
-  return stages;
+  pipeline.score(std::make_shared<QualityStage>(context.evaluator, context.setup.metric));
+  return pipeline;
+}
+
+std::vector<std::shared_ptr<const PlannerStage>> standard_stages(
+    const PlanningContext& context, std::shared_ptr<const FaceSampler> sampler,
+    ConfigurationChecks checks) {
+  return standard_pipeline(context, std::move(sampler), std::move(checks)).stages();
 }
 
 }  // namespace graspmap

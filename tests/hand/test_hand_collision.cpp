@@ -10,6 +10,7 @@
 #include "graspmap/core/error.hpp"
 #include "graspmap/hand/clearance_proxies.hpp"
 #include "graspmap/hand/hand_collision.hpp"
+#include "graspmap/hand/hand_configurator.hpp"
 #include "graspmap/hand/scene_export.hpp"
 #include "graspmap/mesh/builtin_objects.hpp"
 #include "graspmap/mesh/mesh_io.hpp"

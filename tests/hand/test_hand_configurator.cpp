@@ -6,7 +6,8 @@
 #include <Eigen/Geometry>
 
 #include "graspmap/core/error.hpp"
-#include "graspmap/hand/hand_configuration.hpp"
+#include "graspmap/core/rigid_alignment.hpp"
+#include "graspmap/hand/hand_configurator.hpp"
 #include "hand_test_util.hpp"
 #include "test_support.hpp"
 

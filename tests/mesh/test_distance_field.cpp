@@ -6,8 +6,8 @@
 #include "graspmap/core/error.hpp"
 #include "graspmap/core/random.hpp"
 #include "graspmap/mesh/builtin_objects.hpp"
-#include "graspmap/mesh/closest_point.hpp"
 #include "graspmap/mesh/distance_field.hpp"
+#include "graspmap/mesh/surface_locator.hpp"
 #include "mesh_fixtures.hpp"
 
 namespace graspmap {

@@ -16,8 +16,8 @@
 #include "grasp_verifier.hpp"
 #include "graspmap/core/error.hpp"
 #include "graspmap/mesh/builtin_objects.hpp"
-#include "graspmap/mesh/closest_point.hpp"
 #include "graspmap/mesh/mesh_io.hpp"
+#include "graspmap/mesh/surface_locator.hpp"
 #include "graspmap/planner/grasp_diversity.hpp"
 #include "graspmap/planner/hand_aware_generation.hpp"
 #include "graspmap/planner/standard_planner.hpp"
@@ -176,7 +176,7 @@ TEST(HandAware, ProposalsAreContactsTheStartNearlyTakes) {
   const std::uint64_t attempts = test::scaled_count(600, 6);
   for (std::uint64_t attempt = 0; attempt < attempts; ++attempt) {
     Rng rng = Rng::stream(11, attempt);
-    candidate.stage_counters.fill(0);
+    candidate.reset();  // as the planner does before each attempt
     if (!stage.process(candidate, scratch.get(), rng)) {
       EXPECT_TRUE(candidate.contacts.empty());
       EXPECT_FALSE(candidate.hand_start.has_value());

@@ -135,17 +135,65 @@ TEST(Planner, StagesAreComposable) {
   const auto mesh = builtin("mug");
   const PlanningContext context =
       PlanningContext::create(mesh, HandModel::load_default(), PlannerSetup{});
-  auto stages = standard_stages(context);
   const double middle = mesh->bounds().center().z();
-  stages.insert(stages.begin() + 1, std::make_shared<LowerHalfOnly>(middle));
-  const GraspPlanner planner(stages);
+  const GraspPlanner planner(
+      standard_pipeline(context).prefilter(std::make_shared<LowerHalfOnly>(middle)));
   PlannerOptions options;
   options.count = 1;
   const PlanResult result = planner.plan(options);
   ASSERT_EQ(result.grasps.size(), options.count);
   for (const Grasp& g : result.grasps) EXPECT_LT(g.contacts.front().point.z(), middle);
-  EXPECT_EQ(result.funnel[1].stage, "lower_half");
-  EXPECT_LT(result.funnel[1].out, result.funnel[1].in);
+  // After the standard prefilter, before the filters.
+  ASSERT_GE(result.funnel.size(), 4u);
+  EXPECT_EQ(result.funnel[1].stage, "prefilter_cone");
+  EXPECT_EQ(result.funnel[2].stage, "lower_half");
+  EXPECT_EQ(result.funnel[3].stage, "force_closure");
+  EXPECT_LT(result.funnel[2].out, result.funnel[2].in);
+}
+
+// A stage that only has a name, for the pipeline's order.
+class Named final : public PlannerStage {
+ public:
+  explicit Named(std::string name) : name_(std::move(name)) {}
+  std::string name() const override { return name_; }
+  bool process(GraspCandidate&, StageScratch*, Rng&) const override { return true; }
+
+ private:
+  std::string name_;
+};
+
+TEST(PlannerPipeline, StagesRunInSlotOrderAndInOrderAddedWithinASlot) {
+  auto named = [](const std::string& name) { return std::make_shared<Named>(name); };
+  PlannerPipeline pipeline;
+  EXPECT_THROW(pipeline.stages(), InputError);  // no generator
+  pipeline.score(named("score"))
+      .check(named("check"))
+      .configure(named("configure"))
+      .filter(named("filter_1"))
+      .prefilter(named("prefilter"))
+      .filter(named("filter_2"))
+      .generate(named("first_generator"))
+      .generate(named("generate"));  // replaces the first
+  std::vector<std::string> names;
+  for (const auto& stage : pipeline.stages()) names.push_back(stage->name());
+  EXPECT_EQ(names, (std::vector<std::string>{"generate", "prefilter", "filter_1", "filter_2",
+                                             "configure", "check", "score"}));
+  EXPECT_EQ(pipeline.slot(StageSlot::Filter).size(), 2u);
+  EXPECT_THROW(pipeline.add(StageSlot::Check, nullptr), InputError);
+}
+
+// The standard pipeline has no stage after the hand configuration that can reject nothing:
+// the collision checks run inside the configuration, the quality is the only score.
+TEST(PlannerPipeline, StandardSlots) {
+  const PlanningContext context =
+      PlanningContext::create(builtin("sphere"), HandModel::load_default(), PlannerSetup{});
+  const PlannerPipeline pipeline = standard_pipeline(context);
+  ASSERT_EQ(pipeline.slot(StageSlot::Configure).size(), 1u);
+  EXPECT_EQ(pipeline.slot(StageSlot::Configure).front()->name(), "hand_configuration");
+  EXPECT_TRUE(pipeline.slot(StageSlot::Check).empty());
+  ASSERT_EQ(pipeline.slot(StageSlot::Score).size(), 1u);
+  EXPECT_EQ(pipeline.slot(StageSlot::Score).front()->name(), "quality");
+  EXPECT_EQ(pipeline.stages().size(), 7u);
 }
 
 // Accepts attempt 287 (the 288th), then every 75th: a first grasp that makes the acceptance
@@ -220,7 +268,8 @@ TEST(Planner, RejectsBadOptions) {
   PlannerOptions options;
   options.count = 0;
   EXPECT_THROW(planner.plan(options), InputError);
-  EXPECT_THROW(GraspPlanner({}), InputError);
+  EXPECT_THROW(GraspPlanner(std::vector<std::shared_ptr<const PlannerStage>>{}), InputError);
+  EXPECT_THROW(GraspPlanner(PlannerPipeline{}), InputError);  // no generator
   PlannerSetup bad;
   bad.friction.mu = -1;
   EXPECT_THROW(PlanningContext::create(mesh, HandModel::load_default(), bad), InputError);

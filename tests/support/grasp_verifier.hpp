@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "graspmap/hand/hand_model.hpp"
-#include "graspmap/mesh/closest_point.hpp"
 #include "graspmap/mesh/mesh_io.hpp"
+#include "graspmap/mesh/surface_locator.hpp"
 #include "graspmap/planner/grasp_planner.hpp"
 #include "graspmap/planner/standard_planner.hpp"
 #include "graspmap/wrench/quality.hpp"

@@ -51,12 +51,7 @@ class AreaWeightedFaceSampler final : public WeightedFaceSampler {
   explicit AreaWeightedFaceSampler(const TriangleMesh& mesh) : WeightedFaceSampler(mesh.areas()) {}
 };
 
-struct SurfaceSample {
-  Eigen::Vector3d point;
-  std::size_t face;
-};
-
 /// `count` points uniform over the surface (area-weighted), deterministic for a given rng state.
-std::vector<SurfaceSample> sample_surface(const TriangleMesh& mesh, std::size_t count, Rng& rng);
+std::vector<SurfacePoint> sample_surface(const TriangleMesh& mesh, std::size_t count, Rng& rng);
 
 }  // namespace graspmap

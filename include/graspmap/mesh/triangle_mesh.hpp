@@ -14,6 +14,16 @@ namespace graspmap {
 
 using Face = std::array<std::uint32_t, 3>;
 
+/// A point on a mesh's surface and the face it lies on: what the surface sampler draws
+/// (sample_surface) and the surface locator finds (SurfaceLocator::closest). A Contact
+/// (wrench/contact.hpp) is not one of these: it is the grasp analysis's input, a point with the
+/// outward normal the finger pushes against, and may come from a grasp file rather than a mesh.
+struct SurfacePoint {
+  Eigen::Vector3d point;
+  std::size_t face = 0;
+  double distance = 0.0;  ///< from the query point, for the locator's answers (0 when sampled)
+};
+
 /// An immutable triangle mesh in metres with the per-face and global properties the planner needs.
 ///
 /// Faces are oriented counter-clockwise seen from outside, so normals point outward. Every derived

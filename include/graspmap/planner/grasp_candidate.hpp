@@ -8,7 +8,7 @@
 
 #include <Eigen/Geometry>
 
-#include "graspmap/hand/hand_configuration.hpp"
+#include "graspmap/hand/hand_configurator.hpp"
 #include "graspmap/wrench/contact.hpp"
 #include "graspmap/wrench/quality.hpp"
 
@@ -27,7 +27,6 @@ struct GraspCandidate {
   QualityResult nominal;        ///< of the sampled contacts (set by the quality stage)
   double quality = 0.0;         ///< the planner's metric of `nominal` (OWS measure or epsilon)
   double robust_quality = 0.0;  ///< minimum of the metric over the nominal and perturbed sets
-  std::optional<Eigen::Isometry3d> palm_estimate;  ///< cheap early hand pose, if a stage made one
   /// Finger assignments (indices into finger_assignments()) a kinematic prefilter left open;
   /// meaningful only when `assignments_screened` (otherwise every assignment is open).
   std::vector<std::uint16_t> open_assignments;
@@ -40,6 +39,10 @@ struct GraspCandidate {
   /// The running stage's event counts for this attempt (PlannerStage::counters()); the planner
   /// zeroes them before each stage and collects them after it.
   std::array<std::uint32_t, kMaxStageCounters> stage_counters{};
+
+  /// Forgets what the previous attempt left (keeping the buffers' memory): the planner calls it
+  /// before each attempt, so a stage reads only what stages of the same attempt wrote.
+  void reset();
 };
 
 /// A named event count of a stage in the funnel (e.g. "capability_rejected").

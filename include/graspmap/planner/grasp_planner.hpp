@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "graspmap/planner/grasp_candidate.hpp"
+#include "graspmap/planner/planner_pipeline.hpp"
 #include "graspmap/planner/planner_stage.hpp"
 
 namespace graspmap {
@@ -50,12 +51,14 @@ struct PlanResult {
 /// The generate-and-test grasp planner: runs attempts through a pipeline of stages until enough
 /// candidates pass every stage. Attempt k is processed with its own random stream, and results
 /// are merged in attempt order, so the output depends only on the seed and options, never on the
-/// number of threads. The stages are injected: the grasp-map sampler and the capability filter
-/// are new stages, not edits of this loop.
+/// number of threads. The stages are injected (composed by slot in a PlannerPipeline): the
+/// grasp-map sampler and the capability filter are new stages, not edits of this loop. The
+/// planner resets the candidate before each attempt (GraspCandidate::reset).
 class GraspPlanner {
  public:
   /// The first stage must generate the contacts (e.g. ContactGenerationStage).
   explicit GraspPlanner(std::vector<std::shared_ptr<const PlannerStage>> stages);
+  explicit GraspPlanner(const PlannerPipeline& pipeline) : GraspPlanner(pipeline.stages()) {}
 
   PlanResult plan(const PlannerOptions& options) const;
   const std::vector<std::shared_ptr<const PlannerStage>>& stages() const { return stages_; }

@@ -7,10 +7,10 @@
 #include <span>
 #include <vector>
 
-#include "graspmap/hand/hand_configuration.hpp"
-#include "graspmap/mesh/closest_point.hpp"
+#include "graspmap/hand/hand_configurator.hpp"
 #include "graspmap/mesh/distance_field.hpp"
 #include "graspmap/mesh/face_sampler.hpp"
+#include "graspmap/mesh/surface_locator.hpp"
 #include "graspmap/planner/planner_stage.hpp"
 #include "graspmap/wrench/quality.hpp"
 

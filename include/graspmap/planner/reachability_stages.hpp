@@ -32,8 +32,8 @@ struct ArmScene {
 
 /// The capability map's test of a configured hand, made inside the hand configuration (a
 /// ConfigurationCheck) where the palm pose is known: the flange frame of the converged palm
-/// (ArmScene::flange_in_base) must be reachable according to the map (15-30 ns). A configuration
-/// it rejects lets the configurator try its next start and the stage its next finger
+/// (ArmScene::flange_in_base) must be reachable according to the map (a voxel lookup). A
+/// configuration it rejects lets the configurator try its next start and the stage its next finger
 /// assignment. It only filters: grasps it passes are still checked by ArmIkStage.
 class CapabilityCheck final : public ConfigurationCheck {
  public:
@@ -60,7 +60,7 @@ class CapabilityCheck final : public ConfigurationCheck {
 /// half diagonal of g. So it never rejects a candidate that has a configuration the map (and
 /// hence the CapabilityCheck) would accept; it removes candidates only where the object's whole
 /// surroundings are out of the arm's reach. The nonempty voxels near the object are listed once
-/// at construction (the scene is fixed), so a test scans a short list (tens of ns).
+/// at construction (the scene is fixed), so a test scans a short list.
 class ReachPrefilterStage final : public PlannerStage {
  public:
   /// `object_radius`: bounds the distance of any contact from `object_centre` (object frame).
@@ -100,13 +100,20 @@ class ArmIkStage final : public PlannerStage {
   std::shared_ptr<const CapabilityMap> audit_;
 };
 
-/// The standard stages for a hand on an arm: with a capability map, the ReachPrefilterStage goes
-/// right before the quality stage, i.e. at the end of the cheap prefilters (the paper's "fast
-/// prefiltering"), and the CapabilityCheck into the hand configuration, before its collision
-/// check; without one, every grasp still reaches the arm check. The ArmIkStage always comes
-/// last, so every grasp returned has verified arm joint angles; it audits `capability` (or,
-/// without one, `audit`: e.g. the map the original planner is compared against) against the IK.
-/// InputError if `scene` has no arm.
+/// The standard pipeline for a hand on an arm: with a capability map, the ReachPrefilterStage
+/// in the prefilter slot (the paper's "fast prefiltering", before force closure) and the
+/// CapabilityCheck inside the hand configuration, before its collision checks; without one,
+/// every grasp still reaches the arm check. The ArmIkStage takes the check slot, so every grasp
+/// returned has verified arm joint angles; it audits `capability` (or, without one, `audit`:
+/// e.g. the map the original planner is compared against) against the IK. InputError if `scene`
+/// has no arm.
+PlannerPipeline reachable_pipeline(const PlanningContext& context,
+                                   std::shared_ptr<const FaceSampler> sampler,
+                                   const ArmScene& scene,
+                                   std::shared_ptr<const CapabilityMap> capability,
+                                   std::shared_ptr<const CapabilityMap> audit = nullptr);
+
+/// reachable_pipeline(...).stages().
 std::vector<std::shared_ptr<const PlannerStage>> reachable_stages(
     const PlanningContext& context, std::shared_ptr<const FaceSampler> sampler,
     const ArmScene& scene, std::shared_ptr<const CapabilityMap> capability,

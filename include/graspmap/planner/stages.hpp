@@ -1,15 +1,16 @@
 #pragma once
 
-// The planner's standard stages, in the order of the paper's section 2.1.
+// The planner's standard stages (the paper's section 2.1). Their order in a pipeline is the
+// slots' (planner_pipeline.hpp); the numbers below follow the paper's steps, not that order.
 
 #include <memory>
 
 #include "graspmap/hand/finger_pair_filter.hpp"
 #include "graspmap/hand/hand_collision.hpp"
-#include "graspmap/hand/hand_configuration.hpp"
+#include "graspmap/hand/hand_configurator.hpp"
 #include "graspmap/hand/hand_model.hpp"
-#include "graspmap/mesh/closest_point.hpp"
 #include "graspmap/mesh/face_sampler.hpp"
+#include "graspmap/mesh/surface_locator.hpp"
 #include "graspmap/planner/planner_stage.hpp"
 #include "graspmap/wrench/quality.hpp"
 
@@ -80,8 +81,8 @@ QualityMetric parse_quality_metric(const std::string& name);  ///< "ows" or "eps
 std::string to_string(QualityMetric metric);
 
 /// 3a. Exact force closure of the drawn contacts. The quality measure itself is left to the
-/// QualityStage at the end of the pipeline: it costs several times the force-closure decision
-/// and only accepted grasps report it.
+/// QualityStage in the score slot: it costs several times the force-closure decision and only
+/// accepted grasps report it.
 class ForceClosureStage final : public PlannerStage {
  public:
   explicit ForceClosureStage(std::shared_ptr<const QualityEvaluator> evaluator)
@@ -94,7 +95,7 @@ class ForceClosureStage final : public PlannerStage {
   std::shared_ptr<const QualityEvaluator> evaluator_;
 };
 
-/// Last: the grasp's quality (the OWS measure or epsilon) of the contacts and of the robustness
+/// Score: the grasp's quality (the OWS measure or epsilon) of the contacts and of the robustness
 /// stage's perturbed sets: `quality` and `robust_quality` (the minimum). Rejects only a grasp
 /// whose sets the measure does not find force closure (never, with the evaluator that decided
 /// force closure earlier: both decide it the same way).
@@ -132,20 +133,6 @@ class RobustnessStage final : public PlannerStage {
   std::shared_ptr<const QualityEvaluator> evaluator_;
   std::shared_ptr<const SurfaceLocator> locator_;
   RobustnessOptions options_;
-};
-
-/// Early palm-pose estimate (for the capability filter, issue 7): the first assignment whose
-/// posture-library estimate exists; reorders the contacts to it. Rejects when none does.
-class PalmEstimateStage final : public PlannerStage {
- public:
-  PalmEstimateStage(std::shared_ptr<const HandConfigurator> configurator, FingerAssignment options);
-  std::string name() const override { return "palm_estimate"; }
-  std::unique_ptr<StageScratch> make_scratch() const override;
-  bool process(GraspCandidate& candidate, StageScratch* scratch, Rng&) const override;
-
- private:
-  std::shared_ptr<const HandConfigurator> configurator_;
-  std::vector<std::vector<std::size_t>> assignments_;
 };
 
 /// A test of a converged hand configuration, made inside the hand configuration (the accept
@@ -188,13 +175,13 @@ class SelfCollisionCheck final : public ConfigurationCheck {
 using ConfigurationChecks = std::vector<std::shared_ptr<const ConfigurationCheck>>;
 
 /// 4. Hand configuration: assigns contacts to fingers and finds the palm pose and finger joints
-/// that put each fingertip on its contact. After a PalmEstimateStage the contacts are already
-/// assigned; otherwise assignments are tried in order, each gated by the cheap palm estimate,
-/// with at most max_configurations full configurations. Every converged configuration must pass
-/// the `checks` (in order, cheap ones first: the first that rejects decides); one that fails
-/// makes the configurator go on to its next start instead of giving up. Counters per check C:
-/// "C_rejected" (converged configurations C rejected) and "C_lost" (candidates left without a
-/// configuration after C had rejected at least one of theirs).
+/// that put each fingertip on its contact. Contacts a hand-aware generator proposed with a
+/// posture are assigned already; otherwise assignments are tried in order, each gated by the
+/// cheap palm estimate, with at most max_configurations full configurations. Every converged
+/// configuration must pass the `checks` (in order, cheap ones first: the first that rejects
+/// decides); one that fails makes the configurator go on to its next start instead of giving up.
+/// Counters per check C: "C_rejected" (converged configurations C rejected) and "C_lost"
+/// (candidates left without a configuration after C had rejected at least one of theirs).
 class HandConfigurationStage final : public PlannerStage {
  public:
   /// With `pairs`, assignments are ranked by FingerPairFilter::score and those outside its
@@ -220,19 +207,6 @@ class HandConfigurationStage final : public PlannerStage {
   ConfigurationChecks checks_;
   std::shared_ptr<const FingerPairFilter> pairs_;
   std::vector<std::vector<std::size_t>> assignments_;
-};
-
-/// 5. Collision of the whole configured hand with the object (fingertip contact patches excepted).
-class CollisionStage final : public PlannerStage {
- public:
-  explicit CollisionStage(std::shared_ptr<const HandObjectCollision> collision)
-      : collision_(std::move(collision)) {}
-  std::string name() const override { return "collision"; }
-  std::unique_ptr<StageScratch> make_scratch() const override;
-  bool process(GraspCandidate& candidate, StageScratch* scratch, Rng&) const override;
-
- private:
-  std::shared_ptr<const HandObjectCollision> collision_;
 };
 
 }  // namespace graspmap

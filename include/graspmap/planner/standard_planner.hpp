@@ -3,13 +3,14 @@
 #include <memory>
 
 #include "graspmap/hand/hand_collision.hpp"
-#include "graspmap/hand/hand_configuration.hpp"
+#include "graspmap/hand/hand_configurator.hpp"
 #include "graspmap/hand/hand_model.hpp"
-#include "graspmap/mesh/closest_point.hpp"
 #include "graspmap/mesh/distance_field.hpp"
 #include "graspmap/mesh/face_sampler.hpp"
+#include "graspmap/mesh/surface_locator.hpp"
 #include "graspmap/planner/grasp_planner.hpp"
 #include "graspmap/planner/hand_aware_generation.hpp"
+#include "graspmap/planner/planner_pipeline.hpp"
 #include "graspmap/planner/stages.hpp"
 #include "graspmap/wrench/object_wrench_space.hpp"
 #include "graspmap/wrench/quality.hpp"
@@ -27,10 +28,8 @@ inline constexpr int kPlannerRevision = 5;
 /// The configurator's options as the planner uses them: one start pose per finger assignment
 /// (the configurator's own default is 8). A generate-and-test planner does better to try more
 /// assignments of a candidate and more candidates than to refine one assignment from many
-/// starts: at most 0.1-4 % of the candidates reaching the configuration yield a grasp, and most
-/// of those succeed from the nearest start. Measured (docs/BENCHMARKS.md): with 1 start x 4
-/// assignments instead of 8 x 3, 2-3 times less time per grasp on all four paper objects, for
-/// the default and the Allegro hand, at the same mean quality.
+/// starts: few of the candidates reaching the configuration yield a grasp, and most of those
+/// succeed from the nearest start (docs/BENCHMARKS.md has the measurements).
 ConfiguratorOptions planner_configurator_options();
 
 /// Where the pipeline's contact sets come from.
@@ -95,13 +94,19 @@ struct PlanningContext {
                                 std::shared_ptr<const HandModel> hand, const PlannerSetup& setup);
 };
 
-/// The standard pipeline: contact generation from `sampler` (uniform per face when null), the
-/// cone and finger-pair prefilters, quality, robustness, hand configuration (assignments ranked
-/// by the pair filter) and collision. With ContactSampling::Hand the first stage is the
-/// hand-aware generator (anchor faces from `sampler`) and the finger-pair prefilter is left out:
-/// its contacts are finger-ordered, and the configuration refines from the proposal's posture.
-/// `checks` are tested on every converged configuration inside the hand configuration, before its
-/// collision check (e.g. the capability map's).
+/// The standard pipeline, by slot: generate (the uniform contact generator drawing faces from
+/// `sampler`, uniform per face when null; with ContactSampling::Hand the hand-aware generator,
+/// anchor faces from `sampler`), prefilter (cone angles), filter (force closure, robustness and,
+/// for the uniform generator, the finger-pair tables; the hand-aware generator's contacts are
+/// finger-ordered already), configure (the hand configuration, assignments ranked by the pair
+/// filter, with `checks` and then the finger-finger and hand-object collision checks tested on
+/// every converged configuration) and score (quality). Callers add their own stages by slot,
+/// e.g. reachable_pipeline() a prefilter and an arm check.
+PlannerPipeline standard_pipeline(const PlanningContext& context,
+                                  std::shared_ptr<const FaceSampler> sampler = nullptr,
+                                  ConfigurationChecks checks = {});
+
+/// standard_pipeline(context, sampler, checks).stages().
 std::vector<std::shared_ptr<const PlannerStage>> standard_stages(
     const PlanningContext& context, std::shared_ptr<const FaceSampler> sampler = nullptr,
     ConfigurationChecks checks = {});

@@ -8,7 +8,9 @@
 
 namespace graspmap {
 
-/// A point contact with friction on the object's surface.
+/// A point contact with friction on the object's surface. Not a SurfacePoint (mesh module): the
+/// normal is part of the contact (the direction the finger pushes against, which every wrench
+/// needs), and a contact may come from a grasp file whose normal is not the face's.
 struct Contact {
   Eigen::Vector3d point;   ///< on the surface, metres, object frame
   Eigen::Vector3d normal;  ///< outward unit surface normal (the finger pushes along -normal)

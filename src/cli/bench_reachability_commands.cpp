@@ -94,7 +94,7 @@ void write_outputs(const ReachabilityBenchArgs& args, const std::string& markdow
 
 }  // namespace
 
-void register_reachability_bench_commands(CLI::App& bench) {
+void register_bench_reachability_commands(CLI::App& bench) {
   auto table2 = std::make_shared<ReachabilityBenchArgs>();
   CLI::App* t2 = bench.add_subcommand(
       "table2",

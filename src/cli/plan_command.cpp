@@ -105,7 +105,7 @@ void run_plan(const PlanArgs& args) {
 
 }  // namespace
 
-void register_planner_commands(CLI::App& app) {
+void register_plan_command(CLI::App& app) {
   auto args = std::make_shared<PlanArgs>();
   CLI::App* plan = app.add_subcommand(
       "plan", "plan force-closure precision grasps for a hand on an object (JSON Lines out)");

@@ -136,7 +136,7 @@ void arm_ik(const ArmOptions& choice, const std::vector<double>& pose_values,
 
 }  // namespace
 
-void register_kinematics_commands(CLI::App& app) {
+void register_arm_commands(CLI::App& app) {
   CLI::App* arm =
       app.add_subcommand("arm", "robot arm models: info, forward and inverse kinematics");
   arm->require_subcommand(1);

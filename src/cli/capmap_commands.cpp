@@ -381,7 +381,7 @@ void register_export(CLI::App& capmap) {
 
 }  // namespace
 
-void register_capability_commands(CLI::App& app) {
+void register_capmap_commands(CLI::App& app) {
   CLI::App* capmap = app.add_subcommand("capmap", "capability maps of robot arms");
   capmap->require_subcommand(1);
   register_build(*capmap);

@@ -64,7 +64,7 @@ void run_table1(Table1Args& args) {
 
 }  // namespace
 
-void register_table1_command(CLI::App& bench) {
+void register_bench_table1_command(CLI::App& bench) {
   auto args = std::make_shared<Table1Args>();
   Table1Options& o = args->options;
   CLI::App* table1 = bench.add_subcommand(

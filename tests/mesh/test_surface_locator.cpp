@@ -5,7 +5,7 @@
 #include <numbers>
 
 #include "graspmap/mesh/builtin_objects.hpp"
-#include "graspmap/mesh/closest_point.hpp"
+#include "graspmap/mesh/surface_locator.hpp"
 #include "mesh_fixtures.hpp"
 
 namespace graspmap {

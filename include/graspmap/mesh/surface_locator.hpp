@@ -15,12 +15,6 @@ namespace graspmap {
 Eigen::Vector3d closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
                                           const Eigen::Vector3d& b, const Eigen::Vector3d& c);
 
-struct SurfacePoint {
-  Eigen::Vector3d point;
-  std::size_t face = 0;
-  double distance = 0.0;  ///< from the query point
-};
-
 /// Exact nearest-point queries on a mesh's surface, accelerated by a uniform grid of faces built
 /// once. Immutable and thread-safe; the mesh must outlive it.
 class SurfaceLocator {

@@ -301,7 +301,7 @@ void add_build_command(CLI::App& map_command) {
 
 }  // namespace
 
-void register_graspmap_commands(CLI::App& app) {
+void register_map_commands(CLI::App& app) {
   CLI::App* map = app.add_subcommand("map", "object-specific grasp maps (per-face statistics)");
   map->require_subcommand(1);
 

@@ -1,4 +1,4 @@
-#include "graspmap/mesh/closest_point.hpp"
+#include "graspmap/mesh/surface_locator.hpp"
 
 #include <algorithm>
 #include <cmath>

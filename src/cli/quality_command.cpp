@@ -9,7 +9,7 @@
 #include "graspmap/core/atomic_file.hpp"
 #include "graspmap/core/error.hpp"
 #include "graspmap/core/text.hpp"
-#include "graspmap/mesh/closest_point.hpp"
+#include "graspmap/mesh/surface_locator.hpp"
 #include "graspmap/wrench/quality.hpp"
 
 namespace graspmap::cli {
@@ -139,7 +139,7 @@ void run_quality(const QualityArgs& args) {
 
 }  // namespace
 
-void register_wrench_commands(CLI::App& app) {
+void register_quality_command(CLI::App& app) {
   auto args = std::make_shared<QualityArgs>();
   CLI::App* quality = app.add_subcommand(
       "quality",
