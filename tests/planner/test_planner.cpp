@@ -210,6 +210,49 @@ class LateFirstGrasp final : public PlannerStage {
   mutable std::atomic<std::uint64_t> calls_{0};
 };
 
+// A generator that checks the candidate arrives reset, then leaves every field set, as a
+// stage of an earlier attempt might have; the next stage rejects, so nothing clears it but the
+// planner.
+class LeavesEverythingSet final : public PlannerStage {
+ public:
+  std::string name() const override { return "leaves_everything_set"; }
+  bool process(GraspCandidate& c, StageScratch*, Rng&) const override {
+    const bool clean = c.contacts.empty() && c.perturbed.empty() && c.quality == 0.0 &&
+                       c.robust_quality == 0.0 && c.open_assignments.empty() &&
+                       !c.assignments_screened && !c.hand_start && !c.hand && !c.arm_joints;
+    if (!clean) dirty_ = true;
+    c.contacts.assign(2, Contact{Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), 0});
+    c.perturbed = c.contacts;
+    c.quality = c.robust_quality = 1.0;
+    c.open_assignments = {0};
+    c.assignments_screened = true;
+    c.hand_start = HandStart{};
+    c.hand = HandConfiguration{};
+    c.arm_joints = JointVector::Zero(1);
+    return true;
+  }
+  mutable std::atomic<bool> dirty_{false};
+};
+
+class RejectsAll final : public PlannerStage {
+ public:
+  std::string name() const override { return "rejects_all"; }
+  bool process(GraspCandidate&, StageScratch*, Rng&) const override { return false; }
+};
+
+TEST(Planner, ResetsTheCandidateBeforeEachAttempt) {
+  const auto generator = std::make_shared<LeavesEverythingSet>();
+  const GraspPlanner planner(
+      PlannerPipeline().generate(generator).filter(std::make_shared<RejectsAll>()));
+  PlannerOptions options;
+  options.count = 1;
+  options.max_attempts = 100;
+  options.threads = 2;
+  const PlanResult result = planner.plan(options);
+  EXPECT_TRUE(result.exhausted);
+  EXPECT_FALSE(generator->dirty_);
+}
+
 TEST(Planner, AMisleadingFirstRateWastesFewAttempts) {
   const GraspPlanner planner({std::make_shared<LateFirstGrasp>()});
   PlannerOptions options;
