@@ -237,24 +237,9 @@ void PlanMapArgs::add_to(CLI::App& command) {
   sampler.add_to(command);
 }
 
-namespace {
-
-/// The map of `file` checked against the planner of `context` (FileError naming the file).
-GraspMap load_map_for(const std::string& file, const PlanningContext& context) {
-  GraspMap loaded = load_grasp_map(file, *context.mesh);
-  try {
-    check_grasp_map_context(loaded, context);
-  } catch (const InputError& e) {
-    throw FileError(file, e.what());
-  }
-  return loaded;
-}
-
-}  // namespace
-
 std::shared_ptr<const FaceSampler> PlanMapArgs::face_sampler(const PlanningContext& context) const {
   if (map.empty()) return nullptr;
-  return std::make_shared<const GraspMapSampler>(load_map_for(map, context), *context.mesh,
+  return std::make_shared<const GraspMapSampler>(load_grasp_map_for(map, context), *context.mesh,
                                                  sampler.resolved());
 }
 
@@ -263,8 +248,8 @@ std::unique_ptr<OnlineGraspMap> PlanMapArgs::online_map(const PlanningContext& c
   if (!learn) return nullptr;
   std::error_code ec;
   const bool exists = std::filesystem::exists(map, ec) || ec;  // unreadable: let loading say why
-  GraspMap start =
-      exists ? load_map_for(map, context) : GraspMap(*context.mesh, grasp_map_parameters(context));
+  GraspMap start = exists ? load_grasp_map_for(map, context)
+                          : GraspMap(*context.mesh, grasp_map_parameters(context));
   OnlineGraspMapOptions options;
   options.sampler = sampler.resolved();
   options.seed = seed;

@@ -63,15 +63,12 @@ void run_plan(const PlanArgs& args) {
          " grasps (" + std::to_string(learned.learned_grasps()) + " from learning runs)");
   }
 
-  std::ostringstream lines;
-  for (const Grasp& grasp : result.grasps)
-    lines
-        << grasp_to_json(grasp, *hand, arm_scene ? &arm_scene->scene.arm->chain() : nullptr).dump()
-        << '\n';
+  const std::string lines =
+      grasps_to_jsonl(result.grasps, *hand, arm_scene ? &arm_scene->scene.arm->chain() : nullptr);
   if (args.out.empty() || args.out == "-")
-    std::cout << lines.str() << std::flush;
+    std::cout << lines << std::flush;
   else
-    write_text_atomically(args.out, lines.str());
+    write_text_atomically(args.out, lines);
   if (!args.stats.empty()) write_json(args.stats, plan_stats_to_json(result));
   if (!args.export_scene.empty()) {
     std::vector<HandConfiguration> shown;

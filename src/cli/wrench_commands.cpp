@@ -1,6 +1,7 @@
 // graspmap quality: force closure and quality measures of grasps read from a JSON file.
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -11,15 +12,11 @@
 #include "graspmap/core/text.hpp"
 #include "graspmap/mesh/closest_point.hpp"
 #include "graspmap/wrench/quality.hpp"
+#include "graspmap/wrench/surface_contact.hpp"
 
 namespace graspmap::cli {
 
 namespace {
-
-// A contact point may lie this far from the mesh (relative to the object's radius rho): enough
-// for points rounded in a file or picked on a finer model of the same object, small enough to
-// catch points in the wrong units or frame.
-constexpr double kSurfaceTolerance = 0.01;
 
 struct QualityArgs {
   ObjectOptions object;
@@ -69,7 +66,6 @@ std::vector<std::vector<Contact>> read_grasps(const std::string& path, const Tri
   if (!document.is_object() || !document.contains("grasps") || !document["grasps"].is_array())
     throw FileError(path, "expected an object {\"grasps\": [...]}");
   const SurfaceLocator locator(mesh);
-  const double tolerance = kSurfaceTolerance * mesh.rho();
   std::vector<std::vector<Contact>> grasps;
   for (std::size_t g = 0; g < document["grasps"].size(); ++g) {
     const nlohmann::json& grasp = document["grasps"][g];
@@ -87,22 +83,10 @@ std::vector<std::vector<Contact>> read_grasps(const std::string& path, const Tri
     for (std::size_t i = 0; i < points.size(); ++i) {
       const std::string context = where(path, g) + ", point " + std::to_string(i);
       const Eigen::Vector3d p = scale * read_vector(points[i], context);
-      const SurfacePoint nearest = locator.closest(p);
-      if (nearest.distance > tolerance) {
-        std::ostringstream message;
-        message << context << " is " << nearest.distance << " m from the surface (more than "
-                << kSurfaceTolerance * 100 << "% of the object's radius, " << tolerance
-                << " m); wrong units or frame?";
-        throw InputError(message.str());
-      }
-      Contact contact{nearest.point, mesh.normal(nearest.face), nearest.face};
-      if (has_normals) {
-        const Eigen::Vector3d n =
-            read_vector(grasp["normals"][i], where(path, g) + ", normal " + std::to_string(i));
-        if (!(n.norm() > 1e-12)) throw InputError(context + ": the normal has zero length");
-        contact.point = p;
-        contact.normal = n.normalized();
-      }
+      std::optional<Eigen::Vector3d> normal;
+      if (has_normals)
+        normal = read_vector(grasp["normals"][i], where(path, g) + ", normal " + std::to_string(i));
+      const Contact contact = surface_contact(locator, p, normal, context);
       contacts.push_back(contact);
     }
     grasps.push_back(std::move(contacts));

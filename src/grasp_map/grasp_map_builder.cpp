@@ -5,6 +5,7 @@
 
 #include "graspmap/core/error.hpp"
 #include "graspmap/core/parallel_for.hpp"
+#include "graspmap/grasp_map/grasp_map_file.hpp"
 
 namespace graspmap {
 
@@ -89,6 +90,16 @@ void add_plan_result(GraspMap& map, const PlanResult& result, const GraspPlanner
   map = std::move(updated);
 }
 
+GraspMap load_grasp_map_for(const std::filesystem::path& file, const PlanningContext& context) {
+  GraspMap loaded = load_grasp_map(file, *context.mesh);
+  try {
+    check_grasp_map_context(loaded, context);
+  } catch (const InputError& e) {
+    throw FileError(file.string(), e.what());
+  }
+  return loaded;
+}
+
 GraspMap build_grasp_map(const PlanningContext& context, const GraspMapBuildOptions& options) {
   if (options.grasps == 0) throw InputError("a grasp map needs at least one grasp");
   const GraspPlanner planner(standard_stages(context));
@@ -98,6 +109,7 @@ GraspMap build_grasp_map(const PlanningContext& context, const GraspMapBuildOpti
   plan.threads = options.threads;
   plan.max_attempts = options.max_attempts;
   plan.on_progress = options.on_progress;
+  plan.stop_requested = options.stop_requested;
   const PlanResult result = planner.plan(plan);
   GraspMap map(*context.mesh, grasp_map_parameters(context));
   add_plan_result(map, result, planner, options.seed, options.threads);

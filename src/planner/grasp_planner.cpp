@@ -6,6 +6,7 @@
 #include <cmath>
 #include <thread>
 
+#include "graspmap/core/cancelled.hpp"
 #include "graspmap/core/error.hpp"
 #include "graspmap/core/parallel_for.hpp"
 #include "graspmap/core/timing.hpp"
@@ -132,6 +133,7 @@ PlanResult GraspPlanner::plan(const PlannerOptions& options) const {
     if (keep_faces && faces.size() < size) faces.resize(size);
     const std::size_t tasks = (size + kAttemptsPerTask - 1) / kAttemptsPerTask;
     parallel_for(tasks, threads, [&](std::size_t task, std::size_t thread) {
+      if (options.stop_requested && options.stop_requested()) throw Cancelled();
       Worker& worker = workers[thread];
       const std::uint64_t first = task * kAttemptsPerTask;
       const std::uint64_t last = std::min(size, first + kAttemptsPerTask);

@@ -9,6 +9,7 @@
 
 #include "grasp_json.hpp"
 #include "grasp_verifier.hpp"
+#include "graspmap/core/cancelled.hpp"
 #include "graspmap/core/error.hpp"
 #include "graspmap/mesh/builtin_objects.hpp"
 #include "graspmap/planner/standard_planner.hpp"
@@ -157,6 +158,7 @@ class LateFirstGrasp final : public PlannerStage {
     const std::uint64_t call = calls_++;
     return call >= 287 && (call - 287) % 75 == 0;
   }
+  std::uint64_t calls() const { return calls_; }
 
  private:
   mutable std::atomic<std::uint64_t> calls_{0};
@@ -176,6 +178,24 @@ TEST(Planner, AMisleadingFirstRateWastesFewAttempts) {
   EXPECT_GE(result.attempts_run, result.attempts);
   EXPECT_LE(result.attempts_run, 2 * result.attempts + 32);
   EXPECT_LE(static_cast<double>(result.attempts_run), 1.25 * static_cast<double>(result.attempts));
+}
+
+// A stop request ends plan() within one task of attempts per thread, not at the end of a round
+// (the Python module's Ctrl-C relies on it): the stage counts the attempts that ran.
+TEST(Planner, StopRequestEndsPlanningWithinATaskOfAttempts) {
+  const auto stage = std::make_shared<LateFirstGrasp>();
+  const GraspPlanner planner({stage});
+  PlannerOptions options;
+  options.count = 1000000;  // far more than the attempts below give: only the stop ends it
+  options.threads = 2;
+  std::atomic<int> polls{0};
+  options.stop_requested = [&polls] { return ++polls > 100; };
+  EXPECT_THROW(planner.plan(options), Cancelled);
+  // 100 polls let a task of at most 16 attempts run (fewer at the end of a round), and at most
+  // one task per thread was under way when the stop came.
+  const std::uint64_t ran = stage->calls();
+  EXPECT_GE(ran, 100u);
+  EXPECT_LE(ran, 102u * 16u);
 }
 
 TEST(PlanCli, OutOfRangeOptionsAreRefusedWithTheirName) {

@@ -3,6 +3,7 @@
 // Building grasp maps by running the planner (the only part of the module that needs it).
 
 #include <cstdint>
+#include <filesystem>
 #include <functional>
 
 #include "graspmap/grasp_map/grasp_map.hpp"
@@ -18,6 +19,8 @@ struct GraspMapBuildOptions {
   std::uint64_t max_attempts = 0;  ///< 0 = the planner's default
   /// (grasps found, attempts made), from the planning thread (PlannerOptions::on_progress).
   std::function<void(std::size_t, std::uint64_t)> on_progress;
+  /// PlannerOptions::stop_requested: true stops the build (Cancelled is thrown).
+  std::function<bool()> stop_requested;
 };
 
 /// The parameters that tie a map to the planner set-up it was built with.
@@ -26,6 +29,11 @@ GraspMapParameters grasp_map_parameters(const PlanningContext& context);
 /// InputError unless `map` was built for this context's mesh and with its parameters (hand,
 /// friction, metric): for `plan --map`, so a map of another hand is not used by mistake.
 void check_grasp_map_context(const GraspMap& map, const PlanningContext& context);
+
+/// The map stored in `file`, for the planner of `context` (`plan --map`, the Python Planner's
+/// map=): FileError naming the file when it is unreadable or was built for another mesh or other
+/// planner parameters (hand, friction, metric), whose statistics would mislead the planner.
+GraspMap load_grasp_map_for(const std::filesystem::path& file, const PlanningContext& context);
 
 /// Folds one planner run into `map`: every accepted grasp (the faces of its contacts and its
 /// quality), the run's seed and attempts, and the candidates drawn per face. The candidates are

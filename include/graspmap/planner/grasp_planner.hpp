@@ -32,6 +32,11 @@ struct PlannerOptions {
   /// sizes and contents do not depend on the thread count, so neither does what it learns.
   /// Setting it makes the planner keep each attempt's contact faces.
   std::function<void(const PlannerRound&)> on_round;
+  /// Polled from the worker threads before every task of a few attempts (so it must be
+  /// thread-safe and cheap, e.g. an atomic flag's load); once it returns true, plan() stops
+  /// within those attempts and throws Cancelled (core/cancelled.hpp). A round can run for seconds
+  /// on hard objects, so polling once per round would not let a user interrupt promptly.
+  std::function<bool()> stop_requested;
 };
 
 struct PlanResult {
