@@ -63,6 +63,21 @@ if(GRASPMAP_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# The Python module `graspmap` (python/), on by default when pybind11 and the interpreter's
+# headers and numpy are found. Never in the sanitizer build: an instrumented extension only
+# loads into a Python started with the ASan runtime preloaded.
+if(NOT GRASPMAP_SANITIZE)
+  include(cmake/FindGraspmapPython.cmake)
+endif()
+option(GRASPMAP_PYTHON "Build the Python module graspmap (pybind11)" ${GRASPMAP_PYTHON_FOUND})
+if(GRASPMAP_PYTHON)
+  if(GRASPMAP_SANITIZE)
+    message(FATAL_ERROR "GRASPMAP_PYTHON cannot be combined with GRASPMAP_SANITIZE")
+  endif()
+  add_subdirectory(python)
+endif()
+
 if(GRASPMAP_BUILD_BENCHMARKS AND NOT GRASPMAP_SANITIZE)
   add_subdirectory(bench)
 endif()

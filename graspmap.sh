@@ -8,7 +8,8 @@ cd "$(dirname "$0")"
 
 PACKAGES=(cmake ninja-build g++ pkg-config ccache
   libeigen3-dev libassimp-dev nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev
-  libbenchmark-dev libqhull-dev libfcl-dev liburdfdom-dev liborocos-kdl-dev libhdf5-dev)
+  libbenchmark-dev libqhull-dev libfcl-dev liburdfdom-dev liborocos-kdl-dev libhdf5-dev
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib python3-venv)
 JOBS=${GRASPMAP_JOBS:-$(nproc)}
 # Let clones of the project in different folders share ccache entries.
 export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=1
@@ -57,6 +58,17 @@ consumer_test() {
     -DCMAKE_PREFIX_PATH="$root/prefix" >/dev/null
   cmake --build "$root/build" -j "$JOBS"
   env -u GRASPMAP_DATA_DIR -u GRASPMAP_HANDS_DIR "$root/build/graspmap_consumer" "$root/prefix"
+  # The installed Python package, when the build made one: it must find the installed
+  # libraries (its RPATH) and the shipped hand under the prefix.
+  local site
+  site=$(find "$root/prefix" -path '*-packages/graspmap' -type d | head -n 1)
+  if [ -d build/python/graspmap ]; then
+    [ -n "$site" ] || { log "the Python package was not installed"; return 1; }
+    env -u GRASPMAP_DATA_DIR -u GRASPMAP_HANDS_DIR PYTHONPATH="$(dirname "$site")" \
+      /usr/bin/python3 -c 'import graspmap
+r = graspmap.Planner(graspmap.builtin_object("mug")).plan(count=2, seed=1)
+assert len(r.grasps) == 2 and graspmap.__file__.startswith("'"$root/prefix"'"), graspmap.__file__'
+  fi
   log "consumer test passed"
 }
 
