@@ -15,9 +15,11 @@
 
 #include "graspmap/core/random.hpp"
 #include "graspmap/mesh/builtin_objects.hpp"
+#include "graspmap/mesh/closest_point.hpp"
 #include "graspmap/wrench/contact_sampling.hpp"
 #include "graspmap/wrench/prefilter.hpp"
 #include "graspmap/wrench/quality.hpp"
+#include "graspmap/wrench/surface_contact.hpp"
 #include "qhull_hull.hpp"
 #include "reference_quality.hpp"
 
@@ -139,6 +141,29 @@ const Metrics kEpsilon{.epsilon = true, .ows = false, .volume = false};
 const Metrics kOws{.epsilon = false, .ows = true, .volume = false};
 const Metrics kForceClosureOnly{.epsilon = false, .ows = false, .volume = false};
 
+// The batch the Python module's quality() evaluates in one call (issue 18's goal: within 1.2x of
+// this, bench/python_batch.py): `grasps` grasps of 4 contact points on the mug, given as points
+// (each moved to the surface by the locator), epsilon and OWS, on `threads` threads. Grasp g
+// takes the centroids of faces (g * 7919 + j * 104729) mod faces, j = 0..3: the same points
+// the Python script builds.
+void point_grasp_batch(benchmark::State& state, std::size_t grasps, int threads) {
+  const Fixture& f = fixture("mug");
+  const QualityEvaluator evaluator(
+      TorqueReference::of(f.mesh),
+      {.friction = kFriction, .metrics = {.epsilon = true, .ows = true}}, f.ows);
+  const SurfaceLocator locator(f.mesh);
+  std::vector<double> points;
+  for (std::size_t g = 0; g < grasps; ++g)
+    for (std::size_t j = 0; j < 4; ++j) {
+      const std::size_t face = (g * 7919 + j * 104729) % f.mesh.num_faces();
+      const Eigen::Vector3d c = f.mesh.face_centroid(face);
+      points.insert(points.end(), {c.x(), c.y(), c.z()});
+    }
+  for (auto _ : state)
+    benchmark::DoNotOptimize(evaluate_point_grasps(evaluator, locator, points, {}, 4, threads));
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * grasps));
+}
+
 int register_all() {
   for (const std::string object : {"mug", "sphere"}) {
     for (const auto& [metric_name, metrics] :
@@ -172,6 +197,13 @@ int register_all() {
             ->Unit(benchmark::kMillisecond);
       }
   }
+  for (const int threads : {1, 2})
+    benchmark::RegisterBenchmark(
+        ("point_grasp_batch/mug/100000/" + std::to_string(threads)).c_str(), point_grasp_batch,
+        std::size_t{100000}, threads)
+        ->Iterations(3)
+        ->UseRealTime()
+        ->Unit(benchmark::kMillisecond);
   return 0;
 }
 const int registered = register_all();
