@@ -1,11 +1,12 @@
 import json
+import os
 import time
 
 import numpy as np
 import pytest
 
 import graspmap
-from conftest import run_cli
+from conftest import SOURCE_DIR, cli_error, jsonl, run_cli, without_seconds
 
 
 @pytest.fixture(scope="module")
@@ -130,3 +131,28 @@ def test_long_builds_stop_when_the_progress_callback_raises(banana):
             build()
         # Either build would take many minutes to the end.
         assert time.monotonic() - start < 10
+
+
+def test_planning_on_an_arm_with_a_capability_map_matches_the_cli(capmap, tmp_path):
+    path = tmp_path / "arm.h5"
+    capmap.save(path)
+    pose = [0.6, 0.0, 0.3, 0, 0, 0, 1]
+    result = graspmap.Planner(graspmap.builtin_object("mug"), arm="default", capmap=str(path),
+                              object_pose=pose).plan(count=2, seed=3, threads=2)
+    stages = [stage["stage"] for stage in result.stats["funnel"]]
+    assert "prefilter_reach" in stages and "arm_ik" in stages
+    assert all(g.arm_joints is not None and g.flange_pose is not None for g in result.grasps)
+    python_file, cli_file = tmp_path / "python.jsonl", tmp_path / "cli.jsonl"
+    result.to_jsonl(python_file)
+    run_cli("plan", "--object", "mug", "--arm", "default", "--capmap", path, "--object-pose",
+            *pose, "--count", 2, "--seed", 3, "--threads", 2, "--out", cli_file)
+    assert without_seconds(jsonl(python_file)) == without_seconds(jsonl(cli_file))
+    # A map of another arm (the same URDF's chain without its last joint) is refused, with the
+    # CLI's message.
+    urdf = os.path.join(SOURCE_DIR, "data", "arms", "iiwa14.urdf")
+    with pytest.raises(OSError) as error:
+        graspmap.Planner(graspmap.builtin_object("mug"), arm=urdf, base="base_link", tip="link_6",
+                         capmap=str(path), object_pose=pose)
+    assert str(error.value) == cli_error("plan", "--object", "mug", "--arm", urdf, "--base",
+                                         "base_link", "--tip", "link_6", "--capmap", path,
+                                         "--object-pose", *pose)
