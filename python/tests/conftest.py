@@ -4,6 +4,8 @@ import json
 import os
 import subprocess
 import sys
+import threading
+import time
 
 import pytest
 
@@ -42,6 +44,29 @@ def without_seconds(value):
     if isinstance(value, list):
         return [without_seconds(v) for v in value]
     return value
+
+
+def assert_releases_the_gil(call):
+    """Runs `call` on a thread while this thread keeps ticking: with the GIL held by `call`, no
+    tick could happen while it ran."""
+    span = {}
+
+    def run():
+        span["start"] = time.monotonic()
+        call()
+        span["end"] = time.monotonic()
+
+    thread = threading.Thread(target=run)
+    ticks = []
+    thread.start()
+    while thread.is_alive():
+        ticks.append(time.monotonic())
+        time.sleep(0.001)
+    thread.join()
+    length = span["end"] - span["start"]
+    assert length > 0.2, "the call was too quick to tell"
+    inside = [t for t in ticks if span["start"] + 0.05 < t < span["end"] - 0.05]
+    assert len(inside) > 0.5 * (length - 0.1) / 0.002
 
 
 @pytest.fixture

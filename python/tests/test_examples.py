@@ -3,8 +3,6 @@ import os
 import subprocess
 import sys
 
-import pytest
-
 from conftest import SOURCE_DIR
 
 EXAMPLES = os.path.join(SOURCE_DIR, "examples", "python")

@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 import graspmap
-from conftest import SOURCE_DIR, cli_error, jsonl, run_cli, without_seconds
+from conftest import (SOURCE_DIR, assert_releases_the_gil, cli_error, jsonl, run_cli,
+                      without_seconds)
 
 
 @pytest.fixture(scope="module")
@@ -117,6 +118,11 @@ def test_capability_map_queries(capmap, tmp_path):
     with pytest.raises(ValueError, match="n x 7"):
         capmap.reachable(np.zeros((3, 5)))
     assert not capmap.reachable(np.array([0, 0, 0.5, 0, 0, 0, 0.0]))  # no rotation: no pose
+
+
+def test_map_builds_release_the_gil(banana):
+    assert_releases_the_gil(lambda: graspmap.GraspMap.build(banana, grasps=6, seed=9, threads=1))
+    assert_releases_the_gil(lambda: graspmap.CapabilityMap.build(voxel=0.2, points=50, threads=1))
 
 
 def test_long_builds_stop_when_the_progress_callback_raises(banana):

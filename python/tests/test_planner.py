@@ -1,4 +1,3 @@
-import os
 import signal
 import subprocess
 import sys
@@ -10,7 +9,7 @@ import numpy as np
 import pytest
 
 import graspmap
-from conftest import cli_error, jsonl, run_cli, without_seconds
+from conftest import assert_releases_the_gil, cli_error, jsonl, run_cli, without_seconds
 
 
 @pytest.fixture(scope="module")
@@ -134,26 +133,9 @@ def test_progress_is_reported_on_the_calling_thread(mug):
         graspmap.Planner(mug).plan(count=50, seed=2, progress=fail)
 
 
-def test_planning_releases_the_gil(mug):
+def test_planning_releases_the_gil():
     planner = graspmap.Planner(graspmap.builtin_object("martini"))
-    span = {}
-
-    def plan():
-        span["start"] = time.monotonic()
-        planner.plan(count=5, seed=1, threads=1)
-        span["end"] = time.monotonic()
-
-    thread = threading.Thread(target=plan)
-    ticks = []
-    thread.start()
-    while thread.is_alive():
-        ticks.append(time.monotonic())
-        time.sleep(0.001)
-    thread.join()
-    inside = [t for t in ticks if span["start"] + 0.05 < t < span["end"] - 0.05]
-    assert span["end"] - span["start"] > 0.2, "planning was too quick to tell"
-    # With the GIL held, this thread could not have run while the planner did.
-    assert len(inside) > 0.5 * (span["end"] - span["start"] - 0.1) / 0.002
+    assert_releases_the_gil(lambda: planner.plan(count=5, seed=1, threads=1))
 
 
 def test_keyboard_interrupt_stops_planning_within_two_seconds(python_env):
