@@ -47,14 +47,19 @@ def without_seconds(value):
 
 
 def assert_releases_the_gil(call):
-    """Runs `call` on a thread while this thread keeps ticking: with the GIL held by `call`, no
-    tick could happen while it ran."""
+    """Runs `call` on a thread, again and again for at least half a second, while this thread
+    keeps ticking every millisecond or so: with the GIL held by `call`, this thread could only
+    tick between two calls, not during one."""
     span = {}
 
     def run():
         span["start"] = time.monotonic()
-        call()
+        calls = 0
+        while calls == 0 or time.monotonic() - span["start"] < 0.5:
+            call()
+            calls += 1
         span["end"] = time.monotonic()
+        span["calls"] = calls
 
     thread = threading.Thread(target=run)
     ticks = []
@@ -64,9 +69,10 @@ def assert_releases_the_gil(call):
         time.sleep(0.001)
     thread.join()
     length = span["end"] - span["start"]
-    assert length > 0.2, "the call was too quick to tell"
     inside = [t for t in ticks if span["start"] + 0.05 < t < span["end"] - 0.05]
-    assert len(inside) > 0.5 * (length - 0.1) / 0.002
+    # At least a quarter of the ticks a free thread makes, and many more than the calls' gaps.
+    assert len(inside) > max(0.25 * (length - 0.1) / 0.001, 4 * span["calls"]), (
+        len(inside), length, span["calls"])
 
 
 @pytest.fixture
