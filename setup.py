@@ -21,7 +21,9 @@ class CMakeBuild(build_ext):
     def run(self):
         build = os.path.join(ROOT, "build", "pip")
         stage = os.path.join(build, "stage")
-        # Shares ccache entries with ./graspmap.sh build (same flags, same source tree).
+        # A build of its own: the whole library is compiled again (ccache rewrites paths relative
+        # to the build folder, so build/pip, one level deeper than build/, shares no entries
+        # with ./graspmap.sh build; a rebuild in build/pip does hit its own).
         env = dict(os.environ, CCACHE_BASEDIR=ROOT, CCACHE_NOHASHDIR="1")
         subprocess.check_call([
             "cmake", "-S", ROOT, "-B", build, "-G", "Ninja", "-DCMAKE_BUILD_TYPE=Release",
