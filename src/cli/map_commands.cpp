@@ -269,24 +269,9 @@ void PlanMapArgs::add_to(CLI::App& command) {
   sampler.add_to(command);
 }
 
-namespace {
-
-/// The map of `file` checked against the planner of `context` (FileError naming the file).
-GraspMap load_map_for(const std::string& file, const PlanningContext& context) {
-  GraspMap loaded = load_grasp_map(file, *context.mesh);
-  try {
-    check_grasp_map_context(loaded, context);
-  } catch (const InputError& e) {
-    throw FileError(file, e.what());
-  }
-  return loaded;
-}
-
-}  // namespace
-
 std::shared_ptr<const FaceSampler> PlanMapArgs::face_sampler(const PlanningContext& context) const {
   if (map.empty()) return nullptr;
-  const GraspMap loaded = load_map_for(map, context);
+  const GraspMap loaded = load_grasp_map_for(map, context);
   return std::make_shared<const GraspMapSampler>(loaded, *context.mesh,
                                                  sampler.resolved(loaded.tuned_sampler()));
 }
@@ -296,8 +281,8 @@ std::unique_ptr<OnlineGraspMap> PlanMapArgs::online_map(const PlanningContext& c
   if (!learn) return nullptr;
   std::error_code ec;
   const bool exists = std::filesystem::exists(map, ec) || ec;  // unreadable: let loading say why
-  GraspMap start =
-      exists ? load_map_for(map, context) : GraspMap(*context.mesh, grasp_map_parameters(context));
+  GraspMap start = exists ? load_grasp_map_for(map, context)
+                          : GraspMap(*context.mesh, grasp_map_parameters(context));
   OnlineGraspMapOptions options;
   options.sampler = sampler.resolved(start.tuned_sampler());
   options.seed = seed;
@@ -355,7 +340,7 @@ void run_tune(const TuneArgs& args) {
   const PlannerSetup setup = args.setup.to_planner_setup();
   const auto mesh = args.setup.load_object();
   const PlanningContext context = PlanningContext::create(mesh, args.setup.load_hand(), setup);
-  GraspMap map = load_map_for(args.map, context);
+  GraspMap map = load_grasp_map_for(args.map, context);
   const GraspMapSamplerOptions start = args.sampler.resolved(map.tuned_sampler());
   SamplerTuningOptions tuning = args.tuning;
   ProgressBar progress("tuning", tuning.evaluations + 1 + 3 * tuning.held_out_runs);
