@@ -87,6 +87,9 @@ def test_bad_points(sphere):
         graspmap.quality(sphere, tetrahedron_grasp(), normals=np.ones((3, 3)))
     with pytest.raises(ValueError, match="zero length"):
         graspmap.quality(sphere, tetrahedron_grasp(), normals=np.zeros((4, 3)))
+    inward = -tetrahedron_grasp() / np.linalg.norm(tetrahedron_grasp(), axis=1, keepdims=True)
+    with pytest.raises(ValueError, match="point 0: the normal points into the object"):
+        graspmap.quality(sphere, tetrahedron_grasp(), normals=inward)
     with pytest.raises(ValueError):
         graspmap.quality(sphere, tetrahedron_grasp(), mu=-1)
     with pytest.raises(ValueError):

@@ -151,6 +151,21 @@ CLI::Option* add_seed_option(CLI::App& command, std::uint64_t& seed, const std::
   return command.add_option("--seed", seed, help)->capture_default_str();
 }
 
+void refuse_negative_unsigned_values(CLI::App& app) {
+  static const CLI::Validator not_negative(
+      [](const std::string& value) {
+        const auto first = value.find_first_not_of(" \t");
+        return first != std::string::npos && value[first] == '-'
+                   ? "must not be negative (" + value + ")"
+                   : std::string();
+      },
+      "");
+  for (CLI::Option* option : app.get_options())
+    if (option->get_type_name().rfind("UINT", 0) == 0) option->check(not_negative);
+  for (CLI::App* command : app.get_subcommands([](CLI::App*) { return true; }))
+    refuse_negative_unsigned_values(*command);
+}
+
 CLI::Option* add_out_option(CLI::App& command, std::string& out, const std::string& help) {
   return command.add_option("--out", out, help);
 }

@@ -72,6 +72,11 @@ CLI::Option* add_threads_option(CLI::App& command, Count& threads, const std::st
 CLI::Option* add_seed_option(CLI::App& command, std::uint64_t& seed,
                              const std::string& help = "random seed");
 
+/// Gives every unsigned option of `app` and its subcommands (type UINT) a check that refuses
+/// a negative value: CLI11 would wrap `--seed -1` or `--export-count -1` around to a huge
+/// number. Called once, after every command is registered.
+void refuse_negative_unsigned_values(CLI::App& app);
+
 /// --out FILE.
 CLI::Option* add_out_option(CLI::App& command, std::string& out, const std::string& help);
 

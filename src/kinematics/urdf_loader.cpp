@@ -63,6 +63,28 @@ bool finite(const Eigen::Vector3d& v) {
   return v.allFinite();
 }
 
+// Physical ranges: finite values beyond these are typing or unit errors (a 1e300 m box, a
+// joint limit of 1e300 rad) that would silently break the collision checks and the samplers.
+/// Largest size or offset of a robot part (m): far beyond any arm or hand.
+constexpr double kLargestLength = 100.0;
+/// Largest magnitude of a revolute joint limit (rad): sixteen turns; an unlimited joint is
+/// type "continuous".
+constexpr double kLargestAngle = 100.0;
+/// Largest magnitude of a mesh scale factor (1000 turns kilometres into metres).
+constexpr double kLargestScale = 1e3;
+/// Largest magnitude of a mimic multiplier.
+constexpr double kLargestMultiplier = 1e3;
+
+bool within(const Eigen::Vector3d& v, double largest) {
+  return v.allFinite() && v.cwiseAbs().maxCoeff() <= largest;
+}
+
+std::string number(double value) {
+  std::ostringstream text;
+  text << value;
+  return text.str();
+}
+
 /// The name in a package.xml (<name>...</name>), or empty.
 std::string package_xml_name(const fs::path& package_xml) {
   std::ifstream in(package_xml);
@@ -173,6 +195,10 @@ LinkShape convert_shape(const Element& element, const char* what, const std::str
                         const UrdfOptions& options) {
   LinkShape shape;
   shape.origin = to_isometry(element.origin);
+  if (!within(shape.origin.translation(), kLargestLength)) {
+    throw FileError(source, "link '" + link + "': " + what + " origin is more than " +
+                                number(kLargestLength) + " m away (wrong units?)");
+  }
   const urdf::Geometry* geometry = element.geometry.get();
   if (geometry == nullptr) {
     throw FileError(source, "link '" + link + "': " + what + " without geometry");
@@ -185,6 +211,10 @@ LinkShape convert_shape(const Element& element, const char* what, const std::str
       if (!finite(shape.box_size) || (shape.box_size.array() < 0).any()) {
         throw FileError(source, "link '" + link + "': box with a negative or invalid size");
       }
+      if (!within(shape.box_size, kLargestLength)) {
+        throw FileError(source, "link '" + link + "': box larger than " + number(kLargestLength) +
+                                    " m (wrong units?)");
+      }
       break;
     }
     case urdf::Geometry::CYLINDER: {
@@ -195,6 +225,10 @@ LinkShape convert_shape(const Element& element, const char* what, const std::str
       if (!(shape.radius >= 0) || !(shape.length >= 0)) {
         throw FileError(source, "link '" + link + "': cylinder with a negative or invalid size");
       }
+      if (shape.radius > kLargestLength || shape.length > kLargestLength) {
+        throw FileError(source, "link '" + link + "': cylinder larger than " +
+                                    number(kLargestLength) + " m (wrong units?)");
+      }
       break;
     }
     case urdf::Geometry::SPHERE: {
@@ -202,6 +236,10 @@ LinkShape convert_shape(const Element& element, const char* what, const std::str
       shape.radius = static_cast<const urdf::Sphere&>(*geometry).radius;
       if (!(shape.radius >= 0)) {
         throw FileError(source, "link '" + link + "': sphere with a negative or invalid radius");
+      }
+      if (shape.radius > kLargestLength) {
+        throw FileError(source, "link '" + link + "': sphere larger than " +
+                                    number(kLargestLength) + " m (wrong units?)");
       }
       break;
     }
@@ -214,6 +252,10 @@ LinkShape convert_shape(const Element& element, const char* what, const std::str
       if (!finite(shape.mesh_scale) || (shape.mesh_scale.array() == 0.0).any()) {
         throw FileError(source, "link '" + link + "': " + what + " mesh scale must be finite and " +
                                     "non-zero on every axis");
+      }
+      if (!within(shape.mesh_scale, kLargestScale)) {
+        throw FileError(source, "link '" + link + "': " + what + " mesh scale beyond " +
+                                    number(kLargestScale) + " on an axis");
       }
       // Callers that need only kinematics never look at meshes: the URI is kept as written, so
       // a URDF whose meshes or packages are elsewhere (or nowhere) still loads.
@@ -453,6 +495,11 @@ KinematicModel KinematicModel::from_urdf_string(const std::string& xml,
       joint.type = convert_type(uj, source_name);
       joint.parent_link = link_index;
       joint.origin = to_isometry(uj.parent_to_joint_origin_transform);
+      if (!within(joint.origin.translation(), kLargestLength)) {
+        throw FileError(source_name, "joint '" + uj.name + "': origin more than " +
+                                         number(kLargestLength) +
+                                         " m from its parent (wrong units?)");
+      }
       if (joint.movable()) {
         const Eigen::Vector3d axis(uj.axis.x, uj.axis.y, uj.axis.z);
         if (!finite(axis) || axis.norm() < 1e-12) {
@@ -470,6 +517,16 @@ KinematicModel KinematicModel::from_urdf_string(const std::string& xml,
         if (!std::isfinite(joint.lower) || !std::isfinite(joint.upper) ||
             joint.lower > joint.upper) {
           throw FileError(source_name, "joint '" + uj.name + "': invalid limits (lower > upper)");
+        }
+        const bool prismatic = joint.type == JointType::Prismatic;
+        const double largest = prismatic ? kLargestLength : kLargestAngle;
+        if (std::max(std::abs(joint.lower), std::abs(joint.upper)) > largest) {
+          throw FileError(source_name,
+                          "joint '" + uj.name + "': limit " +
+                              number(std::abs(joint.lower) > largest ? joint.lower : joint.upper) +
+                              (prismatic ? " m is beyond " : " rad is beyond ") + number(largest) +
+                              (prismatic ? " m (wrong units?)"
+                                         : " rad (an unlimited joint is type \"continuous\")"));
         }
       }
       model.joints_.push_back(std::move(joint));
@@ -499,6 +556,14 @@ KinematicModel KinematicModel::from_urdf_string(const std::string& xml,
     if (!model.joints_[*master].movable() || model.joints_[*master].mimic || *master == index) {
       throw FileError(source_name, "joint '" + name + "' mimics '" + uj->mimic->joint_name +
                                        "', which is fixed, itself or a mimic joint");
+    }
+    if (!std::isfinite(uj->mimic->multiplier) || !std::isfinite(uj->mimic->offset) ||
+        std::abs(uj->mimic->multiplier) > kLargestMultiplier ||
+        std::abs(uj->mimic->offset) > kLargestAngle) {
+      throw FileError(source_name, "joint '" + name +
+                                       "': mimic multiplier or offset is not finite "
+                                       "or beyond " +
+                                       number(kLargestMultiplier) + " / " + number(kLargestAngle));
     }
     model.joints_[index].mimic = JointMimic{*master, uj->mimic->multiplier, uj->mimic->offset};
   }

@@ -1,6 +1,8 @@
 #include "graspmap/wrench/surface_contact.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <numbers>
 #include <sstream>
 #include <thread>
 
@@ -25,7 +27,19 @@ Contact surface_contact(const SurfaceLocator& locator, const Eigen::Vector3d& po
   if (!normal) return Contact{nearest.point, mesh.normal(nearest.face), nearest.face};
   if (!normal->allFinite()) throw InputError(context + ": the normal has a non-finite coordinate");
   if (!(normal->norm() > 1e-12)) throw InputError(context + ": the normal has zero length");
-  return Contact{point, normal->normalized(), nearest.face};
+  const Eigen::Vector3d unit = normal->normalized();
+  // Refused, not flipped: a normal into the object is nearly always the other convention
+  // (inward normals) or another frame, and flipping one of several would hide that.
+  const double cosine = unit.dot(mesh.normal(nearest.face));
+  if (cosine < 0.0) {
+    std::ostringstream message;
+    message << context << ": the normal points into the object ("
+            << std::acos(std::clamp(cosine, -1.0, 1.0)) * 180.0 / std::numbers::pi
+            << " degrees from the surface's outward normal there); normals must point out of "
+               "the object";
+    throw InputError(message.str());
+  }
+  return Contact{point, unit, nearest.face};
 }
 
 std::vector<QualityResult> evaluate_point_grasps(const QualityEvaluator& evaluator,

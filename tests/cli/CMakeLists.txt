@@ -3,7 +3,7 @@
 find_package(HDF5 REQUIRED COMPONENTS C)
 graspmap_add_test(test_cli
   SOURCES test_cli_object.cpp test_cli_quality.cpp test_cli_arm.cpp test_cli_capmap.cpp
-          test_cli_map.cpp
+          test_cli_map.cpp test_cli_options.cpp
   LIBS graspmap::graspmap HDF5::HDF5
   E2E "*")
 # The grasp-map fixtures shared with the module's tests.

@@ -201,6 +201,10 @@ TEST(QualityCli, RejectsBadInputWithAClearError) {
       {"overflow", R"({"grasps": [{"points": [[1e999,0,0]]}]})", "", "malformed JSON"},
       {"zero_normal", R"({"grasps": [{"points": [[0.04,0,0]], "normals": [[0,0,0]]}]})", "",
        "zero length"},
+      // Accepted before: the wrenches of a pad pulling the object (inward normal convention).
+      {"inward_normal",
+       R"({"grasps": [{"points": [[0.04,0,0],[-0.04,0,0]], "normals": [[1,0,0],[1,0,0]]}]})", "",
+       "grasp 0, point 1: the normal points into the object ("},
       {"short_point", R"({"grasps": [{"points": [[0.04,0]]}]})", "", "3 numbers"},
       // Printed a quality line for a grasp of no contacts.
       {"no_points", R"({"grasps": [{"points": []}]})", "", "grasp 0: \"points\" is empty"},

@@ -119,6 +119,53 @@ TEST(UrdfErrors, ZeroMeshScaleIsRefused) {
   EXPECT_NO_THROW(KinematicModel::load(dir / "mirrored.urdf"));
 }
 
+// Finite but absurd values were accepted: a 1e300 m box, 1e300 rad limits. Each is refused
+// with the element named; values at the edge of the ranges still load.
+TEST(UrdfErrors, ValuesOutsidePhysicalRangesAreRefusedWithTheElementNamed) {
+  const fs::path dir = test::temp_dir("urdf_ranges");
+  struct Case {
+    std::string name, text, message;
+  };
+  auto with_joint = [](const std::string& from, const std::string& to) {
+    std::string text = with_geometry("<sphere radius=\"0.01\"/>");
+    text.replace(text.find(from), from.size(), to);
+    return text;
+  };
+  const std::vector<Case> cases = {
+      {"box", with_geometry("<box size=\"1e300 1 1\"/>"), "link 'b': box larger than 100 m"},
+      {"cylinder", with_geometry("<cylinder radius=\"0.1\" length=\"1e9\"/>"),
+       "link 'b': cylinder larger than 100 m"},
+      {"sphere", with_geometry("<sphere radius=\"1e300\"/>"), "link 'b': sphere larger than"},
+      {"scale", with_geometry("<mesh filename=\"part.stl\" scale=\"1e9 1 1\"/>"),
+       "link 'b': collision mesh scale beyond 1000"},
+      {"limit", with_joint("lower=\"-1\"", "lower=\"-1e300\""),
+       "joint 'j': limit -1e+300 rad is beyond 100 rad"},
+      {"prismatic", with_joint("type=\"revolute\"", "type=\"prismatic\""), ""},
+      {"origin", with_joint("<axis", "<origin xyz=\"0 0 1e200\"/><axis"),
+       "joint 'j': origin more than 100 m from its parent"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    write(dir / (c.name + ".urdf"), c.text);
+    if (c.message.empty()) {  // within the ranges: loads
+      EXPECT_NO_THROW(KinematicModel::load(dir / (c.name + ".urdf")));
+      continue;
+    }
+    const std::string message = load_error(dir / (c.name + ".urdf"));
+    EXPECT_NE(message.find(c.message), std::string::npos) << message;
+  }
+  std::string prismatic = with_joint("type=\"revolute\"", "type=\"prismatic\"");
+  prismatic.replace(prismatic.find("upper=\"1\""), 9, "upper=\"5e3\"");
+  write(dir / "far_prismatic.urdf", prismatic);
+  const std::string far = load_error(dir / "far_prismatic.urdf");
+  EXPECT_NE(far.find("joint 'j': limit 5000 m is beyond 100 m"), std::string::npos) << far;
+  // The edges: a 100 rad limit and a 100 m box load.
+  write(dir / "edge.urdf", with_joint("lower=\"-1\"", "lower=\"-100\""));
+  EXPECT_NO_THROW(KinematicModel::load(dir / "edge.urdf"));
+  write(dir / "edge_box.urdf", with_geometry("<box size=\"100 1 1\"/>"));
+  EXPECT_NO_THROW(KinematicModel::load(dir / "edge_box.urdf"));
+}
+
 TEST(UrdfErrors, NamesThatAreNotUtf8AreRefused) {
   // They reached JSON output (arm info), where nlohmann threw: an internal error, exit 3.
   const fs::path dir = test::temp_dir("urdf_utf8");

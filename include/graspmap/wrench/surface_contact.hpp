@@ -25,7 +25,8 @@ inline constexpr double kSurfaceContactTolerance = 0.01;
 /// nearest surface point and its face's outward normal. With `normal` (outward, any non-zero
 /// length): `point` itself and the normalised `normal`, on the nearest face. InputError
 /// prefixed by `context` (e.g. "grasp 3, point 1") when the point is farther than
-/// kSurfaceContactTolerance * rho from the surface or the normal is zero or not finite.
+/// kSurfaceContactTolerance * rho from the surface, or the normal is zero, not finite or
+/// points into the object (more than 90 degrees from the nearest face's outward normal).
 Contact surface_contact(const SurfaceLocator& locator, const Eigen::Vector3d& point,
                         const std::optional<Eigen::Vector3d>& normal, const std::string& context);
 
