@@ -53,6 +53,7 @@ add_library(graspmap_all ALIAS graspmap_graspmap)  # the umbrella's former name
 
 # The JSON forms of results, for the CLI and the tests only (not part of the library's API).
 add_subdirectory(src/io)
+add_subdirectory(src/viewer)
 add_subdirectory(src/cli)
 
 if(GRASPMAP_INSTALL)

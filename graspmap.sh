@@ -9,7 +9,8 @@ cd "$(dirname "$0")"
 PACKAGES=(cmake ninja-build g++ pkg-config ccache
   libeigen3-dev libassimp-dev nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev
   libbenchmark-dev libqhull-dev libfcl-dev liburdfdom-dev liborocos-kdl-dev libhdf5-dev
-  pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib python3-venv)
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib python3-venv
+  libjs-three chromium)
 JOBS=${GRASPMAP_JOBS:-$(nproc)}
 # Let clones of the project in different folders share ccache entries.
 export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=1
@@ -30,6 +31,27 @@ deps() {
     [ "$(id -u)" -eq 0 ] || sudo=(sudo)
     "${sudo[@]}" apt-get update -qq
     DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+  fi
+  browser_test_deps
+}
+
+# The browser test's driver: puppeteer-core at the version package-lock.json pins (against the
+# system Chromium; puppeteer-core downloads no browser). Node comes from Debian when no node is
+# installed (a NodeSource node already brings npm; Debian's npm would conflict with it).
+browser_test_deps() {
+  local dir=tests/browser
+  if ! command -v npm >/dev/null; then
+    log "installing nodejs and npm"
+    local sudo=()
+    [ "$(id -u)" -eq 0 ] || sudo=(sudo)
+    "${sudo[@]}" apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq --no-install-recommends nodejs npm
+  fi
+  # A copy of the lock file beside the packages says which lock they were installed from.
+  if ! cmp -s "$dir/package-lock.json" "$dir/node_modules/.graspmap-installed-lock.json"; then
+    log "installing the browser test's npm packages (npm ci in $dir)"
+    (cd "$dir" && npm ci --no-audit --no-fund --loglevel=error)
+    cp "$dir/package-lock.json" "$dir/node_modules/.graspmap-installed-lock.json"
   fi
 }
 
@@ -99,6 +121,10 @@ demo() {
         --out "out/${name}_map_${attribute}.ply"
     done
   done
+  map=$(ls -t out/maps/mug-*.h5 | head -n 1)
+  $cli view --object mug --grasps out/mug_grasps.jsonl --map "$map" --stats out/mug_plan_stats.json \
+    --out out/mug_view.html
+  log "the mug's grasps, grasp map and funnel in out/mug_view.html (open it in a browser)"
   log "Table 1 in out/table1.json, grasp maps in out/maps/, their PLY views (grey: dark = low," \
     "light = high) in out/*_map_{frequency,max,probability}.ply"
 }

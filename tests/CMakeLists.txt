@@ -8,8 +8,14 @@ target_compile_definitions(graspmap_test_support PUBLIC
   GRASPMAP_CLI_PATH="$<TARGET_FILE:graspmap_cli>")
 
 # One test binary per module; a module's tests live in tests/<module>/.
-foreach(module core mesh wrench kinematics hand planner grasp_map capability bench cli)
+foreach(module core mesh wrench kinematics hand planner grasp_map capability bench cli viewer)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()
 endforeach()
+
+# The viewer page in headless Chromium (label browser). It tests the page, not the C++, so it
+# runs once, in the normal build; the sanitizer build leaves it out.
+if(NOT GRASPMAP_SANITIZE)
+  add_subdirectory(browser)
+endif()

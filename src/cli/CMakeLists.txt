@@ -5,7 +5,7 @@
 file(GLOB GRASPMAP_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(graspmap_cli ${GRASPMAP_CLI_SOURCES})
 set_target_properties(graspmap_cli PROPERTIES OUTPUT_NAME graspmap)
-target_link_libraries(graspmap_cli PRIVATE graspmap::graspmap graspmap_io CLI11::CLI11)
+target_link_libraries(graspmap_cli PRIVATE graspmap::graspmap graspmap_io graspmap_viewer CLI11::CLI11)
 # The installed command finds the installed libraries.
 set_target_properties(graspmap_cli PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 target_compile_options(graspmap_cli PRIVATE ${GRASPMAP_WARNINGS})

@@ -102,5 +102,6 @@ void register_capmap_commands(CLI::App& app);
 void register_map_commands(CLI::App& app);
 void register_arm_commands(CLI::App& app);
 void register_hand_commands(CLI::App& app);
+void register_view_command(CLI::App& app);
 
 }  // namespace graspmap::cli

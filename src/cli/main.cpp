@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   graspmap::cli::register_map_commands(app);
   graspmap::cli::register_arm_commands(app);
   graspmap::cli::register_hand_commands(app);
+  graspmap::cli::register_view_command(app);
 
   // Every failure is one printable line: messages can quote what a file holds.
   const auto report = [](const char* kind, const char* what) {

@@ -1,0 +1,67 @@
+#pragma once
+
+// What a viewer page shows (graspmap view), gathered from the library's objects and files. The
+// page writer (viewer_page.hpp) only encodes it; the CLI only parses options and calls these.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "grasp_json.hpp"
+#include "graspmap/grasp_map/grasp_map.hpp"
+#include "graspmap/hand/hand_configuration.hpp"
+#include "graspmap/hand/hand_model.hpp"
+#include "graspmap/mesh/triangle_mesh.hpp"
+
+namespace graspmap {
+
+/// One per-face value of the object (a grasp-map attribute), shown as a colour scale.
+struct ViewerAttribute {
+  std::string name;
+  std::vector<double> values;  ///< one per face of the object
+};
+
+/// A grasp as the page shows it: its hand posed by forward kinematics, contacts and qualities.
+struct ViewerGrasp {
+  std::uint64_t attempt = 0;
+  double quality = 0.0;
+  double robust_quality = 0.0;
+  double max_fingertip_error = 0.0;
+  std::vector<Eigen::Vector3d> points;   ///< contact points, object frame
+  std::vector<Eigen::Vector3d> normals;  ///< outward unit normals at the contacts
+  std::vector<std::string> fingers;
+  TriangleMesh hand;  ///< every link with geometry in the grasp's configuration, object frame
+};
+
+struct ViewerContent {
+  std::string title = "graspmap";
+  std::optional<TriangleMesh> object;
+  std::vector<ViewerAttribute> attributes;  ///< each with one value per face of `object`
+  std::string attribute;                    ///< the one shown first (empty: the first)
+  std::vector<ViewerGrasp> grasps;          ///< any order: the page lists them by quality
+  double mu = 0.5;                          ///< friction coefficient of the cones drawn
+  std::string hand_name;
+  nlohmann::json stats;  ///< plan --stats object (its "funnel" is charted), or null
+};
+
+/// The hand configuration a grasps.jsonl line describes: its palm pose and, per finger, the
+/// finger chain's variables looked up by joint name. InputError naming the joint when the line
+/// lacks one of the hand's finger joints (a grasp of another hand).
+HandConfiguration configuration_from_record(const GraspRecord& record, const HandModel& hand);
+
+/// The record with its hand meshed in its configuration (hand_mesh, the scene export's path).
+ViewerGrasp viewer_grasp(const GraspRecord& record, const HandModel& hand);
+
+/// The grasp map's per-face attributes, named as `map export --attribute` names them:
+/// frequency, mean, max, min (qualities) and probability (the grasp-map sampler's face
+/// distribution with the map's tuned options, else the defaults).
+std::vector<ViewerAttribute> grasp_map_attributes(const GraspMap& map, const TriangleMesh& mesh);
+
+/// The attribute names grasp_map_attributes gives, in its order.
+const std::vector<std::string>& grasp_map_attribute_names();
+
+}  // namespace graspmap

@@ -1,0 +1,190 @@
+#include "viewer_page.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <numeric>
+
+#include "base64.hpp"
+#include "graspmap/core/atomic_file.hpp"
+#include "graspmap/core/error.hpp"
+#include "three_js.hpp"
+#include "viewer_app.hpp"
+
+namespace graspmap {
+
+namespace {
+
+static_assert(std::endian::native == std::endian::little,
+              "the page decodes typed arrays in the browser's (little-endian) byte order");
+
+std::string float32_base64(const std::vector<float>& values) {
+  return base64_encode(values.data(), values.size() * sizeof(float));
+}
+
+std::string vertices_base64(const std::vector<Eigen::Vector3d>& points) {
+  std::vector<float> flat;
+  flat.reserve(3 * points.size());
+  for (const auto& p : points)
+    for (int k = 0; k < 3; ++k) flat.push_back(static_cast<float>(p[k]));
+  return float32_base64(flat);
+}
+
+nlohmann::json mesh_json(const TriangleMesh& mesh) {
+  std::vector<std::uint32_t> faces;
+  faces.reserve(3 * mesh.num_faces());
+  for (const Face& f : mesh.faces()) faces.insert(faces.end(), f.begin(), f.end());
+  return {{"vertices", vertices_base64(mesh.vertices())},
+          {"faces", base64_encode(faces.data(), faces.size() * sizeof(std::uint32_t))},
+          {"num_faces", mesh.num_faces()}};
+}
+
+nlohmann::json attribute_json(const ViewerAttribute& attribute) {
+  double low = std::numeric_limits<double>::infinity();
+  double high = -low;
+  std::vector<float> values;
+  values.reserve(attribute.values.size());
+  for (double v : attribute.values) {
+    values.push_back(static_cast<float>(v));
+    if (!std::isfinite(v)) continue;
+    low = std::min(low, v);
+    high = std::max(high, v);
+  }
+  if (low > high) low = high = 0.0;  // no finite value: a flat scale
+  return {
+      {"name", attribute.name}, {"values", float32_base64(values)}, {"min", low}, {"max", high}};
+}
+
+nlohmann::json grasp_json(const ViewerGrasp& grasp) {
+  return {{"attempt", grasp.attempt},
+          {"quality", grasp.quality},
+          {"robust_quality", grasp.robust_quality},
+          {"max_fingertip_error", grasp.max_fingertip_error},
+          {"fingers", grasp.fingers},
+          {"points", vertices_base64(grasp.points)},
+          {"normals", vertices_base64(grasp.normals)},
+          {"hand", mesh_json(grasp.hand)}};
+}
+
+/// The JSON text made safe inside <script>: "<" only occurs inside JSON strings, where \u003c
+/// means the same, so no "</script>" or "<!--" can end the block early.
+std::string script_safe(const std::string& json) {
+  std::string out;
+  out.reserve(json.size());
+  for (char c : json) {
+    if (c == '<')
+      out += "\\u003c";
+    else
+      out += c;
+  }
+  return out;
+}
+
+std::string html_escape(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    switch (c) {
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '&':
+        out += "&amp;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+bool viewer_available() {
+  return viewer_detail::have_three_js();
+}
+
+nlohmann::json viewer_data(const ViewerContent& content) {
+  nlohmann::json data = {{"title", content.title},
+                         {"mu", content.mu},
+                         {"hand", content.hand_name},
+                         {"three_revision", std::string(viewer_detail::three_js_revision())}};
+  if (!(content.mu >= 0.0) || !std::isfinite(content.mu))
+    throw InputError("the friction coefficient must be finite and at least 0");
+  if (!content.attributes.empty() && !content.object)
+    throw InputError("per-face attributes need the object they colour");
+  data["object"] = content.object ? mesh_json(*content.object) : nlohmann::json(nullptr);
+  nlohmann::json attributes = nlohmann::json::array();
+  for (const ViewerAttribute& attribute : content.attributes) {
+    if (attribute.values.size() != content.object->num_faces())
+      throw InputError("the attribute " + attribute.name + " has " +
+                       std::to_string(attribute.values.size()) + " values, the object " +
+                       std::to_string(content.object->num_faces()) + " faces");
+    attributes.push_back(attribute_json(attribute));
+  }
+  std::size_t shown = 0;
+  if (!content.attribute.empty()) {
+    const auto at =
+        std::find_if(content.attributes.begin(), content.attributes.end(),
+                     [&](const ViewerAttribute& a) { return a.name == content.attribute; });
+    if (at == content.attributes.end())
+      throw InputError("no per-face attribute " + content.attribute + " to show");
+    shown = static_cast<std::size_t>(at - content.attributes.begin());
+  }
+  data["attributes"] = attributes;
+  data["attribute"] = shown;
+  // Highest quality first; the attempt breaks ties so the order never depends on the input's.
+  std::vector<std::size_t> order(content.grasps.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    const ViewerGrasp& ga = content.grasps[a];
+    const ViewerGrasp& gb = content.grasps[b];
+    if (ga.quality != gb.quality) return ga.quality > gb.quality;
+    return ga.attempt < gb.attempt;
+  });
+  nlohmann::json grasps = nlohmann::json::array();
+  for (std::size_t i : order) grasps.push_back(grasp_json(content.grasps[i]));
+  data["grasps"] = grasps;
+  data["stats"] = content.stats;
+  return data;
+}
+
+std::string viewer_html(const ViewerContent& content) {
+  if (!viewer_available())
+    throw Error(
+        "this graspmap was built without three.js, so it cannot write viewer pages: install "
+        "Debian's libjs-three (./graspmap.sh deps) and configure the build again, or point "
+        "-DGRASPMAP_THREE_JS_DIR at a three.js r111 folder");
+  const std::string data = script_safe(viewer_data(content).dump());
+  std::string page;
+  page.reserve(data.size() + viewer_detail::three_js_core().size() + 200000);
+  page += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>";
+  page += html_escape(content.title);
+  page += "</title>\n<style>\n";
+  page += viewer_detail::viewer_css();
+  page += "</style>\n</head>\n<body>\n";
+  page += viewer_detail::viewer_body();
+  page += "<script type=\"application/json\" id=\"graspmap-data\">";
+  page += data;
+  page += "</script>\n<script>\n";
+  page += viewer_detail::three_js_core();
+  page += "\n</script>\n<script>\n";
+  page += viewer_detail::three_js_orbit_controls();
+  page += "\n</script>\n<script>\n";
+  page += viewer_detail::viewer_js();
+  page += "\n</script>\n</body>\n</html>\n";
+  return page;
+}
+
+void write_viewer_page(const std::filesystem::path& path, const ViewerContent& content) {
+  write_text_atomically(path, viewer_html(content));
+}
+
+}  // namespace graspmap

@@ -1,0 +1,171 @@
+// The viewer page in a real browser: Debian's chromium, headless, driven by puppeteer-core.
+//   node viewer_test.mjs GRASPMAP_CLI WORK_DIR
+// Plans grasps and builds a small grasp map of the mug with the CLI, writes the viewer page and
+// checks in Chromium: no console error, the canvas is not blank, the grasp list holds the
+// file's grasps by quality, stepping changes the picture, the legend shows the attribute's
+// range (as `map info` reports it), the funnel has one bar per stage. With
+// GRASPMAP_SCREENSHOT_DIR set it also saves the screenshots (docs/viewer-*.png).
+// Exit 77 (ctest: skipped) only when Chromium or puppeteer-core is missing outside CI.
+import {execFileSync} from 'node:child_process';
+import fs from 'node:fs';
+import path from 'node:path';
+import {createRequire} from 'node:module';
+
+const [cli, work] = process.argv.slice(2);
+if (!cli || !work) {
+  console.error('usage: node viewer_test.mjs GRASPMAP_CLI WORK_DIR');
+  process.exit(2);
+}
+function skip(why) {
+  if (process.env.CI) {
+    console.error(`browser test: ${why} (CI is set: this is a failure, not a skip)`);
+    process.exit(1);
+  }
+  console.error(`browser test skipped: ${why} (./graspmap.sh deps installs it)`);
+  process.exit(77);
+}
+const chromium = process.env.GRASPMAP_CHROMIUM || '/usr/bin/chromium';
+if (!fs.existsSync(chromium)) skip(`no Chromium at ${chromium}`);
+let puppeteer;
+try {
+  puppeteer = createRequire(import.meta.url)('puppeteer-core');
+} catch {
+  skip('puppeteer-core is not installed in tests/browser/node_modules (npm ci)');
+}
+
+let failures = 0;
+function check(ok, what) {
+  console.log(`${ok ? 'ok  ' : 'FAIL'} ${what}`);
+  if (!ok) ++failures;
+}
+const run = (args) => execFileSync(cli, args, {encoding: 'utf8', stdio: ['ignore', 'pipe', 'pipe']});
+
+fs.rmSync(work, {recursive: true, force: true});
+fs.mkdirSync(work, {recursive: true});
+const file = (name) => path.join(work, name);
+run(['plan', '--object', 'mug', '--count', '4', '--seed', '3', '--out', file('grasps.jsonl'),
+     '--stats', file('stats.json')]);
+run(['map', 'build', '--object', 'mug', '--sampler', 'hand', '--grasps', '6', '--seed', '3', '--out', file('map.h5')]);
+const info = JSON.parse(run(['map', 'info', file('map.h5')]));
+run(['view', '--object', 'mug', '--grasps', file('grasps.jsonl'), '--map', file('map.h5'),
+     '--stats', file('stats.json'), '--out', file('mug.html')]);
+const planned = fs.readFileSync(file('grasps.jsonl'), 'utf8').trim().split('\n').map(JSON.parse);
+const stats = JSON.parse(fs.readFileSync(file('stats.json'), 'utf8'));
+// The page's number format (viewer.js `format`).
+const fmt = (x) => (Math.abs(x) >= 1e4 || (x !== 0 && Math.abs(x) < 1e-3))
+                       ? x.toExponential(3) : Number(x.toPrecision(4)).toString();
+// The page's own data block, decoded here (Node's base64, not the page's atob path).
+const html = fs.readFileSync(file('mug.html'), 'utf8');
+const opening = '<script type="application/json" id="graspmap-data">';
+const block = html.slice(html.indexOf(opening) + opening.length);
+const data = JSON.parse(block.slice(0, block.indexOf('</script>')));
+const float32 = (b64) => {
+  const bytes = Buffer.from(b64, 'base64');
+  return new Float32Array(bytes.buffer.slice(bytes.byteOffset, bytes.byteOffset + bytes.length));
+};
+
+const browser = await puppeteer.launch({
+  executablePath: chromium,
+  headless: true,
+  args: ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader',
+         '--window-size=1000,700'],
+});
+try {
+  const page = await browser.newPage();
+  await page.setViewport({width: 1000, height: 700});
+  const errors = [];
+  page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+  page.on('pageerror', (e) => errors.push(String(e)));
+  page.on('requestfailed', (r) => errors.push('request failed: ' + r.url()));
+  const started = Date.now();
+  await page.goto('file://' + file('mug.html'), {waitUntil: 'load'});
+  await page.waitForFunction(() => window.graspmapViewer && window.graspmapViewer.ready,
+                             {timeout: 20000});
+  console.log(`page ready in ${Date.now() - started} ms`);
+
+  // Pixels of the WebGL canvas right of the panel, read back in the page.
+  const pixels = () => page.evaluate(() => {
+    const source = document.querySelector('#view canvas');
+    const canvas = document.createElement('canvas');
+    canvas.width = source.width;
+    canvas.height = source.height;
+    const context = canvas.getContext('2d');
+    context.drawImage(source, 0, 0);
+    return Array.from(context.getImageData(0, 0, canvas.width, canvas.height).data);
+  });
+  const background = [0xf4, 0xf4, 0xf6];
+  const notBackground = (p) => {
+    let n = 0;
+    for (let i = 0; i < p.length; i += 4)
+      if (Math.abs(p[i] - background[0]) + Math.abs(p[i + 1] - background[1]) +
+          Math.abs(p[i + 2] - background[2]) > 30) ++n;
+    return n / (p.length / 4);
+  };
+  const changed = (a, b) => {
+    let n = 0;
+    for (let i = 0; i < a.length; i += 4)
+      if (Math.abs(a[i] - b[i]) + Math.abs(a[i + 1] - b[i + 1]) + Math.abs(a[i + 2] - b[i + 2]) > 30) ++n;
+    return n / (a.length / 4);
+  };
+  const shots = process.env.GRASPMAP_SCREENSHOT_DIR;
+  if (shots) await page.screenshot({path: path.join(shots, 'viewer-mug.png')});
+
+  const first = await pixels();
+  const covered = notBackground(first);
+  check(covered > 0.05 && covered < 0.95, `canvas not blank: ${(100 * covered).toFixed(1)}% of pixels differ from the background`);
+
+  const items = await page.$$eval('#grasp-list li', (li) => li.map((x) => x.textContent));
+  check(items.length === planned.length, `grasp list has ${items.length} entries, the file ${planned.length}`);
+  const byQuality = planned.slice().sort((a, b) => b.quality - a.quality || a.attempt - b.attempt);
+  check(items.every((text, i) => text.includes('attempt ' + byQuality[i].attempt)),
+        'grasp list in order of quality, highest first');
+  const infoText = await page.$eval('#grasp-info', (e) => e.textContent);
+  check(infoText.includes('quality: ' + fmt(byQuality[0].quality)) &&
+        infoText.includes('robust quality: ' + fmt(byQuality[0].robust_quality)),
+        'the selected grasp shows its quality and robust quality');
+
+  await page.keyboard.press('ArrowDown');
+  const second = await pixels();
+  check(await page.evaluate(() => window.graspmapViewer.selected()) === 1, 'ArrowDown selects the second grasp');
+  const moved = changed(first, second);
+  check(moved > 0.002, `stepping to the next grasp changes ${(100 * moved).toFixed(2)}% of the pixels`);
+  await page.click('#grasp-list li:nth-child(3)');
+  check(await page.evaluate(() => window.graspmapViewer.selected()) === 2, 'a click selects its grasp');
+  if (shots) await page.screenshot({path: path.join(shots, 'viewer-mug-grasp3.png')});
+
+  const legend = async () => [await page.$eval('#legend-min', (e) => e.textContent),
+                              await page.$eval('#legend-max', (e) => e.textContent)];
+  const [low, high] = await legend();
+  check(high === String(info.max_face_frequency), `legend of frequency ends at ${high} (map info: ${info.max_face_frequency})`);
+  check(low === '0', `legend of frequency starts at ${low} (faces in no grasp)`);
+  const names = await page.$$eval('#attribute option', (o) => o.map((x) => x.textContent));
+  check(names.join() === 'frequency,mean,max,min,probability', `attributes selectable: ${names.join()}`);
+  await page.select('#attribute', '2');
+  const [, maxHigh] = await legend();
+  check(maxHigh === fmt(info.max_quality), `legend of max quality ends at ${maxHigh} (map info: ${info.max_quality})`);
+  const third = await pixels();
+  check(changed(second, third) > 0.002, 'another attribute recolours the object');
+
+  // The value under the cursor: scan the canvas right of the panel until a face is hit.
+  const maxValues = float32(data.attributes.find((a) => a.name === 'max').values);
+  let hover = '';
+  for (let y = 150; y < 650 && !hover.startsWith('face'); y += 50)
+    for (let x = 400; x < 950 && !hover.startsWith('face'); x += 50) {
+      await page.mouse.move(x, y);
+      hover = await page.$eval('#hover', (e) => e.textContent);
+    }
+  const hit = /^face (\d+): max = (\S+)$/.exec(hover);
+  check(hit !== null && hit[2] === fmt(maxValues[Number(hit[1])]),
+        `value under the cursor: "${hover}" (the data block: ${hit ? fmt(maxValues[Number(hit[1])]) : '-'})`);
+
+  const bars = await page.$$eval('#funnel .bar-row', (rows) => rows.length);
+  check(bars === stats.funnel.length, `funnel chart: ${bars} bars for ${stats.funnel.length} stages`);
+  check(errors.length === 0, 'no console error' + (errors.length ? ': ' + errors.join(' | ') : ''));
+} finally {
+  await browser.close();
+}
+if (failures) {
+  console.error(`${failures} check(s) failed`);
+  process.exit(1);
+}
+console.log('browser test passed');

@@ -1,0 +1,199 @@
+// The viewer page writer: base64 against RFC 4648's vectors, the data block decoded by a
+// decoder written here, the grasp order, the script-safe escaping and the errors.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "base64.hpp"
+#include "graspmap/core/atomic_file.hpp"
+#include "graspmap/core/error.hpp"
+#include "graspmap/core/pose.hpp"
+#include "graspmap/hand/scene_export.hpp"
+#include "graspmap_fixtures.hpp"
+#include "test_support.hpp"
+#include "viewer_page.hpp"
+
+namespace graspmap {
+namespace {
+
+TEST(Base64, MatchesRfc4648Vectors) {
+  const std::vector<std::pair<std::string, std::string>> vectors{{"", ""},
+                                                                 {"f", "Zg=="},
+                                                                 {"fo", "Zm8="},
+                                                                 {"foo", "Zm9v"},
+                                                                 {"foob", "Zm9vYg=="},
+                                                                 {"fooba", "Zm9vYmE="},
+                                                                 {"foobar", "Zm9vYmFy"}};
+  for (const auto& [plain, encoded] : vectors)
+    EXPECT_EQ(base64_encode(plain.data(), plain.size()), encoded) << plain;
+  const unsigned char high[] = {0xff, 0xfe, 0xfd};
+  EXPECT_EQ(base64_encode(high, 3), "//79");
+}
+
+/// An independent decoder (lookup by search in the alphabet), for reading the page's arrays.
+std::vector<unsigned char> decode(const std::string& text) {
+  const std::string alphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::vector<unsigned char> out;
+  unsigned bits = 0;
+  int count = 0;
+  for (char c : text) {
+    if (c == '=') break;
+    bits = (bits << 6) | static_cast<unsigned>(alphabet.find(c));
+    count += 6;
+    if (count >= 8) {
+      count -= 8;
+      out.push_back(static_cast<unsigned char>((bits >> count) & 0xff));
+    }
+  }
+  return out;
+}
+
+template <class T>
+std::vector<T> decode_array(const nlohmann::json& value) {
+  const std::vector<unsigned char> bytes = decode(value.get<std::string>());
+  EXPECT_EQ(bytes.size() % sizeof(T), 0u);
+  std::vector<T> out(bytes.size() / sizeof(T));
+  std::memcpy(out.data(), bytes.data(), out.size() * sizeof(T));
+  return out;
+}
+
+ViewerGrasp grasp(std::uint64_t attempt, double quality) {
+  ViewerGrasp g;
+  g.attempt = attempt;
+  g.quality = quality;
+  g.robust_quality = quality / 2;
+  g.points = {{0.01, 0.02, 0.03}};
+  g.normals = {{0, 0, 1}};
+  g.fingers = {"thumb"};
+  g.hand = test::grid_mesh(1);
+  return g;
+}
+
+TEST(ViewerData, HoldsTheMeshAttributesAndGraspsByQuality) {
+  ViewerContent content;
+  content.object = test::grid_mesh(2, 0.25);  // 8 faces, one vertex lifted
+  content.attributes.push_back({"frequency", {0, 3, 1, 0, 0, 2, 7, 1}});
+  content.attributes.push_back({"mean", {0.5, -1, 0.25, 0, 0, 0, 0, 2}});
+  content.attribute = "mean";
+  content.grasps = {grasp(7, 0.2), grasp(3, 0.5), grasp(5, 0.2), grasp(1, 0.1)};
+  content.mu = 0.4;
+  content.stats = {{"funnel", nlohmann::json::array()}};
+  const nlohmann::json data = viewer_data(content);
+
+  const std::vector<float> vertices = decode_array<float>(data["object"]["vertices"]);
+  ASSERT_EQ(vertices.size(), 3 * content.object->vertices().size());
+  for (std::size_t v = 0; v < content.object->vertices().size(); ++v)
+    for (int k = 0; k < 3; ++k)
+      EXPECT_EQ(vertices[3 * v + static_cast<std::size_t>(k)],
+                static_cast<float>(content.object->vertices()[v][k]));
+  const std::vector<std::uint32_t> faces = decode_array<std::uint32_t>(data["object"]["faces"]);
+  ASSERT_EQ(faces.size(), 24u);
+  EXPECT_EQ(faces[3], content.object->faces()[1][0]);
+  EXPECT_EQ(faces[23], content.object->faces()[7][2]);
+
+  ASSERT_EQ(data["attributes"].size(), 2u);
+  EXPECT_EQ(data["attribute"], 1);  // "mean"
+  EXPECT_EQ(data["attributes"][0]["min"], 0.0);
+  EXPECT_EQ(data["attributes"][0]["max"], 7.0);
+  EXPECT_EQ(data["attributes"][1]["min"], -1.0);
+  EXPECT_EQ(data["attributes"][1]["max"], 2.0);
+  const std::vector<float> mean = decode_array<float>(data["attributes"][1]["values"]);
+  EXPECT_EQ(mean, (std::vector<float>{0.5f, -1, 0.25f, 0, 0, 0, 0, 2}));
+
+  // Highest quality first, equal qualities by attempt.
+  std::vector<std::uint64_t> attempts;
+  for (const auto& g : data["grasps"]) attempts.push_back(g["attempt"]);
+  EXPECT_EQ(attempts, (std::vector<std::uint64_t>{3, 5, 7, 1}));
+  EXPECT_EQ(data["grasps"][0]["robust_quality"], 0.25);
+  EXPECT_EQ(decode_array<float>(data["grasps"][0]["points"]),
+            (std::vector<float>{0.01f, 0.02f, 0.03f}));
+  EXPECT_EQ(data["grasps"][0]["hand"]["num_faces"], 2);
+  EXPECT_EQ(data["mu"], 0.4);
+  EXPECT_TRUE(data["stats"].contains("funnel"));
+}
+
+TEST(ViewerData, NonFiniteValuesLeaveTheRangeAlone) {
+  ViewerContent content;
+  content.object = test::grid_mesh(1);
+  content.attributes.push_back({"x", {std::numeric_limits<double>::infinity(), 4.0}});
+  const nlohmann::json data = viewer_data(content);
+  EXPECT_EQ(data["attributes"][0]["min"], 4.0);
+  EXPECT_EQ(data["attributes"][0]["max"], 4.0);
+}
+
+TEST(ViewerData, RefusesInconsistentContent) {
+  ViewerContent content;
+  content.attributes.push_back({"frequency", {1, 2}});
+  EXPECT_THROW(viewer_data(content), InputError);  // no object to colour
+  content.object = test::grid_mesh(2);
+  EXPECT_THROW(viewer_data(content), InputError);  // 2 values for 8 faces
+  content.attributes[0].values.assign(8, 1.0);
+  content.attribute = "max";
+  EXPECT_THROW(viewer_data(content), InputError);  // no such attribute
+  content.attribute = "frequency";
+  content.mu = -0.1;
+  EXPECT_THROW(viewer_data(content), InputError);
+  content.mu = 0.5;
+  EXPECT_NO_THROW(viewer_data(content));
+}
+
+TEST(ViewerPage, IsOneFileWithThreeJsAndNothingClosesItsScriptsEarly) {
+  if (!viewer_available()) GTEST_SKIP() << "built without three.js (libjs-three)";
+  ViewerContent content;
+  content.title = "mug </script><b>";
+  content.object = test::grid_mesh(1);
+  content.grasps = {grasp(1, 0.1)};
+  content.grasps[0].fingers = {"</script>"};
+  const std::string page = viewer_html(content);
+  EXPECT_EQ(page.rfind("<!DOCTYPE html>", 0), 0u);
+  EXPECT_NE(page.find("REVISION=\"111\""), std::string::npos);  // three.js inlined
+  EXPECT_NE(page.find("OrbitControls"), std::string::npos);
+  EXPECT_NE(page.find("<title>mug &lt;/script&gt;&lt;b&gt;</title>"), std::string::npos);
+  // Exactly the page's four script blocks end: the data and three scripts.
+  std::size_t closes = 0;
+  for (std::size_t at = page.find("</script"); at != std::string::npos;
+       at = page.find("</script", at + 1))
+    ++closes;
+  EXPECT_EQ(closes, 4u);
+  // No address the page would fetch.
+  EXPECT_EQ(page.find("src=\"http"), std::string::npos);
+  // The data block parses back to viewer_data.
+  const std::string open = "<script type=\"application/json\" id=\"graspmap-data\">";
+  const std::size_t begin = page.find(open) + open.size();
+  const std::size_t end = page.find("</script>", begin);
+  EXPECT_EQ(nlohmann::json::parse(page.substr(begin, end - begin)), viewer_data(content));
+
+  const auto path = test::temp_dir("viewer") / "page.html";
+  write_viewer_page(path, content);
+  EXPECT_EQ(read_file(path), page);
+}
+
+TEST(ViewerGrasps, ARecordPosesTheHandAsItsConfigurationDoes) {
+  const auto hand = HandModel::load_default();
+  HandConfiguration configuration = named_posture(*hand, "middle");
+  configuration.palm_in_object = Eigen::Translation3d(0.01, -0.02, 0.05) *
+                                 Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized());
+  GraspRecord record;
+  record.attempt = 9;
+  record.palm_pose = pose_to_xyz_quat(configuration.palm_in_object);
+  record.joints = configuration.named_joints(*hand);
+  record.quality = 0.3;
+  const HandConfiguration back = configuration_from_record(record, *hand);
+  ASSERT_EQ(back.finger_joints.size(), configuration.finger_joints.size());
+  for (std::size_t f = 0; f < back.finger_joints.size(); ++f)
+    EXPECT_TRUE(back.finger_joints[f].isApprox(configuration.finger_joints[f], 1e-12)) << f;
+  EXPECT_TRUE(back.palm_in_object.isApprox(configuration.palm_in_object, 1e-12));
+  const ViewerGrasp shown = viewer_grasp(record, *hand);
+  const TriangleMesh expected = hand_mesh(*hand, configuration);
+  ASSERT_EQ(shown.hand.num_faces(), expected.num_faces());
+  for (std::size_t v = 0; v < expected.vertices().size(); ++v)
+    EXPECT_TRUE(shown.hand.vertices()[v].isApprox(expected.vertices()[v], 1e-9)) << v;
+
+  record.joints.pop_back();  // a joint missing: planned with another hand
+  EXPECT_THROW(configuration_from_record(record, *hand), InputError);
+}
+
+}  // namespace
+}  // namespace graspmap
