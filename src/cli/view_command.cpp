@@ -38,10 +38,10 @@ nlohmann::json read_stats(const std::string& path) {
 }
 
 void run_view(const ViewArgs& args) {
-  if (args.object.object.empty() && args.grasps.empty() && args.stats.empty())
-    throw InputError("nothing to show: give --object, --grasps or --stats");
   if (!args.map.empty() && args.object.object.empty())
     throw InputError("--map needs the map's --object");
+  if (args.object.object.empty() && args.grasps.empty() && args.stats.empty())
+    throw InputError("nothing to show: give --object, --grasps or --stats");
   ViewerContent content;
   content.mu = args.mu;
   if (!args.object.object.empty()) {

@@ -2,6 +2,7 @@
 // and shows it with three.js r111 (THREE, THREE.OrbitControls inlined before this script).
 (function () {
   'use strict';
+  const scriptStart = performance.now();  // ms since navigation: the HTML and three.js parsed
   const data = JSON.parse(document.getElementById('graspmap-data').textContent);
 
   // Typed arrays travel as base64 of their little-endian bytes.
@@ -279,6 +280,8 @@
   render();
   window.graspmapViewer = {
     ready: true,
+    // ms since navigation: this script started (page and three.js parsed), first frame drawn.
+    timings: {script_start: scriptStart, ready: performance.now()},
     grasps: grasps.length,
     select: select,
     selected: () => selected,

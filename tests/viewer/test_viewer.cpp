@@ -191,7 +191,9 @@ TEST(ViewerGrasps, ARecordPosesTheHandAsItsConfigurationDoes) {
   for (std::size_t v = 0; v < expected.vertices().size(); ++v)
     EXPECT_TRUE(shown.hand.vertices()[v].isApprox(expected.vertices()[v], 1e-9)) << v;
 
-  record.joints.pop_back();  // a joint missing: planned with another hand
+  // A finger joint missing: planned with another hand.
+  const std::string first = hand->fingers()[0].chain.variable_names()[0];
+  std::erase_if(record.joints, [&](const auto& joint) { return joint.first == first; });
   EXPECT_THROW(configuration_from_record(record, *hand), InputError);
 }
 
