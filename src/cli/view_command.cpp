@@ -1,6 +1,7 @@
 // graspmap view: the interactive viewer page (the library's src/viewer writes it).
 #include <memory>
 
+#include "arm_scene_options.hpp"
 #include "cli_common.hpp"
 #include "grasp_json.hpp"
 #include "graspmap/core/atomic_file.hpp"
@@ -24,6 +25,7 @@ struct ViewArgs {
   std::string attribute = "frequency";
   std::string stats;
   double mu = FrictionModel{}.mu;
+  ArmSceneOptions arm_scene;
   std::string out;
 };
 
@@ -40,8 +42,9 @@ nlohmann::json read_stats(const std::string& path) {
 void run_view(const ViewArgs& args) {
   if (!args.map.empty() && args.object.object.empty())
     throw InputError("--map needs the map's --object");
-  if (args.object.object.empty() && args.grasps.empty() && args.stats.empty())
-    throw InputError("nothing to show: give --object, --grasps or --stats");
+  if (args.object.object.empty() && args.grasps.empty() && args.stats.empty() &&
+      args.arm_scene.capmap.empty())
+    throw InputError("nothing to show: give --object, --grasps, --stats or --capmap");
   ViewerContent content;
   content.mu = args.mu;
   if (!args.object.object.empty()) {
@@ -53,11 +56,18 @@ void run_view(const ViewArgs& args) {
         grasp_map_attributes(load_grasp_map(args.map, *content.object), *content.object);
     content.attribute = args.attribute;
   }
+  const std::optional<LoadedArmScene> arm_scene = args.arm_scene.load();
+  const KinematicChain* arm = nullptr;
+  if (arm_scene) {
+    content.object_in_base = arm_scene->scene.object_in_base;
+    arm = &arm_scene->scene.arm->chain();
+    if (arm_scene->capability) content.capability = viewer_capability(*arm_scene->capability);
+  }
   if (!args.grasps.empty()) {
     const auto hand = HandModel::load_named(args.hand);
     content.hand_name = hand->name();
     for (const GraspRecord& record : read_grasp_records(args.grasps))
-      content.grasps.push_back(viewer_grasp(record, *hand));
+      content.grasps.push_back(viewer_grasp(record, *hand, arm));
     if (content.title == "graspmap") content.title = args.grasps;
   }
   if (!args.stats.empty()) content.stats = read_stats(args.stats);
@@ -65,7 +75,8 @@ void run_view(const ViewArgs& args) {
   print_json({{"out", args.out},
               {"grasps", content.grasps.size()},
               {"attributes", content.attributes.size()},
-              {"faces", content.object ? content.object->num_faces() : 0}});
+              {"faces", content.object ? content.object->num_faces() : 0},
+              {"glyph_faces", content.capability ? content.capability->glyphs.num_faces() : 0}});
 }
 
 }  // namespace
@@ -88,6 +99,7 @@ void register_view_command(CLI::App& app) {
   view->add_option("--mu", args->mu, "friction coefficient of the cones drawn")
       ->check(finite_range(0.0, 100.0))
       ->capture_default_str();
+  args->arm_scene.add_to(*view);
   add_out_option(*view, args->out, "output HTML file")->required();
   view->callback([args] { run_view(*args); });
 }

@@ -69,6 +69,15 @@
   });
   document.getElementById('title').textContent = data.title;
 
+  // The object and its grasps live in the object's frame; with an arm that frame sits at the
+  // object's pose in the arm's base frame (the scene's), where the capability map and arm are.
+  const objectFrame = new THREE.Group();
+  if (data.object_in_base) {
+    objectFrame.matrix.fromArray(data.object_in_base);
+    objectFrame.matrixAutoUpdate = false;
+  }
+  scene.add(objectFrame);
+
   // The object, coloured by the chosen per-face attribute.
   let object = null;
   const attributes = data.attributes.map((a) => ({name: a.name, min: a.min, max: a.max,
@@ -80,7 +89,7 @@
     geometry.setAttribute('color', new THREE.BufferAttribute(colours, 3));
     object = new THREE.Mesh(geometry, new THREE.MeshLambertMaterial({
       vertexColors: THREE.VertexColors, side: THREE.DoubleSide}));
-    scene.add(object);
+    objectFrame.add(object);
   }
   function showAttribute(index) {
     const a = attributes[index];
@@ -135,6 +144,7 @@
   });
 
   // Sizes of markers relative to the scene.
+  scene.updateMatrixWorld(true);
   const bounds = new THREE.Box3();
   if (object) bounds.expandByObject(object);
   const grasps = data.grasps.map((g) => ({...g, points: float32(g.points),
@@ -142,7 +152,13 @@
   if (bounds.isEmpty()) {
     for (const g of grasps)
       for (let i = 0; i < g.points.length; i += 3)
-        bounds.expandByPoint(new THREE.Vector3(g.points[i], g.points[i + 1], g.points[i + 2]));
+        bounds.expandByPoint(new THREE.Vector3(g.points[i], g.points[i + 1], g.points[i + 2])
+                                 .applyMatrix4(objectFrame.matrixWorld));
+  }
+  let glyphs = null;
+  if (bounds.isEmpty() && data.capability) {
+    glyphs = faceGeometry(data.capability.mesh);
+    bounds.copy(glyphs.boundingBox || new THREE.Box3().setFromBufferAttribute(glyphs.attributes.position));
   }
   if (bounds.isEmpty()) bounds.set(new THREE.Vector3(-0.05, -0.05, -0.05),
                                    new THREE.Vector3(0.05, 0.05, 0.05));
@@ -162,16 +178,39 @@
   coneGeometry.translate(0, -coneHeight / 2, 0);  // apex at the contact, opening along -y
   const contactGeometry = new THREE.SphereGeometry(0.025 * radius, 16, 12);
   let shown = null;
+  let shownArm = null;
   let selected = -1;
+  // The arm in its IK configuration as a stick figure: a rod between consecutive link origins.
+  const armMaterial = new THREE.MeshLambertMaterial({color: 0x6d7484});
+  function armFigure(points) {
+    const group = new THREE.Group();
+    const rod = 0.012;
+    const joint = new THREE.SphereGeometry(1.6 * rod, 16, 12);
+    let previous = null;
+    for (let i = 0; i < points.length; i += 3) {
+      const p = new THREE.Vector3(points[i], points[i + 1], points[i + 2]);
+      const ball = new THREE.Mesh(joint, armMaterial);
+      ball.position.copy(p);
+      group.add(ball);
+      if (previous && previous.distanceTo(p) > 1e-6) {
+        const length = previous.distanceTo(p);
+        const link = new THREE.Mesh(new THREE.CylinderGeometry(rod, rod, length, 16), armMaterial);
+        link.position.copy(previous).add(p).multiplyScalar(0.5);
+        link.quaternion.setFromUnitVectors(new THREE.Vector3(0, 1, 0),
+                                           p.clone().sub(previous).normalize());
+        group.add(link);
+      }
+      previous = p;
+    }
+    return group;
+  }
   const list = document.getElementById('grasp-list');
   const info = document.getElementById('grasp-info');
   function select(index) {
     if (!grasps.length) return;
     index = Math.min(Math.max(index, 0), grasps.length - 1);
-    if (shown) {
-      scene.remove(shown);
-      shown.traverse((o) => { if (o.geometry && o.userData.own) o.geometry.dispose(); });
-    }
+    if (shown) objectFrame.remove(shown);
+    if (shownArm) scene.remove(shownArm);
     selected = index;
     const g = grasps[index];
     shown = new THREE.Group();
@@ -191,7 +230,9 @@
       cone.quaternion.setFromUnitVectors(up, n);
       shown.add(cone);
     }
-    scene.add(shown);
+    objectFrame.add(shown);
+    shownArm = g.arm ? armFigure(float32(g.arm)) : null;
+    if (shownArm) scene.add(shownArm);
     for (const [k, item] of Array.from(list.children).entries())
       item.classList.toggle('selected', k === index);
     list.children[index].scrollIntoView({block: 'nearest'});
@@ -222,6 +263,67 @@
       else return;
       event.preventDefault();
     });
+  }
+
+  // The capability map's glyphs (arm base frame), coloured by shape, SFE or reachability index,
+  // cut by a plane perpendicular to one axis (glyphs at or below the slider stay).
+  if (data.capability) {
+    if (!glyphs) glyphs = faceGeometry(data.capability.mesh);
+    if (!glyphs.boundingBox) glyphs.computeBoundingBox();
+    const colours = new Float32Array(glyphs.attributes.position.count * 3);
+    glyphs.setAttribute('color', new THREE.BufferAttribute(colours, 3));
+    const cut = new THREE.Plane(new THREE.Vector3(0, 0, -1), 0);
+    renderer.localClippingEnabled = true;
+    const mesh = new THREE.Mesh(glyphs, new THREE.MeshLambertMaterial({
+      vertexColors: THREE.VertexColors, side: THREE.DoubleSide, clippingPlanes: [cut]}));
+    scene.add(mesh);
+    const legends = {shape: 'sphere green, cone orange, cylinder blue, band purple (capmap export)',
+                     sfe: 'shape fit error: grey, light = 0, dark = 100',
+                     index: 'reachability index: blue = 0 to red = 100'};
+    const colouringSelect = document.getElementById('glyph-colouring');
+    const sets = data.capability.colourings.map((c) => ({name: c.name, rgb: new Uint8Array(buffer(c.colours))}));
+    function colourGlyphs(k) {
+      const rgb = sets[k].rgb;
+      for (let f = 0; 3 * f < rgb.length; ++f)
+        for (let corner = 0; corner < 3; ++corner)
+          for (let k = 0; k < 3; ++k) colours[9 * f + 3 * corner + k] = rgb[3 * f + k] / 255;
+      glyphs.attributes.color.needsUpdate = true;
+      document.getElementById('glyph-legend').textContent = legends[sets[k].name] || sets[k].name;
+      render();
+    }
+    sets.forEach((c, k) => {
+      const option = document.createElement('option');
+      option.value = String(k);
+      option.textContent = c.name;
+      colouringSelect.appendChild(option);
+    });
+    colouringSelect.addEventListener('change', () => colourGlyphs(Number(colouringSelect.value)));
+    const axisSelect = document.getElementById('slice-axis');
+    const slider = document.getElementById('slice');
+    function slice() {
+      const axis = Number(axisSelect.value);
+      const names = ['x', 'y', 'z'];
+      const low = glyphs.boundingBox.min.getComponent(axis);
+      const high = glyphs.boundingBox.max.getComponent(axis);
+      const at = low + (high - low) * Number(slider.value) / 1000;
+      const normal = new THREE.Vector3();
+      normal.setComponent(axis, -1);
+      cut.set(normal, at + 1e-9);
+      document.getElementById('slice-value').textContent = names[axis] + ' \u2264 ' + at.toFixed(3) + ' m';
+      render();
+    }
+    axisSelect.addEventListener('change', slice);
+    slider.addEventListener('input', slice);
+    colourGlyphs(0);
+    // Start cut through the object's centre, so the glyphs around it do not hide it.
+    if (object) {
+      const low = glyphs.boundingBox.min.z;
+      const high = glyphs.boundingBox.max.z;
+      const start = Math.round(1000 * (sphere.center.z - low) / (high - low));
+      slider.value = String(Math.min(Math.max(start, 0), 1000));
+    }
+    slice();
+    document.getElementById('capability-box').hidden = false;
   }
 
   // The planner funnel: candidates into and out of each stage.
@@ -266,9 +368,17 @@
   centreRightOfPanel();
 
   // Look at the object (or the contacts) from the front, slightly above.
-  controls.target.copy(sphere.center);
-  const distance = radius / Math.sin(camera.fov * Math.PI / 360) * 1.15;
-  camera.position.copy(sphere.center).add(new THREE.Vector3(0.55, -0.75, 0.45)
+  // With a capability map the view takes in the whole workspace (zoom in to the object).
+  const framedBox = bounds.clone();
+  if (glyphs) {
+    if (!glyphs.boundingBox) glyphs.computeBoundingBox();
+    framedBox.union(glyphs.boundingBox);
+  }
+  const framed = framedBox.getBoundingSphere(new THREE.Sphere());
+  const framedRadius = Math.max(framed.radius, radius);
+  controls.target.copy(framed.center);
+  const distance = framedRadius / Math.sin(camera.fov * Math.PI / 360) * 1.15;
+  camera.position.copy(framed.center).add(new THREE.Vector3(0.55, -0.75, 0.45)
                                              .normalize().multiplyScalar(distance));
   camera.up.set(0, 0, 1);
   camera.near = distance / 100;
@@ -285,6 +395,7 @@
     grasps: grasps.length,
     select: select,
     selected: () => selected,
+    armShown: () => shownArm !== null,
     showAttribute: showAttribute,
     attribute: () => (current >= 0 ? attributes[current].name : null),
   };

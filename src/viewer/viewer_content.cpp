@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "graspmap/capability/glyph_export.hpp"
 #include "graspmap/core/error.hpp"
 #include "graspmap/core/pose.hpp"
 #include "graspmap/grasp_map/grasp_map_sampler.hpp"
@@ -33,11 +34,59 @@ HandConfiguration configuration_from_record(const GraspRecord& record, const Han
   return configuration;
 }
 
-ViewerGrasp viewer_grasp(const GraspRecord& record, const HandModel& hand) {
-  return {record.attempt,        record.quality,
-          record.robust_quality, record.max_fingertip_error,
-          record.points,         record.normals,
-          record.fingers,        hand_mesh(hand, configuration_from_record(record, hand))};
+namespace {
+
+/// The arm chain's link origins for the record's arm joints (base frame, base to tip).
+std::vector<Eigen::Vector3d> arm_points(const GraspRecord& record, const KinematicChain& arm) {
+  const std::vector<std::string> names = arm.variable_names();
+  JointVector q(arm.dof());
+  for (int i = 0; i < arm.dof(); ++i) {
+    const auto& name = names[static_cast<std::size_t>(i)];
+    const auto at = std::find_if(record.arm_joints->begin(), record.arm_joints->end(),
+                                 [&](const auto& joint) { return joint.first == name; });
+    if (at == record.arm_joints->end())
+      throw InputError("the grasp (attempt " + std::to_string(record.attempt) +
+                       ") has no arm joint " + name + ": planned for another arm? (--arm)");
+    q[i] = at->second;
+  }
+  std::vector<Eigen::Isometry3d> frames;
+  arm.forward_links(q, frames);
+  std::vector<Eigen::Vector3d> points;
+  for (const auto& frame : frames) points.push_back(frame.translation());
+  return points;
+}
+
+}  // namespace
+
+ViewerGrasp viewer_grasp(const GraspRecord& record, const HandModel& hand,
+                         const KinematicChain* arm) {
+  ViewerGrasp grasp{record.attempt,
+                    record.quality,
+                    record.robust_quality,
+                    record.max_fingertip_error,
+                    record.points,
+                    record.normals,
+                    record.fingers,
+                    hand_mesh(hand, configuration_from_record(record, hand)),
+                    {}};
+  if (arm && record.arm_joints) grasp.arm_points = arm_points(record, *arm);
+  return grasp;
+}
+
+ViewerCapability viewer_capability(const CapabilityMap& map) {
+  ViewerCapability capability;
+  const std::pair<const char*, GlyphColouring> colourings[] = {{"shape", GlyphColouring::shape},
+                                                               {"sfe", GlyphColouring::sfe},
+                                                               {"index", GlyphColouring::index}};
+  for (const auto& [name, colouring] : colourings) {
+    GlyphOptions options;
+    options.colouring = colouring;
+    FaceAttributes attributes;
+    TriangleMesh glyphs = capability_glyphs(map, options, attributes);
+    if (capability.colourings.empty()) capability.glyphs = std::move(glyphs);
+    capability.colourings.emplace_back(name, std::move(attributes.colors));
+  }
+  return capability;
 }
 
 const std::vector<std::string>& grasp_map_attribute_names() {

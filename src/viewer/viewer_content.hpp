@@ -8,10 +8,14 @@
 #include <string>
 #include <vector>
 
+#include <array>
+
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
 #include "grasp_json.hpp"
+#include "graspmap/capability/capability_map.hpp"
 #include "graspmap/grasp_map/grasp_map.hpp"
 #include "graspmap/hand/hand_configuration.hpp"
 #include "graspmap/hand/hand_model.hpp"
@@ -35,7 +39,20 @@ struct ViewerGrasp {
   std::vector<Eigen::Vector3d> normals;  ///< outward unit normals at the contacts
   std::vector<std::string> fingers;
   TriangleMesh hand;  ///< every link with geometry in the grasp's configuration, object frame
+  /// With an arm: the origins of the arm chain's links in its IK configuration for the grasp,
+  /// base to tip, in the arm's base frame (drawn as a stick figure); empty without.
+  std::vector<Eigen::Vector3d> arm_points;
 };
+
+/// The capability map as the page shows it: the glyph mesh of `capmap export` (arm base frame)
+/// and its face colours for each colouring ("shape", "sfe", "index").
+struct ViewerCapability {
+  TriangleMesh glyphs;
+  std::vector<std::pair<std::string, std::vector<std::array<std::uint8_t, 3>>>> colourings;
+};
+
+/// capability_glyphs of the map once per colouring.
+ViewerCapability viewer_capability(const CapabilityMap& map);
 
 struct ViewerContent {
   std::string title = "graspmap";
@@ -46,6 +63,10 @@ struct ViewerContent {
   double mu = 0.5;                          ///< friction coefficient of the cones drawn
   std::string hand_name;
   nlohmann::json stats;  ///< plan --stats object (its "funnel" is charted), or null
+  std::optional<ViewerCapability> capability;
+  /// Where the object (and its grasps) sit in the arm's base frame; none: the object frame is
+  /// the scene's.
+  std::optional<Eigen::Isometry3d> object_in_base;
 };
 
 /// The hand configuration a grasps.jsonl line describes: its palm pose and, per finger, the
@@ -53,8 +74,11 @@ struct ViewerContent {
 /// lacks one of the hand's finger joints (a grasp of another hand).
 HandConfiguration configuration_from_record(const GraspRecord& record, const HandModel& hand);
 
-/// The record with its hand meshed in its configuration (hand_mesh, the scene export's path).
-ViewerGrasp viewer_grasp(const GraspRecord& record, const HandModel& hand);
+/// The record with its hand meshed in its configuration (hand_mesh, the scene export's path)
+/// and, with `arm` and a record planned for it ("arm_joints"), the arm's link origins by
+/// forward kinematics. InputError naming a joint the record lacks.
+ViewerGrasp viewer_grasp(const GraspRecord& record, const HandModel& hand,
+                         const KinematicChain* arm = nullptr);
 
 /// The grasp map's per-face attributes, named as `map export --attribute` names them:
 /// frequency, mean, max, min (qualities) and probability (the grasp-map sampler's face

@@ -19,6 +19,7 @@ namespace {
 
 static_assert(std::endian::native == std::endian::little,
               "the page decodes typed arrays in the browser's (little-endian) byte order");
+static_assert(sizeof(std::array<std::uint8_t, 3>) == 3, "face colours are sent as packed RGB");
 
 std::string float32_base64(const std::vector<float>& values) {
   return base64_encode(values.data(), values.size() * sizeof(float));
@@ -65,7 +66,28 @@ nlohmann::json grasp_json(const ViewerGrasp& grasp) {
           {"fingers", grasp.fingers},
           {"points", vertices_base64(grasp.points)},
           {"normals", vertices_base64(grasp.normals)},
-          {"hand", mesh_json(grasp.hand)}};
+          {"hand", mesh_json(grasp.hand)},
+          {"arm", grasp.arm_points.empty() ? nlohmann::json(nullptr)
+                                           : nlohmann::json(vertices_base64(grasp.arm_points))}};
+}
+
+nlohmann::json capability_json(const ViewerCapability& capability) {
+  nlohmann::json colourings = nlohmann::json::array();
+  for (const auto& [name, colours] : capability.colourings) {
+    if (colours.size() != capability.glyphs.num_faces())
+      throw InputError("the glyph colouring " + name + " has not one colour per face");
+    colourings.push_back(
+        {{"name", name}, {"colours", base64_encode(colours.data(), 3 * colours.size())}});
+  }
+  return {{"mesh", mesh_json(capability.glyphs)}, {"colourings", colourings}};
+}
+
+/// Column-major 4 x 4, as three.js's Matrix4.fromArray reads it.
+nlohmann::json matrix_json(const Eigen::Isometry3d& pose) {
+  nlohmann::json m = nlohmann::json::array();
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 4; ++r) m.push_back(pose.matrix()(r, c));
+  return m;
 }
 
 /// The JSON text made safe inside <script>: "<" only occurs inside JSON strings, where \u003c
@@ -153,6 +175,10 @@ nlohmann::json viewer_data(const ViewerContent& content) {
   for (std::size_t i : order) grasps.push_back(grasp_json(content.grasps[i]));
   data["grasps"] = grasps;
   data["stats"] = content.stats;
+  data["capability"] =
+      content.capability ? capability_json(*content.capability) : nlohmann::json(nullptr);
+  data["object_in_base"] =
+      content.object_in_base ? matrix_json(*content.object_in_base) : nlohmann::json(nullptr);
   return data;
 }
 

@@ -161,6 +161,42 @@ try {
   const bars = await page.$$eval('#funnel .bar-row', (rows) => rows.length);
   check(bars === stats.funnel.length, `funnel chart: ${bars} bars for ${stats.funnel.length} stages`);
   check(errors.length === 0, 'no console error' + (errors.length ? ': ' + errors.join(' | ') : ''));
+
+  // The object in an arm's workspace: capability-map glyphs, slicing, the arm's IK posture.
+  const pose = ['--object-pose', '0.6', '0', '0.4', '0', '0', '0', '1'];
+  run(['capmap', 'build', '--voxel', '0.1', '--points', '30', '--rolls', '2', '--out', file('arm.h5')]);
+  run(['plan', '--object', 'mug', '--arm', 'default', '--capmap', file('arm.h5'), ...pose,
+       '--count', '3', '--seed', '1', '--out', file('reach.jsonl')]);
+  run(['view', '--capmap', file('arm.h5'), '--object', 'mug', ...pose, '--grasps',
+       file('reach.jsonl'), '--out', file('reach.html')]);
+  const reach = await browser.newPage();
+  await reach.setViewport({width: 1000, height: 700});
+  reach.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+  reach.on('pageerror', (e) => errors.push(String(e)));
+  await reach.goto('file://' + file('reach.html'), {waitUntil: 'load'});
+  await reach.waitForFunction(() => window.graspmapViewer && window.graspmapViewer.ready,
+                              {timeout: 20000});
+  const colourings = await reach.$$eval('#glyph-colouring option', (o) => o.map((x) => x.textContent));
+  check(colourings.join() === 'shape,sfe,index', `glyph colourings: ${colourings.join()}`);
+  check(await reach.evaluate(() => window.graspmapViewer.armShown()), 'the selected grasp shows the arm');
+  const pixelsOf = (tab) => tab.evaluate(() => {
+    const source = document.querySelector('#view canvas');
+    const canvas = document.createElement('canvas');
+    canvas.width = source.width;
+    canvas.height = source.height;
+    const context = canvas.getContext('2d');
+    context.drawImage(source, 0, 0);
+    return Array.from(context.getImageData(0, 0, canvas.width, canvas.height).data);
+  });
+  await reach.select('#glyph-colouring', '2');
+  if (shots) await reach.screenshot({path: path.join(shots, 'viewer-reach.png')});
+  const whole = await pixelsOf(reach);
+  check(notBackground(whole) > 0.05, `workspace not blank: ${(100 * notBackground(whole)).toFixed(1)}%`);
+  await reach.$eval('#slice', (e) => { e.value = '1000'; e.dispatchEvent(new Event('input')); });
+  const sliced = await pixelsOf(reach);
+  check(changed(whole, sliced) > 0.01, `moving the slice plane to the top changes ${(100 * changed(whole, sliced)).toFixed(1)}% of the pixels`);
+  if (shots) await reach.screenshot({path: path.join(shots, 'viewer-reach-sliced.png')});
+  check(errors.length === 0, 'no console error on the workspace page' + (errors.length ? ': ' + errors.join(' | ') : ''));
 } finally {
   await browser.close();
 }
