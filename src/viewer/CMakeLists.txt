@@ -56,6 +56,6 @@ add_library(graspmap_viewer STATIC viewer_page.cpp viewer_content.cpp base64.cpp
                                    ${CMAKE_CURRENT_BINARY_DIR}/viewer_app.cpp)
 target_include_directories(graspmap_viewer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(graspmap_viewer PUBLIC graspmap_io graspmap::grasp_map graspmap::hand
-                                             nlohmann_json::nlohmann_json)
+                                             graspmap::capability nlohmann_json::nlohmann_json)
 target_compile_options(graspmap_viewer PRIVATE ${GRASPMAP_WARNINGS})
 set_target_properties(graspmap_viewer PROPERTIES POSITION_INDEPENDENT_CODE ON)

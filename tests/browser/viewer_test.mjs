@@ -195,7 +195,6 @@ try {
   await reach.$eval('#slice', (e) => { e.value = '1000'; e.dispatchEvent(new Event('input')); });
   const sliced = await pixelsOf(reach);
   check(changed(whole, sliced) > 0.01, `moving the slice plane to the top changes ${(100 * changed(whole, sliced)).toFixed(1)}% of the pixels`);
-  if (shots) await reach.screenshot({path: path.join(shots, 'viewer-reach-sliced.png')});
   check(errors.length === 0, 'no console error on the workspace page' + (errors.length ? ': ' + errors.join(' | ') : ''));
 } finally {
   await browser.close();

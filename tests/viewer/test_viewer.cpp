@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -11,6 +12,7 @@
 #include "graspmap/core/error.hpp"
 #include "graspmap/core/pose.hpp"
 #include "graspmap/hand/scene_export.hpp"
+#include "graspmap/kinematics/arm_model.hpp"
 #include "graspmap_fixtures.hpp"
 #include "test_support.hpp"
 #include "viewer_page.hpp"
@@ -168,6 +170,54 @@ TEST(ViewerPage, IsOneFileWithThreeJsAndNothingClosesItsScriptsEarly) {
   const auto path = test::temp_dir("viewer") / "page.html";
   write_viewer_page(path, content);
   EXPECT_EQ(read_file(path), page);
+}
+
+TEST(ViewerData, PlacesTheObjectAndCarriesTheGlyphColourings) {
+  ViewerContent content;
+  content.object = test::grid_mesh(1);
+  content.object_in_base = Eigen::Translation3d(0.5, -0.25, 0.125) *
+                           Eigen::AngleAxisd(0.5 * std::numbers::pi, Eigen::Vector3d::UnitZ());
+  ViewerCapability capability;
+  capability.glyphs = test::grid_mesh(1);  // two faces
+  capability.colourings.push_back({"index", {{255, 0, 1}, {2, 3, 250}}});
+  content.capability = capability;
+  const nlohmann::json data = viewer_data(content);
+  // Column-major: the translation is entries 12-14; a quarter turn about z maps x to y.
+  const std::vector<double> m = data["object_in_base"];
+  ASSERT_EQ(m.size(), 16u);
+  EXPECT_EQ(m[12], 0.5);
+  EXPECT_EQ(m[13], -0.25);
+  EXPECT_EQ(m[14], 0.125);
+  EXPECT_NEAR(m[1], 1.0, 1e-15);  // column 0 (the image of x) is +y
+  EXPECT_EQ(m[15], 1.0);
+  EXPECT_EQ(data["capability"]["colourings"][0]["name"], "index");
+  EXPECT_EQ(decode_array<unsigned char>(data["capability"]["colourings"][0]["colours"]),
+            (std::vector<unsigned char>{255, 0, 1, 2, 3, 250}));
+  EXPECT_EQ(data["capability"]["mesh"]["num_faces"], 2);
+  content.capability->colourings[0].second.pop_back();
+  EXPECT_THROW(viewer_data(content), InputError);  // not one colour per glyph face
+}
+
+TEST(ViewerGrasps, TheArmPostureIsItsForwardKinematics) {
+  const auto hand = HandModel::load_default();
+  const ArmModel arm = ArmModel::default_arm();
+  const KinematicChain& chain = arm.chain();
+  JointVector q(chain.dof());
+  for (int i = 0; i < chain.dof(); ++i) q[i] = 0.1 * (i + 1);
+  GraspRecord record;
+  record.palm_pose = {0, 0, 0, 0, 0, 0, 1};
+  record.joints = named_posture(*hand, "middle").named_joints(*hand);
+  record.arm_joints.emplace();
+  const std::vector<std::string> names = chain.variable_names();
+  for (int i = chain.dof() - 1; i >= 0; --i)  // order must not matter: looked up by name
+    record.arm_joints->emplace_back(names[static_cast<std::size_t>(i)], q[i]);
+  const ViewerGrasp shown = viewer_grasp(record, *hand, &chain);
+  ASSERT_EQ(shown.arm_points.size(), chain.path_links().size());
+  EXPECT_LT(shown.arm_points.front().norm(), 1e-12);  // the base link at the base frame
+  EXPECT_TRUE(shown.arm_points.back().isApprox(chain.forward(q).translation(), 1e-12));
+  EXPECT_TRUE(viewer_grasp(record, *hand).arm_points.empty());  // no arm given
+  record.arm_joints->pop_back();
+  EXPECT_THROW(viewer_grasp(record, *hand, &chain), InputError);
 }
 
 TEST(ViewerGrasps, ARecordPosesTheHandAsItsConfigurationDoes) {
