@@ -81,6 +81,8 @@ ViewerCapability viewer_capability(const CapabilityMap& map) {
   for (const auto& [name, colouring] : colourings) {
     GlyphOptions options;
     options.colouring = colouring;
+    // 8 segments, not capmap export's 12: a 5 cm map's page stays under 20 MB (docs/BENCHMARKS.md).
+    options.segments = 8;
     FaceAttributes attributes;
     TriangleMesh glyphs = capability_glyphs(map, options, attributes);
     if (capability.colourings.empty()) capability.glyphs = std::move(glyphs);

@@ -51,7 +51,7 @@ struct ViewerCapability {
   std::vector<std::pair<std::string, std::vector<std::array<std::uint8_t, 3>>>> colourings;
 };
 
-/// capability_glyphs of the map once per colouring.
+/// capability_glyphs of the map once per colouring (8 segments around each glyph).
 ViewerCapability viewer_capability(const CapabilityMap& map);
 
 struct ViewerContent {
