@@ -2,8 +2,9 @@
 //   node bench/viewer/page_load.mjs PAGE.html [RUNS]
 // Prints the page size and per run: `wall`, ms from the call to navigate until the page's ready
 // flag is seen (includes opening the tab); `script_start`, ms from the navigation's start until
-// the viewer's script starts (HTML and three.js parsed); `ready`, until the data is decoded, the
-// meshes built and the first frame drawn. Uses the
+// the viewer's script starts (HTML and three.js parsed); `parsed`, its JSON block parsed;
+// `built`, the meshes built and coloured (frames drawn on the way included); `ready`, the last
+// frame drawn. Uses the
 // browser test's puppeteer-core (tests/browser/node_modules) and /usr/bin/chromium with
 // SwiftShader (software WebGL: a laptop's GPU draws faster).
 import fs from 'node:fs';
@@ -30,8 +31,9 @@ try {
     await tab.waitForFunction(() => window.graspmapViewer && window.graspmapViewer.ready,
                               {timeout: 60000});
     const inPage = await tab.evaluate(() => window.graspmapViewer.timings);
-    times.push({wall: Date.now() - start, script_start: Math.round(inPage.script_start),
-                ready: Math.round(inPage.ready)});
+    const ms = (x) => Math.round(x);
+    times.push({wall: Date.now() - start, script_start: ms(inPage.script_start),
+                parsed: ms(inPage.parsed), built: ms(inPage.built), ready: ms(inPage.ready)});
     await tab.close();
   }
 } finally {

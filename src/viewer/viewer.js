@@ -4,6 +4,7 @@
   'use strict';
   const scriptStart = performance.now();  // ms since navigation: the HTML and three.js parsed
   const data = JSON.parse(document.getElementById('graspmap-data').textContent);
+  const parsed = performance.now();
 
   // Typed arrays travel as base64 of their little-endian bytes.
   function buffer(base64) {
@@ -21,8 +22,11 @@
     const f = uint32(mesh.faces);
     const position = new Float32Array(3 * f.length);
     for (let i = 0; i < f.length; ++i) {
-      if (f[i] * 3 + 2 >= v.length) throw new Error('face index out of range');
-      position.set(v.subarray(3 * f[i], 3 * f[i] + 3), 3 * i);
+      const at = 3 * f[i];
+      if (at + 2 >= v.length) throw new Error('face index out of range');
+      position[3 * i] = v[at];
+      position[3 * i + 1] = v[at + 1];
+      position[3 * i + 2] = v[at + 2];
     }
     const geometry = new THREE.BufferGeometry();
     geometry.setAttribute('position', new THREE.BufferAttribute(position, 3));
@@ -59,7 +63,10 @@
   const controls = new THREE.OrbitControls(camera, renderer.domElement);
   controls.enableKeys = false;  // the arrow keys step through the grasps
   controls.screenSpacePanning = true;
-  const render = () => renderer.render(scene, camera);
+  // One frame at the end of the set-up, not one per step of it (a frame of a large capability
+  // map costs seconds in software WebGL).
+  let settingUp = true;
+  const render = () => { if (!settingUp) renderer.render(scene, camera); };
   controls.addEventListener('change', render);
   window.addEventListener('resize', () => {
     camera.aspect = view.clientWidth / view.clientHeight;
@@ -387,11 +394,14 @@
   controls.update();
   if (attributes.length) showAttribute(data.attribute);
   if (grasps.length) select(0);
+  const built = performance.now();
+  settingUp = false;
   render();
   window.graspmapViewer = {
     ready: true,
-    // ms since navigation: this script started (page and three.js parsed), first frame drawn.
-    timings: {script_start: scriptStart, ready: performance.now()},
+    // ms since navigation: this script started (page and three.js parsed), ..., last frame drawn.
+    // Between them: the JSON parsed, the meshes built (and drawn as selections changed).
+    timings: {script_start: scriptStart, parsed: parsed, built: built, ready: performance.now()},
     grasps: grasps.length,
     select: select,
     selected: () => selected,
