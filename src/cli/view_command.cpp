@@ -100,6 +100,13 @@ void register_view_command(CLI::App& app) {
       ->check(finite_range(0.0, 100.0))
       ->capture_default_str();
   args->arm_scene.add_to(*view);
+  // The shared options' help speaks of planning; here they only place and draw.
+  view->get_option("--arm")->description(
+      "the arm of --capmap and of the grasps (their arm_joints drawn): default (the shipped "
+      "iiwa 14) or a URDF file");
+  view->get_option("--capmap")->description(
+      "capability map (capmap build) drawn as glyphs in the arm's base frame (needs "
+      "--object-pose)");
   add_out_option(*view, args->out, "output HTML file")->required();
   view->callback([args] { run_view(*args); });
 }
