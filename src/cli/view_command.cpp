@@ -104,9 +104,10 @@ void register_view_command(CLI::App& app) {
   view->get_option("--arm")->description(
       "the arm of --capmap and of the grasps (their arm_joints drawn): default (the shipped "
       "iiwa 14) or a URDF file");
-  view->get_option("--capmap")->description(
-      "capability map (capmap build) drawn as glyphs in the arm's base frame (needs "
-      "--object-pose)");
+  view->get_option("--capmap")
+      ->description(
+          "capability map (capmap build) drawn as glyphs in the arm's base frame (needs "
+          "--object-pose)");
   add_out_option(*view, args->out, "output HTML file")->required();
   view->callback([args] { run_view(*args); });
 }
