@@ -81,6 +81,17 @@ nlohmann::json repairs_to_json(const RepairReport& repairs) {
           {"unreferenced_vertices", repairs.unreferenced_vertices}};
 }
 
+nlohmann::json setup_steps_to_json(const std::vector<SetupStepCost>& steps) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const SetupStepCost& step : steps)
+    list.push_back({{"step", step.name},
+                    {"seconds", step.seconds},
+                    {"cpu_seconds", step.cpu_seconds},
+                    {"rss_mb", step.rss_mb},
+                    {"peak_rss_mb", step.peak_rss_mb}});
+  return list;
+}
+
 void note(const std::string& message) {
   std::cerr << message << '\n';
 }

@@ -9,6 +9,7 @@
 
 #include <Eigen/Geometry>
 
+#include "graspmap/core/setup_profile.hpp"
 #include "graspmap/kinematics/kinematic_chain.hpp"
 #include "graspmap/mesh/mesh_io.hpp"
 
@@ -46,6 +47,10 @@ void write_json(const std::string& path, const nlohmann::json& value);
 
 /// The "repairs" object of object info and of load reports.
 nlohmann::json repairs_to_json(const RepairReport& repairs);
+
+/// The set-up steps of plan --stats and bench setup: [{"step", "seconds", "cpu_seconds",
+/// "rss_mb", "peak_rss_mb"}].
+nlohmann::json setup_steps_to_json(const std::vector<SetupStepCost>& steps);
 
 /// A finite number, or null (JSON has no infinity: unlimited joints).
 nlohmann::json number_or_null(double value);

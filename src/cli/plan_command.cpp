@@ -9,6 +9,7 @@
 #include "graspmap/core/atomic_file.hpp"
 #include "graspmap/core/error.hpp"
 #include "graspmap/core/progress.hpp"
+#include "graspmap/core/setup_profile.hpp"
 #include "graspmap/hand/scene_export.hpp"
 #include "graspmap/planner/standard_planner.hpp"
 #include "graspmap_cli.hpp"
@@ -36,16 +37,25 @@ struct PlanArgs {
 };
 
 void run_plan(const PlanArgs& args) {
+  const Stopwatch setup_clock;
+  const double setup_cpu_start = process_cpu_seconds();
   const PlannerSetup setup = args.setup.to_planner_setup();
   const auto mesh = args.setup.load_object();
+  std::optional<SetupStep> step(std::in_place, "hand model");
   const auto hand = args.setup.load_hand();
+  step.emplace("arm scene");
   const std::optional<LoadedArmScene> arm_scene = args.arm_scene.load();
+  step.reset();
   const PlanningContext context = PlanningContext::create(mesh, hand, setup);
+  step.emplace("face sampler and pipeline");
   const std::unique_ptr<OnlineGraspMap> learning = args.map.online_map(context, args.seed);
   const auto sampler = learning ? learning->sampler() : args.map.face_sampler(context);
   const GraspPlanner planner(
       arm_scene ? reachable_stages(context, sampler, arm_scene->scene, arm_scene->capability)
                 : standard_stages(context, sampler));
+  step.reset();
+  const double setup_seconds = setup_clock.seconds();
+  const double setup_cpu_seconds = process_cpu_seconds() - setup_cpu_start;
 
   PlannerOptions options;
   options.count = args.count;
@@ -69,7 +79,14 @@ void run_plan(const PlanArgs& args) {
     std::cout << lines << std::flush;
   else
     write_text_atomically(args.out, lines);
-  if (!args.stats.empty()) write_json(args.stats, plan_stats_to_json(result));
+  if (!args.stats.empty()) {
+    nlohmann::json stats = plan_stats_to_json(result);
+    stats["setup_seconds"] = setup_seconds;
+    stats["setup_cpu_seconds"] = setup_cpu_seconds;
+    stats["peak_rss_mb"] = SetupProfile::peak_rss_mb();
+    stats["setup_steps"] = setup_steps_to_json(SetupProfile::steps());
+    write_json(args.stats, stats);
+  }
   if (!args.export_scene.empty()) {
     std::vector<HandConfiguration> shown;
     for (std::size_t i = 0; i < result.grasps.size() && i < args.export_count; ++i)

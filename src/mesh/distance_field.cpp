@@ -5,6 +5,7 @@
 #include <string>
 #include <thread>
 
+#include "face_bvh.hpp"
 #include "graspmap/core/error.hpp"
 #include "graspmap/core/parallel_for.hpp"
 #include "graspmap/mesh/surface_locator.hpp"
@@ -65,6 +66,30 @@ std::vector<std::vector<double>> column_crossings(const TriangleMesh& mesh,
   return crossings;
 }
 
+/// Unsigned distances to the surface at the grid nodes, clamped to `band`: one bounded nearest-face
+/// query per node in a bounding-volume hierarchy of the faces, O(nodes x log faces). The former
+/// build went face by face over each face's box grown by the band (faces x band volume: 12 s at
+/// 327,680 faces). Both take the minimum of the same exact point-triangle distances, so the
+/// values are the same (the tests compare them node by node). Slabs of z run in parallel, each
+/// node on its own, so the result does not depend on the thread count.
+std::vector<float> nearest_face_distances(const TriangleMesh& mesh, const Eigen::Vector3d& origin,
+                                          double spacing, const std::size_t dims[3], double band) {
+  const detail::FaceBvh bvh(mesh);
+  std::vector<float> values(dims[0] * dims[1] * dims[2]);
+  const int threads = static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 8u));
+  parallel_for(dims[2], threads, [&](std::size_t z, std::size_t) {
+    for (std::size_t y = 0; y < dims[1]; ++y)
+      for (std::size_t x = 0; x < dims[0]; ++x) {
+        const Eigen::Vector3d p =
+            origin + spacing * Eigen::Vector3d(static_cast<double>(x), static_cast<double>(y),
+                                               static_cast<double>(z));
+        values[(z * dims[1] + y) * dims[0] + x] =
+            std::min(static_cast<float>(band), static_cast<float>(bvh.distance_below(p, band)));
+      }
+  });
+  return values;
+}
+
 }  // namespace
 
 SignedDistanceField::SignedDistanceField(const TriangleMesh& mesh, DistanceFieldOptions options) {
@@ -92,45 +117,7 @@ SignedDistanceField::SignedDistanceField(const TriangleMesh& mesh, DistanceField
 
   std::vector<std::vector<double>> crossings;
   if (signed_) crossings = column_crossings(mesh, origin_, spacing_, dims_);
-  const std::size_t total = dims_[0] * dims_[1] * dims_[2];
-  // Unsigned distances within the band, face by face: each face updates the nodes of its box
-  // grown by the band. Faces are split into one block per thread with its own buffer, merged by
-  // the minimum, so the result does not depend on the thread count.
-  const std::size_t threads = std::clamp<std::size_t>(std::thread::hardware_concurrency(), 1, 8);
-  const std::size_t blocks = std::min(threads, mesh.num_faces());
-  std::vector<std::vector<float>> partial(blocks,
-                                          std::vector<float>(total, static_cast<float>(band_)));
-  parallel_for(blocks, static_cast<int>(threads), [&](std::size_t block, std::size_t) {
-    std::vector<float>& nearest = partial[block];
-    const std::size_t first = mesh.num_faces() * block / blocks;
-    const std::size_t last = mesh.num_faces() * (block + 1) / blocks;
-    for (std::size_t f = first; f < last; ++f) {
-      const Eigen::Vector3d& a = mesh.corner(f, 0);
-      const Eigen::Vector3d& b = mesh.corner(f, 1);
-      const Eigen::Vector3d& c = mesh.corner(f, 2);
-      std::size_t lo[3], hi[3];
-      for (int k = 0; k < 3; ++k) {
-        const double low = (std::min({a[k], b[k], c[k]}) - band_ - origin_[k]) / spacing_;
-        const double high = (std::max({a[k], b[k], c[k]}) + band_ - origin_[k]) / spacing_;
-        lo[k] = static_cast<std::size_t>(std::max(0.0, std::ceil(low)));
-        hi[k] =
-            static_cast<std::size_t>(std::min(static_cast<double>(dims_[k] - 1), std::floor(high)));
-      }
-      for (std::size_t z = lo[2]; z <= hi[2]; ++z)
-        for (std::size_t y = lo[1]; y <= hi[1]; ++y)
-          for (std::size_t x = lo[0]; x <= hi[0]; ++x) {
-            const Eigen::Vector3d p =
-                origin_ + spacing_ * Eigen::Vector3d(static_cast<double>(x), static_cast<double>(y),
-                                                     static_cast<double>(z));
-            const auto d = static_cast<float>((closest_point_on_triangle(p, a, b, c) - p).norm());
-            float& value = nearest[node(x, y, z)];
-            value = std::min(value, d);
-          }
-    }
-  });
-  values_ = std::move(partial[0]);
-  for (std::size_t block = 1; block < blocks; ++block)
-    for (std::size_t i = 0; i < total; ++i) values_[i] = std::min(values_[i], partial[block][i]);
+  values_ = nearest_face_distances(mesh, origin_, spacing_, dims_, band_);
   if (signed_) {
     for (std::size_t z = 0; z < dims_[2]; ++z)
       for (std::size_t y = 0; y < dims_[1]; ++y)

@@ -4,8 +4,8 @@
 #include <array>
 #include <cmath>
 #include <numeric>
-#include <set>
-#include <unordered_map>
+#include <utility>
+#include <vector>
 
 #include "graspmap/core/error.hpp"
 
@@ -18,10 +18,55 @@ struct CellKey {
   std::int64_t x, y, z;
   bool operator==(const CellKey&) const = default;
 };
-struct CellHash {
-  std::size_t operator()(const CellKey& k) const {
-    return std::hash<std::int64_t>()(k.x * 73856093LL ^ k.y * 19349663LL ^ k.z * 83492791LL);
+std::size_t cell_hash(const CellKey& k) {
+  return std::hash<std::int64_t>()(k.x * 73856093LL ^ k.y * 19349663LL ^ k.z * 83492791LL);
+}
+
+/// The merge grid: the representatives of each occupied cell in insertion order, as one
+/// open-addressing table of cells (grown to keep it at most half full) and linked lists through
+/// the vertex indices. The standard unordered_map of vectors it replaces allocated once per cell
+/// and took over a second for the 3.9 million corners Assimp reads from a 1.3M-triangle OBJ; the
+/// lists keep the same order, so the merges are the same.
+class MergeGrid {
+ public:
+  static constexpr std::uint32_t kNone = UINT32_MAX;
+
+  explicit MergeGrid(std::size_t vertices) : next_(vertices, kNone) { resize(1024); }
+  /// The first vertex of the cell's list, or kNone.
+  std::uint32_t head(const CellKey& cell) const { return slots_[find(cell)].head; }
+  std::uint32_t next(std::uint32_t vertex) const { return next_[vertex]; }
+  void append(const CellKey& cell, std::uint32_t vertex) {
+    Slot& slot = slots_[find(cell)];
+    if (slot.head == kNone) {
+      slot = {cell, vertex, vertex};
+      if (2 * ++used_ > slots_.size()) resize(2 * slots_.size());
+      return;
+    }
+    next_[slot.tail] = vertex;
+    slot.tail = vertex;
   }
+
+ private:
+  struct Slot {
+    CellKey cell{};
+    std::uint32_t head = kNone, tail = kNone;
+  };
+  /// The cell's slot, or the empty slot where it would go (linear probing).
+  std::size_t find(const CellKey& cell) const {
+    const std::size_t mask = slots_.size() - 1;
+    std::size_t s = cell_hash(cell) & mask;
+    while (slots_[s].head != kNone && !(slots_[s].cell == cell)) s = (s + 1) & mask;
+    return s;
+  }
+  void resize(std::size_t size) {
+    std::vector<Slot> old(size);
+    old.swap(slots_);
+    for (const Slot& slot : old)
+      if (slot.head != kNone) slots_[find(slot.cell)] = slot;
+  }
+  std::vector<Slot> slots_;
+  std::size_t used_ = 0;
+  std::vector<std::uint32_t> next_;
 };
 
 // Maps every vertex to the first earlier vertex within `tolerance` (or itself).
@@ -29,8 +74,7 @@ std::vector<std::uint32_t> merge_map(const std::vector<Eigen::Vector3d>& vertice
                                      double tolerance) {
   std::vector<std::uint32_t> representative(vertices.size());
   const double cell = tolerance > 0.0 ? 2.0 * tolerance : 1.0;
-  std::unordered_map<CellKey, std::vector<std::uint32_t>, CellHash> grid;
-  grid.reserve(vertices.size());
+  MergeGrid grid(vertices.size());
   auto cell_of = [cell](const Eigen::Vector3d& p) {
     return CellKey{static_cast<std::int64_t>(std::floor(p.x() / cell)),
                    static_cast<std::int64_t>(std::floor(p.y() / cell)),
@@ -41,19 +85,33 @@ std::vector<std::uint32_t> merge_map(const std::vector<Eigen::Vector3d>& vertice
     std::uint32_t found = i;
     for (std::int64_t dx = -1; dx <= 1 && found == i; ++dx)
       for (std::int64_t dy = -1; dy <= 1 && found == i; ++dy)
-        for (std::int64_t dz = -1; dz <= 1 && found == i; ++dz) {
-          const auto it = grid.find({home.x + dx, home.y + dy, home.z + dz});
-          if (it == grid.end()) continue;
-          for (std::uint32_t j : it->second)
+        for (std::int64_t dz = -1; dz <= 1 && found == i; ++dz)
+          for (std::uint32_t j = grid.head({home.x + dx, home.y + dy, home.z + dz});
+               j != MergeGrid::kNone; j = grid.next(j))
             if ((vertices[j] - vertices[i]).norm() <= tolerance) {
               found = j;
               break;
             }
-        }
     representative[i] = found;
-    if (found == i) grid[home].push_back(i);
+    if (found == i) grid.append(home, i);
   }
   return representative;
+}
+
+/// For each face (vertex indices already merged), whether an earlier face has the same three
+/// vertices in any order: one sort of (sorted corners, index) instead of a std::set node per face.
+std::vector<bool> duplicate_faces(const std::vector<Face>& faces) {
+  std::vector<std::pair<std::array<std::uint32_t, 3>, std::uint32_t>> keyed(faces.size());
+  for (std::size_t f = 0; f < faces.size(); ++f) {
+    keyed[f].first = faces[f];
+    std::sort(keyed[f].first.begin(), keyed[f].first.end());
+    keyed[f].second = static_cast<std::uint32_t>(f);
+  }
+  std::sort(keyed.begin(), keyed.end());
+  std::vector<bool> duplicate(faces.size(), false);
+  for (std::size_t k = 1; k < keyed.size(); ++k)
+    if (keyed[k].first == keyed[k - 1].first) duplicate[keyed[k].second] = true;
+  return duplicate;
 }
 
 }  // namespace
@@ -69,10 +127,11 @@ TriangleMesh clean_mesh(const TriangleMesh& mesh, RepairReport& report,
     if (representative[i] != i) ++report.merged_vertices;
 
   const double min_area = options.degenerate_area * diagonal * diagonal;
+  // First the faces that are not degenerate, then those of them that repeat an earlier one.
   std::vector<Face> faces;
-  std::vector<std::uint16_t> parts;
+  std::vector<std::uint32_t> source;  // the input face of each kept face
   faces.reserve(mesh.num_faces());
-  std::set<std::array<std::uint32_t, 3>> seen_exact;
+  source.reserve(mesh.num_faces());
   for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
     Face face = mesh.face(f);
     for (auto& index : face) index = representative[index];
@@ -84,15 +143,22 @@ TriangleMesh clean_mesh(const TriangleMesh& mesh, RepairReport& report,
       ++report.degenerate_faces;
       continue;
     }
-    std::array<std::uint32_t, 3> sorted = face;
-    std::sort(sorted.begin(), sorted.end());
-    if (!seen_exact.insert(sorted).second) {
+    faces.push_back(face);
+    source.push_back(static_cast<std::uint32_t>(f));
+  }
+  const std::vector<bool> duplicate = duplicate_faces(faces);
+  std::vector<std::uint16_t> parts;
+  std::size_t kept_faces = 0;
+  for (std::size_t k = 0; k < faces.size(); ++k) {
+    if (duplicate[k]) {
       ++report.duplicate_faces;
       continue;
     }
-    faces.push_back(face);
-    if (!mesh.face_parts().empty()) parts.push_back(mesh.face_part(f));
+    faces[kept_faces++] = faces[k];
+    if (!mesh.face_parts().empty()) parts.push_back(mesh.face_part(source[k]));
   }
+  faces.resize(kept_faces);
+  faces.shrink_to_fit();
   if (faces.empty()) throw InputError("all faces are degenerate (zero area)");
 
   // Compact the vertices that faces still use, in their original order.

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include <assimp/postprocess.h>
@@ -13,6 +14,7 @@
 
 #include "graspmap/core/atomic_file.hpp"
 #include "graspmap/core/error.hpp"
+#include "graspmap/core/setup_profile.hpp"
 #include "graspmap/core/text.hpp"
 #include "graspmap/mesh/builtin_objects.hpp"
 #include "mesh_prescan.hpp"
@@ -82,8 +84,12 @@ LoadedMesh load_mesh(const fs::path& path, const LoadOptions& options) {
     throw FileError(
         name, "unsupported mesh format '" + ext + "' (use .obj, .stl, .ply, .off, .gltf or .glb)");
 
-  detail::prescan_mesh_file(name, ext);
+  {
+    const SetupStep step("pre-scan");
+    detail::prescan_mesh_file(name, ext);
+  }
 
+  std::optional<SetupStep> read_step(std::in_place, "read (Assimp)");
   Assimp::Importer importer;
   // Lines and points are dropped by the importer; we clean the triangles ourselves so that every
   // repair can be reported.
@@ -113,10 +119,15 @@ LoadedMesh load_mesh(const fs::path& path, const LoadOptions& options) {
     if (!v.allFinite()) throw FileError(name, "a vertex overflows after scaling to metres");
   }
 
+  importer.FreeScene();
+  read_step.reset();
+
   LoadedMesh loaded;
   loaded.source = name;
   try {
+    std::optional<SetupStep> step(std::in_place, "raw mesh properties");
     const TriangleMesh raw(std::move(vertices), std::move(faces));
+    step.emplace("cleaning");
     loaded.mesh = clean_mesh(raw, loaded.repairs, options.clean);
   } catch (const FileError&) {
     throw;

@@ -5,7 +5,6 @@
 #include <cstring>
 #include <limits>
 #include <string>
-#include <unordered_map>
 
 #include <Eigen/Eigenvalues>
 
@@ -70,21 +69,29 @@ void TriangleMesh::compute_properties() {
   }
   volume_ = volume6 / 6.0;
 
-  // Topology: undirected edge use counts and directed edge uniqueness.
-  std::unordered_map<std::uint64_t, int> directed;
+  // Topology from the sorted directed edges (a hash map of 3 x faces entries cost 0.4 s and
+  // ~50 bytes per edge at a million faces): a directed edge listed twice breaks the orientation,
+  // and every edge must be used twice in all, in either direction.
+  std::vector<std::uint64_t> directed;
   directed.reserve(3 * nf);
   auto key = [](std::uint32_t i, std::uint32_t j) { return (std::uint64_t{i} << 32) | j; };
   for (const Face& face : faces_)
-    for (int k = 0; k < 3; ++k) ++directed[key(face[k], face[(k + 1) % 3])];
+    for (int k = 0; k < 3; ++k) directed.push_back(key(face[k], face[(k + 1) % 3]));
+  std::sort(directed.begin(), directed.end());
   closed_ = true;
   consistently_oriented_ = true;
-  for (const auto& [edge, count] : directed) {
+  for (std::size_t first = 0; first < directed.size();) {
+    std::size_t last = first + 1;
+    while (last < directed.size() && directed[last] == directed[first]) ++last;
+    const std::uint64_t edge = directed[first];
+    const auto count = static_cast<std::ptrdiff_t>(last - first);
     const auto i = static_cast<std::uint32_t>(edge >> 32);
     const auto j = static_cast<std::uint32_t>(edge & 0xffffffffu);
-    const auto reverse = directed.find(key(j, i));
-    const int reverse_count = reverse == directed.end() ? 0 : reverse->second;
+    const auto reverse = std::equal_range(directed.begin(), directed.end(), key(j, i));
+    const std::ptrdiff_t reverse_count = reverse.second - reverse.first;
     if (count + reverse_count != 2) closed_ = false;
     if (count > 1) consistently_oriented_ = false;
+    first = last;
   }
 
   center_is_volume_centroid_ = closed_ && volume_ > 0.0;

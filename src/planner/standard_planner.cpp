@@ -1,8 +1,10 @@
 #include "graspmap/planner/standard_planner.hpp"
 
 #include <algorithm>
+#include <optional>
 
 #include "graspmap/core/error.hpp"
+#include "graspmap/core/setup_profile.hpp"
 #include "graspmap/hand/clearance_proxies.hpp"
 
 namespace graspmap {
@@ -39,9 +41,12 @@ PlanningContext PlanningContext::create(std::shared_ptr<const TriangleMesh> mesh
   quality.gws = setup.gws;
   quality.metrics.epsilon = setup.metric == QualityMetric::Epsilon;
   quality.metrics.ows = setup.metric == QualityMetric::Ows;
+  std::optional<SetupStep> step(std::in_place, "OWS samples");
   context.evaluator = std::make_shared<const QualityEvaluator>(
       QualityEvaluator::for_object(*mesh, quality, setup.ows));
+  step.emplace("surface locator");
   context.locator = std::make_shared<const SurfaceLocator>(*mesh);
+  step.reset();
   ConfiguratorOptions configurator = setup.configurator;
   configurator.mu = setup.friction.mu;
   // The configurator keeps fingers apart when the plan checks that they are.
@@ -56,18 +61,26 @@ PlanningContext PlanningContext::create(std::shared_ptr<const TriangleMesh> mesh
     for (const ClearanceProxy& proxy : clearance_proxies(*hand))
       largest = std::max(largest, proxy.radius);
     if (largest > field.band) field.band = largest + configurator.clearance_margin + field.spacing;
+    step.emplace("distance field");
     context.distance_field = std::make_shared<const SignedDistanceField>(*mesh, field);
+    step.reset();
   }
+  step.emplace("hand configurator (posture library)");
   context.configurator = std::make_shared<const HandConfigurator>(
       hand, configurator, clearance ? context.distance_field : nullptr);
   FingerPairFilterOptions pairs = setup.finger_pairs;
   pairs.mu = setup.friction.mu;
   pairs.position_tolerance = configurator.position_tolerance;
+  step.emplace("finger-pair tables");
   context.finger_pairs = std::make_shared<const FingerPairFilter>(*hand, pairs);
-  if (setup.collision_check)
+  if (setup.collision_check) {
+    step.emplace("collision BVH (FCL)");
     context.collision = std::make_shared<const HandObjectCollision>(hand, *mesh);
-  if (setup.collision_check && setup.self_collision_check)
+  }
+  if (setup.collision_check && setup.self_collision_check) {
+    step.emplace("self-collision shapes");
     context.self_collision = std::make_shared<const HandSelfCollision>(hand);
+  }
   return context;
 }
 

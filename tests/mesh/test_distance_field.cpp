@@ -2,6 +2,9 @@
 
 #include <cmath>
 #include <limits>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "graspmap/core/error.hpp"
 #include "graspmap/core/random.hpp"
@@ -18,6 +21,72 @@ double cube_distance(const Eigen::Vector3d& p) {
   const Eigen::Vector3d q =
       (p - Eigen::Vector3d::Constant(0.5)).cwiseAbs() - Eigen::Vector3d::Constant(0.5);
   return q.cwiseMax(0.0).norm() + std::min(q.maxCoeff(), 0.0);
+}
+
+/// The former build (before issue 23): every face's exact distance at every node of its box
+/// grown by the band, the minimum kept. Exact within the band, and O(faces x band volume): kept
+/// here as the reference the propagated field must match.
+std::vector<double> band_reference(const TriangleMesh& mesh, const SignedDistanceField& field) {
+  const Eigen::Vector3d origin = field.grid_bounds().min();
+  const double h = field.spacing(), band = field.band();
+  const std::size_t dims[3] = {field.dims(0), field.dims(1), field.dims(2)};
+  std::vector<double> nearest(dims[0] * dims[1] * dims[2], band);
+  for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
+    const Eigen::Vector3d &a = mesh.corner(f, 0), &b = mesh.corner(f, 1), &c = mesh.corner(f, 2);
+    std::size_t lo[3], hi[3];
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = static_cast<std::size_t>(
+          std::max(0.0, std::ceil((std::min({a[k], b[k], c[k]}) - band - origin[k]) / h)));
+      hi[k] = static_cast<std::size_t>(
+          std::min(static_cast<double>(dims[k] - 1),
+                   std::floor((std::max({a[k], b[k], c[k]}) + band - origin[k]) / h)));
+    }
+    for (std::size_t z = lo[2]; z <= hi[2]; ++z)
+      for (std::size_t y = lo[1]; y <= hi[1]; ++y)
+        for (std::size_t x = lo[0]; x <= hi[0]; ++x) {
+          const Eigen::Vector3d p =
+              origin + h * Eigen::Vector3d(static_cast<double>(x), static_cast<double>(y),
+                                           static_cast<double>(z));
+          double& value = nearest[(z * dims[1] + y) * dims[0] + x];
+          value = std::min(value, (closest_point_on_triangle(p, a, b, c) - p).norm());
+        }
+  }
+  return nearest;
+}
+
+/// Largest |stored| - reference over the nodes, and the count of nodes that differ by more than
+/// float rounding.
+std::pair<double, std::size_t> compare_with_reference(const TriangleMesh& mesh,
+                                                      const SignedDistanceField& field) {
+  const std::vector<double> reference = band_reference(mesh, field);
+  double worst = 0.0;
+  std::size_t differing = 0;
+  for (std::size_t z = 0; z < field.dims(2); ++z)
+    for (std::size_t y = 0; y < field.dims(1); ++y)
+      for (std::size_t x = 0; x < field.dims(0); ++x) {
+        const double expected = reference[(z * field.dims(1) + y) * field.dims(0) + x];
+        const double error = std::abs(std::abs(field.node_value(x, y, z)) -
+                                      static_cast<double>(static_cast<float>(expected)));
+        worst = std::max(worst, error);
+        if (error > 0.0) ++differing;
+      }
+  return {worst, differing};
+}
+
+// The per-node build (issue 23) against the former per-face band build, node by node: both
+// take the minimum of the same exact distances, so every value is bit-identical, on every
+// built-in object (the mug's thin walls and handle, the martini's stem) and the cube.
+TEST(DistanceField, PerNodeBuildEqualsTheFormerBandBuild) {
+  for (const std::string object : {"sphere", "primitive", "mug", "martini", "banana"}) {
+    const TriangleMesh mesh = make_builtin_object(object);
+    const SignedDistanceField field(mesh);
+    const auto [worst, differing] = compare_with_reference(mesh, field);
+    EXPECT_EQ(worst, 0.0) << object << ": " << differing << " of " << field.num_nodes()
+                          << " nodes differ";
+  }
+  const TriangleMesh cube = test::unit_cube();
+  const SignedDistanceField field(cube, {0.02, 0.2, 2'000'000});
+  EXPECT_EQ(compare_with_reference(cube, field).first, 0.0);
 }
 
 TEST(DistanceField, CubeMatchesTheExactSignedDistance) {

@@ -25,7 +25,8 @@ struct DistanceFieldOptions {
 
 /// Signed distance to an object's surface on a regular grid, trilinearly interpolated: negative
 /// inside a closed mesh, positive outside (an open mesh has no inside: the field is the unsigned
-/// distance), clamped to +-band. Built once per object (exact nearest points within the band;
+/// distance), clamped to +-band. Built once per object (exact nearest distances within the band,
+/// one bounded query per node in a hierarchy of the faces: O(nodes log faces + faces log faces);
 /// inside/outside by ray parity along z);
 /// immutable and thread-safe afterwards. It guides the hand configurator away from the object;
 /// it certifies nothing (the exact collision check does).
@@ -48,6 +49,12 @@ class SignedDistanceField {
   bool is_signed() const { return signed_; }
   const Eigen::AlignedBox3d& grid_bounds() const { return bounds_; }
   std::size_t num_nodes() const { return values_.size(); }
+  /// Nodes along x, y and z; node (x, y, z) lies at grid_bounds().min() + spacing * (x, y, z).
+  std::size_t dims(int axis) const { return dims_[axis]; }
+  /// The stored signed distance at node (x, y, z), each below dims().
+  double node_value(std::size_t x, std::size_t y, std::size_t z) const {
+    return values_[node(x, y, z)];
+  }
 
  private:
   std::size_t node(std::size_t x, std::size_t y, std::size_t z) const {

@@ -1,0 +1,109 @@
+#include "face_bvh.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <numeric>
+
+#include "graspmap/mesh/surface_locator.hpp"
+
+namespace graspmap::detail {
+
+namespace {
+
+double box_distance_squared(const Eigen::Vector3d& p, const Eigen::Vector3d& low,
+                            const Eigen::Vector3d& high) {
+  return (low - p).cwiseMax(p - high).cwiseMax(0.0).squaredNorm();
+}
+
+}  // namespace
+
+FaceBvh::FaceBvh(const TriangleMesh& mesh) : mesh_(&mesh) {
+  const std::size_t n = mesh.num_faces();
+  order_.resize(n);
+  std::iota(order_.begin(), order_.end(), 0u);
+  std::vector<Eigen::Vector3d> centroids(n);
+  for (std::size_t f = 0; f < n; ++f) centroids[f] = mesh.face_centroid(f);
+  nodes_.reserve(2 * (n / kLeafFaces + 1));
+  if (n > 0) build(0, static_cast<std::uint32_t>(n), centroids);
+}
+
+std::uint32_t FaceBvh::build(std::uint32_t first, std::uint32_t last,
+                             const std::vector<Eigen::Vector3d>& centroids) {
+  const auto index = static_cast<std::uint32_t>(nodes_.size());
+  nodes_.emplace_back();
+  Eigen::Vector3d low = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d high = -low;
+  Eigen::Vector3d centre_low = low, centre_high = high;
+  for (std::uint32_t k = first; k < last; ++k) {
+    const std::uint32_t f = order_[k];
+    for (int c = 0; c < 3; ++c) {
+      low = low.cwiseMin(mesh_->corner(f, c));
+      high = high.cwiseMax(mesh_->corner(f, c));
+    }
+    centre_low = centre_low.cwiseMin(centroids[f]);
+    centre_high = centre_high.cwiseMax(centroids[f]);
+  }
+  nodes_[index].low = low;
+  nodes_[index].high = high;
+  if (last - first <= kLeafFaces) {
+    nodes_[index].first = first;
+    nodes_[index].count = last - first;
+    return index;
+  }
+  int axis = 0;
+  (centre_high - centre_low).maxCoeff(&axis);
+  const std::uint32_t middle = first + (last - first) / 2;
+  std::nth_element(order_.begin() + first, order_.begin() + middle, order_.begin() + last,
+                   [&](std::uint32_t a, std::uint32_t b) {
+                     return centroids[a][axis] < centroids[b][axis] ||
+                            (centroids[a][axis] == centroids[b][axis] && a < b);
+                   });
+  build(first, middle, centroids);
+  const std::uint32_t right = build(middle, last, centroids);
+  nodes_[index].first = right;
+  return index;
+}
+
+double FaceBvh::distance_below(const Eigen::Vector3d& p, double radius) const {
+  if (nodes_.empty()) return radius;
+  double best = radius;
+  double best_squared = radius * radius;
+  std::uint32_t stack[64];
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const Node& node = nodes_[stack[--top]];
+    // Rounding could make a box's computed distance exceed that of a face inside it by an ulp:
+    // the margin keeps every box that may hold a nearer face.
+    if (box_distance_squared(p, node.low, node.high) > best_squared * (1.0 + 1e-9)) continue;
+    if (node.count > 0) {
+      for (std::uint32_t k = node.first; k < node.first + node.count; ++k) {
+        const std::uint32_t f = order_[k];
+        const double d = (closest_point_on_triangle(p, mesh_->corner(f, 0), mesh_->corner(f, 1),
+                                                    mesh_->corner(f, 2)) -
+                          p)
+                             .norm();
+        if (d < best) {
+          best = d;
+          best_squared = d * d;
+        }
+      }
+      continue;
+    }
+    // The nearer child last on the stack, so it is searched first.
+    const std::uint32_t left = static_cast<std::uint32_t>(&node - nodes_.data()) + 1;
+    const std::uint32_t right = node.first;
+    const double to_left = box_distance_squared(p, nodes_[left].low, nodes_[left].high);
+    const double to_right = box_distance_squared(p, nodes_[right].low, nodes_[right].high);
+    if (to_left <= to_right) {
+      stack[top++] = right;
+      stack[top++] = left;
+    } else {
+      stack[top++] = left;
+      stack[top++] = right;
+    }
+  }
+  return best;
+}
+
+}  // namespace graspmap::detail

@@ -1,0 +1,42 @@
+#pragma once
+
+// Internal to the mesh module: a bounding-volume hierarchy over a mesh's faces for distance
+// queries bounded by a radius (the distance field's nodes).
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "graspmap/mesh/triangle_mesh.hpp"
+
+namespace graspmap::detail {
+
+/// Axis-aligned boxes over the faces, split at the median centroid along the longest axis down to
+/// leaves of a few faces. Built in O(n log n); 2 x faces / kLeafFaces nodes of 56 bytes.
+/// Immutable; the mesh must outlive it.
+class FaceBvh {
+ public:
+  explicit FaceBvh(const TriangleMesh& mesh);
+
+  /// The smallest distance from p to a face, if below `radius`; else `radius`. Exactly the
+  /// minimum of closest_point_on_triangle distances (branch and bound prunes only boxes at or
+  /// beyond the best distance found), so it equals a scan of every face.
+  double distance_below(const Eigen::Vector3d& p, double radius) const;
+
+ private:
+  static constexpr std::uint32_t kLeafFaces = 8;
+  struct Node {
+    Eigen::Vector3d low, high;
+    std::uint32_t first = 0;  ///< leaf: first face in order_; inner: the right child (left = +1)
+    std::uint32_t count = 0;  ///< faces of a leaf; 0 for an inner node
+  };
+  std::uint32_t build(std::uint32_t first, std::uint32_t last,
+                      const std::vector<Eigen::Vector3d>& centroids);
+
+  const TriangleMesh* mesh_;
+  std::vector<std::uint32_t> order_;
+  std::vector<Node> nodes_;
+};
+
+}  // namespace graspmap::detail
