@@ -18,8 +18,19 @@ struct CellKey {
   std::int64_t x, y, z;
   bool operator==(const CellKey&) const = default;
 };
+/// A well-mixed 64-bit hash (splitmix64's finaliser over the three coordinates): the merge
+/// grid's table is indexed by its low bits, which a plain multiply-xor leaves clustered.
 std::size_t cell_hash(const CellKey& k) {
-  return std::hash<std::int64_t>()(k.x * 73856093LL ^ k.y * 19349663LL ^ k.z * 83492791LL);
+  std::uint64_t h = 0x9e3779b97f4a7c15ull;
+  for (const std::int64_t c : {k.x, k.y, k.z}) {
+    h ^= static_cast<std::uint64_t>(c) + 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2);
+    h ^= h >> 30;
+    h *= 0xbf58476d1ce4e5b9ull;
+    h ^= h >> 27;
+    h *= 0x94d049bb133111ebull;
+    h ^= h >> 31;
+  }
+  return static_cast<std::size_t>(h);
 }
 
 /// The merge grid: the representatives of each occupied cell in insertion order, as one
@@ -82,16 +93,29 @@ std::vector<std::uint32_t> merge_map(const std::vector<Eigen::Vector3d>& vertice
   };
   for (std::uint32_t i = 0; i < vertices.size(); ++i) {
     const CellKey home = cell_of(vertices[i]);
+    // A neighbour cell can hold a vertex within the tolerance only if the vertex lies that close
+    // to the side they share: skipping the others (19 of the 27 cells with cells of twice the
+    // tolerance) changes no merge, since the cells are still searched in the same order.
+    bool reach[3][3];
+    const std::int64_t home_index[3] = {home.x, home.y, home.z};
+    for (int k = 0; k < 3; ++k) {
+      const double low = static_cast<double>(home_index[k]) * cell;
+      const double slack = tolerance * (1.0 + 1e-6) + 1e-12 * std::abs(vertices[i][k]);
+      reach[k][0] = vertices[i][k] - low <= slack;
+      reach[k][1] = true;
+      reach[k][2] = low + cell - vertices[i][k] <= slack;
+    }
     std::uint32_t found = i;
     for (std::int64_t dx = -1; dx <= 1 && found == i; ++dx)
       for (std::int64_t dy = -1; dy <= 1 && found == i; ++dy)
         for (std::int64_t dz = -1; dz <= 1 && found == i; ++dz)
-          for (std::uint32_t j = grid.head({home.x + dx, home.y + dy, home.z + dz});
-               j != MergeGrid::kNone; j = grid.next(j))
-            if ((vertices[j] - vertices[i]).norm() <= tolerance) {
-              found = j;
-              break;
-            }
+          if (reach[0][dx + 1] && reach[1][dy + 1] && reach[2][dz + 1])
+            for (std::uint32_t j = grid.head({home.x + dx, home.y + dy, home.z + dz});
+                 j != MergeGrid::kNone; j = grid.next(j))
+              if ((vertices[j] - vertices[i]).norm() <= tolerance) {
+                found = j;
+                break;
+              }
     representative[i] = found;
     if (found == i) grid.append(home, i);
   }

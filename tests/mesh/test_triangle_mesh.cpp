@@ -1,9 +1,13 @@
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <numbers>
+#include <utility>
+#include <vector>
 
 #include "graspmap/core/error.hpp"
+#include "graspmap/core/random.hpp"
 #include "graspmap/mesh/builtin_objects.hpp"
 #include "graspmap/mesh/mesh_cleaning.hpp"
 #include "mesh_fixtures.hpp"
@@ -123,6 +127,92 @@ TEST(MeshCleaning, AllDegenerateIsAnError) {
   std::vector<Eigen::Vector3d> v = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}};
   RepairReport report;
   EXPECT_THROW(clean_mesh(TriangleMesh(v, {{0, 1, 2}, {0, 0, 1}}), report), InputError);
+}
+
+/// Every face's corners as vertices of their own, as Assimp reads OBJ and STL files, each copy
+/// moved by up to `jitter` (so copies of one vertex straddle the merge grid's cells), and with
+/// each face split in four at its edge midpoints `splits` times (the midpoint of a shared edge
+/// is computed from the same two corners, so the split surface stays closed once merged).
+std::pair<std::vector<Eigen::Vector3d>, std::vector<Face>> unindexed(const TriangleMesh& mesh,
+                                                                     int splits, double jitter,
+                                                                     Rng& rng) {
+  std::vector<std::array<Eigen::Vector3d, 3>> triangles;
+  for (std::size_t f = 0; f < mesh.num_faces(); ++f)
+    triangles.push_back({mesh.corner(f, 0), mesh.corner(f, 1), mesh.corner(f, 2)});
+  for (int level = 0; level < splits; ++level) {
+    std::vector<std::array<Eigen::Vector3d, 3>> finer;
+    finer.reserve(4 * triangles.size());
+    for (const auto& [a, b, c] : triangles) {
+      const Eigen::Vector3d ab = 0.5 * (a + b), bc = 0.5 * (b + c), ca = 0.5 * (c + a);
+      finer.push_back({a, ab, ca});
+      finer.push_back({b, bc, ab});
+      finer.push_back({c, ca, bc});
+      finer.push_back({ab, bc, ca});
+    }
+    triangles = std::move(finer);
+  }
+  std::vector<Eigen::Vector3d> vertices;
+  std::vector<Face> faces;
+  vertices.reserve(3 * triangles.size());
+  for (const auto& corners : triangles) {
+    const auto base = static_cast<std::uint32_t>(vertices.size());
+    for (const Eigen::Vector3d& corner : corners) {
+      Eigen::Vector3d offset(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+      vertices.push_back(corner + jitter / std::sqrt(3.0) * offset);
+    }
+    faces.push_back({base, base + 1, base + 2});
+  }
+  return {std::move(vertices), std::move(faces)};
+}
+
+// The merge grid searches only the neighbour cells a vertex lies within the tolerance of
+// (issue 23): copies moved by up to 0.45 of the tolerance, so that any two lie within it and
+// many fall into different cells, must all merge, giving back the indexed mesh.
+TEST(MeshCleaning, CornerCopiesNearCellSidesAllMerge) {
+  const TriangleMesh sphere = make_builtin_object("sphere", 48);
+  Rng rng(7);
+  const double tolerance = CleanOptions{}.merge_tolerance * sphere.bounds().diagonal().norm();
+  auto [vertices, faces] = unindexed(sphere, 0, 0.45 * tolerance, rng);
+  RepairReport report;
+  const TriangleMesh cleaned =
+      clean_mesh(TriangleMesh(std::move(vertices), std::move(faces)), report);
+  EXPECT_EQ(cleaned.num_vertices(), sphere.num_vertices());
+  EXPECT_EQ(cleaned.num_faces(), sphere.num_faces());
+  EXPECT_EQ(report.merged_vertices, 3 * sphere.num_faces() - sphere.num_vertices());
+  EXPECT_TRUE(cleaned.closed());
+  EXPECT_TRUE(cleaned.consistently_oriented());
+  for (std::size_t f = 0; f < sphere.num_faces(); ++f)
+    for (int k = 0; k < 3; ++k)
+      ASSERT_LE((cleaned.corner(f, k) - sphere.corner(f, k)).norm(), tolerance);
+}
+
+// A million-triangle scan as Assimp hands it over (3.9 million corner copies) cleans into a
+// closed, consistently oriented mesh with one vertex per corner of the split sphere: V' = V + E
+// per split, E = 3F / 2. A smaller count under the sanitizers.
+TEST(MeshCleaning, MillionTriangleSoupCleansToAClosedMesh) {
+#if defined(GRASPMAP_SANITIZED_BUILD)
+  const int splits = 1;  // 82k triangles
+#else
+  const int splits = 2;  // 1.3 million triangles
+#endif
+  const TriangleMesh sphere = make_builtin_object("sphere", 150);  // 20,480 faces
+  Rng rng(11);
+  auto [vertices, faces] = unindexed(sphere, splits, 0.0, rng);
+  std::size_t expected_vertices = sphere.num_vertices(), expected_faces = sphere.num_faces();
+  for (int level = 0; level < splits; ++level) {
+    expected_vertices += 3 * expected_faces / 2;
+    expected_faces *= 4;
+  }
+  ASSERT_EQ(faces.size(), expected_faces);
+  RepairReport report;
+  const TriangleMesh cleaned =
+      clean_mesh(TriangleMesh(std::move(vertices), std::move(faces)), report);
+  EXPECT_EQ(cleaned.num_faces(), expected_faces);
+  EXPECT_EQ(cleaned.num_vertices(), expected_vertices);
+  EXPECT_EQ(report.degenerate_faces + report.duplicate_faces, 0u);
+  EXPECT_TRUE(cleaned.closed());
+  EXPECT_TRUE(cleaned.consistently_oriented());
+  EXPECT_NEAR(cleaned.total_area(), sphere.total_area(), 1e-12);
 }
 
 }  // namespace
