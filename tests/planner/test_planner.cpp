@@ -321,6 +321,21 @@ TEST(PlanCli, StatsCountTheAttemptsRunAfterTheLastGrasp) {
   EXPECT_EQ(json.at("funnel").at(0).at("in").get<std::uint64_t>(), attempts);
   EXPECT_GE(run, attempts);
   EXPECT_LE(run, 2 * attempts + 32);
+  // The set-up figures (issue 23): the steps' seconds add up to at most the whole set-up's.
+  const double setup = json.at("setup_seconds").get<double>();
+  EXPECT_GT(setup, 0.0);
+  EXPECT_GT(json.at("setup_cpu_seconds").get<double>(), 0.0);
+  const double peak = json.at("peak_rss_mb").get<double>();
+  double steps = 0.0;
+  bool field = false, bvh = false;
+  for (const auto& step : json.at("setup_steps")) {
+    steps += step.at("seconds").get<double>();
+    EXPECT_LE(step.at("peak_rss_mb").get<double>(), peak + 1e-9);
+    field |= step.at("step") == "distance field";
+    bvh |= step.at("step") == "collision BVH (FCL)";
+  }
+  EXPECT_LE(steps, setup);
+  EXPECT_TRUE(field && bvh) << json.at("setup_steps").dump();
 }
 
 TEST(Planner, RejectsBadOptions) {

@@ -1,0 +1,41 @@
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <memory>
+
+#include "graspmap/core/setup_profile.hpp"
+
+namespace graspmap {
+namespace {
+
+// A step that touches 64 MB and frees them before it ends: its own peak shows them, the
+// resident memory after it need not, and the next step's peak starts afresh (the kernel's peak
+// is reset at each step's start).
+TEST(SetupProfile, EachStepHasItsOwnPeak) {
+  SetupProfile::set_note_threshold(-1.0);
+  SetupProfile::reset();
+  const double before = resident_mb();
+  ASSERT_GT(before, 0.0);  // /proc/self/status is there on Linux
+  constexpr std::size_t kBytes = 64u << 20;
+  {
+    const SetupStep step("touch 64 MB");
+    const auto block = std::make_unique<char[]>(kBytes);
+    std::memset(block.get(), 1, kBytes);
+    EXPECT_GE(resident_mb(), before + 60.0);
+  }
+  { const SetupStep step("nothing"); }
+  const auto steps = SetupProfile::steps();
+  ASSERT_EQ(steps.size(), 2u);
+  EXPECT_EQ(steps[0].name, "touch 64 MB");
+  EXPECT_GE(steps[0].peak_rss_mb, before + 60.0);
+  EXPECT_GE(steps[0].seconds, 0.0);
+  EXPECT_GE(steps[0].cpu_seconds, 0.0);
+  EXPECT_LT(steps[1].peak_rss_mb, steps[0].peak_rss_mb - 30.0);
+  EXPECT_GE(steps[1].peak_rss_mb, steps[1].rss_mb);
+  EXPECT_GE(SetupProfile::peak_rss_mb(), steps[0].peak_rss_mb);
+  SetupProfile::reset();
+  EXPECT_TRUE(SetupProfile::steps().empty());
+}
+
+}  // namespace
+}  // namespace graspmap
