@@ -48,7 +48,7 @@ void write_json(const std::string& path, const nlohmann::json& value);
 /// The "repairs" object of object info and of load reports.
 nlohmann::json repairs_to_json(const RepairReport& repairs);
 
-/// The set-up steps of plan --stats and bench setup: [{"step", "seconds", "cpu_seconds",
+/// The set-up steps of plan --stats: [{"step", "seconds", "cpu_seconds",
 /// "rss_mb", "peak_rss_mb"}].
 nlohmann::json setup_steps_to_json(const std::vector<SetupStepCost>& steps);
 

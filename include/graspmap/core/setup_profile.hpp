@@ -26,18 +26,18 @@ struct SetupStepCost {
 };
 
 /// The process-wide record of the set-up steps (mesh load, cleaning, distance field, ...), for
-/// `plan --stats`, `bench setup` and the progress notes. The steps are few and coarse (a dozen per
+/// `plan --stats` and the notes on stderr. The steps are few and coarse (a dozen per
 /// command), so one mutex-guarded list serves; the library records into it whether or not anyone
 /// reads it.
 class SetupProfile {
  public:
-  /// Forgets the steps recorded so far (bench setup between meshes).
+  /// Forgets the steps recorded so far.
   static void reset();
   static std::vector<SetupStepCost> steps();
   /// Peak resident memory over the whole process (the steps' peaks and the current peak).
   static double peak_rss_mb();
-  /// Steps longer than this print "graspmap: NAME: S s" on stderr when it is a terminal or
-  /// notes are forced (bench setup); 1 s by default. A negative value silences them.
+  /// Steps longer than this print "graspmap: NAME: S s, M MB peak" on stderr when it ends, if
+  /// stderr is a terminal or `force`; 1 s by default. A negative value silences them.
   static void set_note_threshold(double seconds, bool force = false);
 
   static void record(SetupStepCost cost);
