@@ -77,8 +77,16 @@ std::pair<double, std::size_t> compare_with_reference(const TriangleMesh& mesh,
 // take the minimum of the same exact distances, so every value is bit-identical, on every
 // built-in object (the mug's thin walls and handle, the martini's stem) and the cube.
 TEST(DistanceField, PerNodeBuildEqualsTheFormerBandBuild) {
-  for (const std::string object : {"sphere", "primitive", "mug", "martini", "banana"}) {
-    const TriangleMesh mesh = make_builtin_object(object);
+#if defined(GRASPMAP_SANITIZED_BUILD)
+  // The reference build costs faces x band volume: minutes under the sanitizers for all five.
+  const std::vector<std::string> objects = {"mug"};
+  const int resolution = 24;
+#else
+  const std::vector<std::string> objects = {"sphere", "primitive", "mug", "martini", "banana"};
+  const int resolution = 0;
+#endif
+  for (const std::string& object : objects) {
+    const TriangleMesh mesh = make_builtin_object(object, resolution);
     const SignedDistanceField field(mesh);
     const auto [worst, differing] = compare_with_reference(mesh, field);
     EXPECT_EQ(worst, 0.0) << object << ": " << differing << " of " << field.num_nodes()
