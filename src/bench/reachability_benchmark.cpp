@@ -48,10 +48,11 @@ std::shared_ptr<const FaceSampler> grasp_map_sampler(const ReachabilityBenchmark
 ReachabilityScene prepare_scene(const ReachabilityBenchmarkOptions& options,
                                 const HandModel& hand) {
   ReachabilityScene scene;
-  scene.arm = std::make_shared<const ArmModel>(ArmModel::default_arm());
+  scene.arm = options.arm ? options.arm : std::make_shared<const ArmModel>(ArmModel::default_arm());
   if (options.capmap.empty()) {
-    scene.capability = cached_capability_map(options.cache_dir, *scene.arm, options.capmap_settings,
-                                             &scene.capability_file, options.on_progress);
+    scene.capability =
+        cached_capability_map(options.cache_dir, *scene.arm, options.capmap_settings,
+                              &scene.capability_file, options.on_progress, options.arm_label);
   } else {
     auto map = std::make_shared<const CapabilityMap>(load_capability_map(options.capmap));
     require_map_for_arm(options.capmap, *map, *scene.arm);
@@ -189,9 +190,10 @@ double ReachabilityRow::quality_ratio() const {
 
 std::shared_ptr<const CapabilityMap> cached_capability_map(
     const std::filesystem::path& cache_dir, const ArmModel& arm, const MapSettings& settings,
-    std::filesystem::path* file, const std::function<void(const std::string&)>& on_progress) {
+    std::filesystem::path* file, const std::function<void(const std::string&)>& on_progress,
+    const std::string& arm_label) {
   settings.validate();
-  const ArmReachabilityOracle oracle(arm, "default");
+  const ArmReachabilityOracle oracle(arm, arm_label);
   char name[128];
   std::snprintf(name, sizeof name, "capmap-%s-%.4g-%d-%d.h5",
                 oracle.description().model_hash.c_str(), settings.voxel_edge, settings.points,

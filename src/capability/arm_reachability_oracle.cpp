@@ -1,6 +1,11 @@
 #include "graspmap/capability/arm_reachability_oracle.hpp"
 
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <limits>
+#include <optional>
+#include <vector>
 
 #include "graspmap/core/error.hpp"
 #include "graspmap/core/fnv1a.hpp"
@@ -23,31 +28,141 @@ std::uint64_t frame_key(const Eigen::Isometry3d& frame) {
   return hash;
 }
 
+/// The frame's own restart stream: the same for a frame whichever thread or session asks.
+Rng frame_stream(const Eigen::Isometry3d& frame) {
+  return Rng::stream(0x0ca9ab1e, frame_key(frame));
+}
+
+constexpr std::string_view kWarmSolverName = "numeric-dls-warm";
+
+/// One voxel's warm-started numeric queries: each frame starts from the solutions of the
+/// session's nearest solved frames (neighbouring sphere points and rolls of the voxel, asked
+/// in the voxel's fixed order), then from the FK table's nearest samples, then a few random
+/// restarts from the frame's own stream.
+class WarmNumericSession final : public ReachabilitySession {
+ public:
+  WarmNumericSession(const NumericIkSolver& solver, const FkSeedTable& table,
+                     const WarmStartOptions& options)
+      : solver_(solver), table_(table), options_(options) {
+    starts_.resize(static_cast<std::size_t>(options.neighbour_seeds + options.table_seeds));
+    solved_.reserve(256);
+  }
+
+  bool reachable(const Eigen::Isometry3d& tip_in_base) override {
+    scratch_.reseed(frame_stream(tip_in_base));
+    double nearest = 0.0;
+    std::size_t count = nearest_solved(tip_in_base, nearest);
+    count += table_.nearest(
+        tip_in_base,
+        std::span(starts_).subspan(count, static_cast<std::size_t>(options_.table_seeds)));
+    std::optional<JointVector> q = solver_.solve_from(
+        tip_in_base, scratch_, std::span<const JointVector>(starts_).first(count),
+        options_.random_restarts, options_.max_iterations,
+        /*stop_on_stall=*/true);
+    if (!q && nearest <= options_.border_distance && options_.border_restarts > 0)
+      q = solver_.solve_from(tip_in_base, scratch_, {}, options_.border_restarts, 0,
+                             /*stop_on_stall=*/true);
+    if (q) solved_.push_back({tip_in_base, *q});
+    return q.has_value();
+  }
+
+ private:
+  struct Solved {
+    Eigen::Isometry3d frame;
+    JointVector joints;
+  };
+
+  /// Copies the joints of up to neighbour_seeds solved frames nearest `target` (the FK table's
+  /// frame distance) to the front of starts_; returns how many.
+  std::size_t nearest_solved(const Eigen::Isometry3d& target, double& nearest) {
+    const auto want = static_cast<std::size_t>(options_.neighbour_seeds);
+    const double w2 = options_.table.orientation_weight * options_.table.orientation_weight;
+    std::size_t found = 0;
+    best_.assign(want, {0, 0.0});
+    for (std::size_t i = 0; i < solved_.size(); ++i) {
+      const Eigen::Isometry3d& f = solved_[i].frame;
+      const double score = (f.translation() - target.translation()).squaredNorm() +
+                           w2 * (3.0 - (f.linear().cwiseProduct(target.linear())).sum());
+      if (found == want && score >= best_[found - 1].second) continue;
+      std::size_t at = found < want ? found++ : found - 1;
+      while (at > 0 && best_[at - 1].second > score) {
+        best_[at] = best_[at - 1];
+        --at;
+      }
+      best_[at] = {i, score};
+    }
+    for (std::size_t s = 0; s < found; ++s) starts_[s] = solved_[best_[s].first].joints;
+    nearest = found > 0 ? best_[0].second : std::numeric_limits<double>::infinity();
+    return found;
+  }
+
+  const NumericIkSolver& solver_;
+  const FkSeedTable& table_;
+  WarmStartOptions options_;
+  IkScratch scratch_;
+  std::vector<Solved> solved_;
+  std::vector<JointVector> starts_;
+  std::vector<std::pair<std::size_t, double>> best_;
+};
+
 }  // namespace
+
+std::string ArmReachabilityOracle::choice_for_map_solver(const std::string& name) {
+  if (name == "numeric-dls") return "numeric-cold";
+  if (name == kWarmSolverName) return "numeric";
+  return "auto";
+}
 
 ArmReachabilityOracle::SolverChoice ArmReachabilityOracle::choice_from_name(
     const std::string& name) {
   if (name == "auto") return SolverChoice::automatic;
   if (name == "analytic") return SolverChoice::analytic;
   if (name == "numeric") return SolverChoice::numeric;
-  throw InputError("unknown solver '" + name + "' (auto, analytic or numeric)");
+  if (name == "numeric-cold") return SolverChoice::numeric_cold;
+  throw InputError("unknown solver '" + name + "' (auto, analytic, numeric or numeric-cold)");
 }
 
 ArmReachabilityOracle::ArmReachabilityOracle(ArmModel arm, std::string arm_label,
-                                             SolverChoice choice)
-    : arm_(std::move(arm)), label_(std::move(arm_label)), solver_(&arm_.solver()) {
-  if (choice == SolverChoice::numeric) solver_ = &arm_.numeric_solver();
+                                             SolverChoice choice, WarmStartOptions warm)
+    : arm_(std::move(arm)), label_(std::move(arm_label)), solver_(&arm_.solver()), warm_(warm) {
+  if (warm_.neighbour_seeds < 0 || warm_.table_seeds < 0 || warm_.table_seeds > 16 ||
+      warm_.random_restarts < 0 || warm_.max_iterations < 1 || warm_.border_restarts < 0 ||
+      !(warm_.border_distance >= 0))
+    throw InputError(
+        "warm starts: seeds >= 0 (table seeds <= 16), restarts >= 0, iterations >= 1, border "
+        "distance >= 0");
+  if (choice == SolverChoice::numeric || choice == SolverChoice::numeric_cold)
+    solver_ = &arm_.numeric_solver();
   if (choice == SolverChoice::analytic) {
     solver_ = arm_.analytic_solver();
     if (solver_ == nullptr)
       throw InputError("the arm has no analytic IK solver: " + arm_.analytic_unavailable_reason());
   }
+  const bool warm_numeric = choice == SolverChoice::numeric || (choice == SolverChoice::automatic &&
+                                                                arm_.analytic_solver() == nullptr);
+  if (warm_numeric) table_ = std::make_shared<const FkSeedTable>(arm_.chain(), warm_.table, 1);
 }
 
 bool ArmReachabilityOracle::reachable(const Eigen::Isometry3d& tip_in_base) const {
   thread_local IkScratch scratch;
-  if (!solver_->exact()) scratch.reseed(Rng::stream(0x0ca9ab1e, frame_key(tip_in_base)));
-  return solver_->reachable(tip_in_base, scratch);
+  if (solver_->exact()) return solver_->reachable(tip_in_base, scratch);
+  scratch.reseed(frame_stream(tip_in_base));
+  if (!table_) return solver_->reachable(tip_in_base, scratch);
+  // Warm numeric, one frame alone: the table's nearest samples first, then as many random
+  // starts as the cold solver makes (1 + restarts).
+  thread_local std::vector<JointVector> starts;
+  starts.resize(static_cast<std::size_t>(warm_.table_seeds));
+  const std::size_t count = table_->nearest(tip_in_base, starts);
+  const NumericIkSolver& numeric = arm_.numeric_solver();
+  return numeric
+      .solve_from(tip_in_base, scratch, std::span<const JointVector>(starts).first(count),
+                  numeric.options().restarts + 1)
+      .has_value();
+}
+
+std::unique_ptr<ReachabilitySession> ArmReachabilityOracle::session() const {
+  if (!table_) return ReachabilityOracle::session();
+  return std::make_unique<WarmNumericSession>(arm_.numeric_solver(), *table_, warm_);
 }
 
 ReachSphere ArmReachabilityOracle::reach() const {
@@ -59,7 +174,7 @@ ReachSphere ArmReachabilityOracle::reach() const {
 
 OracleDescription ArmReachabilityOracle::description() const {
   return {label_, arm_.chain().base_link(), arm_.chain().tip_link(), arm_model_hash(arm_),
-          std::string(solver_->name())};
+          std::string(table_ ? kWarmSolverName : solver_->name())};
 }
 
 std::string arm_model_hash(const ArmModel& arm) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <condition_variable>
 #include <ctime>
 #include <exception>
@@ -39,13 +40,16 @@ std::uint64_t VoxelSampler::sample(const ReachabilityOracle& oracle,
   std::uint64_t calls = 0;
   const double reach_squared = reach_.radius * reach_.radius;
   Eigen::Isometry3d tip = Eigen::Isometry3d::Identity();
+  // One session per voxel, asked in the voxel's fixed order: warm starts between its points
+  // and rolls never depend on other voxels, so neither does the bitset.
+  const std::unique_ptr<ReachabilitySession> session = oracle.session();
   for (std::size_t i = 0; i < directions_.size(); ++i) {
     tip.translation() = voxel_center - radius_ * directions_[i];
     if ((tip.translation() - reach_.center).squaredNorm() > reach_squared) continue;
     for (int k = 0; k < rolls_; ++k) {
       tip.linear() = rotations_[i * static_cast<std::size_t>(rolls_) + static_cast<std::size_t>(k)];
       ++calls;
-      if (oracle.reachable(tip)) {
+      if (session->reachable(tip)) {
         bits[i / 64] |= std::uint64_t{1} << (i % 64);
         break;
       }
@@ -204,8 +208,41 @@ double BuildEstimate::extrapolated_cpu_seconds_per_thread() const {
                                  static_cast<double>(voxels_timed);
 }
 
+void SphereBitCounts::add(std::span<const std::uint64_t> first,
+                          std::span<const std::uint64_t> second, int points) {
+  ++voxels;
+  for (int i = 0; i < points; ++i) {
+    const auto word = static_cast<std::size_t>(i) / 64;
+    const unsigned bit = static_cast<unsigned>(i) % 64;
+    const bool a = (first[word] >> bit) & 1u;
+    const bool b = (second[word] >> bit) & 1u;
+    both += a && b;
+    neither += !a && !b;
+    only_first += a && !b;
+    only_second += !a && b;
+  }
+}
+
+SphereBitCounts compare_sphere_maps(const ReachabilitySphereMap& first,
+                                    const ReachabilitySphereMap& second) {
+  const MapHeader& a = first.header();
+  const MapHeader& b = second.header();
+  if (a.grid.dims() != b.grid.dims() || (a.grid.origin() - b.grid.origin()).norm() > 1e-9 ||
+      std::abs(a.grid.edge() - b.grid.edge()) > 1e-12 || a.points != b.points || a.rolls != b.rolls)
+    throw InputError("the two maps have different grids, points or rolls: cannot compare them");
+  SphereBitCounts counts;
+  for (std::size_t v = 0; v < first.grid().size(); ++v) {
+    if (first.status(v) != ReachabilitySphereMap::Status::sampled ||
+        second.status(v) != ReachabilitySphereMap::Status::sampled)
+      continue;
+    counts.add(first.bitset(v), second.bitset(v), first.points());
+  }
+  return counts;
+}
+
 BuildEstimate estimate_build(const ReachabilityOracle& oracle, const MapSettings& settings,
-                             std::size_t voxels, std::uint64_t seed, int threads) {
+                             std::size_t voxels, std::uint64_t seed, int threads,
+                             const ReachabilityOracle* reference) {
   if (voxels == 0) throw InputError("a build estimate needs at least one voxel");
   const MapHeader header = MapHeader::for_oracle(oracle, settings);
   const VoxelSampler sampler(header);
@@ -228,13 +265,25 @@ BuildEstimate estimate_build(const ReachabilityOracle& oracle, const MapSettings
   std::vector<std::uint64_t> calls(n, 0);
   Stopwatch clock;
   const std::clock_t cpu_start = std::clock();
+  std::vector<std::uint64_t> bits(n * words);
   parallel_for(n, estimate.threads, [&](std::size_t t, std::size_t) {
-    std::vector<std::uint64_t> bits(words);
-    calls[t] = sampler.sample(oracle, header.grid.center(inside[t]), bits);
+    calls[t] = sampler.sample(oracle, header.grid.center(inside[t]),
+                              std::span(bits).subspan(t * words, words));
   });
   estimate.cpu_seconds = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   estimate.seconds = clock.seconds();
   for (const auto c : calls) estimate.oracle_calls += c;
+  if (reference != nullptr) {
+    std::vector<std::uint64_t> reference_bits(n * words);
+    parallel_for(n, estimate.threads, [&](std::size_t t, std::size_t) {
+      sampler.sample(*reference, header.grid.center(inside[t]),
+                     std::span(reference_bits).subspan(t * words, words));
+    });
+    for (std::size_t t = 0; t < n; ++t)
+      estimate.against_reference.add(std::span(bits).subspan(t * words, words),
+                                     std::span(reference_bits).subspan(t * words, words),
+                                     header.points);
+  }
   return estimate;
 }
 

@@ -3,6 +3,7 @@
 #include <optional>
 #include <utility>
 
+#include "arm_options.hpp"
 #include "bench_json.hpp"
 #include "cli_common.hpp"
 #include "graspmap/bench/reachability_benchmark.hpp"
@@ -15,6 +16,7 @@ namespace {
 
 struct ReachabilityBenchArgs {
   ReachabilityBenchmarkOptions options;
+  ArmOptions arm;
   std::string cache_dir = kDefaultGraspMapCacheDir;
   std::string capmap;
   std::string out;
@@ -60,8 +62,12 @@ void add_common(CLI::App& command, ReachabilityBenchArgs& args, std::size_t defa
       .add_option("--cache-dir", args.cache_dir,
                   "where the capability map and the grasp maps are kept between runs")
       ->capture_default_str();
+  args.arm.add_to(command,
+                  "arm the objects are put in front of: default (the shipped iiwa 14) or a URDF "
+                  "file (with --base and --tip); the workspace centre is taken from its own "
+                  "capability map");
   command.add_option("--capmap", args.capmap,
-                     "use this capability map of the default arm instead of the cached one");
+                     "use this capability map of the arm instead of the cached one");
   command
       .add_option("--voxel", args.options.capmap_settings.voxel_edge,
                   "voxel edge of the cached capability map (m)")
@@ -76,6 +82,8 @@ void add_common(CLI::App& command, ReachabilityBenchArgs& args, std::size_t defa
 }
 
 void prepare(ReachabilityBenchArgs& args) {
+  args.options.arm = std::make_shared<const ArmModel>(args.arm.load());
+  args.options.arm_label = args.arm.arm;
   args.options.cache_dir = args.cache_dir;
   args.options.capmap = args.capmap;
   for (const std::string& text : args.object_grasps) {

@@ -4,6 +4,7 @@
 #include <csignal>
 #include <memory>
 #include <numbers>
+#include <optional>
 
 #include "arm_options.hpp"
 #include "cli_common.hpp"
@@ -34,11 +35,13 @@ struct ArmSolverOptions {
                                  : "arm: default (the shipped iiwa 14) or a URDF file");
     command
         .add_option("--solver", solver,
-                    from_map ? "IK to check against: auto, analytic or numeric (default: the "
-                               "solver the map was built with)"
+                    from_map ? "IK to check against: auto, analytic, numeric or numeric-cold "
+                               "(default: the solver the map was built with)"
                              : "IK deciding reachability: auto (analytic when the arm has one, "
-                               "else numeric; the default), analytic or numeric")
-        ->check(CLI::IsMember({"auto", "analytic", "numeric"}));
+                               "else numeric; the default), analytic, numeric (warm-started "
+                               "from neighbouring points and an FK seed table) or numeric-cold "
+                               "(1 + 30 starts per frame, as before)")
+        ->check(CLI::IsMember({"auto", "analytic", "numeric", "numeric-cold"}));
   }
 
   ArmReachabilityOracle oracle() const {
@@ -87,13 +90,20 @@ nlohmann::json counts_json(const AgreementCounts& counts) {
           {"ik_reachable", counts.fraction(counts.ik_reachable)}};
 }
 
+nlohmann::json bits_json(const SphereBitCounts& counts) {
+  return {{"voxels", counts.voxels},          {"points", counts.total()},
+          {"agreement", counts.agreement()},  {"both", counts.both},
+          {"neither", counts.neither},        {"only_first", counts.only_first},
+          {"only_second", counts.only_second}};
+}
+
 /// The arm a map is checked against: --arm if given, else the one recorded in the map.
 ArmReachabilityOracle oracle_for_map(const ArmSolverOptions& options, const std::string& path,
                                      const MapHeader& header) {
   ArmSolverOptions chosen = options;
   // Without --solver: the solver the map was built with (numeric for numeric maps).
   if (chosen.solver.empty())
-    chosen.solver = header.arm.solver == "numeric-dls" ? "numeric" : "auto";
+    chosen.solver = ArmReachabilityOracle::choice_for_map_solver(header.arm.solver);
   if (chosen.arm.arm.empty()) {
     chosen.arm.arm = header.arm.arm;
     if (chosen.arm.arm != "default") {
@@ -140,6 +150,7 @@ void register_build(CLI::App& capmap) {
     double checkpoint_seconds = 30.0;
     bool progress = false;
     std::size_t estimate_voxels = 0;
+    std::string compare_solver;
     std::string out;
   };
   auto args = std::make_shared<Args>();
@@ -166,23 +177,43 @@ void register_build(CLI::App& capmap) {
                    "the build's sampling time; writes no map")
       ->check(CLI::PositiveNumber)
       ->excludes(out);
+  build
+      ->add_option("--compare-solver", args->compare_solver,
+                   "with --estimate: also sample the timed voxels with this solver (auto, "
+                   "analytic, numeric or numeric-cold; untimed) and compare the bits per (voxel, "
+                   "sphere point)")
+      ->check(CLI::IsMember({"auto", "analytic", "numeric", "numeric-cold"}));
   build->callback([args] {
     args->settings.validate();
+    if (!args->compare_solver.empty() && args->estimate_voxels == 0)
+      throw InputError("--compare-solver needs --estimate N");
     const ArmReachabilityOracle oracle = args->arm.oracle();
     if (args->estimate_voxels > 0) {
+      std::optional<ArmReachabilityOracle> reference;
+      if (!args->compare_solver.empty()) {
+        ArmSolverOptions other = args->arm;
+        other.solver = args->compare_solver;
+        reference.emplace(other.oracle());
+      }
       const BuildEstimate estimate =
-          estimate_build(oracle, args->settings, args->estimate_voxels, 1, args->threads);
-      print_json({{"arm", oracle.description().arm},
-                  {"solver", oracle.description().solver},
-                  {"voxels_inside_reach", estimate.voxels_to_sample},
-                  {"voxels_timed", estimate.voxels_timed},
-                  {"ik_calls", estimate.oracle_calls},
-                  {"threads", estimate.threads},
-                  {"seconds", estimate.seconds},
-                  {"cpu_seconds", estimate.cpu_seconds},
-                  {"extrapolated_sampling_seconds", estimate.extrapolated_seconds()},
-                  {"extrapolated_sampling_seconds_on_idle_cores",
-                   estimate.extrapolated_cpu_seconds_per_thread()}});
+          estimate_build(oracle, args->settings, args->estimate_voxels, 1, args->threads,
+                         reference ? &*reference : nullptr);
+      nlohmann::json figures = {{"arm", oracle.description().arm},
+                                {"solver", oracle.description().solver},
+                                {"voxels_inside_reach", estimate.voxels_to_sample},
+                                {"voxels_timed", estimate.voxels_timed},
+                                {"ik_calls", estimate.oracle_calls},
+                                {"threads", estimate.threads},
+                                {"seconds", estimate.seconds},
+                                {"cpu_seconds", estimate.cpu_seconds},
+                                {"extrapolated_sampling_seconds", estimate.extrapolated_seconds()},
+                                {"extrapolated_sampling_seconds_on_idle_cores",
+                                 estimate.extrapolated_cpu_seconds_per_thread()}};
+      if (reference) {
+        figures["compared_with"] = reference->description().solver;
+        figures["bits"] = bits_json(estimate.against_reference);
+      }
+      print_json(figures);
       return;
     }
     if (args->out.empty()) throw InputError("capmap build needs --out FILE (or --estimate N)");
@@ -353,6 +384,26 @@ void register_eval(CLI::App& capmap) {
   });
 }
 
+void register_compare(CLI::App& capmap) {
+  struct Args {
+    std::string first;
+    std::string second;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* compare = capmap.add_subcommand(
+      "compare",
+      "compare two maps of the same grid point by point (e.g. numeric against analytic)");
+  compare->add_option("first", args->first, "capability map (HDF5)")->required();
+  compare->add_option("second", args->second, "capability map of the same grid (HDF5)")->required();
+  compare->callback([args] {
+    const ReachabilitySphereMap first = load_sphere_map(args->first);
+    const ReachabilitySphereMap second = load_sphere_map(args->second);
+    print_json({{"first", {{"file", args->first}, {"solver", first.header().arm.solver}}},
+                {"second", {{"file", args->second}, {"solver", second.header().arm.solver}}},
+                {"bits", bits_json(compare_sphere_maps(first, second))}});
+  });
+}
+
 void register_export(CLI::App& capmap) {
   struct Args {
     std::string path, what = "shapes", out;
@@ -388,6 +439,7 @@ void register_capmap_commands(CLI::App& app) {
   register_info(*capmap);
   register_query(*capmap);
   register_eval(*capmap);
+  register_compare(*capmap);
   register_export(*capmap);
 }
 

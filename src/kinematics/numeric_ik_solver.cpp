@@ -48,7 +48,11 @@ NumericIkSolver::NumericIkSolver(const KinematicChain& chain, NumericIkOptions o
 }
 
 bool NumericIkSolver::descend(const Eigen::Isometry3d& tip_in_base, JointVector& q,
-                              IkScratch& scratch) const {
+                              IkScratch& scratch, int max_iterations, bool stop_on_stall) const {
+  constexpr int kStallWindow = 10;
+  constexpr double kStallRatio = 0.9;
+  constexpr double kStallCost = 1e-4;  // (1 cm)^2
+  const int iterations = max_iterations > 0 ? max_iterations : options_.max_iterations;
   const int n = chain_.dof();
   const double w = options_.orientation_weight;
   const auto converged = [&](const Vector6& e, double angle) {
@@ -62,8 +66,13 @@ bool NumericIkSolver::descend(const Eigen::Isometry3d& tip_in_base, JointVector&
   Vector6 e = frame_residual(tip_in_base, tip, w, angle);
   double cost = e.squaredNorm();
   double lambda = options_.damping;
-  for (int iteration = 0; iteration < options_.max_iterations; ++iteration) {
+  double window_cost = cost;
+  for (int iteration = 0; iteration < iterations; ++iteration) {
     if (converged(e, angle)) return true;
+    if (stop_on_stall && iteration > 0 && iteration % kStallWindow == 0) {
+      if (cost > kStallCost && cost > kStallRatio * window_cost) return false;
+      window_cost = cost;
+    }
     jac.bottomRows<3>() *= w;
     // Joints pressed against a limit by the step are frozen (their column removed) and the
     // step recomputed, so the others still make progress.
@@ -108,33 +117,44 @@ bool NumericIkSolver::descend(const Eigen::Isometry3d& tip_in_base, JointVector&
   return converged(e, angle);
 }
 
+bool NumericIkSolver::verified(const Eigen::Isometry3d& tip_in_base, const JointVector& q) const {
+  if (!chain_.within_limits(q)) return false;
+  const FrameError error = frame_error(chain_.forward(q), tip_in_base);
+  return error.position <= options_.tolerance.position &&
+         error.angle <= options_.tolerance.orientation;
+}
+
+std::optional<JointVector> NumericIkSolver::solve_from(const Eigen::Isometry3d& tip_in_base,
+                                                       IkScratch& scratch,
+                                                       std::span<const JointVector> starts,
+                                                       int random_restarts, int max_iterations,
+                                                       bool stop_on_stall) const {
+  const int n = chain_.dof();
+  JointVector q(n);
+  for (const JointVector& start : starts) {
+    if (start.size() != n) {
+      throw InputError("IK seed of size " + std::to_string(start.size()) + " for a chain of " +
+                       std::to_string(n) + " joints");
+    }
+    q = chain_.clamp_to_limits(start);
+    if (descend(tip_in_base, q, scratch, max_iterations, stop_on_stall) && verified(tip_in_base, q))
+      return q;
+  }
+  for (int restart = 0; restart < random_restarts; ++restart) {
+    for (int i = 0; i < n; ++i) q[i] = scratch.rng().uniform(sample_lower_[i], sample_upper_[i]);
+    if (descend(tip_in_base, q, scratch, max_iterations, stop_on_stall) && verified(tip_in_base, q))
+      return q;
+  }
+  return std::nullopt;
+}
+
 std::optional<JointVector> NumericIkSolver::solve(const Eigen::Isometry3d& tip_in_base,
                                                   IkScratch& scratch,
                                                   const JointVector* seed) const {
-  const int n = chain_.dof();
-  JointVector q(n);
-  if (seed != nullptr && seed->size() != n) {
-    throw InputError("IK seed of size " + std::to_string(seed->size()) + " for a chain of " +
-                     std::to_string(n) + " joints");
-  }
-  if (seed != nullptr) {
-    q = chain_.clamp_to_limits(*seed);
-  } else {
-    q = 0.5 * (sample_lower_ + sample_upper_);
-  }
-  for (int start = 0; start <= options_.restarts; ++start) {
-    if (start > 0) {
-      for (int i = 0; i < n; ++i) q[i] = scratch.rng().uniform(sample_lower_[i], sample_upper_[i]);
-    }
-    if (descend(tip_in_base, q, scratch) && chain_.within_limits(q)) {
-      const FrameError error = frame_error(chain_.forward(q), tip_in_base);
-      if (error.position <= options_.tolerance.position &&
-          error.angle <= options_.tolerance.orientation) {
-        return q;
-      }
-    }
-  }
-  return std::nullopt;
+  const JointVector start =
+      seed != nullptr ? *seed : JointVector(0.5 * (sample_lower_ + sample_upper_));
+  return solve_from(tip_in_base, scratch, std::span<const JointVector>(&start, 1),
+                    options_.restarts);
 }
 
 }  // namespace graspmap

@@ -99,10 +99,10 @@ TEST(CapmapCli, SolverChoiceAndBuildEstimate) {
   const auto build = run_cli({"capmap", "build", "--voxel", "0.3", "--points", "8", "--rolls", "1",
                               "--solver", "numeric", "--out", numeric.string()});
   ASSERT_EQ(build.exit_code, 0) << build.err;
-  EXPECT_EQ(nlohmann::json::parse(build.out)["arm"]["solver"], "numeric-dls");
+  EXPECT_EQ(nlohmann::json::parse(build.out)["arm"]["solver"], "numeric-dls-warm");
   const auto eval = run_cli({"capmap", "eval", numeric.string(), "--samples", "300"});
   ASSERT_EQ(eval.exit_code, 0) << eval.err;
-  EXPECT_EQ(nlohmann::json::parse(eval.out)["solver"], "numeric-dls");
+  EXPECT_EQ(nlohmann::json::parse(eval.out)["solver"], "numeric-dls-warm");
   const auto exact =
       run_cli({"capmap", "eval", numeric.string(), "--samples", "300", "--solver", "analytic"});
   ASSERT_EQ(exact.exit_code, 0) << exact.err;
@@ -141,6 +141,64 @@ TEST(CapmapCli, SolverChoiceAndBuildEstimate) {
 // The planner with the default hand on the Panda's flange (panda_link8) and the UR5's tool0, each
 // with a coarse capability map of its own built by the CLI: the grasps come out, and the arm's IK
 // check after the map (the arm_ik stage) confirms every one.
+// capmap compare: the warm numeric map of the iiwa against its analytic one, point by point;
+// --compare-solver with --estimate does the same on sampled voxels; maps of other grids and
+// --compare-solver without --estimate are errors.
+TEST(CapmapCli, CompareMapsPointByPoint) {
+  const fs::path dir = test::temp_dir("cli-compare");
+  const fs::path analytic = dir / "analytic.h5";
+  const fs::path numeric = dir / "numeric.h5";
+  for (const auto& [solver, path] :
+       {std::pair{"analytic", analytic}, std::pair{"numeric", numeric}}) {
+    const auto build = run_cli({"capmap", "build", "--voxel", "0.3", "--points", "20", "--rolls",
+                                "2", "--solver", solver, "--out", path.string()});
+    ASSERT_EQ(build.exit_code, 0) << build.err;
+  }
+  const auto compare = run_cli({"capmap", "compare", numeric.string(), analytic.string()});
+  ASSERT_EQ(compare.exit_code, 0) << compare.err;
+  const auto bits = nlohmann::json::parse(compare.out)["bits"];
+  EXPECT_GT(bits["both"].get<int>(), 0);
+  // The iiwa's SRS solver is exact: the numeric map may miss, never add.
+  EXPECT_EQ(bits["only_second"].get<int>() + bits["only_first"].get<int>(),
+            bits["points"].get<int>() - bits["both"].get<int>() - bits["neither"].get<int>());
+  EXPECT_GE(bits["agreement"].get<double>(), 0.99);
+  const auto estimate =
+      run_cli({"capmap", "build", "--voxel", "0.2", "--points", "20", "--rolls", "2", "--solver",
+               "numeric", "--estimate", "4", "--compare-solver", "analytic"});
+  ASSERT_EQ(estimate.exit_code, 0) << estimate.err;
+  const auto figures = nlohmann::json::parse(estimate.out);
+  EXPECT_EQ(figures["compared_with"], "srs-analytic");
+  EXPECT_EQ(figures["bits"]["voxels"], 4);
+  EXPECT_EQ(figures["bits"]["points"], 80);
+  const fs::path other = tiny_map(dir);  // 20 points, 1 roll: another grid's settings
+  const auto mismatch = run_cli({"capmap", "compare", other.string(), analytic.string()});
+  EXPECT_EQ(mismatch.exit_code, 1);
+  EXPECT_NE(mismatch.err.find("cannot compare"), std::string::npos) << mismatch.err;
+  const auto lonely = run_cli(
+      {"capmap", "build", "--compare-solver", "analytic", "--out", (dir / "x.h5").string()});
+  EXPECT_EQ(lonely.exit_code, 1);
+  EXPECT_NE(lonely.err.find("--compare-solver needs --estimate"), std::string::npos) << lonely.err;
+}
+
+// bench table2 and sweep take the arm as other commands do; a bad arm is refused before any
+// map is built.
+TEST(CapmapCli, BenchArmOptionErrors) {
+  const fs::path dir = test::temp_dir("cli-bench-arm");
+  for (const std::string command : {"table2", "sweep"}) {
+    const std::vector<std::vector<std::string>> bad{
+        {"bench", command, "--arm", (dir / "missing.urdf").string(), "--base", "a", "--tip", "b",
+         "--cache-dir", dir.string()},
+        {"bench", command, "--arm", (dir / "missing.urdf").string(), "--cache-dir", dir.string()},
+        {"bench", command, "--base", "nowhere", "--cache-dir", dir.string()}};
+    for (const auto& args : bad) {
+      const auto result = run_cli(args);
+      EXPECT_EQ(result.exit_code, 1) << command << ": " << result.err;
+      EXPECT_NE(result.err.find("graspmap: error:"), std::string::npos) << result.err;
+    }
+  }
+  EXPECT_TRUE(fs::is_empty(dir));  // nothing cached, nothing built
+}
+
 TEST(CapmapCli, PlanOnThePandaAndTheUr5WithTheirMaps) {
   struct Arm {
     std::string urdf, base, tip;

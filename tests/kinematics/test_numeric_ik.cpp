@@ -1,10 +1,14 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <span>
+#include <vector>
 
 #include "graspmap/core/error.hpp"
 #include "graspmap/core/random.hpp"
 #include "graspmap/kinematics/arm_model.hpp"
+#include "graspmap/kinematics/fk_seed_table.hpp"
 #include "kinematics_fixtures.hpp"
 #include "test_support.hpp"
 
@@ -128,6 +132,96 @@ TEST(NumericIk, BadOptionsAreRefused) {
   NumericIkOptions options;
   options.max_iterations = 0;
   EXPECT_THROW(NumericIkSolver(arm.chain(), options), InputError);
+}
+
+}  // namespace
+}  // namespace graspmap
+
+namespace graspmap {
+namespace {
+
+// The FK seed table with one cell holding everything: its nearest entries must be the global
+// nearest by the documented distance, recomputed here from the documented samples
+// (Rng::stream(seed, i), uniform within the limits).
+TEST(FkSeedTable, NearestAreTheClosestSamplesByFrameDistance) {
+  const ArmModel arm = ArmModel::default_arm();
+  const KinematicChain& chain = arm.chain();
+  FkSeedTableOptions options;
+  options.samples = 3000;
+  options.cell = 100.0;  // one cell: no neighbourhood effects
+  options.seed = 9;
+  const FkSeedTable table(chain, options, 2);
+  EXPECT_EQ(table.size(), 3000u);
+  std::vector<JointVector> samples;
+  for (std::size_t i = 0; i < options.samples; ++i) {
+    Rng rng = Rng::stream(options.seed, i);
+    JointVector q(chain.dof());
+    for (int j = 0; j < chain.dof(); ++j) q[j] = rng.uniform(chain.lower()[j], chain.upper()[j]);
+    samples.push_back(q);
+  }
+  const auto distance = [&](const JointVector& q, const Eigen::Isometry3d& target) {
+    const Eigen::Isometry3d f = chain.forward(q);
+    const double angle = frame_error(f, target).angle;
+    return (f.translation() - target.translation()).squaredNorm() +
+           0.09 * 2.0 * (1.0 - std::cos(angle));
+  };
+  Rng rng(5);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Eigen::Isometry3d target = chain.forward(test::random_joints(chain, rng));
+    std::vector<JointVector> out(3);
+    ASSERT_EQ(table.nearest(target, out), 3u);
+    std::vector<double> all;
+    for (const JointVector& q : samples) all.push_back(distance(q, target));
+    std::sort(all.begin(), all.end());
+    for (int k = 0; k < 3; ++k)  // float storage: agree to 1e-5
+      EXPECT_NEAR(distance(out[static_cast<std::size_t>(k)], target),
+                  all[static_cast<std::size_t>(k)], 1e-5)
+          << trial << " " << k;
+  }
+  // The same table whatever the thread count.
+  const FkSeedTable again(chain, options, 1);
+  const Eigen::Isometry3d target = chain.forward(test::random_joints(chain, rng));
+  std::vector<JointVector> a(4), b(4);
+  ASSERT_EQ(table.nearest(target, a), again.nearest(target, b));
+  for (int k = 0; k < 4; ++k)
+    EXPECT_EQ(a[static_cast<std::size_t>(k)], b[static_cast<std::size_t>(k)]);
+  // Far from every sample: nothing (the table never invents seeds).
+  Eigen::Isometry3d far = Eigen::Isometry3d::Identity();
+  far.translation() = Eigen::Vector3d(500.0, 0.0, 0.0);
+  EXPECT_EQ(table.nearest(far, a), 0u);
+  EXPECT_THROW(FkSeedTable(chain, FkSeedTableOptions{.samples = 0}), InputError);
+}
+
+// solve_from: seeds from the table put the descent near the answer; every answer is FK-checked
+// (here again independently); unreachable frames give nothing; a seed of the wrong size is an
+// error.
+TEST(NumericIk, SolveFromSeedsIsVerifiedAndRefusesBadSeeds) {
+  const ArmModel arm = ArmModel::default_arm();
+  const KinematicChain& chain = arm.chain();
+  const NumericIkSolver& solver = arm.numeric_solver();
+  const FkSeedTable table(chain, FkSeedTableOptions{.samples = 20000});
+  IkScratch scratch(Rng::stream(3, 0));
+  Rng rng(8);
+  const std::size_t count = test::scaled_count(300);
+  std::size_t found = 0;
+  std::vector<JointVector> seeds(3);
+  for (std::size_t trial = 0; trial < count; ++trial) {
+    const Eigen::Isometry3d target = chain.forward(test::random_joints(chain, rng));
+    const std::size_t n = table.nearest(target, seeds);
+    const auto q = solver.solve_from(target, scratch, std::span<const JointVector>(seeds).first(n),
+                                     1, 40, true);
+    if (!q) continue;
+    ++found;
+    EXPECT_TRUE(verified(chain, *q, target, solver.tolerance())) << trial;
+  }
+  // Three table seeds and one restart of 40 iterations: measured 100 %.
+  EXPECT_GE(static_cast<double>(found), 0.95 * static_cast<double>(count));
+  Eigen::Isometry3d far = Eigen::Isometry3d::Identity();
+  far.translation() = Eigen::Vector3d(3.0, 0.0, 0.0);
+  EXPECT_FALSE(solver.solve_from(far, scratch, {}, 3, 40, true).has_value());
+  const JointVector wrong = JointVector::Zero(3);
+  EXPECT_THROW(solver.solve_from(far, scratch, std::span<const JointVector>(&wrong, 1), 0),
+               InputError);
 }
 
 }  // namespace

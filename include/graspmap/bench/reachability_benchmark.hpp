@@ -37,7 +37,11 @@ struct ReachabilityBenchmarkOptions : BenchmarkOptions {
   std::uint64_t max_attempts = 0;  ///< per planner and placement; 0 = the planner's default
   /// Where the capability map and the grasp maps are kept between runs (created if missing).
   std::filesystem::path cache_dir = kDefaultGraspMapCacheDir;
-  /// A capability map of the default arm to use instead of the cached one (not rebuilt).
+  /// The arm the objects are put in front of; null: the default arm (the shipped iiwa 14). Its
+  /// workspace centre comes from its own capability map (workspace_centre), so any arm works.
+  std::shared_ptr<const ArmModel> arm;
+  std::string arm_label = "default";  ///< "default" or the URDF path, recorded in the cached map
+  /// A capability map of the arm to use instead of the cached one (not rebuilt).
   std::filesystem::path capmap;
   MapSettings capmap_settings;  ///< of the cached map (5 cm, 200 points, 8 rolls)
   /// Grasps of the original planner folded into each object's grasp map (built once, cached).
@@ -85,12 +89,15 @@ struct ReachabilityScene {
   WorkspacePoint centre;
 };
 
-/// The capability map of the default arm in `cache_dir` for `settings`: loaded when a matching
-/// file is there (same arm and header), else built on all cores and written atomically.
+/// The capability map of `arm` in `cache_dir` for `settings` (file named by the arm's model
+/// hash, built with its analytic IK when it has one, else the warm-started numeric one): loaded
+/// when a matching file is there (same arm and header), else built on all cores and written
+/// atomically. `arm_label` ("default" or the URDF path) is recorded in the map.
 std::shared_ptr<const CapabilityMap> cached_capability_map(
     const std::filesystem::path& cache_dir, const ArmModel& arm, const MapSettings& settings,
     std::filesystem::path* file = nullptr,
-    const std::function<void(const std::string&)>& on_progress = {});
+    const std::function<void(const std::string&)>& on_progress = {},
+    const std::string& arm_label = "default");
 
 /// Table 2: every object at the centre of the workspace, both planners.
 std::vector<ReachabilityRow> run_table2(const ReachabilityBenchmarkOptions& options,

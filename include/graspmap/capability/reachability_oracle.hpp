@@ -1,5 +1,6 @@
 #pragma once
 
+#include <memory>
 #include <string>
 
 #include <Eigen/Core>
@@ -22,6 +23,15 @@ struct OracleDescription {
   std::string solver;      ///< the IK that decided reachability
 };
 
+/// One thread's run of related queries (a voxel's sphere points and rolls, in their fixed order).
+/// An answer may use the earlier queries of the same session (warm starts from their solutions)
+/// but nothing else, so it depends only on the sequence of queries, never on threads.
+class ReachabilitySession {
+ public:
+  virtual ~ReachabilitySession() = default;
+  virtual bool reachable(const Eigen::Isometry3d& tip_in_base) = 0;
+};
+
 /// Decides whether the arm's tip (flange) frame, given in the arm's base frame, is reachable.
 ///
 /// The capability map is built from, and evaluated against, this interface only, so it does not
@@ -34,6 +44,8 @@ class ReachabilityOracle {
   /// A ball containing every reachable tip position (used to skip voxels without IK).
   virtual ReachSphere reach() const = 0;
   virtual OracleDescription description() const = 0;
+  /// A session for one voxel's queries; the default answers each by reachable().
+  virtual std::unique_ptr<ReachabilitySession> session() const;
 };
 
 }  // namespace graspmap

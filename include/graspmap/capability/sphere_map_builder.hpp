@@ -64,6 +64,28 @@ ReachabilitySphereMap build_sphere_map(const ReachabilityOracle& oracle,
                                        const BuildOptions& options = {},
                                        BuildReport* report = nullptr);
 
+/// How two sphere maps (or two oracles' samples of the same voxels) agree per (voxel, sphere
+/// point): the bits the capability map is fitted from. Points outside the reach ball count as
+/// unreachable in both.
+struct SphereBitCounts {
+  std::uint64_t voxels = 0;
+  std::uint64_t both = 0;  ///< reachable in both
+  std::uint64_t neither = 0;
+  std::uint64_t only_first = 0;   ///< reachable in the first only
+  std::uint64_t only_second = 0;  ///< reachable in the second only
+  std::uint64_t total() const { return both + neither + only_first + only_second; }
+  double agreement() const {
+    return total() ? static_cast<double>(both + neither) / static_cast<double>(total()) : 0.0;
+  }
+  void add(std::span<const std::uint64_t> first, std::span<const std::uint64_t> second, int points);
+};
+
+/// Compares the sampled voxels of two sphere maps of the same grid, points and rolls
+/// (InputError otherwise; the arms and solvers may differ). Voxels not sampled in both are
+/// left out.
+SphereBitCounts compare_sphere_maps(const ReachabilitySphereMap& first,
+                                    const ReachabilitySphereMap& second);
+
 /// What a build of the whole map would cost, from a sample of its voxels.
 struct BuildEstimate {
   std::size_t voxels_to_sample = 0;  ///< voxels of the map not wholly outside the reach
@@ -72,6 +94,9 @@ struct BuildEstimate {
   double seconds = 0.0;            ///< wall time of the timed voxels
   double cpu_seconds = 0.0;        ///< process CPU time of the timed voxels
   int threads = 1;
+  /// With a reference oracle: the timed voxels' bits against the reference's bits of the same
+  /// voxels (first: the timed oracle), sampled after the clock stopped.
+  SphereBitCounts against_reference;
   /// The whole map's sampling time extrapolated from the timed voxels: wall time, and CPU
   /// time divided over the threads (the wall time on otherwise idle cores).
   double extrapolated_seconds() const;
@@ -80,8 +105,10 @@ struct BuildEstimate {
 
 /// Samples `voxels` of the map's voxels inside the reach, drawn uniformly without replacement
 /// (seeded), on `threads` threads, and extrapolates the build's sampling time. Builds no map.
+/// With `reference`, the same voxels are also sampled by it (untimed) and the bits compared.
 BuildEstimate estimate_build(const ReachabilityOracle& oracle, const MapSettings& settings,
-                             std::size_t voxels, std::uint64_t seed = 1, int threads = 0);
+                             std::size_t voxels, std::uint64_t seed = 1, int threads = 0,
+                             const ReachabilityOracle* reference = nullptr);
 
 /// The number of build threads for a request (0 = hardware concurrency, at least 1).
 int resolve_thread_count(int requested);

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <optional>
+#include <span>
 
 #include <Eigen/Geometry>
 
@@ -38,10 +39,25 @@ class NumericIkSolver final : public IkSolver {
   std::optional<JointVector> solve(const Eigen::Isometry3d& tip_in_base, IkScratch& scratch,
                                    const JointVector* seed = nullptr) const override;
 
+  /// Descents from each of `starts` in order, then from `random_restarts` joint vectors drawn
+  /// from the scratch's Rng, each of at most `max_iterations` (0: the options' count); the first
+  /// FK-verified solution within the limits is returned. solve() is this with the seed (or the
+  /// mid-range vector) as the one start and the options' restarts. With `stop_on_stall`, a
+  /// descent also gives up when 10 iterations cut its cost by less than 10 % while it is still
+  /// above (1 cm)^2 (where many starts are tried, a creeping descent is cheaper to drop than to
+  /// finish). Starts of the wrong size are an InputError.
+  std::optional<JointVector> solve_from(const Eigen::Isometry3d& tip_in_base, IkScratch& scratch,
+                                        std::span<const JointVector> starts, int random_restarts,
+                                        int max_iterations = 0, bool stop_on_stall = false) const;
+
   /// One damped least-squares descent from `start`; true when it converged (result in `q`).
-  bool descend(const Eigen::Isometry3d& tip_in_base, JointVector& q, IkScratch& scratch) const;
+  bool descend(const Eigen::Isometry3d& tip_in_base, JointVector& q, IkScratch& scratch,
+               int max_iterations = 0, bool stop_on_stall = false) const;
 
  private:
+  /// A converged descent's result, checked again by forward kinematics and the limits.
+  bool verified(const Eigen::Isometry3d& tip_in_base, const JointVector& q) const;
+
   KinematicChain chain_;
   NumericIkOptions options_;
   JointVector sample_lower_;  ///< finite sampling range for restarts
