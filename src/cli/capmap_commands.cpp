@@ -349,7 +349,7 @@ void register_eval(CLI::App& capmap) {
         evaluate_map(map, oracle, args->samples, args->seed, args->threads);
     const AgreementCounts& inside = result.reach_sphere;
     nlohmann::json out = {{"map", args->path},
-                          {"solver", std::string(oracle.solver().name())},
+                          {"solver", oracle.description().solver},
                           {"solver_exact", oracle.solver().exact()},
                           {"voxel_size", map.grid().edge()},
                           {"seed", args->seed},
