@@ -1,7 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <sys/mman.h>
+
 #include <cstring>
-#include <memory>
 
 #include "graspmap/core/setup_profile.hpp"
 
@@ -19,9 +20,13 @@ TEST(SetupProfile, EachStepHasItsOwnPeak) {
   constexpr std::size_t kBytes = 64u << 20;
   {
     const SetupStep step("touch 64 MB");
-    const auto block = std::make_unique<char[]>(kBytes);
-    std::memset(block.get(), 1, kBytes);
+    // Straight from the kernel and back: the sanitizers' allocator keeps freed blocks in its
+    // quarantine (resident), which would say nothing about the profile.
+    void* block = mmap(nullptr, kBytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    ASSERT_NE(block, MAP_FAILED);
+    std::memset(block, 1, kBytes);
     EXPECT_GE(resident_mb(), before + 60.0);
+    ASSERT_EQ(munmap(block, kBytes), 0);
   }
   { const SetupStep step("nothing"); }
   const auto steps = SetupProfile::steps();
