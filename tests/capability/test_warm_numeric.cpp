@@ -61,8 +61,7 @@ TEST(WarmNumericReachability, AgreesWithTheAnalyticMapAsWellAsTheColdOne) {
 // Warm starts come only from the voxel's own queries and a table built from a fixed seed: the
 // map is the same on one thread and on two.
 TEST(WarmNumericReachability, MapIsTheSameForOneAndTwoThreads) {
-  const std::filesystem::path urdf = test::require_shared_data(kArms[0].urdf);
-  if (urdf.empty()) GTEST_SKIP() << "shared data missing";
+  GRASPMAP_REQUIRE_SHARED(urdf, kArms[0].urdf);
   const ArmReachabilityOracle warm(ArmModel::load(urdf, kArms[0].base, kArms[0].tip), urdf.string(),
                                    Choice::numeric);
   MapSettings settings;

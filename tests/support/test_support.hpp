@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -53,3 +54,11 @@ void write_bytes(const std::filesystem::path& path, const std::string& bytes);
 #define GRASPMAP_REQUIRE_SHARED(var, relative)                                       \
   const std::filesystem::path var = ::graspmap::test::require_shared_data(relative); \
   if (var.empty()) GTEST_SKIP() << "shared data missing: " << relative
+
+/// Skips a test of the viewer page when the library was built without three.js (Debian's
+/// libjs-three) on a developer machine; fails in CI, where `graspmap.sh deps` installs it.
+#define GRASPMAP_REQUIRE_VIEWER()                                                           \
+  if (!::graspmap::viewer_available()) {                                                    \
+    if (std::getenv("CI") != nullptr) FAIL() << "CI is set but the viewer has no three.js"; \
+    GTEST_SKIP() << "built without three.js (libjs-three)";                                 \
+  }

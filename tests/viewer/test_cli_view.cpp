@@ -13,7 +13,7 @@ namespace {
 namespace fs = std::filesystem;
 
 TEST(ViewCli, WritesAPageOfABuiltInObject) {
-  if (!viewer_available()) GTEST_SKIP() << "built without three.js (libjs-three)";
+  GRASPMAP_REQUIRE_VIEWER();
   const fs::path dir = test::temp_dir("view-cli");
   write_text_atomically(dir / "stats.json", R"({"funnel": [{"stage": "a", "in": 4, "out": 2}]})");
   const test::CommandResult r =

@@ -142,7 +142,7 @@ TEST(ViewerData, RefusesInconsistentContent) {
 }
 
 TEST(ViewerPage, IsOneFileWithThreeJsAndNothingClosesItsScriptsEarly) {
-  if (!viewer_available()) GTEST_SKIP() << "built without three.js (libjs-three)";
+  GRASPMAP_REQUIRE_VIEWER();
   ViewerContent content;
   content.title = "mug </script><b>";
   content.object = test::grid_mesh(1);
