@@ -53,6 +53,10 @@ void HandAwareOptions::validate() const {
     throw InputError("hand-aware sampler: clearance_slack must be in [0, 0.05] m");
   if (!std::isfinite(anchor_fraction) || anchor_fraction <= 0.0 || anchor_fraction > 1.0)
     throw InputError("hand-aware sampler: anchor_fraction must be in (0, 1]");
+  if (max_finger_samples < 1 || max_finger_samples > 10'000'000)
+    throw InputError("hand-aware sampler: max_finger_samples must be in [1, 10000000]");
+  if (!std::isfinite(finger_gap) || finger_gap < 0.0 || finger_gap > 0.05)
+    throw InputError("hand-aware sampler: finger_gap must be in [0, 0.05] m");
 }
 
 HandAwareGenerationStage::HandAwareGenerationStage(
@@ -215,6 +219,25 @@ std::unique_ptr<StageScratch> HandAwareGenerationStage::make_scratch() const {
 bool HandAwareGenerationStage::touch(std::size_t finger, const Eigen::Isometry3d& palm,
                                      Contact& contact, std::size_t& sample, StageScratch* scratch,
                                      Rng& rng) const {
+  // Windows of the library, from a random place, until a sample touches or the search budget
+  // is spent: most fingers touch in the first window, and a finger that does not (on a ball,
+  // most of them) still gets the whole library rather than the proposal being thrown away
+  // after the palm and the fingers before it were placed.
+  const std::size_t size = centers_[finger].size();
+  const std::size_t window = std::min(options_.finger_samples, size);
+  const std::size_t budget = std::min(std::max(options_.max_finger_samples, window), size);
+  const std::size_t first = rng.below(size);
+  for (std::size_t scanned = 0; scanned < budget; scanned += window) {
+    const std::size_t count = std::min(window, budget - scanned);
+    screen_samples(finger, palm, (first + scanned) % size, count, scratch);
+    if (draw_touching(finger, palm, contact, sample, scratch, rng)) return true;
+  }
+  return false;
+}
+
+void HandAwareGenerationStage::screen_samples(std::size_t finger, const Eigen::Isometry3d& palm,
+                                              std::size_t first, std::size_t count,
+                                              StageScratch* scratch) const {
   auto& work = *static_cast<TouchScratch*>(scratch);
   auto& touching = work.touching;
   touching.clear();
@@ -230,9 +253,7 @@ bool HandAwareGenerationStage::touch(std::size_t finger, const Eigen::Isometry3d
   const std::vector<Eigen::Vector3d>& centers = centers_[finger];
   const std::vector<Eigen::Vector3d>& pads = pads_[finger];
   const std::size_t size = centers.size();
-  const std::size_t window = std::min(options_.finger_samples, size);
-  const std::size_t first = rng.below(size);
-  for (std::size_t i = 0; i < window; ++i) {
+  for (std::size_t i = 0; i < count; ++i) {
     const std::size_t k = first + i < size ? first + i : first + i - size;
     const Eigen::Vector3d center = palm * centers[k];
     if (!reach_box_.contains(center)) continue;
@@ -263,6 +284,17 @@ bool HandAwareGenerationStage::touch(std::size_t finger, const Eigen::Isometry3d
   for (std::size_t i = 0; i < touching.size(); ++i)
     if (i == 0 || touching[i].first != touching[i - 1].first)
       starts.push_back(static_cast<std::uint32_t>(i));
+}
+
+bool HandAwareGenerationStage::draw_touching(std::size_t finger, const Eigen::Isometry3d& palm,
+                                             Contact& contact, std::size_t& sample,
+                                             StageScratch* scratch, Rng& rng) const {
+  auto& work = *static_cast<TouchScratch*>(scratch);
+  auto& touching = work.touching;
+  auto& starts = work.patch_starts;
+  const double radius = configurator_->hand().fingers()[finger].tip.radius;
+  const std::vector<Eigen::Vector3d>& centers = centers_[finger];
+  const std::vector<Eigen::Vector3d>& pads = pads_[finger];
   for (int tries = 0; tries < options_.contact_tries && !starts.empty(); ++tries) {
     const std::size_t patch = rng.below(starts.size());
     const std::size_t begin = starts[patch];
@@ -285,7 +317,7 @@ bool HandAwareGenerationStage::touch(std::size_t finger, const Eigen::Isometry3d
     if (!(gradient.norm() > 0.0)) continue;
     const SurfacePoint nearest = locator_->closest(center - estimate * gradient.normalized());
     const double gap = (center - nearest.point).norm() - radius;
-    if (std::abs(gap) > tolerance) continue;
+    if (std::abs(gap) > options_.touch_tolerance) continue;
     const Eigen::Vector3d& normal = mesh_->normal(nearest.face);
     // The sphere must sit outside the face it touches and push into it within the cone.
     if ((center - nearest.point).dot(normal) <= 0.0) continue;
@@ -322,7 +354,7 @@ bool HandAwareGenerationStage::apart(
     for (std::size_t i = 0; i < spheres.size(); ++i)
       for (std::size_t j = 0; j < chosen[other].size(); ++j)
         if ((spheres[i] - chosen[other][j]).norm() <
-                radii[i] + other_radii[j] - options_.clearance_slack &&
+                radii[i] + other_radii[j] + options_.finger_gap - options_.clearance_slack &&
             !touch_at_zero_[finger][other][i * other_radii.size() + j])
           return false;
   }

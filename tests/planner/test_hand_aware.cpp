@@ -32,23 +32,25 @@ PlannerSetup hand_setup() {
   return setup;
 }
 
-PlanResult plan(const PlanningContext& context, std::size_t count, std::uint64_t seed,
-                int threads) {
+PlanResult plan(const PlanningContext& context, std::size_t count, std::uint64_t seed, int threads,
+                std::uint64_t max_attempts = 0) {
   const GraspPlanner planner(standard_stages(context));
   PlannerOptions options;
   options.count = count;
   options.seed = seed;
   options.threads = threads;
+  options.max_attempts = max_attempts;
   return planner.plan(options);
 }
 
 void plan_and_verify(std::shared_ptr<const TriangleMesh> mesh, const std::string& hand_name,
-                     std::size_t count, bool self_collision = false) {
+                     std::size_t count, bool self_collision = false,
+                     std::uint64_t max_attempts = 0) {
   const auto hand = HandModel::load_named(hand_name);
   PlannerSetup setup = hand_setup();
   setup.self_collision_check = self_collision;
   const PlanningContext context = PlanningContext::create(mesh, hand, setup);
-  const PlanResult result = plan(context, count, 5, 2);
+  const PlanResult result = plan(context, count, 5, 2, max_attempts);
   ASSERT_EQ(result.grasps.size(), count) << "attempts " << result.attempts;
   const QualityEvaluator reference = test::reference_evaluator(context);
   test::VerificationOptions verification;
@@ -81,6 +83,10 @@ TEST(HandAware, MugSphereMartiniGraspsPassReverification) {
 TEST(HandAware, WithTheSelfCollisionCheckNoFingerIsInsideAnother) {
   plan_and_verify(builtin("mug"), "default", test::scaled_count(10, 5), true);
   plan_and_verify(builtin("martini"), "default", test::scaled_count(5, 5), true);
+  // The 8 cm ball, large for this hand: four fingertips on it, apart from each other, are few
+  // samples of the library (2 grasps in 100,000 attempts when each finger scanned one window
+  // of it and the fingers' proxies could touch; now 5 in 16,005 with this seed).
+  plan_and_verify(builtin("sphere"), "default", test::scaled_count(5, 3), true, 50'000);
 }
 
 TEST(HandAware, WithoutTheSelfCollisionCheckFingersDoIntersect) {
@@ -335,6 +341,15 @@ TEST(HandAware, RejectsBadOptions) {
   setup.hand_aware.finger_samples = 0;
   EXPECT_THROW(PlanningContext::create(mesh, HandModel::load_default(), setup), InputError);
   setup.hand_aware.finger_samples = 512;
+  setup.hand_aware.max_finger_samples = 0;
+  EXPECT_THROW(PlanningContext::create(mesh, HandModel::load_default(), setup), InputError);
+  setup.hand_aware.max_finger_samples = 4096;
+  for (const double gap : {-0.001, 0.1, std::nan("")}) {
+    setup.hand_aware.finger_gap = gap;
+    EXPECT_THROW(PlanningContext::create(mesh, HandModel::load_default(), setup), InputError)
+        << gap;
+  }
+  setup.hand_aware.finger_gap = 0.003;
   for (const double fraction : {0.0, -0.5, 1.5, std::nan("")}) {
     setup.hand_aware.anchor_fraction = fraction;
     EXPECT_THROW(PlanningContext::create(mesh, HandModel::load_default(), setup), InputError)

@@ -20,16 +20,25 @@ struct HandAwareOptions {
   /// A library sample of a finger touches the surface when its fingertip sphere is within this
   /// distance (m) of touching it: the configurator closes the rest from the proposal's start.
   double touch_tolerance = 0.003;
-  /// Library samples scanned per finger and proposal (a window of the configurator's posture
-  /// library at a random place): more find a touching sample more often, at a cost per proposal.
+  /// Library samples scanned per finger and proposal at once (a window of the configurator's
+  /// posture library at a random place).
   std::size_t finger_samples = 512;
+  /// A finger whose window yields no touching sample scans the next windows, up to this many
+  /// samples in all (the whole default library): on the 8 cm sphere, where few of a window's
+  /// samples touch, the default hand went from 2 grasps in 100,000 attempts to 30 in 54,678.
+  std::size_t max_finger_samples = 4096;
   /// Touching samples checked exactly (nearest surface point, friction cone, the finger's links
-  /// clear of the object) per finger before the proposal is given up.
+  /// clear of the object) per finger and window before the next window is scanned.
   int contact_tries = 8;
   /// A link proxy sphere (the configurator's clearance proxies) cutting deeper than this (m)
   /// into the object rejects the palm pose (a proxy rigid with the palm) or a finger's sample:
   /// the configurator's clearance phase pushes out shallower cuts.
   double clearance_slack = 0.002;
+  /// With the fingers kept apart: their spheres must clear each other by this much more (m).
+  /// The link proxies lie inside the link meshes the exact self-collision check uses; without
+  /// the gap 187 of the sphere's 216 proposals failed that check after configuration (with it
+  /// none of 30).
+  double finger_gap = 0.003;
   /// Anchor postures: of the library postures that are grasps in themselves, this fraction with
   /// the largest epsilon of their own pads (at least 16 postures; 1 = all).
   double anchor_fraction = 0.5;
@@ -85,6 +94,15 @@ class HandAwareGenerationStage final : public PlannerStage {
   /// palm pose puts nearly on the surface, drawn uniformly; writes its contact. False if none.
   bool touch(std::size_t finger, const Eigen::Isometry3d& palm, Contact& contact,
              std::size_t& sample, StageScratch* scratch, Rng& rng) const;
+  /// Screens `count` library samples of `finger` from `first` on (wrapping) with the palm at
+  /// `palm`: those whose sphere nearly touches the surface, grouped by the patch they touch,
+  /// into the scratch.
+  void screen_samples(std::size_t finger, const Eigen::Isometry3d& palm, std::size_t first,
+                      std::size_t count, StageScratch* scratch) const;
+  /// Draws screened samples (a patch, then a sample in it) until one touches exactly; false
+  /// after HandAwareOptions::contact_tries or when none is left.
+  bool draw_touching(std::size_t finger, const Eigen::Isometry3d& palm, Contact& contact,
+                     std::size_t& sample, StageScratch* scratch, Rng& rng) const;
 
   std::shared_ptr<const TriangleMesh> mesh_;
   std::shared_ptr<const SurfaceLocator> locator_;
