@@ -131,16 +131,6 @@ SignedDistanceField::SignedDistanceField(const TriangleMesh& mesh, DistanceField
   }
 }
 
-double SignedDistanceField::node_distance(const Eigen::Vector3d& p) const {
-  const Eigen::Vector3d u = (p - origin_) / spacing_ + Eigen::Vector3d::Constant(0.5);
-  std::size_t i[3];
-  for (int k = 0; k < 3; ++k) {
-    if (!(u[k] >= 0.0 && u[k] < static_cast<double>(dims_[k]))) return band_;
-    i[k] = static_cast<std::size_t>(u[k]);
-  }
-  return values_[node(i[0], i[1], i[2])];
-}
-
 double SignedDistanceField::distance(const Eigen::Vector3d& p) const {
   Eigen::Vector3d unused;
   return distance(p, unused);

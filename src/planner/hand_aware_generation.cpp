@@ -352,11 +352,14 @@ bool HandAwareGenerationStage::apart(
     if (other == finger || chosen[other].empty()) continue;
     const std::vector<double>& other_radii = finger_sphere_radii_[other];
     for (std::size_t i = 0; i < spheres.size(); ++i)
-      for (std::size_t j = 0; j < chosen[other].size(); ++j)
-        if ((spheres[i] - chosen[other][j]).norm() <
-                radii[i] + other_radii[j] + options_.finger_gap - options_.clearance_slack &&
+      for (std::size_t j = 0; j < chosen[other].size(); ++j) {
+        // Squared lengths: this runs for every sample the field's screen passes.
+        const double limit =
+            radii[i] + other_radii[j] + options_.finger_gap - options_.clearance_slack;
+        if (limit > 0.0 && (spheres[i] - chosen[other][j]).squaredNorm() < limit * limit &&
             !touch_at_zero_[finger][other][i * other_radii.size() + j])
           return false;
+      }
   }
   return true;
 }

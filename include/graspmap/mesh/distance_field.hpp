@@ -43,7 +43,17 @@ class SignedDistanceField {
   /// The stored value at the grid node nearest to p (`band` outside the grid): one memory read,
   /// for screens. Inside the band a node holds the exact distance, so this is within
   /// spacing * sqrt(3) / 2 of the true distance where both lie inside it.
-  double node_distance(const Eigen::Vector3d& p) const;
+  /// Inline: the hand sampler's screen reads it for every library sample it scans.
+  double node_distance(const Eigen::Vector3d& p) const {
+    const Eigen::Vector3d u = (p - origin_) / spacing_ + Eigen::Vector3d::Constant(0.5);
+    std::size_t i[3];
+    for (int k = 0; k < 3; ++k) {
+      // Negated comparison: NaN coordinates land here too.
+      if (!(u[k] >= 0.0 && u[k] < static_cast<double>(dims_[k]))) return band_;
+      i[k] = static_cast<std::size_t>(u[k]);
+    }
+    return values_[node(i[0], i[1], i[2])];
+  }
   double spacing() const { return spacing_; }
   double band() const { return band_; }
   bool is_signed() const { return signed_; }
