@@ -112,7 +112,12 @@ void Writer::fail(const std::string& problem) const {
 }
 
 void Writer::group(const std::string& name) {
-  Handle group(H5Gcreate2(file_, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+  // No modification times in the object headers: the same map gives the same bytes.
+  Handle properties(H5Pcreate(H5P_GROUP_CREATE), H5Pclose);
+  if (!properties.valid() || H5Pset_obj_track_times(properties.get(), false) < 0)
+    fail("cannot set up group " + name);
+  Handle group(H5Gcreate2(file_, name.c_str(), H5P_DEFAULT, properties.get(), H5P_DEFAULT),
+               H5Gclose);
   if (!group.valid()) fail("cannot create group " + name);
 }
 
@@ -161,8 +166,11 @@ void Writer::dataset(const std::string& name, const std::vector<T>& values,
   if (count != values.size()) fail("dataset " + name + ": shape and data disagree");
   Handle space(H5Screate_simple(static_cast<int>(shape.size()), shape.data(), nullptr), H5Sclose);
   const bool checksummed = storage == Storage::checksummed;
-  Handle properties(checksummed ? H5Pcreate(H5P_DATASET_CREATE) : -1, H5Pclose);
-  if (checksummed && !properties.valid()) fail("cannot set up dataset " + name);
+  // No modification times in the object headers (HDF5 records one per dataset by default):
+  // the same data gives the same bytes, so two builds of one map can be compared with cmp.
+  Handle properties(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+  if (!properties.valid() || H5Pset_obj_track_times(properties.get(), false) < 0)
+    fail("cannot set up dataset " + name);
   // Chunking (needed by the checksum filter) is impossible for an empty dataset.
   if (checksummed && count > 0) {
     hsize_t row = 1;
@@ -174,7 +182,7 @@ void Writer::dataset(const std::string& name, const std::vector<T>& values,
       fail("cannot set up dataset " + name);
   }
   Handle set(H5Dcreate2(file_, name.c_str(), file_type<T>(), space.get(), H5P_DEFAULT,
-                        checksummed ? properties.get() : H5P_DEFAULT, H5P_DEFAULT),
+                        properties.get(), H5P_DEFAULT),
              H5Dclose);
   if (!set.valid() || (count > 0 && H5Dwrite(set.get(), memory_type<T>(), H5S_ALL, H5S_ALL,
                                              H5P_DEFAULT, values.data()) < 0))
