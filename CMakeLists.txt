@@ -51,6 +51,18 @@ set_target_properties(graspmap_graspmap PROPERTIES EXPORT_NAME graspmap)
 target_link_libraries(graspmap_graspmap INTERFACE ${GRASPMAP_MODULE_TARGETS})
 add_library(graspmap_all ALIAS graspmap_graspmap)  # the umbrella's former name
 
+# Map builds over MPI ranks (README, "Distributed builds"): the command line's src/distributed,
+# on when Open MPI (or another MPI) is found. Never in the sanitizer build: MPI's own start-up
+# allocations flood LeakSanitizer; the code the builds share with one process is tested there.
+if(NOT GRASPMAP_SANITIZE)
+  find_package(MPI QUIET COMPONENTS C)
+endif()
+option(GRASPMAP_MPI "Let map build and capmap build run across MPI ranks" ${MPI_C_FOUND})
+if(GRASPMAP_MPI)
+  find_package(MPI REQUIRED COMPONENTS C)
+  add_subdirectory(src/distributed)
+endif()
+
 # The JSON forms of results, for the CLI and the tests only (not part of the library's API).
 add_subdirectory(src/io)
 add_subdirectory(src/viewer)

@@ -9,3 +9,8 @@ target_link_libraries(graspmap_cli PRIVATE graspmap::graspmap graspmap_io graspm
 # The installed command finds the installed libraries.
 set_target_properties(graspmap_cli PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 target_compile_options(graspmap_cli PRIVATE ${GRASPMAP_WARNINGS})
+# Under mpirun or srun, map build and capmap build share the work between the ranks.
+if(GRASPMAP_MPI)
+  target_link_libraries(graspmap_cli PRIVATE graspmap_distributed)
+  target_compile_definitions(graspmap_cli PRIVATE GRASPMAP_WITH_MPI=1)
+endif()

@@ -116,32 +116,6 @@ ArmReachabilityOracle oracle_for_map(const ArmSolverOptions& options, const std:
   return oracle;
 }
 
-std::atomic<bool> g_stop_requested{false};
-extern "C" void request_stop(int) {
-  g_stop_requested = true;
-}
-
-/// Stops a build cleanly on Ctrl-C or SIGTERM (a last checkpoint is written); restores the
-/// previous handlers when it goes.
-class StopOnSignal {
- public:
-  StopOnSignal() {
-    g_stop_requested = false;
-    previous_int_ = std::signal(SIGINT, request_stop);
-    previous_term_ = std::signal(SIGTERM, request_stop);
-  }
-  ~StopOnSignal() {
-    std::signal(SIGINT, previous_int_);
-    std::signal(SIGTERM, previous_term_);
-  }
-  StopOnSignal(const StopOnSignal&) = delete;
-  StopOnSignal& operator=(const StopOnSignal&) = delete;
-
- private:
-  void (*previous_int_)(int);
-  void (*previous_term_)(int);
-};
-
 void register_build(CLI::App& capmap) {
   struct Args {
     ArmSolverOptions arm;
@@ -222,7 +196,7 @@ void register_build(CLI::App& capmap) {
     options.checkpoint = args->out + ".checkpoint";
     options.checkpoint_seconds = args->checkpoint_seconds;
     options.progress = args->progress || ProgressBar::stderr_is_terminal();
-    options.stop_requested = [](std::size_t) { return g_stop_requested.load(); };
+    options.stop_requested = [](std::size_t) { return stop_signalled(); };
     BuildReport report;
     ReachabilitySphereMap spheres;
     {

@@ -1,13 +1,20 @@
 #include "cli_common.hpp"
 
+#include <atomic>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <iostream>
+#include <memory>
 #include <sstream>
 
 #include "graspmap/core/atomic_file.hpp"
 #include "graspmap/core/error.hpp"
 #include "graspmap/core/pose.hpp"
+
+#ifdef GRASPMAP_WITH_MPI
+#include "graspmap/distributed/mpi_work_group.hpp"
+#endif
 
 namespace graspmap::cli {
 
@@ -94,6 +101,56 @@ nlohmann::json setup_steps_to_json(const std::vector<SetupStepCost>& steps) {
 
 void note(const std::string& message) {
   std::cerr << message << '\n';
+}
+
+namespace {
+
+std::unique_ptr<WorkGroup>& work_group_instance() {
+  static std::unique_ptr<WorkGroup> group;
+  return group;
+}
+
+std::atomic<bool> g_stop_requested{false};
+extern "C" void request_stop(int) {
+  g_stop_requested = true;
+}
+
+}  // namespace
+
+WorkGroup& work_group() {
+  std::unique_ptr<WorkGroup>& group = work_group_instance();
+  if (!group) {
+#ifdef GRASPMAP_WITH_MPI
+    if (launched_by_mpi()) group = std::make_unique<MpiWorkGroup>();
+#endif
+    if (!group) group = std::make_unique<SingleProcess>();
+  }
+  return *group;
+}
+
+void end_job_after_failure([[maybe_unused]] int code) {
+#ifdef GRASPMAP_WITH_MPI
+  auto* mpi = dynamic_cast<MpiWorkGroup*>(work_group_instance().get());
+  if (mpi != nullptr && mpi->size() > 1) {
+    std::cerr.flush();
+    mpi->abort(code);
+  }
+#endif
+}
+
+bool stop_signalled() {
+  return g_stop_requested.load();
+}
+
+StopOnSignal::StopOnSignal() {
+  g_stop_requested = false;
+  previous_int_ = std::signal(SIGINT, request_stop);
+  previous_term_ = std::signal(SIGTERM, request_stop);
+}
+
+StopOnSignal::~StopOnSignal() {
+  std::signal(SIGINT, previous_int_);
+  std::signal(SIGTERM, previous_term_);
 }
 
 nlohmann::json number_or_null(double value) {

@@ -10,6 +10,7 @@
 #include <Eigen/Geometry>
 
 #include "graspmap/core/setup_profile.hpp"
+#include "graspmap/core/work_group.hpp"
 #include "graspmap/kinematics/kinematic_chain.hpp"
 #include "graspmap/mesh/mesh_io.hpp"
 
@@ -100,6 +101,31 @@ void add_quality_convention_options(CLI::App& command, std::string& gws, std::st
 
 /// A message for a person on stderr.
 void note(const std::string& message);
+
+/// The processes `map build` and `capmap build` share their work with: the ranks of the MPI
+/// job when an MPI launcher (mpirun, srun) started graspmap and it was built with GRASPMAP_MPI,
+/// else this process alone. MPI is initialised on the first call, never in a plain run.
+WorkGroup& work_group();
+/// After this rank failed: ends the whole MPI job with `code` (the other ranks would wait for
+/// it forever). Does nothing in a plain run or when MPI was never initialised.
+void end_job_after_failure(int code);
+
+/// True once SIGINT or SIGTERM arrived while a StopOnSignal was alive.
+bool stop_signalled();
+
+/// Turns Ctrl-C and SIGTERM into a request to stop (stop_signalled) while it lives, so a long
+/// build can write a last checkpoint; restores the previous handlers when it goes.
+class StopOnSignal {
+ public:
+  StopOnSignal();
+  ~StopOnSignal();
+  StopOnSignal(const StopOnSignal&) = delete;
+  StopOnSignal& operator=(const StopOnSignal&) = delete;
+
+ private:
+  void (*previous_int_)(int);
+  void (*previous_term_)(int);
+};
 
 // Each module's subcommands are registered by one function, defined in its own file.
 void register_object_commands(CLI::App& app);

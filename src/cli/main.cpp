@@ -41,12 +41,15 @@ int main(int argc, char** argv) {
     report("error", e.what());
     return 1;
   } catch (const graspmap::cli::ExitStatus& status) {
+    graspmap::cli::end_job_after_failure(status.code);
     return status.code;
   } catch (const graspmap::Error& e) {
     report("error", e.what());
+    graspmap::cli::end_job_after_failure(1);
     return 1;
   } catch (const std::exception& e) {
     report("internal error", e.what());
+    graspmap::cli::end_job_after_failure(3);
     return 3;
   }
   return 0;

@@ -2,9 +2,11 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "cli_common.hpp"
+#include "graspmap/core/cancelled.hpp"
 #include "graspmap/core/error.hpp"
 #include "graspmap/core/fnv1a.hpp"
 #include "graspmap/core/progress.hpp"
@@ -225,27 +227,70 @@ struct BuildArgs {
   std::uint64_t seed = 1;
   int threads = 0;
   std::uint64_t max_attempts = 0;
+  double checkpoint_seconds = 30.0;
   std::string out;
 };
 
-void run_build(const BuildArgs& args) {
+/// The build's options that decide its grasps, as CLI11 writes them (one `name=value` line
+/// each), without those that do not: a checkpoint resumes only a build of the same key. Generic
+/// over the options, so one added to the planner set-up later is part of the key too.
+std::string checkpoint_key(const CLI::App& build) {
+  static const std::vector<std::string> kNotInKey = {"out", "threads", "grasps", "max-attempts",
+                                                     "checkpoint-seconds"};
+  std::istringstream lines(build.config_to_str(true, false));
+  std::string key;
+  for (std::string line; std::getline(lines, line);) {
+    const std::string name = line.substr(0, line.find('='));
+    if (std::find(kNotInKey.begin(), kNotInKey.end(), name) == kNotInKey.end()) key += line + '\n';
+  }
+  return key;
+}
+
+void run_build(const BuildArgs& args, const std::string& key) {
   const PlannerSetup setup = args.setup.to_planner_setup();
   const auto mesh = args.setup.load_object();
   const PlanningContext context = PlanningContext::create(mesh, args.setup.load_hand(), setup);
+  WorkGroup& group = work_group();
   GraspMapBuildOptions options;
   options.grasps = args.grasps;
   options.seed = args.seed;
   options.threads = args.threads;
   options.max_attempts = args.max_attempts;
-  ProgressBar progress("grasp map", args.grasps);
+  options.checkpoint = args.out + ".checkpoint";
+  options.checkpoint_seconds = args.checkpoint_seconds;
+  options.checkpoint_key = key;
+  options.stop_requested = stop_signalled;
+  ProgressBar progress("grasp map", args.grasps,
+                       group.coordinator() && ProgressBar::stderr_is_terminal());
   options.on_progress = [&](std::size_t found, std::uint64_t) { progress.set(found); };
-  const GraspMap map = build_grasp_map(context, options);
+  GraspMapBuildReport report;
+  std::optional<GraspMap> built;
+  try {
+    const StopOnSignal stop_on_signal;
+    built = build_grasp_map(context, options, group, &report);
+  } catch (const Cancelled&) {
+    throw Error("build interrupted; progress saved in " + options.checkpoint.string() +
+                ", rerun the same command to resume");
+  }
   progress.finish();
+  if (!built) return;  // another rank: rank 0 writes the map
+  const GraspMap& map = *built;
   save_grasp_map(map, args.out);
+  std::error_code ec;
+  std::filesystem::remove(options.checkpoint, ec);
   if (map.grasps() < args.grasps)
     note("graspmap: only " + std::to_string(map.grasps()) + " of " + std::to_string(args.grasps) +
          " grasps within --max-attempts; the map holds those");
-  print_json(map_info(map));
+  nlohmann::json info = map_info(map);
+  if (report.resumed_attempts > 0)
+    info["resumed"] = {{"attempts", report.resumed_attempts}, {"grasps", report.resumed_grasps}};
+  if (group.size() > 1)
+    info["distributed"] = {{"ranks", report.ranks},
+                           {"rounds", report.rounds},
+                           {"attempts_run", report.attempts_run},
+                           {"broadcast_bytes", report.traffic.broadcast_bytes},
+                           {"gathered_bytes", report.traffic.gathered_bytes}};
+  print_json(info);
 }
 
 }  // namespace
@@ -302,7 +347,8 @@ void add_build_command(CLI::App& map_command) {
   CLI::App* build = map_command.add_subcommand(
       "build",
       "plan grasps (by default with the paper's original, uniform planner) and store their "
-      "grasp map");
+      "grasp map (resumes from OUT.checkpoint if present; under mpirun or srun the ranks share "
+      "the attempts)");
   args->setup.add_to(*build, ContactSampling::Uniform);
   build->add_option("--grasps", args->grasps, "accepted grasps folded into the map")
       ->check(CLI::Range(1, 100000000))
@@ -313,8 +359,13 @@ void add_build_command(CLI::App& map_command) {
       ->add_option("--max-attempts", args->max_attempts,
                    "give up after this many attempts (0 = the planner's default)")
       ->capture_default_str();
+  build
+      ->add_option("--checkpoint-seconds", args->checkpoint_seconds,
+                   "seconds between checkpoints in OUT.checkpoint (a rerun resumes from it)")
+      ->check(finite_range(0.01, 1e6))
+      ->capture_default_str();
   add_out_option(*build, args->out, "grasp map file (HDF5)")->required();
-  build->callback([args] { run_build(*args); });
+  build->callback([args, build] { run_build(*args, checkpoint_key(*build)); });
 }
 
 struct TuneArgs {

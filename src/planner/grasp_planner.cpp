@@ -181,7 +181,40 @@ std::vector<Grasp> collect_accepted(std::vector<Worker>& workers) {
   return round;
 }
 
+// Runs attempts [begin, begin + size) on `threads` threads: records[i] (and faces[i]) for
+// attempt begin + i, the accepted grasps in the workers' lists.
+void run_round(const AttemptRunner& runner, std::uint64_t begin, std::uint64_t size, int threads,
+               const std::function<bool()>& stop_requested, std::vector<Worker>& workers,
+               std::vector<AttemptRecord>& records, std::vector<std::vector<std::size_t>>* faces) {
+  const std::size_t tasks = (size + kAttemptsPerTask - 1) / kAttemptsPerTask;
+  parallel_for(tasks, threads, [&](std::size_t task, std::size_t thread) {
+    if (stop_requested && stop_requested()) throw Cancelled();
+    const std::uint64_t first = task * kAttemptsPerTask;
+    const std::uint64_t last = std::min(size, first + kAttemptsPerTask);
+    for (std::uint64_t local = first; local < last; ++local)
+      runner.run(begin + local, workers[thread], records[local],
+                 faces ? &(*faces)[local] : nullptr);
+  });
+}
+
+std::vector<Worker> make_workers(const std::vector<std::shared_ptr<const PlannerStage>>& stages,
+                                 int threads) {
+  std::vector<Worker> workers(static_cast<std::size_t>(threads));
+  for (Worker& worker : workers)
+    for (const auto& stage : stages) worker.scratch.push_back(stage->make_scratch());
+  return workers;
+}
+
+int resolve_threads(int requested) {
+  return requested > 0 ? requested
+                       : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
 }  // namespace
+
+std::uint64_t PlannerOptions::attempt_limit() const {
+  return max_attempts > 0 ? max_attempts : std::max<std::uint64_t>(200000, 20000 * count);
+}
 
 double PlanResult::time_per_grasp_ms() const {
   return grasps.empty() ? std::numeric_limits<double>::infinity()
@@ -218,17 +251,11 @@ GraspPlanner::GraspPlanner(std::vector<std::shared_ptr<const PlannerStage>> stag
 
 PlanResult GraspPlanner::plan(const PlannerOptions& options) const {
   if (options.count == 0) throw InputError("the number of grasps must be at least 1");
-  const std::uint64_t max_attempts = options.max_attempts > 0
-                                         ? options.max_attempts
-                                         : std::max<std::uint64_t>(200000, 20000 * options.count);
-  const int threads = options.threads > 0
-                          ? options.threads
-                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const std::uint64_t max_attempts = options.attempt_limit();
+  const int threads = resolve_threads(options.threads);
   const Stopwatch clock;
 
-  std::vector<Worker> workers(static_cast<std::size_t>(threads));
-  for (Worker& worker : workers)
-    for (const auto& stage : stages_) worker.scratch.push_back(stage->make_scratch());
+  std::vector<Worker> workers = make_workers(stages_, threads);
 
   const AttemptRunner runner(stages_, counter_offsets_, options.seed);
   FunnelTally funnel(stages_, counter_offsets_);
@@ -243,15 +270,8 @@ PlanResult GraspPlanner::plan(const PlannerOptions& options) const {
         std::min(next_round_size(begin, result.grasps.size(), options.count), max_attempts - begin);
     records.assign(size, AttemptRecord{});
     if (keep_faces && faces.size() < size) faces.resize(size);
-    const std::size_t tasks = (size + kAttemptsPerTask - 1) / kAttemptsPerTask;
-    parallel_for(tasks, threads, [&](std::size_t task, std::size_t thread) {
-      if (options.stop_requested && options.stop_requested()) throw Cancelled();
-      const std::uint64_t first = task * kAttemptsPerTask;
-      const std::uint64_t last = std::min(size, first + kAttemptsPerTask);
-      for (std::uint64_t local = first; local < last; ++local)
-        runner.run(begin + local, workers[thread], records[local],
-                   keep_faces ? &faces[local] : nullptr);
-    });
+    run_round(runner, begin, size, threads, options.stop_requested, workers, records,
+              keep_faces ? &faces : nullptr);
 
     std::vector<Grasp> round = collect_accepted(workers);
     const std::size_t take = std::min(round.size(), options.count - result.grasps.size());
@@ -285,6 +305,18 @@ PlanResult GraspPlanner::plan(const PlannerOptions& options) const {
   result.exhausted = result.grasps.size() < options.count;
   result.seconds = clock.seconds();
   return result;
+}
+
+std::vector<Grasp> GraspPlanner::run_attempts(std::uint64_t seed, std::uint64_t first,
+                                              std::uint64_t last, int threads,
+                                              const std::function<bool()>& stop_requested) const {
+  if (last <= first) return {};
+  const int workers_wanted = resolve_threads(threads);
+  std::vector<Worker> workers = make_workers(stages_, workers_wanted);
+  const AttemptRunner runner(stages_, counter_offsets_, seed);
+  std::vector<AttemptRecord> records(last - first);
+  run_round(runner, first, last - first, workers_wanted, stop_requested, workers, records, nullptr);
+  return collect_accepted(workers);
 }
 
 }  // namespace graspmap

@@ -38,6 +38,9 @@ struct PlannerOptions {
   /// within those attempts and throws Cancelled (core/cancelled.hpp). A round can run for seconds
   /// on hard objects, so polling once per round would not let a user interrupt promptly.
   std::function<bool()> stop_requested;
+
+  /// max_attempts, or its default for `count`.
+  std::uint64_t attempt_limit() const;
 };
 
 struct PlanResult {
@@ -66,6 +69,13 @@ class GraspPlanner {
   explicit GraspPlanner(const PlannerPipeline& pipeline) : GraspPlanner(pipeline.stages()) {}
 
   PlanResult plan(const PlannerOptions& options) const;
+  /// The grasps that attempts [first, last) of `seed` accept, in attempt order, without their
+  /// funnels: the same grasps plan() finds among those attempts, so a build can split a plan's
+  /// attempts over processes and take the first grasps of the concatenation (grasp maps over
+  /// MPI). `threads` and `stop_requested` as in PlannerOptions.
+  std::vector<Grasp> run_attempts(std::uint64_t seed, std::uint64_t first, std::uint64_t last,
+                                  int threads = 0,
+                                  const std::function<bool()>& stop_requested = {}) const;
   const std::vector<std::shared_ptr<const PlannerStage>>& stages() const { return stages_; }
 
  private:
