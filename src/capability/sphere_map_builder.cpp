@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <condition_variable>
 #include <ctime>
@@ -85,6 +86,23 @@ ReachabilitySphereMap resume_or_start(const MapHeader& header, const std::filesy
   return fresh;
 }
 
+/// The voxels still pending that need IK, in voxel order; marks those wholly outside the reach.
+std::vector<std::size_t> voxels_to_sample(ReachabilitySphereMap& map, const VoxelSampler& sampler) {
+  std::vector<std::size_t> pending;
+  for (std::size_t v = 0; v < map.grid().size(); ++v) {
+    if (map.status(v) != ReachabilitySphereMap::Status::pending) continue;
+    if (sampler.outside_reach(map.grid().center(v)))
+      map.set_outside_reach(v);
+    else
+      pending.push_back(v);
+  }
+  return pending;
+}
+
+// Batches of consecutive voxels: large enough to amortise the lock, small enough to balance
+// the two ends of the cube (cheap, mostly unreachable) against the middle.
+constexpr std::size_t kBatch = 8;
+
 }  // namespace
 
 ReachabilitySphereMap build_sphere_map(const ReachabilityOracle& oracle,
@@ -97,19 +115,9 @@ ReachabilitySphereMap build_sphere_map(const ReachabilityOracle& oracle,
   local.resumed_voxels = map.count(ReachabilitySphereMap::Status::sampled);
 
   const VoxelSampler sampler(header);
-  std::vector<std::size_t> pending_voxels;
-  for (std::size_t v = 0; v < map.grid().size(); ++v) {
-    if (map.status(v) != ReachabilitySphereMap::Status::pending) continue;
-    if (sampler.outside_reach(map.grid().center(v)))
-      map.set_outside_reach(v);
-    else
-      pending_voxels.push_back(v);
-  }
+  const std::vector<std::size_t> pending_voxels = voxels_to_sample(map, sampler);
   local.skipped_voxels = map.count(ReachabilitySphereMap::Status::outside_reach);
 
-  // Batches of consecutive voxels: large enough to amortise the lock, small enough to balance
-  // the two ends of the cube (cheap, mostly unreachable) against the middle.
-  constexpr std::size_t kBatch = 8;
   const std::size_t batches = (pending_voxels.size() + kBatch - 1) / kBatch;
   const int threads = std::min<int>(resolve_thread_count(options.threads),
                                     static_cast<int>(std::max<std::size_t>(batches, 1)));
@@ -191,6 +199,107 @@ ReachabilitySphereMap build_sphere_map(const ReachabilityOracle& oracle,
   local.sampled_voxels = map.count(ReachabilitySphereMap::Status::sampled) - local.resumed_voxels;
   local.oracle_calls = calls.load();
   local.interrupted = !map.complete();
+  local.seconds = clock.seconds();
+  if (report) *report = local;
+  return map;
+}
+
+std::optional<ReachabilitySphereMap> build_sphere_map(const ReachabilityOracle& oracle,
+                                                      const MapSettings& settings,
+                                                      const BuildOptions& options, WorkGroup& group,
+                                                      BuildReport* report) {
+  Stopwatch clock;
+  BuildReport local;
+  const MapHeader header = MapHeader::for_oracle(oracle, settings);
+  const VoxelSampler sampler(header);
+  const int threads = resolve_thread_count(options.threads);
+  // Rank 0 holds the map; the others only sample the voxels it hands out.
+  std::optional<ReachabilitySphereMap> map;
+  std::vector<std::uint64_t> pending;
+  if (group.coordinator()) {
+    map.emplace(resume_or_start(header, options.checkpoint));
+    local.resumed_voxels = map->count(ReachabilitySphereMap::Status::sampled);
+    for (const std::size_t v : voxels_to_sample(*map, sampler)) pending.push_back(v);
+    local.skipped_voxels = map->count(ReachabilitySphereMap::Status::outside_reach);
+  }
+  pending = broadcast_values(group, std::move(pending));
+  const std::size_t words = (static_cast<std::size_t>(header.points) + 63) / 64;
+  // A round gives every thread of every rank a few batches: enough to balance them, few
+  // enough that checkpoints and stop requests come often.
+  const std::uint64_t round_voxels =
+      4 * kBatch * static_cast<std::uint64_t>(threads) * static_cast<std::uint64_t>(group.size());
+  ProgressBar progress("capability map", pending.size(), group.coordinator() && options.progress);
+  auto last_checkpoint = std::chrono::steady_clock::now();
+  const auto checkpoint = [&] {
+    if (options.checkpoint.empty()) return;
+    save_checkpoint(options.checkpoint, *map);
+    ++local.checkpoints_written;
+    last_checkpoint = std::chrono::steady_clock::now();
+  };
+
+  std::uint64_t next = 0;
+  for (bool stop = false;;) {
+    WorkRound round;
+    if (group.coordinator()) {
+      if (stop)
+        round.kind = WorkRound::cancelled;
+      else if (next >= pending.size())
+        round.kind = WorkRound::finished;
+      else
+        round = {WorkRound::run, next,
+                 std::min<std::uint64_t>(round_voxels, pending.size() - next)};
+    }
+    round = broadcast_round(group, round);
+    if (round.kind != WorkRound::run) {
+      local.interrupted = round.kind == WorkRound::cancelled;
+      break;
+    }
+    const WorkShare share = work_share(round.size, group.rank(), group.size());
+    const std::uint64_t count = share.last - share.first;
+    std::vector<std::uint64_t> bits(count * words);
+    std::vector<std::uint64_t> calls(count, 0);
+    parallel_for(count, threads, [&](std::size_t t, std::size_t) {
+      const auto voxel = static_cast<std::size_t>(pending[round.first + share.first + t]);
+      calls[t] = sampler.sample(oracle, header.grid.center(voxel),
+                                std::span(bits).subspan(t * words, words));
+    });
+    ByteWriter out;
+    std::uint64_t share_calls = 0;
+    for (const std::uint64_t c : calls) share_calls += c;
+    out.put(share_calls);
+    out.put_all<std::uint64_t>(bits);
+    const std::vector<std::vector<std::uint8_t>> shares = group.gather(out.bytes());
+    if (!group.coordinator()) continue;
+    for (int r = 0; r < group.size(); ++r) {
+      ByteReader in(shares[static_cast<std::size_t>(r)]);
+      local.oracle_calls += in.get<std::uint64_t>();
+      const std::vector<std::uint64_t> rank_bits = in.get_all<std::uint64_t>();
+      const WorkShare theirs = work_share(round.size, r, group.size());
+      if (rank_bits.size() != (theirs.last - theirs.first) * words)
+        throw Error("rank " + std::to_string(r) + " sent the bits of another number of voxels");
+      for (std::uint64_t t = 0; t < theirs.last - theirs.first; ++t)
+        map->set_sampled(static_cast<std::size_t>(pending[round.first + theirs.first + t]),
+                         std::span<const std::uint64_t>(rank_bits).subspan(t * words, words));
+    }
+    next = round.first + round.size;
+    progress.advance(round.size);
+    const auto done = static_cast<std::size_t>(next);
+    if (options.stop_requested && options.stop_requested(done)) {
+      stop = true;
+      if (next < pending.size()) checkpoint();
+    } else if (next < pending.size() &&
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint)
+                       .count() >= options.checkpoint_seconds) {
+      checkpoint();
+    }
+  }
+  if (!group.coordinator()) {
+    if (report) *report = local;
+    return std::nullopt;
+  }
+  progress.finish();
+  local.sampled_voxels = map->count(ReachabilitySphereMap::Status::sampled) - local.resumed_voxels;
+  local.interrupted = !map->complete();
   local.seconds = clock.seconds();
   if (report) *report = local;
   return map;

@@ -199,9 +199,17 @@ void register_build(CLI::App& capmap) {
     options.stop_requested = [](std::size_t) { return stop_signalled(); };
     BuildReport report;
     ReachabilitySphereMap spheres;
+    WorkGroup& group = work_group();
     {
       const StopOnSignal stop_on_signal;
-      spheres = build_sphere_map(oracle, args->settings, options, &report);
+      if (group.size() == 1) {
+        spheres = build_sphere_map(oracle, args->settings, options, &report);
+      } else {
+        std::optional<ReachabilitySphereMap> built =
+            build_sphere_map(oracle, args->settings, options, group, &report);
+        if (!built) return;  // another rank: rank 0 fits and writes the map
+        spheres = std::move(*built);
+      }
     }
     if (report.interrupted)
       throw Error("build interrupted; progress saved in " + options.checkpoint.string() +
@@ -212,18 +220,23 @@ void register_build(CLI::App& capmap) {
     save_capability_file(args->out, spheres, map);
     std::error_code ec;
     std::filesystem::remove(options.checkpoint, ec);
-    print_json({{"out", args->out},
-                {"arm", header_json(map.header())},
-                {"voxels_sampled", report.sampled_voxels},
-                {"voxels_resumed", report.resumed_voxels},
-                {"voxels_outside_reach", report.skipped_voxels},
-                {"ik_calls", report.oracle_calls},
-                {"threads", resolve_thread_count(args->threads)},
-                {"sampling_seconds", report.seconds},
-                {"fitting_seconds", fit_seconds},
-                {"mean_sfe", map.mean_sfe()},
-                {"nonempty_voxels", map.nonempty_voxels()},
-                {"shapes", shape_counts(map)}});
+    nlohmann::json result = {{"out", args->out},
+                             {"arm", header_json(map.header())},
+                             {"voxels_sampled", report.sampled_voxels},
+                             {"voxels_resumed", report.resumed_voxels},
+                             {"voxels_outside_reach", report.skipped_voxels},
+                             {"ik_calls", report.oracle_calls},
+                             {"threads", resolve_thread_count(args->threads)},
+                             {"sampling_seconds", report.seconds},
+                             {"fitting_seconds", fit_seconds},
+                             {"mean_sfe", map.mean_sfe()},
+                             {"nonempty_voxels", map.nonempty_voxels()},
+                             {"shapes", shape_counts(map)}};
+    if (group.size() > 1)
+      result["distributed"] = {{"ranks", group.size()},
+                               {"broadcast_bytes", group.traffic().broadcast_bytes},
+                               {"gathered_bytes", group.traffic().gathered_bytes}};
+    print_json(result);
   });
 }
 

@@ -14,4 +14,20 @@ WorkShare work_share(std::uint64_t count, int rank, int ranks) {
   return {first, first + base + (r < extra ? 1 : 0)};
 }
 
+WorkRound broadcast_round(WorkGroup& group, const WorkRound& round) {
+  ByteWriter out;
+  out.put(round);
+  group.broadcast(out.bytes());
+  ByteReader in(out.bytes());
+  return in.get<WorkRound>();
+}
+
+std::vector<std::uint64_t> broadcast_values(WorkGroup& group, std::vector<std::uint64_t> values) {
+  ByteWriter out;
+  out.put_all<std::uint64_t>(values);
+  group.broadcast(out.bytes());
+  ByteReader in(out.bytes());
+  return in.get_all<std::uint64_t>();
+}
+
 }  // namespace graspmap

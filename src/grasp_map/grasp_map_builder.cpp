@@ -261,22 +261,6 @@ std::uint64_t round_attempts(std::uint64_t attempts, std::size_t found, std::siz
   return std::clamp<std::uint64_t>(static_cast<std::uint64_t>(std::ceil(needed)), least, largest);
 }
 
-/// Rank 0's order for a round: attempts [first, first + size), or the end of the planning.
-struct RoundOrder {
-  enum Kind : std::uint8_t { run, finished, cancelled };
-  Kind kind = run;
-  std::uint64_t first = 0;
-  std::uint64_t size = 0;
-};
-
-RoundOrder broadcast_order(WorkGroup& group, RoundOrder order) {
-  ByteWriter out;
-  out.put(order);
-  group.broadcast(out.bytes());
-  ByteReader in(out.bytes());
-  return in.get<RoundOrder>();
-}
-
 }  // namespace
 
 std::optional<GraspMap> build_grasp_map(const PlanningContext& context,
@@ -313,12 +297,12 @@ std::optional<GraspMap> build_grasp_map(const PlanningContext& context,
   };
 
   for (bool cancel = false;;) {
-    RoundOrder order;
+    WorkRound order;
     if (group.coordinator()) {
       if (cancel) {
-        order.kind = RoundOrder::cancelled;
+        order.kind = WorkRound::cancelled;
       } else if (progress.found.size() >= options.grasps || progress.next_attempt >= max_attempts) {
-        order.kind = RoundOrder::finished;
+        order.kind = WorkRound::finished;
       } else {
         order.first = progress.next_attempt;
         order.size = std::min(round_attempts(progress.next_attempt, progress.found.size(),
@@ -326,9 +310,9 @@ std::optional<GraspMap> build_grasp_map(const PlanningContext& context,
                               max_attempts - progress.next_attempt);
       }
     }
-    order = broadcast_order(group, order);
-    if (order.kind == RoundOrder::cancelled) throw Cancelled();
-    if (order.kind == RoundOrder::finished) break;
+    order = broadcast_round(group, order);
+    if (order.kind == WorkRound::cancelled) throw Cancelled();
+    if (order.kind == WorkRound::finished) break;
 
     const WorkShare share = work_share(order.size, group.rank(), group.size());
     ByteWriter out;

@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -10,6 +11,7 @@
 
 #include "graspmap/capability/reachability_oracle.hpp"
 #include "graspmap/capability/reachability_sphere_map.hpp"
+#include "graspmap/core/work_group.hpp"
 
 namespace graspmap {
 
@@ -63,6 +65,18 @@ ReachabilitySphereMap build_sphere_map(const ReachabilityOracle& oracle,
                                        const MapSettings& settings,
                                        const BuildOptions& options = {},
                                        BuildReport* report = nullptr);
+
+/// The same map built by the ranks of `group` together: rank 0 resumes the checkpoint and lists
+/// the voxels still to sample; rounds of consecutive listed voxels are split into one contiguous
+/// share per rank (sampled on options.threads threads there) and the bitsets gathered on rank 0,
+/// which alone writes the checkpoint (every checkpoint_seconds, and when stopped), so a rerun
+/// under another number of ranks resumes. Each voxel's bits depend only on the voxel, so the map
+/// is the one build_sphere_map gives in one process. Rank 0 gets the map, the others nullopt;
+/// every rank's report says whether the build was interrupted.
+std::optional<ReachabilitySphereMap> build_sphere_map(const ReachabilityOracle& oracle,
+                                                      const MapSettings& settings,
+                                                      const BuildOptions& options, WorkGroup& group,
+                                                      BuildReport* report = nullptr);
 
 /// How two sphere maps (or two oracles' samples of the same voxels) agree per (voxel, sphere
 /// point): the bits the capability map is fitted from. Points outside the reach ball count as

@@ -71,8 +71,9 @@ class ByteWriter {
   template <class T>
   void put(const T& value) {
     static_assert(std::is_trivially_copyable_v<T>);
-    const auto* p = reinterpret_cast<const std::uint8_t*>(&value);
-    bytes_.insert(bytes_.end(), p, p + sizeof(T));
+    const std::size_t at = bytes_.size();
+    bytes_.resize(at + sizeof(T));
+    std::memcpy(bytes_.data() + at, &value, sizeof(T));
   }
   /// The count, then the values.
   template <class T>
@@ -115,5 +116,20 @@ class ByteReader {
   std::span<const std::uint8_t> bytes_;
   std::size_t at_ = 0;
 };
+
+/// Rank 0's order for the next round of a build: items [first, first + size) of its work list,
+/// or the end (finished, or cancelled by a stop request).
+struct WorkRound {
+  enum Kind : std::uint8_t { run, finished, cancelled };
+  Kind kind = run;
+  std::uint64_t first = 0;
+  std::uint64_t size = 0;
+};
+
+/// Rank 0's `round`, on every rank.
+WorkRound broadcast_round(WorkGroup& group, const WorkRound& round);
+
+/// Rank 0's `values`, on every rank.
+std::vector<std::uint64_t> broadcast_values(WorkGroup& group, std::vector<std::uint64_t> values);
 
 }  // namespace graspmap
