@@ -1,7 +1,9 @@
 #include "graspmap/distributed/mpi_work_group.hpp"
 
+#include <chrono>
 #include <cstdlib>
 #include <limits>
+#include <thread>
 
 #include <mpi.h>
 
@@ -11,6 +13,18 @@ namespace {
 
 void check(int status, const char* call) {
   if (status != MPI_SUCCESS) throw Error(std::string("MPI call ") + call + " failed");
+}
+
+/// Waits for a non-blocking collective by testing it every half millisecond instead of MPI's
+/// busy polling: a rank that finished its share early would otherwise spin on a core that the
+/// other ranks' threads need (measured: 2 ranks x 1 thread used 15 % more CPU time than one
+/// process for the same grasp map), for a latency of at most that half millisecond per call.
+void wait(MPI_Request& request, const char* call) {
+  for (int done = 0;;) {
+    check(MPI_Test(&request, &done, MPI_STATUS_IGNORE), call);
+    if (done) return;
+    std::this_thread::sleep_for(std::chrono::microseconds(500));
+  }
 }
 
 int as_count(std::uint64_t bytes) {
@@ -45,9 +59,13 @@ MpiWorkGroup::~MpiWorkGroup() {
 
 void MpiWorkGroup::broadcast(std::vector<std::uint8_t>& bytes) {
   std::uint64_t size = bytes.size();
-  check(MPI_Bcast(&size, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD), "MPI_Bcast");
+  MPI_Request request;
+  check(MPI_Ibcast(&size, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD, &request), "MPI_Ibcast");
+  wait(request, "MPI_Ibcast");
   bytes.resize(size);
-  check(MPI_Bcast(bytes.data(), as_count(size), MPI_BYTE, 0, MPI_COMM_WORLD), "MPI_Bcast");
+  check(MPI_Ibcast(bytes.data(), as_count(size), MPI_BYTE, 0, MPI_COMM_WORLD, &request),
+        "MPI_Ibcast");
+  wait(request, "MPI_Ibcast");
   ++traffic_.broadcasts;
   traffic_.broadcast_bytes += size;
 }
@@ -56,8 +74,11 @@ std::vector<std::vector<std::uint8_t>> MpiWorkGroup::gather(
     const std::vector<std::uint8_t>& bytes) {
   const std::uint64_t mine = bytes.size();
   std::vector<std::uint64_t> sizes(rank_ == 0 ? static_cast<std::size_t>(size_) : 0);
-  check(MPI_Gather(&mine, 1, MPI_UINT64_T, sizes.data(), 1, MPI_UINT64_T, 0, MPI_COMM_WORLD),
-        "MPI_Gather");
+  MPI_Request request;
+  check(MPI_Igather(&mine, 1, MPI_UINT64_T, sizes.data(), 1, MPI_UINT64_T, 0, MPI_COMM_WORLD,
+                    &request),
+        "MPI_Igather");
+  wait(request, "MPI_Igather");
   std::vector<int> counts, offsets;
   std::vector<std::uint8_t> all;
   if (rank_ == 0) {
@@ -71,9 +92,10 @@ std::vector<std::vector<std::uint8_t>> MpiWorkGroup::gather(
     ++traffic_.gathers;
     traffic_.gathered_bytes += total;
   }
-  check(MPI_Gatherv(bytes.data(), as_count(mine), MPI_BYTE, all.data(), counts.data(),
-                    offsets.data(), MPI_BYTE, 0, MPI_COMM_WORLD),
-        "MPI_Gatherv");
+  check(MPI_Igatherv(bytes.data(), as_count(mine), MPI_BYTE, all.data(), counts.data(),
+                     offsets.data(), MPI_BYTE, 0, MPI_COMM_WORLD, &request),
+        "MPI_Igatherv");
+  wait(request, "MPI_Igatherv");
   std::vector<std::vector<std::uint8_t>> parts;
   for (std::size_t r = 0; r < counts.size(); ++r)
     parts.emplace_back(all.begin() + offsets[r], all.begin() + offsets[r] + counts[r]);

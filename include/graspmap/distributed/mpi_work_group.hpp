@@ -15,8 +15,9 @@ namespace graspmap {
 /// is started, nothing printed, no time spent.
 bool launched_by_mpi();
 
-/// MPI_COMM_WORLD. Initialises MPI (funneled: only the constructing thread calls MPI) and
-/// finalises it when destroyed; at most one per process.
+/// MPI_COMM_WORLD. Collectives are non-blocking ones waited for with short sleeps (no busy
+/// polling while a rank waits for the others). Initialises MPI (funneled: only the constructing
+/// thread calls MPI) and finalises it when destroyed; at most one per process.
 class MpiWorkGroup final : public WorkGroup {
  public:
   MpiWorkGroup();
