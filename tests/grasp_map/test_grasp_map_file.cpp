@@ -4,10 +4,12 @@
 
 #include <hdf5.h>
 
+#include <chrono>
 #include <cstdint>
 #include <limits>
 #include <string>
 #include <string_view>
+#include <thread>
 
 #include "graspmap/core/atomic_file.hpp"
 #include "graspmap/core/error.hpp"
@@ -55,6 +57,18 @@ TEST_F(GraspMapFileTest, RoundTripIsExact) {
   const fs::path again = test::temp_dir("grasp-maps") / "again.h5";
   save_grasp_map(loaded, again);
   EXPECT_TRUE(load_grasp_map(again) == map_);
+}
+
+// The same map gives the same bytes, whenever it is written: HDF5 would record each object's
+// modification time (1 s resolution), so the second write waits past the next second. This is
+// what lets a distributed build be compared with one process by cmp.
+TEST_F(GraspMapFileTest, TheSameMapWrittenLaterHasTheSameBytes) {
+  const fs::path dir = test::temp_dir("same-bytes");
+  save_grasp_map(map_, dir / "first.h5");
+  std::this_thread::sleep_for(std::chrono::milliseconds(1100));
+  save_grasp_map(map_, dir / "second.h5");
+  const fs::path first = dir / "first.h5", second = dir / "second.h5";
+  EXPECT_EQ(read_file(first), read_file(second));
 }
 
 TEST_F(GraspMapFileTest, DerivedMeanQualityIsStoredForReaders) {
