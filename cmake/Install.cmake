@@ -6,7 +6,9 @@ include(CMakePackageConfigHelpers)
 set(GRASPMAP_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/graspmap)
 
 install(TARGETS graspmap_graspmap EXPORT graspmap-targets)
-install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/graspmap DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# Not distributed/: the MPI work group is the command line's, not part of the installed library.
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/graspmap DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+        PATTERN distributed EXCLUDE)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/hands ${PROJECT_SOURCE_DIR}/data/arms
         DESTINATION ${GRASPMAP_INSTALL_DATADIR})
 install(TARGETS graspmap_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
