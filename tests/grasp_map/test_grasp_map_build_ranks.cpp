@@ -94,6 +94,7 @@ TEST_F(GraspMapRanksTest, AnInterruptedBuildResumesUnderAnotherNumberOfRanks) {
   // ... but not a build of another set-up or seed: that one starts afresh.
   GraspMapBuildOptions other = second;
   other.checkpoint_key = "hand";
+  other.grasps = 2;  // enough to see it did not resume
   SingleProcess alone;
   build_grasp_map(*context_, other, alone, &report);
   EXPECT_EQ(report.resumed_attempts, 0u);
