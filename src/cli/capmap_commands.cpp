@@ -116,32 +116,6 @@ ArmReachabilityOracle oracle_for_map(const ArmSolverOptions& options, const std:
   return oracle;
 }
 
-std::atomic<bool> g_stop_requested{false};
-extern "C" void request_stop(int) {
-  g_stop_requested = true;
-}
-
-/// Stops a build cleanly on Ctrl-C or SIGTERM (a last checkpoint is written); restores the
-/// previous handlers when it goes.
-class StopOnSignal {
- public:
-  StopOnSignal() {
-    g_stop_requested = false;
-    previous_int_ = std::signal(SIGINT, request_stop);
-    previous_term_ = std::signal(SIGTERM, request_stop);
-  }
-  ~StopOnSignal() {
-    std::signal(SIGINT, previous_int_);
-    std::signal(SIGTERM, previous_term_);
-  }
-  StopOnSignal(const StopOnSignal&) = delete;
-  StopOnSignal& operator=(const StopOnSignal&) = delete;
-
- private:
-  void (*previous_int_)(int);
-  void (*previous_term_)(int);
-};
-
 void register_build(CLI::App& capmap) {
   struct Args {
     ArmSolverOptions arm;
@@ -222,12 +196,20 @@ void register_build(CLI::App& capmap) {
     options.checkpoint = args->out + ".checkpoint";
     options.checkpoint_seconds = args->checkpoint_seconds;
     options.progress = args->progress || ProgressBar::stderr_is_terminal();
-    options.stop_requested = [](std::size_t) { return g_stop_requested.load(); };
+    options.stop_requested = [](std::size_t) { return stop_signalled(); };
     BuildReport report;
     ReachabilitySphereMap spheres;
+    WorkGroup& group = work_group();
     {
       const StopOnSignal stop_on_signal;
-      spheres = build_sphere_map(oracle, args->settings, options, &report);
+      if (group.size() == 1) {
+        spheres = build_sphere_map(oracle, args->settings, options, &report);
+      } else {
+        std::optional<ReachabilitySphereMap> built =
+            build_sphere_map(oracle, args->settings, options, group, &report);
+        if (!built) return;  // another rank: rank 0 fits and writes the map
+        spheres = std::move(*built);
+      }
     }
     if (report.interrupted)
       throw Error("build interrupted; progress saved in " + options.checkpoint.string() +
@@ -238,18 +220,23 @@ void register_build(CLI::App& capmap) {
     save_capability_file(args->out, spheres, map);
     std::error_code ec;
     std::filesystem::remove(options.checkpoint, ec);
-    print_json({{"out", args->out},
-                {"arm", header_json(map.header())},
-                {"voxels_sampled", report.sampled_voxels},
-                {"voxels_resumed", report.resumed_voxels},
-                {"voxels_outside_reach", report.skipped_voxels},
-                {"ik_calls", report.oracle_calls},
-                {"threads", resolve_thread_count(args->threads)},
-                {"sampling_seconds", report.seconds},
-                {"fitting_seconds", fit_seconds},
-                {"mean_sfe", map.mean_sfe()},
-                {"nonempty_voxels", map.nonempty_voxels()},
-                {"shapes", shape_counts(map)}});
+    nlohmann::json result = {{"out", args->out},
+                             {"arm", header_json(map.header())},
+                             {"voxels_sampled", report.sampled_voxels},
+                             {"voxels_resumed", report.resumed_voxels},
+                             {"voxels_outside_reach", report.skipped_voxels},
+                             {"ik_calls", report.oracle_calls},
+                             {"threads", resolve_thread_count(args->threads)},
+                             {"sampling_seconds", report.seconds},
+                             {"fitting_seconds", fit_seconds},
+                             {"mean_sfe", map.mean_sfe()},
+                             {"nonempty_voxels", map.nonempty_voxels()},
+                             {"shapes", shape_counts(map)}};
+    if (group.size() > 1)
+      result["distributed"] = {{"ranks", group.size()},
+                               {"broadcast_bytes", group.traffic().broadcast_bytes},
+                               {"gathered_bytes", group.traffic().gathered_bytes}};
+    print_json(result);
   });
 }
 
