@@ -5,6 +5,7 @@
 
 #include "arm_options.hpp"
 #include "bench_json.hpp"
+#include "bench_plots.hpp"
 #include "cli_common.hpp"
 #include "graspmap/bench/reachability_benchmark.hpp"
 #include "graspmap/core/atomic_file.hpp"
@@ -22,6 +23,7 @@ struct ReachabilityBenchArgs {
   std::string out;
   std::string markdown;
   std::string heatmap;
+  PlotOption plot;
   SweepOptions sweep;
   std::vector<std::string> object_grasps;  ///< NAME=N
 };
@@ -81,6 +83,13 @@ void add_common(CLI::App& command, ReachabilityBenchArgs& args, std::size_t defa
   command.add_option("--markdown", args.markdown, "also write the Markdown tables to this file");
 }
 
+// The output files are checked before the run, which can take hours.
+void check_targets(const ReachabilityBenchArgs& args) {
+  for (const std::string& path : {args.out, args.markdown, args.heatmap})
+    if (!path.empty() && path != "-") require_writable_target(path);
+  args.plot.check_target();
+}
+
 void prepare(ReachabilityBenchArgs& args) {
   args.options.arm = std::make_shared<const ArmModel>(args.arm.load());
   args.options.arm_label = args.arm.arm;
@@ -94,10 +103,13 @@ void prepare(ReachabilityBenchArgs& args) {
 }
 
 void write_outputs(const ReachabilityBenchArgs& args, const std::string& markdown,
-                   const std::vector<ReachabilityRow>& rows, const ReachabilityScene& scene) {
+                   const std::vector<ReachabilityRow>& rows, const ReachabilityScene& scene,
+                   PlotPage (*plot)(const nlohmann::json&)) {
   std::cout << markdown << std::flush;
   if (!args.markdown.empty()) write_text_atomically(args.markdown, markdown);
-  if (!args.out.empty()) write_json(args.out, reachability_json(rows, scene));
+  const nlohmann::json json = reachability_json(rows, scene);
+  if (!args.out.empty()) write_json(args.out, json);
+  args.plot.write(plot(json));
 }
 
 }  // namespace
@@ -110,11 +122,15 @@ void register_bench_reachability_commands(CLI::App& bench) {
       "objects at the centre of the arm's workspace");
   add_common(*t2, *table2, 1000);
   add_objects_option(*t2, table2->options.objects, "objects (built-in names or mesh files)");
+  table2->plot.add_to(*t2,
+                      "also draw the results as a page (HTML): bars of ms per reachable grasp, "
+                      "quality and speed-up beside the paper's");
   t2->callback([table2] {
+    check_targets(*table2);
     prepare(*table2);
     ReachabilityScene scene;
     const auto rows = run_table2(table2->options, &scene);
-    write_outputs(*table2, table2_markdown(rows), rows, scene);
+    write_outputs(*table2, table2_markdown(rows), rows, scene, table2_plot);
   });
 
   auto sweep = std::make_shared<ReachabilityBenchArgs>();
@@ -138,12 +154,14 @@ void register_bench_reachability_commands(CLI::App& bench) {
       ->check(finite_range(0.01, 0.99))
       ->capture_default_str();
   sw->add_option("--heatmap", sweep->heatmap, "speed-up per placement as CSV (x,y,z,yaw,...)");
+  sweep->plot.add_to(*sw, "also draw the speed-up per placement as a heat map page (HTML)");
   sw->callback([sweep] {
+    check_targets(*sweep);
     prepare(*sweep);
     ReachabilityScene scene;
     const auto rows = run_sweep(sweep->options, sweep->sweep, &scene);
     if (!sweep->heatmap.empty()) write_text_atomically(sweep->heatmap, sweep_csv(rows));
-    write_outputs(*sweep, sweep_markdown(rows), rows, scene);
+    write_outputs(*sweep, sweep_markdown(rows), rows, scene, sweep_plot);
   });
 }
 

@@ -2,6 +2,7 @@
 #include <memory>
 
 #include "bench_json.hpp"
+#include "bench_plots.hpp"
 #include "cli_common.hpp"
 #include "graspmap/bench/table1_benchmark.hpp"
 #include "graspmap/core/progress.hpp"
@@ -17,6 +18,7 @@ struct Table1Args {
   std::string ows = "cone";
   std::string cache_dir = kDefaultGraspMapCacheDir;
   std::string out;
+  PlotOption plot;
   SamplerArgs sampler;
 };
 
@@ -43,6 +45,7 @@ class TaskProgress {
 };
 
 void run_table1(Table1Args& args) {
+  args.plot.check_target();
   Table1Options options = args.options;
   options.cache_dir = args.cache_dir;
   options.sampler = args.sampler.resolved();
@@ -59,7 +62,9 @@ void run_table1(Table1Args& args) {
   const std::vector<Table1Row> rows = run_table1_benchmark(options);
   progress.finish();
   std::cout << table1_markdown(rows, options) << std::flush;
-  if (!args.out.empty()) write_json(args.out, table1_json(rows, options));
+  const nlohmann::json json = table1_json(rows, options);
+  if (!args.out.empty()) write_json(args.out, json);
+  args.plot.write(table1_plot(json));
 }
 
 }  // namespace
@@ -84,6 +89,9 @@ void register_bench_table1_command(CLI::App& bench) {
   table1->add_option("--cache-dir", args->cache_dir, "folder of cached grasp maps")
       ->capture_default_str();
   add_out_option(*table1, args->out, "write the results as JSON to this file");
+  args->plot.add_to(*table1,
+                    "also draw them as a page (HTML): bars of ms per grasp, quality and speed-up "
+                    "beside the paper's");
   add_quality_convention_options(*table1, args->gws, args->ows);
   args->sampler.add_to(*table1);
   table1->callback([args] { run_table1(*args); });

@@ -18,6 +18,7 @@
 #include "graspmap/core/pose.hpp"
 #include "graspmap/core/progress.hpp"
 #include "graspmap/core/timing.hpp"
+#include "reachability_slice.hpp"
 
 namespace graspmap::cli {
 
@@ -408,25 +409,55 @@ void register_export(CLI::App& capmap) {
   struct Args {
     std::string path, what = "shapes", out;
     bool cubes = false;
+    PlotOption plot;
+    std::string slice_axis = "z";
+    std::optional<double> slice_at;
   };
   auto args = std::make_shared<Args>();
   CLI::App* exporter = capmap.add_subcommand(
-      "export", "write the map as a PLY mesh: one glyph per voxel (paper Fig. 5 and 7)");
+      "export",
+      "write the map as a PLY mesh: one glyph per voxel (paper Fig. 5 and 7); with --what index "
+      "--plot, a plane of the reachability index as a page");
   exporter->add_option("map", args->path, "capability map (HDF5)")->required();
   exporter->add_option("--what", args->what, "colour by: shapes, sfe or index (default shapes)")
       ->check(CLI::IsMember({"shapes", "sfe", "index"}));
   exporter->add_flag("--cubes", args->cubes, "a cube per voxel instead of its shape (Fig. 7)");
-  add_out_option(*exporter, args->out, "output mesh (.ply keeps the colours)")->required();
+  add_out_option(*exporter, args->out, "output mesh (.ply keeps the colours)");
+  args->plot.add_to(*exporter,
+                    "draw a plane of the reachability index as a heat map page (HTML; needs "
+                    "--what index)");
+  exporter->add_option("--slice-axis", args->slice_axis, "the plotted plane is normal to x, y or z")
+      ->check(CLI::IsMember({"x", "y", "z"}))
+      ->capture_default_str();
+  exporter
+      ->add_option("--slice-at", args->slice_at,
+                   "the plane's coordinate on that axis (m, base frame; default: through the most "
+                   "reachable voxel)")
+      ->check(finite_range(-1e6, 1e6));
   exporter->callback([args] {
+    if (args->out.empty() && args->plot.path.empty())
+      throw InputError("capmap export: give --out MESH.ply, --plot PAGE.html or both");
+    if (!args->plot.path.empty() && args->what != "index")
+      throw InputError("capmap export: --plot draws the reachability index: add --what index");
+    args->plot.check_target();
     const CapabilityMap map = load_capability_map(args->path);
-    GlyphOptions options;
-    options.colouring = glyph_colouring_from_name(args->what);
-    options.cubes = args->cubes;
-    FaceAttributes attributes;
-    const TriangleMesh mesh = capability_glyphs(map, options, attributes);
-    save_mesh(mesh, args->out, attributes);
-    print_json(
-        {{"out", args->out}, {"triangles", mesh.num_faces()}, {"voxels", map.nonempty_voxels()}});
+    nlohmann::json report = {{"voxels", map.nonempty_voxels()}};
+    if (!args->out.empty()) {
+      GlyphOptions options;
+      options.colouring = glyph_colouring_from_name(args->what);
+      options.cubes = args->cubes;
+      FaceAttributes attributes;
+      const TriangleMesh mesh = capability_glyphs(map, options, attributes);
+      save_mesh(mesh, args->out, attributes);
+      report["out"] = args->out;
+      report["triangles"] = mesh.num_faces();
+    }
+    if (!args->plot.path.empty()) {
+      const ReachabilitySlice slice{static_cast<int>(args->slice_axis[0] - 'x'), args->slice_at};
+      args->plot.write(reachability_slice_plot(map, slice, args->path));
+      report["plot"] = args->plot.path;
+    }
+    print_json(report);
   });
 }
 

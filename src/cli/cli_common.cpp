@@ -2,12 +2,14 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 
 #include "graspmap/core/atomic_file.hpp"
 #include "graspmap/core/error.hpp"
 #include "graspmap/core/pose.hpp"
+#include "plot_page.hpp"
 
 namespace graspmap::cli {
 
@@ -179,6 +181,50 @@ void refuse_negative_unsigned_values(CLI::App& app) {
 
 CLI::Option* add_out_option(CLI::App& command, std::string& out, const std::string& help) {
   return command.add_option("--out", out, help);
+}
+
+namespace {
+std::string& remembered_command_line() {
+  static std::string line;
+  return line;
+}
+
+// `argument` as a POSIX shell reads it back: bare when it holds only safe characters.
+std::string shell_quoted(const std::string& argument) {
+  const bool bare = !argument.empty() && argument.find_first_not_of(
+                                             "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                             "0123456789_-+=./:,@%") == std::string::npos;
+  if (bare) return argument;
+  std::string quoted = "'";
+  for (char c : argument) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return quoted + "'";
+}
+}  // namespace
+
+void remember_command_line(int argc, const char* const* argv) {
+  std::string line;
+  for (int i = 0; i < argc; ++i) {
+    const std::string argument =
+        i == 0 ? std::filesystem::path(argv[0]).filename().string() : std::string(argv[i]);
+    line += (i ? " " : "") + shell_quoted(argument);
+  }
+  remembered_command_line() = line;
+}
+
+const std::string& command_line() {
+  return remembered_command_line();
+}
+
+void PlotOption::add_to(CLI::App& command, const std::string& help) {
+  command.add_option("--plot", path, help);
+}
+
+void PlotOption::check_target() const {
+  if (!path.empty()) require_writable_target(path);
+}
+
+void PlotOption::write(const PlotPage& page) const {
+  if (!path.empty()) write_plot_page(path, page, PlotProvenance::now(command_line()));
 }
 
 CLI::Option* add_objects_option(CLI::App& command, std::vector<std::string>& objects,

@@ -13,6 +13,10 @@
 #include "graspmap/kinematics/kinematic_chain.hpp"
 #include "graspmap/mesh/mesh_io.hpp"
 
+namespace graspmap {
+struct PlotPage;
+}
+
 namespace graspmap::cli {
 
 /// Options that choose and scale an object: --object plus --units/--scale/--resolution.
@@ -84,6 +88,21 @@ void refuse_negative_unsigned_values(CLI::App& app);
 
 /// --out FILE.
 CLI::Option* add_out_option(CLI::App& command, std::string& out, const std::string& help);
+
+/// The command line main() was called with, each argument quoted for a shell where needed:
+/// pages record the command that made their numbers.
+void remember_command_line(int argc, const char* const* argv);
+const std::string& command_line();
+
+/// --plot FILE.html: a plot page of the command's results (src/viewer's plot pages).
+struct PlotOption {
+  std::string path;
+  void add_to(CLI::App& command, const std::string& help);
+  /// Before a long run: the FileError the write would throw (no such directory ...), if any.
+  void check_target() const;
+  /// Writes `page` atomically when --plot was given, with command_line() and the current time.
+  void write(const PlotPage& page) const;
+};
 
 /// --objects NAME|FILE...: defaulting to the paper's objects, the library's built-in objects
 /// (builtin_object_names) the paper's tables use.

@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
   const auto report = [](const char* kind, const char* what) {
     std::cerr << "graspmap: " << kind << ": " << graspmap::printable(what, 2000) << '\n';
   };
+  graspmap::cli::remember_command_line(argc, argv);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -31,14 +31,19 @@ void fsync_path(const fs::path& path) {
 }
 }  // namespace
 
-void write_file_atomically(const fs::path& path,
-                           const std::function<void(const fs::path& temp)>& write) {
+void require_writable_target(const fs::path& path) {
   if (path.empty()) throw FileError("<empty path>", "no output file name");
   const fs::path parent = path.has_parent_path() ? path.parent_path() : fs::path(".");
   std::error_code ec;
   if (!fs::is_directory(parent, ec))
     throw FileError(path.string(), "directory '" + parent.string() + "' does not exist");
   if (fs::is_directory(path, ec)) throw FileError(path.string(), "is a directory");
+}
+
+void write_file_atomically(const fs::path& path,
+                           const std::function<void(const fs::path& temp)>& write) {
+  require_writable_target(path);
+  std::error_code ec;
   const fs::path temp = temporary_sibling(path);
   try {
     write(temp);

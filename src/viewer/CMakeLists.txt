@@ -1,4 +1,5 @@
-# The interactive viewer page (graspmap view): one self-contained HTML file with three.js inlined.
+# The interactive viewer page (graspmap view): one self-contained HTML file with three.js inlined;
+# and the plot pages (bench --plot, capmap export --plot): inline SVG, no script library.
 # Internal like io (it builds on io's grasp records and nlohmann/json), linked by the CLI and the
 # tests. three.js is Debian's libjs-three (r111: three.min.js and the non-module OrbitControls.js),
 # embedded into the library at configure time so the built and the installed command write pages
@@ -51,7 +52,8 @@ foreach(part BODY:viewer_body.html CSS:viewer.css JS:viewer.js)
 endforeach()
 configure_file(viewer_app.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/viewer_app.cpp @ONLY)
 
-add_library(graspmap_viewer STATIC viewer_page.cpp viewer_content.cpp base64.cpp
+add_library(graspmap_viewer STATIC viewer_page.cpp viewer_content.cpp base64.cpp html_text.cpp
+                                   svg_plot.cpp plot_page.cpp bench_plots.cpp reachability_slice.cpp
                                    ${CMAKE_CURRENT_BINARY_DIR}/three_js.cpp
                                    ${CMAKE_CURRENT_BINARY_DIR}/viewer_app.cpp)
 target_include_directories(graspmap_viewer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -10,6 +10,7 @@
 #include "base64.hpp"
 #include "graspmap/core/atomic_file.hpp"
 #include "graspmap/core/error.hpp"
+#include "html_text.hpp"
 #include "three_js.hpp"
 #include "viewer_app.hpp"
 
@@ -100,29 +101,6 @@ std::string script_safe(const std::string& json) {
       out += "\\u003c";
     else
       out += c;
-  }
-  return out;
-}
-
-std::string html_escape(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '&':
-        out += "&amp;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
   }
   return out;
 }

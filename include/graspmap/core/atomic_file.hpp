@@ -13,6 +13,10 @@ namespace graspmap {
 void write_file_atomically(const std::filesystem::path& path,
                            const std::function<void(const std::filesystem::path& temp)>& write);
 
+/// Throws the FileError write_file_atomically would throw before writing anything (no name, no
+/// such directory, a directory in the way): for commands that check an output before a long run.
+void require_writable_target(const std::filesystem::path& path);
+
 /// Convenience: atomically writes `contents` to `path`.
 void write_text_atomically(const std::filesystem::path& path, std::string_view contents);
 
