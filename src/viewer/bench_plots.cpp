@@ -136,9 +136,12 @@ PlotPage table_plot(const json& table, const TableLayout& layout) {
   page.facts.push_back({"grasps per object and planner", std::to_string(grasps)});
   if (table.contains("options")) {
     const json& options = table["options"];
-    for (const char* name : {"hand", "map_grasps", "threads", "metric"})
+    for (const auto& [name, fact] : {std::pair{"hand", "hand"},
+                                     {"map_grasps", "grasps per grasp map"},
+                                     {"threads", "threads"},
+                                     {"metric", "quality metric"}})
       if (options.contains(name))
-        page.facts.push_back({name, options[name].is_string() ? options[name].get<std::string>()
+        page.facts.push_back({fact, options[name].is_string() ? options[name].get<std::string>()
                                                               : options[name].dump()});
   }
   if (table.contains("capability_map") && table["capability_map"].is_string())
@@ -258,13 +261,12 @@ PlotPage sweep_plot(const json& sweep) {
       "reachable grasp. The second map shows how reachable the object's surroundings are, which "
       "is what the speed-up follows. Point at a cell for its values.";
   page.facts.push_back({"object", object});
-  for (const char* name : {"capability_map", "voxel_size", "hand_reach"})
-    if (sweep.contains(name))
-      page.facts.push_back(
-          {name, sweep[name].is_string()
-                     ? sweep[name].get<std::string>()
-                     : (sweep[name].is_number() ? display_number(sweep[name].get<double>()) + " m"
-                                                : sweep[name].dump())});
+  if (sweep.contains("capability_map") && sweep["capability_map"].is_string())
+    page.facts.push_back({"capability map", sweep["capability_map"].get<std::string>()});
+  for (const auto& [name, fact] :
+       {std::pair{"voxel_size", "voxel edge"}, {"hand_reach", "hand reach"}})
+    if (sweep.contains(name) && sweep[name].is_number())
+      page.facts.push_back({fact, display_number(sweep[name].get<double>()) + " m"});
   if (placements.front().contains("paper")) {
     const auto paper = ratio(placements.front()["paper"], "speedup", "the paper figures");
     page.facts.push_back({"the paper's speed-up at the centre (Table 2)", or_none(paper)});

@@ -20,7 +20,7 @@ dl.facts dt{font-weight:600}dl.facts dd{margin:0}
 min-height:1.4em;margin:8px 0;max-width:60em}
 svg.plot{display:block;margin:12px 0;overflow:visible}svg .title{font-weight:600;font-size:15px}
 svg .tick,svg .bar-label,svg .legend,svg .legend-min,svg .legend-max{font-size:12px}
-svg .cell-label{font-size:11px}svg .axis-label{font-size:13px}
+svg .cell-label{font-size:11px;pointer-events:none}svg .axis-label{font-size:13px}
 svg .grid{stroke:#e4e4e4}svg .axis{stroke:#444}svg [data-hover]:hover{stroke:#000;stroke-width:2}
 footer{margin-top:16px;color:#555;font-size:12px}code{background:#f3f3f3;padding:1px 4px}
 )";

@@ -3,8 +3,10 @@
 // Plans grasps and builds a small grasp map of the mug with the CLI, writes the viewer page and
 // checks in Chromium: no console error, the canvas is not blank, the grasp list holds the
 // file's grasps by quality, stepping changes the picture, the legend shows the attribute's
-// range (as `map info` reports it), the funnel has one bar per stage. With
-// GRASPMAP_SCREENSHOT_DIR set it also saves the screenshots (docs/viewer-*.png).
+// range (as `map info` reports it), the funnel has one bar per stage; then the plot pages of
+// bench table1 | sweep --plot and capmap export --plot load without error, draw every plot and
+// show the value under the cursor. With GRASPMAP_SCREENSHOT_DIR set it also saves the
+// screenshots (docs/viewer-*.png, docs/plot-*.png).
 // Exit 77 (ctest: skipped) only when Chromium or puppeteer-core is missing outside CI.
 import {execFileSync} from 'node:child_process';
 import fs from 'node:fs';
@@ -196,6 +198,63 @@ try {
   const sliced = await pixelsOf(reach);
   check(changed(whole, sliced) > 0.01, `moving the slice plane to the top changes ${(100 * changed(whole, sliced)).toFixed(1)}% of the pixels`);
   check(errors.length === 0, 'no console error on the workspace page' + (errors.length ? ': ' + errors.join(' | ') : ''));
+
+  // The plot pages (bench --plot, capmap export --plot): small runs on the map above.
+  const small = ['--map-grasps', '5', '--grasps', '2', '--cache-dir', file('cache')];
+  run(['bench', 'table1', '--objects', 'sphere', 'banana', ...small, '--plot', file('table1.html')]);
+  run(['bench', 'sweep', '--object', 'sphere', '--positions', '3', '--orientations', '3',
+       '--capmap', file('arm.h5'), ...small, '--plot', file('sweep.html')]);
+  run(['capmap', 'export', file('arm.h5'), '--what', 'index', '--plot', file('index.html')]);
+  for (const [name, figures] of [['table1', 3], ['sweep', 2], ['index', 1]]) {
+    const plot = await browser.newPage();
+    await plot.setViewport({width: 1000, height: 900});
+    const plotErrors = [];
+    plot.on('console', (m) => { if (m.type() === 'error') plotErrors.push(m.text()); });
+    plot.on('pageerror', (e) => plotErrors.push(String(e)));
+    plot.on('requestfailed', (r) => plotErrors.push('request failed: ' + r.url()));
+    await plot.goto('file://' + file(name + '.html'), {waitUntil: 'load'});
+    await plot.waitForFunction(() => window.graspmapPlot && window.graspmapPlot.ready, {timeout: 20000});
+    check(await plot.evaluate(() => window.graspmapPlot.figures) === figures, `${name}: ${figures} plots`);
+    // Each plot drawn alone on a canvas (with the page's shared gradient and hatch): how many of
+    // its pixels are not the white background, and how many colours it has.
+    const drawn = await plot.evaluate(async () => {
+      const defs = document.querySelector('svg defs');
+      const stats = [];
+      for (const svg of document.querySelectorAll('svg.plot')) {
+        const copy = svg.cloneNode(true);
+        copy.insertBefore(defs.cloneNode(true), copy.firstChild);
+        const image = new Image();
+        image.src = 'data:image/svg+xml;charset=utf-8,' + encodeURIComponent(new XMLSerializer().serializeToString(copy));
+        await image.decode();
+        const canvas = document.createElement('canvas');
+        canvas.width = image.width;
+        canvas.height = image.height;
+        const context = canvas.getContext('2d');
+        context.fillStyle = '#fff';
+        context.fillRect(0, 0, canvas.width, canvas.height);
+        context.drawImage(image, 0, 0);
+        const p = context.getImageData(0, 0, canvas.width, canvas.height).data;
+        let ink = 0;
+        const colours = new Set();
+        for (let i = 0; i < p.length; i += 4) {
+          if (p[i] + p[i + 1] + p[i + 2] < 3 * 245) ++ink;
+          colours.add((p[i] >> 4) * 256 + (p[i + 1] >> 4) * 16 + (p[i + 2] >> 4));
+        }
+        stats.push({ink: ink / (p.length / 4), colours: colours.size});
+      }
+      return stats;
+    });
+    check(drawn.length === figures && drawn.every((d) => d.ink > 0.03 && d.ink < 0.97 && d.colours > 4),
+          `${name}: every plot drawn (${drawn.map((d) => (100 * d.ink).toFixed(1) + '% ink, ' + d.colours + ' colours').join('; ')})`);
+    // The value under the cursor: the first drawn value's sentence, shown when pointed at.
+    const target = await plot.$('[data-hover]');
+    const expected = await target.evaluate((e) => e.getAttribute('data-hover'));
+    await target.hover();
+    const shown = await plot.$eval('#hover', (e) => e.textContent);
+    check(shown === expected && shown.length > 0, `${name}: pointing shows "${shown}"`);
+    if (shots) await plot.screenshot({path: path.join(shots, `plot-${name}.png`), fullPage: true});
+    check(plotErrors.length === 0, `${name}: no console error` + (plotErrors.length ? ': ' + plotErrors.join(' | ') : ''));
+  }
 } finally {
   await browser.close();
 }
