@@ -40,8 +40,9 @@ class Options;
 /// The planner set-up of the keyword options every planner call shares (Planner, GraspMap.build),
 /// with the command's defaults for the contact sampling and the finger-finger check.
 PlannerSetup planner_setup(Options& options, ContactSampling sampling, bool self_collision);
-/// The grasp-map sampler's keyword options (Planner's map=, GraspMap.probabilities).
-GraspMapSamplerOptions grasp_map_sampler_options(Options& options);
+/// The grasp-map sampler's keyword options (Planner's map=, GraspMap.probabilities) and which of
+/// them were given (they override a map's tuned parameters, as the CLI's options do).
+GraspMapSamplerChoice grasp_map_sampler_choice(Options& options);
 /// A Hand, or the name or descriptor path HandModel::load_named takes.
 std::shared_ptr<const HandModel> hand_from_python(const py::handle& hand);
 /// "default" (the shipped iiwa 14; base and tip empty or its own links) or a URDF file with its

@@ -193,7 +193,9 @@ KeyboardInterrupt; ``progress(grasps_found, attempts)`` is called on the calling
           "probabilities",
           [](const PyGraspMap& self, std::shared_ptr<TriangleMesh> mesh, const py::kwargs& kw) {
             Options options(kw, "GraspMap.probabilities()");
-            const GraspMapSamplerOptions sampler = grasp_map_sampler_options(options);
+            // As `map export`: the given parameters (or the defaults), not the map's tuned ones.
+            const GraspMapSamplerOptions sampler =
+                grasp_map_sampler_choice(options).resolved(std::nullopt);
             options.finish();
             return vector_array(grasp_map_probabilities(self.map, mesh_for(self, mesh), sampler));
           },

@@ -10,6 +10,8 @@
 #include "graspmap/core/error.hpp"
 #include "graspmap/grasp_map/grasp_map_builder.hpp"
 #include "graspmap/grasp_map/grasp_map_sampler.hpp"
+#include "graspmap/grasp_map/online_grasp_map.hpp"
+#include "graspmap/hand/scene_export.hpp"
 #include "graspmap/planner/reachability_stages.hpp"
 #include "graspmap/planner/standard_planner.hpp"
 
@@ -19,13 +21,28 @@ namespace {
 
 struct Planner {
   std::shared_ptr<const HandModel> hand;
-  std::shared_ptr<const ArmModel> arm;  ///< null without an arm
-  std::shared_ptr<const GraspPlanner> planner;
+  std::shared_ptr<const ArmModel> arm;          ///< null without an arm
+  std::shared_ptr<const GraspPlanner> planner;  ///< null when learning (one per plan call)
   std::shared_ptr<const TriangleMesh> mesh;
+  // What a learning planner (learn=True) builds its pipeline from on every plan() call: the map
+  // file learns as that call's seed plans (`plan --map FILE --learn`).
+  PlanningContext context;
+  std::optional<ArmScene> scene;
+  std::shared_ptr<const CapabilityMap> capability;
+  std::string map_file;
+  GraspMapSamplerChoice map_sampler;
+  bool learn = false;
+  std::uint64_t checkpoint = 50;
+
+  GraspPlanner pipeline(std::shared_ptr<const FaceSampler> sampler) const {
+    return GraspPlanner(scene ? reachable_stages(context, sampler, *scene, capability)
+                              : standard_stages(context, sampler));
+  }
 };
 
 struct Result {
   PlanResult result;
+  std::shared_ptr<const TriangleMesh> mesh;
   std::shared_ptr<const HandModel> hand;
   std::shared_ptr<const ArmModel> arm;
   std::vector<GraspRecord> grasps;  ///< what result.to_jsonl writes, read back
@@ -50,9 +67,23 @@ Result plan(const Planner& planner, std::size_t count, std::uint64_t seed, int t
   options.count = count;
   call.configure(options, seed, threads, max_attempts);
   Result out;
+  out.mesh = planner.mesh;
   out.hand = planner.hand;
   out.arm = planner.arm;
-  call.run([&] { out.result = planner.planner->plan(options); });
+  if (planner.learn) {
+    call.run([&] {
+      const std::unique_ptr<OnlineGraspMap> learning =
+          open_online_grasp_map(planner.map_file, planner.context, seed, planner.checkpoint,
+                                [&](const std::optional<GraspMapSamplerOptions>& tuned) {
+                                  return planner.map_sampler.resolved(tuned);
+                                });
+      options.on_round = [&](const PlannerRound& round) { learning->learn(round); };
+      out.result = planner.pipeline(learning->sampler()).plan(options);
+      learning->finish();
+    });
+  } else {
+    call.run([&] { out.result = planner.planner->plan(options); });
+  }
   const KinematicChain* chain = out.arm ? &out.arm->chain() : nullptr;
   for (const Grasp& grasp : out.result.grasps)
     out.grasps.push_back(grasp_record_from_json(grasp_to_json(grasp, *out.hand, chain)));
@@ -66,7 +97,14 @@ std::shared_ptr<Planner> make_planner(std::shared_ptr<TriangleMesh> mesh, const 
   // The CLI's `plan` defaults: the hand-aware sampler and the finger-finger check.
   const PlannerSetup setup = planner_setup(options, ContactSampling::Hand, true);
   const std::string map_file = options.text("map", "");
-  const GraspMapSamplerOptions map_sampler = grasp_map_sampler_options(options);
+  const GraspMapSamplerChoice map_sampler = grasp_map_sampler_choice(options);
+  const bool learn = options.flag("learn", false);
+  const auto checkpoint =
+      static_cast<std::uint64_t>(options.integer("checkpoint", 50, 0, 1000000000));
+  if (learn && map_file.empty())
+    throw py::value_error(
+        "learn=True needs map= (the map file to learn into; a missing file "
+        "starts empty)");
   const std::string arm_name = options.text("arm", "");
   const std::string base = options.text("base", ""), tip = options.text("tip", "");
   const std::string capmap = options.text("capmap", "");
@@ -76,8 +114,12 @@ std::shared_ptr<Planner> make_planner(std::shared_ptr<TriangleMesh> mesh, const 
   auto planner = std::make_shared<Planner>();
   planner->mesh = mesh;
   planner->hand = hand_from_python(hand);
-  std::optional<ArmScene> scene;
-  std::shared_ptr<const CapabilityMap> capability;
+  planner->map_file = map_file;
+  planner->map_sampler = map_sampler;
+  planner->learn = learn;
+  planner->checkpoint = checkpoint;
+  std::optional<ArmScene>& scene = planner->scene;
+  std::shared_ptr<const CapabilityMap>& capability = planner->capability;
   if (!arm_name.empty() || !capmap.empty() || !object_pose.is_none() || !base.empty() ||
       !tip.empty()) {
     if (object_pose.is_none())
@@ -96,14 +138,15 @@ std::shared_ptr<Planner> make_planner(std::shared_ptr<TriangleMesh> mesh, const 
     }
   }
   py::gil_scoped_release release;  // building the context (OWS, distance field) takes a while
-  const PlanningContext context = PlanningContext::create(planner->mesh, planner->hand, setup);
+  planner->context = PlanningContext::create(planner->mesh, planner->hand, setup);
+  if (learn) return planner;
   std::shared_ptr<const FaceSampler> sampler;
-  if (!map_file.empty())
-    sampler = std::make_shared<const GraspMapSampler>(load_grasp_map_for(map_file, context),
-                                                      *context.mesh, map_sampler);
-  planner->planner = std::make_shared<const GraspPlanner>(
-      scene ? reachable_stages(context, sampler, *scene, capability)
-            : standard_stages(context, sampler));
+  if (!map_file.empty()) {
+    const GraspMap map = load_grasp_map_for(map_file, planner->context);
+    sampler = std::make_shared<const GraspMapSampler>(map, *planner->mesh,
+                                                      map_sampler.resolved(map.tuned_sampler()));
+  }
+  planner->planner = std::make_shared<const GraspPlanner>(planner->pipeline(sampler));
   return planner;
 }
 
@@ -143,8 +186,18 @@ PlannerSetup planner_setup(Options& options, ContactSampling sampling, bool self
   return setup;
 }
 
-GraspMapSamplerOptions grasp_map_sampler_options(Options& options) {
-  GraspMapSamplerOptions s;
+GraspMapSamplerChoice grasp_map_sampler_choice(Options& options) {
+  GraspMapSamplerChoice choice;
+  using Field = GraspMapSamplerChoice::Field;
+  for (const auto& [name, field] : {std::pair{"theta_quality", Field::theta_max_quality},
+                                    {"theta_frequency", Field::theta_frequency},
+                                    {"theta_mean", Field::theta_mean_quality},
+                                    {"frequency_feature", Field::frequency_feature},
+                                    {"floor", Field::floor},
+                                    {"min_perplexity", Field::min_perplexity},
+                                    {"smoothing", Field::smoothing_rings}})
+    if (options.has(name)) choice.set |= field;
+  GraspMapSamplerOptions& s = choice.given;
   s.theta_max_quality = options.real("theta_quality", s.theta_max_quality, -1e9, 1e9);
   s.theta_frequency = options.real("theta_frequency", s.theta_frequency, -1e9, 1e9);
   s.theta_mean_quality = options.real("theta_mean", s.theta_mean_quality, -1e9, 1e9);
@@ -158,7 +211,7 @@ GraspMapSamplerOptions grasp_map_sampler_options(Options& options) {
   s.min_perplexity = options.real("min_perplexity", s.min_perplexity, 0.0, 1.0);
   s.smoothing_rings = static_cast<int>(options.integer("smoothing", s.smoothing_rings, 0, 64));
   s.validate();
-  return s;
+  return choice;
 }
 
 void bind_planner(py::module_& m) {
@@ -229,6 +282,18 @@ One planned grasp, as a line of the CLI's grasps.jsonl holds it (object frame, m
           },
           py::arg("path"),
           "Writes the grasps as JSON Lines, exactly as `graspmap plan --out` does (atomically).")
+      .def(
+          "export_scene",
+          [](const Result& r, const std::filesystem::path& path, std::size_t export_count) {
+            std::vector<HandConfiguration> shown;
+            for (std::size_t i = 0; i < r.result.grasps.size() && i < export_count; ++i)
+              shown.push_back(r.result.grasps[i].hand);
+            export_scene(path, *r.mesh, *r.hand, shown);
+          },
+          py::arg("path"), py::arg("export_count") = 3,
+          "Writes a PLY of the object and the hand in the first ``export_count`` grasps' "
+          "configurations (one coloured part per grasp link), as `graspmap plan --export-scene "
+          "PATH --export-count N` does (atomically).")
       .def("__len__", [](const Result& r) { return r.grasps.size(); })
       .def("__repr__", [](const Result& r) {
         return "<graspmap.PlanResult " + std::to_string(r.grasps.size()) + " grasps in " +
@@ -251,7 +316,12 @@ underscores), with the CLI's defaults:
   ``clearance_iterations``, ``collision`` (False = the CLI's --no-collision),
   ``self_collision``;
 - grasp map: ``map`` (a map file) with ``theta_quality``, ``theta_frequency``, ``theta_mean``,
-  ``frequency_feature``, ``floor``, ``min_perplexity``, ``smoothing``;
+  ``frequency_feature``, ``floor``, ``min_perplexity``, ``smoothing`` (given ones override the
+  parameters ``map tune`` stored in the map); ``learn=True`` (``--learn``) updates the map with
+  every candidate drawn and grasp accepted while each ``plan()`` call plans (between rounds: the
+  same grasps for any thread count) and writes it back to ``map`` (a missing file starts empty;
+  a seed the map already holds is refused: learn with another), also every ``checkpoint``
+  (``--checkpoint``, default 50; 0 = only at the end) new grasps;
 - arm: ``arm`` ("default" or a URDF), ``base``, ``tip``, ``capmap`` (a capability map file) and
   ``object_pose`` (the object in the arm's base frame: [x, y, z, qx, qy, qz, qw] or 4 x 4).
 

@@ -2,6 +2,7 @@
 
 import json
 import os
+import signal
 import subprocess
 import sys
 import threading
@@ -81,3 +82,22 @@ def python_env():
     env = dict(os.environ)
     env["PYTHONPATH"] = os.pathsep.join(p for p in sys.path if p)
     return env
+
+
+def interrupt_child(script, args, env, started):
+    """Runs `script` in a child Python, waits for its first line (`started`), lets it work for a
+    second and sends SIGINT. Returns (exit status, seconds from SIGINT to exit, the rest of its
+    output)."""
+    child = subprocess.Popen([sys.executable, "-c", script, *map(str, args)],
+                             stdout=subprocess.PIPE, text=True, env=env)
+    try:
+        assert child.stdout.readline().strip() == started
+        time.sleep(1.0)  # well into the long call
+        assert child.poll() is None
+        sent = time.monotonic()
+        child.send_signal(signal.SIGINT)
+        status = child.wait(timeout=20)
+        elapsed = time.monotonic() - sent
+    finally:
+        child.kill()
+    return status, elapsed, child.stdout.read().strip()

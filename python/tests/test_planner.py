@@ -1,15 +1,12 @@
-import signal
-import subprocess
-import sys
 import textwrap
 import threading
-import time
 
 import numpy as np
 import pytest
 
 import graspmap
-from conftest import assert_releases_the_gil, cli_error, jsonl, run_cli, without_seconds
+from conftest import (assert_releases_the_gil, cli_error, interrupt_child, jsonl, run_cli,
+                      without_seconds)
 
 
 @pytest.fixture(scope="module")
@@ -139,7 +136,7 @@ def test_planning_releases_the_gil():
 
 
 def test_keyboard_interrupt_stops_planning_within_two_seconds(python_env):
-    child = subprocess.Popen([sys.executable, "-c", textwrap.dedent("""
+    status, elapsed, rest = interrupt_child(textwrap.dedent("""
         import sys, graspmap
         planner = graspmap.Planner(graspmap.builtin_object("martini"))
         print("planning", flush=True)
@@ -149,18 +146,8 @@ def test_keyboard_interrupt_stops_planning_within_two_seconds(python_env):
             print("interrupted", flush=True)
             sys.exit(130)
         sys.exit(0)
-    """)], stdout=subprocess.PIPE, text=True, env=python_env)
-    try:
-        assert child.stdout.readline().strip() == "planning"
-        time.sleep(1.0)  # well into planning
-        assert child.poll() is None
-        sent = time.monotonic()
-        child.send_signal(signal.SIGINT)
-        status = child.wait(timeout=10)
-        elapsed = time.monotonic() - sent
-    finally:
-        child.kill()
-    assert status == 130 and child.stdout.read().strip() == "interrupted"
+    """), [], python_env, "planning")
+    assert status == 130 and rest == "interrupted"
     assert elapsed < 2.0, f"{elapsed:.2f} s from SIGINT to exit"
 
 

@@ -61,24 +61,14 @@ void SamplerArgs::add_to(CLI::App& command) {
 
 GraspMapSamplerOptions SamplerArgs::resolved(
     const std::optional<GraspMapSamplerOptions>& stored) const {
-  GraspMapSamplerOptions given = options;
-  given.frequency_feature =
+  GraspMapSamplerChoice choice;
+  choice.given = options;
+  choice.given.frequency_feature =
       frequency_feature == "per-area" ? FrequencyFeature::PerUnitArea : FrequencyFeature::Absolute;
-  GraspMapSamplerOptions result = stored.value_or(given);
-  if (stored) {
-    auto set = [&](std::size_t option, auto field) {
-      if (option < given_.size() && given_[option]->count() > 0) result.*field = given.*field;
-    };
-    set(0, &GraspMapSamplerOptions::theta_max_quality);
-    set(1, &GraspMapSamplerOptions::theta_frequency);
-    set(2, &GraspMapSamplerOptions::theta_mean_quality);
-    set(3, &GraspMapSamplerOptions::frequency_feature);
-    set(4, &GraspMapSamplerOptions::floor);
-    set(5, &GraspMapSamplerOptions::min_perplexity);
-    set(6, &GraspMapSamplerOptions::smoothing_rings);
-  }
-  result.validate();
-  return result;
+  // given_ holds the options in the order of the fields (add_to), bit i for the i-th.
+  for (std::size_t i = 0; i < given_.size(); ++i)
+    if (given_[i]->count() > 0) choice.set |= 1u << i;
+  return choice.resolved(stored);
 }
 
 namespace {
@@ -279,20 +269,10 @@ std::shared_ptr<const FaceSampler> PlanMapArgs::face_sampler(const PlanningConte
 std::unique_ptr<OnlineGraspMap> PlanMapArgs::online_map(const PlanningContext& context,
                                                         std::uint64_t seed) const {
   if (!learn) return nullptr;
-  std::error_code ec;
-  const bool exists = std::filesystem::exists(map, ec) || ec;  // unreadable: let loading say why
-  GraspMap start = exists ? load_grasp_map_for(map, context)
-                          : GraspMap(*context.mesh, grasp_map_parameters(context));
-  OnlineGraspMapOptions options;
-  options.sampler = sampler.resolved(start.tuned_sampler());
-  options.seed = seed;
-  options.file = map;
-  options.checkpoint_grasps = checkpoint;
-  try {
-    return std::make_unique<OnlineGraspMap>(std::move(start), context.mesh, options);
-  } catch (const InputError& e) {
-    throw FileError(map, std::string(e.what()) + " (learn with another --seed)");
-  }
+  return open_online_grasp_map(map, context, seed, checkpoint,
+                               [this](const std::optional<GraspMapSamplerOptions>& tuned) {
+                                 return sampler.resolved(tuned);
+                               });
 }
 
 namespace {

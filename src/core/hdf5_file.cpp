@@ -90,7 +90,14 @@ hid_t open_file(const std::filesystem::path& path, const std::string& what) {
 std::unique_lock<std::mutex> lock() {
   static std::mutex mutex;
   std::unique_lock<std::mutex> held(mutex);
-  static const bool silenced = [] { return H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr) >= 0; }();
+  static const bool silenced = [] {
+    // No HDF5 clean-up at exit: every file here is closed by its Writer or Reader, and after a
+    // close that failed to flush (disk full, a file size limit) HDF5 1.10's exit handler closes
+    // the half-closed file again and crashes, turning a one-line error into a segfault. Must
+    // come before any other HDF5 call (fails harmlessly if the library is already open).
+    H5dont_atexit();
+    return H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr) >= 0;
+  }();
   (void)silenced;
   return held;
 }

@@ -35,6 +35,25 @@ struct VertexFaces {
 
 }  // namespace
 
+GraspMapSamplerOptions GraspMapSamplerChoice::resolved(
+    const std::optional<GraspMapSamplerOptions>& stored) const {
+  GraspMapSamplerOptions result = stored.value_or(given);
+  if (stored) {
+    const auto apply = [&](Field field, auto member) {
+      if (set & field) result.*member = given.*member;
+    };
+    apply(theta_max_quality, &GraspMapSamplerOptions::theta_max_quality);
+    apply(theta_frequency, &GraspMapSamplerOptions::theta_frequency);
+    apply(theta_mean_quality, &GraspMapSamplerOptions::theta_mean_quality);
+    apply(frequency_feature, &GraspMapSamplerOptions::frequency_feature);
+    apply(floor, &GraspMapSamplerOptions::floor);
+    apply(min_perplexity, &GraspMapSamplerOptions::min_perplexity);
+    apply(smoothing_rings, &GraspMapSamplerOptions::smoothing_rings);
+  }
+  result.validate();
+  return result;
+}
+
 void GraspMapSamplerOptions::validate() const {
   if (!std::isfinite(theta_max_quality) || !std::isfinite(theta_frequency) ||
       !std::isfinite(theta_mean_quality))

@@ -1,6 +1,7 @@
 #include "graspmap/grasp_map/online_grasp_map.hpp"
 
 #include "graspmap/core/error.hpp"
+#include "graspmap/grasp_map/grasp_map_builder.hpp"
 #include "graspmap/grasp_map/grasp_map_file.hpp"
 
 namespace graspmap {
@@ -55,6 +56,27 @@ GraspMap OnlineGraspMap::finish() {
   if (!options_.file.empty()) save_grasp_map(recorded, options_.file);
   saved_grasps_ = grasps_;
   return recorded;
+}
+
+std::unique_ptr<OnlineGraspMap> open_online_grasp_map(
+    const std::filesystem::path& file, const PlanningContext& context, std::uint64_t seed,
+    std::uint64_t checkpoint_grasps,
+    const std::function<GraspMapSamplerOptions(const std::optional<GraspMapSamplerOptions>&)>&
+        sampler) {
+  std::error_code ec;
+  const bool exists = std::filesystem::exists(file, ec) || ec;  // unreadable: let loading say why
+  GraspMap start = exists ? load_grasp_map_for(file, context)
+                          : GraspMap(*context.mesh, grasp_map_parameters(context));
+  OnlineGraspMapOptions options;
+  options.sampler = sampler(start.tuned_sampler());
+  options.seed = seed;
+  options.file = file;
+  options.checkpoint_grasps = checkpoint_grasps;
+  try {
+    return std::make_unique<OnlineGraspMap>(std::move(start), context.mesh, options);
+  } catch (const InputError& e) {
+    throw FileError(file.string(), std::string(e.what()) + " (learn with another seed)");
+  }
 }
 
 }  // namespace graspmap

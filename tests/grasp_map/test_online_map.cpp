@@ -272,7 +272,7 @@ TEST(OnlineGraspMapCli, LearnsIntoANewFileThenPlansWithItAndRefusesBadMaps) {
   EXPECT_NE(same_seed.err.find(map + ": the grasp map already holds a run with seed 1"),
             std::string::npos)
       << same_seed.err;
-  EXPECT_NE(same_seed.err.find("another --seed"), std::string::npos) << same_seed.err;
+  EXPECT_NE(same_seed.err.find("learn with another seed"), std::string::npos) << same_seed.err;
   EXPECT_EQ(read_file(map), before);
   const test::CommandResult next = plan({"--map", map, "--learn", "--seed", "2"});
   ASSERT_EQ(next.exit_code, 0) << next.err;

@@ -3,6 +3,8 @@
 // The grasp-map sampler's parameters: set by hand, or tuned per map (`map tune`) and stored in
 // the map file.
 
+#include <optional>
+
 namespace graspmap {
 
 /// How a face's grasp frequency enters the sampler's features.
@@ -49,6 +51,27 @@ struct GraspMapSamplerOptions {
   /// InputError on a non-finite theta, a floor outside [0, 1] or negative rings.
   void validate() const;
   bool operator==(const GraspMapSamplerOptions&) const = default;
+};
+
+/// The parameters a user gave (command-line options, Python keywords) and which of them: over a
+/// map's stored (tuned) parameters only the given ones apply, so `map tune`'s result is used
+/// unless overridden.
+struct GraspMapSamplerChoice {
+  /// One bit per field of GraspMapSamplerOptions.
+  enum Field : unsigned {
+    theta_max_quality = 1u << 0,
+    theta_frequency = 1u << 1,
+    theta_mean_quality = 1u << 2,
+    frequency_feature = 1u << 3,
+    floor = 1u << 4,
+    min_perplexity = 1u << 5,
+    smoothing_rings = 1u << 6,
+  };
+  GraspMapSamplerOptions given;  ///< each field the user's value or the default
+  unsigned set = 0;              ///< the Fields the user gave
+
+  /// `given` without `stored`; else `stored` with the given fields replaced. Validated.
+  GraspMapSamplerOptions resolved(const std::optional<GraspMapSamplerOptions>& stored) const;
 };
 
 }  // namespace graspmap

@@ -6,12 +6,15 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
+#include <optional>
 
 #include "graspmap/grasp_map/grasp_map.hpp"
 #include "graspmap/grasp_map/grasp_map_sampler.hpp"
 #include "graspmap/mesh/face_sampler.hpp"
 #include "graspmap/planner/grasp_planner.hpp"
+#include "graspmap/planner/standard_planner.hpp"
 
 namespace graspmap {
 
@@ -69,5 +72,17 @@ class OnlineGraspMap {
   std::uint64_t grasps_ = 0;
   std::uint64_t saved_grasps_ = 0;  ///< grasps_ at the last checkpoint
 };
+
+/// `plan --map FILE --learn [--checkpoint K]`: the online map of `file` learning as the planner
+/// of `context` plans with `seed`: the file's map (checked as load_grasp_map_for) when the file
+/// exists, else an empty map of the context's parameters; its sampler parameters are
+/// `sampler(the map's tuned parameters)`. Written to `file` every `checkpoint_grasps` new grasps
+/// (0: only by finish()), the file untouched until then. FileError naming the file when it
+/// cannot be used or already holds a run with `seed` (the message says to learn with another).
+std::unique_ptr<OnlineGraspMap> open_online_grasp_map(
+    const std::filesystem::path& file, const PlanningContext& context, std::uint64_t seed,
+    std::uint64_t checkpoint_grasps,
+    const std::function<GraspMapSamplerOptions(const std::optional<GraspMapSamplerOptions>&)>&
+        sampler);
 
 }  // namespace graspmap
