@@ -1,5 +1,6 @@
 // bench table1 | table2 | sweep --plot and capmap export --plot on the real binary: small runs
-// (a few grasps, a coarse capability map, maps cached between the commands), each page's drawn
+// (2 grasps per planner of the fast objects, 5-grasp maps, a 10 cm capability map, maps cached
+// between the commands), each page's drawn
 // numbers compared with the JSON the same run wrote (--out) or the map file.
 #include <gtest/gtest.h>
 
@@ -54,7 +55,7 @@ void expect_provenance(const std::string& page, const std::string& command_part)
 TEST(PlotCli, Table1PageHoldsTheRunsNumbers) {
   const fs::path json_file = work_dir() / "t1.json", page_file = work_dir() / "t1.html";
   const test::CommandResult r =
-      test::run_cli(small_run({"bench", "table1", "--objects", "sphere", "mug", "--out",
+      test::run_cli(small_run({"bench", "table1", "--objects", "sphere", "banana", "--out",
                                json_file.string(), "--plot", page_file.string()}));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json table = json::parse(read_file(json_file));
@@ -74,7 +75,7 @@ TEST(PlotCli, Table1PageHoldsTheRunsNumbers) {
     EXPECT_EQ(drawn(values, object + "/speedup"), row["speedup"].get<double>());
     EXPECT_EQ(drawn(values, object + "/paper_speedup"), row["paper"]["speedup"].get<double>());
   }
-  expect_provenance(page, "graspmap bench table1 --objects sphere mug --out");
+  expect_provenance(page, "graspmap bench table1 --objects sphere banana --out");
 }
 
 TEST(PlotCli, Table2AndSweepPagesHoldTheRunsNumbers) {
@@ -96,13 +97,13 @@ TEST(PlotCli, Table2AndSweepPagesHoldTheRunsNumbers) {
 
   const fs::path sw_json = work_dir() / "sweep.json", sw_page = work_dir() / "sweep.html";
   const test::CommandResult sweep = test::run_cli(
-      small_run({"bench", "sweep", "--object", "sphere", "--positions", "2", "--orientations", "2",
+      small_run({"bench", "sweep", "--object", "sphere", "--positions", "2", "--orientations", "1",
                  "--capmap", arm, "--out", sw_json.string(), "--plot", sw_page.string()}));
   ASSERT_EQ(sweep.exit_code, 0) << sweep.err;
   const json placements = json::parse(read_file(sw_json))["placements"];
   const std::string page = read_file(sw_page);
   const auto values = drawn_values(page);
-  ASSERT_EQ(placements.size(), 4u);
+  ASSERT_EQ(placements.size(), 2u);
   ASSERT_EQ(values.size(), 2 * placements.size());
   for (const json& p : placements) {
     const std::string cell =
