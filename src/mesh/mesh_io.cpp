@@ -32,6 +32,10 @@ double unit_scale(const std::string& unit) {
 
 namespace {
 
+/// No object to grasp spans a thousand kilometres: a coordinate beyond it is a wrong unit, a
+/// corrupt file or an attack on the arithmetic downstream (squared distances overflow near 1e154).
+constexpr double kMaxCoordinateMetres = 1e6;
+
 std::string lower_extension(const fs::path& path) {
   std::string ext = path.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
@@ -117,6 +121,12 @@ LoadedMesh load_mesh(const fs::path& path, const LoadOptions& options) {
     if (!v.allFinite()) throw FileError(name, "a vertex has a NaN or infinite coordinate");
     v *= options.scale;
     if (!v.allFinite()) throw FileError(name, "a vertex overflows after scaling to metres");
+    if (v.cwiseAbs().maxCoeff() > kMaxCoordinateMetres) {
+      std::ostringstream why;
+      why << "a vertex lies " << v.cwiseAbs().maxCoeff() << " m from the origin, beyond the "
+          << kMaxCoordinateMetres << " m any object can span (wrong units?)";
+      throw FileError(name, why.str());
+    }
   }
 
   importer.FreeScene();

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <string_view>
 #include <vector>
 
@@ -431,12 +432,67 @@ void check_stl(const std::string& path, std::string_view bytes) {
   if (corners >= 0) fail(where() + ": the file ends inside the facet (truncated)");
 }
 
+// ---- OBJ ----
+
+/// The longest coordinate token read: Assimp's OBJ parser copies a token into a 4 KiB buffer and
+/// reads the rest of a longer one as further numbers (a 10-million-digit coordinate became many
+/// wrong finite values), and its fast_atof overflows past 19 integer digits.
+constexpr std::size_t kMaxNumberLength = 64;
+constexpr std::size_t kMaxIntegerDigits = 15;
+
+/// Significant digits before the decimal point or exponent ("007.5e3": 1).
+std::size_t integer_digits(std::string_view word) {
+  std::size_t i = 0;
+  if (i < word.size() && (word[i] == '+' || word[i] == '-')) ++i;
+  while (i < word.size() && word[i] == '0') ++i;
+  std::size_t digits = 0;
+  while (i < word.size() && word[i] >= '0' && word[i] <= '9') ++i, ++digits;
+  return digits;
+}
+
+void check_obj(const std::string& path, std::string_view bytes) {
+  const auto fail = [&](const std::string& problem) { throw FileError(path, problem); };
+  const std::filesystem::path folder = std::filesystem::path(path).parent_path();
+  LineReader lines(bytes, 0);
+  std::string_view line;
+  while (lines.next(line)) {
+    const std::vector<std::string_view> w = words(line);
+    if (w.empty()) continue;
+    const std::string where = " (line " + std::to_string(lines.number()) + ")";
+    if (w[0] == "v" || w[0] == "vn" || w[0] == "vt" || w[0] == "vp") {
+      for (std::size_t k = 1; k < w.size(); ++k) {
+        if (w[k].size() > kMaxNumberLength || integer_digits(w[k]) > kMaxIntegerDigits)
+          fail("a coordinate" + where + " has " + std::to_string(w[k].size()) +
+               " characters, more digits than the importer reads right");
+        if (!real_number(w[k]))
+          fail("a coordinate" + where + " is not a number: '" + printable(std::string(w[k]), 40) +
+               "'");
+      }
+    } else if (w[0] == "mtllib" && w.size() > 1) {
+      // The importer opens the rest of the line (spaces included) beside the file and reads it as
+      // a material library; a folder there is opened too, fails deep inside the importer and
+      // leaks, and a FIFO blocks forever. A missing library is only a warning.
+      const std::string_view name =
+          line.substr(static_cast<std::size_t>(w[1].data() - line.data()));
+      const std::filesystem::path library =
+          folder.empty() ? std::filesystem::path(name) : folder / std::filesystem::path(name);
+      std::error_code ec;
+      const auto status = std::filesystem::status(library, ec);
+      if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
+        fail("mtllib" + where + " names '" + printable(std::string(name), 200) +
+             "', which is not a regular file (a material library must be one)");
+    }
+  }
+}
+
 }  // namespace
 
 void prescan_mesh_file(const std::string& path, const std::string& ext) {
-  if (ext != ".ply" && ext != ".off" && ext != ".stl") return;
+  if (ext != ".ply" && ext != ".off" && ext != ".stl" && ext != ".obj") return;
   const std::string bytes = read_file(path);
-  if (ext == ".ply")
+  if (ext == ".obj")
+    check_obj(path, bytes);
+  else if (ext == ".ply")
     PlyCheck(path, bytes).run();
   else if (ext == ".off")
     check_off(path, bytes);
