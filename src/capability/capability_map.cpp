@@ -46,16 +46,22 @@ CapabilityMap::CapabilityMap(MapHeader header, std::vector<Shape> shapes, std::v
   const std::size_t voxels = header_.grid.size();
   if (shapes_.size() != voxels || index_.size() != voxels || sfe_.size() != voxels)
     throw InputError("capability map: per-voxel data does not match the voxel grid");
-  for (const Shape& shape : shapes_) {
+  for (std::size_t v = 0; v < voxels; ++v) {
+    const Shape& shape = shapes_[v];
     if (static_cast<int>(shape.kind) > static_cast<int>(ShapeKind::band))
       throw InputError("capability map: unknown shape type " +
                        std::to_string(static_cast<int>(shape.kind)));
-    const bool has_axis = shape.kind != ShapeKind::empty && shape.kind != ShapeKind::sphere;
+    // Empty voxels and spheres have no axis of their own but carry the default one (z, angle 0)
+    // all the same: a NaN there reached `capmap query`'s output, exports and h5py readers.
     const bool valid_axis = shape.axis.allFinite() && std::abs(shape.axis.norm() - 1.0) <= 1e-6;
     const bool valid_angle = shape.angle >= 0.0 && shape.angle <= std::numbers::pi + 1e-9;
-    if (has_axis && !(valid_axis && valid_angle))
-      throw InputError(
-          "capability map: a shape axis is not a unit vector or its angle is out of range");
+    if (!(valid_axis && valid_angle))
+      throw InputError("capability map: voxel " + std::to_string(v) +
+                       ": the shape axis is not a unit vector or its angle is out of range");
+    if (!(index_[v] >= 0.0f && index_[v] <= 100.0f) || !(sfe_[v] >= 0.0f) ||
+        !std::isfinite(sfe_[v]))
+      throw InputError("capability map: voxel " + std::to_string(v) +
+                       ": its reachability index or shape fit error is not a finite percentage");
   }
   build_cells();
 }

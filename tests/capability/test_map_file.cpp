@@ -4,12 +4,14 @@
 
 #include <fstream>
 #include <limits>
+#include <vector>
 
 #include "capability_fixtures.hpp"
 #include "graspmap/capability/map_file.hpp"
 #include "graspmap/capability/sphere_map_builder.hpp"
 #include "graspmap/core/atomic_file.hpp"
 #include "graspmap/core/error.hpp"
+#include "graspmap/core/fnv1a.hpp"
 #include "test_support.hpp"
 
 namespace graspmap {
@@ -136,6 +138,94 @@ void overwrite_attribute(const fs::path& path, const char* name, hid_t type, con
 
 void overwrite_int_attribute(const fs::path& path, const char* name, int value) {
   overwrite_attribute(path, name, H5T_NATIVE_INT, &value);
+}
+
+/// Reads a whole dataset of a saved map as T.
+template <class T>
+std::vector<T> read_all(hid_t file, const char* name, hid_t type) {
+  const hid_t set = H5Dopen2(file, name, H5P_DEFAULT);
+  const hid_t space = H5Dget_space(set);
+  std::vector<T> values(static_cast<std::size_t>(H5Sget_simple_extent_npoints(space)));
+  H5Dread(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data());
+  H5Sclose(space);
+  H5Dclose(set);
+  return values;
+}
+
+/// Sets one double of dataset `name` (shape_axis or shape_angle) or one float (sfe) of a saved
+/// map and stores the content hash of the changed data, as a tool that knows the format would:
+/// the file passes every integrity check and only the values can be refused.
+void rewrite_value(const fs::path& path, const char* name, std::size_t index, double value) {
+  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  auto status = read_all<std::uint8_t>(file, "voxel_status", H5T_NATIVE_UINT8);
+  auto packed = read_all<std::uint8_t>(file, "reachability", H5T_NATIVE_UINT8);
+  auto type = read_all<std::uint8_t>(file, "shape_type", H5T_NATIVE_UINT8);
+  auto axis = read_all<double>(file, "shape_axis", H5T_NATIVE_DOUBLE);
+  auto angle = read_all<double>(file, "shape_angle", H5T_NATIVE_DOUBLE);
+  auto reach_index = read_all<float>(file, "reachability_index", H5T_NATIVE_FLOAT);
+  auto sfe = read_all<float>(file, "sfe", H5T_NATIVE_FLOAT);
+  const std::string changed = name;
+  if (changed == "shape_axis") axis.at(index) = value;
+  if (changed == "shape_angle") angle.at(index) = value;
+  if (changed == "sfe") sfe.at(index) = static_cast<float>(value);
+  const bool is_float = changed == "sfe";
+  const hid_t set = H5Dopen2(file, name, H5P_DEFAULT);
+  H5Dwrite(set, is_float ? H5T_NATIVE_FLOAT : H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT,
+           is_float                  ? static_cast<const void*>(sfe.data())
+           : changed == "shape_axis" ? static_cast<const void*>(axis.data())
+                                     : static_cast<const void*>(angle.data()));
+  H5Dclose(set);
+  Fnv1a hash;  // the order of map_file.cpp's content_hash
+  auto add = [&hash](const auto& values) {
+    hash.bytes(values.data(), values.size() * sizeof(values[0]));
+  };
+  add(status);
+  add(packed);
+  add(type);
+  add(axis);
+  add(angle);
+  add(reach_index);
+  add(sfe);
+  const std::string text = hex16(hash.value());
+  const char* data = text.c_str();
+  H5Adelete(file, "content_hash");
+  const hid_t string_type = H5Tcopy(H5T_C_S1);
+  H5Tset_size(string_type, H5T_VARIABLE);
+  H5Tset_cset(string_type, H5T_CSET_UTF8);
+  const hid_t scalar = H5Screate(H5S_SCALAR);
+  const hid_t attribute =
+      H5Acreate2(file, "content_hash", string_type, scalar, H5P_DEFAULT, H5P_DEFAULT);
+  H5Awrite(attribute, string_type, &data);
+  H5Aclose(attribute);
+  H5Sclose(scalar);
+  H5Tclose(string_type);
+  H5Fclose(file);
+}
+
+TEST_F(MapFileTest, EmptyVoxelsCarryNoNaN) {
+  std::size_t empty = map_->shapes().size();
+  for (std::size_t v = 0; v < map_->shapes().size() && empty == map_->shapes().size(); ++v)
+    if (map_->shape(v).kind == ShapeKind::empty) empty = v;
+  ASSERT_LT(empty, map_->shapes().size()) << "the test map has no empty voxel";
+  // What the library writes for an empty voxel: the default axis, angle 0, SFE 0, index 0.
+  EXPECT_EQ(map_->shape(empty).axis, Eigen::Vector3d::UnitZ());
+  EXPECT_EQ(map_->shape(empty).angle, 0.0);
+  EXPECT_EQ(map_->sfe(empty), 0.0f);
+  EXPECT_EQ(map_->reachability_index(empty), 0.0f);
+  const fs::path intact = saved("rehashed.h5");
+  rewrite_value(intact, "shape_angle", empty, 0.0);  // the same value: the rewrite itself is sound
+  EXPECT_NO_THROW(load_capability_map(intact));
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const std::string voxel = "voxel " + std::to_string(empty) + ": ";
+  const fs::path axis = saved("nan-axis.h5");
+  rewrite_value(axis, "shape_axis", 3 * empty + 1, nan);
+  expect_refused(axis, voxel + "the shape axis is not a unit vector");
+  const fs::path angle = saved("nan-angle.h5");
+  rewrite_value(angle, "shape_angle", empty, nan);
+  expect_refused(angle, voxel + "the shape axis is not a unit vector or its angle");
+  const fs::path sfe = saved("nan-sfe.h5");
+  rewrite_value(sfe, "sfe", empty, nan);
+  expect_refused(sfe, voxel + "its reachability index or shape fit error is not a finite");
 }
 
 TEST_F(MapFileTest, OtherFormatVersionsAndInconsistentParametersAreRefused) {
