@@ -29,12 +29,21 @@ option(GRASPMAP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanit
 option(GRASPMAP_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
 option(GRASPMAP_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ${PROJECT_IS_TOP_LEVEL})
 option(GRASPMAP_INSTALL "Install the library, headers, data and CMake package" ON)
+option(GRASPMAP_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; ./graspmap.sh fuzz)" OFF)
 
 include(cmake/Dependencies.cmake)
 include(cmake/GraspmapModule.cmake)
 
 if(GRASPMAP_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+  add_compile_definitions(GRASPMAP_SANITIZED_BUILD=1)
+endif()
+
+if(GRASPMAP_FUZZ)
+  # Coverage instrumentation and the sanitizers everywhere; libFuzzer's main only in fuzz_*.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
   add_compile_definitions(GRASPMAP_SANITIZED_BUILD=1)
 endif()
@@ -63,12 +72,14 @@ endif()
 if(GRASPMAP_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+elseif(GRASPMAP_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # The Python module `graspmap` (python/), on by default when pybind11 and the interpreter's
 # headers and numpy are found. Never in the sanitizer build: an instrumented extension only
 # loads into a Python started with the ASan runtime preloaded.
-if(NOT GRASPMAP_SANITIZE)
+if(NOT GRASPMAP_SANITIZE AND NOT GRASPMAP_FUZZ)
   include(cmake/FindGraspmapPython.cmake)
 endif()
 option(GRASPMAP_PYTHON "Build the Python module graspmap (pybind11)" ${GRASPMAP_PYTHON_FOUND})

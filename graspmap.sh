@@ -3,6 +3,7 @@
 #   ./graspmap.sh demo    install what is missing, build, run the demo on built-in defaults
 #   ./graspmap.sh test    install what is missing, build, run the tests (normal and ASan+UBSan)
 #   ./graspmap.sh deps | build | bench [planner|table1|table2|sweep ...]
+#   ./graspmap.sh fuzz [TARGET|all] [SECONDS]   libFuzzer campaign (build-fuzz/, tests/fuzz/)
 set -euo pipefail
 cd "$(dirname "$0")"
 
@@ -10,7 +11,7 @@ PACKAGES=(cmake ninja-build g++ pkg-config ccache
   libeigen3-dev libassimp-dev nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev
   libbenchmark-dev libqhull-dev libfcl-dev liburdfdom-dev liborocos-kdl-dev libhdf5-dev
   pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib python3-venv
-  libjs-three chromium)
+  libjs-three chromium clang libclang-rt-14-dev)
 JOBS=${GRASPMAP_JOBS:-$(nproc)}
 # Let clones of the project in different folders share ccache entries.
 export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=1
@@ -129,6 +130,98 @@ demo() {
     "light = high) in out/*_map_{frequency,max,probability}.ply"
 }
 
+
+# The libFuzzer campaign (tests/fuzz): clang with ASan+UBSan in build-fuzz/, only the library,
+# the CLI's commands and the harnesses (no tests, benchmarks or Python). Every target runs
+# SECONDS (default 60) on its corpus (build-fuzz/corpus/TARGET, kept between runs), the
+# generated seeds, the shipped and shared data and tests/fuzz/regressions/TARGET; a crash, a leak,
+# an input running over 10 s or allocating over 2 GB fails the campaign and is saved under
+# build-fuzz/findings/TARGET/. Figures of each run go to build-fuzz/fuzz-summary.tsv.
+FUZZ_TARGETS=(mesh_obj mesh_stl mesh_ply mesh_off mesh_gltf mesh_glb urdf hand grasp_map_file
+  grasp_map_sealed capability_map contacts grasps_jsonl cli_options)
+
+fuzz_seed_dirs() {  # target: the seed folders of its corpus (besides build-fuzz/seeds/TARGET)
+  local shared=../shared/data
+  case "$1" in
+    mesh_obj) echo "$shared/objects/ycb_011_banana/collision.obj $shared/objects/pybullet_toys/bunny.obj" ;;
+    mesh_stl) echo "$shared/arms/example-robot-data/robots/panda_description/meshes/collision/finger.stl" \
+      "$shared/arms/example-robot-data/robots/panda_description/meshes/collision/hand.stl" \
+      "$shared/arms/iiwa14/kuka_lbr_iiwa_support/meshes/lbr_iiwa_14_r820/collision/link_7.stl" ;;
+    urdf) echo "data/arms/iiwa14.urdf data/hands/default/hand.urdf" \
+      "$shared/arms/example-robot-data/robots/panda_description/urdf/panda.urdf" \
+      "$shared/arms/example-robot-data/robots/ur_description/urdf/ur5_robot.urdf" \
+      "$shared/hands/allegro/allegro_hand_description/allegro_hand_description_right.urdf" ;;
+    hand) echo "data/hands/default/hand.json data/hands/allegro.json" ;;
+  esac
+}
+
+fuzz_options() {  # target: its dictionary and input length
+  local dicts=tests/fuzz/dictionaries
+  case "$1" in
+    mesh_obj) echo "-dict=$dicts/obj.dict -max_len=65536" ;;
+    mesh_stl) echo "-dict=$dicts/stl.dict -max_len=65536" ;;
+    mesh_ply) echo "-dict=$dicts/ply.dict -max_len=65536" ;;
+    mesh_off) echo "-dict=$dicts/off.dict -max_len=16384" ;;
+    mesh_gltf | mesh_glb | hand | contacts | grasps_jsonl) echo "-dict=$dicts/json.dict -max_len=16384" ;;
+    urdf) echo "-dict=$dicts/urdf.dict -max_len=16384" ;;
+    grasp_map_file | grasp_map_sealed | capability_map) echo "-max_len=131072" ;;
+    cli_options) echo "-dict=build-fuzz/seeds/cli_options.dict -max_len=1024" ;;
+  esac
+}
+
+fuzz() {  # [TARGET|all] [SECONDS]
+  local only=${1:-all} seconds=${2:-60} target failed=()
+  if [ "$only" != all ] && [[ ! " ${FUZZ_TARGETS[*]} " =~ " $only " ]]; then
+    log "unknown fuzz target '$only' (targets: ${FUZZ_TARGETS[*]})"
+    return 2
+  fi
+  CC=clang CXX=clang++ configure_and_build build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DGRASPMAP_FUZZ=ON -DGRASPMAP_BUILD_TESTS=OFF \
+    -DGRASPMAP_BUILD_BENCHMARKS=OFF -DGRASPMAP_PYTHON=OFF -DGRASPMAP_INSTALL=OFF
+  rm -rf build-fuzz/seeds
+  build-fuzz/bin/fuzz_seeds build-fuzz/seeds
+  mkdir -p build-fuzz/tmp
+  [ -f build-fuzz/fuzz-summary.tsv ] ||
+    printf 'date\ttarget\tseconds\texecutions\tedges\tcorpus\tresult\n' >build-fuzz/fuzz-summary.tsv
+  for target in "${FUZZ_TARGETS[@]}"; do
+    [ "$only" = all ] || [ "$only" = "$target" ] || continue
+    local corpus=build-fuzz/corpus/$target findings=build-fuzz/findings/$target
+    local seeds=build-fuzz/seeds/$target extra=() f
+    mkdir -p "$corpus" "$findings" "$seeds"
+    for f in $(fuzz_seed_dirs "$target"); do
+      if [ -f "$f" ]; then cp "$f" "$seeds/"; elif [ -n "${CI:-}" ]; then
+        log "CI is set but the seed file $f is missing"
+        return 1
+      fi
+    done
+    [ -d "tests/fuzz/regressions/$target" ] && extra+=("tests/fuzz/regressions/$target")
+    log "fuzzing $target for $seconds s"
+    local result=ok
+    # shellcheck disable=SC2046  # fuzz_options holds several options
+    TMPDIR=$PWD/build-fuzz/tmp ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1 \
+      UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+      "build-fuzz/bin/fuzz_$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+      -malloc_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$findings/" \
+      $(fuzz_options "$target") "$corpus" "$seeds" "${extra[@]}" \
+      >"build-fuzz/$target.log" 2>&1 || result=FAILED
+    local executions edges
+    executions=$(sed -n 's/^stat::number_of_executed_units: *//p' "build-fuzz/$target.log" | tail -n 1)
+    edges=$(grep -o 'cov: [0-9]*' "build-fuzz/$target.log" | tail -n 1 | cut -d' ' -f2)
+    printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$(date -u +%FT%TZ)" "$target" "$seconds" \
+      "${executions:-?}" "${edges:-?}" "$(ls "$corpus" | wc -l)" "$result" >>build-fuzz/fuzz-summary.tsv
+    if [ "$result" != ok ]; then
+      failed+=("$target")
+      log "$target FAILED: see build-fuzz/$target.log and $findings/"
+      grep -E '^(==[0-9]+==ERROR|SUMMARY|.*runtime error)' "build-fuzz/$target.log" | head -n 5 >&2 || true
+    fi
+  done
+  column -t -s $'\t' build-fuzz/fuzz-summary.tsv | tail -n "${#FUZZ_TARGETS[@]}" >&2
+  if ((${#failed[@]})); then
+    log "fuzzing found defects in: ${failed[*]}"
+    return 1
+  fi
+}
+
 case "${1:-}" in
   deps) deps ;;
   build) deps; build ;;
@@ -143,6 +236,11 @@ case "${1:-}" in
       -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1"
     ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 run_tests build-asan
     ;;
+  fuzz)
+    deps
+    shift
+    fuzz "$@"
+    ;;
   bench)  # no arguments: list the benchmarks; otherwise run `graspmap bench ARGS`
     deps
     build
@@ -155,7 +253,7 @@ case "${1:-}" in
     fi
     ;;
   *)
-    echo "usage: $0 demo|test|deps|build|bench" >&2
+    echo "usage: $0 demo|test|deps|build|bench|fuzz" >&2
     exit 2
     ;;
 esac

@@ -8,7 +8,7 @@ target_compile_definitions(graspmap_test_support PUBLIC
   GRASPMAP_CLI_PATH="$<TARGET_FILE:graspmap_cli>")
 
 # One test binary per module; a module's tests live in tests/<module>/.
-foreach(module core mesh wrench kinematics hand planner grasp_map capability bench cli viewer)
+foreach(module core mesh wrench kinematics hand planner grasp_map capability bench cli viewer fuzz)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

@@ -101,6 +101,10 @@ void add_quality_convention_options(CLI::App& command, std::string& gws, std::st
 /// A message for a person on stderr.
 void note(const std::string& message);
 
+/// The whole command line of `graspmap`: --version, every command (register_*_command) and
+/// refuse_negative_unsigned_values; main() and the option parser's fuzz target share it.
+void configure_app(CLI::App& app);
+
 // Each module's subcommands are registered by one function, defined in its own file.
 void register_object_commands(CLI::App& app);
 void register_quality_command(CLI::App& app);

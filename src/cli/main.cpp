@@ -7,26 +7,12 @@
 #include "cli_common.hpp"
 #include "graspmap/core/error.hpp"
 #include "graspmap/core/text.hpp"
-#include "graspmap/core/version.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{
       "graspmap: multi-fingered grasp planning with object-specific grasp maps and "
       "capability maps"};
-  app.set_version_flag("--version", graspmap::version());
-  app.require_subcommand(1);
-  app.fallthrough(false);
-
-  graspmap::cli::register_object_commands(app);
-  graspmap::cli::register_quality_command(app);
-  graspmap::cli::register_plan_command(app);
-  graspmap::cli::register_bench_commands(app);
-  graspmap::cli::register_capmap_commands(app);
-  graspmap::cli::register_map_commands(app);
-  graspmap::cli::register_arm_commands(app);
-  graspmap::cli::register_hand_commands(app);
-  graspmap::cli::register_view_command(app);
-  graspmap::cli::refuse_negative_unsigned_values(app);
+  graspmap::cli::configure_app(app);
 
   // Every failure is one printable line: messages can quote what a file holds.
   const auto report = [](const char* kind, const char* what) {

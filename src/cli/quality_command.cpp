@@ -1,18 +1,12 @@
 // graspmap quality: force closure and quality measures of grasps read from a JSON file.
-#include <cmath>
 #include <memory>
-#include <optional>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "cli_common.hpp"
-#include "graspmap/core/atomic_file.hpp"
+#include "contacts_json.hpp"
 #include "graspmap/core/error.hpp"
-#include "graspmap/core/text.hpp"
-#include "graspmap/mesh/surface_locator.hpp"
 #include "graspmap/wrench/quality.hpp"
-#include "graspmap/wrench/surface_contact.hpp"
 
 namespace graspmap::cli {
 
@@ -31,67 +25,11 @@ struct QualityArgs {
   std::uint64_t seed = 1;
 };
 
-std::string where(const std::string& path, std::size_t grasp) {
-  return path + ": grasp " + std::to_string(grasp);
-}
-
-Eigen::Vector3d read_vector(const nlohmann::json& value, const std::string& context) {
-  if (!value.is_array() || value.size() != 3)
-    throw InputError(context + " is not an array of 3 numbers");
-  Eigen::Vector3d v;
-  for (int k = 0; k < 3; ++k) {
-    if (!value[k].is_number()) throw InputError(context + " is not an array of 3 numbers");
-    v[k] = value[k].get<double>();
-    if (!std::isfinite(v[k])) throw InputError(context + " has a non-finite coordinate");
-  }
-  return v;
-}
-
 // The points' units are the mesh file's (--units/--scale); built-in objects are in metres.
 double point_scale(const QualityArgs& args, const LoadedMesh& loaded) {
   if (loaded.source.rfind("builtin:", 0) == 0) return 1.0;
   if (!args.object.units.empty()) return unit_scale(args.object.units);
   return args.object.scale > 0.0 ? args.object.scale : 1.0;
-}
-
-// Reads and checks every grasp before any is evaluated, so bad input never leaves partial output.
-std::vector<std::vector<Contact>> read_grasps(const std::string& path, const TriangleMesh& mesh,
-                                              double scale) {
-  nlohmann::json document;
-  try {
-    document = nlohmann::json::parse(read_file(path));
-  } catch (const nlohmann::json::exception& e) {  // syntax errors and number overflow
-    throw FileError(path, "malformed JSON: " + printable(e.what()));  // it quotes the bytes
-  }
-  if (!document.is_object() || !document.contains("grasps") || !document["grasps"].is_array())
-    throw FileError(path, "expected an object {\"grasps\": [...]}");
-  const SurfaceLocator locator(mesh);
-  std::vector<std::vector<Contact>> grasps;
-  for (std::size_t g = 0; g < document["grasps"].size(); ++g) {
-    const nlohmann::json& grasp = document["grasps"][g];
-    if (!grasp.is_object() || !grasp.contains("points") || !grasp["points"].is_array())
-      throw InputError(where(path, g) + ": expected an object with \"points\": [[x,y,z], ...]");
-    const nlohmann::json& points = grasp["points"];
-    // An empty grasp printed a quality line as if it had been evaluated.
-    if (points.empty()) throw InputError(where(path, g) + ": \"points\" is empty");
-    const bool has_normals = grasp.contains("normals");
-    if (has_normals && (!grasp["normals"].is_array() || grasp["normals"].size() != points.size()))
-      throw InputError(where(path, g) +
-                       ": \"normals\" must be an array with one normal per point (" +
-                       std::to_string(points.size()) + " points)");
-    std::vector<Contact> contacts;
-    for (std::size_t i = 0; i < points.size(); ++i) {
-      const std::string context = where(path, g) + ", point " + std::to_string(i);
-      const Eigen::Vector3d p = scale * read_vector(points[i], context);
-      std::optional<Eigen::Vector3d> normal;
-      if (has_normals)
-        normal = read_vector(grasp["normals"][i], where(path, g) + ", normal " + std::to_string(i));
-      const Contact contact = surface_contact(locator, p, normal, context);
-      contacts.push_back(contact);
-    }
-    grasps.push_back(std::move(contacts));
-  }
-  return grasps;
 }
 
 nlohmann::json result_json(const QualityResult& r, const Metrics& metrics) {
@@ -110,7 +48,7 @@ void run_quality(const QualityArgs& args) {
                                .metrics = Metrics::parse(args.metrics),
                                .gws = parse_gws(args.gws)};
   const LoadedMesh loaded = args.object.load();
-  const auto grasps = read_grasps(args.contacts, loaded.mesh, point_scale(args, loaded));
+  const auto grasps = read_contact_grasps(args.contacts, loaded.mesh, point_scale(args, loaded));
   const QualityEvaluator evaluator = QualityEvaluator::for_object(
       loaded.mesh, options,
       {.samples = args.ows_samples, .seed = args.seed, .forces = parse_ows_forces(args.ows)});

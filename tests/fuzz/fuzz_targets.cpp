@@ -1,0 +1,198 @@
+#include "fuzz_targets.hpp"
+
+#include <unistd.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "cli_common.hpp"
+#include "contacts_json.hpp"
+#include "grasp_json.hpp"
+#include "graspmap/capability/map_file.hpp"
+#include "graspmap/core/error.hpp"
+#include "graspmap/core/fnv1a.hpp"
+#include "graspmap/core/text.hpp"
+#include "graspmap/grasp_map/grasp_map_file.hpp"
+#include "graspmap/hand/hand_model.hpp"
+#include "graspmap/kinematics/kinematic_chain.hpp"
+#include "graspmap/kinematics/kinematic_model.hpp"
+#include "graspmap/mesh/builtin_objects.hpp"
+#include "graspmap/mesh/mesh_io.hpp"
+
+namespace graspmap::fuzz {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path write_input(const std::string& name, Input input) {
+  const fs::path path = scratch_dir() / name;
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(reinterpret_cast<const char*>(input.data()),
+            static_cast<std::streamsize>(input.size()));
+  if (!out) throw std::runtime_error("fuzz: cannot write " + path.string());
+  return path;
+}
+
+// The reader's refusal (graspmap::Error) is the expected outcome for most inputs.
+template <class Read>
+void refused_or_read(Read&& read) {
+  try {
+    read();
+  } catch (const Error&) {
+  }
+}
+
+template <const char* Extension>
+void mesh_target(Input input) {
+  const fs::path path = write_input(std::string("input") + Extension, input);
+  refused_or_read([&] { load_mesh(path); });
+}
+constexpr char kObj[] = ".obj";
+constexpr char kStl[] = ".stl";
+constexpr char kPly[] = ".ply";
+constexpr char kOff[] = ".off";
+constexpr char kGltf[] = ".gltf";
+constexpr char kGlb[] = ".glb";
+
+void urdf_target(Input input) {
+  const std::string xml(input.begin(), input.end());
+  refused_or_read([&] {
+    const auto model = std::make_shared<const KinematicModel>(KinematicModel::from_urdf_string(
+        xml, "fuzz.urdf", scratch_dir(), {.require_meshes = false}));
+    // The chain from the root to the last link: what the arm and hand models build.
+    if (model->links().size() > 1)
+      KinematicChain(model, model->links()[model->root_link()].name, model->links().back().name);
+  });
+}
+
+// The descriptor is read beside a copy of the default hand's URDF, which it names.
+void hand_target(Input input) {
+  static const fs::path urdf = [] {
+    const fs::path copy = scratch_dir() / "hand.urdf";
+    fs::copy_file(fs::path(GRASPMAP_SOURCE_DIR) / "data/hands/default/hand.urdf", copy,
+                  fs::copy_options::overwrite_existing);
+    return copy;
+  }();
+  const fs::path path = write_input("hand.json", input);
+  refused_or_read([&] { HandModel::load(path); });
+}
+
+void grasp_map_file_target(Input input) {
+  const fs::path path = write_input("map.h5", input);
+  refused_or_read([&] { load_grasp_map(path); });
+}
+
+// The bytes after the 512-byte seal, under a valid seal: what HDF5 parses once the seal passed.
+void grasp_map_sealed_target(Input input) {
+  constexpr std::size_t kSealBytes = 512;
+  std::string bytes(kSealBytes, '\0');
+  bytes.append(input.begin(), input.end());
+  std::string seal = "graspmap grasp map\nformat_version " +
+                     std::to_string(kGraspMapFormatVersion) + "\nbytes " +
+                     std::to_string(bytes.size()) + "\nfnv1a64 " +
+                     hex16(fnv1a(std::string_view(bytes).substr(kSealBytes))) + "\n";
+  bytes.replace(0, seal.size(), seal);
+  const fs::path path =
+      write_input("sealed.h5", {reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()});
+  refused_or_read([&] { load_grasp_map(path); });
+}
+
+void capability_map_target(Input input) {
+  const fs::path path = write_input("capmap.h5", input);
+  refused_or_read([&] { load_sphere_map(path, /*allow_incomplete=*/true); });
+  refused_or_read([&] { load_capability_map(path); });
+}
+
+void contacts_target(Input input) {
+  static const TriangleMesh cube = make_builtin_object("cube");
+  const fs::path path = write_input("contacts.json", input);
+  refused_or_read([&] { read_contact_grasps(path, cube, 1.0); });
+}
+
+void grasps_jsonl_target(Input input) {
+  const fs::path path = write_input("grasps.jsonl", input);
+  refused_or_read([&] { read_grasp_records(path); });
+}
+
+// One argument per line. Only the parse runs: every command's callback is replaced, so the
+// target checks the option parser, its validators and refuse_negative_unsigned_values, and never
+// starts a command (which would plan, build maps or write files).
+void silence_commands(CLI::App& app) {
+  for (CLI::App* command : app.get_subcommands([](CLI::App*) { return true; })) {
+    command->callback([] {});
+    silence_commands(*command);
+  }
+}
+
+void cli_options_target(Input input) {
+  std::vector<std::string> arguments{"graspmap"};
+  std::string current;
+  for (const std::uint8_t byte : input) {
+    if (byte == '\n') {
+      arguments.push_back(current);
+      current.clear();
+    } else {
+      current.push_back(static_cast<char>(byte));
+    }
+  }
+  if (!current.empty()) arguments.push_back(current);
+  std::vector<char*> argv;
+  for (std::string& argument : arguments) argv.push_back(argument.data());
+  CLI::App app{"graspmap"};
+  cli::configure_app(app);
+  silence_commands(app);
+  try {
+    app.parse(static_cast<int>(argv.size()), argv.data());
+  } catch (const CLI::Error&) {  // what main() reports as one line (or --help, --version)
+  } catch (const Error&) {
+  }
+}
+
+}  // namespace
+
+const std::vector<Target>& targets() {
+  static const std::vector<Target> all{
+      {"mesh_obj", mesh_target<kObj>},
+      {"mesh_stl", mesh_target<kStl>},
+      {"mesh_ply", mesh_target<kPly>},
+      {"mesh_off", mesh_target<kOff>},
+      {"mesh_gltf", mesh_target<kGltf>},
+      {"mesh_glb", mesh_target<kGlb>},
+      {"urdf", urdf_target},
+      {"hand", hand_target},
+      {"grasp_map_file", grasp_map_file_target},
+      {"grasp_map_sealed", grasp_map_sealed_target},
+      {"capability_map", capability_map_target},
+      {"contacts", contacts_target},
+      {"grasps_jsonl", grasps_jsonl_target},
+      {"cli_options", cli_options_target},
+  };
+  return all;
+}
+
+const Target& target(std::string_view name) {
+  for (const Target& t : targets())
+    if (t.name == name) return t;
+  throw std::invalid_argument("no fuzz target '" + std::string(name) + "'");
+}
+
+const fs::path& scratch_dir() {
+  static const fs::path dir = [] {
+    const fs::path d = fs::temp_directory_path() / ("graspmap-fuzz-" + std::to_string(::getpid()));
+    fs::create_directories(d);
+    std::atexit([] {
+      std::error_code ec;
+      fs::remove_all(scratch_dir(), ec);
+    });
+    return d;
+  }();
+  return dir;
+}
+
+}  // namespace graspmap::fuzz
