@@ -198,9 +198,10 @@ fuzz() {  # [TARGET|all] [SECONDS]
     log "fuzzing $target for $seconds s"
     local result=ok
     # shellcheck disable=SC2046  # fuzz_options holds several options
-    TMPDIR=$PWD/build-fuzz/tmp ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1 \
+    GRASPMAP_FUZZ_TARGET=$target TMPDIR=$PWD/build-fuzz/tmp \
+      ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1 \
       UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-      "build-fuzz/bin/fuzz_$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+      build-fuzz/bin/fuzz_graspmap -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
       -malloc_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$findings/" \
       $(fuzz_options "$target") "$corpus" "$seeds" "${extra[@]}" \
       >"build-fuzz/$target.log" 2>&1 || result=FAILED

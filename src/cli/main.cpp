@@ -1,4 +1,5 @@
 // The graspmap command: a thin layer that parses arguments, calls the library and prints JSON.
+#include <csignal>
 #include <exception>
 #include <iostream>
 
@@ -9,6 +10,10 @@
 #include "graspmap/core/text.hpp"
 
 int main(int argc, char** argv) {
+  // Over a file size limit (ulimit -f) a write then fails with EFBIG, which the atomic writers
+  // report as one line and clean up after, instead of SIGXFSZ killing the command mid-write and
+  // leaving the temporary file behind.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{
       "graspmap: multi-fingered grasp planning with object-specific grasp maps and "
       "capability maps"};

@@ -31,13 +31,21 @@ void fsync_path(const fs::path& path) {
 }
 }  // namespace
 
+std::string write_failure() {
+  const int error = errno;
+  return std::string("write failed: ") + (error != 0 ? std::strerror(error) : "unknown error") +
+         " (disk full or over the file size limit?)";
+}
+
 void write_file_atomically(const fs::path& path,
                            const std::function<void(const fs::path& temp)>& write) {
   if (path.empty()) throw FileError("<empty path>", "no output file name");
   const fs::path parent = path.has_parent_path() ? path.parent_path() : fs::path(".");
   std::error_code ec;
   if (!fs::is_directory(parent, ec))
-    throw FileError(path.string(), "directory '" + parent.string() + "' does not exist");
+    throw FileError(path.string(), fs::exists(parent, ec)
+                                       ? "'" + parent.string() + "' is not a directory"
+                                       : "directory '" + parent.string() + "' does not exist");
   if (fs::is_directory(path, ec)) throw FileError(path.string(), "is a directory");
   const fs::path temp = temporary_sibling(path);
   try {
@@ -59,7 +67,7 @@ void write_text_atomically(const fs::path& path, std::string_view contents) {
     if (!out) throw FileError(path.string(), std::string("cannot write: ") + std::strerror(errno));
     out.write(contents.data(), static_cast<std::streamsize>(contents.size()));
     out.flush();
-    if (!out) throw FileError(path.string(), "write failed (disk full?)");
+    if (!out) throw FileError(path.string(), write_failure());
   });
 }
 

@@ -246,7 +246,7 @@ void save_mesh(const TriangleMesh& mesh, const fs::path& path, const FaceAttribu
     else
       write_ply(mesh, attributes, out);
     out.flush();
-    if (!out) throw FileError(name, "write failed (disk full?)");
+    if (!out) throw FileError(name, write_failure());
   });
 }
 

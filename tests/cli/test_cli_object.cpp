@@ -2,6 +2,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <filesystem>
+#include <string>
+#include <vector>
+
 #include "bad_inputs.hpp"
 #include "graspmap/mesh/builtin_objects.hpp"
 #include "test_support.hpp"
@@ -64,6 +69,71 @@ TEST(CliObject, BadFilesExitNonZeroWithOneLineNamingTheFile) {
     EXPECT_EQ(result.exit_code, 1) << result.err;
     EXPECT_TRUE(result.out.empty());
     EXPECT_EQ(result.err.rfind("graspmap: error: " + bad.file, 0), 0u) << result.err;
+    EXPECT_EQ(std::count(result.err.begin(), result.err.end(), '\n'), 1) << result.err;
+  }
+}
+
+/// The names of the files in `dir`.
+std::vector<std::string> files_in(const std::filesystem::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& entry : std::filesystem::directory_iterator(dir))
+    names.push_back(entry.path().filename());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+// A disk that fills while the mesh is written (a file size limit of 8 blocks, ulimit -f): one
+// line naming the file, status 1, and no partial file. SIGXFSZ used to kill the command and leave
+// its temporary behind.
+TEST(CliObject, DiskFullDuringTheWriteFailsInOneLineAndLeavesNoFile) {
+  const auto dir = test::temp_dir("full");
+  const auto out = (dir / "mug.ply").string();
+  const auto result = test::run_cli({"object", "make", "mug", "--out", out}, "ulimit -f 8; ");
+  EXPECT_EQ(result.exit_code, 1) << result.err;
+  EXPECT_EQ(result.err.rfind("graspmap: error: " + out + ": write failed: File too large", 0), 0u)
+      << result.err;
+  EXPECT_EQ(std::count(result.err.begin(), result.err.end(), '\n'), 1) << result.err;
+  EXPECT_TRUE(files_in(dir).empty()) << files_in(dir).front();
+}
+
+// Two commands writing the same output at once: each renames its own complete temporary over
+// the file, so the file is always one whole mesh and no temporary is left.
+TEST(CliObject, TwoCommandsWritingTheSameFileLeaveOneWholeFile) {
+  const auto dir = test::temp_dir("race");
+  const auto triangles = [](const std::string& file) {
+    const auto info = test::run_cli({"object", "info", file});
+    EXPECT_EQ(info.exit_code, 0) << info.err;
+    return info.exit_code == 0 ? nlohmann::json::parse(info.out)["triangles"].get<int>() : -1;
+  };
+  std::vector<int> expected;
+  for (const char* name : {"mug", "banana"}) {
+    const auto alone = (dir / (std::string(name) + ".ply")).string();
+    ASSERT_EQ(test::run_cli({"object", "make", name, "--out", alone}).exit_code, 0);
+    expected.push_back(triangles(alone));
+    std::filesystem::remove(alone);
+  }
+  const auto out = (dir / "mesh.ply").string();
+  const std::string make = test::shell_quote(GRASPMAP_CLI_PATH) + " object make ";
+  for (int round = 0; round < 3; ++round) {
+    const std::string both = make + "mug --out " + test::shell_quote(out) + " & " + make +
+                             "banana --out " + test::shell_quote(out) + " & wait";
+    ASSERT_EQ(std::system(both.c_str()), 0);
+    const int seen = triangles(out);
+    EXPECT_TRUE(seen == expected[0] || seen == expected[1]) << seen;
+  }
+  EXPECT_EQ(files_in(dir), std::vector<std::string>{"mesh.ply"});
+}
+
+// Tests run as root, whom file modes do not stop: /sys refuses new files even to root, and a file
+// where the folder should be refuses them to everyone.
+TEST(CliObject, UnwritableOutputFoldersFailInOneLine) {
+  const auto plain = test::temp_dir("notdir") / "plain.txt";
+  test::write_bytes(plain, "x");
+  for (const std::string out :
+       {std::string("/sys/graspmap-test-mug.ply"), (plain / "mug.ply").string()}) {
+    const auto result = test::run_cli({"object", "make", "mug", "--out", out});
+    EXPECT_EQ(result.exit_code, 1) << result.err;
+    EXPECT_EQ(result.err.rfind("graspmap: error: " + out + ": ", 0), 0u) << result.err;
     EXPECT_EQ(std::count(result.err.begin(), result.err.end(), '\n'), 1) << result.err;
   }
 }

@@ -1,8 +1,8 @@
 # The fuzz targets (fuzz_targets.cpp), in two builds:
 #  - the normal test builds (GRASPMAP_BUILD_TESTS): test_fuzz replays tests/fuzz/regressions/,
 #    the inputs of past findings, through the same target functions (gcc, Release and ASan);
-#  - the fuzz build (GRASPMAP_FUZZ, clang, `./graspmap.sh fuzz`): one libFuzzer binary
-#    fuzz_NAME per target and fuzz_seeds, which writes the generated part of the seed corpora.
+#  - the fuzz build (GRASPMAP_FUZZ, clang, `./graspmap.sh fuzz`): the libFuzzer binary
+#    fuzz_graspmap and fuzz_seeds, which writes the generated part of the seed corpora.
 add_library(graspmap_fuzz_targets STATIC fuzz_targets.cpp)
 target_include_directories(graspmap_fuzz_targets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(graspmap_fuzz_targets PUBLIC graspmap_cli_commands)
@@ -10,14 +10,11 @@ target_compile_definitions(graspmap_fuzz_targets PRIVATE GRASPMAP_SOURCE_DIR="${
 target_compile_options(graspmap_fuzz_targets PRIVATE ${GRASPMAP_WARNINGS})
 
 if(GRASPMAP_FUZZ)
-  set(GRASPMAP_FUZZ_TARGETS mesh_obj mesh_stl mesh_ply mesh_off mesh_gltf mesh_glb urdf hand
-      grasp_map_file grasp_map_sealed capability_map contacts grasps_jsonl cli_options)
-  foreach(target ${GRASPMAP_FUZZ_TARGETS})
-    add_executable(fuzz_${target} fuzz_main.cpp)
-    target_compile_definitions(fuzz_${target} PRIVATE GRASPMAP_FUZZ_TARGET="${target}")
-    target_link_libraries(fuzz_${target} PRIVATE graspmap_fuzz_targets)
-    target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
-  endforeach()
+  # One libFuzzer binary for every target (GRASPMAP_FUZZ_TARGET names it): each link of the
+  # instrumented libraries costs about a minute, fourteen of them most of the fuzz build.
+  add_executable(fuzz_graspmap fuzz_main.cpp)
+  target_link_libraries(fuzz_graspmap PRIVATE graspmap_fuzz_targets)
+  target_link_options(fuzz_graspmap PRIVATE -fsanitize=fuzzer)
   add_executable(fuzz_seeds fuzz_seeds.cpp)
   target_include_directories(fuzz_seeds PRIVATE ${PROJECT_SOURCE_DIR}/tests/support
                              ${PROJECT_SOURCE_DIR}/tests/grasp_map ${PROJECT_SOURCE_DIR}/tests/capability)

@@ -96,8 +96,11 @@ std::string glb() {
 void mesh_seeds(const fs::path& out) {
   for (const std::string& name : builtin_object_names()) {
     const TriangleMesh mesh = make_builtin_object(name, 8);
-    for (const char* ext : {"obj", "stl", "ply"})
-      save_mesh(mesh, out / ("mesh_" + std::string(ext)) / (name + "." + ext));
+    for (const char* ext : {"obj", "stl", "ply"}) {
+      const fs::path dir = out / ("mesh_" + std::string(ext));
+      fs::create_directories(dir);
+      save_mesh(mesh, dir / (name + "." + ext));
+    }
   }
   put(out / "mesh_obj/with_mtl.obj",
       "mtllib missing.mtl\no tetra\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nvn 0 0 1\nvt 0 0\n"

@@ -63,12 +63,12 @@ fs::path temp_dir(const std::string& name) {
   return dir;
 }
 
-namespace {
 std::string shell_quote(const std::string& s) {
   std::string quoted = "'";
   for (char c : s) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return quoted + "'";
 }
+namespace {
 std::string slurp(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   std::ostringstream buffer;
@@ -77,13 +77,13 @@ std::string slurp(const fs::path& path) {
 }
 }  // namespace
 
-CommandResult run_cli(const std::vector<std::string>& args) {
+CommandResult run_cli(const std::vector<std::string>& args, const std::string& shell_prefix) {
   static int counter = 0;
   const fs::path dir = fs::temp_directory_path() / ("graspmap-cli-" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const fs::path out = dir / ("out" + std::to_string(counter) + ".txt");
   const fs::path err = dir / ("err" + std::to_string(counter++) + ".txt");
-  std::string command = shell_quote(GRASPMAP_CLI_PATH);
+  std::string command = shell_prefix + shell_quote(GRASPMAP_CLI_PATH);
   for (const auto& a : args) command += " " + shell_quote(a);
   command += " </dev/null >" + shell_quote(out.string()) + " 2>" + shell_quote(err.string());
   const int status = std::system(command.c_str());

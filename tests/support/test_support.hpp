@@ -42,8 +42,12 @@ struct CommandResult {
   std::string err;
 };
 
-/// Runs build/bin/graspmap with the arguments (each shell-quoted), no standard input.
-CommandResult run_cli(const std::vector<std::string>& args);
+/// Runs build/bin/graspmap with the arguments (each shell-quoted), no standard input, after the
+/// shell commands `shell_prefix` (such as "ulimit -f 8;").
+CommandResult run_cli(const std::vector<std::string>& args, const std::string& shell_prefix = "");
+
+/// `s` in single quotes for /bin/sh.
+std::string shell_quote(const std::string& s);
 
 /// Writes bytes to a file (for tests that make broken input files).
 void write_bytes(const std::filesystem::path& path, const std::string& bytes);

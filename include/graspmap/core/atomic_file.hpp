@@ -16,6 +16,10 @@ void write_file_atomically(const std::filesystem::path& path,
 /// Convenience: atomically writes `contents` to `path`.
 void write_text_atomically(const std::filesystem::path& path, std::string_view contents);
 
+/// The problem of a failed write of a stream, from errno: "write failed: No space left on device
+/// (disk full or over the file size limit?)". For the writers inside write_file_atomically.
+std::string write_failure();
+
 /// Reads a whole file; FileError when it is missing or unreadable.
 std::string read_file(const std::filesystem::path& path);
 
