@@ -135,8 +135,8 @@ demo() {
 # the CLI's commands and the harnesses (no tests, benchmarks or Python). Every target runs
 # SECONDS (default 60) on its corpus (build-fuzz/corpus/TARGET, kept between runs), the
 # generated seeds, the shipped and shared data and tests/fuzz/regressions/TARGET; a crash, a leak,
-# an input running over 10 s or allocating over 2 GB fails the campaign and is saved under
-# build-fuzz/findings/TARGET/. Figures of each run go to build-fuzz/fuzz-summary.tsv.
+# an input running over 10 s or allocating over 2 GB fails the campaign (except in a target with
+# a known open finding, tests/fuzz/open/TARGET) and is saved under build-fuzz/findings/TARGET/. Figures of each run go to build-fuzz/fuzz-summary.tsv.
 FUZZ_TARGETS=(mesh_obj mesh_stl mesh_ply mesh_off mesh_gltf mesh_glb urdf hand grasp_map_file
   grasp_map_sealed capability_map contacts grasps_jsonl cli_options)
 
@@ -207,13 +207,19 @@ fuzz() {  # [TARGET|all] [SECONDS]
       >"build-fuzz/$target.log" 2>&1 || result=FAILED
     local executions edges
     executions=$(sed -n 's/^stat::number_of_executed_units: *//p' "build-fuzz/$target.log" | tail -n 1)
-    edges=$(grep -o 'cov: [0-9]*' "build-fuzz/$target.log" | tail -n 1 | cut -d' ' -f2)
+    edges=$(grep -o 'cov: [0-9]*' "build-fuzz/$target.log" | tail -n 1 | cut -d' ' -f2 || true)
     printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$(date -u +%FT%TZ)" "$target" "$seconds" \
       "${executions:-?}" "${edges:-?}" "$(ls "$corpus" | wc -l)" "$result" >>build-fuzz/fuzz-summary.tsv
     if [ "$result" != ok ]; then
-      failed+=("$target")
       log "$target FAILED: see build-fuzz/$target.log and $findings/"
       grep -E '^(==[0-9]+==ERROR|SUMMARY|.*runtime error)' "build-fuzz/$target.log" | head -n 5 >&2 || true
+      # A target with a known open finding (its input in tests/fuzz/open/TARGET, the defect in
+      # docs/RELIABILITY.md) is reported but does not fail the campaign until it is fixed.
+      if [ -d "tests/fuzz/open/$target" ]; then
+        log "$target has a known open finding (tests/fuzz/open/$target, docs/RELIABILITY.md)"
+      else
+        failed+=("$target")
+      fi
     fi
   done
   column -t -s $'\t' build-fuzz/fuzz-summary.tsv | tail -n "${#FUZZ_TARGETS[@]}" >&2

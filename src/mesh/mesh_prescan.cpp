@@ -485,12 +485,64 @@ void check_obj(const std::string& path, std::string_view bytes) {
   }
 }
 
+// ---- glTF ----
+
+/// Every base64 data URI holds only base64 characters: Assimp 5.2 leaked its decode buffer on
+/// any other byte.
+void check_data_uris(const std::string& path, std::string_view json) {
+  constexpr std::string_view kMarker = ";base64,";
+  for (std::size_t at = json.find(kMarker); at != std::string_view::npos;
+       at = json.find(kMarker, at + 1)) {
+    const std::size_t begin = at + kMarker.size();
+    std::size_t end = begin;
+    while (end < json.size() && json[end] != '"') {
+      const char c = json[end];
+      const bool base64 = (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') ||
+                          (c >= '0' && c <= '9') || c == '+' || c == '/' || c == '=';
+      if (!base64)
+        throw FileError(path, "a base64 data URI holds a byte that is not base64 (offset " +
+                                  std::to_string(end) + ")");
+      ++end;
+    }
+  }
+}
+
+/// GLB: a 12-byte header ("glTF", version, total length) and chunks of (length, type, data).
+/// Assimp allocated whatever a chunk length declared (4 GB for a 600-byte file).
+void check_glb(const std::string& path, std::string_view bytes) {
+  const auto fail = [&](const std::string& problem) { throw FileError(path, problem); };
+  const auto u32 = [&](std::size_t at) {
+    std::uint32_t value = 0;
+    for (int k = 0; k < 4; ++k)
+      value |= static_cast<std::uint32_t>(static_cast<unsigned char>(bytes[at + k])) << (8 * k);
+    return value;
+  };
+  if (bytes.size() < 12 || bytes.substr(0, 4) != "glTF") return;  // the importer reports it
+  if (u32(8) != bytes.size())
+    fail("GLB: the header declares " + count_text(u32(8)) + " bytes, the file has " +
+         count_text(bytes.size()) + " (truncated or corrupt)");
+  for (std::size_t at = 12; at < bytes.size();) {
+    if (bytes.size() - at < 8) fail("GLB: the file ends inside a chunk header");
+    const std::uint64_t length = u32(at);
+    if (length > bytes.size() - at - 8)
+      fail("GLB: a chunk declares " + count_text(length) + " bytes, more than the file holds");
+    if (at == 12) check_data_uris(path, bytes.substr(at + 8, length));
+    at += 8 + length;
+  }
+}
+
 }  // namespace
 
 void prescan_mesh_file(const std::string& path, const std::string& ext) {
-  if (ext != ".ply" && ext != ".off" && ext != ".stl" && ext != ".obj") return;
+  if (ext != ".ply" && ext != ".off" && ext != ".stl" && ext != ".obj" && ext != ".gltf" &&
+      ext != ".glb")
+    return;
   const std::string bytes = read_file(path);
-  if (ext == ".obj")
+  if (ext == ".gltf")
+    check_data_uris(path, bytes);
+  else if (ext == ".glb")
+    check_glb(path, bytes);
+  else if (ext == ".obj")
     check_obj(path, bytes);
   else if (ext == ".ply")
     PlyCheck(path, bytes).run();

@@ -110,9 +110,9 @@ void capability_map_target(Input input) {
 }
 
 void contacts_target(Input input) {
-  static const TriangleMesh cube = make_builtin_object("cube");
+  static const TriangleMesh sphere = make_builtin_object("sphere", 8);
   const fs::path path = write_input("contacts.json", input);
-  refused_or_read([&] { read_contact_grasps(path, cube, 1.0); });
+  refused_or_read([&] { read_contact_grasps(path, sphere, 1.0); });
 }
 
 void grasps_jsonl_target(Input input) {

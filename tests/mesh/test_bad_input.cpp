@@ -68,6 +68,17 @@ TEST(BadMeshInput, AbsurdCoordinatesAndMaterialLibrariesAreRefused) {
   ASSERT_EQ(::mkfifo((dir / "pipe.mtl").c_str(), 0600) == 0 || errno == EEXIST, true);
   add("mtllib_fifo.obj", "mtllib pipe.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n",
       "names 'pipe.mtl', which is not a regular file");
+  // Found by fuzzing (tests/fuzz/regressions/mesh_glb, mesh_gltf): Assimp allocated the 4 GB a
+  // GLB chunk declared, and leaked on a data URI byte that is not base64.
+  auto u32 = [](std::uint32_t value) { return std::string(reinterpret_cast<char*>(&value), 4); };
+  const std::string json = R"({"asset":{"version":"2.0"}})";
+  add("huge_chunk.glb", "glTF" + u32(2) + u32(12 + 8 + 28) + u32(0xfffffe10) + "JSON" + json + " ",
+      "GLB: a chunk declares 4294966800 bytes, more than the file holds");
+  add("short.glb", "glTF" + u32(2) + u32(4000) + u32(28) + "JSON" + json + " ",
+      "GLB: the header declares 4000 bytes, the file has 48");
+  add("bad_base64.gltf",
+      R"({"asset":{"version":"2.0"},"buffers":[{"byteLength":3,"uri":"data:application/octet-stream;base64,AA\xffA"}]})",
+      "a base64 data URI holds a byte that is not base64");
   expect_clear_errors(cases);
 }
 
