@@ -262,6 +262,7 @@ class PlyCheck {
           const std::int64_t length = list_length(pos, p);
           pos += p.count_size;
           if (length < 0) fail(where(e, i) + ": negative list length " + std::to_string(length));
+          if (length == 0 && e.name == "face") empty_face(e, i);
           if (static_cast<std::uint64_t>(length) > (end - pos) / p.size)
             fail(where(e, i) + " declares a list of " + std::to_string(length) +
                  " values, more than the rest of the file holds (truncated or corrupt)");
@@ -293,12 +294,18 @@ class PlyCheck {
           if (!whole_number(w[next], length) || length < 0)
             fail(where(e, i) + " (line " + count_text(header_lines_ + lines.number()) +
                  "): bad list length '" + printable(w[next]) + "'");
+          if (length == 0 && e.name == "face") empty_face(e, i);
           ++next;
           if (static_cast<std::uint64_t>(length) > w.size() - next)
             short_line(e, i, lines.number(), w.size());
           next += static_cast<std::size_t>(length);
         }
       }
+  }
+
+  // Assimp 5.2 aborted (an ai_assert in its triangulation) on a face without vertices.
+  [[noreturn]] void empty_face(const PlyElement& e, std::uint64_t index) const {
+    fail(where(e, index) + " lists no vertices");
   }
 
   [[noreturn]] void short_line(const PlyElement& e, std::uint64_t index, std::size_t line,

@@ -79,6 +79,13 @@ TEST(BadMeshInput, AbsurdCoordinatesAndMaterialLibrariesAreRefused) {
   add("bad_base64.gltf",
       R"({"asset":{"version":"2.0"},"buffers":[{"byteLength":3,"uri":"data:application/octet-stream;base64,AA\xffA"}]})",
       "a base64 data URI holds a byte that is not base64");
+  // Found by fuzzing (tests/fuzz/regressions/mesh_ply): Assimp aborted on a face without
+  // vertices, in the Release build too (an ai_assert in its triangulation).
+  add("empty_face.ply",
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 2\nproperty list uchar int vertex_indices\nend_header\n"
+      "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n0\n",
+      "'face' element 1 lists no vertices");
   expect_clear_errors(cases);
 }
 
