@@ -120,15 +120,11 @@ void grasps_jsonl_target(Input input) {
   refused_or_read([&] { read_grasp_records(path); });
 }
 
-// One argument per line. Only the parse runs: every command's callback is replaced, so the
-// target checks the option parser, its validators and refuse_negative_unsigned_values, and never
-// starts a command (which would plan, build maps or write files).
-void silence_commands(CLI::App& app) {
-  for (CLI::App* command : app.get_subcommands([](CLI::App*) { return true; })) {
-    command->callback([] {});
-    silence_commands(*command);
-  }
-}
+// One argument per line. Only the parse runs (options, validators, requirements and
+// refuse_negative_unsigned_values): the app's parse-complete callback, which CLI11 runs after all
+// of that and before any command's callback, ends the parse, so no command plans, builds maps or
+// writes files. (Replacing the commands' callbacks instead freed the arguments they own.)
+struct ParsedOnly {};
 
 void cli_options_target(Input input) {
   std::vector<std::string> arguments{"graspmap"};
@@ -146,9 +142,10 @@ void cli_options_target(Input input) {
   for (std::string& argument : arguments) argv.push_back(argument.data());
   CLI::App app{"graspmap"};
   cli::configure_app(app);
-  silence_commands(app);
+  app.parse_complete_callback([] { throw ParsedOnly{}; });
   try {
     app.parse(static_cast<int>(argv.size()), argv.data());
+  } catch (const ParsedOnly&) {
   } catch (const CLI::Error&) {  // what main() reports as one line (or --help, --version)
   } catch (const Error&) {
   }
