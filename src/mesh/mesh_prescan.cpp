@@ -287,6 +287,7 @@ class PlyCheck {
         for (const PlyProperty& p : e.properties) {
           if (next >= w.size()) short_line(e, i, lines.number(), w.size());
           if (!p.list) {
+            if (!real_number(w[next])) not_a_number(e, i, lines.number(), w[next]);
             ++next;
             continue;
           }
@@ -298,9 +299,18 @@ class PlyCheck {
           ++next;
           if (static_cast<std::uint64_t>(length) > w.size() - next)
             short_line(e, i, lines.number(), w.size());
+          for (std::size_t k = next; k < next + static_cast<std::size_t>(length); ++k)
+            if (!real_number(w[k])) not_a_number(e, i, lines.number(), w[k]);
           next += static_cast<std::size_t>(length);
         }
       }
+  }
+
+  // Assimp 5.2 leaked on a value that is not a number (it read the rest as zeros).
+  [[noreturn]] void not_a_number(const PlyElement& e, std::uint64_t index, std::size_t line,
+                                 std::string_view word) const {
+    fail(where(e, index) + " (line " + count_text(header_lines_ + line) + "): '" +
+         printable(std::string(word), 40) + "' is not a number");
   }
 
   // Assimp 5.2 aborted (an ai_assert in its triangulation) on a face without vertices.

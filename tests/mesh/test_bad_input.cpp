@@ -86,6 +86,12 @@ TEST(BadMeshInput, AbsurdCoordinatesAndMaterialLibrariesAreRefused) {
       "property float z\nelement face 2\nproperty list uchar int vertex_indices\nend_header\n"
       "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n0\n",
       "'face' element 1 lists no vertices");
+  // Found by fuzzing (tests/fuzz/regressions/mesh_ply): Assimp leaked on a word among the values.
+  add("word.ply",
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
+      "0 0 0\n1 0 0\n0 1\x01 0\n3 0 1 2\n",
+      "'1?' is not a number");
   expect_clear_errors(cases);
 }
 
