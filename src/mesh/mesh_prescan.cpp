@@ -355,8 +355,11 @@ void check_off(const std::string& path, std::string_view bytes) {
     return;  // COFF, NOFF, 4OFF, ...: variants with other vertex layouts, left to the importer
   }
   long long vertices = 0, faces = 0;
-  if (w.size() < 2 || !whole_number(w[0], vertices) || !whole_number(w[1], faces))
-    return;  // the importer reports the syntax error
+  if (w.size() < 2) return;  // the importer reports the syntax error
+  // Assimp read "004073709551-15" as 4073709551 faces and allocated 65 GB for them.
+  if (!whole_number(w[0], vertices) || !whole_number(w[1], faces))
+    fail("the header's vertex and face counts '" + printable(std::string(w[0]), 40) + " " +
+         printable(std::string(w[1]), 40) + "' are not whole numbers");
   if (vertices < 0 || faces < 0 ||
       6.0 * static_cast<double>(vertices) + 8.0 * static_cast<double>(faces) >
           static_cast<double>(bytes.size()))

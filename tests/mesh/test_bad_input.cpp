@@ -86,6 +86,10 @@ TEST(BadMeshInput, AbsurdCoordinatesAndMaterialLibrariesAreRefused) {
       "property float z\nelement face 2\nproperty list uchar int vertex_indices\nend_header\n"
       "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n0\n",
       "'face' element 1 lists no vertices");
+  // Found by fuzzing (tests/fuzz/regressions/mesh_off): Assimp read the digits before the '-' as
+  // the face count and allocated 65 GB.
+  add("counts.off", "OFF\n#0 1 3\n3 004073709551-15 1\n0 0 0\n1 0 0\n0 1 0\n",
+      "the header's vertex and face counts '3 004073709551-15' are not whole numbers");
   // Found by fuzzing (tests/fuzz/regressions/mesh_ply): Assimp leaked on a word among the values.
   add("word.ply",
       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
