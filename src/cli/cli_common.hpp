@@ -146,6 +146,10 @@ class StopOnSignal {
   void (*previous_term_)(int);
 };
 
+/// The whole command line of `graspmap`: --version, every command (register_*_command) and
+/// refuse_negative_unsigned_values; main() and the option parser's fuzz target share it.
+void configure_app(CLI::App& app);
+
 // Each module's subcommands are registered by one function, defined in its own file.
 void register_object_commands(CLI::App& app);
 void register_quality_command(CLI::App& app);

@@ -1,4 +1,5 @@
 // The graspmap command: a thin layer that parses arguments, calls the library and prints JSON.
+#include <csignal>
 #include <exception>
 #include <iostream>
 
@@ -7,26 +8,16 @@
 #include "cli_common.hpp"
 #include "graspmap/core/error.hpp"
 #include "graspmap/core/text.hpp"
-#include "graspmap/core/version.hpp"
 
 int main(int argc, char** argv) {
+  // Over a file size limit (ulimit -f) a write then fails with EFBIG, which the atomic writers
+  // report as one line and clean up after, instead of SIGXFSZ killing the command mid-write and
+  // leaving the temporary file behind.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{
       "graspmap: multi-fingered grasp planning with object-specific grasp maps and "
       "capability maps"};
-  app.set_version_flag("--version", graspmap::version());
-  app.require_subcommand(1);
-  app.fallthrough(false);
-
-  graspmap::cli::register_object_commands(app);
-  graspmap::cli::register_quality_command(app);
-  graspmap::cli::register_plan_command(app);
-  graspmap::cli::register_bench_commands(app);
-  graspmap::cli::register_capmap_commands(app);
-  graspmap::cli::register_map_commands(app);
-  graspmap::cli::register_arm_commands(app);
-  graspmap::cli::register_hand_commands(app);
-  graspmap::cli::register_view_command(app);
-  graspmap::cli::refuse_negative_unsigned_values(app);
+  graspmap::cli::configure_app(app);
 
   // Every failure is one printable line: messages can quote what a file holds.
   const auto report = [](const char* kind, const char* what) {

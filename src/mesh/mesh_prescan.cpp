@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <string_view>
 #include <vector>
 
@@ -261,6 +262,7 @@ class PlyCheck {
           const std::int64_t length = list_length(pos, p);
           pos += p.count_size;
           if (length < 0) fail(where(e, i) + ": negative list length " + std::to_string(length));
+          if (length == 0 && e.name == "face") empty_face(e, i);
           if (static_cast<std::uint64_t>(length) > (end - pos) / p.size)
             fail(where(e, i) + " declares a list of " + std::to_string(length) +
                  " values, more than the rest of the file holds (truncated or corrupt)");
@@ -285,6 +287,7 @@ class PlyCheck {
         for (const PlyProperty& p : e.properties) {
           if (next >= w.size()) short_line(e, i, lines.number(), w.size());
           if (!p.list) {
+            if (!real_number(w[next])) not_a_number(e, i, lines.number(), w[next]);
             ++next;
             continue;
           }
@@ -292,12 +295,27 @@ class PlyCheck {
           if (!whole_number(w[next], length) || length < 0)
             fail(where(e, i) + " (line " + count_text(header_lines_ + lines.number()) +
                  "): bad list length '" + printable(w[next]) + "'");
+          if (length == 0 && e.name == "face") empty_face(e, i);
           ++next;
           if (static_cast<std::uint64_t>(length) > w.size() - next)
             short_line(e, i, lines.number(), w.size());
+          for (std::size_t k = next; k < next + static_cast<std::size_t>(length); ++k)
+            if (!real_number(w[k])) not_a_number(e, i, lines.number(), w[k]);
           next += static_cast<std::size_t>(length);
         }
       }
+  }
+
+  // Assimp 5.2 leaked on a value that is not a number (it read the rest as zeros).
+  [[noreturn]] void not_a_number(const PlyElement& e, std::uint64_t index, std::size_t line,
+                                 std::string_view word) const {
+    fail(where(e, index) + " (line " + count_text(header_lines_ + line) + "): '" +
+         printable(std::string(word), 40) + "' is not a number");
+  }
+
+  // Assimp 5.2 aborted (an ai_assert in its triangulation) on a face without vertices.
+  [[noreturn]] void empty_face(const PlyElement& e, std::uint64_t index) const {
+    fail(where(e, index) + " lists no vertices");
   }
 
   [[noreturn]] void short_line(const PlyElement& e, std::uint64_t index, std::size_t line,
@@ -337,8 +355,11 @@ void check_off(const std::string& path, std::string_view bytes) {
     return;  // COFF, NOFF, 4OFF, ...: variants with other vertex layouts, left to the importer
   }
   long long vertices = 0, faces = 0;
-  if (w.size() < 2 || !whole_number(w[0], vertices) || !whole_number(w[1], faces))
-    return;  // the importer reports the syntax error
+  if (w.size() < 2) return;  // the importer reports the syntax error
+  // Assimp read "004073709551-15" as 4073709551 faces and allocated 65 GB for them.
+  if (!whole_number(w[0], vertices) || !whole_number(w[1], faces))
+    fail("the header's vertex and face counts '" + printable(std::string(w[0]), 40) + " " +
+         printable(std::string(w[1]), 40) + "' are not whole numbers");
   if (vertices < 0 || faces < 0 ||
       6.0 * static_cast<double>(vertices) + 8.0 * static_cast<double>(faces) >
           static_cast<double>(bytes.size()))
@@ -431,12 +452,119 @@ void check_stl(const std::string& path, std::string_view bytes) {
   if (corners >= 0) fail(where() + ": the file ends inside the facet (truncated)");
 }
 
+// ---- OBJ ----
+
+/// The longest coordinate token read: Assimp's OBJ parser copies a token into a 4 KiB buffer and
+/// reads the rest of a longer one as further numbers (a 10-million-digit coordinate became many
+/// wrong finite values), and its fast_atof overflows past 19 integer digits.
+constexpr std::size_t kMaxNumberLength = 64;
+constexpr std::size_t kMaxIntegerDigits = 15;
+
+/// Significant digits before the decimal point or exponent ("007.5e3": 1).
+std::size_t integer_digits(std::string_view word) {
+  std::size_t i = 0;
+  if (i < word.size() && (word[i] == '+' || word[i] == '-')) ++i;
+  while (i < word.size() && word[i] == '0') ++i;
+  std::size_t digits = 0;
+  while (i < word.size() && word[i] >= '0' && word[i] <= '9') ++i, ++digits;
+  return digits;
+}
+
+void check_obj(const std::string& path, std::string_view bytes) {
+  const auto fail = [&](const std::string& problem) { throw FileError(path, problem); };
+  const std::filesystem::path folder = std::filesystem::path(path).parent_path();
+  LineReader lines(bytes, 0);
+  std::string_view line;
+  while (lines.next(line)) {
+    const std::vector<std::string_view> w = words(line);
+    if (w.empty()) continue;
+    const std::string where = " (line " + std::to_string(lines.number()) + ")";
+    if (w[0] == "v" || w[0] == "vn" || w[0] == "vt" || w[0] == "vp") {
+      for (std::size_t k = 1; k < w.size(); ++k) {
+        if (w[k].size() > kMaxNumberLength || integer_digits(w[k]) > kMaxIntegerDigits)
+          fail("a coordinate" + where + " has " + std::to_string(w[k].size()) +
+               " characters, more digits than the importer reads right");
+        if (!real_number(w[k]))
+          fail("a coordinate" + where + " is not a number: '" + printable(std::string(w[k]), 40) +
+               "'");
+      }
+    } else if (w[0] == "mtllib" && w.size() > 1) {
+      // The importer opens the rest of the line (spaces included) beside the file and reads it as
+      // a material library; a folder there is opened too, fails deep inside the importer and
+      // leaks, and a FIFO blocks forever. A missing library is only a warning.
+      const std::string_view name =
+          line.substr(static_cast<std::size_t>(w[1].data() - line.data()));
+      const std::filesystem::path library =
+          folder.empty() ? std::filesystem::path(name) : folder / std::filesystem::path(name);
+      std::error_code ec;
+      const auto status = std::filesystem::status(library, ec);
+      if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
+        fail("mtllib" + where + " names '" + printable(std::string(name), 200) +
+             "', which is not a regular file (a material library must be one)");
+    }
+  }
+}
+
+// ---- glTF ----
+
+/// Every base64 data URI holds only base64 characters: Assimp 5.2 leaked its decode buffer on
+/// any other byte.
+void check_data_uris(const std::string& path, std::string_view json) {
+  constexpr std::string_view kMarker = ";base64,";
+  for (std::size_t at = json.find(kMarker); at != std::string_view::npos;
+       at = json.find(kMarker, at + 1)) {
+    const std::size_t begin = at + kMarker.size();
+    std::size_t end = begin;
+    while (end < json.size() && json[end] != '"') {
+      const char c = json[end];
+      const bool base64 = (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') ||
+                          (c >= '0' && c <= '9') || c == '+' || c == '/' || c == '=';
+      if (!base64)
+        throw FileError(path, "a base64 data URI holds a byte that is not base64 (offset " +
+                                  std::to_string(end) + ")");
+      ++end;
+    }
+  }
+}
+
+/// GLB: a 12-byte header ("glTF", version, total length) and chunks of (length, type, data).
+/// Assimp allocated whatever a chunk length declared (4 GB for a 600-byte file).
+void check_glb(const std::string& path, std::string_view bytes) {
+  const auto fail = [&](const std::string& problem) { throw FileError(path, problem); };
+  const auto u32 = [&](std::size_t at) {
+    std::uint32_t value = 0;
+    for (int k = 0; k < 4; ++k)
+      value |= static_cast<std::uint32_t>(static_cast<unsigned char>(bytes[at + k])) << (8 * k);
+    return value;
+  };
+  if (bytes.size() < 12 || bytes.substr(0, 4) != "glTF") return;  // the importer reports it
+  if (u32(8) != bytes.size())
+    fail("GLB: the header declares " + count_text(u32(8)) + " bytes, the file has " +
+         count_text(bytes.size()) + " (truncated or corrupt)");
+  for (std::size_t at = 12; at < bytes.size();) {
+    if (bytes.size() - at < 8) fail("GLB: the file ends inside a chunk header");
+    const std::uint64_t length = u32(at);
+    if (length > bytes.size() - at - 8)
+      fail("GLB: a chunk declares " + count_text(length) + " bytes, more than the file holds");
+    if (at == 12) check_data_uris(path, bytes.substr(at + 8, length));
+    at += 8 + length;
+  }
+}
+
 }  // namespace
 
 void prescan_mesh_file(const std::string& path, const std::string& ext) {
-  if (ext != ".ply" && ext != ".off" && ext != ".stl") return;
+  if (ext != ".ply" && ext != ".off" && ext != ".stl" && ext != ".obj" && ext != ".gltf" &&
+      ext != ".glb")
+    return;
   const std::string bytes = read_file(path);
-  if (ext == ".ply")
+  if (ext == ".gltf")
+    check_data_uris(path, bytes);
+  else if (ext == ".glb")
+    check_glb(path, bytes);
+  else if (ext == ".obj")
+    check_obj(path, bytes);
+  else if (ext == ".ply")
     PlyCheck(path, bytes).run();
   else if (ext == ".off")
     check_off(path, bytes);
