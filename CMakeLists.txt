@@ -61,9 +61,10 @@ target_link_libraries(graspmap_graspmap INTERFACE ${GRASPMAP_MODULE_TARGETS})
 add_library(graspmap_all ALIAS graspmap_graspmap)  # the umbrella's former name
 
 # Map builds over MPI ranks (README, "Distributed builds"): the command line's src/distributed,
-# on when Open MPI (or another MPI) is found. Never in the sanitizer build: MPI's own start-up
-# allocations flood LeakSanitizer; the code the builds share with one process is tested there.
-if(NOT GRASPMAP_SANITIZE)
+# on when Open MPI (or another MPI) is found. Never in the sanitizer or fuzz builds: MPI's own
+# start-up allocations flood LeakSanitizer; the code the builds share with one process is tested
+# there.
+if(NOT GRASPMAP_SANITIZE AND NOT GRASPMAP_FUZZ)
   find_package(MPI QUIET COMPONENTS C)
 endif()
 option(GRASPMAP_MPI "Let map build and capmap build run across MPI ranks" ${MPI_C_FOUND})
