@@ -45,17 +45,25 @@ def test_learning_writes_the_map_the_cli_writes(mug, tmp_path):
 
 def test_checkpoints_are_written_while_planning(mug, tmp_path):
     path = tmp_path / "map.h5"
+    count = 60
     seen = []
 
     def watch(found, attempts):
-        if path.exists():
-            seen.append(found)
+        # Progress is polled every 50 ms, so only a run much longer than that shows the grasps
+        # found in between (4 grasps took under 50 ms on an idle machine and the only poll came
+        # at the end). Writes are atomic: a checkpoint read here is always a whole map.
+        if 0 < found < count and path.exists():
+            seen.append((found, graspmap.GraspMap.load(path).grasps))
 
     graspmap.Planner(mug, map=str(path), learn=True, checkpoint=1).plan(
-        count=4, seed=2, threads=1, progress=watch)
-    # A checkpoint after each new grasp: the file exists before the last grasp was found.
-    assert seen and min(seen) < 4
-    assert graspmap.GraspMap.load(path).grasps == 4
+        count=count, seed=2, threads=1, progress=watch)
+    # A checkpoint after each new grasp: a file holding part of the grasps exists before the run
+    # ended. (A checkpoint may hold more grasps than the last polled count: the planner reports
+    # its count less often than it accepts grasps.)
+    assert any(1 <= stored < count for _, stored in seen), seen
+    stored = [grasps for _, grasps in seen]
+    assert stored == sorted(stored), seen
+    assert graspmap.GraspMap.load(path).grasps == count
 
 
 def test_learning_options_are_checked(mug, tmp_path):
