@@ -33,3 +33,8 @@ if(TARGET graspmap_mesh)
   add_executable(bench_mesh bench_mesh.cpp)
   target_link_libraries(bench_mesh PRIVATE graspmap::mesh benchmark::benchmark)
 endif()
+
+if(TARGET graspmap_planner)
+  add_executable(bench_planner bench_planner.cpp)
+  target_link_libraries(bench_planner PRIVATE graspmap::planner benchmark::benchmark)
+endif()

@@ -1,5 +1,5 @@
 graspmap_add_module(core
-  SOURCES alias_table.cpp atomic_file.cpp data_dir.cpp pose.cpp progress.cpp random.cpp
+  SOURCES alias_table.cpp atomic_file.cpp ball_tree.cpp data_dir.cpp pose.cpp progress.cpp random.cpp
           rigid_alignment.cpp setup_profile.cpp text.cpp work_group.cpp
           version.cpp
   DEPENDS Eigen3::Eigen Threads::Threads)

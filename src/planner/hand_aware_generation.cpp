@@ -33,9 +33,14 @@ struct TouchScratch final : StageScratch {
   /// patch below it.
   std::vector<std::pair<std::uint64_t, std::uint32_t>> touching;
   std::vector<std::uint32_t> patch_starts;  ///< where each patch's samples start in `touching`
-  std::vector<std::size_t> samples;         ///< the sample chosen per finger
-  std::vector<Eigen::Vector3d> proxies;     ///< the palm's proxy centres in the object frame
-  std::vector<Eigen::Vector3d> spheres;     ///< a finger sample's spheres in the object frame
+  /// Per library sample: `near_stamp` when the ball tree kept it for the current palm pose
+  /// and finger (a stamp per collection instead of clearing a flag per sample).
+  std::vector<std::uint32_t> near;
+  std::uint32_t near_stamp = 0;
+  bool near_valid = false;               ///< `near` holds the current finger's collection
+  std::vector<std::size_t> samples;      ///< the sample chosen per finger
+  std::vector<Eigen::Vector3d> proxies;  ///< the palm's proxy centres in the object frame
+  std::vector<Eigen::Vector3d> spheres;  ///< a finger sample's spheres in the object frame
   /// Per finger chosen so far: its spheres (link proxies, then the fingertip) in the object
   /// frame; empty for fingers not chosen yet.
   std::vector<std::vector<Eigen::Vector3d>> chosen;
@@ -99,6 +104,7 @@ HandAwareGenerationStage::HandAwareGenerationStage(
     }
   }
   patch_size_ = 0.5 * largest_radius;
+  for (const std::vector<Eigen::Vector3d>& centers : centers_) trees_.emplace_back(centers);
   // The link proxies: those rigid with the palm once, each finger's per library sample.
   std::vector<std::vector<ClearanceProxy>> per_finger(hand.num_fingers());
   finger_proxy_radii_.resize(hand.num_fingers());
@@ -227,12 +233,50 @@ bool HandAwareGenerationStage::touch(std::size_t finger, const Eigen::Isometry3d
   const std::size_t window = std::min(options_.finger_samples, size);
   const std::size_t budget = std::min(std::max(options_.max_finger_samples, window), size);
   const std::size_t first = rng.below(size);
+  auto& work = *static_cast<TouchScratch*>(scratch);
+  work.near_valid = false;
   for (std::size_t scanned = 0; scanned < budget; scanned += window) {
     const std::size_t count = std::min(window, budget - scanned);
+    // The first window is screened sample by sample (most fingers touch there); a finger that
+    // scans on first lets the ball tree rule out the library's far samples.
+    if (scanned > 0 && options_.library_tree && !work.near_valid)
+      collect_near_samples(finger, palm, scratch);
     screen_samples(finger, palm, (first + scanned) % size, count, scratch);
     if (draw_touching(finger, palm, contact, sample, scratch, rng)) return true;
   }
   return false;
+}
+
+void HandAwareGenerationStage::collect_near_samples(std::size_t finger,
+                                                    const Eigen::Isometry3d& palm,
+                                                    StageScratch* scratch) const {
+  auto& work = *static_cast<TouchScratch*>(scratch);
+  auto& near = work.near;
+  if (near.size() < centers_[finger].size()) near.resize(centers_[finger].size(), 0);
+  if (++work.near_stamp == 0) {  // wrapped: no sample may keep a stamp from 2^32 calls ago
+    std::fill(near.begin(), near.end(), 0);
+    work.near_stamp = 1;
+  }
+  const std::uint32_t stamp = work.near_stamp;
+  work.near_valid = true;
+  const double radius = configurator_->hand().fingers()[finger].tip.radius;
+  // A sample passes the node screen when |node_distance - radius| <= node_screen. The clamped
+  // field is 1-Lipschitz and a node lies within spacing * sqrt(3) / 2 of its point, so node
+  // distances of points within r of a ball's centre differ from the centre's by at most
+  // r + sqrt(3) * spacing: a ball further than that from passing holds no sample that passes.
+  // (The micrometre covers the field's float storage.)
+  const double margin = options_.touch_tolerance + 0.87 * field_->spacing() +
+                        std::sqrt(3.0) * field_->spacing() + 1e-6;
+  const BallTree& tree = trees_[finger];
+  tree.visit(
+      [&](const Eigen::Vector3d& center, double ball) {
+        const Eigen::Vector3d c = palm * center;
+        if (reach_box_.exteriorDistance(c) > ball) return false;
+        return std::abs(field_->node_distance(c) - radius) <= margin + ball;
+      },
+      [&](std::uint32_t begin, std::uint32_t end) {
+        for (std::uint32_t i = begin; i < end; ++i) near[tree.order()[i]] = stamp;
+      });
 }
 
 void HandAwareGenerationStage::screen_samples(std::size_t finger, const Eigen::Isometry3d& palm,
@@ -253,28 +297,34 @@ void HandAwareGenerationStage::screen_samples(std::size_t finger, const Eigen::I
   const std::vector<Eigen::Vector3d>& centers = centers_[finger];
   const std::vector<Eigen::Vector3d>& pads = pads_[finger];
   const std::size_t size = centers.size();
-  for (std::size_t i = 0; i < count; ++i) {
-    const std::size_t k = first + i < size ? first + i : first + i - size;
+  const auto screen = [&](std::size_t k) {
     const Eigen::Vector3d center = palm * centers[k];
-    if (!reach_box_.contains(center)) continue;
+    if (!reach_box_.contains(center)) return;
     const double coarse = field_->node_distance(center);
-    if (coarse >= band || std::abs(coarse - radius) > node_screen) continue;
+    if (coarse >= band || std::abs(coarse - radius) > node_screen) return;
     Eigen::Vector3d gradient;
     const double distance = field_->distance(center, gradient);
-    if (std::abs(distance - radius) > field_screen) continue;
+    if (std::abs(distance - radius) > field_screen) return;
     // The field's gradient points away from the surface, along the outward normal there: the
     // pad must push against it, within the cone (with slack for the gradient's error).
     const double length = gradient.norm();
     if (!(length > 0.0) ||
         -(palm.linear() * pads[k]).dot(gradient) < kConeSlack * cos_cone_ * length)
-      continue;
+      return;
     // Samples that cut into a finger chosen before are no candidates: dropping them here, not
     // after the draw, keeps every try on a sample the hand can take (the ring finger, chosen
     // last, found none in its tries on the sphere).
     if (apart_ && !apart(finger, finger_spheres(finger, k, palm, work.spheres), work.chosen))
-      continue;
+      return;
     touching.emplace_back(cell_key(center - (distance / length) * gradient, patch_size_),
                           static_cast<std::uint32_t>(k));
+  };
+  // With a collection (collect_near_samples) only the samples the ball tree kept: the same
+  // samples pass as in a screen of the whole window, in the same order.
+  const std::uint32_t* near = work.near_valid ? work.near.data() : nullptr;
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::size_t k = first + i < size ? first + i : first + i - size;
+    if (near == nullptr || near[k] == work.near_stamp) screen(k);
   }
   // Group the touching samples by the surface patch below them: a draw picks a patch, then a
   // sample in it.

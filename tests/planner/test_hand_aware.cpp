@@ -232,6 +232,64 @@ TEST(HandAware, ProposalsAreContactsTheStartNearlyTakes) {
   EXPECT_GT(accepted, attempts / 100);
 }
 
+// The ball tree over the library rules out only samples the per-sample screen rejects: with it
+// and without it (every sample of every window tested) the stage proposes the same contacts,
+// starts and rejection reasons, attempt by attempt, on objects where most samples are far from
+// the surface (the martini's stem), near it (the ball) and for the Allegro hand.
+void expect_same_proposals_with_and_without_the_tree(const std::string& object,
+                                                     const std::string& hand_name) {
+  SCOPED_TRACE(object + " " + hand_name);
+  const auto mesh = builtin(object);
+  const auto hand = HandModel::load_named(hand_name);
+  const PlanningContext context = PlanningContext::create(mesh, hand, hand_setup());
+  const auto sampler = std::make_shared<const UniformFaceSampler>(*mesh);
+  HandAwareOptions scan_all;
+  scan_all.library_tree = false;
+  const HandAwareGenerationStage with_tree(context.mesh, context.locator, context.distance_field,
+                                           sampler, context.configurator, *context.evaluator);
+  const HandAwareGenerationStage without_tree(context.mesh, context.locator, context.distance_field,
+                                              sampler, context.configurator, *context.evaluator,
+                                              scan_all);
+  ASSERT_TRUE(with_tree.options().library_tree);
+  const auto scratch_a = with_tree.make_scratch();
+  const auto scratch_b = without_tree.make_scratch();
+  GraspCandidate a, b;
+  std::size_t accepted = 0;
+  const std::uint64_t attempts = test::scaled_count(400, 40);
+  for (std::uint64_t attempt = 0; attempt < attempts; ++attempt) {
+    SCOPED_TRACE("attempt " + std::to_string(attempt));
+    Rng rng_a = Rng::stream(17, attempt), rng_b = Rng::stream(17, attempt);
+    a.reset();
+    b.reset();
+    const bool kept = with_tree.process(a, scratch_a.get(), rng_a);
+    ASSERT_EQ(kept, without_tree.process(b, scratch_b.get(), rng_b));
+    ASSERT_EQ(a.stage_counters, b.stage_counters);
+    ASSERT_EQ(rng_a.below(1u << 30), rng_b.below(1u << 30)) << "the same draws were made";
+    if (!kept) continue;
+    ++accepted;
+    ASSERT_EQ(a.contacts.size(), b.contacts.size());
+    for (std::size_t f = 0; f < a.contacts.size(); ++f) {
+      EXPECT_EQ(a.contacts[f].face, b.contacts[f].face);
+      EXPECT_EQ(a.contacts[f].point, b.contacts[f].point);
+    }
+    ASSERT_TRUE(a.hand_start && b.hand_start);
+    EXPECT_EQ(a.hand_start->joints, b.hand_start->joints);
+    EXPECT_TRUE(a.hand_start->palm_in_object.isApprox(b.hand_start->palm_in_object, 0.0));
+  }
+  EXPECT_GT(accepted, 0u);
+}
+
+TEST(HandAware, TheLibraryTreeChangesNoProposal) {
+  expect_same_proposals_with_and_without_the_tree("martini", "default");
+  expect_same_proposals_with_and_without_the_tree("sphere", "default");
+}
+
+TEST(HandAware, TheLibraryTreeChangesNoAllegroProposal) {
+  GRASPMAP_REQUIRE_SHARED(
+      urdf, "hands/allegro/allegro_hand_description/allegro_hand_description_right.urdf");
+  expect_same_proposals_with_and_without_the_tree("mug", "allegro");
+}
+
 /// Coarse surface regions: 2 cm cells of the contact points.
 std::tuple<int, int, int> region(const Eigen::Vector3d& p) {
   const Eigen::Vector3d cell = (p / 0.02).array().floor();

@@ -7,6 +7,7 @@
 #include <span>
 #include <vector>
 
+#include "graspmap/core/ball_tree.hpp"
 #include "graspmap/hand/hand_configurator.hpp"
 #include "graspmap/mesh/distance_field.hpp"
 #include "graspmap/mesh/face_sampler.hpp"
@@ -42,6 +43,11 @@ struct HandAwareOptions {
   /// Anchor postures: of the library postures that are grasps in themselves, this fraction with
   /// the largest epsilon of their own pads (at least 16 postures; 1 = all).
   double anchor_fraction = 0.5;
+  /// A finger that scans past its first window screens the library through a ball tree of its
+  /// fingertip centres: one test per ball rejects the samples far from touching at once. The
+  /// same samples pass as without it (false: every sample of every window tested, the
+  /// reference the tests compare with).
+  bool library_tree = true;
   /// Throws InputError for values out of range.
   void validate() const;
 };
@@ -94,6 +100,11 @@ class HandAwareGenerationStage final : public PlannerStage {
   /// palm pose puts nearly on the surface, drawn uniformly; writes its contact. False if none.
   bool touch(std::size_t finger, const Eigen::Isometry3d& palm, Contact& contact,
              std::size_t& sample, StageScratch* scratch, Rng& rng) const;
+  /// Marks in the scratch the library samples of `finger` that the ball tree cannot rule out
+  /// with the palm at `palm` (their node distance may pass the screen); screen_samples then
+  /// screens only those until the next finger.
+  void collect_near_samples(std::size_t finger, const Eigen::Isometry3d& palm,
+                            StageScratch* scratch) const;
   /// Screens `count` library samples of `finger` from `first` on (wrapping) with the palm at
   /// `palm`: those whose sphere nearly touches the surface, grouped by the patch they touch,
   /// into the scratch.
@@ -116,6 +127,8 @@ class HandAwareGenerationStage final : public PlannerStage {
   Eigen::AlignedBox3d reach_box_;
   /// Per finger: the library's sphere centres and pad directions (palm frame), sample-major.
   std::vector<std::vector<Eigen::Vector3d>> centers_;
+  /// Per finger: a ball tree of centers_[f].
+  std::vector<BallTree> trees_;
   /// Edge (m) of the cells on the surface over which a finger's touching samples are drawn
   /// uniformly.
   double patch_size_ = 0.0;
