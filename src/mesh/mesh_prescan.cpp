@@ -70,6 +70,22 @@ bool real_number(std::string_view word) {
   return !text.empty() && end == text.c_str() + text.size();
 }
 
+/// The longest coordinate token read: Assimp's OBJ parser copies a token into a 4 KiB buffer and
+/// reads the rest of a longer one as further numbers (a 10-million-digit coordinate became many
+/// wrong finite values), and its fast_atof overflows past 19 integer digits.
+constexpr std::size_t kMaxNumberLength = 64;
+constexpr std::size_t kMaxIntegerDigits = 15;
+
+/// Significant digits before the decimal point or exponent ("007.5e3": 1).
+std::size_t integer_digits(std::string_view word) {
+  std::size_t i = 0;
+  if (i < word.size() && (word[i] == '+' || word[i] == '-')) ++i;
+  while (i < word.size() && word[i] == '0') ++i;
+  std::size_t digits = 0;
+  while (i < word.size() && word[i] >= '0' && word[i] <= '9') ++i, ++digits;
+  return digits;
+}
+
 // ---- PLY ----
 
 struct PlyProperty {
@@ -396,6 +412,174 @@ void check_off(const std::string& path, std::string_view bytes) {
 
 // ---- STL ----
 
+/// A number word as Assimp's fast_atof reads it whole: a sign, then nan, inf or infinity (any
+/// case), or digits with an optional decimal mark and digits (or the mark and digits) and an
+/// optional exponent with digits, at most 15 significant integer and exponent digits (more
+/// overflow its reader). Anything else (hex, "1e", "1.5x", "1,") makes Assimp throw, or stop
+/// inside the word and read the rest as the next number.
+bool stl_number(std::string_view word) {
+  if (word.empty() || word.size() > kMaxNumberLength) return false;
+  std::size_t i = 0;
+  if (word[i] == '+' || word[i] == '-') ++i;
+  const auto equals_ignoring_case = [](std::string_view text, std::string_view lower) {
+    if (text.size() != lower.size()) return false;
+    for (std::size_t k = 0; k < text.size(); ++k)
+      if ((text[k] | 0x20) != lower[k]) return false;
+    return true;
+  };
+  const std::string_view special = word.substr(i);
+  if (equals_ignoring_case(special, "nan") || equals_ignoring_case(special, "inf") ||
+      equals_ignoring_case(special, "infinity"))
+    return true;
+  const auto digits = [&] {
+    const std::size_t start = i;
+    while (i < word.size() && word[i] >= '0' && word[i] <= '9') ++i;
+    return i - start;
+  };
+  const std::size_t integer = digits();
+  std::size_t fraction = 0;
+  // '.' or ',' (fast_atof reads a comma as a decimal mark, but only before a digit)
+  if (i < word.size() && (word[i] == '.' || (word[i] == ',' && i + 1 < word.size() &&
+                                             word[i + 1] >= '0' && word[i + 1] <= '9'))) {
+    ++i;
+    fraction = digits();
+  }
+  if ((integer == 0 && fraction == 0) || integer_digits(word) > kMaxIntegerDigits) return false;
+  if (i < word.size() && (word[i] == 'e' || word[i] == 'E')) {
+    ++i;
+    if (i < word.size() && (word[i] == '+' || word[i] == '-')) ++i;
+    const std::size_t start = i;
+    if (digits() == 0 || integer_digits(word.substr(start)) > kMaxIntegerDigits) return false;
+  }
+  return i == word.size();
+}
+
+/// Assimp's name buffer (aiString): a longer solid name makes its STL importer throw.
+constexpr std::size_t kMaxStlName = 1023;
+
+// Assimp's ASCII STL importer reads words, not lines, and throws on anything it cannot parse,
+// leaking the mesh and node it allocated for the solid: a facet without "normal" and three
+// numbers (the normals then outnumber the vertices), a facet with fewer than 3 vertices, a
+// number it cannot read, a name too long. It also drops a fourth vertex silently, and reads a
+// keyword hidden in a solid's name. So an ASCII STL must follow the format's grammar line by
+// line: "solid [name]", then facets of "facet normal n n n", "outer loop", three "vertex x y z",
+// "endloop", "endfacet", then "endsolid [name]"; blank lines anywhere after the first line, and
+// more solids after the first.
+void check_ascii_stl(const std::string& path, std::string_view bytes) {
+  const auto fail = [&](const std::string& problem) { throw FileError(path, problem); };
+  enum class Expect { solid, facet, outer_loop, vertex, endloop, endfacet };
+  Expect expect = Expect::solid;
+  std::size_t solids = 0, facets_in_solid = 0, facet = 0, corners = 0, solid_line = 0;
+  LineReader lines(bytes, 0);
+  std::string_view line;
+  std::size_t begin = 0;  // of the line
+  const auto at = [&] { return " (line " + count_text(lines.number()) + ")"; };
+  const auto in_facet = [&] { return "ASCII STL facet " + count_text(facet) + at(); };
+  const auto numbers_follow = [&](const std::vector<std::string_view>& w, std::size_t first) {
+    return w.size() == first + 3 && stl_number(w[first]) && stl_number(w[first + 1]) &&
+           stl_number(w[first + 2]);
+  };
+  for (; lines.next(line); begin = lines.position()) {
+    for (const char c : line)
+      if (static_cast<unsigned char>(c) < 0x20 && c != '\t')
+        fail("ASCII STL" + at() + " holds a control character (byte " +
+             count_text(static_cast<unsigned char>(c)) +
+             "; lines end in \\n or \\r\\n, spaces or tabs separate words)");
+    const std::vector<std::string_view> w = words(line);
+    if (w.empty()) {
+      if (lines.number() == 1) fail("ASCII STL: the first line must begin with 'solid'");
+      continue;
+    }
+    const std::string_view word = w[0];
+    switch (expect) {
+      case Expect::solid:
+        if (word != "solid")
+          fail(solids == 0 ? std::string("ASCII STL: the first line must begin with 'solid'")
+                           : "ASCII STL" + at() + ": '" + printable(word) +
+                                 "' after 'endsolid', where only another 'solid' may follow");
+        if (lines.number() > 1) {
+          // Assimp reads a further solid only if the rest of the file does not look like a
+          // binary STL (its size 84 + 50 x the count at byte 80 of the rest), else drops it.
+          const std::string_view from =
+              bytes.substr(begin + static_cast<std::size_t>(word.data() - line.data()));
+          if (from.size() >= 84) {
+            std::uint32_t count = 0;
+            std::memcpy(&count, from.data() + 80, 4);
+            if (static_cast<std::uint32_t>(count * 50u + 84u) == from.size())
+              fail("ASCII STL" + at() +
+                   ": the importer would read this solid and the rest as a binary STL");
+          }
+        }
+        for (std::size_t k = 1; k < w.size(); ++k) {
+          if (w[k] == "facet" || w[k] == "vertex" || w[k].substr(0, 8) == "endsolid")
+            fail("ASCII STL" + at() + ": the solid's name holds the keyword '" + printable(w[k]) +
+                 "'");
+        }
+        if (w.size() > 1 && w[1].size() > kMaxStlName)
+          fail("ASCII STL" + at() + ": the solid's name has " + count_text(w[1].size()) +
+               " characters, the importer reads at most " + count_text(kMaxStlName));
+        ++solids;
+        facets_in_solid = 0;
+        solid_line = lines.number();
+        expect = Expect::facet;
+        break;
+      case Expect::facet:
+        if (word == "endsolid") {
+          if (facets_in_solid == 0)
+            fail("ASCII STL solid " + count_text(solids) + " (line " + count_text(solid_line) +
+                 ") has no facets");
+          expect = Expect::solid;
+          break;
+        }
+        if (word != "facet")
+          fail("ASCII STL" + at() + ": '" + printable(word) +
+               "' where 'facet' or 'endsolid' was expected");
+        ++facet;
+        ++facets_in_solid;
+        if (w.size() < 2 || w[1] != "normal")
+          fail(in_facet() + ": 'facet' must be followed by 'normal' and three numbers");
+        if (!numbers_follow(w, 2)) fail(in_facet() + ": a facet normal needs three numbers");
+        expect = Expect::outer_loop;
+        break;
+      case Expect::outer_loop:
+        if (w.size() != 2 || word != "outer" || w[1] != "loop")
+          fail(in_facet() + ": 'outer loop' expected after 'facet normal'");
+        corners = 0;
+        expect = Expect::vertex;
+        break;
+      case Expect::vertex:
+      case Expect::endloop:
+        if (word == "vertex") {
+          if (++corners > 3)
+            fail(in_facet() + " has " + count_text(corners) + " vertices, a facet has 3");
+          if (!numbers_follow(w, 1)) fail(in_facet() + ": a vertex needs three numbers");
+          if (corners == 3) expect = Expect::endloop;
+          break;
+        }
+        if (word == "endloop" && w.size() == 1 && corners == 3) {
+          expect = Expect::endfacet;
+          break;
+        }
+        if (word == "endloop")
+          fail(in_facet() + (w.size() == 1
+                                 ? " has " + count_text(corners) + " vertices, a facet has 3"
+                                 : ": text after 'endloop'"));
+        fail(in_facet() + ": '" + printable(word) + "' where 'vertex' or 'endloop' was expected");
+        break;
+      case Expect::endfacet:
+        if (w.size() != 1 || word != "endfacet")
+          fail(in_facet() + ": 'endfacet' expected after 'endloop'");
+        expect = Expect::facet;
+        break;
+    }
+  }
+  if (expect == Expect::solid && solids == 0) fail("ASCII STL: no 'solid'");
+  if (expect == Expect::facet)
+    fail("ASCII STL: the file ends before 'endsolid' of solid " + count_text(solids) +
+         " (truncated)");
+  if (expect != Expect::solid) fail(in_facet() + ": the file ends inside the facet (truncated)");
+}
+
 // Assimp reads a file as binary STL only when its size is exactly 84 + 50 x the declared count,
 // and otherwise as ASCII, so a truncated binary file fails with a puzzling message (or one
 // quoting the binary header); an ASCII facet with four vertices silently loses one.
@@ -407,6 +591,12 @@ void check_stl(const std::string& path, std::string_view bytes) {
     for (int k = 0; k < 4; ++k)
       count |= static_cast<std::uint32_t>(static_cast<unsigned char>(bytes[80 + k])) << (8 * k);
     if (84 + 50 * std::uint64_t{count} == size) return;  // a well-formed binary STL
+    // Assimp computes the size in 32 bits: a count for which that wraps around to the size
+    // would be read as binary, its triangles allocated.
+    if (static_cast<std::uint32_t>(84u + 50u * count) == size)
+      fail("binary STL: the header declares " + count_text(count) + " triangles (" +
+           count_text(84 + 50 * std::uint64_t{count}) + " bytes), the file has " +
+           count_text(size) + " bytes (truncated or corrupt)");
     const auto start = bytes.find_first_not_of(" \t\r\n");
     const bool ascii = start != std::string_view::npos && bytes.substr(start, 5) == "solid" &&
                        bytes.find('\0') == std::string_view::npos;
@@ -419,56 +609,10 @@ void check_stl(const std::string& path, std::string_view bytes) {
     if (start == std::string_view::npos || bytes.substr(start, 5) != "solid")
       fail("not an STL file: too short for a binary STL (84-byte header) and no ASCII 'solid'");
   }
-  // ASCII: every vertex has three numbers and every outer loop three vertices, and the file does
-  // not end inside a loop. (Assimp also leaks memory on its error path for the first and last.)
-  std::size_t facet = 0;
-  int corners = -1;  // -1: outside a loop
-  LineReader lines(bytes, 0);
-  std::string_view line;
-  const auto where = [&] {
-    return "ASCII STL facet " + count_text(facet) + " (line " + count_text(lines.number()) + ")";
-  };
-  while (lines.next(line)) {
-    const auto w = words(line);
-    for (std::size_t i = 0; i < w.size(); ++i) {
-      if (w[i] == "facet") {
-        ++facet;
-      } else if (w[i] == "loop") {
-        corners = 0;
-      } else if (w[i] == "vertex" && corners >= 0) {
-        ++corners;
-        if (w.size() < i + 4 || !real_number(w[i + 1]) || !real_number(w[i + 2]) ||
-            !real_number(w[i + 3]))
-          fail(where() + ": a vertex needs three numbers");
-        i += 3;
-      } else if (w[i] == "endloop") {
-        if (corners != 3)
-          fail(where() + " has " + std::to_string(std::max(corners, 0)) +
-               " vertices, a facet has 3");
-        corners = -1;
-      }
-    }
-  }
-  if (corners >= 0) fail(where() + ": the file ends inside the facet (truncated)");
+  check_ascii_stl(path, bytes);
 }
 
 // ---- OBJ ----
-
-/// The longest coordinate token read: Assimp's OBJ parser copies a token into a 4 KiB buffer and
-/// reads the rest of a longer one as further numbers (a 10-million-digit coordinate became many
-/// wrong finite values), and its fast_atof overflows past 19 integer digits.
-constexpr std::size_t kMaxNumberLength = 64;
-constexpr std::size_t kMaxIntegerDigits = 15;
-
-/// Significant digits before the decimal point or exponent ("007.5e3": 1).
-std::size_t integer_digits(std::string_view word) {
-  std::size_t i = 0;
-  if (i < word.size() && (word[i] == '+' || word[i] == '-')) ++i;
-  while (i < word.size() && word[i] == '0') ++i;
-  std::size_t digits = 0;
-  while (i < word.size() && word[i] >= '0' && word[i] <= '9') ++i, ++digits;
-  return digits;
-}
 
 void check_obj(const std::string& path, std::string_view bytes) {
   const auto fail = [&](const std::string& problem) { throw FileError(path, problem); };

@@ -29,6 +29,16 @@ void expect_clear_errors(const std::vector<test::BadInput>& inputs) {
   }
 }
 
+/// add(name, bytes, expected): writes the broken file `name` into `dir` and adds it to `cases`
+/// with the words its error must hold.
+auto case_adder(const std::filesystem::path& dir, std::vector<test::BadInput>& cases) {
+  return [dir, &cases](const std::string& name, const std::string& bytes,
+                       const std::string& expected) {
+    test::write_bytes(dir / name, bytes);
+    cases.push_back({(dir / name).string(), expected});
+  };
+}
+
 TEST(BadMeshInput, EveryBrokenFileGetsAClearError) {
   expect_clear_errors(test::make_bad_inputs(test::temp_dir("bad")));
 }
@@ -41,10 +51,7 @@ TEST(BadMeshInput, SelfContradictingFilesAreRefusedBeforeTheImporterReadsThem) {
 TEST(BadMeshInput, AbsurdCoordinatesAndMaterialLibrariesAreRefused) {
   const std::filesystem::path dir = test::temp_dir("absurd");
   std::vector<test::BadInput> cases;
-  auto add = [&](const std::string& name, const std::string& bytes, const std::string& expected) {
-    test::write_bytes(dir / name, bytes);
-    cases.push_back({(dir / name).string(), expected});
-  };
+  const auto add = case_adder(dir, cases);
   // Assimp split the 10-million-digit number into 4 KiB pieces and read them as coordinates.
   add("long_number.obj", "v 0 0 0\nv 1 0 0\nv 1 1 " + std::string(10'000'000, '1') + "\nf 1 2 3\n",
       "a coordinate (line 3) has 10000000 characters");
@@ -97,6 +104,74 @@ TEST(BadMeshInput, AbsurdCoordinatesAndMaterialLibrariesAreRefused) {
       "0 0 0\n1 0 0\n0 1\x01 0\n3 0 1 2\n",
       "'1?' is not a number");
   expect_clear_errors(cases);
+}
+
+// Found by fuzzing (tests/fuzz/regressions/mesh_stl): Assimp's ASCII STL importer throws on
+// what it cannot parse and leaks the mesh and node of the solid (an ASan leak report; in Release
+// an error naming Assimp's buffers). The pre-scan refuses the file by the format's grammar first.
+TEST(BadMeshInput, AsciiStlOutsideTheGrammarIsRefusedBeforeTheImporter) {
+  const std::filesystem::path dir = test::temp_dir("ascii-stl");
+  std::vector<test::BadInput> cases;
+  const auto add = case_adder(dir, cases);
+  const std::string facet =
+      "facet normal 0 0 1\n outer loop\n  vertex 0 0 0\n  vertex 1 0 0\n  vertex 0 1 0\n"
+      " endloop\nendfacet\n";
+  // The fuzzer's input: a facet whose 'normal' is damaged. Assimp stored one normal for it
+  // instead of three, so its normals outnumbered its vertices: it threw and leaked 2464 bytes.
+  add("no_normal.stl",
+      "solid t\n" + facet +
+          "facet normaVmHWM: 0\n outer loop\n  vertex 0 0 0\n  vertex 0 0 1\n  vertex 0 1 0\n"
+          " endloop\nendfacet\nendsolid t\n",
+      "ASCII STL facet 2 (line 9): 'facet' must be followed by 'normal' and three numbers");
+  add("normal_word.stl",
+      "solid t\n" + facet + "facet normal 0 0 up\n" + facet.substr(19) + "endsolid\n",
+      "facet 2 (line 9): a facet normal needs three numbers");
+  add("two_vertices.stl",
+      "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nendloop\nendfacet\n"
+      "endsolid t\n",
+      "ASCII STL facet 1 (line 6) has 2 vertices, a facet has 3");
+  // Numbers Assimp's fast_atof throws on (an exponent without digits), stops inside ("0x1", a
+  // comma not followed by a digit) or overflows on (20 integer digits).
+  for (const std::string number : {"1e", "0x1", "1,", "98765432109876543210", ".", "1.5.", "-"})
+    add("number_" + std::to_string(cases.size()) + ".stl",
+        "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 " + number +
+            " 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid t\n",
+        "facet 1 (line 5): a vertex needs three numbers");
+  add("name_keyword.stl", "solid t facet normal 0 0 1\n" + facet + "endsolid t\n",
+      "(line 1): the solid's name holds the keyword 'facet'");
+  add("long_name.stl", "solid " + std::string(1024, 'n') + "\n" + facet + "endsolid\n",
+      "the solid's name has 1024 characters, the importer reads at most 1023");
+  add("empty_solid.stl", "solid a\n" + facet + "endsolid a\nsolid b\nendsolid b\n",
+      "ASCII STL solid 2 (line 10) has no facets");
+  add("no_endsolid.stl", "solid t\n" + facet,
+      "the file ends before 'endsolid' of solid 1 (truncated)");
+  add("stray_word.stl", "solid t\n" + facet + "endsolid t\ngarbage\n",
+      "(line 10): 'garbage' after 'endsolid', where only another 'solid' may follow");
+  add("carriage_return.stl", "solid t\rfacet normal 0 0 1\n" + facet.substr(19) + "endsolid\n",
+      "ASCII STL (line 1) holds a control character (byte 13");
+  add("blank_first_line.stl", "\nsolid t\n" + facet + "endsolid\n",
+      "the first line must begin with 'solid'");
+  add("outer.stl", "solid t\nfacet normal 0 0 1\nouter\n",
+      "facet 1 (line 3): 'outer loop' expected");
+  expect_clear_errors(cases);
+}
+
+TEST(BadMeshInput, AsciiStlWithinTheGrammarLoads) {
+  const std::filesystem::path dir = test::temp_dir("ascii-stl-good");
+  // CRLF line ends, tabs, blank lines, indentation, two solids, names after endsolid or none,
+  // every number form Assimp reads (a comma as the decimal mark; a NaN normal: the mesh's normals
+  // come from its vertices).
+  test::write_bytes(
+      dir / "two.stl",
+      "solid first part\r\n\r\n\tfacet normal nan -nan INF\r\n outer loop\r\n"
+      "  vertex 0 0 0\r\n  vertex\t1. 0 0\r\n  vertex 0 +.1e1 -0\r\n endloop\r\nendfacet\r\n"
+      "endsolid first part\r\n\r\nsolid\r\nfacet normal 0 0 1\nouter loop\nvertex 0 0 1E+0\n"
+      "vertex 1,0 0 1\nvertex 0 1 000000000000000000001\nendloop\nendfacet\nendsolid");
+  const LoadedMesh loaded = load_mesh(dir / "two.stl");
+  EXPECT_EQ(loaded.mesh.num_faces(), 2u);
+  double highest = 0.0;
+  for (const auto& v : loaded.mesh.vertices()) highest = std::max(highest, v.z());
+  EXPECT_EQ(highest, 1.0);
 }
 
 TEST(BadMeshInput, TheCoordinateRangeIsInMetresAfterTheUnits) {
