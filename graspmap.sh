@@ -138,7 +138,7 @@ demo() {
 # an input running over 10 s or allocating over 2 GB fails the campaign (except in a target with
 # a known open finding, tests/fuzz/open/TARGET) and is saved under build-fuzz/findings/TARGET/. Figures of each run go to build-fuzz/fuzz-summary.tsv.
 FUZZ_TARGETS=(mesh_obj mesh_stl mesh_ply mesh_off mesh_gltf mesh_glb urdf hand grasp_map_file
-  grasp_map_sealed capability_map contacts grasps_jsonl cli_options)
+  grasp_map_sealed capability_map capability_map_sealed contacts grasps_jsonl cli_options)
 
 fuzz_seed_dirs() {  # target: the seed folders of its corpus (besides build-fuzz/seeds/TARGET)
   local shared=../shared/data
@@ -164,7 +164,8 @@ fuzz_options() {  # target: its dictionary and input length
     mesh_off) echo "-dict=$dicts/off.dict -max_len=16384" ;;
     mesh_gltf | mesh_glb | hand | contacts | grasps_jsonl) echo "-dict=$dicts/json.dict -max_len=16384" ;;
     urdf) echo "-dict=$dicts/urdf.dict -max_len=16384" ;;
-    grasp_map_file | grasp_map_sealed | capability_map) echo "-max_len=131072" ;;
+    grasp_map_file | grasp_map_sealed | capability_map | capability_map_sealed)
+      echo "-max_len=131072" ;;
     cli_options) echo "-dict=build-fuzz/seeds/cli_options.dict -max_len=1024" ;;
   esac
 }

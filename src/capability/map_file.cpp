@@ -17,6 +17,14 @@ namespace graspmap {
 namespace {
 
 constexpr const char* kFormatName = "graspmap capability map";
+// Sealed like the grasp map since version 2: a damaged file is refused before HDF5 parses it
+// (HDF5 crashed on a damaged global heap of a version 1 file, tests/fuzz/regressions). Version
+// 1 files had no seal, so nothing can check them before HDF5 does: they are refused unread.
+constexpr hdf5::SealedFormat kSeal{
+    kFormatName, "capability map", kCapabilityFormatVersion, kCapabilityFormatVersion,
+    "an HDF5 file without a seal: a capability map of format version 1 (written by an older "
+    "graspmap), which this graspmap does not read because HDF5 can crash on a damaged one, or no "
+    "capability map at all; rebuild it with 'graspmap capmap build'"};
 constexpr const char* kComplete = "complete";
 constexpr const char* kCheckpoint = "checkpoint";
 
@@ -93,56 +101,64 @@ std::string content_hash(const StoredSpheres& spheres, const StoredShapes* shape
 
 // ---- writing ----
 
+/// The HDF5 part of the file, after the user block of the seal.
+void write_datasets(const std::filesystem::path& path, const std::filesystem::path& temp,
+                    const ReachabilitySphereMap& spheres, const CapabilityMap* shapes,
+                    const StoredSpheres& stored, const StoredShapes& stored_shapes,
+                    const std::string& hash) {
+  const MapHeader& header = spheres.header();
+  const std::uint64_t voxels = header.grid.size();
+  const auto points = static_cast<std::uint64_t>(header.points);
+  constexpr auto kContiguous = hdf5::Storage::contiguous;
+  hdf5::Writer out(path, temp, hdf5::kSealBytes);
+  out.string_attribute("format", kFormatName);
+  out.attribute<std::int32_t>("format_version", kCapabilityFormatVersion);
+  out.string_attribute("content", shapes ? kComplete : kCheckpoint);
+  out.string_attribute("content_hash", hash);
+  out.string_attribute("graspmap_version", graspmap::version());
+  out.string_attribute("arm", header.arm.arm);
+  out.string_attribute("base_link", header.arm.base_link);
+  out.string_attribute("tip_link", header.arm.tip_link);
+  out.string_attribute("arm_model_hash", header.arm.model_hash);
+  out.string_attribute("solver", header.arm.solver);
+  out.string_attribute("tcp_convention", header.tcp_convention);
+  out.attribute<double>("voxel_size", header.grid.edge());
+  out.attribute<std::int32_t>("points", header.points);
+  out.attribute<std::int32_t>("rolls", header.rolls);
+  out.array_attribute("grid_origin", header.grid.origin().data(), 3);
+  const std::int32_t dims[3] = {header.grid.dims()[0], header.grid.dims()[1],
+                                header.grid.dims()[2]};
+  out.array_attribute("grid_dims", dims, 3);
+  out.array_attribute("reach_center", header.reach.center.data(), 3);
+  out.attribute<double>("reach_radius", header.reach.radius);
+
+  std::vector<double> directions;
+  for (const auto& d : spheres.directions())
+    directions.insert(directions.end(), d.data(), d.data() + 3);
+  out.dataset("sphere_directions", directions, {points, 3}, kContiguous);
+  out.dataset("voxel_status", stored.status, {voxels}, kContiguous);
+  out.dataset("reachability", stored.packed, {voxels, stored.bytes_per_voxel}, kContiguous);
+  if (shapes) {
+    out.attribute<double>("mean_sfe", shapes->mean_sfe());
+    out.dataset("reachability_index", stored_shapes.index, {voxels}, kContiguous);
+    out.dataset("shape_type", stored_shapes.type, {voxels}, kContiguous);
+    out.dataset("shape_axis", stored_shapes.axis, {voxels, 3}, kContiguous);
+    out.dataset("shape_angle", stored_shapes.angle, {voxels}, kContiguous);
+    out.dataset("sfe", stored_shapes.sfe, {voxels}, kContiguous);
+  }
+  out.close();
+}
+
 void write_map(const std::filesystem::path& path, const ReachabilitySphereMap& spheres,
                const CapabilityMap* shapes) {
   const StoredSpheres stored = pack(spheres);
   StoredShapes stored_shapes;
   if (shapes) stored_shapes = flatten(*shapes);
   const std::string hash = content_hash(stored, shapes ? &stored_shapes : nullptr);
-  const MapHeader& header = spheres.header();
-  const std::uint64_t voxels = header.grid.size();
-  const auto points = static_cast<std::uint64_t>(header.points);
-  constexpr auto kContiguous = hdf5::Storage::contiguous;
-
   const auto held = hdf5::lock();
   write_file_atomically(path, [&](const std::filesystem::path& temp) {
-    hdf5::Writer out(path, temp);
-    out.string_attribute("format", kFormatName);
-    out.attribute<std::int32_t>("format_version", kCapabilityFormatVersion);
-    out.string_attribute("content", shapes ? kComplete : kCheckpoint);
-    out.string_attribute("content_hash", hash);
-    out.string_attribute("graspmap_version", graspmap::version());
-    out.string_attribute("arm", header.arm.arm);
-    out.string_attribute("base_link", header.arm.base_link);
-    out.string_attribute("tip_link", header.arm.tip_link);
-    out.string_attribute("arm_model_hash", header.arm.model_hash);
-    out.string_attribute("solver", header.arm.solver);
-    out.string_attribute("tcp_convention", header.tcp_convention);
-    out.attribute<double>("voxel_size", header.grid.edge());
-    out.attribute<std::int32_t>("points", header.points);
-    out.attribute<std::int32_t>("rolls", header.rolls);
-    out.array_attribute("grid_origin", header.grid.origin().data(), 3);
-    const std::int32_t dims[3] = {header.grid.dims()[0], header.grid.dims()[1],
-                                  header.grid.dims()[2]};
-    out.array_attribute("grid_dims", dims, 3);
-    out.array_attribute("reach_center", header.reach.center.data(), 3);
-    out.attribute<double>("reach_radius", header.reach.radius);
-
-    std::vector<double> directions;
-    for (const auto& d : spheres.directions())
-      directions.insert(directions.end(), d.data(), d.data() + 3);
-    out.dataset("sphere_directions", directions, {points, 3}, kContiguous);
-    out.dataset("voxel_status", stored.status, {voxels}, kContiguous);
-    out.dataset("reachability", stored.packed, {voxels, stored.bytes_per_voxel}, kContiguous);
-    if (shapes) {
-      out.attribute<double>("mean_sfe", shapes->mean_sfe());
-      out.dataset("reachability_index", stored_shapes.index, {voxels}, kContiguous);
-      out.dataset("shape_type", stored_shapes.type, {voxels}, kContiguous);
-      out.dataset("shape_axis", stored_shapes.axis, {voxels, 3}, kContiguous);
-      out.dataset("shape_angle", stored_shapes.angle, {voxels}, kContiguous);
-      out.dataset("sfe", stored_shapes.sfe, {voxels}, kContiguous);
-    }
-    out.close();
+    write_datasets(path, temp, spheres, shapes, stored, stored_shapes, hash);
+    hdf5::write_seal(kSeal, path, temp);
   });
 }
 
@@ -156,6 +172,7 @@ struct LoadedFile {
 };
 
 LoadedFile read_map(const std::filesystem::path& path, bool allow_incomplete) {
+  hdf5::check_seal(kSeal, path);
   const auto held = hdf5::lock();
   const hdf5::Reader in(path, "capability map");
   LoadedFile loaded;

@@ -3,9 +3,15 @@
 #include <hdf5.h>
 
 #include <algorithm>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <string_view>
 #include <type_traits>
 
+#include "graspmap/core/atomic_file.hpp"
 #include "graspmap/core/error.hpp"
+#include "graspmap/core/fnv1a.hpp"
 #include "graspmap/core/text.hpp"
 
 namespace graspmap::hdf5 {
@@ -355,5 +361,74 @@ GRASPMAP_HDF5_SCALAR(std::int32_t)
 GRASPMAP_HDF5_SCALAR(std::int64_t)
 GRASPMAP_HDF5_SCALAR(std::uint64_t)
 #undef GRASPMAP_HDF5_SCALAR
+
+// ---- seal ----
+
+namespace {
+
+std::string seal_text(const SealedFormat& format, std::size_t file_bytes, std::uint64_t hash) {
+  return std::string(format.name) + "\nformat_version " + std::to_string(format.version) +
+         "\nbytes " + std::to_string(file_bytes) + "\nfnv1a64 " + hex16(hash) + "\n";
+}
+
+/// "grasp map" -> "grasp-map".
+std::string hyphenated(std::string text) {
+  std::replace(text.begin(), text.end(), ' ', '-');
+  return text;
+}
+
+}  // namespace
+
+void write_seal(const SealedFormat& format, const std::filesystem::path& path,
+                const std::filesystem::path& temp) {
+  const std::string bytes = read_file(temp);
+  if (bytes.size() < kSealBytes) throw FileError(path.string(), "HDF5 wrote no user block");
+  std::string seal =
+      seal_text(format, bytes.size(), fnv1a(std::string_view(bytes).substr(kSealBytes)));
+  seal.resize(kSealBytes, '\0');
+  std::fstream file(temp, std::ios::in | std::ios::out | std::ios::binary);
+  file.write(seal.data(), static_cast<std::streamsize>(seal.size()));
+  file.flush();
+  if (!file) throw FileError(path.string(), "cannot write the file's seal");
+}
+
+int check_seal(const SealedFormat& format, const std::filesystem::path& path) {
+  const std::string where = path.string();
+  const std::string what = format.what;
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw FileError(where, "no such file");
+  if (std::filesystem::is_directory(path, ec))
+    throw FileError(where, "is a directory, not a " + what);
+  const std::string bytes = read_file(path);
+  constexpr std::string_view kHdf5Signature("\x89HDF\r\n\x1a\n", 8);
+  if (format.unsealed != nullptr && std::string_view(bytes).substr(0, 8) == kHdf5Signature)
+    throw FileError(where, format.unsealed);
+  const std::string seal = bytes.substr(0, std::min<std::size_t>(kSealBytes, bytes.size()));
+  std::istringstream in(seal.substr(0, seal.find('\0')));
+  std::string name, version_key, size_key, hash_key, hash;
+  int version = 0;
+  std::size_t size = 0;
+  std::getline(in, name);
+  if (name != format.name)
+    throw FileError(
+        where, bytes.empty() ? "empty file, not a " + what
+                             : "not a graspmap " + what + " (no " + hyphenated(what) + " header)");
+  in >> version_key >> version >> size_key >> size >> hash_key >> hash;
+  if (!in || version_key != "format_version" || size_key != "bytes" || hash_key != "fnv1a64")
+    throw FileError(where, "damaged " + hyphenated(what) + " header");
+  if (version < format.first_readable || version > format.version)
+    throw FileError(where, what + " format version " + std::to_string(version) +
+                               ", this graspmap reads " +
+                               (format.first_readable == format.version
+                                    ? std::to_string(format.version)
+                                    : std::to_string(format.first_readable) + " to " +
+                                          std::to_string(format.version)));
+  if (bytes.size() != size)
+    throw FileError(where, "truncated or extended file: " + std::to_string(bytes.size()) +
+                               " bytes, the header says " + std::to_string(size));
+  if (bytes.size() < kSealBytes || hex16(fnv1a(std::string_view(bytes).substr(kSealBytes))) != hash)
+    throw FileError(where, "corrupted file (checksum mismatch)");
+  return version;
+}
 
 }  // namespace graspmap::hdf5

@@ -1,15 +1,12 @@
 #include "graspmap/grasp_map/grasp_map_file.hpp"
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "graspmap/core/atomic_file.hpp"
 #include "graspmap/core/error.hpp"
-#include "graspmap/core/fnv1a.hpp"
 #include "graspmap/core/hdf5_file.hpp"
 
 namespace graspmap {
@@ -18,66 +15,17 @@ namespace {
 
 constexpr const char* kFormatName = "graspmap grasp map";
 
-// The file is sealed: HDF5 leaves the first kSealBytes (a "user block") to us, and we write there
-// the format name, version, file size and an FNV-1a hash of every byte after the block. Loading
-// checks the seal before HDF5 parses anything, because HDF5 itself neither detects damage to
-// most of its structures nor survives all of it (a flipped byte in a B-tree can crash it).
-// HDF5 readers (h5py, h5dump) skip the user block. `head -c 512 map.h5` shows the seal.
-constexpr std::size_t kSealBytes = 512;
-
+// The file is sealed (hdf5::check_seal reads the seal before HDF5 parses anything).
 // Version 1 had no gws and ows attributes: its qualities are all l1 / cone (the only
 // conventions then), so it is still read, with those values.
 constexpr int kFirstReadableVersion = 1;
+constexpr hdf5::SealedFormat kSeal{kFormatName, "grasp map", kGraspMapFormatVersion,
+                                   kFirstReadableVersion, nullptr};
 bool readable_version(int version) {
   return version >= kFirstReadableVersion && version <= kGraspMapFormatVersion;
 }
 std::string readable_versions() {
   return std::to_string(kFirstReadableVersion) + " to " + std::to_string(kGraspMapFormatVersion);
-}
-
-std::string seal_text(std::size_t file_bytes, std::uint64_t hash) {
-  return std::string(kFormatName) + "\nformat_version " + std::to_string(kGraspMapFormatVersion) +
-         "\nbytes " + std::to_string(file_bytes) + "\nfnv1a64 " + hex16(hash) + "\n";
-}
-
-void write_seal(const std::filesystem::path& path, const std::filesystem::path& temp) {
-  std::string bytes = read_file(temp);
-  if (bytes.size() < kSealBytes) throw FileError(path.string(), "HDF5 wrote no user block");
-  std::string seal = seal_text(bytes.size(), fnv1a(std::string_view(bytes).substr(kSealBytes)));
-  seal.resize(kSealBytes, '\0');
-  std::fstream file(temp, std::ios::in | std::ios::out | std::ios::binary);
-  file.write(seal.data(), static_cast<std::streamsize>(seal.size()));
-  file.flush();
-  if (!file) throw FileError(path.string(), "cannot write the file's seal");
-}
-
-void check_seal(const std::filesystem::path& path) {
-  const std::string where = path.string();
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw FileError(where, "no such file");
-  if (std::filesystem::is_directory(path, ec))
-    throw FileError(where, "is a directory, not a grasp map");
-  const std::string bytes = read_file(path);
-  const std::string seal = bytes.substr(0, std::min(kSealBytes, bytes.size()));
-  std::istringstream in(seal.substr(0, seal.find('\0')));
-  std::string name, version_key, size_key, hash_key, hash;
-  int version = 0;
-  std::size_t size = 0;
-  std::getline(in, name);
-  if (name != kFormatName)
-    throw FileError(where, bytes.empty() ? "empty file, not a grasp map"
-                                         : "not a graspmap grasp map (no grasp-map header)");
-  in >> version_key >> version >> size_key >> size >> hash_key >> hash;
-  if (!in || version_key != "format_version" || size_key != "bytes" || hash_key != "fnv1a64")
-    throw FileError(where, "damaged grasp-map header");
-  if (!readable_version(version))
-    throw FileError(where, "grasp map format version " + std::to_string(version) +
-                               ", this graspmap reads " + readable_versions());
-  if (bytes.size() != size)
-    throw FileError(where, "truncated or extended file: " + std::to_string(bytes.size()) +
-                               " bytes, the header says " + std::to_string(size));
-  if (bytes.size() < kSealBytes || hex16(fnv1a(std::string_view(bytes).substr(kSealBytes))) != hash)
-    throw FileError(where, "corrupted file (checksum mismatch)");
 }
 
 /// The map's data as the file lays it out.
@@ -126,7 +74,7 @@ StoredMap stored_from(const GraspMap& map) {
 void write_map(const StoredMap& stored, const std::vector<double>& mean_quality,
                const std::filesystem::path& path, const std::filesystem::path& temp) {
   constexpr auto kChecksummed = hdf5::Storage::checksummed;
-  hdf5::Writer out(path, temp, kSealBytes);
+  hdf5::Writer out(path, temp, hdf5::kSealBytes);
   out.string_attribute("format", kFormatName);
   out.attribute<std::int32_t>("format_version", kGraspMapFormatVersion);
   out.attribute<std::uint64_t>("mesh_hash", stored.mesh_hash);
@@ -283,12 +231,12 @@ void save_grasp_map(const GraspMap& map, const std::filesystem::path& path) {
       const auto held = hdf5::lock();
       write_map(stored, mean_quality, path, temp);
     }
-    write_seal(path, temp);
+    hdf5::write_seal(kSeal, path, temp);
   });
 }
 
 GraspMap load_grasp_map(const std::filesystem::path& path) {
-  check_seal(path);
+  hdf5::check_seal(kSeal, path);
   const auto held = hdf5::lock();
   const hdf5::Reader in(path, "grasp map");
   return map_from(read_map(in), in);

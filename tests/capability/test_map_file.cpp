@@ -88,10 +88,73 @@ TEST_F(MapFileTest, MissingAndNonHdf5FilesAreRefused) {
   const fs::path dir = test::temp_dir("bad");
   expect_refused(dir / "none.h5", "no such file");
   write_text_atomically(dir / "text.h5", "this is not an HDF5 file\n");
-  expect_refused(dir / "text.h5", "not an HDF5 file");
-  expect_refused(dir, "directory");
+  expect_refused(dir / "text.h5", "not a graspmap capability map (no capability-map header)");
+  expect_refused(dir, "is a directory, not a capability map");
   write_text_atomically(dir / "empty.h5", "");
-  expect_refused(dir / "empty.h5", "not an HDF5 file");
+  expect_refused(dir / "empty.h5", "empty file, not a capability map");
+}
+
+/// Rewrites the 512-byte seal for the file's current bytes (the format of the seal, written out
+/// here independently of the library's code).
+void reseal(const fs::path& path, int version = kCapabilityFormatVersion) {
+  std::string bytes = read_file(path);
+  std::string seal = "graspmap capability map\nformat_version " + std::to_string(version) +
+                     "\nbytes " + std::to_string(bytes.size()) + "\nfnv1a64 " +
+                     hex16(fnv1a(std::string_view(bytes).substr(512))) + "\n";
+  seal.resize(512, '\0');
+  bytes.replace(0, 512, seal);
+  write_text_atomically(path, bytes);
+}
+
+// Version 2 seals the file like the grasp map: HDF5 parses nothing of a damaged file (a damaged
+// global heap of a version 1 file crashed HDF5 inside H5HG_read, tests/fuzz/regressions).
+TEST_F(MapFileTest, TheSealIsCheckedBeforeHdf5ReadsTheFile) {
+  const fs::path path = saved("sealed.h5");
+  const std::string bytes = read_file(path);
+  ASSERT_GT(bytes.size(), 600u);
+  EXPECT_EQ(bytes.rfind("graspmap capability map\nformat_version 2\nbytes " +
+                            std::to_string(bytes.size()) + "\nfnv1a64 " +
+                            hex16(fnv1a(std::string_view(bytes).substr(512))) + "\n",
+                        0),
+            0u);
+  // One flipped bit anywhere after the seal, in the HDF5 superblock, in the middle and in the
+  // last byte; the sphere map and the checkpoint reader check it too.
+  for (const std::size_t at :
+       {std::size_t{512}, std::size_t{515}, bytes.size() / 2, bytes.size() - 1}) {
+    std::string flipped = bytes;
+    flipped[at] = static_cast<char>(flipped[at] ^ 0x04);
+    const fs::path damaged = path.parent_path() / ("flipped" + std::to_string(at) + ".h5");
+    write_text_atomically(damaged, flipped);
+    expect_refused(damaged, "corrupted file (checksum mismatch)");
+    EXPECT_THROW(load_sphere_map(damaged, true), FileError);
+  }
+  // The seal itself damaged, of another version, or the file cut or extended.
+  std::string edited = bytes;
+  edited.replace(edited.find("bytes"), 5, "bytez");
+  write_text_atomically(path.parent_path() / "header.h5", edited);
+  expect_refused(path.parent_path() / "header.h5", "damaged capability-map header");
+  write_text_atomically(path.parent_path() / "newer.h5", bytes);
+  reseal(path.parent_path() / "newer.h5", 3);
+  expect_refused(path.parent_path() / "newer.h5",
+                 "capability map format version 3, this graspmap reads 2");
+  write_text_atomically(path.parent_path() / "longer.h5", bytes + "x");
+  expect_refused(path.parent_path() / "longer.h5",
+                 "truncated or extended file: " + std::to_string(bytes.size() + 1) +
+                     " bytes, the header says " + std::to_string(bytes.size()));
+}
+
+// A version 1 file (no seal: HDF5 from byte 0) cannot be checked before HDF5 parses it, so it is
+// refused unread, with the advice to rebuild it.
+TEST_F(MapFileTest, UnsealedVersion1FilesAreRefusedUnread) {
+  // An HDF5 file as version 1 wrote it: no user block, HDF5's signature at byte 0.
+  const fs::path unsealed = test::temp_dir("maps") / "unsealed.h5";
+  const hid_t file = H5Fcreate(unsealed.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  ASSERT_GE(file, 0);
+  H5Fclose(file);
+  ASSERT_EQ(read_file(unsealed).substr(0, 8), std::string("\x89HDF\r\n\x1a\n", 8));
+  expect_refused(unsealed, "an HDF5 file without a seal: a capability map of format version 1");
+  expect_refused(unsealed, "rebuild it with 'graspmap capmap build'");
+  EXPECT_THROW(load_sphere_map(unsealed, true), FileError);
 }
 
 TEST_F(MapFileTest, TruncatedFilesAreRefused) {
@@ -123,7 +186,10 @@ TEST_F(MapFileTest, FlippedDataBytesAreDetected) {
     std::string bytes = read_file(path);
     bytes[offset + 5] = static_cast<char>(bytes[offset + 5] ^ 0x10);
     write_text_atomically(path, bytes);
-    expect_refused(path, "corrupted");
+    expect_refused(path, "corrupted file (checksum mismatch)");
+    // Resealed (as anyone can), the content hash still catches the damage.
+    reseal(path);
+    expect_refused(path, "content hash mismatch: the map data is corrupted");
   }
 }
 
@@ -134,6 +200,7 @@ void overwrite_attribute(const fs::path& path, const char* name, hid_t type, con
   H5Awrite(attribute, type, values);
   H5Aclose(attribute);
   H5Fclose(file);
+  reseal(path);
 }
 
 void overwrite_int_attribute(const fs::path& path, const char* name, int value) {
@@ -200,6 +267,7 @@ void rewrite_value(const fs::path& path, const char* name, std::size_t index, do
   H5Sclose(scalar);
   H5Tclose(string_type);
   H5Fclose(file);
+  reseal(path);
 }
 
 TEST_F(MapFileTest, EmptyVoxelsCarryNoNaN) {
@@ -230,8 +298,8 @@ TEST_F(MapFileTest, EmptyVoxelsCarryNoNaN) {
 
 TEST_F(MapFileTest, OtherFormatVersionsAndInconsistentParametersAreRefused) {
   const fs::path newer = saved("newer.h5");
-  overwrite_int_attribute(newer, "format_version", 2);
-  expect_refused(newer, "format version 2");
+  overwrite_int_attribute(newer, "format_version", 3);  // behind a seal of version 2
+  expect_refused(newer, "capability map format version 3, this graspmap reads 2");
   const fs::path points = saved("points.h5");
   overwrite_int_attribute(points, "points", 71);
   expect_refused(points, "sphere_directions has the wrong shape");
@@ -273,6 +341,7 @@ TEST_F(MapFileTest, DatasetsThatDeclareDataTheFileDoesNotHoldAreRefused) {
   H5Pclose(properties);
   H5Sclose(space);
   H5Fclose(file);
+  reseal(path);
   expect_refused(path, "dataset reachability claims more values than the file holds");
 }
 

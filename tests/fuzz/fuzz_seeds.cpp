@@ -132,6 +132,9 @@ void map_seeds(const fs::path& out) {
   fs::create_directories(out / "capability_map");
   save_capability_file(out / "capability_map/map.h5", spheres, CapabilityMap::fit(spheres));
   save_checkpoint(out / "capability_map/checkpoint.h5", spheres);
+  fs::create_directories(out / "capability_map_sealed");
+  for (const char* name : {"map.h5", "checkpoint.h5"})
+    put(out / "capability_map_sealed" / name, read_file(out / "capability_map" / name).substr(512));
 }
 
 void json_seeds(const fs::path& out) {

@@ -88,23 +88,36 @@ void grasp_map_file_target(Input input) {
   refused_or_read([&] { load_grasp_map(path); });
 }
 
-// The bytes after the 512-byte seal, under a valid seal: what HDF5 parses once the seal passed.
-void grasp_map_sealed_target(Input input) {
+/// The input as the bytes after a 512-byte seal of `format_name` and `version` that matches them:
+/// what HDF5 parses once the seal passed. (The seal is written out here as its format says,
+/// independently of the library's code.)
+fs::path sealed_input(const std::string& name, const std::string& format_name, int version,
+                      Input input) {
   constexpr std::size_t kSealBytes = 512;
   std::string bytes(kSealBytes, '\0');
   bytes.append(input.begin(), input.end());
-  std::string seal = "graspmap grasp map\nformat_version " +
-                     std::to_string(kGraspMapFormatVersion) + "\nbytes " +
-                     std::to_string(bytes.size()) + "\nfnv1a64 " +
-                     hex16(fnv1a(std::string_view(bytes).substr(kSealBytes))) + "\n";
+  const std::string seal = format_name + "\nformat_version " + std::to_string(version) +
+                           "\nbytes " + std::to_string(bytes.size()) + "\nfnv1a64 " +
+                           hex16(fnv1a(std::string_view(bytes).substr(kSealBytes))) + "\n";
   bytes.replace(0, seal.size(), seal);
+  return write_input(name, {reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()});
+}
+
+void grasp_map_sealed_target(Input input) {
   const fs::path path =
-      write_input("sealed.h5", {reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()});
+      sealed_input("sealed.h5", "graspmap grasp map", kGraspMapFormatVersion, input);
   refused_or_read([&] { load_grasp_map(path); });
 }
 
 void capability_map_target(Input input) {
   const fs::path path = write_input("capmap.h5", input);
+  refused_or_read([&] { load_sphere_map(path, /*allow_incomplete=*/true); });
+  refused_or_read([&] { load_capability_map(path); });
+}
+
+void capability_map_sealed_target(Input input) {
+  const fs::path path =
+      sealed_input("sealed_capmap.h5", "graspmap capability map", kCapabilityFormatVersion, input);
   refused_or_read([&] { load_sphere_map(path, /*allow_incomplete=*/true); });
   refused_or_read([&] { load_capability_map(path); });
 }
@@ -166,6 +179,7 @@ const std::vector<Target>& targets() {
       {"grasp_map_file", grasp_map_file_target},
       {"grasp_map_sealed", grasp_map_sealed_target},
       {"capability_map", capability_map_target},
+      {"capability_map_sealed", capability_map_sealed_target},
       {"contacts", contacts_target},
       {"grasps_jsonl", grasps_jsonl_target},
       {"cli_options", cli_options_target},

@@ -17,6 +17,33 @@ namespace graspmap::hdf5 {
 /// Held by every user of this layer for the whole of a read or a write.
 std::unique_lock<std::mutex> lock();
 
+/// The seal of a graspmap HDF5 file: HDF5 leaves the first kSealBytes (a "user block", which
+/// HDF5 readers such as h5py and h5dump skip) to us, and the writer puts there a text block: the
+/// format name, its version, the file's size and an FNV-1a 64 of every byte after the block.
+/// Readers check it before HDF5 parses anything, because HDF5 itself neither detects damage to
+/// most of its structures nor survives all of it (a flipped byte in a B-tree or a global heap can
+/// crash it). `head -c 512 file.h5` shows it. Neither function calls HDF5 (no lock() needed).
+inline constexpr std::uint64_t kSealBytes = 512;
+
+/// A sealed file format.
+struct SealedFormat {
+  const char* name;      ///< the seal's first line, e.g. "graspmap grasp map"
+  const char* what;      ///< the file in messages, e.g. "grasp map"
+  int version;           ///< the version written
+  int first_readable;    ///< the oldest version read (the newest is `version`)
+  const char* unsealed;  ///< if not null: the problem reported for an HDF5 file with no seal
+};
+
+/// Writes the seal of `format` into the user block of `temp`, which a Writer with user_block
+/// kSealBytes wrote and closed; `path` names the file in messages.
+void write_seal(const SealedFormat& format, const std::filesystem::path& path,
+                const std::filesystem::path& temp);
+
+/// FileError unless `path` is a file of `format` whose seal matches its bytes: missing, a
+/// directory, empty, another format, a damaged seal, an unreadable version, truncated or
+/// extended, or corrupted (checksum mismatch). Returns the file's format version.
+int check_seal(const SealedFormat& format, const std::filesystem::path& path);
+
 /// How a dataset is laid out on disk.
 enum class Storage {
   contiguous,   ///< one block
