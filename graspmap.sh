@@ -170,6 +170,16 @@ fuzz_options() {  # target: its dictionary and input length
   esac
 }
 
+fuzz_asan_options() {  # target: its ASAN_OPTIONS
+  case "$1" in
+    # Whole allocation stacks (slower), so that the suppression of an HDF5-internal leak
+    # (tests/fuzz/fuzz_targets.cpp, docs/RELIABILITY.md) matches its frame inside libhdf5.
+    grasp_map_file | grasp_map_sealed | capability_map | capability_map_sealed)
+      echo "detect_leaks=1:allocator_may_return_null=1:fast_unwind_on_malloc=0" ;;
+    *) echo "detect_leaks=1:allocator_may_return_null=1" ;;
+  esac
+}
+
 fuzz() {  # [TARGET|all] [SECONDS]
   local only=${1:-all} seconds=${2:-60} target failed=()
   if [ "$only" != all ] && [[ ! " ${FUZZ_TARGETS[*]} " =~ " $only " ]]; then
@@ -200,7 +210,7 @@ fuzz() {  # [TARGET|all] [SECONDS]
     local result=ok
     # shellcheck disable=SC2046  # fuzz_options holds several options
     GRASPMAP_FUZZ_TARGET=$target TMPDIR=$PWD/build-fuzz/tmp \
-      ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1 \
+      ASAN_OPTIONS=$(fuzz_asan_options "$target") \
       UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
       build-fuzz/bin/fuzz_graspmap -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
       -malloc_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$findings/" \

@@ -24,6 +24,21 @@
 #include "graspmap/mesh/builtin_objects.hpp"
 #include "graspmap/mesh/mesh_io.hpp"
 
+// LeakSanitizer's suppressions for every binary with the targets (the fuzz campaign, and
+// test_fuzz in the ASan build): leaks inside Debian's libraries that graspmap cannot avoid, each
+// explained in docs/RELIABILITY.md. Unused without the sanitizers.
+//
+// HDF5 1.10.8: H5Dopen2 of a dataset whose filter pipeline or external file list message is
+// damaged fails inside H5D__layout_oh_read, which does not free the message it had decoded (64
+// bytes; HDF5 issue #2602, fixed upstream in 2023 by pull request #2687 and its backports).
+// H5Dopen2 returns no handle, so the caller has nothing to free. The suppression matches only
+// when ASan records whole allocation stacks (ASAN_OPTIONS=fast_unwind_on_malloc=0: libhdf5 has
+// no frame pointers, so the fast unwinder stops inside it), which graspmap.sh sets for the HDF5
+// targets and test_fuzz sets for itself.
+extern "C" const char* __lsan_default_suppressions() {
+  return "leak:H5D__layout_oh_read\n";
+}
+
 namespace graspmap::fuzz {
 
 namespace fs = std::filesystem;

@@ -12,6 +12,12 @@
 #include "fuzz_targets.hpp"
 #include "test_support.hpp"
 
+// Whole allocation stacks under ASan, so that the suppression of an HDF5-internal leak
+// (fuzz_targets.cpp) matches its frame inside libhdf5. Unused without the sanitizers.
+extern "C" const char* __asan_default_options() {
+  return "fast_unwind_on_malloc=0";
+}
+
 namespace graspmap {
 namespace {
 
