@@ -31,12 +31,19 @@
 // HDF5 1.10.8: H5Dopen2 of a dataset whose filter pipeline or external file list message is
 // damaged fails inside H5D__layout_oh_read, which does not free the message it had decoded (64
 // bytes; HDF5 issue #2602, fixed upstream in 2023 by pull request #2687 and its backports).
-// H5Dopen2 returns no handle, so the caller has nothing to free. The suppression matches only
-// when ASan records whole allocation stacks (ASAN_OPTIONS=fast_unwind_on_malloc=0: libhdf5 has
-// no frame pointers, so the fast unwinder stops inside it), which graspmap.sh sets for the HDF5
-// targets and test_fuzz sets for itself.
+// H5Dopen2 returns no handle, so the caller has nothing to free.
+//
+// HDF5 1.10.8: H5Fopen, H5Dopen2 or H5Oget_info on an object whose header is damaged fail in
+// H5O_protect, which does not free the header it had partly decoded into its metadata cache
+// (H5O_t, continuation messages: HDF5 issue #2599, pull request #2665, and its kind; fixed
+// upstream after 1.10.8). What H5O_protect loads is otherwise freed when the file is closed, so a
+// file graspmap failed to close would still be reported by the H5F_t allocated outside it.
+//
+// The suppressions match only when ASan records whole allocation stacks
+// (ASAN_OPTIONS=fast_unwind_on_malloc=0: libhdf5 has no frame pointers, so the fast unwinder stops
+// inside it), which graspmap.sh sets for the HDF5 targets and test_fuzz sets for itself.
 extern "C" const char* __lsan_default_suppressions() {
-  return "leak:H5D__layout_oh_read\n";
+  return "leak:H5D__layout_oh_read\nleak:H5O_protect\n";
 }
 
 namespace graspmap::fuzz {
