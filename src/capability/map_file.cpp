@@ -25,6 +25,10 @@ constexpr hdf5::SealedFormat kSeal{
     "an HDF5 file without a seal: a capability map of format version 1 (written by an older "
     "graspmap), which this graspmap does not read because HDF5 can crash on a damaged one, or no "
     "capability map at all; rebuild it with 'graspmap capmap build'"};
+// Version 2's strings are fixed-length: HDF5 reads them from the attribute itself, not from its
+// global heap, whose lengths it trusts (a damaged heap behind a valid seal crashed H5Aread in
+// H5HG_read, tests/fuzz/regressions/capability_map_sealed).
+constexpr auto kText = hdf5::Text::fixed;
 constexpr const char* kComplete = "complete";
 constexpr const char* kCheckpoint = "checkpoint";
 
@@ -111,17 +115,17 @@ void write_datasets(const std::filesystem::path& path, const std::filesystem::pa
   const auto points = static_cast<std::uint64_t>(header.points);
   constexpr auto kContiguous = hdf5::Storage::contiguous;
   hdf5::Writer out(path, temp, hdf5::kSealBytes);
-  out.string_attribute("format", kFormatName);
+  out.string_attribute("format", kFormatName, kText);
   out.attribute<std::int32_t>("format_version", kCapabilityFormatVersion);
-  out.string_attribute("content", shapes ? kComplete : kCheckpoint);
-  out.string_attribute("content_hash", hash);
-  out.string_attribute("graspmap_version", graspmap::version());
-  out.string_attribute("arm", header.arm.arm);
-  out.string_attribute("base_link", header.arm.base_link);
-  out.string_attribute("tip_link", header.arm.tip_link);
-  out.string_attribute("arm_model_hash", header.arm.model_hash);
-  out.string_attribute("solver", header.arm.solver);
-  out.string_attribute("tcp_convention", header.tcp_convention);
+  out.string_attribute("content", shapes ? kComplete : kCheckpoint, kText);
+  out.string_attribute("content_hash", hash, kText);
+  out.string_attribute("graspmap_version", graspmap::version(), kText);
+  out.string_attribute("arm", header.arm.arm, kText);
+  out.string_attribute("base_link", header.arm.base_link, kText);
+  out.string_attribute("tip_link", header.arm.tip_link, kText);
+  out.string_attribute("arm_model_hash", header.arm.model_hash, kText);
+  out.string_attribute("solver", header.arm.solver, kText);
+  out.string_attribute("tcp_convention", header.tcp_convention, kText);
   out.attribute<double>("voxel_size", header.grid.edge());
   out.attribute<std::int32_t>("points", header.points);
   out.attribute<std::int32_t>("rolls", header.rolls);
@@ -176,13 +180,13 @@ LoadedFile read_map(const std::filesystem::path& path, bool allow_incomplete) {
   const auto held = hdf5::lock();
   const hdf5::Reader in(path, "capability map");
   LoadedFile loaded;
-  const std::string format = in.string_attribute("format");
+  const std::string format = in.string_attribute("format", kText);
   if (format != kFormatName) in.fail("not a graspmap capability map (format '" + format + "')");
   const int version = in.numeric_attribute<std::int32_t>("format_version", 1)[0];
   if (version != kCapabilityFormatVersion)
     in.fail("capability map format version " + std::to_string(version) + ", this graspmap reads " +
             std::to_string(kCapabilityFormatVersion));
-  const std::string content = in.string_attribute("content");
+  const std::string content = in.string_attribute("content", kText);
   if (content != kComplete && content != kCheckpoint) in.fail("unknown content '" + content + "'");
   loaded.complete = content == kComplete;
   if (!loaded.complete && !allow_incomplete)
@@ -190,12 +194,12 @@ LoadedFile read_map(const std::filesystem::path& path, bool allow_incomplete) {
         "is a build checkpoint, not a finished capability map (rerun capmap build to finish it)");
 
   MapHeader& header = loaded.header;
-  header.arm.arm = in.string_attribute("arm");
-  header.arm.base_link = in.string_attribute("base_link");
-  header.arm.tip_link = in.string_attribute("tip_link");
-  header.arm.model_hash = in.string_attribute("arm_model_hash");
-  header.arm.solver = in.string_attribute("solver");
-  header.tcp_convention = in.string_attribute("tcp_convention");
+  header.arm.arm = in.string_attribute("arm", kText);
+  header.arm.base_link = in.string_attribute("base_link", kText);
+  header.arm.tip_link = in.string_attribute("tip_link", kText);
+  header.arm.model_hash = in.string_attribute("arm_model_hash", kText);
+  header.arm.solver = in.string_attribute("solver", kText);
+  header.tcp_convention = in.string_attribute("tcp_convention", kText);
   header.points = in.numeric_attribute<std::int32_t>("points", 1)[0];
   header.rolls = in.numeric_attribute<std::int32_t>("rolls", 1)[0];
   const double edge = in.numeric_attribute<double>("voxel_size", 1)[0];
@@ -245,7 +249,7 @@ LoadedFile read_map(const std::filesystem::path& path, bool allow_incomplete) {
     shapes.angle = in.dataset<double>("shape_angle", {voxels});
     shapes.sfe = in.dataset<float>("sfe", {voxels});
   }
-  const std::string stored_hash = in.string_attribute("content_hash");
+  const std::string stored_hash = in.string_attribute("content_hash", kText);
   if (stored_hash != content_hash(loaded.spheres, loaded.complete ? &loaded.shapes : nullptr))
     in.fail("content hash mismatch: the map data is corrupted");
   return loaded;

@@ -134,15 +134,24 @@ void Writer::group(const std::string& name) {
   if (!group.valid()) fail("cannot create group " + name);
 }
 
-void Writer::string_attribute(const std::string& name, const std::string& value) {
+void Writer::string_attribute(const std::string& name, const std::string& value, Text text) {
   Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
-  H5Tset_size(type.get(), H5T_VARIABLE);
+  std::string fixed = value;  // a fixed-length string of at least one byte, null-padded
+  if (text == Text::fixed) {
+    fixed.resize(std::max<std::size_t>(value.size(), 1), '\0');
+    H5Tset_size(type.get(), fixed.size());
+    H5Tset_strpad(type.get(), H5T_STR_NULLPAD);
+  } else {
+    H5Tset_size(type.get(), H5T_VARIABLE);
+  }
   H5Tset_cset(type.get(), H5T_CSET_UTF8);
   Handle space(H5Screate(H5S_SCALAR), H5Sclose);
   Handle attribute(
       H5Acreate2(file_, name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
   const char* data = value.c_str();
-  if (!attribute.valid() || H5Awrite(attribute.get(), type.get(), &data) < 0)
+  const void* buffer = text == Text::fixed ? static_cast<const void*>(fixed.data())
+                                           : static_cast<const void*>(&data);
+  if (!attribute.valid() || H5Awrite(attribute.get(), type.get(), buffer) < 0)
     fail("cannot write attribute " + name);
 }
 
@@ -232,22 +241,38 @@ hid_t Reader::open_attribute(const std::string& name) const {
   return attribute;
 }
 
-std::string Reader::string_attribute(const std::string& name) const {
+std::string Reader::string_attribute(const std::string& name, Text text) const {
   const Handle attribute(open_attribute(name), H5Aclose);
   Handle type(H5Aget_type(attribute.get()), H5Tclose);
-  if (H5Tget_class(type.get()) != H5T_STRING || H5Tis_variable_str(type.get()) <= 0)
-    fail("attribute " + name + " is not a string");
+  if (H5Tget_class(type.get()) != H5T_STRING) fail("attribute " + name + " is not a string");
+  const htri_t variable = H5Tis_variable_str(type.get());
+  if (variable < 0 || (variable > 0) != (text == Text::variable))
+    fail("attribute " + name + " is not a " +
+         (text == Text::variable ? "variable-length" : "fixed-length") + " string");
   Handle space(H5Aget_space(attribute.get()), H5Sclose);
   if (H5Sget_simple_extent_npoints(space.get()) != 1)
     fail("attribute " + name + " is not a single string");
-  Handle memory(H5Tcopy(H5T_C_S1), H5Tclose);
-  H5Tset_size(memory.get(), H5T_VARIABLE);
-  H5Tset_cset(memory.get(), H5Tget_cset(type.get()));
-  char* data = nullptr;
-  if (H5Aread(attribute.get(), memory.get(), &data) < 0 || data == nullptr)
-    fail("cannot read attribute " + name);
-  std::string value(data);
-  H5free_memory(data);
+  std::string value;
+  if (text == Text::fixed) {
+    // The value is stored in the attribute itself: its size must be what the file holds.
+    const std::size_t size = H5Tget_size(type.get());
+    if (size == 0 || size > H5Aget_storage_size(attribute.get()))
+      fail("attribute " + name + " declares more text than the file holds");
+    Handle memory(H5Tcopy(type.get()), H5Tclose);
+    value.assign(size, '\0');
+    if (H5Aread(attribute.get(), memory.get(), value.data()) < 0)
+      fail("cannot read attribute " + name);
+    value.resize(std::min(value.find('\0'), value.size()));
+  } else {
+    Handle memory(H5Tcopy(H5T_C_S1), H5Tclose);
+    H5Tset_size(memory.get(), H5T_VARIABLE);
+    H5Tset_cset(memory.get(), H5Tget_cset(type.get()));
+    char* data = nullptr;
+    const bool read = H5Aread(attribute.get(), memory.get(), &data) >= 0;
+    if (read && data != nullptr) value = data;
+    if (data != nullptr) H5free_memory(data);
+    if (!read || data == nullptr) fail("cannot read attribute " + name);
+  }
   // The strings are printed as JSON (map info, capmap info), which must be valid UTF-8.
   if (const auto offset = invalid_utf8_offset(value))
     fail("attribute " + name + " is not valid UTF-8 text (byte " + std::to_string(*offset) + ")");

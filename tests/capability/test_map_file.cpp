@@ -254,15 +254,15 @@ void rewrite_value(const fs::path& path, const char* name, std::size_t index, do
   add(reach_index);
   add(sfe);
   const std::string text = hex16(hash.value());
-  const char* data = text.c_str();
   H5Adelete(file, "content_hash");
-  const hid_t string_type = H5Tcopy(H5T_C_S1);
-  H5Tset_size(string_type, H5T_VARIABLE);
+  const hid_t string_type = H5Tcopy(H5T_C_S1);  // fixed-length, as version 2 stores strings
+  H5Tset_size(string_type, text.size());
+  H5Tset_strpad(string_type, H5T_STR_NULLPAD);
   H5Tset_cset(string_type, H5T_CSET_UTF8);
   const hid_t scalar = H5Screate(H5S_SCALAR);
   const hid_t attribute =
       H5Acreate2(file, "content_hash", string_type, scalar, H5P_DEFAULT, H5P_DEFAULT);
-  H5Awrite(attribute, string_type, &data);
+  H5Awrite(attribute, string_type, text.data());
   H5Aclose(attribute);
   H5Sclose(scalar);
   H5Tclose(string_type);
@@ -306,6 +306,27 @@ TEST_F(MapFileTest, OtherFormatVersionsAndInconsistentParametersAreRefused) {
   const fs::path rolls = saved("rolls.h5");
   overwrite_int_attribute(rolls, "rolls", 0);
   expect_refused(rolls, "rolls");
+}
+
+// Version 2 stores its strings fixed-length, in the attribute: a variable-length one (read
+// through HDF5's global heap, whose damaged lengths crashed H5Aread) is refused unread.
+TEST_F(MapFileTest, VariableLengthStringsAreRefusedUnread) {
+  const fs::path path = saved("vlen.h5");
+  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(file, 0);
+  H5Adelete(file, "content");
+  const hid_t type = H5Tcopy(H5T_C_S1);
+  H5Tset_size(type, H5T_VARIABLE);
+  const hid_t scalar = H5Screate(H5S_SCALAR);
+  const hid_t attribute = H5Acreate2(file, "content", type, scalar, H5P_DEFAULT, H5P_DEFAULT);
+  const char* value = "complete";
+  H5Awrite(attribute, type, &value);
+  H5Aclose(attribute);
+  H5Sclose(scalar);
+  H5Tclose(type);
+  H5Fclose(file);
+  reseal(path);
+  expect_refused(path, "attribute content is not a fixed-length string");
 }
 
 TEST_F(MapFileTest, HugeDeclaredGridIsRefusedBeforeAllocating) {

@@ -44,6 +44,13 @@ void write_seal(const SealedFormat& format, const std::filesystem::path& path,
 /// extended, or corrupted (checksum mismatch). Returns the file's format version.
 int check_seal(const SealedFormat& format, const std::filesystem::path& path);
 
+/// How a string attribute is stored.
+enum class Text {
+  variable,  ///< variable-length, in HDF5's global heap (h5py reads str)
+  fixed,     ///< fixed-length, null-padded, in the attribute itself (h5py reads bytes): no global
+             ///< heap, whose lengths HDF5 trusts (a damaged one crashes H5Aread in H5HG_read)
+};
+
 /// How a dataset is laid out on disk.
 enum class Storage {
   contiguous,   ///< one block
@@ -62,8 +69,9 @@ class Writer {
   Writer& operator=(const Writer&) = delete;
 
   void group(const std::string& name);
-  /// A scalar UTF-8 variable-length string attribute of the root group.
-  void string_attribute(const std::string& name, const std::string& value);
+  /// A scalar UTF-8 string attribute of the root group.
+  void string_attribute(const std::string& name, const std::string& value,
+                        Text text = Text::variable);
   /// A scalar numeric attribute (double, float, int32, uint8, uint16, int64, uint64).
   template <class T>
   void attribute(const std::string& name, T value);
@@ -99,7 +107,8 @@ class Reader {
   Reader& operator=(const Reader&) = delete;
 
   bool has_attribute(const std::string& name) const;
-  std::string string_attribute(const std::string& name) const;
+  /// A scalar UTF-8 string attribute stored as `text` (the other storage is refused unread).
+  std::string string_attribute(const std::string& name, Text text = Text::variable) const;
   /// A scalar attribute whose type class (integer or floating point) is T's.
   template <class T>
   T attribute(const std::string& name) const;
