@@ -17,6 +17,18 @@ namespace graspmap {
 namespace {
 
 constexpr const char* kFormatName = "graspmap capability map";
+// Sealed like the grasp map since version 2: a damaged file is refused before HDF5 parses it
+// (HDF5 crashed on a damaged global heap of a version 1 file, tests/fuzz/regressions). Version
+// 1 files had no seal, so nothing can check them before HDF5 does: they are refused unread.
+constexpr hdf5::SealedFormat kSeal{
+    kFormatName, "capability map", kCapabilityFormatVersion, kCapabilityFormatVersion,
+    "an HDF5 file without a seal: a capability map of format version 1 (written by an older "
+    "graspmap), which this graspmap does not read because HDF5 can crash on a damaged one, or no "
+    "capability map at all; rebuild it with 'graspmap capmap build'"};
+// Version 2's strings are fixed-length: HDF5 reads them from the attribute itself, not from its
+// global heap, whose lengths it trusts (a damaged heap behind a valid seal crashed H5Aread in
+// H5HG_read, tests/fuzz/regressions/capability_map_sealed).
+constexpr auto kText = hdf5::Text::fixed;
 constexpr const char* kComplete = "complete";
 constexpr const char* kCheckpoint = "checkpoint";
 
@@ -93,56 +105,64 @@ std::string content_hash(const StoredSpheres& spheres, const StoredShapes* shape
 
 // ---- writing ----
 
+/// The HDF5 part of the file, after the user block of the seal.
+void write_datasets(const std::filesystem::path& path, const std::filesystem::path& temp,
+                    const ReachabilitySphereMap& spheres, const CapabilityMap* shapes,
+                    const StoredSpheres& stored, const StoredShapes& stored_shapes,
+                    const std::string& hash) {
+  const MapHeader& header = spheres.header();
+  const std::uint64_t voxels = header.grid.size();
+  const auto points = static_cast<std::uint64_t>(header.points);
+  constexpr auto kContiguous = hdf5::Storage::contiguous;
+  hdf5::Writer out(path, temp, hdf5::kSealBytes);
+  out.string_attribute("format", kFormatName, kText);
+  out.attribute<std::int32_t>("format_version", kCapabilityFormatVersion);
+  out.string_attribute("content", shapes ? kComplete : kCheckpoint, kText);
+  out.string_attribute("content_hash", hash, kText);
+  out.string_attribute("graspmap_version", graspmap::version(), kText);
+  out.string_attribute("arm", header.arm.arm, kText);
+  out.string_attribute("base_link", header.arm.base_link, kText);
+  out.string_attribute("tip_link", header.arm.tip_link, kText);
+  out.string_attribute("arm_model_hash", header.arm.model_hash, kText);
+  out.string_attribute("solver", header.arm.solver, kText);
+  out.string_attribute("tcp_convention", header.tcp_convention, kText);
+  out.attribute<double>("voxel_size", header.grid.edge());
+  out.attribute<std::int32_t>("points", header.points);
+  out.attribute<std::int32_t>("rolls", header.rolls);
+  out.array_attribute("grid_origin", header.grid.origin().data(), 3);
+  const std::int32_t dims[3] = {header.grid.dims()[0], header.grid.dims()[1],
+                                header.grid.dims()[2]};
+  out.array_attribute("grid_dims", dims, 3);
+  out.array_attribute("reach_center", header.reach.center.data(), 3);
+  out.attribute<double>("reach_radius", header.reach.radius);
+
+  std::vector<double> directions;
+  for (const auto& d : spheres.directions())
+    directions.insert(directions.end(), d.data(), d.data() + 3);
+  out.dataset("sphere_directions", directions, {points, 3}, kContiguous);
+  out.dataset("voxel_status", stored.status, {voxels}, kContiguous);
+  out.dataset("reachability", stored.packed, {voxels, stored.bytes_per_voxel}, kContiguous);
+  if (shapes) {
+    out.attribute<double>("mean_sfe", shapes->mean_sfe());
+    out.dataset("reachability_index", stored_shapes.index, {voxels}, kContiguous);
+    out.dataset("shape_type", stored_shapes.type, {voxels}, kContiguous);
+    out.dataset("shape_axis", stored_shapes.axis, {voxels, 3}, kContiguous);
+    out.dataset("shape_angle", stored_shapes.angle, {voxels}, kContiguous);
+    out.dataset("sfe", stored_shapes.sfe, {voxels}, kContiguous);
+  }
+  out.close();
+}
+
 void write_map(const std::filesystem::path& path, const ReachabilitySphereMap& spheres,
                const CapabilityMap* shapes) {
   const StoredSpheres stored = pack(spheres);
   StoredShapes stored_shapes;
   if (shapes) stored_shapes = flatten(*shapes);
   const std::string hash = content_hash(stored, shapes ? &stored_shapes : nullptr);
-  const MapHeader& header = spheres.header();
-  const std::uint64_t voxels = header.grid.size();
-  const auto points = static_cast<std::uint64_t>(header.points);
-  constexpr auto kContiguous = hdf5::Storage::contiguous;
-
   const auto held = hdf5::lock();
   write_file_atomically(path, [&](const std::filesystem::path& temp) {
-    hdf5::Writer out(path, temp);
-    out.string_attribute("format", kFormatName);
-    out.attribute<std::int32_t>("format_version", kCapabilityFormatVersion);
-    out.string_attribute("content", shapes ? kComplete : kCheckpoint);
-    out.string_attribute("content_hash", hash);
-    out.string_attribute("graspmap_version", graspmap::version());
-    out.string_attribute("arm", header.arm.arm);
-    out.string_attribute("base_link", header.arm.base_link);
-    out.string_attribute("tip_link", header.arm.tip_link);
-    out.string_attribute("arm_model_hash", header.arm.model_hash);
-    out.string_attribute("solver", header.arm.solver);
-    out.string_attribute("tcp_convention", header.tcp_convention);
-    out.attribute<double>("voxel_size", header.grid.edge());
-    out.attribute<std::int32_t>("points", header.points);
-    out.attribute<std::int32_t>("rolls", header.rolls);
-    out.array_attribute("grid_origin", header.grid.origin().data(), 3);
-    const std::int32_t dims[3] = {header.grid.dims()[0], header.grid.dims()[1],
-                                  header.grid.dims()[2]};
-    out.array_attribute("grid_dims", dims, 3);
-    out.array_attribute("reach_center", header.reach.center.data(), 3);
-    out.attribute<double>("reach_radius", header.reach.radius);
-
-    std::vector<double> directions;
-    for (const auto& d : spheres.directions())
-      directions.insert(directions.end(), d.data(), d.data() + 3);
-    out.dataset("sphere_directions", directions, {points, 3}, kContiguous);
-    out.dataset("voxel_status", stored.status, {voxels}, kContiguous);
-    out.dataset("reachability", stored.packed, {voxels, stored.bytes_per_voxel}, kContiguous);
-    if (shapes) {
-      out.attribute<double>("mean_sfe", shapes->mean_sfe());
-      out.dataset("reachability_index", stored_shapes.index, {voxels}, kContiguous);
-      out.dataset("shape_type", stored_shapes.type, {voxels}, kContiguous);
-      out.dataset("shape_axis", stored_shapes.axis, {voxels, 3}, kContiguous);
-      out.dataset("shape_angle", stored_shapes.angle, {voxels}, kContiguous);
-      out.dataset("sfe", stored_shapes.sfe, {voxels}, kContiguous);
-    }
-    out.close();
+    write_datasets(path, temp, spheres, shapes, stored, stored_shapes, hash);
+    hdf5::write_seal(kSeal, path, temp);
   });
 }
 
@@ -156,16 +176,17 @@ struct LoadedFile {
 };
 
 LoadedFile read_map(const std::filesystem::path& path, bool allow_incomplete) {
+  hdf5::check_seal(kSeal, path);
   const auto held = hdf5::lock();
   const hdf5::Reader in(path, "capability map");
   LoadedFile loaded;
-  const std::string format = in.string_attribute("format");
+  const std::string format = in.string_attribute("format", kText);
   if (format != kFormatName) in.fail("not a graspmap capability map (format '" + format + "')");
   const int version = in.numeric_attribute<std::int32_t>("format_version", 1)[0];
   if (version != kCapabilityFormatVersion)
     in.fail("capability map format version " + std::to_string(version) + ", this graspmap reads " +
             std::to_string(kCapabilityFormatVersion));
-  const std::string content = in.string_attribute("content");
+  const std::string content = in.string_attribute("content", kText);
   if (content != kComplete && content != kCheckpoint) in.fail("unknown content '" + content + "'");
   loaded.complete = content == kComplete;
   if (!loaded.complete && !allow_incomplete)
@@ -173,12 +194,12 @@ LoadedFile read_map(const std::filesystem::path& path, bool allow_incomplete) {
         "is a build checkpoint, not a finished capability map (rerun capmap build to finish it)");
 
   MapHeader& header = loaded.header;
-  header.arm.arm = in.string_attribute("arm");
-  header.arm.base_link = in.string_attribute("base_link");
-  header.arm.tip_link = in.string_attribute("tip_link");
-  header.arm.model_hash = in.string_attribute("arm_model_hash");
-  header.arm.solver = in.string_attribute("solver");
-  header.tcp_convention = in.string_attribute("tcp_convention");
+  header.arm.arm = in.string_attribute("arm", kText);
+  header.arm.base_link = in.string_attribute("base_link", kText);
+  header.arm.tip_link = in.string_attribute("tip_link", kText);
+  header.arm.model_hash = in.string_attribute("arm_model_hash", kText);
+  header.arm.solver = in.string_attribute("solver", kText);
+  header.tcp_convention = in.string_attribute("tcp_convention", kText);
   header.points = in.numeric_attribute<std::int32_t>("points", 1)[0];
   header.rolls = in.numeric_attribute<std::int32_t>("rolls", 1)[0];
   const double edge = in.numeric_attribute<double>("voxel_size", 1)[0];
@@ -228,7 +249,7 @@ LoadedFile read_map(const std::filesystem::path& path, bool allow_incomplete) {
     shapes.angle = in.dataset<double>("shape_angle", {voxels});
     shapes.sfe = in.dataset<float>("sfe", {voxels});
   }
-  const std::string stored_hash = in.string_attribute("content_hash");
+  const std::string stored_hash = in.string_attribute("content_hash", kText);
   if (stored_hash != content_hash(loaded.spheres, loaded.complete ? &loaded.shapes : nullptr))
     in.fail("content hash mismatch: the map data is corrupted");
   return loaded;

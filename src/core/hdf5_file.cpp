@@ -3,9 +3,15 @@
 #include <hdf5.h>
 
 #include <algorithm>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <string_view>
 #include <type_traits>
 
+#include "graspmap/core/atomic_file.hpp"
 #include "graspmap/core/error.hpp"
+#include "graspmap/core/fnv1a.hpp"
 #include "graspmap/core/text.hpp"
 
 namespace graspmap::hdf5 {
@@ -128,15 +134,24 @@ void Writer::group(const std::string& name) {
   if (!group.valid()) fail("cannot create group " + name);
 }
 
-void Writer::string_attribute(const std::string& name, const std::string& value) {
+void Writer::string_attribute(const std::string& name, const std::string& value, Text text) {
   Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
-  H5Tset_size(type.get(), H5T_VARIABLE);
+  std::string fixed = value;  // a fixed-length string of at least one byte, null-padded
+  if (text == Text::fixed) {
+    fixed.resize(std::max<std::size_t>(value.size(), 1), '\0');
+    H5Tset_size(type.get(), fixed.size());
+    H5Tset_strpad(type.get(), H5T_STR_NULLPAD);
+  } else {
+    H5Tset_size(type.get(), H5T_VARIABLE);
+  }
   H5Tset_cset(type.get(), H5T_CSET_UTF8);
   Handle space(H5Screate(H5S_SCALAR), H5Sclose);
   Handle attribute(
       H5Acreate2(file_, name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
   const char* data = value.c_str();
-  if (!attribute.valid() || H5Awrite(attribute.get(), type.get(), &data) < 0)
+  const void* buffer = text == Text::fixed ? static_cast<const void*>(fixed.data())
+                                           : static_cast<const void*>(&data);
+  if (!attribute.valid() || H5Awrite(attribute.get(), type.get(), buffer) < 0)
     fail("cannot write attribute " + name);
 }
 
@@ -226,22 +241,38 @@ hid_t Reader::open_attribute(const std::string& name) const {
   return attribute;
 }
 
-std::string Reader::string_attribute(const std::string& name) const {
+std::string Reader::string_attribute(const std::string& name, Text text) const {
   const Handle attribute(open_attribute(name), H5Aclose);
   Handle type(H5Aget_type(attribute.get()), H5Tclose);
-  if (H5Tget_class(type.get()) != H5T_STRING || H5Tis_variable_str(type.get()) <= 0)
-    fail("attribute " + name + " is not a string");
+  if (H5Tget_class(type.get()) != H5T_STRING) fail("attribute " + name + " is not a string");
+  const htri_t variable = H5Tis_variable_str(type.get());
+  if (variable < 0 || (variable > 0) != (text == Text::variable))
+    fail("attribute " + name + " is not a " +
+         (text == Text::variable ? "variable-length" : "fixed-length") + " string");
   Handle space(H5Aget_space(attribute.get()), H5Sclose);
   if (H5Sget_simple_extent_npoints(space.get()) != 1)
     fail("attribute " + name + " is not a single string");
-  Handle memory(H5Tcopy(H5T_C_S1), H5Tclose);
-  H5Tset_size(memory.get(), H5T_VARIABLE);
-  H5Tset_cset(memory.get(), H5Tget_cset(type.get()));
-  char* data = nullptr;
-  if (H5Aread(attribute.get(), memory.get(), &data) < 0 || data == nullptr)
-    fail("cannot read attribute " + name);
-  std::string value(data);
-  H5free_memory(data);
+  std::string value;
+  if (text == Text::fixed) {
+    // The value is stored in the attribute itself: its size must be what the file holds.
+    const std::size_t size = H5Tget_size(type.get());
+    if (size == 0 || size > H5Aget_storage_size(attribute.get()))
+      fail("attribute " + name + " declares more text than the file holds");
+    Handle memory(H5Tcopy(type.get()), H5Tclose);
+    value.assign(size, '\0');
+    if (H5Aread(attribute.get(), memory.get(), value.data()) < 0)
+      fail("cannot read attribute " + name);
+    value.resize(std::min(value.find('\0'), value.size()));
+  } else {
+    Handle memory(H5Tcopy(H5T_C_S1), H5Tclose);
+    H5Tset_size(memory.get(), H5T_VARIABLE);
+    H5Tset_cset(memory.get(), H5Tget_cset(type.get()));
+    char* data = nullptr;
+    const bool read = H5Aread(attribute.get(), memory.get(), &data) >= 0;
+    if (read && data != nullptr) value = data;
+    if (data != nullptr) H5free_memory(data);
+    if (!read || data == nullptr) fail("cannot read attribute " + name);
+  }
   // The strings are printed as JSON (map info, capmap info), which must be valid UTF-8.
   if (const auto offset = invalid_utf8_offset(value))
     fail("attribute " + name + " is not valid UTF-8 text (byte " + std::to_string(*offset) + ")");
@@ -355,5 +386,74 @@ GRASPMAP_HDF5_SCALAR(std::int32_t)
 GRASPMAP_HDF5_SCALAR(std::int64_t)
 GRASPMAP_HDF5_SCALAR(std::uint64_t)
 #undef GRASPMAP_HDF5_SCALAR
+
+// ---- seal ----
+
+namespace {
+
+std::string seal_text(const SealedFormat& format, std::size_t file_bytes, std::uint64_t hash) {
+  return std::string(format.name) + "\nformat_version " + std::to_string(format.version) +
+         "\nbytes " + std::to_string(file_bytes) + "\nfnv1a64 " + hex16(hash) + "\n";
+}
+
+/// "grasp map" -> "grasp-map".
+std::string hyphenated(std::string text) {
+  std::replace(text.begin(), text.end(), ' ', '-');
+  return text;
+}
+
+}  // namespace
+
+void write_seal(const SealedFormat& format, const std::filesystem::path& path,
+                const std::filesystem::path& temp) {
+  const std::string bytes = read_file(temp);
+  if (bytes.size() < kSealBytes) throw FileError(path.string(), "HDF5 wrote no user block");
+  std::string seal =
+      seal_text(format, bytes.size(), fnv1a(std::string_view(bytes).substr(kSealBytes)));
+  seal.resize(kSealBytes, '\0');
+  std::fstream file(temp, std::ios::in | std::ios::out | std::ios::binary);
+  file.write(seal.data(), static_cast<std::streamsize>(seal.size()));
+  file.flush();
+  if (!file) throw FileError(path.string(), "cannot write the file's seal");
+}
+
+int check_seal(const SealedFormat& format, const std::filesystem::path& path) {
+  const std::string where = path.string();
+  const std::string what = format.what;
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw FileError(where, "no such file");
+  if (std::filesystem::is_directory(path, ec))
+    throw FileError(where, "is a directory, not a " + what);
+  const std::string bytes = read_file(path);
+  constexpr std::string_view kHdf5Signature("\x89HDF\r\n\x1a\n", 8);
+  if (format.unsealed != nullptr && std::string_view(bytes).substr(0, 8) == kHdf5Signature)
+    throw FileError(where, format.unsealed);
+  const std::string seal = bytes.substr(0, std::min<std::size_t>(kSealBytes, bytes.size()));
+  std::istringstream in(seal.substr(0, seal.find('\0')));
+  std::string name, version_key, size_key, hash_key, hash;
+  int version = 0;
+  std::size_t size = 0;
+  std::getline(in, name);
+  if (name != format.name)
+    throw FileError(
+        where, bytes.empty() ? "empty file, not a " + what
+                             : "not a graspmap " + what + " (no " + hyphenated(what) + " header)");
+  in >> version_key >> version >> size_key >> size >> hash_key >> hash;
+  if (!in || version_key != "format_version" || size_key != "bytes" || hash_key != "fnv1a64")
+    throw FileError(where, "damaged " + hyphenated(what) + " header");
+  if (version < format.first_readable || version > format.version)
+    throw FileError(where, what + " format version " + std::to_string(version) +
+                               ", this graspmap reads " +
+                               (format.first_readable == format.version
+                                    ? std::to_string(format.version)
+                                    : std::to_string(format.first_readable) + " to " +
+                                          std::to_string(format.version)));
+  if (bytes.size() != size)
+    throw FileError(where, "truncated or extended file: " + std::to_string(bytes.size()) +
+                               " bytes, the header says " + std::to_string(size));
+  if (bytes.size() < kSealBytes || hex16(fnv1a(std::string_view(bytes).substr(kSealBytes))) != hash)
+    throw FileError(where, "corrupted file (checksum mismatch)");
+  return version;
+}
 
 }  // namespace graspmap::hdf5

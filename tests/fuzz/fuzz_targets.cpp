@@ -24,6 +24,28 @@
 #include "graspmap/mesh/builtin_objects.hpp"
 #include "graspmap/mesh/mesh_io.hpp"
 
+// LeakSanitizer's suppressions for every binary with the targets (the fuzz campaign, and
+// test_fuzz in the ASan build): leaks inside Debian's libraries that graspmap cannot avoid, each
+// explained in docs/RELIABILITY.md. Unused without the sanitizers.
+//
+// HDF5 1.10.8: H5Dopen2 of a dataset whose filter pipeline or external file list message is
+// damaged fails inside H5D__layout_oh_read, which does not free the message it had decoded (64
+// bytes; HDF5 issue #2602, fixed upstream in 2023 by pull request #2687 and its backports).
+// H5Dopen2 returns no handle, so the caller has nothing to free.
+//
+// HDF5 1.10.8: H5Fopen, H5Dopen2 or H5Oget_info on an object whose header is damaged fail in
+// H5O_protect, which does not free the header it had partly decoded into its metadata cache
+// (H5O_t, continuation messages: HDF5 issue #2599, pull request #2665, and its kind; fixed
+// upstream after 1.10.8). What H5O_protect loads is otherwise freed when the file is closed, so a
+// file graspmap failed to close would still be reported by the H5F_t allocated outside it.
+//
+// The suppressions match only when ASan records whole allocation stacks
+// (ASAN_OPTIONS=fast_unwind_on_malloc=0: libhdf5 has no frame pointers, so the fast unwinder stops
+// inside it), which graspmap.sh sets for the HDF5 targets and test_fuzz sets for itself.
+extern "C" const char* __lsan_default_suppressions() {
+  return "leak:H5D__layout_oh_read\nleak:H5O_protect\n";
+}
+
 namespace graspmap::fuzz {
 
 namespace fs = std::filesystem;
@@ -88,23 +110,36 @@ void grasp_map_file_target(Input input) {
   refused_or_read([&] { load_grasp_map(path); });
 }
 
-// The bytes after the 512-byte seal, under a valid seal: what HDF5 parses once the seal passed.
-void grasp_map_sealed_target(Input input) {
+/// The input as the bytes after a 512-byte seal of `format_name` and `version` that matches them:
+/// what HDF5 parses once the seal passed. (The seal is written out here as its format says,
+/// independently of the library's code.)
+fs::path sealed_input(const std::string& name, const std::string& format_name, int version,
+                      Input input) {
   constexpr std::size_t kSealBytes = 512;
   std::string bytes(kSealBytes, '\0');
   bytes.append(input.begin(), input.end());
-  std::string seal = "graspmap grasp map\nformat_version " +
-                     std::to_string(kGraspMapFormatVersion) + "\nbytes " +
-                     std::to_string(bytes.size()) + "\nfnv1a64 " +
-                     hex16(fnv1a(std::string_view(bytes).substr(kSealBytes))) + "\n";
+  const std::string seal = format_name + "\nformat_version " + std::to_string(version) +
+                           "\nbytes " + std::to_string(bytes.size()) + "\nfnv1a64 " +
+                           hex16(fnv1a(std::string_view(bytes).substr(kSealBytes))) + "\n";
   bytes.replace(0, seal.size(), seal);
+  return write_input(name, {reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()});
+}
+
+void grasp_map_sealed_target(Input input) {
   const fs::path path =
-      write_input("sealed.h5", {reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()});
+      sealed_input("sealed.h5", "graspmap grasp map", kGraspMapFormatVersion, input);
   refused_or_read([&] { load_grasp_map(path); });
 }
 
 void capability_map_target(Input input) {
   const fs::path path = write_input("capmap.h5", input);
+  refused_or_read([&] { load_sphere_map(path, /*allow_incomplete=*/true); });
+  refused_or_read([&] { load_capability_map(path); });
+}
+
+void capability_map_sealed_target(Input input) {
+  const fs::path path =
+      sealed_input("sealed_capmap.h5", "graspmap capability map", kCapabilityFormatVersion, input);
   refused_or_read([&] { load_sphere_map(path, /*allow_incomplete=*/true); });
   refused_or_read([&] { load_capability_map(path); });
 }
@@ -166,6 +201,7 @@ const std::vector<Target>& targets() {
       {"grasp_map_file", grasp_map_file_target},
       {"grasp_map_sealed", grasp_map_sealed_target},
       {"capability_map", capability_map_target},
+      {"capability_map_sealed", capability_map_sealed_target},
       {"contacts", contacts_target},
       {"grasps_jsonl", grasps_jsonl_target},
       {"cli_options", cli_options_target},

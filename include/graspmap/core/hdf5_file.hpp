@@ -17,6 +17,40 @@ namespace graspmap::hdf5 {
 /// Held by every user of this layer for the whole of a read or a write.
 std::unique_lock<std::mutex> lock();
 
+/// The seal of a graspmap HDF5 file: HDF5 leaves the first kSealBytes (a "user block", which
+/// HDF5 readers such as h5py and h5dump skip) to us, and the writer puts there a text block: the
+/// format name, its version, the file's size and an FNV-1a 64 of every byte after the block.
+/// Readers check it before HDF5 parses anything, because HDF5 itself neither detects damage to
+/// most of its structures nor survives all of it (a flipped byte in a B-tree or a global heap can
+/// crash it). `head -c 512 file.h5` shows it. Neither function calls HDF5 (no lock() needed).
+inline constexpr std::uint64_t kSealBytes = 512;
+
+/// A sealed file format.
+struct SealedFormat {
+  const char* name;      ///< the seal's first line, e.g. "graspmap grasp map"
+  const char* what;      ///< the file in messages, e.g. "grasp map"
+  int version;           ///< the version written
+  int first_readable;    ///< the oldest version read (the newest is `version`)
+  const char* unsealed;  ///< if not null: the problem reported for an HDF5 file with no seal
+};
+
+/// Writes the seal of `format` into the user block of `temp`, which a Writer with user_block
+/// kSealBytes wrote and closed; `path` names the file in messages.
+void write_seal(const SealedFormat& format, const std::filesystem::path& path,
+                const std::filesystem::path& temp);
+
+/// FileError unless `path` is a file of `format` whose seal matches its bytes: missing, a
+/// directory, empty, another format, a damaged seal, an unreadable version, truncated or
+/// extended, or corrupted (checksum mismatch). Returns the file's format version.
+int check_seal(const SealedFormat& format, const std::filesystem::path& path);
+
+/// How a string attribute is stored.
+enum class Text {
+  variable,  ///< variable-length, in HDF5's global heap (h5py reads str)
+  fixed,     ///< fixed-length, null-padded, in the attribute itself (h5py reads bytes): no global
+             ///< heap, whose lengths HDF5 trusts (a damaged one crashes H5Aread in H5HG_read)
+};
+
 /// How a dataset is laid out on disk.
 enum class Storage {
   contiguous,   ///< one block
@@ -35,8 +69,9 @@ class Writer {
   Writer& operator=(const Writer&) = delete;
 
   void group(const std::string& name);
-  /// A scalar UTF-8 variable-length string attribute of the root group.
-  void string_attribute(const std::string& name, const std::string& value);
+  /// A scalar UTF-8 string attribute of the root group.
+  void string_attribute(const std::string& name, const std::string& value,
+                        Text text = Text::variable);
   /// A scalar numeric attribute (double, float, int32, uint8, uint16, int64, uint64).
   template <class T>
   void attribute(const std::string& name, T value);
@@ -72,7 +107,8 @@ class Reader {
   Reader& operator=(const Reader&) = delete;
 
   bool has_attribute(const std::string& name) const;
-  std::string string_attribute(const std::string& name) const;
+  /// A scalar UTF-8 string attribute stored as `text` (the other storage is refused unread).
+  std::string string_attribute(const std::string& name, Text text = Text::variable) const;
   /// A scalar attribute whose type class (integer or floating point) is T's.
   template <class T>
   T attribute(const std::string& name) const;
