@@ -374,15 +374,23 @@ void run_tune(const TuneArgs& args) {
   GraspMap map = load_grasp_map_for(args.map, context);
   const GraspMapSamplerOptions start = args.sampler.resolved(map.tuned_sampler());
   SamplerTuningOptions tuning = args.tuning;
-  ProgressBar progress("tuning", tuning.evaluations + 1 + 3 * tuning.held_out_runs);
+  ProgressBar progress("tuning", tuning.planner_runs());
   tuning.on_progress = [&](std::size_t done, std::size_t) { progress.set(done); };
   const SamplerTuningResult result = tune_grasp_map_sampler(context, map, start, tuning);
   progress.finish();
-  nlohmann::json trials = nlohmann::json::array();
-  for (const SamplerTrial& trial : result.trials) {
-    nlohmann::json entry = trial_json(trial);
-    entry["sampler"] = sampler_json(trial.options);
-    trials.push_back(std::move(entry));
+  const auto runs_json = [](const std::vector<SamplerTrial>& runs) {
+    nlohmann::json list = nlohmann::json::array();
+    for (const SamplerTrial& run : runs) list.push_back(trial_json(run));
+    return list;
+  };
+  nlohmann::json candidates = nlohmann::json::array();
+  for (const SamplerCandidate& candidate : result.candidates) {
+    const double per_grasp = candidate.attempts_per_grasp();
+    candidates.push_back(
+        {{"sampler", sampler_json(candidate.options)},
+         {"attempts_per_grasp", std::isfinite(per_grasp) ? nlohmann::json(per_grasp) : nullptr},
+         {"feasible", candidate.feasible},
+         {"runs", runs_json(candidate.runs)}});
   }
   nlohmann::json held_out = nlohmann::json::array();
   for (const SamplerTuningResult::HeldOut& run : result.held_out)
@@ -404,13 +412,13 @@ void run_tune(const TuneArgs& args) {
               {"best", sampler_json(result.best)},
               {"stored", result.improved},
               {"training",
-               {{"without_map", trial_json(result.uniform_training)},
+               {{"without_map", runs_json(result.without_map_training)},
                 {"min_clusters", result.min_clusters_training}}},
               {"held_out",
                {{"start_attempts_per_grasp", result.start_held_out_attempts_per_grasp()},
                 {"best_attempts_per_grasp", result.best_held_out_attempts_per_grasp()},
                 {"runs", held_out}}},
-              {"trials", trials}});
+              {"candidates", candidates}});
 }
 
 void add_tune_command(CLI::App& map_command) {
@@ -422,7 +430,8 @@ void add_tune_command(CLI::App& map_command) {
   tune->add_option("map", args->map, "grasp map file (HDF5) of --object")->required();
   args->setup.add_to(*tune, ContactSampling::Hand);
   args->sampler.add_to(*tune);
-  tune->add_option("--budget", args->tuning.evaluations, "planner runs in the search")
+  tune->add_option("--budget", args->tuning.evaluations,
+                   "parameter sets the search evaluates (each on every training seed)")
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
   tune->add_option("--population", args->tuning.population, "parameter sets per iteration")
@@ -437,14 +446,25 @@ void add_tune_command(CLI::App& map_command) {
       ->check(finite_range(0.0, 1.0))
       ->capture_default_str();
   add_seed_option(*tune, args->tuning.seed,
-                  "training seed of the search (the held-apart comparison uses seed + 1)");
+                  "first training seed of the search (the training seeds are seed ... seed + "
+                  "training-seeds - 1, the held-apart seeds the next ones)");
+  tune->add_option("--training-seeds", args->tuning.training_seeds,
+                   "seeds every parameter set runs on (attempts per grasp pooled over them)")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  tune->add_option("--cluster-margin", args->tuning.cluster_margin,
+                   "the search's diversity floor is --min-cluster-ratio plus this margin (the "
+                   "held-apart check uses the ratio itself)")
+      ->check(finite_range(0.0, 1.0))
+      ->capture_default_str();
   add_threads_option(*tune, args->tuning.threads, "worker threads per planner run (0 = all cores)");
   tune->add_option("--max-attempts", args->tuning.max_attempts,
                    "attempts per planner run before it counts as incomplete (0 = the planner's "
                    "default)")
       ->capture_default_str();
   tune->add_option("--held-out", args->tuning.held_out_runs,
-                   "runs on held-apart seeds (seed + 1 ...) comparing the start and the best")
+                   "runs on held-apart seeds (after the training seeds) comparing the start and "
+                   "the best")
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
   tune->add_option("--out", args->out, "write the tuned map here instead of over MAP");

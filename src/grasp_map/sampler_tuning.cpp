@@ -87,14 +87,26 @@ class TrialRunner {
 
 std::size_t cluster_floor(double ratio, const SamplerTrial& uniform) {
   return static_cast<std::size_t>(
-      std::ceil(ratio * static_cast<double>(uniform.palm_pose_clusters) - 1e-9));
+      std::ceil(std::min(ratio, 1.0) * static_cast<double>(uniform.palm_pose_clusters) - 1e-9));
 }
 
-/// Trials ordered by feasibility (complete and diverse enough), then attempts per grasp.
-bool better(const SamplerTrial& a, const SamplerTrial& b, std::size_t min_clusters) {
-  const bool fa = a.complete && a.palm_pose_clusters >= min_clusters;
-  const bool fb = b.complete && b.palm_pose_clusters >= min_clusters;
-  if (fa != fb) return fa;
+/// Total attempts over total grasps of `runs` (infinity when they found none).
+template <typename Runs, typename Pick>
+double pooled_attempts_per_grasp(const Runs& runs, Pick pick) {
+  std::uint64_t attempts = 0, grasps = 0;
+  for (const auto& run : runs) {
+    const SamplerTrial trial = pick(run);
+    attempts += trial.attempts;
+    grasps += trial.grasps;
+  }
+  return grasps == 0 ? std::numeric_limits<double>::infinity()
+                     : static_cast<double>(attempts) / static_cast<double>(grasps);
+}
+
+/// Sets ordered by feasibility (every training run complete and diverse enough), then pooled
+/// attempts per grasp.
+bool better(const SamplerCandidate& a, const SamplerCandidate& b) {
+  if (a.feasible != b.feasible) return a.feasible;
   return a.attempts_per_grasp() < b.attempts_per_grasp();
 }
 
@@ -102,7 +114,7 @@ bool better(const SamplerTrial& a, const SamplerTrial& b, std::size_t min_cluste
 
 void SamplerTuningOptions::validate() const {
   if (evaluations < 1 || evaluations > 100000)
-    throw InputError("sampler tuning: the budget must be 1 to 100000 planner runs");
+    throw InputError("sampler tuning: the budget must be 1 to 100000 parameter sets");
   if (population < 2 || population > 1000)
     throw InputError("sampler tuning: the population must be 2 to 1000");
   if (!std::isfinite(elite_fraction) || elite_fraction <= 0.0 || elite_fraction > 1.0)
@@ -114,6 +126,10 @@ void SamplerTuningOptions::validate() const {
   if (threads < 0) throw InputError("sampler tuning: threads must be >= 0");
   if (held_out_runs < 1 || held_out_runs > 1000)
     throw InputError("sampler tuning: held-apart runs must be 1 to 1000");
+  if (training_seeds < 1 || training_seeds > 1000)
+    throw InputError("sampler tuning: training seeds must be 1 to 1000");
+  if (!std::isfinite(cluster_margin) || cluster_margin < 0.0 || cluster_margin > 1.0)
+    throw InputError("sampler tuning: the cluster margin must be in [0, 1]");
 }
 
 double SamplerTrial::attempts_per_grasp() const {
@@ -121,25 +137,20 @@ double SamplerTrial::attempts_per_grasp() const {
                      : static_cast<double>(attempts) / static_cast<double>(grasps);
 }
 
-namespace {
-double pooled_attempts_per_grasp(const std::vector<SamplerTuningResult::HeldOut>& runs,
-                                 SamplerTrial SamplerTuningResult::HeldOut::*which) {
-  std::uint64_t attempts = 0, grasps = 0;
-  for (const auto& run : runs) {
-    attempts += (run.*which).attempts;
-    grasps += (run.*which).grasps;
-  }
-  return grasps == 0 ? std::numeric_limits<double>::infinity()
-                     : static_cast<double>(attempts) / static_cast<double>(grasps);
+std::size_t SamplerTuningOptions::planner_runs() const {
+  return training_seeds * (evaluations + 1) + 3 * held_out_runs;
 }
-}  // namespace
+
+double SamplerCandidate::attempts_per_grasp() const {
+  return pooled_attempts_per_grasp(runs, [](const SamplerTrial& run) { return run; });
+}
 
 double SamplerTuningResult::start_held_out_attempts_per_grasp() const {
-  return pooled_attempts_per_grasp(held_out, &HeldOut::start);
+  return pooled_attempts_per_grasp(held_out, [](const HeldOut& run) { return run.start; });
 }
 
 double SamplerTuningResult::best_held_out_attempts_per_grasp() const {
-  return pooled_attempts_per_grasp(held_out, &HeldOut::best);
+  return pooled_attempts_per_grasp(held_out, [](const HeldOut& run) { return run.best; });
 }
 
 SamplerTuningResult tune_grasp_map_sampler(const PlanningContext& context, const GraspMap& map,
@@ -150,8 +161,7 @@ SamplerTuningResult tune_grasp_map_sampler(const PlanningContext& context, const
   if (!context.mesh) throw InputError("sampler tuning: the planning context has no mesh");
   map.check_mesh(*context.mesh);
   const TrialRunner runner(context, map, options);
-  const std::uint64_t training_seed = options.seed;
-  const std::size_t total = options.evaluations + 1 + 3 * options.held_out_runs;
+  const std::size_t total = options.planner_runs();
   std::size_t done = 0;
   auto progress = [&] {
     ++done;
@@ -160,11 +170,25 @@ SamplerTuningResult tune_grasp_map_sampler(const PlanningContext& context, const
 
   SamplerTuningResult result;
   result.start = start;
-  result.uniform_training = runner.run(nullptr, training_seed);
-  progress();
-  const std::size_t min_clusters =
-      cluster_floor(options.min_cluster_ratio, result.uniform_training);
-  result.min_clusters_training = min_clusters;
+  for (std::size_t k = 0; k < options.training_seeds; ++k) {
+    result.without_map_training.push_back(runner.run(nullptr, options.seed + k));
+    progress();
+    result.min_clusters_training.push_back(cluster_floor(
+        options.min_cluster_ratio + options.cluster_margin, result.without_map_training.back()));
+  }
+  const auto evaluate = [&](const GraspMapSamplerOptions& sampler) {
+    SamplerCandidate candidate;
+    candidate.options = sampler;
+    candidate.feasible = true;
+    for (std::size_t k = 0; k < options.training_seeds; ++k) {
+      candidate.runs.push_back(runner.run(&sampler, options.seed + k));
+      progress();
+      const SamplerTrial& run = candidate.runs.back();
+      candidate.feasible = candidate.feasible && run.complete &&
+                           run.palm_pose_clusters >= result.min_clusters_training[k];
+    }
+    return candidate;
+  };
 
   Rng rng(Rng::stream(options.seed, 0x74756e65).next());  // "tune"
   Point mean = to_point(start);
@@ -174,25 +198,22 @@ SamplerTuningResult tune_grasp_map_sampler(const PlanningContext& context, const
       1, static_cast<std::size_t>(
              std::ceil(options.elite_fraction * static_cast<double>(options.population))));
   std::size_t best = 0;
-  while (result.trials.size() < options.evaluations) {
-    std::vector<std::pair<Point, SamplerTrial>> generation;
-    for (std::size_t i = 0; i < options.population && result.trials.size() < options.evaluations;
-         ++i) {
+  while (result.candidates.size() < options.evaluations) {
+    std::vector<std::pair<Point, SamplerCandidate>> generation;
+    for (std::size_t i = 0;
+         i < options.population && result.candidates.size() < options.evaluations; ++i) {
       Point x = mean;
-      // The start itself opens the search, so the best is never worse on the training seed.
-      if (!result.trials.empty())
+      // The start itself opens the search, so the best is never worse on the training seeds.
+      if (!result.candidates.empty())
         for (std::size_t d = 0; d < kDims; ++d)
           x[d] = std::clamp(mean[d] + spread[d] * normal(rng), kLower[d], kUpper[d]);
-      const GraspMapSamplerOptions candidate = to_options(x, start);
-      generation.emplace_back(x, runner.run(&candidate, training_seed));
-      result.trials.push_back(generation.back().second);
-      progress();
-      if (better(result.trials.back(), result.trials[best], min_clusters))
-        best = result.trials.size() - 1;
+      generation.emplace_back(x, evaluate(to_options(x, start)));
+      result.candidates.push_back(generation.back().second);
+      if (better(result.candidates.back(), result.candidates[best]))
+        best = result.candidates.size() - 1;
     }
-    std::stable_sort(generation.begin(), generation.end(), [&](const auto& a, const auto& b) {
-      return better(a.second, b.second, min_clusters);
-    });
+    std::stable_sort(generation.begin(), generation.end(),
+                     [](const auto& a, const auto& b) { return better(a.second, b.second); });
     const std::size_t keep = std::min(elites, generation.size());
     for (std::size_t d = 0; d < kDims; ++d) {
       double m = 0.0;
@@ -206,12 +227,14 @@ SamplerTuningResult tune_grasp_map_sampler(const PlanningContext& context, const
                            kMinSpread * (kUpper[d] - kLower[d]));
     }
   }
-  result.best = result.trials[best].options;
+  // No feasible set (none kept the floor with its margin on every training seed): the start
+  // stays, and the held-apart comparison of the start with itself stores nothing.
+  result.best = result.candidates[best].feasible ? result.candidates[best].options : start;
 
   bool every_run_fine = true;
   for (std::size_t r = 0; r < options.held_out_runs; ++r) {
     SamplerTuningResult::HeldOut run;
-    const std::uint64_t seed = options.seed + 1 + r;
+    const std::uint64_t seed = options.seed + options.training_seeds + r;
     run.without_map = runner.run(nullptr, seed);
     progress();
     run.min_clusters = cluster_floor(options.min_cluster_ratio, run.without_map);

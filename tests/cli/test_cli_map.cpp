@@ -1,6 +1,7 @@
 // The map commands on the real binary: info and export of a saved map, and their errors.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -89,14 +90,29 @@ TEST(GraspMapCli, TunedParametersAreStoredShownAndUsedUnlessOverridden) {
 
   // A search too small to matter still runs, reports and writes only when it beat the start.
   const std::string searched = (dir / "searched.h5").string();
-  const test::CommandResult tune =
-      test::run_cli({"map", "tune", plain, "--object", "mug", "--budget", "4", "--population", "2",
-                     "--grasps", "5", "--held-out", "1", "--out", searched});
+  const test::CommandResult tune = test::run_cli(
+      {"map", "tune",     plain, "--object",   "mug",   "--budget",         "4", "--population",
+       "2",   "--grasps", "5",   "--held-out", "1",     "--training-seeds", "2", "--cluster-margin",
+       "0.1", "--seed",   "4",   "--out",      searched});
   ASSERT_EQ(tune.exit_code, 0) << tune.err;
   const nlohmann::json report = nlohmann::json::parse(tune.out);
   EXPECT_EQ(report["method"], "cross-entropy");
-  EXPECT_EQ(report["trials"].size(), 4u);
-  EXPECT_EQ(report["held_out"]["runs"].size(), 1u);
+  ASSERT_EQ(report["candidates"].size(), 4u);
+  for (const nlohmann::json& candidate : report["candidates"]) {
+    ASSERT_EQ(candidate["runs"].size(), 2u);
+    EXPECT_EQ(candidate["runs"][0]["seed"], 4);
+    EXPECT_EQ(candidate["runs"][1]["seed"], 5);
+    EXPECT_TRUE(candidate["feasible"].is_boolean());
+  }
+  ASSERT_EQ(report["training"]["without_map"].size(), 2u);
+  ASSERT_EQ(report["training"]["min_clusters"].size(), 2u);
+  for (int k = 0; k < 2; ++k) {
+    // The search floor: ceil((0.8 + 0.1) x the planner without the map's clusters).
+    const double clusters = report["training"]["without_map"][k]["palm_pose_clusters"];
+    EXPECT_EQ(report["training"]["min_clusters"][k], std::ceil(0.9 * clusters - 1e-9));
+  }
+  ASSERT_EQ(report["held_out"]["runs"].size(), 1u);
+  EXPECT_EQ(report["held_out"]["runs"][0]["best"]["seed"], 6) << "after the training seeds";
   EXPECT_EQ(fs::exists(searched), report["stored"].get<bool>());
 
   // Parameters stored in the map are what `plan --map` uses, as if given as options.
@@ -161,6 +177,14 @@ TEST(GraspMapCli, TuneErrorsAreReportedNotCrashes) {
       {"map", "tune", (dir / "grid.h5").string(), "--object", "mug", "--budget", "0"});
   EXPECT_NE(budget.exit_code, 0);
   EXPECT_NE(budget.err.find("budget"), std::string::npos) << budget.err;
+  for (const auto& [option, value] : std::vector<std::pair<std::string, std::string>>{
+           {"--training-seeds", "0"}, {"--cluster-margin", "1.5"}, {"--cluster-margin", "nan"}}) {
+    const test::CommandResult refused = test::run_cli(
+        {"map", "tune", (dir / "grid.h5").string(), "--object", "mug", option, value});
+    EXPECT_NE(refused.exit_code, 0) << option << ' ' << value;
+    EXPECT_NE(refused.err.find(option), std::string::npos) << refused.err;
+  }
+  EXPECT_EQ(read_file(dir / "grid.h5"), bytes);
 }
 
 }  // namespace

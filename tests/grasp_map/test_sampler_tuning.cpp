@@ -104,55 +104,152 @@ SamplerTuningOptions small_search(int threads) {
   options.evaluations = 6;
   options.population = 3;
   options.grasps = 8;
+  options.training_seeds = 2;
   options.held_out_runs = 1;
   options.seed = 11;
   options.threads = threads;
   return options;
 }
 
-/// The search's own bookkeeping, checked against runs made here by another path (a planner
-/// built directly from the trial's options on the trial's seed).
+TEST(SamplerTuning, NewOptionsOutOfRangeAreRefused) {
+  SamplerTuningOptions options = small_search(1);
+  options.training_seeds = 0;
+  EXPECT_THROW(tune_grasp_map_sampler(mug_context(), mug_map(), {}, options), InputError);
+  options = small_search(1);
+  options.cluster_margin = -0.01;
+  EXPECT_THROW(tune_grasp_map_sampler(mug_context(), mug_map(), {}, options), InputError);
+  options.cluster_margin = std::nan("");
+  EXPECT_THROW(tune_grasp_map_sampler(mug_context(), mug_map(), {}, options), InputError);
+  // 2 training seeds x (6 sets + the planner without the map) + 3 runs on the held-apart seed.
+  EXPECT_EQ(small_search(1).planner_runs(), 2u * 7u + 3u);
+}
+
+/// A planner run made here by another path than the search's: a planner built directly from the
+/// options (nullptr: without the map) on the seed, 8 grasps, 1 thread.
+PlanResult rerun(const GraspMapSamplerOptions* sampler, std::uint64_t seed) {
+  std::shared_ptr<const FaceSampler> faces;
+  if (sampler)
+    faces = std::make_shared<const GraspMapSampler>(mug_map(), *mug_context().mesh, *sampler);
+  const GraspPlanner planner(standard_stages(mug_context(), std::move(faces)));
+  PlannerOptions plan;
+  plan.count = 8;
+  plan.seed = seed;
+  plan.threads = 1;
+  return planner.plan(plan);
+}
+
+std::size_t ceil_fraction(double ratio, std::size_t clusters) {
+  return static_cast<std::size_t>(std::ceil(ratio * static_cast<double>(clusters) - 1e-9));
+}
+
+/// The search's own bookkeeping, checked against runs made here by another path: the recorded
+/// attempts and clusters, the floors, feasibility, pooling and the best.
 TEST(SamplerTuning, TrialsAreWhatThePlannerGivesAndTheBestIsTheBestFeasible) {
   const GraspMapSamplerOptions start;
-  const SamplerTuningResult result =
-      tune_grasp_map_sampler(mug_context(), mug_map(), start, small_search(2));
-  ASSERT_EQ(result.trials.size(), 6u);
-  EXPECT_EQ(result.trials.front().options, start) << "the search opens with the start itself";
-  EXPECT_EQ(
-      result.min_clusters_training,
-      static_cast<std::size_t>(std::ceil(0.8 * result.uniform_training.palm_pose_clusters - 1e-9)));
-  const auto feasible = [&](const SamplerTrial& t) {
-    return t.complete && t.palm_pose_clusters >= result.min_clusters_training;
+  SamplerTuningOptions options = small_search(2);
+  std::size_t progress_calls = 0, progress_total = 0;
+  options.on_progress = [&](std::size_t done, std::size_t total) {
+    EXPECT_EQ(done, progress_calls + 1);
+    progress_calls = done;
+    progress_total = total;
   };
-  const SamplerTrial* best = nullptr;
-  for (const SamplerTrial& trial : result.trials) {
-    EXPECT_EQ(trial.seed, 11u);
-    EXPECT_NO_THROW(trial.options.validate());
-    if (feasible(trial) && (!best || trial.attempts_per_grasp() < best->attempts_per_grasp()))
-      best = &trial;
+  const SamplerTuningResult result =
+      tune_grasp_map_sampler(mug_context(), mug_map(), start, options);
+  EXPECT_EQ(progress_calls, options.planner_runs());
+  EXPECT_EQ(progress_total, options.planner_runs());
+
+  // The planner without the map on training seeds 11 and 12, and the search floor there:
+  // (0.8 + 0.05) of its clusters.
+  ASSERT_EQ(result.without_map_training.size(), 2u);
+  ASSERT_EQ(result.min_clusters_training.size(), 2u);
+  for (std::size_t k = 0; k < 2; ++k) {
+    const SamplerTrial& without = result.without_map_training[k];
+    EXPECT_EQ(without.seed, 11u + k);
+    const PlanResult again = rerun(nullptr, 11 + k);
+    EXPECT_EQ(without.attempts, again.attempts);
+    EXPECT_EQ(without.palm_pose_clusters, grasp_diversity(again.grasps).palm_pose_clusters);
+    EXPECT_EQ(result.min_clusters_training[k], ceil_fraction(0.85, without.palm_pose_clusters));
+  }
+
+  ASSERT_EQ(result.candidates.size(), 6u);
+  EXPECT_EQ(result.candidates.front().options, start) << "the search opens with the start itself";
+  const SamplerCandidate* best = nullptr;
+  std::size_t feasible_count = 0;
+  for (const SamplerCandidate& candidate : result.candidates) {
+    EXPECT_NO_THROW(candidate.options.validate());
+    ASSERT_EQ(candidate.runs.size(), 2u);
+    bool feasible = true;
+    std::uint64_t attempts = 0, grasps = 0;
+    for (std::size_t k = 0; k < 2; ++k) {
+      const SamplerTrial& run = candidate.runs[k];
+      EXPECT_EQ(run.seed, 11u + k);
+      EXPECT_EQ(run.options, candidate.options);
+      feasible = feasible && run.complete && run.grasps == 8 &&
+                 run.palm_pose_clusters >= result.min_clusters_training[k];
+      attempts += run.attempts;
+      grasps += run.grasps;
+    }
+    EXPECT_EQ(candidate.feasible, feasible);
+    feasible_count += feasible ? 1 : 0;
+    EXPECT_DOUBLE_EQ(candidate.attempts_per_grasp(),
+                     static_cast<double>(attempts) / static_cast<double>(grasps))
+        << "attempts pooled over the training seeds";
+    if (feasible && (!best || candidate.attempts_per_grasp() < best->attempts_per_grasp()))
+      best = &candidate;
   }
   ASSERT_NE(best, nullptr) << "the start itself should be feasible on the mug";
   EXPECT_EQ(result.best, best->options);
 
-  // Re-run the best on the training seed independently.
-  const GraspPlanner planner(standard_stages(
-      mug_context(),
-      std::make_shared<const GraspMapSampler>(mug_map(), *mug_context().mesh, result.best)));
-  PlannerOptions plan;
-  plan.count = 8;
-  plan.seed = 11;
-  plan.threads = 1;
-  const PlanResult again = planner.plan(plan);
-  EXPECT_EQ(again.attempts, best->attempts);
-  EXPECT_EQ(grasp_diversity(again.grasps).palm_pose_clusters, best->palm_pose_clusters);
+  // Re-run the best on both training seeds independently: the recorded attempts and clusters.
+  for (std::size_t k = 0; k < 2; ++k) {
+    const PlanResult again = rerun(&result.best, 11 + k);
+    EXPECT_EQ(again.attempts, best->runs[k].attempts) << k;
+    EXPECT_EQ(grasp_diversity(again.grasps).palm_pose_clusters, best->runs[k].palm_pose_clusters)
+        << k;
+  }
 
+  // Held apart: the seed after the training seeds, with the floor itself (0.8, no margin).
   ASSERT_EQ(result.held_out.size(), 1u);
-  EXPECT_EQ(result.held_out[0].start.seed, 12u);
-  EXPECT_EQ(
-      result.improved,
-      result.held_out[0].best.complete &&
-          result.held_out[0].best.palm_pose_clusters >= result.held_out[0].min_clusters &&
-          result.best_held_out_attempts_per_grasp() < result.start_held_out_attempts_per_grasp());
+  const SamplerTuningResult::HeldOut& held = result.held_out[0];
+  EXPECT_EQ(held.without_map.seed, 13u);
+  EXPECT_EQ(held.start.seed, 13u);
+  EXPECT_EQ(held.best.seed, 13u);
+  EXPECT_EQ(held.min_clusters, ceil_fraction(0.8, held.without_map.palm_pose_clusters));
+  const PlanResult held_best = rerun(&result.best, 13);
+  EXPECT_EQ(held.best.attempts, held_best.attempts);
+  EXPECT_EQ(held.start.attempts, rerun(&start, 13).attempts);
+  EXPECT_EQ(result.improved, held.best.complete &&
+                                 held.best.palm_pose_clusters >= held.min_clusters &&
+                                 result.best_held_out_attempts_per_grasp() <
+                                     result.start_held_out_attempts_per_grasp());
+}
+
+/// Runs that cannot complete (100 attempts for 8 grasps, where the map needs 150-360) make no set
+/// feasible: the start stays the best, although other sets found their few grasps in fewer attempts
+/// each, and nothing is stored. The search floor is capped at all of the planner without the map's
+/// clusters however large the margin.
+TEST(SamplerTuning, NoFeasibleSetKeepsTheStart) {
+  SamplerTuningOptions options = small_search(1);
+  options.max_attempts = 100;
+  options.min_cluster_ratio = 1.0;
+  options.cluster_margin = 0.5;
+  GraspMapSamplerOptions start;
+  start.theta_max_quality = 3.0;  // not the defaults, so that "the start" is told apart
+  const SamplerTuningResult result =
+      tune_grasp_map_sampler(mug_context(), mug_map(), start, options);
+  for (std::size_t k = 0; k < 2; ++k)
+    EXPECT_EQ(result.min_clusters_training[k], result.without_map_training[k].palm_pose_clusters);
+  ASSERT_EQ(result.candidates.size(), 6u);
+  bool a_set_beat_the_start = false;
+  for (const SamplerCandidate& candidate : result.candidates) {
+    EXPECT_FALSE(candidate.feasible);
+    a_set_beat_the_start = a_set_beat_the_start || candidate.attempts_per_grasp() <
+                                                       result.candidates[0].attempts_per_grasp();
+  }
+  ASSERT_TRUE(a_set_beat_the_start) << "the case (an infeasible set with fewer attempts per "
+                                       "grasp than the start) is not reached: test is void";
+  EXPECT_EQ(result.best, start);
+  EXPECT_FALSE(result.improved);
 }
 
 TEST(SamplerTuning, SameSearchForAnyThreadCount) {
@@ -160,22 +257,28 @@ TEST(SamplerTuning, SameSearchForAnyThreadCount) {
       tune_grasp_map_sampler(mug_context(), mug_map(), {}, small_search(1));
   const SamplerTuningResult two =
       tune_grasp_map_sampler(mug_context(), mug_map(), {}, small_search(2));
-  ASSERT_EQ(one.trials.size(), two.trials.size());
-  for (std::size_t i = 0; i < one.trials.size(); ++i) {
-    EXPECT_EQ(one.trials[i].options, two.trials[i].options) << i;
-    EXPECT_EQ(one.trials[i].attempts, two.trials[i].attempts) << i;
+  ASSERT_EQ(one.candidates.size(), two.candidates.size());
+  for (std::size_t i = 0; i < one.candidates.size(); ++i) {
+    EXPECT_EQ(one.candidates[i].options, two.candidates[i].options) << i;
+    ASSERT_EQ(one.candidates[i].runs.size(), two.candidates[i].runs.size()) << i;
+    for (std::size_t k = 0; k < one.candidates[i].runs.size(); ++k)
+      EXPECT_EQ(one.candidates[i].runs[k].attempts, two.candidates[i].runs[k].attempts) << i;
+    EXPECT_EQ(one.candidates[i].feasible, two.candidates[i].feasible) << i;
   }
   EXPECT_EQ(one.best, two.best);
 }
 
 /// The test: tuning beats the hand-set defaults on the mug on held-apart seeds without
 /// breaking the diversity floor (a fixed-seed run; the figures at scale are in BENCHMARKS). The
-/// same counts under the sanitizers (about a minute there): a smaller search is another search.
+/// same counts under the sanitizers (3 training seeds: three times the runs of the one-seed
+/// search, which took about a minute there): a smaller search is another search.
 TEST(SamplerTuning, BeatsTheDefaultsOnTheMugOnHeldApartSeeds) {
   SamplerTuningOptions options;
   options.evaluations = 24;
   options.population = 8;
   options.grasps = 30;
+  options.training_seeds = 3;
+  options.cluster_margin = 0.05;
   options.held_out_runs = 2;
   options.seed = 1;
   const SamplerTuningResult result = tune_grasp_map_sampler(mug_context(), mug_map(), {}, options);

@@ -16,24 +16,36 @@
 namespace graspmap {
 
 struct SamplerTuningOptions {
-  /// Planner runs the search makes (its budget), each of `grasps` grasps.
+  /// Parameter sets the search evaluates (its budget), each on `training_seeds` planner runs of
+  /// `grasps` grasps.
   std::size_t evaluations = 40;
   /// Parameter sets drawn per cross-entropy iteration; the best `elite_fraction` of them set
   /// the next iteration's mean and spread.
   std::size_t population = 8;
   double elite_fraction = 0.25;
   std::size_t grasps = 50;  ///< grasps per planner run
-  /// The search's draws and its training seed (seed); the held-apart runs take the seeds
-  /// seed + 1 .. seed + held_out_runs.
+  /// The search's draws and its first training seed; every set runs on the training seeds
+  /// seed .. seed + training_seeds - 1 (attempts per grasp pooled over them: one seed's runs
+  /// vary by tens of percent, and a search on one seed learns that seed's luck), the held-apart
+  /// runs on the next held_out_runs seeds.
   std::uint64_t seed = 1;
+  std::size_t training_seeds = 3;
   std::size_t held_out_runs = 2;
   /// The diversity floor: palm-pose clusters at least this fraction of those of the planner
-  /// without the map in the same number of grasps.
+  /// without the map in the same number of grasps (on the same seed).
   double min_cluster_ratio = 0.8;
+  /// Inside the search the floor is (min_cluster_ratio + cluster_margin) of the planner without
+  /// the map's clusters (at most all of them), so that a set just at the floor on the training
+  /// seeds does not fall below it on the held-apart ones.
+  double cluster_margin = 0.05;
   int threads = 0;                 ///< per planner run, 0 = all cores
   std::uint64_t max_attempts = 0;  ///< per planner run, 0 = the planner's default
   /// Called after each planner run with (runs done, runs in all).
   std::function<void(std::size_t, std::size_t)> on_progress;
+  /// Planner runs the search makes in all (the planner without the map and every set on each
+  /// training seed, then the planner without the map, the start and the best on each held-apart
+  /// seed): what `on_progress` counts to.
+  std::size_t planner_runs() const;
   /// InputError for values out of range.
   void validate() const;
 };
@@ -51,12 +63,26 @@ struct SamplerTrial {
   double attempts_per_grasp() const;
 };
 
+/// One parameter set of the search, run on every training seed.
+struct SamplerCandidate {
+  GraspMapSamplerOptions options;
+  std::vector<SamplerTrial> runs;  ///< one per training seed, in seed order
+  /// Every run complete and at or above its seed's search floor (the margin included).
+  bool feasible = false;
+  /// Total attempts over total grasps of the runs (infinity when none found a grasp).
+  double attempts_per_grasp() const;
+};
+
 struct SamplerTuningResult {
-  GraspMapSamplerOptions start;      ///< where the search began (the map's or the given options)
-  GraspMapSamplerOptions best;       ///< the best feasible set of the search (training seed)
-  std::vector<SamplerTrial> trials;  ///< the search's runs, in order
-  SamplerTrial uniform_training;     ///< the planner without the map, training seed
-  std::size_t min_clusters_training = 0;  ///< clusters a training run needs (diversity floor)
+  GraspMapSamplerOptions start;  ///< where the search began (the map's or the given options)
+  /// The feasible set with the fewest attempts per grasp over the training seeds (the start
+  /// when no set is feasible).
+  GraspMapSamplerOptions best;
+  std::vector<SamplerCandidate> candidates;  ///< the search's sets, in order
+  /// Per training seed: the planner without the map, and the clusters a run of a set needs
+  /// there (the search floor: min_cluster_ratio + cluster_margin of its clusters).
+  std::vector<SamplerTrial> without_map_training;
+  std::vector<std::size_t> min_clusters_training;
   /// Per held-apart seed: the planner without the map, the start and the best.
   struct HeldOut {
     SamplerTrial without_map, start, best;
@@ -73,10 +99,11 @@ struct SamplerTuningResult {
 
 /// Cross-entropy search over the sampler's three thetas, floor, perplexity bound and smoothing
 /// rings (the frequency feature stays `start`'s), minimising attempts per grasp of the planner
-/// of `context` biased by `map`, subject to the diversity floor; every set is run on the same
-/// training seed (common random numbers), and the start and the best are compared again on
-/// held-apart seeds. Deterministic for any thread count. InputError for bad options or a map
-/// of another mesh.
+/// of `context` biased by `map`, pooled over the training seeds, subject to the diversity floor
+/// with its margin on each of them; every set is run on the same training seeds (common random
+/// numbers), and the start and the best are compared again on held-apart seeds with the floor
+/// itself. Deterministic for any thread count. InputError for bad options or a map of another
+/// mesh.
 SamplerTuningResult tune_grasp_map_sampler(const PlanningContext& context, const GraspMap& map,
                                            const GraspMapSamplerOptions& start,
                                            const SamplerTuningOptions& options = {});
