@@ -13,9 +13,12 @@
 #include "test_support.hpp"
 
 // Whole allocation stacks under ASan, so that the suppression of an HDF5-internal leak
-// (fuzz_targets.cpp) matches its frame inside libhdf5. Unused without the sanitizers.
+// (fuzz_targets.cpp) matches its frame inside libhdf5; and malloc returning null for a request
+// beyond ASan's maximum, as it does without the sanitizers and in the campaign (a grasp map
+// behind a valid seal makes HDF5 ask for 864 PB, fails cleanly when refused, and is refused in
+// Release). Unused without the sanitizers.
 extern "C" const char* __asan_default_options() {
-  return "fast_unwind_on_malloc=0";
+  return "fast_unwind_on_malloc=0:allocator_may_return_null=1";
 }
 
 namespace graspmap {

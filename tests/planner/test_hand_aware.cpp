@@ -237,11 +237,16 @@ TEST(HandAware, ProposalsAreContactsTheStartNearlyTakes) {
 // starts and rejection reasons, attempt by attempt, on objects where most samples are far from
 // the surface (the martini's stem), near it (the ball) and for the Allegro hand.
 void expect_same_proposals_with_and_without_the_tree(const std::string& object,
-                                                     const std::string& hand_name) {
+                                                     const std::string& hand_name,
+                                                     bool fingers_apart) {
   SCOPED_TRACE(object + " " + hand_name);
   const auto mesh = builtin(object);
   const auto hand = HandModel::load_named(hand_name);
-  const PlanningContext context = PlanningContext::create(mesh, hand, hand_setup());
+  // With the fingers kept apart, as `graspmap plan` does, more fingers scan past their first
+  // window, where the tree is used (on the sphere then too few proposals come through).
+  PlannerSetup setup = hand_setup();
+  setup.self_collision_check = fingers_apart;
+  const PlanningContext context = PlanningContext::create(mesh, hand, setup);
   const auto sampler = std::make_shared<const UniformFaceSampler>(*mesh);
   HandAwareOptions scan_all;
   scan_all.library_tree = false;
@@ -254,9 +259,12 @@ void expect_same_proposals_with_and_without_the_tree(const std::string& object,
   const auto scratch_a = with_tree.make_scratch();
   const auto scratch_b = without_tree.make_scratch();
   GraspCandidate a, b;
+  // Until enough proposals were compared (one attempt in 10 to 15 is kept on these objects),
+  // within a bound on the attempts.
   std::size_t accepted = 0;
-  const std::uint64_t attempts = test::scaled_count(400, 40);
-  for (std::uint64_t attempt = 0; attempt < attempts; ++attempt) {
+  const std::size_t wanted = test::scaled_count(20, 3);
+  std::uint64_t attempt = 0;
+  for (; attempt < 20'000 && accepted < wanted; ++attempt) {
     SCOPED_TRACE("attempt " + std::to_string(attempt));
     Rng rng_a = Rng::stream(17, attempt), rng_b = Rng::stream(17, attempt);
     a.reset();
@@ -276,18 +284,18 @@ void expect_same_proposals_with_and_without_the_tree(const std::string& object,
     EXPECT_EQ(a.hand_start->joints, b.hand_start->joints);
     EXPECT_TRUE(a.hand_start->palm_in_object.isApprox(b.hand_start->palm_in_object, 0.0));
   }
-  EXPECT_GT(accepted, 0u);
+  EXPECT_EQ(accepted, wanted) << "in " << attempt << " attempts";
 }
 
 TEST(HandAware, TheLibraryTreeChangesNoProposal) {
-  expect_same_proposals_with_and_without_the_tree("martini", "default");
-  expect_same_proposals_with_and_without_the_tree("sphere", "default");
+  expect_same_proposals_with_and_without_the_tree("martini", "default", true);
+  expect_same_proposals_with_and_without_the_tree("sphere", "default", false);
 }
 
 TEST(HandAware, TheLibraryTreeChangesNoAllegroProposal) {
   GRASPMAP_REQUIRE_SHARED(
       urdf, "hands/allegro/allegro_hand_description/allegro_hand_description_right.urdf");
-  expect_same_proposals_with_and_without_the_tree("mug", "allegro");
+  expect_same_proposals_with_and_without_the_tree("mug", "allegro", true);
 }
 
 /// Coarse surface regions: 2 cm cells of the contact points.
