@@ -364,11 +364,29 @@ void check_off(const std::string& path, std::string_view bytes) {
     return false;
   };
   if (!next_content()) return;  // the importer reports the empty file
-  if (w[0] == "OFF") {
+  // The keyword: OFF, or a variant [ST][C][N][4][n]OFF whose vertex lines hold more than the
+  // position (colours, normals, a 4th coordinate, a dimension line first): their counts are
+  // checked, their lines left to the importer. Assimp reads the count right after the keyword's
+  // letters, so "OFF771095571095509" declared 2^32-wrapped vertices (it asked for 35 GB).
+  bool variant = false;
+  if (w[0].find("OFF") != std::string_view::npos) {
+    const std::string_view keyword = w[0];
+    std::size_t i = 0;
+    if (keyword.substr(i, 2) == "ST") i += 2;
+    for (const char flag : {'C', 'N', '4'})
+      if (i < keyword.size() && keyword[i] == flag) ++i;
+    const bool dimension = i < keyword.size() && keyword[i] == 'n';
+    if (dimension) ++i;
+    if (keyword.substr(i) != "OFF")
+      fail("the header's keyword '" + printable(std::string(keyword), 40) +
+           "' is not OFF or one of its variants ([ST][C][N][4][n]OFF, then a space)");
+    variant = keyword != "OFF";
     w.erase(w.begin());
     if (w.empty() && !next_content()) return;
-  } else if (w[0].find("OFF") != std::string_view::npos) {
-    return;  // COFF, NOFF, 4OFF, ...: variants with other vertex layouts, left to the importer
+    if (dimension) {  // nOFF: the dimension comes before the counts
+      w.erase(w.begin());
+      if (w.empty() && !next_content()) return;
+    }
   }
   long long vertices = 0, faces = 0;
   if (w.size() < 2) return;  // the importer reports the syntax error
@@ -381,6 +399,7 @@ void check_off(const std::string& path, std::string_view bytes) {
           static_cast<double>(bytes.size()))
     fail("the header declares " + std::to_string(vertices) + " vertices and " +
          std::to_string(faces) + " faces, more than the file can hold (truncated or corrupt)");
+  if (variant) return;
   for (long long v = 0; v < vertices; ++v) {
     if (!next_content())
       fail("the file ends after " + std::to_string(v) + " of " + std::to_string(vertices) +

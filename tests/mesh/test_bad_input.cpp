@@ -97,6 +97,12 @@ TEST(BadMeshInput, AbsurdCoordinatesAndMaterialLibrariesAreRefused) {
   // the face count and allocated 65 GB.
   add("counts.off", "OFF\n#0 1 3\n3 004073709551-15 1\n0 0 0\n1 0 0\n0 1 0\n",
       "the header's vertex and face counts '3 004073709551-15' are not whole numbers");
+  // Found by fuzzing (tests/fuzz/regressions/mesh_off): Assimp read the count glued to the
+  // keyword and asked for 35 GB; a variant's counts are checked like OFF's.
+  add("glued.off", "OFF771095571095509 4\n1COFF3\n", "keyword 'OFF771095571095509' is not OFF");
+  add("variant.off", "COFF\n771095571095509 1 0\n0 0 0 1 1 1 1\n",
+      "declares 771095571095509 vertices and 1 faces, more than the file can hold");
+  add("dimension.off", "nOFF 3\n8 900000000 0\n0 0 0\n", "more than the file can hold");
   // Found by fuzzing (tests/fuzz/regressions/mesh_ply): Assimp leaked on a word among the values.
   add("word.ply",
       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
@@ -172,6 +178,22 @@ TEST(BadMeshInput, AsciiStlWithinTheGrammarLoads) {
   double highest = 0.0;
   for (const auto& v : loaded.mesh.vertices()) highest = std::max(highest, v.z());
   EXPECT_EQ(highest, 1.0);
+}
+
+// The OFF keyword's variants pass the pre-scan (their lines are the importer's to read).
+TEST(BadMeshInput, OffVariantsWithinTheirCountsLoad) {
+  const std::filesystem::path dir = test::temp_dir("off-variants");
+  const std::string triangle = "3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+  const std::string coloured = "3 1 0\n0 0 0 1 0 0 1\n1 0 0 0 1 0 1\n0 1 0 0 0 1 1\n3 0 1 2\n";
+  for (const auto& [name, text] : std::vector<std::pair<std::string, std::string>>{
+           {"plain.off", "OFF\n" + triangle},
+           {"one_line.off", "OFF 3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"},
+           {"no_keyword.off", triangle},
+           {"coloured.off", "COFF\n" + coloured}}) {
+    SCOPED_TRACE(name);
+    test::write_bytes(dir / name, text);
+    EXPECT_EQ(load_mesh(dir / name).mesh.num_faces(), 1u);
+  }
 }
 
 TEST(BadMeshInput, TheCoordinateRangeIsInMetresAfterTheUnits) {
