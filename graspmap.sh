@@ -206,13 +206,17 @@ fuzz() {  # [TARGET|all] [SECONDS]
       fi
     done
     [ -d "tests/fuzz/regressions/$target" ] && extra+=("tests/fuzz/regressions/$target")
-    log "fuzzing $target for $seconds s"
-    local result=ok
+    log "fuzzing $target for $seconds s${GRASPMAP_FUZZ_SEED:+ from seed $GRASPMAP_FUZZ_SEED}"
+    local result=ok seed_option=()
+    # A fixed seed makes the run repeatable: the same mutations in the same order, as far as the
+    # time allows (CI's campaign, so that it fails on the code's change, not on the draw).
+    [ -n "${GRASPMAP_FUZZ_SEED:-}" ] && seed_option=(-seed="$GRASPMAP_FUZZ_SEED")
     # shellcheck disable=SC2046  # fuzz_options holds several options
     GRASPMAP_FUZZ_TARGET=$target TMPDIR=$PWD/build-fuzz/tmp \
       ASAN_OPTIONS=$(fuzz_asan_options "$target") \
       UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
       build-fuzz/bin/fuzz_graspmap -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+      "${seed_option[@]}" \
       -malloc_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$findings/" \
       $(fuzz_options "$target") "$corpus" "$seeds" "${extra[@]}" \
       >"build-fuzz/$target.log" 2>&1 || result=FAILED

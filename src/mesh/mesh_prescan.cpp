@@ -389,7 +389,11 @@ void check_off(const std::string& path, std::string_view bytes) {
     }
   }
   long long vertices = 0, faces = 0;
-  if (w.size() < 2) return;  // the importer reports the syntax error
+  // Assimp reads the counts as words wherever they stand: a count line "3004073709551" took the
+  // next line's digits as the face count after a 2^32-wrapped vertex count (2 GB and more).
+  if (w.size() < 2)
+    fail("the header's count line '" + printable(std::string(line), 40) +
+         "' needs the vertex and the face count");
   // Assimp read "004073709551-15" as 4073709551 faces and allocated 65 GB for them.
   if (!whole_number(w[0], vertices) || !whole_number(w[1], faces))
     fail("the header's vertex and face counts '" + printable(std::string(w[0]), 40) + " " +
@@ -700,7 +704,9 @@ void check_glb(const std::string& path, std::string_view bytes) {
       value |= static_cast<std::uint32_t>(static_cast<unsigned char>(bytes[at + k])) << (8 * k);
     return value;
   };
-  if (bytes.size() < 12 || bytes.substr(0, 4) != "glTF") return;  // the importer reports it
+  // Assimp's importer read a file starting "GlTF" too, and ran past its end (heap overflow).
+  if (bytes.size() < 12 || bytes.substr(0, 4) != "glTF")
+    fail("not a GLB file: it does not start with a 12-byte header beginning 'glTF'");
   if (u32(8) != bytes.size())
     fail("GLB: the header declares " + count_text(u32(8)) + " bytes, the file has " +
          count_text(bytes.size()) + " (truncated or corrupt)");
@@ -721,7 +727,9 @@ void prescan_mesh_file(const std::string& path, const std::string& ext) {
       ext != ".glb")
     return;
   const std::string bytes = read_file(path);
-  if (ext == ".gltf")
+  if (ext == ".gltf" && bytes.substr(0, 4) == "glTF")
+    check_glb(path, bytes);  // a binary glTF under the text format's extension
+  else if (ext == ".gltf")
     check_data_uris(path, bytes);
   else if (ext == ".glb")
     check_glb(path, bytes);

@@ -103,6 +103,15 @@ TEST(BadMeshInput, AbsurdCoordinatesAndMaterialLibrariesAreRefused) {
   add("variant.off", "COFF\n771095571095509 1 0\n0 0 0 1 1 1 1\n",
       "declares 771095571095509 vertices and 1 faces, more than the file can hold");
   add("dimension.off", "nOFF 3\n8 900000000 0\n0 0 0\n", "more than the file can hold");
+  // Found by fuzzing (tests/fuzz/regressions/mesh_off): a count line of one word, the face count
+  // read from the next line (2 GB).
+  add("split_counts.off", "OFF\n#0 1  3\n3004073709551\n34 0 1 4\n3 0 1 2\n",
+      "count line '3004073709551' needs the vertex and the face count");
+  // Found by fuzzing (tests/fuzz/regressions/mesh_glb): "GlTF" read by Assimp past the file's
+  // end.
+  add("magic.glb",
+      std::string("GlTF\x02\0\0\0\x2f\0\0\0\x1b\0\0\0JSON{\"asset\":{\"version\":\"2.0\"}}", 47),
+      "not a GLB file");
   // Found by fuzzing (tests/fuzz/regressions/mesh_ply): Assimp leaked on a word among the values.
   add("word.ply",
       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
