@@ -166,7 +166,15 @@ class PlyCheck {
         return;
       }
       if (w[0] == "format") {
-        if (w.size() < 2) fail("malformed PLY format line: " + printable(line));
+        // Exactly "format TYPE 1.0", once, before the elements: Assimp leaked on a second format
+        // line with a property glued to its version.
+        if (w.size() != 3 || w[2] != "1.0")
+          fail(
+              "malformed PLY format line (want 'format ascii|binary_little_endian|"
+              "binary_big_endian 1.0'): " +
+              printable(line));
+        if (format_seen || !elements_.empty())
+          fail("a second PLY format line, or one after an element: " + printable(line));
         if (w[1] == "ascii")
           format_ = Format::ascii;
         else if (w[1] == "binary_little_endian")

@@ -112,6 +112,18 @@ TEST(BadMeshInput, AbsurdCoordinatesAndMaterialLibrariesAreRefused) {
   add("magic.glb",
       std::string("GlTF\x02\0\0\0\x2f\0\0\0\x1b\0\0\0JSON{\"asset\":{\"version\":\"2.0\"}}", 47),
       "not a GLB file");
+  // Found by fuzzing (tests/fuzz/regressions/mesh_ply): Assimp leaked on a second format line
+  // with a property glued to its version.
+  add("two_formats.ply",
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 1\nformat binary_big_endian 1.0property list uchar int "
+      "vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",
+      "malformed PLY format line");
+  add("format_twice.ply",
+      "ply\nformat ascii 1.0\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
+      "property float y\nproperty float z\nelement face 1\nproperty list uchar int "
+      "vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",
+      "a second PLY format line");
   // Found by fuzzing (tests/fuzz/regressions/mesh_ply): Assimp leaked on a word among the values.
   add("word.ply",
       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
