@@ -265,8 +265,7 @@ void HandAwareGenerationStage::collect_near_samples(std::size_t finger,
   // distances of points within r of a ball's centre differ from the centre's by at most
   // r + sqrt(3) * spacing: a ball further than that from passing holds no sample that passes.
   // (The micrometre covers the field's float storage.)
-  const double margin = options_.touch_tolerance + 0.87 * field_->spacing() +
-                        std::sqrt(3.0) * field_->spacing() + 1e-6;
+  const double margin = node_screen() + std::sqrt(3.0) * field_->spacing() + 1e-6;
   const BallTree& tree = trees_[finger];
   tree.visit(
       [&](const Eigen::Vector3d& center, double ball) {
@@ -291,7 +290,7 @@ void HandAwareGenerationStage::screen_samples(std::size_t finger, const Eigen::I
   // spacing * sqrt(3) / 2 of the true distance), then the trilinear field and its gradient
   // (off by a fraction of the spacing near the surface).
   const double spacing = field_->spacing();
-  const double node_screen = tolerance + 0.87 * spacing;
+  const double node_screen = this->node_screen();
   const double field_screen = tolerance + 0.5 * spacing;
   const double band = field_->band();
   const std::vector<Eigen::Vector3d>& centers = centers_[finger];

@@ -100,6 +100,9 @@ class HandAwareGenerationStage final : public PlannerStage {
   /// palm pose puts nearly on the surface, drawn uniformly; writes its contact. False if none.
   bool touch(std::size_t finger, const Eigen::Isometry3d& palm, Contact& contact,
              std::size_t& sample, StageScratch* scratch, Rng& rng) const;
+  /// The node screen's tolerance on |node distance - tip radius| (m): touch_tolerance plus the
+  /// nearest node's offset (spacing * sqrt(3) / 2).
+  double node_screen() const { return options_.touch_tolerance + 0.87 * field_->spacing(); }
   /// Marks in the scratch the library samples of `finger` that the ball tree cannot rule out
   /// with the palm at `palm` (their node distance may pass the screen); screen_samples then
   /// screens only those until the next finger.
