@@ -208,8 +208,8 @@ fuzz() {  # [TARGET|all] [SECONDS]
     [ -d "tests/fuzz/regressions/$target" ] && extra+=("tests/fuzz/regressions/$target")
     log "fuzzing $target for $seconds s${GRASPMAP_FUZZ_SEED:+ from seed $GRASPMAP_FUZZ_SEED}"
     local result=ok seed_option=()
-    # A fixed seed makes the run repeatable: the same mutations in the same order, as far as the
-    # time allows (CI's campaign, so that it fails on the code's change, not on the draw).
+    # A fixed seed fixes libFuzzer's first draws; it does not make the campaign repeatable (the
+    # feedback differs from run to run, docs/RELIABILITY.md).
     [ -n "${GRASPMAP_FUZZ_SEED:-}" ] && seed_option=(-seed="$GRASPMAP_FUZZ_SEED")
     # shellcheck disable=SC2046  # fuzz_options holds several options
     GRASPMAP_FUZZ_TARGET=$target TMPDIR=$PWD/build-fuzz/tmp \

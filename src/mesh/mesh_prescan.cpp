@@ -8,6 +8,8 @@
 #include <string_view>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "graspmap/core/atomic_file.hpp"
 #include "graspmap/core/error.hpp"
 #include "graspmap/core/text.hpp"
@@ -702,6 +704,78 @@ void check_data_uris(const std::string& path, std::string_view json) {
   }
 }
 
+/// The accessor `reference` names: an index into the "accessors" array (glTF 2) or a key of the
+/// "accessors" object (glTF 1); null when there is none.
+const nlohmann::json* find_accessor(const nlohmann::json& document,
+                                    const nlohmann::json& reference) {
+  const auto accessors = document.find("accessors");
+  if (accessors == document.end()) return nullptr;
+  if (accessors->is_array() && reference.is_number_unsigned()) {
+    const auto index = reference.get<std::uint64_t>();
+    return index < accessors->size() ? &(*accessors)[index] : nullptr;
+  }
+  if (accessors->is_object() && reference.is_string()) {
+    const auto found = accessors->find(reference.get<std::string>());
+    return found == accessors->end() ? nullptr : &*found;
+  }
+  return nullptr;
+}
+
+/// glTF's JSON, before Assimp reads it: it must be JSON, and every strip or fan primitive must
+/// hold enough vertices. Assimp 5.2 sized a triangle strip's or fan's faces as count - 2 and a
+/// line strip's as count - 1, unchecked, so a strip of one vertex asked for 64 GB.
+void check_gltf_json(const std::string& path, std::string_view json) {
+  const auto fail = [&](const std::string& problem) { throw FileError(path, problem); };
+  // A GLB's JSON chunk is padded to 4 bytes; some writers pad with NULs instead of spaces.
+  while (!json.empty() && json.back() == '\0') json.remove_suffix(1);
+  const nlohmann::json document = nlohmann::json::parse(json.begin(), json.end(), nullptr, false);
+  if (document.is_discarded()) fail("glTF: its JSON does not parse");
+  if (!document.is_object()) fail("glTF: its JSON is not an object");
+  const auto meshes = document.find("meshes");
+  if (meshes == document.end() || !meshes->is_structured()) return;
+  std::size_t mesh_number = 0;
+  for (const auto& mesh : *meshes) {
+    ++mesh_number;
+    if (!mesh.is_object()) continue;
+    const auto primitives = mesh.find("primitives");
+    if (primitives == mesh.end() || !primitives->is_array()) continue;
+    std::size_t primitive_number = 0;
+    for (const auto& primitive : *primitives) {
+      ++primitive_number;
+      if (!primitive.is_object()) continue;
+      const auto mode = primitive.find("mode");
+      if (mode == primitive.end() || !mode->is_number()) continue;
+      const double kind = mode->get<double>();
+      // 3 line strip, 5 triangle strip, 6 triangle fan: the modes whose face count is the
+      // vertex count less something.
+      if (kind != 3 && kind != 5 && kind != 6) continue;
+      const std::uint64_t needed = kind == 3 ? 2 : 3;
+      const nlohmann::json* reference = nullptr;
+      if (const auto indices = primitive.find("indices"); indices != primitive.end()) {
+        reference = &*indices;
+      } else if (const auto attributes = primitive.find("attributes");
+                 attributes != primitive.end() && attributes->is_object()) {
+        if (const auto position = attributes->find("POSITION"); position != attributes->end())
+          reference = &*position;
+      }
+      const nlohmann::json* accessor = reference ? find_accessor(document, *reference) : nullptr;
+      const std::string where = "glTF: primitive " + std::to_string(primitive_number) +
+                                " of mesh " + std::to_string(mesh_number);
+      const std::string shape = kind == 3   ? "line strip"
+                                : kind == 5 ? "triangle strip"
+                                            : "triangle fan";
+      if (accessor == nullptr || !accessor->is_object())
+        fail(where + " (a " + shape + ") names no accessor for its vertices");
+      const auto count = accessor->find("count");
+      if (count == accessor->end() || !count->is_number_unsigned() ||
+          count->get<std::uint64_t>() < needed)
+        fail(where + " is a " + shape + " of " +
+             (count != accessor->end() && count->is_number() ? count->dump() : std::string("no")) +
+             " vertices; it needs at least " + std::to_string(needed));
+    }
+  }
+}
+
 /// GLB: a 12-byte header ("glTF", version, total length) and chunks of (length, type, data).
 /// Assimp allocated whatever a chunk length declared (4 GB for a 600-byte file).
 void check_glb(const std::string& path, std::string_view bytes) {
@@ -723,7 +797,10 @@ void check_glb(const std::string& path, std::string_view bytes) {
     const std::uint64_t length = u32(at);
     if (length > bytes.size() - at - 8)
       fail("GLB: a chunk declares " + count_text(length) + " bytes, more than the file holds");
-    if (at == 12) check_data_uris(path, bytes.substr(at + 8, length));
+    if (at == 12) {  // the JSON chunk
+      check_data_uris(path, bytes.substr(at + 8, length));
+      check_gltf_json(path, bytes.substr(at + 8, length));
+    }
     at += 8 + length;
   }
 }
@@ -737,9 +814,10 @@ void prescan_mesh_file(const std::string& path, const std::string& ext) {
   const std::string bytes = read_file(path);
   if (ext == ".gltf" && bytes.substr(0, 4) == "glTF")
     check_glb(path, bytes);  // a binary glTF under the text format's extension
-  else if (ext == ".gltf")
+  else if (ext == ".gltf") {
     check_data_uris(path, bytes);
-  else if (ext == ".glb")
+    check_gltf_json(path, bytes);
+  } else if (ext == ".glb")
     check_glb(path, bytes);
   else if (ext == ".obj")
     check_obj(path, bytes);

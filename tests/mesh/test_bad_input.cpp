@@ -133,6 +133,51 @@ TEST(BadMeshInput, AbsurdCoordinatesAndMaterialLibrariesAreRefused) {
   expect_clear_errors(cases);
 }
 
+/// A glTF of one primitive of `mode` over the square's 4 vertices, its POSITION accessor
+/// declaring `count` of them (`count_json`: the JSON value, for counts that are not numbers).
+std::string square_gltf(int mode, const std::string& count_json) {
+  return R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],)"
+         R"("buffers":[{"byteLength":48,"uri":"data:application/octet-stream;base64,)"
+         R"(AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAAAACAPwAAgD8AAAAA"}],)"
+         R"("bufferViews":[{"buffer":0,"byteOffset":0,"byteLength":48}],)"
+         R"("accessors":[{"bufferView":0,"componentType":5126,"count":)" +
+         count_json +
+         R"(,"type":"VEC3","min":[0,0,0],"max":[1,1,0]}],)"
+         R"("meshes":[{"primitives":[{"attributes":{"POSITION":0},"mode":)" +
+         std::to_string(mode) + "}]}]}";
+}
+
+// Found by CI's fuzz campaign (tests/fuzz/regressions/mesh_glb): Assimp sized a triangle strip's
+// faces as its vertex count less 2, unchecked, and asked for 64 GB for a strip of no vertex.
+TEST(BadMeshInput, StripsAndFansTooShortForOneFaceAreRefused) {
+  const std::filesystem::path dir = test::temp_dir("strips");
+  std::vector<test::BadInput> cases;
+  const auto add = case_adder(dir, cases);
+  add("strip0.gltf", square_gltf(5, "0"),
+      "glTF: primitive 1 of mesh 1 is a triangle strip of 0 vertices; it needs at least 3");
+  add("strip2.gltf", square_gltf(5, "2"), "triangle strip of 2 vertices");
+  add("fan1.gltf", square_gltf(6, "1"), "triangle fan of 1 vertices");
+  add("line_strip0.gltf", square_gltf(3, "0"), "line strip of 0 vertices; it needs at least 2");
+  add("negative.gltf", square_gltf(5, "-1"), "triangle strip of -1 vertices");
+  add("fraction.gltf", square_gltf(5, "2.5"), "triangle strip of 2.5 vertices");
+  add("not_json.gltf", square_gltf(5, "4") + "}", "glTF: its JSON does not parse");
+  auto u32 = [](std::uint32_t value) { return std::string(reinterpret_cast<char*>(&value), 4); };
+  const std::string json = square_gltf(5, "1");
+  const std::string padded = json + std::string((4 - json.size() % 4) % 4, '\0');
+  add("strip1.glb",
+      "glTF" + u32(2) + u32(static_cast<std::uint32_t>(20 + padded.size())) +
+          u32(static_cast<std::uint32_t>(padded.size())) + "JSON" + padded,
+      "triangle strip of 1 vertices");
+  expect_clear_errors(cases);
+
+  // A strip and a fan that can hold faces still load: the square's 4 vertices are 2 triangles.
+  for (const int mode : {5, 6}) {
+    SCOPED_TRACE(mode);
+    test::write_bytes(dir / "square.gltf", square_gltf(mode, "4"));
+    EXPECT_EQ(load_mesh((dir / "square.gltf").string()).mesh.num_faces(), 2u);
+  }
+}
+
 // Found by fuzzing (tests/fuzz/regressions/mesh_stl): Assimp's ASCII STL importer throws on
 // what it cannot parse and leaks the mesh and node of the solid (an ASan leak report; in Release
 // an error naming Assimp's buffers). The pre-scan refuses the file by the format's grammar first.
