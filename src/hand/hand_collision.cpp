@@ -17,9 +17,13 @@ namespace graspmap {
 
 namespace {
 
-/// At most this many intersection points are inspected per fingertip shape; reaching the cap
-/// counts as a collision, so the patch rule never excuses points it did not see.
+/// Intersection points inspected per fingertip shape: first this many, and when FCL reports as
+/// many, again with kMaxTipContactsFine (a fingertip pressed onto a fine scan meets a thousand
+/// triangles of a 600k-triangle mug, so the first cap alone made every such touch a
+/// collision). Reaching the second cap counts as a collision, so the patch rule never excuses
+/// points it did not see.
 constexpr std::size_t kMaxTipContacts = 256;
+constexpr std::size_t kMaxTipContactsFine = 65536;
 
 using Bvh = fcl::BVHModel<fcl::OBBRSSd>;
 
@@ -173,6 +177,7 @@ bool HandObjectCollision::in_collision(const HandConfiguration& configuration,
 
   const fcl::CollisionRequestd any_contact(1, false);
   const fcl::CollisionRequestd tip_contacts(kMaxTipContacts, true);
+  const fcl::CollisionRequestd fine_tip_contacts(kMaxTipContactsFine, true);
   for (const CollisionShape& shape : impl_->shapes) {
     const Eigen::Isometry3d pose = configuration.palm_in_object * palm_in_root_inverse *
                                    s.link_frames[shape.link] * shape.origin;
@@ -188,7 +193,12 @@ bool HandObjectCollision::in_collision(const HandConfiguration& configuration,
     fcl::collide(shape.geometry.get(), pose, impl_->object.get(), Eigen::Isometry3d::Identity(),
                  tip_contacts, s.result);
     if (!s.result.isCollision()) continue;
-    if (s.result.numContacts() >= kMaxTipContacts) return true;
+    if (s.result.numContacts() >= kMaxTipContacts) {
+      s.result.clear();
+      fcl::collide(shape.geometry.get(), pose, impl_->object.get(), Eigen::Isometry3d::Identity(),
+                   fine_tip_contacts, s.result);
+      if (s.result.numContacts() >= kMaxTipContactsFine) return true;
+    }
     const auto f = static_cast<std::size_t>(shape.finger);
     const Eigen::Vector3d& patch_center = configuration.fingertip_points[f];
     const double patch_radius = impl_->options.patch_radius_factor * hand_->fingers()[f].tip.radius;

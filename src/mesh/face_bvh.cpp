@@ -65,26 +65,32 @@ std::uint32_t FaceBvh::build(std::uint32_t first, std::uint32_t last,
 }
 
 double FaceBvh::distance_below(const Eigen::Vector3d& p, double radius) const {
-  if (nodes_.empty()) return radius;
-  double best = radius;
-  double best_squared = radius * radius;
+  SurfacePoint best;
+  best.face = std::numeric_limits<std::size_t>::max();
+  best.distance = radius;
+  nearest(p, best);
+  return best.distance;
+}
+
+void FaceBvh::nearest(const Eigen::Vector3d& p, SurfacePoint& best) const {
+  if (nodes_.empty()) return;
+  double best_squared = best.distance * best.distance;
   std::uint32_t stack[64];
   int top = 0;
   stack[top++] = 0;
   while (top > 0) {
     const Node& node = nodes_[stack[--top]];
     // Rounding could make a box's computed distance exceed that of a face inside it by an ulp:
-    // the margin keeps every box that may hold a nearer face.
+    // the margin keeps every box that may hold a nearer face (or one as near, for the ties).
     if (box_distance_squared(p, node.low, node.high) > best_squared * (1.0 + 1e-9)) continue;
     if (node.count > 0) {
       for (std::uint32_t k = node.first; k < node.first + node.count; ++k) {
         const std::uint32_t f = order_[k];
-        const double d = (closest_point_on_triangle(p, mesh_->corner(f, 0), mesh_->corner(f, 1),
-                                                    mesh_->corner(f, 2)) -
-                          p)
-                             .norm();
-        if (d < best) {
-          best = d;
+        const Eigen::Vector3d q = closest_point_on_triangle(
+            p, mesh_->corner(f, 0), mesh_->corner(f, 1), mesh_->corner(f, 2));
+        const double d = (q - p).norm();
+        if (d < best.distance || (d == best.distance && f < best.face)) {
+          best = {q, f, d};
           best_squared = d * d;
         }
       }
@@ -103,7 +109,6 @@ double FaceBvh::distance_below(const Eigen::Vector3d& p, double radius) const {
       stack[top++] = right;
     }
   }
-  return best;
 }
 
 }  // namespace graspmap::detail

@@ -23,6 +23,11 @@ class FaceBvh {
   /// minimum of closest_point_on_triangle distances (branch and bound prunes only boxes at or
   /// beyond the best distance found), so it equals a scan of every face.
   double distance_below(const Eigen::Vector3d& p, double radius) const;
+  /// Improves `best` to the nearest face point to p: a face replaces it when nearer, or as near
+  /// with a lower index (the SurfaceLocator's tie rule). `best.distance` is the search's bound
+  /// (infinity for none; a face at exactly the bound is taken when its index is lower than
+  /// `best.face`).
+  void nearest(const Eigen::Vector3d& p, SurfacePoint& best) const;
 
  private:
   static constexpr std::uint32_t kLeafFaces = 8;

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "face_bvh.hpp"
+
 namespace graspmap {
 
 Eigen::Vector3d closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
@@ -29,7 +31,14 @@ Eigen::Vector3d closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen:
   return a + ab * (vb * denominator) + ac * (vc * denominator);
 }
 
-SurfaceLocator::SurfaceLocator(const TriangleMesh& mesh) : mesh_(&mesh) {
+namespace {
+/// Shells of grid cells searched around a query's home cell before the face hierarchy takes
+/// over: near-surface queries end within them; beyond, the shells' cells grow as the cube.
+constexpr std::int64_t kGridRings = 2;
+}  // namespace
+
+SurfaceLocator::SurfaceLocator(const TriangleMesh& mesh)
+    : mesh_(&mesh), hierarchy_(std::make_shared<const detail::FaceBvh>(mesh)) {
   const Eigen::AlignedBox3d& box = mesh.bounds();
   // Cell edge sqrt(2 * mean face area), two mean faces' worth of surface per cell crossed
   // flat. The planner's queries (the robustness test's) lie within a fraction of a millimetre
@@ -82,6 +91,7 @@ SurfaceLocator::SurfaceLocator(const TriangleMesh& mesh) : mesh_(&mesh) {
 std::optional<SurfacePoint> SurfaceLocator::search(const Eigen::Vector3d& p, double radius) const {
   const TriangleMesh& mesh = *mesh_;
   SurfacePoint best;
+  best.face = std::numeric_limits<std::size_t>::max();
   best.distance = std::numeric_limits<double>::infinity();
   auto consider = [&](std::size_t f) {
     const Eigen::Vector3d q =
@@ -95,8 +105,17 @@ std::optional<SurfacePoint> SurfaceLocator::search(const Eigen::Vector3d& p, dou
                                                                      static_cast<double>(dims_[2]));
   const Eigen::Vector3d outside = (origin_ - p).cwiseMax(p - grid_max).cwiseMax(0.0);
   if (outside.norm() > radius) return std::nullopt;
+  // The hierarchy finishes a search the grid did not settle: its answer is the nearest face
+  // over the whole mesh, ties to the lower index, as the grid's would have been.
+  const auto finish_in_hierarchy = [&] {
+    if (best.distance > radius) {
+      best.distance = radius;
+      best.face = std::numeric_limits<std::size_t>::max();
+    }
+    hierarchy_->nearest(p, best);
+  };
   if (outside.norm() > 4.0 * cell_) {
-    for (std::size_t f = 0; f < mesh.num_faces(); ++f) consider(f);
+    finish_in_hierarchy();
   } else {
     std::int64_t home[3];
     for (int k = 0; k < 3; ++k)
@@ -117,6 +136,10 @@ std::optional<SurfacePoint> SurfaceLocator::search(const Eigen::Vector3d& p, dou
       }
       lower_bound = std::max(0.0, lower_bound);
       if (lower_bound > best.distance || lower_bound > radius) break;
+      if (ring > kGridRings) {
+        finish_in_hierarchy();
+        break;
+      }
       for (std::int64_t z = home[2] - ring; z <= home[2] + ring; ++z) {
         if (z < 0 || z >= dims_[2]) continue;
         for (std::int64_t y = home[1] - ring; y <= home[1] + ring; ++y) {
@@ -134,7 +157,8 @@ std::optional<SurfacePoint> SurfaceLocator::search(const Eigen::Vector3d& p, dou
       }
     }
   }
-  if (best.distance > radius) return std::nullopt;
+  if (best.distance > radius || best.face == std::numeric_limits<std::size_t>::max())
+    return std::nullopt;
   return best;
 }
 

@@ -31,6 +31,41 @@ TriangleMesh cube(const Eigen::Vector3d& center, double half) {
   return TriangleMesh(v, f);
 }
 
+/// The cube of cube(), each face split into n x n squares of two triangles (12 n^2 faces;
+/// the faces' vertices are not shared between the cube's faces: FCL needs no closed mesh).
+TriangleMesh fine_cube(const Eigen::Vector3d& center, double half, int n) {
+  std::vector<Eigen::Vector3d> v;
+  std::vector<Face> f;
+  for (int axis = 0; axis < 3; ++axis)
+    for (const double side : {-1.0, 1.0}) {
+      // (u, w) span the face so that u x w points out of the cube.
+      const int u = (axis + 1) % 3, w = (axis + 2) % 3;
+      const auto first = static_cast<std::uint32_t>(v.size());
+      for (int i = 0; i <= n; ++i)
+        for (int j = 0; j <= n; ++j) {
+          Eigen::Vector3d p = center;
+          p[axis] += side * half;
+          p[u] += half * (2.0 * i / n - 1.0);
+          p[w] += half * (2.0 * j / n - 1.0);
+          v.push_back(p);
+        }
+      const auto at = [&](int i, int j) {
+        return first + static_cast<std::uint32_t>(i * (n + 1) + j);
+      };
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) {
+          if (side > 0) {
+            f.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1)});
+            f.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+          } else {
+            f.push_back({at(i, j), at(i + 1, j + 1), at(i + 1, j)});
+            f.push_back({at(i, j), at(i, j + 1), at(i + 1, j + 1)});
+          }
+        }
+    }
+  return TriangleMesh(v, f);
+}
+
 /// The hand with straight fingers (all joints 0) and the palm at `palm`; fingertip points on
 /// the pads (sphere centre + radius * pad direction).
 HandConfiguration straight_hand(const HandModel& hand, const Eigen::Isometry3d& palm) {
@@ -115,6 +150,13 @@ TEST(HandCollision, FingertipPatchIsExcusedAndNothingElse) {
   HandConfiguration elsewhere = c;
   elsewhere.fingertip_points[index] = center - finger.tip.radius * pad;
   EXPECT_TRUE(HandObjectCollision(hand, at_pad).in_collision(elsewhere, scratch));
+  // A fine scan: pressed as far onto a cube of 43,200 triangles, the fingertip meets thousands
+  // of them, all inside its patch. FCL's first 256 intersection points used to be the limit,
+  // and reaching it made every such touch a collision.
+  const TriangleMesh fine = fine_cube(center + (finger.tip.radius + 0.001) * pad, 0.002, 60);
+  ASSERT_EQ(fine.num_faces(), 43'200u);
+  EXPECT_FALSE(HandObjectCollision(hand, fine).in_collision(c, scratch));
+  EXPECT_TRUE(HandObjectCollision(hand, fine).in_collision(elsewhere, scratch));
   // With a zero patch nothing is excused.
   EXPECT_TRUE(HandObjectCollision(hand, at_pad, CollisionOptions{0.0}).in_collision(c, scratch));
   // A cube touching the middle phalanx (8.5 mm radius cylinder, 15 mm along it) is never excused,

@@ -7,9 +7,23 @@
 #include "graspmap/mesh/builtin_objects.hpp"
 #include "graspmap/mesh/surface_locator.hpp"
 #include "mesh_fixtures.hpp"
+#include "test_support.hpp"
 
 namespace graspmap {
 namespace {
+
+/// The nearest surface point by a scan of every face (ascending: ties keep the lower index).
+SurfacePoint brute_force_nearest(const TriangleMesh& mesh, const Eigen::Vector3d& p) {
+  SurfacePoint best;
+  best.distance = std::numeric_limits<double>::infinity();
+  for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
+    const Eigen::Vector3d q =
+        closest_point_on_triangle(p, mesh.corner(f, 0), mesh.corner(f, 1), mesh.corner(f, 2));
+    const double d = (q - p).norm();
+    if (d < best.distance) best = {q, f, d};
+  }
+  return best;
+}
 
 TEST(ClosestPoint, TriangleRegions) {
   const Eigen::Vector3d a(0, 0, 0), b(1, 0, 0), c(0, 1, 0);
@@ -69,14 +83,7 @@ TEST(ClosestPoint, NearSurfacePointsAgreeWithBruteForceIncludingTheFace) {
       const Eigen::Vector3d p =
           mesh.sample_point(face, rng) +
           0.003 * rng.uniform() * (std::cos(angle) * t + std::sin(angle) * n.cross(t));
-      SurfacePoint best;
-      best.distance = std::numeric_limits<double>::infinity();
-      for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
-        const Eigen::Vector3d q =
-            closest_point_on_triangle(p, mesh.corner(f, 0), mesh.corner(f, 1), mesh.corner(f, 2));
-        const double d = (q - p).norm();
-        if (d < best.distance) best = {q, f, d};  // ascending f: ties keep the lower index
-      }
+      const SurfacePoint best = brute_force_nearest(mesh, p);
       const SurfacePoint found = locator.closest(p);
       ASSERT_EQ(found.distance, best.distance);
       EXPECT_EQ(found.face, best.face);
@@ -86,6 +93,36 @@ TEST(ClosestPoint, NearSurfacePointsAgreeWithBruteForceIncludingTheFace) {
       EXPECT_EQ(within->face, best.face);
     }
   }
+}
+
+// A fine mesh, whose grid cells are a fraction of a millimetre: queries a few millimetres off the
+// surface and outside the grid go to the face hierarchy, and must give the brute force's answer
+// to the bit (point, face, and the lower face index on ties).
+TEST(ClosestPoint, FineMeshQueriesOffTheSurfaceAgreeWithBruteForce) {
+  const TriangleMesh mesh = make_builtin_object("mug", 256);
+  ASSERT_GT(mesh.num_faces(), 100'000u);
+  const SurfaceLocator locator(mesh);
+  Rng rng(41);
+  const std::size_t queries = test::scaled_count(120, 4);
+  for (std::size_t i = 0; i < queries; ++i) {
+    const std::size_t face = rng.below(mesh.num_faces());
+    // Off the surface along the normal, by up to 2 cm either way (inside the mug's wall too).
+    const Eigen::Vector3d p =
+        mesh.sample_point(face, rng) + rng.uniform(-0.02, 0.02) * mesh.normal(face);
+    const SurfacePoint best = brute_force_nearest(mesh, p);
+    const SurfacePoint found = locator.closest(p);
+    ASSERT_EQ(found.distance, best.distance);
+    EXPECT_EQ(found.face, best.face);
+    EXPECT_EQ(found.point, best.point);
+    const auto within = locator.closest_within(p, 0.004);
+    EXPECT_EQ(within.has_value(), best.distance <= 0.004);
+    if (within) EXPECT_EQ(within->face, best.face);
+  }
+  // Outside the grid, where the grid used to scan every face.
+  const Eigen::Vector3d far = mesh.bounds().max() + Eigen::Vector3d(0.05, 0.02, 0.01);
+  const double nearest = brute_force_nearest(mesh, far).distance;
+  EXPECT_EQ(locator.closest(far).distance, nearest);
+  EXPECT_FALSE(locator.closest_within(far, 0.5 * nearest).has_value());
 }
 
 TEST(ClosestPoint, PointOnSurfaceFindsItsFace) {

@@ -37,7 +37,7 @@ struct CollisionOptions {
 /// that finger's contact patch, the ball of radius patch_radius_factor * fingertip radius around
 /// the configuration's fingertip point; the contact sphere itself is part of the tip link. An
 /// intersection of a tip-link shape is a collision as soon as one intersection point FCL reports
-/// (up to 256 per shape; reaching that cap also counts as a collision) lies outside the patch.
+/// (up to 65,536 per shape; reaching that cap also counts as a collision) lies outside the patch.
 /// Shapes of every other link (palm, proximal and middle links) are a collision whenever they
 /// intersect the object.
 class HandObjectCollision {

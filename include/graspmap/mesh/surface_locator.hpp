@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -10,13 +11,21 @@
 
 namespace graspmap {
 
+namespace detail {
+class FaceBvh;
+}
+
 /// The point of triangle (a, b, c) nearest to p (exact; Ericson, Real-Time Collision
 /// Detection 5.1.5).
 Eigen::Vector3d closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
                                           const Eigen::Vector3d& b, const Eigen::Vector3d& c);
 
 /// Exact nearest-point queries on a mesh's surface, accelerated by a uniform grid of faces built
-/// once. Immutable and thread-safe; the mesh must outlive it.
+/// once, and a bounding-volume hierarchy of the faces for the queries the grid would answer
+/// slowly: points further than a few cells from the surface (on a fine mesh the cells are a
+/// fraction of a millimetre, and the shells of cells to search grew with the cube of the
+/// distance in cells) and points far outside the grid. Immutable and thread-safe; the mesh must
+/// outlive it.
 class SurfaceLocator {
  public:
   explicit SurfaceLocator(const TriangleMesh& mesh);
@@ -41,6 +50,7 @@ class SurfaceLocator {
   std::vector<std::uint32_t>
       cell_start_;  ///< CSR layout: faces of cell i at [start[i], start[i+1])
   std::vector<std::uint32_t> cell_faces_;
+  std::shared_ptr<const detail::FaceBvh> hierarchy_;
 };
 
 }  // namespace graspmap
