@@ -72,9 +72,8 @@ std::vector<std::vector<double>> column_crossings(const TriangleMesh& mesh,
 /// 327,680 faces). Both take the minimum of the same exact point-triangle distances, so the
 /// values are the same (the tests compare them node by node). Slabs of z run in parallel, each
 /// node on its own, so the result does not depend on the thread count.
-std::vector<float> nearest_face_distances(const TriangleMesh& mesh, const Eigen::Vector3d& origin,
+std::vector<float> nearest_face_distances(const detail::FaceBvh& bvh, const Eigen::Vector3d& origin,
                                           double spacing, const std::size_t dims[3], double band) {
-  const detail::FaceBvh bvh(mesh);
   std::vector<float> values(dims[0] * dims[1] * dims[2]);
   const int threads = static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 8u));
   parallel_for(dims[2], threads, [&](std::size_t z, std::size_t) {
@@ -93,6 +92,16 @@ std::vector<float> nearest_face_distances(const TriangleMesh& mesh, const Eigen:
 }  // namespace
 
 SignedDistanceField::SignedDistanceField(const TriangleMesh& mesh, DistanceFieldOptions options) {
+  build(mesh, detail::FaceBvh(mesh), options);
+}
+
+SignedDistanceField::SignedDistanceField(const SurfaceLocator& locator,
+                                         DistanceFieldOptions options) {
+  build(locator.mesh(), *locator.hierarchy_, options);
+}
+
+void SignedDistanceField::build(const TriangleMesh& mesh, const detail::FaceBvh& hierarchy,
+                                DistanceFieldOptions options) {
   options.validate();
   if (mesh.num_faces() == 0) throw InputError("distance field: the mesh has no faces");
   band_ = options.band;
@@ -117,7 +126,7 @@ SignedDistanceField::SignedDistanceField(const TriangleMesh& mesh, DistanceField
 
   std::vector<std::vector<double>> crossings;
   if (signed_) crossings = column_crossings(mesh, origin_, spacing_, dims_);
-  values_ = nearest_face_distances(mesh, origin_, spacing_, dims_, band_);
+  values_ = nearest_face_distances(hierarchy, origin_, spacing_, dims_, band_);
   if (signed_) {
     for (std::size_t z = 0; z < dims_[2]; ++z)
       for (std::size_t y = 0; y < dims_[1]; ++y)

@@ -62,7 +62,7 @@ PlanningContext PlanningContext::create(std::shared_ptr<const TriangleMesh> mesh
       largest = std::max(largest, proxy.radius);
     if (largest > field.band) field.band = largest + configurator.clearance_margin + field.spacing;
     step.emplace("distance field");
-    context.distance_field = std::make_shared<const SignedDistanceField>(*mesh, field);
+    context.distance_field = std::make_shared<const SignedDistanceField>(*context.locator, field);
     step.reset();
   }
   step.emplace("hand configurator (posture library)");

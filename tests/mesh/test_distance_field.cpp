@@ -158,6 +158,26 @@ TEST(DistanceField, ThinWallsOfTheMugAreSeen) {
   }
 }
 
+TEST(DistanceField, BuiltInTheLocatorsHierarchyEqualsItsOwnBuild) {
+  for (const char* name : {"mug", "martini"}) {
+    SCOPED_TRACE(name);
+    const TriangleMesh mesh = make_builtin_object(name);
+    const SurfaceLocator locator(mesh);
+    const SignedDistanceField own(mesh);
+    const SignedDistanceField shared(locator);
+    ASSERT_EQ(own.spacing(), shared.spacing());
+    ASSERT_TRUE(own.grid_bounds().isApprox(shared.grid_bounds(), 0.0));
+    Rng rng(5);
+    const Eigen::AlignedBox3d box = own.grid_bounds();
+    for (int i = 0; i < 2000; ++i) {
+      Eigen::Vector3d p;
+      for (int k = 0; k < 3; ++k) p[k] = rng.uniform(box.min()[k], box.max()[k]);
+      ASSERT_EQ(own.node_distance(p), shared.node_distance(p));
+      ASSERT_EQ(own.distance(p), shared.distance(p));
+    }
+  }
+}
+
 TEST(DistanceField, OpenMeshIsUnsigned) {
   // One square in the plane z = 0 (two triangles): no inside.
   std::vector<Eigen::Vector3d> v = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "graspmap/mesh/surface_locator.hpp"
 #include "graspmap/mesh/triangle_mesh.hpp"
 
 namespace graspmap {
@@ -33,6 +34,9 @@ struct DistanceFieldOptions {
 class SignedDistanceField {
  public:
   explicit SignedDistanceField(const TriangleMesh& mesh, DistanceFieldOptions options = {});
+  /// The field of the locator's mesh, its node distances queried in the locator's face
+  /// hierarchy instead of a hierarchy of its own (the same values; one build less on a big mesh).
+  explicit SignedDistanceField(const SurfaceLocator& locator, DistanceFieldOptions options = {});
 
   /// Interpolated signed distance at p (m), in [-band, band]; `band` outside the grid.
   double distance(const Eigen::Vector3d& p) const;
@@ -67,6 +71,8 @@ class SignedDistanceField {
   }
 
  private:
+  void build(const TriangleMesh& mesh, const detail::FaceBvh& hierarchy,
+             DistanceFieldOptions options);
   std::size_t node(std::size_t x, std::size_t y, std::size_t z) const {
     return (z * dims_[1] + y) * dims_[0] + x;
   }

@@ -38,6 +38,7 @@ class SurfaceLocator {
   const TriangleMesh& mesh() const { return *mesh_; }
 
  private:
+  friend class SignedDistanceField;  // builds its nodes' distances in hierarchy_
   std::optional<SurfacePoint> search(const Eigen::Vector3d& p, double radius) const;
   std::int64_t cell_index(std::int64_t x, std::int64_t y, std::int64_t z) const {
     return (z * dims_[1] + y) * dims_[0] + x;
