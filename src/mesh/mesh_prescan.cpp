@@ -652,10 +652,26 @@ void check_obj(const std::string& path, std::string_view bytes) {
   const std::filesystem::path folder = std::filesystem::path(path).parent_path();
   LineReader lines(bytes, 0);
   std::string_view line;
+  // The first vertex line with a colour (x y z r g b) and the first without, by line number.
+  std::size_t coloured = 0, plain = 0;
   while (lines.next(line)) {
     const std::vector<std::string_view> w = words(line);
     if (w.empty()) continue;
     const std::string where = " (line " + std::to_string(lines.number()) + ")";
+    if (w[0] == "v") {
+      // x y z, x y z w, or x y z r g b: the importer throws on other counts, and with colours
+      // on some vertices only it indexed its colour list past its end and leaked.
+      const std::size_t values = w.size() - 1;
+      if (values != 3 && values != 4 && values != 6)
+        fail("a vertex" + where + " has " + std::to_string(values) +
+             " values; a vertex has 3 (x y z), 4 (x y z w) or 6 (x y z r g b)");
+      std::size_t& first = values == 6 ? coloured : plain;
+      if (first == 0) first = lines.number();
+      if (coloured != 0 && plain != 0)
+        fail("vertex colours on some vertices only (line " + std::to_string(coloured) +
+             " has x y z r g b, line " + std::to_string(plain) +
+             " has no colour): every vertex has a colour or none");
+    }
     if (w[0] == "v" || w[0] == "vn" || w[0] == "vt" || w[0] == "vp") {
       for (std::size_t k = 1; k < w.size(); ++k) {
         if (w[k].size() > kMaxNumberLength || integer_digits(w[k]) > kMaxIntegerDigits)
@@ -721,9 +737,11 @@ const nlohmann::json* find_accessor(const nlohmann::json& document,
   return nullptr;
 }
 
-/// glTF's JSON, before Assimp reads it: it must be JSON, and every strip or fan primitive must
-/// hold enough vertices. Assimp 5.2 sized a triangle strip's or fan's faces as count - 2 and a
-/// line strip's as count - 1, unchecked, so a strip of one vertex asked for 64 GB.
+/// glTF's JSON, before Assimp reads it: it must be JSON, and every mesh primitive must name its
+/// accessors as the format requires, with enough vertices for its mode. Assimp 5.2 sized a
+/// triangle strip's or fan's faces as count - 2 and a line strip's as count - 1, unchecked (a
+/// strip of one vertex asked for 64 GB), dereferenced a missing POSITION accessor (a null
+/// pointer, for a line loop with indices), and leaked on indices that are not scalars.
 void check_gltf_json(const std::string& path, std::string_view json) {
   const auto fail = [&](const std::string& problem) { throw FileError(path, problem); };
   // A GLB's JSON chunk is padded to 4 bytes; some writers pad with NULs instead of spaces.
@@ -733,44 +751,67 @@ void check_gltf_json(const std::string& path, std::string_view json) {
   if (!document.is_object()) fail("glTF: its JSON is not an object");
   const auto meshes = document.find("meshes");
   if (meshes == document.end() || !meshes->is_structured()) return;
+  const auto text = [](const nlohmann::json* value) {
+    return value == nullptr ? std::string("none") : printable(value->dump(), 40);
+  };
+  const auto member = [](const nlohmann::json& object, const char* key) -> const nlohmann::json* {
+    if (!object.is_object()) return nullptr;
+    const auto found = object.find(key);
+    return found == object.end() ? nullptr : &*found;
+  };
   std::size_t mesh_number = 0;
   for (const auto& mesh : *meshes) {
     ++mesh_number;
-    if (!mesh.is_object()) continue;
-    const auto primitives = mesh.find("primitives");
-    if (primitives == mesh.end() || !primitives->is_array()) continue;
+    const nlohmann::json* primitives = member(mesh, "primitives");
+    if (primitives == nullptr || !primitives->is_array()) continue;
     std::size_t primitive_number = 0;
     for (const auto& primitive : *primitives) {
       ++primitive_number;
       if (!primitive.is_object()) continue;
-      const auto mode = primitive.find("mode");
-      if (mode == primitive.end() || !mode->is_number()) continue;
+      const std::string where = "glTF: primitive " + std::to_string(primitive_number) +
+                                " of mesh " + std::to_string(mesh_number);
+      // The accessor a primitive's member names, which must exist.
+      const auto accessor_of = [&](const nlohmann::json& reference, const std::string& role) {
+        const nlohmann::json* accessor = find_accessor(document, reference);
+        if (accessor == nullptr || !accessor->is_object())
+          fail(where + ": its " + role + " accessor " + text(&reference) + " does not exist");
+        return accessor;
+      };
+      const nlohmann::json* position = nullptr;
+      if (const nlohmann::json* attributes = member(primitive, "attributes"))
+        position = member(*attributes, "POSITION");
+      if (position == nullptr) fail(where + " has no POSITION attribute (its vertices)");
+      const nlohmann::json* vertices = accessor_of(*position, "POSITION");
+      if (const nlohmann::json* type = member(*vertices, "type");
+          type == nullptr || *type != "VEC3")
+        fail(where + ": its POSITION accessor's type is " + text(type) + ", not \"VEC3\"");
+      const nlohmann::json* counted = vertices;
+      if (const nlohmann::json* indices = member(primitive, "indices")) {
+        counted = accessor_of(*indices, "indices");
+        const nlohmann::json* type = member(*counted, "type");
+        const nlohmann::json* component = member(*counted, "componentType");
+        if (type == nullptr || *type != "SCALAR")
+          fail(where + ": its indices accessor's type is " + text(type) + ", not \"SCALAR\"");
+        // Unsigned byte, short or int.
+        if (component == nullptr || !component->is_number_unsigned() ||
+            (*component != 5121 && *component != 5123 && *component != 5125))
+          fail(where + ": its indices' componentType is " + text(component) +
+               ", not an unsigned integer type (5121, 5123 or 5125)");
+      }
+      const nlohmann::json* mode = member(primitive, "mode");
+      if (mode == nullptr || !mode->is_number()) continue;
       const double kind = mode->get<double>();
       // 3 line strip, 5 triangle strip, 6 triangle fan: the modes whose face count is the
       // vertex count less something.
       if (kind != 3 && kind != 5 && kind != 6) continue;
       const std::uint64_t needed = kind == 3 ? 2 : 3;
-      const nlohmann::json* reference = nullptr;
-      if (const auto indices = primitive.find("indices"); indices != primitive.end()) {
-        reference = &*indices;
-      } else if (const auto attributes = primitive.find("attributes");
-                 attributes != primitive.end() && attributes->is_object()) {
-        if (const auto position = attributes->find("POSITION"); position != attributes->end())
-          reference = &*position;
-      }
-      const nlohmann::json* accessor = reference ? find_accessor(document, *reference) : nullptr;
-      const std::string where = "glTF: primitive " + std::to_string(primitive_number) +
-                                " of mesh " + std::to_string(mesh_number);
       const std::string shape = kind == 3   ? "line strip"
                                 : kind == 5 ? "triangle strip"
                                             : "triangle fan";
-      if (accessor == nullptr || !accessor->is_object())
-        fail(where + " (a " + shape + ") names no accessor for its vertices");
-      const auto count = accessor->find("count");
-      if (count == accessor->end() || !count->is_number_unsigned() ||
-          count->get<std::uint64_t>() < needed)
+      const nlohmann::json* count = member(*counted, "count");
+      if (count == nullptr || !count->is_number_unsigned() || count->get<std::uint64_t>() < needed)
         fail(where + " is a " + shape + " of " +
-             (count != accessor->end() && count->is_number() ? count->dump() : std::string("no")) +
+             (count != nullptr && count->is_number() ? count->dump() : std::string("no")) +
              " vertices; it needs at least " + std::to_string(needed));
     }
   }

@@ -59,6 +59,13 @@ TEST(BadMeshInput, AbsurdCoordinatesAndMaterialLibrariesAreRefused) {
   add("overflow.obj", "v 0 0 0\nv 1 0 0\nv 1 1 98765432109876543210\nf 1 2 3\n",
       "more digits than the importer reads right");
   add("word.obj", "v 0 0 0\nv 1 0 0\nv 0 1 one\nf 1 2 3\n", "(line 3) is not a number: 'one'");
+  // Found by fuzzing (regressions/mesh_obj): vertices of 5 values (the importer misread the
+  // faces after them), and colours on some vertices only.
+  add("five_values.obj", "v 0 0 0\nv 1 0 0 5 6\nv 0 1 0\nf 1 2 3\n",
+      "a vertex (line 2) has 5 values; a vertex has 3 (x y z), 4 (x y z w) or 6 (x y z r g b)");
+  add("two_values.obj", "v 0 0 0\nv 1 0\nv 0 1 0\nf 1 2 3\n", "a vertex (line 2) has 2 values");
+  add("some_colours.obj", "v 0 0 0\nv 1 0 0 0.5 0.5 0.5\nv 0 1 0\nf 1 2 3\n",
+      "vertex colours on some vertices only (line 2 has x y z r g b, line 1 has no colour)");
   add("far.obj", "v 0 0 0\nv 2e6 0 0\nv 0 1 0\nf 1 2 3\n",
       "a vertex lies 2e+06 m from the origin, beyond the 1e+06 m");
   add("far.ply",
@@ -131,6 +138,13 @@ TEST(BadMeshInput, AbsurdCoordinatesAndMaterialLibrariesAreRefused) {
       "0 0 0\n1 0 0\n0 1\x01 0\n3 0 1 2\n",
       "'1?' is not a number");
   expect_clear_errors(cases);
+  // Colours on every vertex, and a homogeneous w, still load.
+  test::write_bytes(dir / "coloured.obj",
+                    "v 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 0 1 0 0 0 1\nv 0 0 1 1 1 1\n"
+                    "f 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
+  EXPECT_EQ(load_mesh((dir / "coloured.obj").string()).mesh.num_faces(), 4u);
+  test::write_bytes(dir / "homogeneous.obj", "v 0 0 0\nv 2 0 0 2\nv 0 1 0 1\nf 1 2 3\n");
+  EXPECT_EQ(load_mesh((dir / "homogeneous.obj").string()).mesh.bounds().max().x(), 1.0);
 }
 
 /// A glTF of one primitive of `mode` over the square's 4 vertices, its POSITION accessor
@@ -149,7 +163,7 @@ std::string square_gltf(int mode, const std::string& count_json) {
 
 // Found by CI's fuzz campaign (tests/fuzz/regressions/mesh_glb): Assimp sized a triangle strip's
 // faces as its vertex count less 2, unchecked, and asked for 64 GB for a strip of no vertex.
-TEST(BadMeshInput, StripsAndFansTooShortForOneFaceAreRefused) {
+TEST(BadMeshInput, GltfPrimitivesTheImporterMishandlesAreRefused) {
   const std::filesystem::path dir = test::temp_dir("strips");
   std::vector<test::BadInput> cases;
   const auto add = case_adder(dir, cases);
@@ -161,6 +175,20 @@ TEST(BadMeshInput, StripsAndFansTooShortForOneFaceAreRefused) {
   add("negative.gltf", square_gltf(5, "-1"), "triangle strip of -1 vertices");
   add("fraction.gltf", square_gltf(5, "2.5"), "triangle strip of 2.5 vertices");
   add("not_json.gltf", square_gltf(5, "4") + "}", "glTF: its JSON does not parse");
+  // Found by fuzzing (tests/fuzz/regressions/mesh_glb): a line loop with indices and no POSITION
+  // made Assimp dereference a null accessor; indices that are not scalars made it leak.
+  const auto edited = [](std::string text, const std::string& from, const std::string& to) {
+    return text.replace(text.find(from), from.size(), to);
+  };
+  const std::string square = square_gltf(4, "4");
+  add("no_position.gltf", edited(square, R"("attributes":{"POSITION":0})", R"("attributes":{})"),
+      "glTF: primitive 1 of mesh 1 has no POSITION attribute");
+  add("missing_accessor.gltf", edited(square, R"("POSITION":0)", R"("POSITION":3)"),
+      "its POSITION accessor 3 does not exist");
+  add("scalar_positions.gltf", edited(square, R"("type":"VEC3")", R"("type":"SCALAR")"),
+      R"(its POSITION accessor's type is "SCALAR", not "VEC3")");
+  add("vector_indices.gltf", edited(square, R"("mode":4)", R"("mode":2,"indices":0)"),
+      R"(its indices accessor's type is "VEC3", not "SCALAR")");
   auto u32 = [](std::uint32_t value) { return std::string(reinterpret_cast<char*>(&value), 4); };
   const std::string json = square_gltf(5, "1");
   const std::string padded = json + std::string((4 - json.size() % 4) % 4, '\0');
