@@ -1,0 +1,85 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "graspmap/core/error.hpp"
+#include "graspmap/mesh/builtin_objects.hpp"
+#include "graspmap/mesh/mesh_simplification.hpp"
+#include "graspmap/mesh/surface_locator.hpp"
+
+namespace graspmap {
+namespace {
+
+/// Brute force over every face: a different code path from the locator's grid search.
+double brute_distance(const TriangleMesh& mesh, const Eigen::Vector3d& p) {
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t f = 0; f < mesh.num_faces(); ++f)
+    best = std::min(
+        best,
+        (closest_point_on_triangle(p, mesh.corner(f, 0), mesh.corner(f, 1), mesh.corner(f, 2)) - p)
+            .norm());
+  return best;
+}
+
+class SimplifyBuiltin : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(SimplifyBuiltin, HitsTheTargetAndStaysClosed) {
+  const TriangleMesh original = make_builtin_object(GetParam());
+  const std::size_t target = original.num_faces() / 4;
+  const SimplifiedMesh simplified = simplify_mesh(original, {.target_faces = target});
+  const TriangleMesh& mesh = simplified.mesh;
+  // meshoptimizer stops at or just under the target (each collapse removes two faces).
+  EXPECT_LE(mesh.num_faces(), target);
+  EXPECT_GE(mesh.num_faces(), target - target / 100 - 2);
+  EXPECT_TRUE(mesh.closed());
+  EXPECT_TRUE(mesh.consistently_oriented());
+  EXPECT_EQ(simplified.original_faces, original.num_faces());
+  EXPECT_EQ(simplified.original_hash, original.content_hash());
+  EXPECT_NEAR(mesh.volume(), original.volume(), 0.03 * original.volume());
+  // Every kept vertex is an original vertex, exactly.
+  const SurfaceLocator on_original(original);
+  for (const Eigen::Vector3d& v : mesh.vertices()) EXPECT_EQ(on_original.closest(v).distance, 0.0);
+  // The reported deviation bounds the brute-force distance of the original's vertices.
+  EXPECT_GT(simplified.max_deviation, 0.0);
+  EXPECT_LT(simplified.max_deviation, 0.003);
+  for (std::size_t i = 0; i < original.num_vertices(); i += 7)
+    EXPECT_LE(brute_distance(mesh, original.vertices()[i]), simplified.max_deviation + 1e-12);
+}
+
+INSTANTIATE_TEST_SUITE_P(Objects, SimplifyBuiltin, ::testing::Values("sphere", "mug", "banana"));
+
+TEST(Simplify, ErrorBoundLimitsTheDeviation) {
+  const TriangleMesh original = make_builtin_object("sphere", 96);
+  const SimplifiedMesh coarse = simplify_mesh(original, {.max_error = 5e-4});
+  EXPECT_LT(coarse.mesh.num_faces(), original.num_faces() / 2);
+  EXPECT_LE(coarse.estimated_error, 5e-4 * 1.001);
+  // The bound is on meshoptimizer's quadric estimate; the measured deviation stays near it.
+  EXPECT_LE(coarse.max_deviation, 5e-4 * 2.0);
+  EXPECT_TRUE(coarse.mesh.closed());
+  // With both bounds, the first reached stops it (here the error bound, far above 100 faces).
+  const SimplifiedMesh both = simplify_mesh(original, {.target_faces = 100, .max_error = 5e-4});
+  EXPECT_GT(both.mesh.num_faces(), 400u);
+  EXPECT_LE(both.estimated_error, 5e-4 * 1.001);
+}
+
+TEST(Simplify, SameInputSameMesh) {
+  const TriangleMesh original = make_builtin_object("mug");
+  const SimplifiedMesh a = simplify_mesh(original, {.target_faces = 1000});
+  const SimplifiedMesh b = simplify_mesh(original, {.target_faces = 1000});
+  EXPECT_EQ(a.mesh.content_hash(), b.mesh.content_hash());
+}
+
+TEST(Simplify, RefusesBadOptions) {
+  const TriangleMesh original = make_builtin_object("sphere");
+  EXPECT_THROW(simplify_mesh(original, {}), InputError);
+  EXPECT_THROW(simplify_mesh(original, {.target_faces = 3}), InputError);
+  EXPECT_THROW(simplify_mesh(original, {.target_faces = original.num_faces()}), InputError);
+  EXPECT_THROW(simplify_mesh(original, {.max_error = -1e-3}), InputError);
+  EXPECT_THROW(simplify_mesh(original, {.max_error = std::nan("")}), InputError);
+  EXPECT_THROW(simplify_mesh(original, {.max_error = std::numeric_limits<double>::infinity()}),
+               InputError);
+}
+
+}  // namespace
+}  // namespace graspmap
