@@ -11,6 +11,8 @@
 #include "graspmap/core/progress.hpp"
 #include "graspmap/core/setup_profile.hpp"
 #include "graspmap/hand/scene_export.hpp"
+#include "graspmap/planner/original_surface.hpp"
+#include "graspmap/planner/reachability_stages.hpp"
 #include "graspmap/planner/standard_planner.hpp"
 #include "graspmap_cli.hpp"
 #include "planner_setup_options.hpp"
@@ -36,23 +38,36 @@ struct PlanArgs {
   ArmSceneOptions arm_scene;
 };
 
+/// Candidates the stage `name` saw and did not pass (0 when the funnel has no such stage).
+std::uint64_t rejected_by(const PlanResult& result, const std::string& name) {
+  for (const StageCount& stage : result.funnel)
+    if (stage.stage == name) return stage.in - stage.out;
+  return 0;
+}
+
 void run_plan(const PlanArgs& args) {
   const Stopwatch setup_clock;
   const double setup_cpu_start = process_cpu_seconds();
   const PlannerSetup setup = args.setup.to_planner_setup();
-  const auto mesh = args.setup.load_object();
+  const PlanningObject object = args.setup.load_planning_object();
+  const std::shared_ptr<const TriangleMesh>& mesh = object.original;
   std::optional<SetupStep> step(std::in_place, "hand model");
   const auto hand = args.setup.load_hand();
   step.emplace("arm scene");
   const std::optional<LoadedArmScene> arm_scene = args.arm_scene.load();
   step.reset();
-  const PlanningContext context = PlanningContext::create(mesh, hand, setup);
+  const PlanningContext context = PlanningContext::create(object.planned, hand, setup);
+  // Planned on a simplified copy: the grasps are moved to the original and tested there.
+  std::optional<OriginalSurface> original;
+  if (object.simplified) original = OriginalSurface::create(object.original, hand, setup);
   step.emplace("face sampler and pipeline");
   const std::unique_ptr<OnlineGraspMap> learning = args.map.online_map(context, args.seed);
   const auto sampler = learning ? learning->sampler() : args.map.face_sampler(context);
-  const GraspPlanner planner(
-      arm_scene ? reachable_stages(context, sampler, arm_scene->scene, arm_scene->capability)
-                : standard_stages(context, sampler));
+  PlannerPipeline pipeline =
+      arm_scene ? reachable_pipeline(context, sampler, arm_scene->scene, arm_scene->capability)
+                : standard_pipeline(context, sampler);
+  if (original) pipeline.score(std::make_shared<OriginalSurfaceStage>(*original, hand, setup));
+  const GraspPlanner planner(pipeline);
   step.reset();
   const double setup_seconds = setup_clock.seconds();
   const double setup_cpu_seconds = process_cpu_seconds() - setup_cpu_start;
@@ -85,6 +100,11 @@ void run_plan(const PlanArgs& args) {
     stats["setup_cpu_seconds"] = setup_cpu_seconds;
     stats["peak_rss_mb"] = SetupProfile::peak_rss_mb();
     stats["setup_steps"] = setup_steps_to_json(SetupProfile::steps());
+    if (object.simplified) {
+      nlohmann::json simplify = object.stats();
+      simplify["rejected"] = rejected_by(result, "original_surface");
+      stats["simplify"] = simplify;
+    }
     write_json(args.stats, stats);
   }
   if (!args.export_scene.empty()) {

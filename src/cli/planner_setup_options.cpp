@@ -3,8 +3,10 @@
 #include "cli_common.hpp"
 
 #include <cmath>
+#include <sstream>
 
 #include "graspmap/core/error.hpp"
+#include "graspmap/core/setup_profile.hpp"
 
 namespace graspmap::cli {
 
@@ -81,6 +83,17 @@ void PlannerSetupOptions::add_to(CLI::App& command, ContactSampling sampling) {
                   "(0 = no clearance phase)")
       ->check(CLI::Range(0, 1000))
       ->capture_default_str();
+  command
+      .add_option("--simplify", simplify.target_faces,
+                  "plan on a copy of the object simplified to this many faces (at least 4, "
+                  "fewer than the object has); grasps are re-verified on the original")
+      ->check(CLI::Range(std::size_t{4}, std::size_t{1} << 32));
+  command
+      .add_option("--simplify-error", simplify.max_error,
+                  "plan on a copy of the object simplified until the next edge collapse would "
+                  "move its surface more than this (m, the simplifier's estimate); with "
+                  "--simplify, whichever is reached first")
+      ->check(finite_range(1e-9, 1.0));
   command.add_flag("--no-collision", no_collision,
                    "skip the hand-object and finger-finger collision checks");
   command
@@ -106,8 +119,40 @@ PlannerSetup PlannerSetupOptions::to_planner_setup() const {
   return resolved;
 }
 
+nlohmann::json PlanningObject::stats() const {
+  if (!simplified) return nullptr;
+  return {{"original_faces", simplified->original_faces},
+          {"faces", planned->num_faces()},
+          {"max_deviation_m", simplified->max_deviation},
+          {"estimated_error_m", simplified->estimated_error}};
+}
+
+PlanningObject PlannerSetupOptions::load_planning_object() const {
+  PlanningObject loaded;
+  loaded.original = std::make_shared<const TriangleMesh>(object.load().mesh);
+  loaded.planned = loaded.original;
+  if (simplify.target_faces == 0 && simplify.max_error == 0.0) return loaded;
+  const SetupStep step("simplification");
+  SimplifiedMesh simplified;
+  try {
+    simplified = simplify_mesh(*loaded.original, simplify);
+  } catch (const InputError& error) {
+    throw InputError(std::string(simplify.target_faces ? "--simplify: " : "--simplify-error: ") +
+                     error.what());
+  }
+  loaded.planned = std::make_shared<const TriangleMesh>(std::move(simplified.mesh));
+  simplified.mesh = TriangleMesh();
+  loaded.simplified = std::move(simplified);
+  std::ostringstream message;
+  message << "simplified " << loaded.simplified->original_faces << " faces to "
+          << loaded.planned->num_faces() << " (largest deviation "
+          << loaded.simplified->max_deviation * 1e3 << " mm)";
+  note(message.str());
+  return loaded;
+}
+
 std::shared_ptr<const TriangleMesh> PlannerSetupOptions::load_object() const {
-  return std::make_shared<const TriangleMesh>(object.load().mesh);
+  return load_planning_object().planned;
 }
 
 std::shared_ptr<const HandModel> PlannerSetupOptions::load_hand() const {

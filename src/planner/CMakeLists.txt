@@ -6,4 +6,5 @@ graspmap_add_module(planner
   SOURCES grasp_candidate.cpp planner_pipeline.cpp stages.cpp hand_aware_generation.cpp
           grasp_planner.cpp standard_planner.cpp grasp_io.cpp
           grasp_diversity.cpp reachability_stages.cpp workspace_placement.cpp
+          original_surface.cpp
   DEPENDS graspmap::wrench graspmap::hand graspmap::capability)

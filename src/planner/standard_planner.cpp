@@ -25,6 +25,16 @@ ConfiguratorOptions planner_configurator_options() {
   return options;
 }
 
+QualityOptions planner_quality_options(const PlannerSetup& setup) {
+  QualityOptions quality;
+  quality.friction = setup.friction;
+  quality.backend = setup.backend;
+  quality.gws = setup.gws;
+  quality.metrics.epsilon = setup.metric == QualityMetric::Epsilon;
+  quality.metrics.ows = setup.metric == QualityMetric::Ows;
+  return quality;
+}
+
 PlanningContext PlanningContext::create(std::shared_ptr<const TriangleMesh> mesh,
                                         std::shared_ptr<const HandModel> hand,
                                         const PlannerSetup& setup) {
@@ -35,15 +45,9 @@ PlanningContext PlanningContext::create(std::shared_ptr<const TriangleMesh> mesh
   context.mesh = mesh;
   context.hand = hand;
   context.setup = setup;
-  QualityOptions quality;
-  quality.friction = setup.friction;
-  quality.backend = setup.backend;
-  quality.gws = setup.gws;
-  quality.metrics.epsilon = setup.metric == QualityMetric::Epsilon;
-  quality.metrics.ows = setup.metric == QualityMetric::Ows;
   std::optional<SetupStep> step(std::in_place, "OWS samples");
   context.evaluator = std::make_shared<const QualityEvaluator>(
-      QualityEvaluator::for_object(*mesh, quality, setup.ows));
+      QualityEvaluator::for_object(*mesh, planner_quality_options(setup), setup.ows));
   step.emplace("surface locator");
   context.locator = std::make_shared<const SurfaceLocator>(*mesh);
   step.reset();

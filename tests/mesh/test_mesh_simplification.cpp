@@ -7,20 +7,10 @@
 #include "graspmap/mesh/builtin_objects.hpp"
 #include "graspmap/mesh/mesh_simplification.hpp"
 #include "graspmap/mesh/surface_locator.hpp"
+#include "surface_distance.hpp"
 
 namespace graspmap {
 namespace {
-
-/// Brute force over every face: a different code path from the locator's grid search.
-double brute_distance(const TriangleMesh& mesh, const Eigen::Vector3d& p) {
-  double best = std::numeric_limits<double>::infinity();
-  for (std::size_t f = 0; f < mesh.num_faces(); ++f)
-    best = std::min(
-        best,
-        (closest_point_on_triangle(p, mesh.corner(f, 0), mesh.corner(f, 1), mesh.corner(f, 2)) - p)
-            .norm());
-  return best;
-}
 
 class SimplifyBuiltin : public ::testing::TestWithParam<const char*> {};
 
@@ -44,7 +34,8 @@ TEST_P(SimplifyBuiltin, HitsTheTargetAndStaysClosed) {
   EXPECT_GT(simplified.max_deviation, 0.0);
   EXPECT_LT(simplified.max_deviation, 0.003);
   for (std::size_t i = 0; i < original.num_vertices(); i += 7)
-    EXPECT_LE(brute_distance(mesh, original.vertices()[i]), simplified.max_deviation + 1e-12);
+    EXPECT_LE(test::brute_force_distance(mesh, original.vertices()[i]),
+              simplified.max_deviation + 1e-12);
 }
 
 INSTANTIATE_TEST_SUITE_P(Objects, SimplifyBuiltin, ::testing::Values("sphere", "mug", "banana"));

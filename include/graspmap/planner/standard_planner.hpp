@@ -72,6 +72,9 @@ struct PlannerSetup {
   DistanceFieldOptions distance_field;
 };
 
+/// The quality evaluator's options for `setup` (friction, backend, GWS, the planner's metric).
+QualityOptions planner_quality_options(const PlannerSetup& setup);
+
 /// The immutable per-object, per-hand models the stages share (built once, reused by many
 /// plans, e.g. the original and the grasp-map planner in one benchmark run).
 struct PlanningContext {
