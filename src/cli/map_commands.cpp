@@ -111,6 +111,11 @@ nlohmann::json map_info(const GraspMap& map) {
           {"max_face_frequency", most},
           {"max_quality", *std::max_element(map.max_quality().begin(), map.max_quality().end())},
           {"mesh_hash", hex16(map.mesh_hash())},
+          {"simplified_from",
+           map.simplified_from()
+               ? nlohmann::json{{"mesh_hash", hex16(map.simplified_from()->mesh_hash)},
+                                {"faces", map.simplified_from()->num_faces}}
+               : nlohmann::json(nullptr)},
           {"parameters",
            {{"hand", p.hand_name},
             {"hand_fingerprint", hex16(p.hand_fingerprint)},
@@ -238,8 +243,10 @@ std::string checkpoint_key(const CLI::App& build) {
 
 void run_build(const BuildArgs& args, const std::string& key) {
   const PlannerSetup setup = args.setup.to_planner_setup();
-  const auto mesh = args.setup.load_object();
-  const PlanningContext context = PlanningContext::create(mesh, args.setup.load_hand(), setup);
+  // With --simplify the map is per face of the simplified copy, and says so in its file.
+  const PlanningObject object = args.setup.load_planning_object();
+  const PlanningContext context =
+      PlanningContext::create(object.planned, args.setup.load_hand(), setup);
   WorkGroup& group = work_group();
   GraspMapBuildOptions options;
   options.grasps = args.grasps;
@@ -264,7 +271,10 @@ void run_build(const BuildArgs& args, const std::string& key) {
   }
   progress.finish();
   if (!built) return;  // another rank: rank 0 writes the map
-  const GraspMap& map = *built;
+  GraspMap& map = *built;
+  if (object.simplified)
+    map.set_simplified_from(
+        SimplifiedFrom{object.simplified->original_hash, object.simplified->original_faces});
   save_grasp_map(map, args.out);
   std::error_code ec;
   std::filesystem::remove(options.checkpoint, ec);

@@ -123,6 +123,8 @@ void GraspMap::merge(const GraspMap& other) {
                      hex16(other.mesh_hash_) + " with " + std::to_string(other.num_faces()) + ")");
   if (const std::string why = parameters_.difference(other.parameters_); !why.empty())
     throw InputError("cannot merge grasp maps built with different parameters: " + why);
+  if (simplified_from_ != other.simplified_from_)
+    throw InputError("cannot merge grasp maps simplified from different meshes");
   for (std::size_t f = 0; f < num_faces(); ++f) {
     std::int64_t sum = 0;
     if (__builtin_add_overflow(quality_sum_fixed_[f], other.quality_sum_fixed_[f], &sum))
@@ -151,6 +153,19 @@ void GraspMap::merge(const GraspMap& other) {
 }
 
 void GraspMap::check_mesh(const TriangleMesh& mesh) const {
+  const bool matches = mesh.num_faces() == num_faces() && mesh.content_hash() == mesh_hash_;
+  if (simplified_from_ && !matches) {
+    const std::string copy = "the grasp map was built on a copy of " +
+                             std::to_string(simplified_from_->num_faces) + " faces simplified to " +
+                             std::to_string(num_faces());
+    if (simplified_from_->mesh_hash == mesh.content_hash())
+      throw InputError(copy +
+                       " from this mesh, not for this mesh itself: use it with the "
+                       "--simplify (or --simplify-error) value it was built with");
+    throw InputError(copy + " from another mesh (mesh hash " + hex16(simplified_from_->mesh_hash) +
+                     ", this mesh " + hex16(mesh.content_hash()) + " with " +
+                     std::to_string(mesh.num_faces()) + " faces)");
+  }
   if (mesh.num_faces() != num_faces())
     throw InputError("the grasp map was built for a mesh of " + std::to_string(num_faces()) +
                      " faces, this mesh has " + std::to_string(mesh.num_faces()));

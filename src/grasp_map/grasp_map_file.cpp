@@ -46,6 +46,7 @@ struct StoredMap {
   std::vector<double> max_quality;
   std::vector<std::int64_t> quality_sum_fixed;
   std::optional<GraspMapSamplerOptions> tuned_sampler;
+  std::optional<SimplifiedFrom> simplified_from;
 };
 
 StoredMap stored_from(const GraspMap& map) {
@@ -68,6 +69,7 @@ StoredMap stored_from(const GraspMap& map) {
   stored.max_quality = map.max_quality();
   stored.quality_sum_fixed = map.quality_sum_fixed();
   stored.tuned_sampler = map.tuned_sampler();
+  stored.simplified_from = map.simplified_from();
   return stored;
 }
 
@@ -90,6 +92,12 @@ void write_map(const StoredMap& stored, const std::vector<double>& mean_quality,
   out.attribute<std::uint64_t>("candidates", stored.candidates);
   out.attribute<std::uint64_t>("attempts", stored.attempts);
   out.attribute<double>("quality_scale", GraspMap::kQualityScale);
+  // Only on maps of simplified meshes (optional attributes: readers of the same version that
+  // predate them still read the map, and refuse it for the original by its mesh hash).
+  if (const auto& original = stored.simplified_from) {
+    out.attribute<std::uint64_t>("simplified_from_mesh_hash", original->mesh_hash);
+    out.attribute<std::uint64_t>("simplified_from_num_faces", original->num_faces);
+  }
   if (const auto& tuned = stored.tuned_sampler) {
     out.attribute<double>("sampler_theta_max_quality", tuned->theta_max_quality);
     out.attribute<double>("sampler_theta_frequency", tuned->theta_frequency);
@@ -157,6 +165,10 @@ StoredMap read_map(const hdf5::Reader& in) {
     tuned.smoothing_rings = in.attribute<std::int32_t>("sampler_smoothing_rings");
     stored.tuned_sampler = tuned;
   }
+  if (in.has_attribute("simplified_from_mesh_hash"))
+    stored.simplified_from =
+        SimplifiedFrom{in.attribute<std::uint64_t>("simplified_from_mesh_hash"),
+                       in.attribute<std::uint64_t>("simplified_from_num_faces")};
   stored.run_seeds = in.dataset<std::uint64_t>("runs/seed");
   stored.run_attempts = in.dataset<std::uint64_t>("runs/attempts");
   if (version >= 3) {
@@ -212,6 +224,11 @@ GraspMap map_from(const StoredMap& stored, const hdf5::Reader& in) {
                 stored.face_candidates, stored.min_quality, stored.max_quality,
                 stored.quality_sum_fixed);
     map.set_tuned_sampler(stored.tuned_sampler);
+    if (const auto& original = stored.simplified_from) {
+      if (original->num_faces <= stored.num_faces)
+        in.fail("simplified_from_num_faces must exceed num_faces (a simplified copy has fewer)");
+      map.set_simplified_from(original);
+    }
     return map;
   } catch (const FileError&) {
     throw;

@@ -10,6 +10,7 @@
 
 #include "graspmap/core/atomic_file.hpp"
 #include "graspmap/grasp_map/grasp_map_file.hpp"
+#include "graspmap/mesh/builtin_objects.hpp"
 #include "graspmap/mesh/mesh_io.hpp"
 #include "graspmap_fixtures.hpp"
 #include "test_support.hpp"
@@ -157,6 +158,29 @@ TEST(GraspMapCli, TunedParametersAreStoredShownAndUsedUnlessOverridden) {
            {"--theta-quality", "8", "--theta-frequency", "2", "--theta-mean", "4", "--floor", "0.1",
             "--min-perplexity", "0.2", "--smoothing", "1"});
   EXPECT_EQ(overridden, overridden_as_options);
+}
+
+TEST(GraspMapCli, MapOfASimplifiedCopyServesOnlyThatCopy) {
+  const fs::path dir = test::temp_dir("map-simplify-cli");
+  const std::string map = (dir / "mug-2000.h5").string();
+  const test::CommandResult built =
+      test::run_cli({"map", "build", "--object", "mug", "--sampler", "hand", "--simplify", "2000",
+                     "--grasps", "5", "--seed", "2", "--out", map});
+  ASSERT_EQ(built.exit_code, 0) << built.err;
+  const nlohmann::json info = nlohmann::json::parse(built.out);
+  EXPECT_EQ(info["faces"], 2000);
+  EXPECT_EQ(info["simplified_from"]["faces"], make_builtin_object("mug").num_faces());
+
+  // Refused for the original, saying why; used by a plan on the same simplified copy.
+  const test::CommandResult original = test::run_cli(
+      {"plan", "--object", "mug", "--map", map, "--count", "1", "--out", "/dev/null"});
+  EXPECT_EQ(original.exit_code, 1);
+  EXPECT_NE(original.err.find("simplified"), std::string::npos) << original.err;
+  EXPECT_NE(original.err.find("--simplify"), std::string::npos) << original.err;
+  const test::CommandResult copy =
+      test::run_cli({"plan", "--object", "mug", "--simplify", "2000", "--map", map, "--count", "2",
+                     "--seed", "4", "--out", (dir / "g.jsonl").string()});
+  EXPECT_EQ(copy.exit_code, 0) << copy.err;
 }
 
 TEST(GraspMapCli, TuneErrorsAreReportedNotCrashes) {

@@ -95,6 +95,33 @@ TEST_F(GraspMapFileTest, RefusesTheWrongMesh) {
   EXPECT_THROW(load_grasp_map(path, test::grid_mesh(4)), FileError);
 }
 
+// A map of a simplified copy (map build --simplify) records the original it came from, and is
+// refused for that original with a message that says why (its faces are the copy's).
+TEST_F(GraspMapFileTest, MapOfASimplifiedCopyNamesItsOriginal) {
+  EXPECT_FALSE(load_grasp_map(saved("plain.h5")).simplified_from());
+  const TriangleMesh original = test::grid_mesh(8);
+  map_.set_simplified_from(SimplifiedFrom{original.content_hash(), original.num_faces()});
+  const fs::path path = saved("simplified.h5");
+  const GraspMap loaded = load_grasp_map(path, mesh_);
+  ASSERT_TRUE(loaded.simplified_from());
+  EXPECT_EQ(loaded.simplified_from()->mesh_hash, original.content_hash());
+  EXPECT_EQ(loaded.simplified_from()->num_faces, original.num_faces());
+  for (const TriangleMesh& other : {original, test::grid_mesh(7)}) {
+    try {
+      load_grasp_map(path, other);
+      FAIL() << "loaded a simplified copy's map for another mesh";
+    } catch (const FileError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("simplified"), std::string::npos) << what;
+      const bool of_original = other.content_hash() == original.content_hash();
+      EXPECT_EQ(what.find("--simplify") != std::string::npos, of_original) << what;
+    }
+  }
+  // Maps of different provenance do not add up.
+  GraspMap plain = test::random_map(mesh_, 10, 99);
+  EXPECT_THROW(plain.merge(loaded), InputError);
+}
+
 TEST_F(GraspMapFileTest, RefusesTruncatedFiles) {
   const fs::path path = saved("whole.h5");
   const std::string bytes = read_file(path);

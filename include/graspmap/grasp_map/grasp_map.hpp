@@ -40,6 +40,14 @@ struct GraspMapRun {
   bool operator==(const GraspMapRun&) const = default;
 };
 
+/// The mesh a map's mesh was simplified from (mesh/mesh_simplification.hpp, `map build
+/// --simplify`): its faces are not the original's, so the map is for the same simplified copy.
+struct SimplifiedFrom {
+  std::uint64_t mesh_hash = 0;  ///< TriangleMesh::content_hash() of the original
+  std::uint64_t num_faces = 0;  ///< the original's faces
+  bool operator==(const SimplifiedFrom&) const = default;
+};
+
 /// Per-face statistics of accepted grasps (the paper's grasp map, section 2.2).
 ///
 /// For every face: in how many accepted grasps it took part (a face touched by two fingers of
@@ -84,7 +92,12 @@ class GraspMap {
   /// InputError when the options are invalid.
   void set_tuned_sampler(std::optional<GraspMapSamplerOptions> options);
 
-  /// InputError unless this map was built for `mesh` (same face count and content hash).
+  /// The original mesh, when this map was built on a simplified copy of it (a merge keeps it;
+  /// maps of different provenance do not merge).
+  const std::optional<SimplifiedFrom>& simplified_from() const { return simplified_from_; }
+  void set_simplified_from(std::optional<SimplifiedFrom> original) { simplified_from_ = original; }
+  /// InputError unless this map was built for `mesh` (same face count and content hash); for a
+  /// map built on a simplified copy of `mesh`, the message says so and how to use the map.
   void check_mesh(const TriangleMesh& mesh) const;
 
   std::size_t num_faces() const { return frequency_.size(); }
@@ -134,6 +147,7 @@ class GraspMap {
   std::vector<double> max_quality_;
   std::vector<std::int64_t> quality_sum_fixed_;
   std::optional<GraspMapSamplerOptions> tuned_sampler_;
+  std::optional<SimplifiedFrom> simplified_from_;
 };
 
 /// The quantised quality that GraspMap sums: round(quality * kQualityScale).
