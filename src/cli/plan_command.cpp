@@ -46,6 +46,13 @@ std::uint64_t rejected_by(const PlanResult& result, const std::string& name) {
 }
 
 void run_plan(const PlanArgs& args) {
+  // A learning map is per face of the copy the search runs on, but the grasps the planner
+  // returns have been moved to the original's faces: they cannot be folded into it.
+  if (args.map.learn && (args.setup.simplify.target_faces > 0 || args.setup.simplify.max_error > 0))
+    throw InputError(
+        "--learn cannot be combined with --simplify or --simplify-error (the map is per face of "
+        "the simplified copy, the re-verified grasps lie on the original); build the map with "
+        "map build --simplify instead");
   const Stopwatch setup_clock;
   const double setup_cpu_start = process_cpu_seconds();
   const PlannerSetup setup = args.setup.to_planner_setup();

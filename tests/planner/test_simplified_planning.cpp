@@ -172,6 +172,12 @@ TEST(PlanCli, BadSimplifyValuesAreRefused) {
         << option << " " << value << ": " << result.err;
     EXPECT_TRUE(result.out.empty()) << option << " " << value;
   }
+  // A learning map would be fed grasps on the original's faces.
+  const test::CommandResult learn = test::run_cli(
+      {"plan", "--object", "sphere", "--simplify", "1000", "--map",
+       (test::temp_dir("simplify-learn") / "m.h5").string(), "--learn", "--count", "1"});
+  EXPECT_NE(learn.exit_code, 0);
+  EXPECT_NE(learn.err.find("--learn"), std::string::npos) << learn.err;
 }
 
 }  // namespace
