@@ -20,6 +20,7 @@ TEST_P(SimplifyBuiltin, HitsTheTargetAndStaysClosed) {
   const SimplifiedMesh simplified = simplify_mesh(original, {.target_faces = target});
   const TriangleMesh& mesh = simplified.mesh;
   // meshoptimizer stops at or just under the target (each collapse removes two faces).
+  EXPECT_EQ(simplified.folded_faces, 0u);
   EXPECT_LE(mesh.num_faces(), target);
   EXPECT_GE(mesh.num_faces(), target - target / 100 - 2);
   EXPECT_TRUE(mesh.closed());
@@ -39,6 +40,21 @@ TEST_P(SimplifyBuiltin, HitsTheTargetAndStaysClosed) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Objects, SimplifyBuiltin, ::testing::Values("sphere", "mug", "banana"));
+
+// meshoptimizer 0.18 leaves zero-volume folds (two faces on the same vertices, opposite
+// orientations) on this sphere (a few pairs at 10,240 faces). Dropping them keeps the copy closed.
+TEST(Simplify, FoldsAreDroppedAndTheCopyStaysClosed) {
+  const TriangleMesh original = make_builtin_object("sphere", 256);
+  const SimplifiedMesh simplified = simplify_mesh(original, {.target_faces = 10240});
+  EXPECT_GT(simplified.folded_faces, 0u);
+  EXPECT_EQ(simplified.folded_faces % 2, 0u);
+  const std::size_t collapsed = simplified.mesh.num_faces() + simplified.folded_faces;
+  EXPECT_LE(collapsed, 10240u);
+  EXPECT_GE(collapsed, 10240u - 100u);
+  EXPECT_TRUE(simplified.mesh.closed());
+  EXPECT_TRUE(simplified.mesh.consistently_oriented());
+  EXPECT_NEAR(simplified.mesh.volume(), original.volume(), 0.01 * original.volume());
+}
 
 TEST(Simplify, ErrorBoundLimitsTheDeviation) {
   const TriangleMesh original = make_builtin_object("sphere", 96);

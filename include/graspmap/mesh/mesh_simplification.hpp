@@ -31,14 +31,22 @@ struct SimplifiedMesh {
   double max_deviation = 0.0;
   /// meshoptimizer's own error estimate (m), which bounds what it collapsed by its quadrics.
   double estimated_error = 0.0;
+  /// Faces dropped after the collapses: pairs of faces on the same three vertices in opposite
+  /// orientations (zero-volume folds the simplifier can leave, which would make the copy
+  /// non-manifold). The copy can have that many faces fewer than asked for.
+  std::size_t folded_faces = 0;
 };
 
 /// Collapses edges of `mesh` (cleaned: welded vertices) until options.target_faces faces remain
-/// or the next collapse would exceed options.max_error. Vertices keep their exact coordinates
+/// or the next collapse would exceed options.max_error, then drops the folds it left (above).
+/// Vertices keep their exact coordinates
 /// (a collapse moves one vertex onto another), borders of open meshes stay in place, part labels
 /// are dropped (faces are new). InputError for bad options (neither bound, target_faces < 4 or
 /// not below the mesh's faces, max_error not finite and positive) and when a closed,
-/// consistently oriented mesh would not stay so (ask for more faces).
+/// consistently oriented mesh would not stay so: meshoptimizer 0.18 (Debian 12's) can leave
+/// edges shared by four faces beyond the folds dropped here (a 327,680-face icosphere: none at
+/// 2,000 or 5,000 faces, 2 to 38 such edges from 10,000 to 80,000), a defect fixed upstream
+/// later; the caller is told to try another count.
 SimplifiedMesh simplify_mesh(const TriangleMesh& mesh, const SimplifyOptions& options);
 
 }  // namespace graspmap
