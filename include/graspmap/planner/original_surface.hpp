@@ -34,10 +34,11 @@ struct OriginalSurface {
 
 /// Score slot, after the quality (add it last): the grasp found on the simplified copy, moved to
 /// the original and accepted only if it holds there. Each contact goes to the point of the
-/// original surface nearest to its fingertip sphere's centre (the finger chains' forward
-/// kinematics), with that face's normal; then, in this order (the first failure rejects and is
+/// original surface nearest to where its fingertip sphere touches the copy, with that face's
+/// normal; then, in this order (the first failure rejects and is
 /// counted):
-///  - "fingertip_rejected": the sphere does not touch its new contact within the configurator's
+///  - "fingertip_rejected": the sphere (its centre by the finger chains' forward kinematics)
+///    does not touch its new contact within the configurator's
 ///    position_tolerance (centre - radius * normal against the contact, the configurator's own
 ///    rule), or its pad leaves the friction cone of the original normal;
 ///  - "force_closure_rejected", "robustness_rejected": force closure of the moved contacts, and
