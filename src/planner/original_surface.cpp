@@ -72,9 +72,9 @@ std::vector<std::string> OriginalSurfaceStage::counters() const {
 // that face's normal. That point lies within the tolerance and the deviation of the original, so
 // the locator's search ends near its home cell; from the sphere's centre, a radius away, the
 // grid-only locator searched thousands of cells of a fine scan (measured: 20 ms per grasp at
-// 327,680 faces). The sphere must
-// touch it as the configurator's acceptance test demands on the planned mesh (within the position
-// tolerance, pad inside the friction cone); the configuration's fingertip points follow.
+// 327,680 faces). The sphere must touch it as the configurator's acceptance test demands on the
+// planned mesh (within the position tolerance, pad inside the friction cone); the
+// configuration's fingertip points follow.
 bool OriginalSurfaceStage::fingertips_touch(GraspCandidate& candidate) const {
   HandConfiguration& hand = *candidate.hand;
   const TriangleMesh& mesh = *original_.mesh;
