@@ -650,14 +650,39 @@ void check_stl(const std::string& path, std::string_view bytes) {
 void check_obj(const std::string& path, std::string_view bytes) {
   const auto fail = [&](const std::string& problem) { throw FileError(path, problem); };
   const std::filesystem::path folder = std::filesystem::path(path).parent_path();
-  LineReader lines(bytes, 0);
   std::string_view line;
+  // Positive vertex indices may name vertices defined further on (the importer resolves them
+  // after reading the whole file): count them all first.
+  long long vertices = 0;
+  for (LineReader count(bytes, 0); count.next(line);) {
+    const std::vector<std::string_view> w = words(line);
+    if (!w.empty() && w[0] == "v") ++vertices;
+  }
+  long long vertices_so_far = 0;
+  LineReader lines(bytes, 0);
   // The first vertex line with a colour (x y z r g b) and the first without, by line number.
   std::size_t coloured = 0, plain = 0;
   while (lines.next(line)) {
     const std::vector<std::string_view> w = words(line);
     if (w.empty()) continue;
     const std::string where = " (line " + std::to_string(lines.number()) + ")";
+    if (w[0] == "f" || w[0] == "l" || w[0] == "p") {
+      // Every vertex index in range: a face of a second object or group naming a vertex that
+      // does not exist made the importer throw and leak the meshes it had built (a clean error
+      // in Release, a leak under ASan). A negative index counts back from the last vertex read.
+      for (std::size_t k = 1; k < w.size(); ++k) {
+        const std::string_view token = w[k].substr(0, w[k].find('/'));
+        long long index = 0;
+        if (!whole_number(token, index))
+          fail("a face" + where + " names '" + printable(std::string(w[k]), 40) +
+               "', which is not a vertex index");
+        if (index == 0 || index > vertices || (index < 0 && -index > vertices_so_far))
+          fail("a face" + where + " names vertex " + std::to_string(index) + ", but " +
+               (index < 0 ? std::to_string(vertices_so_far) + " vertices precede it"
+                          : "the file has " + std::to_string(vertices) + " vertices") +
+               " (indices count from 1)");
+      }
+    }
     if (w[0] == "v") {
       // x y z, x y z w, or x y z r g b: the importer throws on other counts, and with colours
       // on some vertices only it indexed its colour list past its end and leaked.
@@ -665,6 +690,7 @@ void check_obj(const std::string& path, std::string_view bytes) {
       if (values != 3 && values != 4 && values != 6)
         fail("a vertex" + where + " has " + std::to_string(values) +
              " values; a vertex has 3 (x y z), 4 (x y z w) or 6 (x y z r g b)");
+      ++vertices_so_far;
       std::size_t& first = values == 6 ? coloured : plain;
       if (first == 0) first = lines.number();
       if (coloured != 0 && plain != 0)

@@ -63,6 +63,15 @@ TEST(BadMeshInput, AbsurdCoordinatesAndMaterialLibrariesAreRefused) {
   // faces after them), and colours on some vertices only.
   add("five_values.obj", "v 0 0 0\nv 1 0 0 5 6\nv 0 1 0\nf 1 2 3\n",
       "a vertex (line 2) has 5 values; a vertex has 3 (x y z), 4 (x y z w) or 6 (x y z r g b)");
+  // Found by fuzzing (regressions/mesh_obj): a face of a second object naming a vertex that
+  // does not exist; the importer threw and leaked the first object's mesh.
+  add("second_object.obj", "o a\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\no b\nf 1 2 9\n",
+      "a face (line 7) names vertex 9, but the file has 3 vertices (indices count from 1)");
+  add("back_too_far.obj", "v 0 0 0\nv 1 0 0\nf -1 -2 -3\nv 0 1 0\n",
+      "a face (line 3) names vertex -3, but 2 vertices precede it");
+  add("zero_index.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n", "names vertex 0");
+  add("word_index.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 three\n",
+      "names 'three', which is not a vertex index");
   add("two_values.obj", "v 0 0 0\nv 1 0\nv 0 1 0\nf 1 2 3\n", "a vertex (line 2) has 2 values");
   add("some_colours.obj", "v 0 0 0\nv 1 0 0 0.5 0.5 0.5\nv 0 1 0\nf 1 2 3\n",
       "vertex colours on some vertices only (line 2 has x y z r g b, line 1 has no colour)");
@@ -143,6 +152,10 @@ TEST(BadMeshInput, AbsurdCoordinatesAndMaterialLibrariesAreRefused) {
                     "v 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 0 1 0 0 0 1\nv 0 0 1 1 1 1\n"
                     "f 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
   EXPECT_EQ(load_mesh((dir / "coloured.obj").string()).mesh.num_faces(), 4u);
+  // A face may name a vertex defined after it (the importer resolves indices at the end).
+  test::write_bytes(dir / "forward.obj",
+                    "f 1 2 3\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf -4 -3 -1\n");
+  EXPECT_EQ(load_mesh((dir / "forward.obj").string()).mesh.num_faces(), 2u);
   test::write_bytes(dir / "homogeneous.obj", "v 0 0 0\nv 2 0 0 2\nv 0 1 0 1\nf 1 2 3\n");
   EXPECT_EQ(load_mesh((dir / "homogeneous.obj").string()).mesh.bounds().max().x(), 1.0);
 }
