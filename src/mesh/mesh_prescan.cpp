@@ -159,9 +159,19 @@ class PlyCheck {
       fail("not a PLY file (the first line is not 'ply')");
     bool format_seen = false;
     while (lines.next(line)) {
+      // Assimp's PLY reader looped forever seeking when a vertical tab followed end_header: the
+      // header is text of printable characters and tabs.
+      for (const char c : line)
+        if (static_cast<unsigned char>(c) < 0x20 && c != '\t')
+          fail("the PLY header (line " + std::to_string(lines.number()) +
+               ") holds a control character (byte " +
+               std::to_string(static_cast<unsigned char>(c)) + ")");
       const auto w = words(line);
       if (w.empty() || w[0] == "comment" || w[0] == "obj_info") continue;
       if (w[0] == "end_header") {
+        if (w.size() != 1)
+          fail("the PLY end_header line (line " + std::to_string(lines.number()) +
+               ") holds more than 'end_header': " + printable(line));
         body_ = lines.position();
         header_lines_ = lines.number();
         if (!format_seen) fail("the PLY header has no format line");
@@ -729,6 +739,20 @@ void check_obj(const std::string& path, std::string_view bytes) {
 /// Every base64 data URI holds only base64 characters: Assimp 5.2 leaked its decode buffer on
 /// any other byte.
 void check_data_uris(const std::string& path, std::string_view json) {
+  // Assimp keeps the offsets of a data URI's parts (media type, charset, base64, data) in a
+  // signed char each: past 127 bytes they wrap, the data pointer lands before the URI, and the
+  // decoder threw on the bytes there and leaked (a 140-character media type, from fuzzing).
+  constexpr std::string_view kScheme = "\"data:";
+  constexpr std::size_t kMaxHeader = 126;  ///< the comma's offset in the URI, at most
+  for (std::size_t at = json.find(kScheme); at != std::string_view::npos;
+       at = json.find(kScheme, at + 1)) {
+    const std::size_t uri = at + 1;
+    const std::size_t comma = json.find_first_of(",\"", uri + 5);
+    if (comma != std::string_view::npos && json[comma] == ',' && comma - uri > kMaxHeader)
+      throw FileError(path, "a data URI's header (before its comma) has " +
+                                std::to_string(comma - uri) + " characters, more than the " +
+                                std::to_string(kMaxHeader) + " the importer reads right");
+  }
   constexpr std::string_view kMarker = ";base64,";
   for (std::size_t at = json.find(kMarker); at != std::string_view::npos;
        at = json.find(kMarker, at + 1)) {

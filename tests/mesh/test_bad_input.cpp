@@ -146,6 +146,15 @@ TEST(BadMeshInput, AbsurdCoordinatesAndMaterialLibrariesAreRefused) {
       "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
       "0 0 0\n1 0 0\n0 1\x01 0\n3 0 1 2\n",
       "'1?' is not a number");
+  // Found by fuzzing (tests/fuzz/regressions/mesh_ply): a vertical tab after end_header made
+  // Assimp's reader seek forever.
+  add("tab_after_end_header.ply",
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\v\n"
+      "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",
+      "the PLY header (line 9) holds a control character (byte 11)");
+  add("data_after_end_header.ply", "ply\nformat ascii 1.0\ncomment x\nend_header 1 0 0\n",
+      "the PLY end_header line (line 4) holds more than 'end_header'");
   expect_clear_errors(cases);
   // Colours on every vertex, and a homogeneous w, still load.
   test::write_bytes(dir / "coloured.obj",
@@ -188,6 +197,16 @@ TEST(BadMeshInput, GltfPrimitivesTheImporterMishandlesAreRefused) {
   add("negative.gltf", square_gltf(5, "-1"), "triangle strip of -1 vertices");
   add("fraction.gltf", square_gltf(5, "2.5"), "triangle strip of 2.5 vertices");
   add("not_json.gltf", square_gltf(5, "4") + "}", "glTF: its JSON does not parse");
+  // Found by fuzzing (regressions/mesh_gltf): a long media type wrapped Assimp's offsets into
+  // the URI, and it decoded the bytes before it as base64 (a throw and a leak).
+  add(
+      "long_media_type.gltf",
+      [&] {
+        std::string text = square_gltf(4, "4");
+        const std::string type = "application/octet-stream";
+        return text.replace(text.find(type), type.size(), std::string(120, 'x') + type);
+      }(),
+      "a data URI's header (before its comma) has 156 characters, more than the 126");
   // Found by fuzzing (tests/fuzz/regressions/mesh_glb): a line loop with indices and no POSITION
   // made Assimp dereference a null accessor; indices that are not scalars made it leak.
   const auto edited = [](std::string text, const std::string& from, const std::string& to) {
