@@ -332,6 +332,12 @@ void check_name(const char* name, const char* what, const std::string& source) {
 /// Checks the XML and the link tree before urdfdom sees them: clearer messages (line numbers,
 /// the names involved), and urdfdom 3.0 leaks its half-built model on a tree with a loop.
 void check_xml_tree(const std::string& xml, const std::string& source) {
+  // TinyXML (urdfdom's parser) skips a UTF-8 sequence by the length its first byte announces,
+  // past the text's end when the file ends inside one (a heap overflow, from fuzzing): the
+  // text must be UTF-8, as XML without an encoding declaration is.
+  if (const auto offset = invalid_utf8_offset(xml))
+    throw FileError(source, "not UTF-8 text: byte " + std::to_string(*offset) +
+                                " starts no valid UTF-8 character (a URDF is UTF-8 XML)");
   check_xml_depth(xml, source);
   TiXmlDocument document;
   document.Parse(xml.c_str());

@@ -69,6 +69,22 @@ TEST(UrdfErrors, EmptyAndMalformedXml) {
   EXPECT_NE(bad_limit.find("invalid URDF"), std::string::npos) << bad_limit;
 }
 
+// Found by fuzzing (tests/fuzz/regressions/urdf): a file ending inside a UTF-8 sequence made
+// TinyXML read past the text's end; bytes that are not UTF-8 are refused before it parses.
+TEST(UrdfErrors, TextThatIsNotUtf8IsRefused) {
+  const fs::path dir = test::temp_dir("urdf_utf8");
+  write(dir / "cut.urdf", "<robot name=\"r\"><link name=\"a\"/></robot>\n<!-- DLR Hand\xe0");
+  const std::string cut = load_error(dir / "cut.urdf");
+  EXPECT_NE(cut.find("not UTF-8 text: byte 54 starts no valid UTF-8 character"), std::string::npos)
+      << cut;
+  write(dir / "latin1.urdf", "<robot name=\"r\xe9\"><link name=\"a\"/></robot>");
+  EXPECT_NE(load_error(dir / "latin1.urdf").find("not UTF-8 text: byte 14"), std::string::npos);
+  // UTF-8 in names and comments is fine.
+  write(dir / "utf8.urdf",
+        "<robot name=\"r\xc3\xa9\"><!-- \xe2\x9c\x93 --><link name=\"a\"/></robot>");
+  EXPECT_NO_THROW(KinematicModel::load(dir / "utf8.urdf"));
+}
+
 std::string with_geometry(const std::string& geometry) {
   std::string text = kTwoLinks;
   text.replace(text.find("MESH"), 4, geometry);
@@ -167,7 +183,8 @@ TEST(UrdfErrors, ValuesOutsidePhysicalRangesAreRefusedWithTheElementNamed) {
 }
 
 TEST(UrdfErrors, NamesThatAreNotUtf8AreRefused) {
-  // They reached JSON output (arm info), where nlohmann threw: an internal error, exit 3.
+  // They reached JSON output (arm info), where nlohmann threw: an internal error, exit 3. Now
+  // the whole text is checked before TinyXML reads it.
   const fs::path dir = test::temp_dir("urdf_utf8");
   std::string text = kTwoLinks;
   text.replace(text.find("MESH"), 4, "<sphere radius=\"0.1\"/>");
@@ -175,7 +192,9 @@ TEST(UrdfErrors, NamesThatAreNotUtf8AreRefused) {
   text.replace(text.find("link=\"b\""), 8, "link=\"b\xff\"");
   write(dir / "bytes.urdf", text);
   const std::string message = load_error(dir / "bytes.urdf");
-  EXPECT_NE(message.find("link name 'b?' is not valid UTF-8"), std::string::npos) << message;
+  EXPECT_NE(message.find("not UTF-8 text: byte 51 starts no valid UTF-8 character"),
+            std::string::npos)
+      << message;
 }
 
 TEST(UrdfErrors, LoopAndUnknownLinks) {
