@@ -727,7 +727,13 @@ void check_obj(const std::string& path, std::string_view bytes) {
           folder.empty() ? std::filesystem::path(name) : folder / std::filesystem::path(name);
       std::error_code ec;
       const auto status = std::filesystem::status(library, ec);
-      if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
+      // A name ending in a separator or a dot component is a folder whether or not it exists:
+      // the importer opened the folder around it (fuzzing: 'mtllib mis/' leaked like a folder).
+      const std::string_view last =
+          name.substr(std::min(name.size(), name.find_last_of("/\\") + 1));
+      const bool folder_name = last.empty() || last == "." || last == "..";
+      if (folder_name ||
+          (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)))
         fail("mtllib" + where + " names '" + printable(std::string(name), 200) +
              "', which is not a regular file (a material library must be one)");
     }

@@ -87,6 +87,12 @@ TEST(BadMeshInput, AbsurdCoordinatesAndMaterialLibrariesAreRefused) {
   std::filesystem::create_directories(dir / "materials");
   add("mtllib_folder.obj", "mtllib materials\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n",
       "mtllib (line 1) names 'materials', which is not a regular file");
+  // Found by fuzzing (regressions/mesh_obj): a name ending in '/' made the importer open the
+  // folder around it, missing or not, and leak the same way.
+  add("mtllib_slash.obj", "mtllib mis/\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n",
+      "mtllib (line 1) names 'mis/', which is not a regular file");
+  add("mtllib_dots.obj", "mtllib mis/..\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n",
+      "names 'mis/..', which is not a regular file");
   // A FIFO: the importer blocked forever reading it.
   ASSERT_EQ(::mkfifo((dir / "pipe.mtl").c_str(), 0600) == 0 || errno == EEXIST, true);
   add("mtllib_fifo.obj", "mtllib pipe.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n",
