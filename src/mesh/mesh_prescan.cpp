@@ -317,6 +317,14 @@ class PlyCheck {
         std::vector<std::string_view> w;
         do {
           if (!lines.next(line)) truncated(e, i);
+          // Assimp's reader does not take a form feed or a vertical tab for a separator as this
+          // check does: "2\f 1" became other indices, a degenerate face or an aborting assert in
+          // its triangulation (fuzzing). Values are separated by spaces and tabs.
+          for (const char c : line)
+            if (static_cast<unsigned char>(c) < 0x20 && c != '\t')
+              fail(where(e, i) + " (line " + count_text(header_lines_ + lines.number()) +
+                   ") holds a control character (byte " +
+                   std::to_string(static_cast<unsigned char>(c)) + ")");
           w = words(line);
         } while (w.empty());
         std::size_t next = 0;

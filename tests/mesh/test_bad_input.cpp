@@ -146,12 +146,14 @@ TEST(BadMeshInput, AbsurdCoordinatesAndMaterialLibrariesAreRefused) {
       "property float y\nproperty float z\nelement face 1\nproperty list uchar int "
       "vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",
       "a second PLY format line");
-  // Found by fuzzing (tests/fuzz/regressions/mesh_ply): Assimp leaked on a word among the values.
+  // Found by fuzzing (tests/fuzz/regressions/mesh_ply): Assimp leaked on a word among the values
+  // (this one holds a control character, refused as such; a word without one is refused as not
+  // a number).
   add("word.ply",
       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
       "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
       "0 0 0\n1 0 0\n0 1\x01 0\n3 0 1 2\n",
-      "'1?' is not a number");
+      "'vertex' element 2 (line 12) holds a control character (byte 1)");
   // Found by fuzzing (tests/fuzz/regressions/mesh_ply): a vertical tab after end_header made
   // Assimp's reader seek forever.
   add("tab_after_end_header.ply",
@@ -159,6 +161,13 @@ TEST(BadMeshInput, AbsurdCoordinatesAndMaterialLibrariesAreRefused) {
       "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\v\n"
       "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",
       "the PLY header (line 9) holds a control character (byte 11)");
+  // Found by fuzzing (regressions/mesh_ply): a form feed among a vertex's values; Assimp read
+  // the values around it otherwise and aborted in its triangulation.
+  add("form_feed.ply",
+      "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 2\nproperty list uchar int vertex_indices\nend_header\n"
+      "0 0 0\n1 0 0\n0 1 0\n01\f 0 31\n3 0 1 3\n3 0 3 2\n",
+      "'vertex' element 3 (line 13) holds a control character (byte 12)");
   add("data_after_end_header.ply", "ply\nformat ascii 1.0\ncomment x\nend_header 1 0 0\n",
       "the PLY end_header line (line 4) holds more than 'end_header'");
   expect_clear_errors(cases);
