@@ -56,6 +56,14 @@ std::vector<std::string_view> words(std::string_view line) {
   }
 }
 
+/// The first word of a line ("" for a blank one), without splitting the rest.
+std::string_view first_word(std::string_view line) {
+  const std::size_t begin = line.find_first_not_of(" \t\r\f\v");
+  if (begin == std::string_view::npos) return {};
+  const std::size_t end = std::min(line.find_first_of(" \t\r\f\v", begin), line.size());
+  return line.substr(begin, end - begin);
+}
+
 /// A whole number token (a sign allowed), or false.
 bool whole_number(std::string_view word, long long& value) {
   if (!word.empty() && word.front() == '+') word.remove_prefix(1);
@@ -672,10 +680,8 @@ void check_obj(const std::string& path, std::string_view bytes) {
   // Positive vertex indices may name vertices defined further on (the importer resolves them
   // after reading the whole file): count them all first.
   long long vertices = 0;
-  for (LineReader count(bytes, 0); count.next(line);) {
-    const std::vector<std::string_view> w = words(line);
-    if (!w.empty() && w[0] == "v") ++vertices;
-  }
+  for (LineReader count(bytes, 0); count.next(line);)
+    if (first_word(line) == "v") ++vertices;
   long long vertices_so_far = 0;
   LineReader lines(bytes, 0);
   // The first vertex line with a colour (x y z r g b) and the first without, by line number.
@@ -683,7 +689,8 @@ void check_obj(const std::string& path, std::string_view bytes) {
   while (lines.next(line)) {
     const std::vector<std::string_view> w = words(line);
     if (w.empty()) continue;
-    const std::string where = " (line " + std::to_string(lines.number()) + ")";
+    // Built only for a message: the check reads every line of scans with millions of them.
+    const auto where = [&] { return " (line " + std::to_string(lines.number()) + ")"; };
     if (w[0] == "f" || w[0] == "l" || w[0] == "p") {
       // Every vertex index in range: a face of a second object or group naming a vertex that
       // does not exist made the importer throw and leak the meshes it had built (a clean error
@@ -692,10 +699,10 @@ void check_obj(const std::string& path, std::string_view bytes) {
         const std::string_view token = w[k].substr(0, w[k].find('/'));
         long long index = 0;
         if (!whole_number(token, index))
-          fail("a face" + where + " names '" + printable(std::string(w[k]), 40) +
+          fail("a face" + where() + " names '" + printable(std::string(w[k]), 40) +
                "', which is not a vertex index");
         if (index == 0 || index > vertices || (index < 0 && -index > vertices_so_far))
-          fail("a face" + where + " names vertex " + std::to_string(index) + ", but " +
+          fail("a face" + where() + " names vertex " + std::to_string(index) + ", but " +
                (index < 0 ? std::to_string(vertices_so_far) + " vertices precede it"
                           : "the file has " + std::to_string(vertices) + " vertices") +
                " (indices count from 1)");
@@ -706,7 +713,7 @@ void check_obj(const std::string& path, std::string_view bytes) {
       // on some vertices only it indexed its colour list past its end and leaked.
       const std::size_t values = w.size() - 1;
       if (values != 3 && values != 4 && values != 6)
-        fail("a vertex" + where + " has " + std::to_string(values) +
+        fail("a vertex" + where() + " has " + std::to_string(values) +
              " values; a vertex has 3 (x y z), 4 (x y z w) or 6 (x y z r g b)");
       ++vertices_so_far;
       std::size_t& first = values == 6 ? coloured : plain;
@@ -719,10 +726,10 @@ void check_obj(const std::string& path, std::string_view bytes) {
     if (w[0] == "v" || w[0] == "vn" || w[0] == "vt" || w[0] == "vp") {
       for (std::size_t k = 1; k < w.size(); ++k) {
         if (w[k].size() > kMaxNumberLength || integer_digits(w[k]) > kMaxIntegerDigits)
-          fail("a coordinate" + where + " has " + std::to_string(w[k].size()) +
+          fail("a coordinate" + where() + " has " + std::to_string(w[k].size()) +
                " characters, more digits than the importer reads right");
         if (!real_number(w[k]))
-          fail("a coordinate" + where + " is not a number: '" + printable(std::string(w[k]), 40) +
+          fail("a coordinate" + where() + " is not a number: '" + printable(std::string(w[k]), 40) +
                "'");
       }
     } else if (w[0] == "mtllib" && w.size() > 1) {
@@ -742,7 +749,7 @@ void check_obj(const std::string& path, std::string_view bytes) {
       const bool folder_name = last.empty() || last == "." || last == "..";
       if (folder_name ||
           (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)))
-        fail("mtllib" + where + " names '" + printable(std::string(name), 200) +
+        fail("mtllib" + where() + " names '" + printable(std::string(name), 200) +
              "', which is not a regular file (a material library must be one)");
     }
   }
