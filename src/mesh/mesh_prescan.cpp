@@ -64,6 +64,15 @@ std::string_view first_word(std::string_view line) {
   return line.substr(begin, end - begin);
 }
 
+/// The first control character of a line (a byte below 0x20 other than a tab), or -1. Assimp's
+/// text readers disagree with `words` about form feeds, vertical tabs and lone carriage returns
+/// (some end a line there, some read them inside a number), so text lines hold none of them.
+int control_character(std::string_view line) {
+  for (const char c : line)
+    if (static_cast<unsigned char>(c) < 0x20 && c != '\t') return static_cast<unsigned char>(c);
+  return -1;
+}
+
 /// A whole number token (a sign allowed), or false.
 bool whole_number(std::string_view word, long long& value) {
   if (!word.empty() && word.front() == '+') word.remove_prefix(1);
@@ -169,11 +178,9 @@ class PlyCheck {
     while (lines.next(line)) {
       // Assimp's PLY reader looped forever seeking when a vertical tab followed end_header: the
       // header is text of printable characters and tabs.
-      for (const char c : line)
-        if (static_cast<unsigned char>(c) < 0x20 && c != '\t')
-          fail("the PLY header (line " + std::to_string(lines.number()) +
-               ") holds a control character (byte " +
-               std::to_string(static_cast<unsigned char>(c)) + ")");
+      if (const int c = control_character(line); c >= 0)
+        fail("the PLY header (line " + std::to_string(lines.number()) +
+             ") holds a control character (byte " + std::to_string(c) + ")");
       const auto w = words(line);
       if (w.empty() || w[0] == "comment" || w[0] == "obj_info") continue;
       if (w[0] == "end_header") {
@@ -328,11 +335,9 @@ class PlyCheck {
           // Assimp's reader does not take a form feed or a vertical tab for a separator as this
           // check does: "2\f 1" became other indices, a degenerate face or an aborting assert in
           // its triangulation (fuzzing). Values are separated by spaces and tabs.
-          for (const char c : line)
-            if (static_cast<unsigned char>(c) < 0x20 && c != '\t')
-              fail(where(e, i) + " (line " + count_text(header_lines_ + lines.number()) +
-                   ") holds a control character (byte " +
-                   std::to_string(static_cast<unsigned char>(c)) + ")");
+          if (const int c = control_character(line); c >= 0)
+            fail(where(e, i) + " (line " + count_text(header_lines_ + lines.number()) +
+                 ") holds a control character (byte " + std::to_string(c) + ")");
           w = words(line);
         } while (w.empty());
         std::size_t next = 0;
@@ -394,6 +399,9 @@ void check_off(const std::string& path, std::string_view bytes) {
   std::vector<std::string_view> w;
   const auto next_content = [&]() {
     while (lines.next(line)) {
+      if (const int c = control_character(line); c >= 0)
+        fail("line " + std::to_string(lines.number()) + " holds a control character (byte " +
+             std::to_string(c) + "; lines end in \\n or \\r\\n, spaces or tabs separate words)");
       w = words(line);
       if (!w.empty() && w[0].front() != '#') return true;
     }
@@ -539,11 +547,9 @@ void check_ascii_stl(const std::string& path, std::string_view bytes) {
            stl_number(w[first + 2]);
   };
   for (; lines.next(line); begin = lines.position()) {
-    for (const char c : line)
-      if (static_cast<unsigned char>(c) < 0x20 && c != '\t')
-        fail("ASCII STL" + at() + " holds a control character (byte " +
-             count_text(static_cast<unsigned char>(c)) +
-             "; lines end in \\n or \\r\\n, spaces or tabs separate words)");
+    if (const int c = control_character(line); c >= 0)
+      fail("ASCII STL" + at() + " holds a control character (byte " + count_text(c) +
+           "; lines end in \\n or \\r\\n, spaces or tabs separate words)");
     const std::vector<std::string_view> w = words(line);
     if (w.empty()) {
       if (lines.number() == 1) fail("ASCII STL: the first line must begin with 'solid'");
@@ -687,10 +693,13 @@ void check_obj(const std::string& path, std::string_view bytes) {
   // The first vertex line with a colour (x y z r g b) and the first without, by line number.
   std::size_t coloured = 0, plain = 0;
   while (lines.next(line)) {
-    const std::vector<std::string_view> w = words(line);
-    if (w.empty()) continue;
     // Built only for a message: the check reads every line of scans with millions of them.
     const auto where = [&] { return " (line " + std::to_string(lines.number()) + ")"; };
+    if (const int c = control_character(line); c >= 0)
+      fail("a line" + where() + " holds a control character (byte " + std::to_string(c) +
+           "; lines end in \\n or \\r\\n, spaces or tabs separate words)");
+    const std::vector<std::string_view> w = words(line);
+    if (w.empty()) continue;
     if (w[0] == "f" || w[0] == "l" || w[0] == "p") {
       // Every vertex index in range: a face of a second object or group naming a vertex that
       // does not exist made the importer throw and leak the meshes it had built (a clean error

@@ -168,6 +168,18 @@ TEST(BadMeshInput, AbsurdCoordinatesAndMaterialLibrariesAreRefused) {
       "property float z\nelement face 2\nproperty list uchar int vertex_indices\nend_header\n"
       "0 0 0\n1 0 0\n0 1 0\n01\f 0 31\n3 0 1 3\n3 0 3 2\n",
       "'vertex' element 3 (line 13) holds a control character (byte 12)");
+  // Assimp's OBJ and OFF readers end a line or a number at other control characters than the
+  // pre-scan's word splitting does (as its PLY reader did above): text lines hold none of them.
+  add("form_feed.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2\f 3\n",
+      "a line (line 4) holds a control character (byte 12");
+  add("vertical_tab.obj", "v 0 0 0\nv 1 0\v 0\nv 0 1 0\nf 1 2 3\n",
+      "a line (line 2) holds a control character (byte 11");
+  add("lone_carriage_return.obj", "v 0 0 0\rv 1 0 0\nv 0 1 0\nf 1 2 3\n",
+      "a line (line 1) holds a control character (byte 13");
+  add("nul.obj", std::string("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\0\n", 33),
+      "a line (line 4) holds a control character (byte 0");
+  add("form_feed.off", "OFF\n3 1 0\n0 0 0\n1 0\f 0\n0 1 0\n3 0 1 2\n",
+      "line 4 holds a control character (byte 12");
   add("data_after_end_header.ply", "ply\nformat ascii 1.0\ncomment x\nend_header 1 0 0\n",
       "the PLY end_header line (line 4) holds more than 'end_header'");
   expect_clear_errors(cases);
