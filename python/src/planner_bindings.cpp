@@ -158,6 +158,8 @@ PlannerSetup planner_setup(Options& options, ContactSampling sampling, bool self
   HandAwareOptions& hand_aware = setup.hand_aware;
   hand_aware.touch_tolerance =
       options.real("touch_tolerance", hand_aware.touch_tolerance, 1e-4, 0.05);
+  hand_aware.fallback_touch_tolerance =
+      options.real("fallback_touch_tolerance", hand_aware.fallback_touch_tolerance, 0.0, 0.05);
   hand_aware.finger_samples = static_cast<std::size_t>(options.integer(
       "finger_samples", static_cast<long long>(hand_aware.finger_samples), 1, 1000000));
   hand_aware.anchor_fraction =

@@ -28,6 +28,12 @@ void PlannerSetupOptions::add_to(CLI::App& command, ContactSampling sampling) {
       ->check(finite_range(1e-4, 0.05))
       ->capture_default_str();
   command
+      .add_option("--fallback-touch-tolerance", setup.hand_aware.fallback_touch_tolerance,
+                  "hand sampler: a finger with no library sample within --touch-tolerance takes "
+                  "one within this distance (m) instead (0: none)")
+      ->check(finite_range(0.0, 0.05))
+      ->capture_default_str();
+  command
       .add_option("--finger-samples", setup.hand_aware.finger_samples,
                   "hand sampler: library samples searched per finger and proposal")
       ->check(CLI::Range(1, 1000000))

@@ -33,6 +33,12 @@ struct TouchScratch final : StageScratch {
   /// patch below it.
   std::vector<std::pair<std::uint64_t, std::uint32_t>> touching;
   std::vector<std::uint32_t> patch_starts;  ///< where each patch's samples start in `touching`
+  /// Samples of the finger's search so far within the fallback tolerance only, keyed as
+  /// `touching`: drawn from when no sample touches within the tight tolerance.
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> loose;
+  /// Samples of the search whose node distance only the fallback tolerance passes: screened
+  /// fully only if no sample touches within the tight tolerance.
+  std::vector<std::uint32_t> deferred;
   /// Per library sample: `near_stamp` when the ball tree kept it for the current palm pose
   /// and finger (a stamp per collection instead of clearing a flag per sample).
   std::vector<std::uint32_t> near;
@@ -50,6 +56,12 @@ struct TouchScratch final : StageScratch {
 void HandAwareOptions::validate() const {
   if (!std::isfinite(touch_tolerance) || touch_tolerance <= 0.0 || touch_tolerance > 0.05)
     throw InputError("hand-aware sampler: touch_tolerance must be in (0, 0.05] m");
+  if (!std::isfinite(fallback_touch_tolerance) ||
+      (fallback_touch_tolerance != 0.0 &&
+       (fallback_touch_tolerance < touch_tolerance || fallback_touch_tolerance > 0.05)))
+    throw InputError(
+        "hand-aware sampler: fallback_touch_tolerance must be 0 (none) or in [touch_tolerance, "
+        "0.05] m");
   if (finger_samples < 1 || finger_samples > 1'000'000)
     throw InputError("hand-aware sampler: finger_samples must be in [1, 1000000]");
   if (contact_tries < 1 || contact_tries > 1000)
@@ -235,6 +247,8 @@ bool HandAwareGenerationStage::touch(std::size_t finger, const Eigen::Isometry3d
   const std::size_t first = rng.below(size);
   auto& work = *static_cast<TouchScratch*>(scratch);
   work.near_valid = false;
+  work.loose.clear();
+  work.deferred.clear();
   for (std::size_t scanned = 0; scanned < budget; scanned += window) {
     const std::size_t count = std::min(window, budget - scanned);
     // The first window is screened sample by sample (most fingers touch there); a finger that
@@ -242,9 +256,15 @@ bool HandAwareGenerationStage::touch(std::size_t finger, const Eigen::Isometry3d
     if (scanned > 0 && options_.library_tree && !work.near_valid)
       collect_near_samples(finger, palm, scratch);
     screen_samples(finger, palm, (first + scanned) % size, count, scratch);
-    if (draw_touching(finger, palm, contact, sample, scratch, rng)) return true;
+    if (draw_touching(finger, palm, options_.touch_tolerance, contact, sample, scratch, rng))
+      return true;
   }
-  return false;
+  for (const std::uint32_t k : work.deferred) screen_sample(finger, palm, k, false, work);
+  if (work.loose.empty()) return false;
+  work.touching.swap(work.loose);
+  group_by_patch(work);
+  return draw_touching(finger, palm, options_.fallback_touch_tolerance, contact, sample, scratch,
+                       rng);
 }
 
 void HandAwareGenerationStage::collect_near_samples(std::size_t finger,
@@ -265,7 +285,7 @@ void HandAwareGenerationStage::collect_near_samples(std::size_t finger,
   // distances of points within r of a ball's centre differ from the centre's by at most
   // r + sqrt(3) * spacing: a ball further than that from passing holds no sample that passes.
   // (The micrometre covers the field's float storage.)
-  const double margin = node_screen() + std::sqrt(3.0) * field_->spacing() + 1e-6;
+  const double margin = node_screen(screen_tolerance()) + std::sqrt(3.0) * field_->spacing() + 1e-6;
   const BallTree& tree = trees_[finger];
   tree.visit(
       [&](const Eigen::Vector3d& center, double ball) {
@@ -282,51 +302,66 @@ void HandAwareGenerationStage::screen_samples(std::size_t finger, const Eigen::I
                                               std::size_t first, std::size_t count,
                                               StageScratch* scratch) const {
   auto& work = *static_cast<TouchScratch*>(scratch);
-  auto& touching = work.touching;
-  touching.clear();
-  const double radius = configurator_->hand().fingers()[finger].tip.radius;
-  const double tolerance = options_.touch_tolerance;
-  // Two screens before the exact test: the nearest grid node's distance (one read; within
-  // spacing * sqrt(3) / 2 of the true distance), then the trilinear field and its gradient
-  // (off by a fraction of the spacing near the surface).
-  const double spacing = field_->spacing();
-  const double node_screen = this->node_screen();
-  const double field_screen = tolerance + 0.5 * spacing;
-  const double band = field_->band();
-  const std::vector<Eigen::Vector3d>& centers = centers_[finger];
-  const std::vector<Eigen::Vector3d>& pads = pads_[finger];
-  const std::size_t size = centers.size();
-  const auto screen = [&](std::size_t k) {
-    const Eigen::Vector3d center = palm * centers[k];
-    if (!reach_box_.contains(center)) return;
-    const double coarse = field_->node_distance(center);
-    if (coarse >= band || std::abs(coarse - radius) > node_screen) return;
-    Eigen::Vector3d gradient;
-    const double distance = field_->distance(center, gradient);
-    if (std::abs(distance - radius) > field_screen) return;
-    // The field's gradient points away from the surface, along the outward normal there: the
-    // pad must push against it, within the cone (with slack for the gradient's error).
-    const double length = gradient.norm();
-    if (!(length > 0.0) ||
-        -(palm.linear() * pads[k]).dot(gradient) < kConeSlack * cos_cone_ * length)
-      return;
-    // Samples that cut into a finger chosen before are no candidates: dropping them here, not
-    // after the draw, keeps every try on a sample the hand can take (the ring finger, chosen
-    // last, found none in its tries on the sphere).
-    if (apart_ && !apart(finger, finger_spheres(finger, k, palm, work.spheres), work.chosen))
-      return;
-    touching.emplace_back(cell_key(center - (distance / length) * gradient, patch_size_),
-                          static_cast<std::uint32_t>(k));
-  };
+  work.touching.clear();
+  const std::size_t size = centers_[finger].size();
   // With a collection (collect_near_samples) only the samples the ball tree kept: the same
   // samples pass as in a screen of the whole window, in the same order.
   const std::uint32_t* near = work.near_valid ? work.near.data() : nullptr;
   for (std::size_t i = 0; i < count; ++i) {
     const std::size_t k = first + i < size ? first + i : first + i - size;
-    if (near == nullptr || near[k] == work.near_stamp) screen(k);
+    if (near == nullptr || near[k] == work.near_stamp) screen_sample(finger, palm, k, true, work);
   }
+  group_by_patch(work);
+}
+
+void HandAwareGenerationStage::screen_sample(std::size_t finger, const Eigen::Isometry3d& palm,
+                                             std::size_t k, bool defer,
+                                             StageScratch& scratch) const {
+  auto& work = static_cast<TouchScratch&>(scratch);
+  const double radius = configurator_->hand().fingers()[finger].tip.radius;
+  // Two screens before the exact test: the nearest grid node's distance (one read; within
+  // spacing * sqrt(3) / 2 of the true distance), then the trilinear field and its gradient
+  // (off by a fraction of the spacing near the surface). Each at the widest tolerance; a
+  // sample within the tight one joins `touching`, one within the fallback's only `loose`.
+  const double spacing = field_->spacing();
+  const double tight_node_screen = node_screen(options_.touch_tolerance);
+  const Eigen::Vector3d center = palm * centers_[finger][k];
+  if (!reach_box_.contains(center)) return;
+  const double coarse = field_->node_distance(center);
+  const double node_off = std::abs(coarse - radius);
+  if (coarse >= field_->band() || node_off > node_screen(screen_tolerance())) return;
+  // A sample only the fallback could take waits, unscreened, until the tight search failed:
+  // screening it at once cost 35-60 % more time where the fallback is never needed.
+  if (defer && node_off > tight_node_screen) {
+    work.deferred.push_back(static_cast<std::uint32_t>(k));
+    return;
+  }
+  Eigen::Vector3d gradient;
+  const double distance = field_->distance(center, gradient);
+  const double field_off = std::abs(distance - radius);
+  if (field_off > screen_tolerance() + 0.5 * spacing) return;
+  // The field's gradient points away from the surface, along the outward normal there: the
+  // pad must push against it, within the cone (with slack for the gradient's error).
+  const double length = gradient.norm();
+  if (!(length > 0.0) ||
+      -(palm.linear() * pads_[finger][k]).dot(gradient) < kConeSlack * cos_cone_ * length)
+    return;
+  // Samples that cut into a finger chosen before are no candidates: dropping them here, not
+  // after the draw, keeps every try on a sample the hand can take (the ring finger, chosen
+  // last, found none in its tries on the sphere).
+  if (apart_ && !apart(finger, finger_spheres(finger, k, palm, work.spheres), work.chosen)) return;
+  const bool tight =
+      node_off <= tight_node_screen && field_off <= options_.touch_tolerance + 0.5 * spacing;
+  (tight ? work.touching : work.loose)
+      .emplace_back(cell_key(center - (distance / length) * gradient, patch_size_),
+                    static_cast<std::uint32_t>(k));
+}
+
+void HandAwareGenerationStage::group_by_patch(StageScratch& scratch) {
   // Group the touching samples by the surface patch below them: a draw picks a patch, then a
   // sample in it.
+  auto& work = static_cast<TouchScratch&>(scratch);
+  auto& touching = work.touching;
   std::sort(touching.begin(), touching.end());
   auto& starts = work.patch_starts;
   starts.clear();
@@ -336,8 +371,9 @@ void HandAwareGenerationStage::screen_samples(std::size_t finger, const Eigen::I
 }
 
 bool HandAwareGenerationStage::draw_touching(std::size_t finger, const Eigen::Isometry3d& palm,
-                                             Contact& contact, std::size_t& sample,
-                                             StageScratch* scratch, Rng& rng) const {
+                                             double tolerance, Contact& contact,
+                                             std::size_t& sample, StageScratch* scratch,
+                                             Rng& rng) const {
   auto& work = *static_cast<TouchScratch*>(scratch);
   auto& touching = work.touching;
   auto& starts = work.patch_starts;
@@ -366,7 +402,7 @@ bool HandAwareGenerationStage::draw_touching(std::size_t finger, const Eigen::Is
     if (!(gradient.norm() > 0.0)) continue;
     const SurfacePoint nearest = locator_->closest(center - estimate * gradient.normalized());
     const double gap = (center - nearest.point).norm() - radius;
-    if (std::abs(gap) > options_.touch_tolerance) continue;
+    if (std::abs(gap) > tolerance) continue;
     const Eigen::Vector3d& normal = mesh_->normal(nearest.face);
     // The sphere must sit outside the face it touches and push into it within the cone.
     if ((center - nearest.point).dot(normal) <= 0.0) continue;

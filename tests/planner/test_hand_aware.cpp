@@ -167,15 +167,22 @@ SurfacePoint nearest_by_scan(const TriangleMesh& mesh, const Eigen::Vector3d& p)
 // anchor finger's sphere sits exactly on its contact with the pad along the inward normal; every
 // other finger's sphere nearly touches its contact from outside, no surface is much nearer to
 // it, and the pad pushes within the friction cone.
-TEST(HandAware, ProposalsAreContactsTheStartNearlyTakes) {
+// With the fallback (default) a finger's gap is within the fallback tolerance, without it
+// within the touch tolerance.
+class ProposalGaps : public ::testing::TestWithParam<double> {};
+
+TEST_P(ProposalGaps, ProposalsAreContactsTheStartNearlyTakes) {
   const auto mesh = builtin("mug");
   const auto hand = HandModel::load_default();
   const PlanningContext context = PlanningContext::create(mesh, hand, hand_setup());
+  HandAwareOptions options;
+  options.fallback_touch_tolerance = GetParam();
   const HandAwareGenerationStage stage(context.mesh, context.locator, context.distance_field,
                                        std::make_shared<const UniformFaceSampler>(*mesh),
-                                       context.configurator, *context.evaluator);
+                                       context.configurator, *context.evaluator, options);
   const auto scratch = stage.make_scratch();
-  const double tolerance = stage.options().touch_tolerance;
+  const double tolerance = std::max(options.touch_tolerance, options.fallback_touch_tolerance);
+  std::size_t beyond_touch_tolerance = 0;
   const double cos_cone = std::cos(std::atan(0.5));
   GraspCandidate candidate;
   std::size_t accepted = 0;
@@ -220,6 +227,7 @@ TEST(HandAware, ProposalsAreContactsTheStartNearlyTakes) {
         continue;
       }
       EXPECT_LE(std::abs(gap), tolerance + 1e-9);
+      if (std::abs(gap) > options.touch_tolerance) ++beyond_touch_tolerance;
       EXPECT_GT((center - contact.point).dot(contact.normal), 0.0);
       // On the surface (by a scan of every face, not the locator's grid), and no other part
       // of the surface much nearer to the sphere: it touches there, not elsewhere first.
@@ -230,7 +238,14 @@ TEST(HandAware, ProposalsAreContactsTheStartNearlyTakes) {
     EXPECT_GE(anchors, 1u);
   }
   EXPECT_GT(accepted, attempts / 100);
+  // The fallback is used, and only when there is one.
+  if (options.fallback_touch_tolerance == 0.0) EXPECT_EQ(beyond_touch_tolerance, 0u);
+  if (options.fallback_touch_tolerance > 0.0 && !test::kSanitized)
+    EXPECT_GT(beyond_touch_tolerance, 0u);
 }
+
+INSTANTIATE_TEST_SUITE_P(HandAware, ProposalGaps,
+                         ::testing::Values(0.0, HandAwareOptions{}.fallback_touch_tolerance));
 
 // The ball tree over the library rules out only samples the per-sample screen rejects: with it
 // and without it (every sample of every window tested) the stage proposes the same contacts,
@@ -416,6 +431,15 @@ TEST(HandAware, RejectsBadOptions) {
         << gap;
   }
   setup.hand_aware.finger_gap = 0.003;
+  // The fallback is 0 (none) or at least the touch tolerance, at most 5 cm.
+  for (const double fallback : {-0.001, 0.002, 0.06, std::nan("")}) {
+    setup.hand_aware.fallback_touch_tolerance = fallback;
+    EXPECT_THROW(PlanningContext::create(mesh, HandModel::load_default(), setup), InputError)
+        << fallback;
+  }
+  setup.hand_aware.fallback_touch_tolerance = 0.0;
+  EXPECT_NO_THROW(PlanningContext::create(mesh, HandModel::load_default(), setup));
+  setup.hand_aware.fallback_touch_tolerance = 0.008;
   for (const double fraction : {0.0, -0.5, 1.5, std::nan("")}) {
     setup.hand_aware.anchor_fraction = fraction;
     EXPECT_THROW(PlanningContext::create(mesh, HandModel::load_default(), setup), InputError)

@@ -2,6 +2,7 @@
 
 // Hand-aware contact generation: contact sets the hand can nearly take by construction.
 
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -21,6 +22,12 @@ struct HandAwareOptions {
   /// A library sample of a finger touches the surface when its fingertip sphere is within this
   /// distance (m) of touching it: the configurator closes the rest from the proposal's start.
   double touch_tolerance = 0.003;
+  /// A finger with no library sample within touch_tolerance in its whole search takes one
+  /// within this distance (m) of touching instead (0: none). The library is discrete, and where
+  /// the surface leaves a finger few samples (the last finger on a ball) it may hold none within
+  /// the tight tolerance although the configurator closes a larger gap: on a 20,480-face sphere
+  /// the tight tolerance alone needed 18,000 attempts per grasp (docs/BENCHMARKS.md).
+  double fallback_touch_tolerance = 0.008;
   /// Library samples scanned per finger and proposal at once (a window of the configurator's
   /// posture library at a random place).
   std::size_t finger_samples = 512;
@@ -98,11 +105,16 @@ class HandAwareGenerationStage final : public PlannerStage {
  private:
   /// Library sample of `finger` (an index into the configurator's library) whose sphere the
   /// palm pose puts nearly on the surface, drawn uniformly; writes its contact. False if none.
+  /// With none within touch_tolerance in the whole search, one within the fallback tolerance.
   bool touch(std::size_t finger, const Eigen::Isometry3d& palm, Contact& contact,
              std::size_t& sample, StageScratch* scratch, Rng& rng) const;
-  /// The node screen's tolerance on |node distance - tip radius| (m): touch_tolerance plus the
-  /// nearest node's offset (spacing * sqrt(3) / 2).
-  double node_screen() const { return options_.touch_tolerance + 0.87 * field_->spacing(); }
+  /// The widest touch tolerance the screens pass (m): the fallback's when there is one.
+  double screen_tolerance() const {
+    return std::max(options_.touch_tolerance, options_.fallback_touch_tolerance);
+  }
+  /// The node screen's tolerance on |node distance - tip radius| (m) for a touch `tolerance`:
+  /// plus the nearest node's offset (spacing * sqrt(3) / 2).
+  double node_screen(double tolerance) const { return tolerance + 0.87 * field_->spacing(); }
   /// Marks in the scratch the library samples of `finger` that the ball tree cannot rule out
   /// with the palm at `palm` (their node distance may pass the screen); screen_samples then
   /// screens only those until the next finger.
@@ -110,13 +122,20 @@ class HandAwareGenerationStage final : public PlannerStage {
                             StageScratch* scratch) const;
   /// Screens `count` library samples of `finger` from `first` on (wrapping) with the palm at
   /// `palm`: those whose sphere nearly touches the surface, grouped by the patch they touch,
-  /// into the scratch.
+  /// into the scratch; those within the fallback tolerance only are kept aside there.
   void screen_samples(std::size_t finger, const Eigen::Isometry3d& palm, std::size_t first,
                       std::size_t count, StageScratch* scratch) const;
-  /// Draws screened samples (a patch, then a sample in it) until one touches exactly; false
-  /// after HandAwareOptions::contact_tries or when none is left.
-  bool draw_touching(std::size_t finger, const Eigen::Isometry3d& palm, Contact& contact,
-                     std::size_t& sample, StageScratch* scratch, Rng& rng) const;
+  /// Screens library sample `k` of `finger` into the scratch's touching or loose samples;
+  /// with `defer`, one whose node distance only the fallback tolerance passes goes to the
+  /// deferred samples unscreened.
+  void screen_sample(std::size_t finger, const Eigen::Isometry3d& palm, std::size_t k, bool defer,
+                     StageScratch& scratch) const;
+  /// Sorts the scratch's touching samples by patch and marks where each patch starts.
+  static void group_by_patch(StageScratch& scratch);
+  /// Draws screened samples (a patch, then a sample in it) until one touches within
+  /// `tolerance` exactly; false after HandAwareOptions::contact_tries or when none is left.
+  bool draw_touching(std::size_t finger, const Eigen::Isometry3d& palm, double tolerance,
+                     Contact& contact, std::size_t& sample, StageScratch* scratch, Rng& rng) const;
 
   std::shared_ptr<const TriangleMesh> mesh_;
   std::shared_ptr<const SurfaceLocator> locator_;
