@@ -8,6 +8,8 @@ import numpy.typing as npt
 
 __version__: str
 
+def data_dir() -> str: ...
+
 PathLike = Union[str, os.PathLike]
 ArrayLike = npt.ArrayLike
 Progress = Optional[Callable[[int, int], Any]]

@@ -5,6 +5,7 @@
 
 #include "bindings.hpp"
 #include "graspmap/core/cancelled.hpp"
+#include "graspmap/core/data_dir.hpp"
 #include "graspmap/core/error.hpp"
 #include "graspmap/core/text.hpp"
 #include "graspmap/core/version.hpp"
@@ -38,6 +39,10 @@ PYBIND11_MODULE(_graspmap, m) {
   m.doc() = "graspmap: multi-fingered grasp planning with object-specific grasp maps";
   m.attr("__version__") = graspmap::version();
   py::register_exception_translator(&translate);
+  m.def(
+      "data_dir", [] { return graspmap::data_dir().string(); },
+      "The folder of the shipped data (hands/, arms/): $GRASPMAP_DATA_DIR, else share/graspmap "
+      "of the prefix the library is installed in, else the source tree's data/.");
   graspmap::python::bind_mesh(m);
   graspmap::python::bind_quality(m);
   graspmap::python::bind_hand_arm(m);

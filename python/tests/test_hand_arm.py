@@ -1,7 +1,10 @@
+import os
+
 import numpy as np
 import pytest
 
 import graspmap
+from conftest import SOURCE_DIR
 
 
 def test_hand_fingers_joints_and_limits():
@@ -11,6 +14,14 @@ def test_hand_fingers_joints_and_limits():
     assert np.all(hand.lower <= hand.upper)
     with pytest.raises(FileNotFoundError):
         graspmap.Hand.load("/nonexistent/hand.json")
+
+
+def test_data_dir(monkeypatch, tmp_path):
+    # A build tree reads the source tree's data/ (an installed one its prefix's share/graspmap:
+    # python.pip_install checks that).
+    assert os.path.samefile(graspmap.data_dir(), os.path.join(SOURCE_DIR, "data"))
+    monkeypatch.setenv("GRASPMAP_DATA_DIR", str(tmp_path))
+    assert graspmap.data_dir() == str(tmp_path)
 
 
 def test_hand_forward_kinematics():
