@@ -10,13 +10,7 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 # add_subdirectory or FetchContent the parent's build type, launchers and output folders stay.
 if(PROJECT_IS_TOP_LEVEL)
   set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
-  # ccache only speeds up rebuilds (graspmap.sh points its base directory at the source tree,
-  # so clones in other folders share the cache); the build is the same without it.
-  find_program(GRASPMAP_CCACHE ccache)
-  if(GRASPMAP_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
-    set(CMAKE_C_COMPILER_LAUNCHER ${GRASPMAP_CCACHE})
-    set(CMAKE_CXX_COMPILER_LAUNCHER ${GRASPMAP_CCACHE})
-  endif()
+  include(cmake/Ccache.cmake)
   if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
     set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
   endif()

@@ -10,7 +10,7 @@ cd "$(dirname "$0")"
 PACKAGES=(cmake ninja-build g++ pkg-config ccache
   libeigen3-dev libassimp-dev nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev
   libbenchmark-dev libqhull-dev libfcl-dev liburdfdom-dev liborocos-kdl-dev libhdf5-dev libmeshoptimizer-dev
-  pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib python3-venv
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib python3-venv python3-wheel
   libjs-three chromium libopenmpi-dev openmpi-bin clang libclang-rt-14-dev)
 JOBS=${GRASPMAP_JOBS:-$(nproc)}
 # Let clones of the project in different folders share ccache entries.
