@@ -130,6 +130,28 @@ class GlyphBuilder {
 
 }  // namespace
 
+std::vector<GlyphInstance> capability_glyph_instances(const CapabilityMap& map) {
+  std::vector<GlyphInstance> glyphs;
+  for (std::size_t v = 0; v < map.size(); ++v) {
+    const Shape& shape = map.shape(v);
+    if (shape.kind == ShapeKind::empty) continue;
+    glyphs.push_back({v, shape.kind, map.grid().center(v), shape.axis, shape.angle});
+  }
+  return glyphs;
+}
+
+Colour glyph_colour(const CapabilityMap& map, std::size_t voxel, GlyphColouring colouring) {
+  switch (colouring) {
+    case GlyphColouring::shape:
+      return shape_colour(map.shape(voxel).kind);
+    case GlyphColouring::sfe:
+      return sfe_colour(map.sfe(voxel));
+    case GlyphColouring::index:
+      break;
+  }
+  return index_colour(map.reachability_index(voxel));
+}
+
 TriangleMesh capability_glyphs(const CapabilityMap& map, const GlyphOptions& options,
                                FaceAttributes& attributes) {
   if (!(options.scale > 0.0 && options.scale <= 1.0))
@@ -139,35 +161,30 @@ TriangleMesh capability_glyphs(const CapabilityMap& map, const GlyphOptions& opt
   attributes.colors.clear();
   attributes.scalars.clear();
   const double radius = options.scale * map.grid().edge();
-  for (std::size_t v = 0; v < map.size(); ++v) {
-    const Shape& shape = map.shape(v);
-    if (shape.kind == ShapeKind::empty) continue;
-    const Eigen::Vector3d centre = map.grid().center(v);
+  for (const GlyphInstance& glyph : capability_glyph_instances(map)) {
+    const Eigen::Vector3d& centre = glyph.centre;
     const std::size_t before = builder.face_count();
     // The sphere points of reachable z-axes lie at centre - radius * z: draw the shape there.
-    const Eigen::Vector3d towards_points = -shape.axis;
+    const Eigen::Vector3d towards_points = -glyph.axis;
     if (options.cubes) {
       builder.cube(centre, radius);
-    } else if (shape.kind == ShapeKind::sphere) {
+    } else if (glyph.kind == ShapeKind::sphere) {
       builder.octahedron(centre, radius);
-    } else if (shape.kind == ShapeKind::cone) {
-      builder.cone(centre, towards_points, shape.angle, radius);
-    } else if (shape.kind == ShapeKind::cylinder) {
-      builder.cone(centre, towards_points, shape.angle, radius);
-      builder.cone(centre, shape.axis, shape.angle, radius);
+    } else if (glyph.kind == ShapeKind::cone) {
+      builder.cone(centre, towards_points, glyph.angle, radius);
+    } else if (glyph.kind == ShapeKind::cylinder) {
+      builder.cone(centre, towards_points, glyph.angle, radius);
+      builder.cone(centre, glyph.axis, glyph.angle, radius);
     } else {
-      builder.zone(centre, shape.axis, std::numbers::pi / 2 - shape.angle,
-                   std::numbers::pi / 2 + shape.angle, radius);
+      builder.zone(centre, glyph.axis, std::numbers::pi / 2 - glyph.angle,
+                   std::numbers::pi / 2 + glyph.angle, radius);
     }
-    const Colour colour = options.colouring == GlyphColouring::shape ? shape_colour(shape.kind)
-                          : options.colouring == GlyphColouring::sfe
-                              ? sfe_colour(map.sfe(v))
-                              : index_colour(map.reachability_index(v));
+    const Colour colour = glyph_colour(map, glyph.voxel, options.colouring);
     for (std::size_t f = before; f < builder.face_count(); ++f) {
       attributes.colors.push_back(colour);
-      shape_scalar.push_back(static_cast<double>(shape.kind));
-      sfe_scalar.push_back(map.sfe(v));
-      index_scalar.push_back(map.reachability_index(v));
+      shape_scalar.push_back(static_cast<double>(glyph.kind));
+      sfe_scalar.push_back(map.sfe(glyph.voxel));
+      index_scalar.push_back(map.reachability_index(glyph.voxel));
     }
   }
   if (builder.face_count() == 0)

@@ -76,7 +76,7 @@ void run_view(const ViewArgs& args) {
               {"grasps", content.grasps.size()},
               {"attributes", content.attributes.size()},
               {"faces", content.object ? content.object->num_faces() : 0},
-              {"glyph_faces", content.capability ? content.capability->glyphs.num_faces() : 0}});
+              {"glyphs", content.capability ? content.capability->glyphs.size() : 0}});
 }
 
 }  // namespace

@@ -162,11 +162,112 @@
         bounds.expandByPoint(new THREE.Vector3(g.points[i], g.points[i + 1], g.points[i + 2])
                                  .applyMatrix4(objectFrame.matrixWorld));
   }
-  let glyphs = null;
-  if (bounds.isEmpty() && data.capability) {
-    glyphs = faceGeometry(data.capability.mesh);
-    bounds.copy(glyphs.boundingBox || new THREE.Box3().setFromBufferAttribute(glyphs.attributes.position));
+  // Each glyph's matrix (column-major), as capability_glyphs places its shape: a cone opens
+  // towards -axis from the centre, a cylinder both ways, a band spans the polar angles
+  // pi/2 -+ a about the axis, a sphere is an octahedron of the glyph's radius. Also each glyph's
+  // lowest x, y and z and the box of all (the camera frames it, the slider spans it).
+  function placeGlyphs(glyphs, shapes) {
+    const count = glyphs.count;
+    const r = glyphs.radius;
+    const matrices = new Float32Array(16 * count);
+    const lowest = new Float64Array(3 * count);
+    const boxLow = [Infinity, Infinity, Infinity];
+    const boxHigh = [-Infinity, -Infinity, -Infinity];
+    const axis = new THREE.Vector3();
+    const u = new THREE.Vector3();
+    const v = new THREE.Vector3();
+    for (let g = 0; g < count; ++g) {
+      const kind = glyphs.kinds[g];
+      const a = glyphs.angles[g];
+      let side = r;
+      let along = r;
+      if (kind === 1) {
+        u.set(1, 0, 0);
+        v.set(0, 1, 0);
+        axis.set(0, 0, 1);
+      } else {
+        axis.fromArray(glyphs.axes, 3 * g).normalize();
+        // Cones and cylinders open towards the reachable z-axes (-axis); a band is about it.
+        if (kind !== 4) axis.negate();
+        side = r * (kind === 4 ? Math.cos(a) : Math.sin(a));
+        along = r * (kind === 4 ? Math.sin(a) : Math.cos(a));
+        // The basis capability_glyphs builds around the axis.
+        if (Math.abs(axis.x) < 0.9) u.set(1, 0, 0);
+        else u.set(0, 1, 0);
+        u.cross(axis).normalize();
+        v.crossVectors(axis, u);
+      }
+      const o = 16 * g;
+      matrices[o] = u.x * side;
+      matrices[o + 1] = u.y * side;
+      matrices[o + 2] = u.z * side;
+      matrices[o + 4] = v.x * side;
+      matrices[o + 5] = v.y * side;
+      matrices[o + 6] = v.z * side;
+      matrices[o + 8] = axis.x * along;
+      matrices[o + 9] = axis.y * along;
+      matrices[o + 10] = axis.z * along;
+      matrices[o + 12] = glyphs.centres[3 * g];
+      matrices[o + 13] = glyphs.centres[3 * g + 1];
+      matrices[o + 14] = glyphs.centres[3 * g + 2];
+      matrices[o + 15] = 1;
+      const corners = shapes[kind].corners;
+      for (let k = 0; k < 3; ++k) {
+        let low = Infinity;
+        let high = -Infinity;
+        for (let i = 0; i < corners.length; i += 3) {
+          const x = matrices[o + k] * corners[i] + matrices[o + 4 + k] * corners[i + 1] +
+                    matrices[o + 8 + k] * corners[i + 2];
+          low = Math.min(low, x);
+          high = Math.max(high, x);
+        }
+        const centre = matrices[o + 12 + k];
+        lowest[3 * g + k] = centre + low;
+        boxLow[k] = Math.min(boxLow[k], centre + low);
+        boxHigh[k] = Math.max(boxHigh[k], centre + high);
+      }
+    }
+    glyphs.box.set(new THREE.Vector3().fromArray(boxLow), new THREE.Vector3().fromArray(boxHigh));
+    Object.assign(glyphs, {shapes: shapes, matrices: matrices, lowest: lowest});
   }
+
+  // The capability map's glyphs, one per non-empty voxel: kind, centre, axis, opening angle.
+  let glyphs = null;
+  if (data.capability) {
+    const c = data.capability;
+    glyphs = {count: c.count, radius: c.radius, segments: c.segments,
+              kinds: new Uint8Array(buffer(c.kinds)), centres: float32(c.centres),
+              axes: float32(c.axes), angles: float32(c.angles), box: new THREE.Box3()};
+    if (glyphs.kinds.length !== c.count || glyphs.centres.length !== 3 * c.count ||
+        glyphs.axes.length !== 3 * c.count || glyphs.angles.length !== c.count)
+      throw new Error('the glyph arrays do not hold ' + c.count + ' glyphs');
+    // Unit shapes, one vertex per face corner (flat faces). Rims at z = +-1 and radius 1, the
+    // segments at the angles capability_glyphs uses: with the frame (u, v, w) of the glyph's
+    // axis w scaled to (r sin a, r sin a, r cos a) a rim point is r (cos a w + sin a radial).
+    const n = Math.max(c.segments, 3);
+    const rim = (j, z) => [Math.cos(2 * Math.PI * j / n), Math.sin(2 * Math.PI * j / n), z];
+    const unit = (name, triangles) => {
+      const geometry = new THREE.BufferGeometry();
+      geometry.setAttribute('position', new THREE.BufferAttribute(new Float32Array(triangles.flat(2)), 3));
+      geometry.computeVertexNormals();
+      geometry.computeBoundingSphere();
+      const corners = new Set(triangles.flat().map((p) => p.join()));
+      return {name: name, geometry: geometry,
+              corners: Float32Array.from(Array.from(corners).join().split(','), Number)};
+    };
+    const fan = (z) => Array.from({length: n}, (_, j) => [[0, 0, 0], rim(j, z), rim(j + 1, z)]);
+    const octahedron = [[1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1], [0, 0, -1]];
+    const shapes = {
+      1: unit('sphere', [[0, 2, 4], [2, 1, 4], [1, 3, 4], [3, 0, 4], [2, 0, 5], [1, 2, 5],
+                         [3, 1, 5], [0, 3, 5]].map((f) => f.map((i) => octahedron[i]))),
+      2: unit('cone', fan(1)),
+      3: unit('cylinder', fan(1).concat(fan(-1))),
+      4: unit('band', Array.from({length: n}, (_, j) => [
+        [rim(j, 1), rim(j + 1, 1), rim(j + 1, -1)], [rim(j, 1), rim(j + 1, -1), rim(j, -1)]]).flat()),
+    };
+    placeGlyphs(glyphs, shapes);
+  }
+  if (bounds.isEmpty() && glyphs) bounds.copy(glyphs.box);
   if (bounds.isEmpty()) bounds.set(new THREE.Vector3(-0.05, -0.05, -0.05),
                                    new THREE.Vector3(0.05, 0.05, 0.05));
   const sphere = bounds.getBoundingSphere(new THREE.Sphere());
@@ -273,28 +374,72 @@
   }
 
   // The capability map's glyphs (arm base frame), coloured by shape, SFE or reachability index,
-  // cut by a plane perpendicular to one axis (glyphs at or below the slider stay).
-  if (data.capability) {
-    if (!glyphs) glyphs = faceGeometry(data.capability.mesh);
-    if (!glyphs.boundingBox) glyphs.computeBoundingBox();
-    const colours = new Float32Array(glyphs.attributes.position.count * 3);
-    glyphs.setAttribute('color', new THREE.BufferAttribute(colours, 3));
+  // cut by a plane perpendicular to one axis (glyphs at or below the slider stay). One
+  // InstancedMesh per kind draws its unit shape once per glyph: the instance matrix maps the
+  // unit shape onto capmap export's glyph (src/capability/glyph_export.cpp), the instanced
+  // "color" attribute colours it. Each mesh keeps its glyphs sorted along the slice axis, so
+  // the slice draws the first `count` of them (the plane clips the ones it crosses).
+  let glyphView = null;
+  if (glyphs) {
     const cut = new THREE.Plane(new THREE.Vector3(0, 0, -1), 0);
     renderer.localClippingEnabled = true;
-    const mesh = new THREE.Mesh(glyphs, new THREE.MeshLambertMaterial({
-      vertexColors: THREE.VertexColors, side: THREE.DoubleSide, clippingPlanes: [cut]}));
-    scene.add(mesh);
+    const material = new THREE.MeshLambertMaterial({
+      vertexColors: THREE.VertexColors, side: THREE.DoubleSide, clippingPlanes: [cut]});
+    // Normals through the instance matrix's cofactor matrix (det times its inverse transpose):
+    // three.js r111 uses the matrix itself, wrong for the glyphs' non-uniform scales.
+    const instanced = 'transformedNormal = mat3( instanceMatrix ) * transformedNormal;';
+    if (!THREE.ShaderChunk.defaultnormal_vertex.includes(instanced))
+      throw new Error('three.js instancing normals: not the r111 shader chunk');
+    const cofactor = THREE.ShaderChunk.defaultnormal_vertex.replace(instanced,
+        'mat3 im = mat3( instanceMatrix );\n\ttransformedNormal = mat3( cross( im[1], im[2] ), ' +
+        'cross( im[2], im[0] ), cross( im[0], im[1] ) ) * transformedNormal;');
+    material.onBeforeCompile = (shader) => {
+      shader.vertexShader = shader.vertexShader.replace('#include <defaultnormal_vertex>',
+                                                        cofactor);
+    };
+    const sets = data.capability.colourings.map((c) => ({name: c.name, rgb: new Uint8Array(buffer(c.colours))}));
+    if (sets.some((c) => c.rgb.length !== 3 * glyphs.count))
+      throw new Error('a glyph colouring has not one colour per glyph');
+    let colouring = 0;
+    const meshes = [];
+    for (const kind of [1, 2, 3, 4]) {
+      const members = [];
+      for (let g = 0; g < glyphs.count; ++g) if (glyphs.kinds[g] === kind) members.push(g);
+      if (!members.length) continue;
+      const geometry = glyphs.shapes[kind].geometry;
+      geometry.setAttribute('color', new THREE.InstancedBufferAttribute(
+          new Uint8Array(3 * members.length), 3, true));
+      const mesh = new THREE.InstancedMesh(geometry, material, members.length);
+      mesh.frustumCulled = false;  // its bounding sphere is the unit shape's, not the glyphs'
+      meshes.push({kind: glyphs.shapes[kind].name, mesh: mesh, glyphs: members, keys: null});
+      scene.add(mesh);
+    }
+    // Sorted by their lowest point along axis k, matrices (and colours) in that order.
+    function sortAlong(k) {
+      const low = glyphs.lowest;
+      for (const entry of meshes) {
+        entry.glyphs.sort((p, q) => low[3 * p + k] - low[3 * q + k] || p - q);
+        entry.keys = Float64Array.from(entry.glyphs, (g) => low[3 * g + k]);
+        const target = entry.mesh.instanceMatrix.array;
+        const matrices = glyphs.matrices;
+        for (let slot = 0; slot < entry.glyphs.length; ++slot)
+          for (let i = 0, g = 16 * entry.glyphs[slot]; i < 16; ++i) target[16 * slot + i] = matrices[g + i];
+        entry.mesh.instanceMatrix.needsUpdate = true;
+      }
+    }
     const legends = {shape: 'sphere green, cone orange, cylinder blue, band purple (capmap export)',
                      sfe: 'shape fit error: grey, light = 0, dark = 100',
                      index: 'reachability index: blue = 0 to red = 100'};
     const colouringSelect = document.getElementById('glyph-colouring');
-    const sets = data.capability.colourings.map((c) => ({name: c.name, rgb: new Uint8Array(buffer(c.colours))}));
     function colourGlyphs(k) {
+      colouring = k;
       const rgb = sets[k].rgb;
-      for (let f = 0; 3 * f < rgb.length; ++f)
-        for (let corner = 0; corner < 3; ++corner)
-          for (let k = 0; k < 3; ++k) colours[9 * f + 3 * corner + k] = rgb[3 * f + k] / 255;
-      glyphs.attributes.color.needsUpdate = true;
+      for (const entry of meshes) {
+        const colours = entry.mesh.geometry.attributes.color;
+        for (let slot = 0; slot < entry.glyphs.length; ++slot)
+          for (let i = 0, g = 3 * entry.glyphs[slot]; i < 3; ++i) colours.array[3 * slot + i] = rgb[g + i];
+        colours.needsUpdate = true;
+      }
       document.getElementById('glyph-legend').textContent = legends[sets[k].name] || sets[k].name;
       render();
     }
@@ -307,30 +452,72 @@
     colouringSelect.addEventListener('change', () => colourGlyphs(Number(colouringSelect.value)));
     const axisSelect = document.getElementById('slice-axis');
     const slider = document.getElementById('slice');
+    let sortedAxis = -1;
+    let at = 0;
     function slice() {
-      const axis = Number(axisSelect.value);
+      const k = Number(axisSelect.value);
+      if (k !== sortedAxis) {
+        sortAlong(k);
+        colourGlyphs(colouring);
+        sortedAxis = k;
+      }
       const names = ['x', 'y', 'z'];
-      const low = glyphs.boundingBox.min.getComponent(axis);
-      const high = glyphs.boundingBox.max.getComponent(axis);
-      const at = low + (high - low) * Number(slider.value) / 1000;
+      const low = glyphs.box.min.getComponent(k);
+      const high = glyphs.box.max.getComponent(k);
+      at = low + (high - low) * Number(slider.value) / 1000;
       const normal = new THREE.Vector3();
-      normal.setComponent(axis, -1);
+      normal.setComponent(k, -1);
       cut.set(normal, at + 1e-9);
-      document.getElementById('slice-value').textContent = names[axis] + ' \u2264 ' + at.toFixed(3) + ' m';
+      // Glyphs wholly above the plane are not drawn: the first `count` reach down to it.
+      for (const entry of meshes) {
+        let lo = 0;
+        let hi = entry.keys.length;
+        while (lo < hi) {
+          const mid = (lo + hi) >> 1;
+          if (entry.keys[mid] <= at + 1e-9) lo = mid + 1;
+          else hi = mid;
+        }
+        entry.mesh.count = lo;
+      }
+      document.getElementById('slice-value').textContent = names[k] + ' \u2264 ' + at.toFixed(3) + ' m';
       render();
     }
     axisSelect.addEventListener('change', slice);
     slider.addEventListener('input', slice);
-    colourGlyphs(0);
     // Start cut through the object's centre, so the glyphs around it do not hide it.
     if (object) {
-      const low = glyphs.boundingBox.min.z;
-      const high = glyphs.boundingBox.max.z;
+      const low = glyphs.box.min.z;
+      const high = glyphs.box.max.z;
       const start = Math.round(1000 * (sphere.center.z - low) / (high - low));
       slider.value = String(Math.min(Math.max(start, 0), 1000));
     }
     slice();
     document.getElementById('capability-box').hidden = false;
+    // For the browser test: what is drawn, read back from the meshes' own buffers.
+    glyphView = {
+      count: glyphs.count,
+      radius: glyphs.radius,
+      at: () => at,
+      colouring: () => sets[colouring].name,
+      meshes: () => meshes.map((e) => ({kind: e.kind, instances: e.glyphs.length, drawn: e.mesh.count})),
+      // Glyph g (its index in the data block): drawn or not, its instance colour and the world
+      // positions of its unit shape's vertices under its instance matrix.
+      glyph: (g) => {
+        for (const e of meshes) {
+          const slot = e.glyphs.indexOf(g);
+          if (slot < 0) continue;
+          const matrix = new THREE.Matrix4().fromArray(e.mesh.instanceMatrix.array, 16 * slot);
+          const position = e.mesh.geometry.attributes.position;
+          const points = [];
+          for (let i = 0; i < position.count; ++i)
+            points.push(new THREE.Vector3().fromBufferAttribute(position, i).applyMatrix4(matrix).toArray());
+          return {kind: e.kind, drawn: slot < e.mesh.count,
+                  colour: Array.from(e.mesh.geometry.attributes.color.array.subarray(3 * slot, 3 * slot + 3)),
+                  points: points};
+        }
+        return null;
+      },
+    };
   }
 
   // The planner funnel: candidates into and out of each stage.
@@ -377,10 +564,7 @@
   // Look at the object (or the contacts) from the front, slightly above.
   // With a capability map the view takes in the whole workspace (zoom in to the object).
   const framedBox = bounds.clone();
-  if (glyphs) {
-    if (!glyphs.boundingBox) glyphs.computeBoundingBox();
-    framedBox.union(glyphs.boundingBox);
-  }
+  if (glyphs) framedBox.union(glyphs.box);
   const framed = framedBox.getBoundingSphere(new THREE.Sphere());
   const framedRadius = Math.max(framed.radius, radius);
   controls.target.copy(framed.center);
@@ -408,5 +592,6 @@
     armShown: () => shownArm !== null,
     showAttribute: showAttribute,
     attribute: () => (current >= 0 ? attributes[current].name : null),
+    glyphs: glyphView,
   };
 })();

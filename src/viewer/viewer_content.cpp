@@ -2,7 +2,6 @@
 
 #include <algorithm>
 
-#include "graspmap/capability/glyph_export.hpp"
 #include "graspmap/core/error.hpp"
 #include "graspmap/core/pose.hpp"
 #include "graspmap/grasp_map/grasp_map_sampler.hpp"
@@ -75,18 +74,21 @@ ViewerGrasp viewer_grasp(const GraspRecord& record, const HandModel& hand,
 
 ViewerCapability viewer_capability(const CapabilityMap& map) {
   ViewerCapability capability;
+  capability.glyphs = capability_glyph_instances(map);
+  if (capability.glyphs.empty())
+    throw InputError("the capability map has no reachable voxel to show");
+  capability.radius = GlyphOptions{}.scale * map.grid().edge();
+  // 8 segments, not capmap export's 12 (docs/BENCHMARKS.md, "viewer page").
+  capability.segments = 8;
   const std::pair<const char*, GlyphColouring> colourings[] = {{"shape", GlyphColouring::shape},
                                                                {"sfe", GlyphColouring::sfe},
                                                                {"index", GlyphColouring::index}};
   for (const auto& [name, colouring] : colourings) {
-    GlyphOptions options;
-    options.colouring = colouring;
-    // 8 segments, not capmap export's 12: a 5 cm map's page stays under 20 MB (docs/BENCHMARKS.md).
-    options.segments = 8;
-    FaceAttributes attributes;
-    TriangleMesh glyphs = capability_glyphs(map, options, attributes);
-    if (capability.colourings.empty()) capability.glyphs = std::move(glyphs);
-    capability.colourings.emplace_back(name, std::move(attributes.colors));
+    std::vector<std::array<std::uint8_t, 3>> colours;
+    colours.reserve(capability.glyphs.size());
+    for (const GlyphInstance& glyph : capability.glyphs)
+      colours.push_back(glyph_colour(map, glyph.voxel, colouring));
+    capability.colourings.emplace_back(name, std::move(colours));
   }
   return capability;
 }

@@ -16,6 +16,7 @@
 
 #include "grasp_json.hpp"
 #include "graspmap/capability/capability_map.hpp"
+#include "graspmap/capability/glyph_export.hpp"
 #include "graspmap/grasp_map/grasp_map.hpp"
 #include "graspmap/hand/hand_configuration.hpp"
 #include "graspmap/hand/hand_model.hpp"
@@ -44,14 +45,17 @@ struct ViewerGrasp {
   std::vector<Eigen::Vector3d> arm_points;
 };
 
-/// The capability map as the page shows it: the glyph mesh of `capmap export` (arm base frame)
-/// and its face colours for each colouring ("shape", "sfe", "index").
+/// The capability map as the page shows it: the glyphs of `capmap export` (arm base frame), one
+/// per non-empty voxel, which the page draws as instances of a unit shape per kind, and each
+/// glyph's colour for each colouring ("shape", "sfe", "index").
 struct ViewerCapability {
-  TriangleMesh glyphs;
+  std::vector<GlyphInstance> glyphs;
+  double radius = 0.0;  ///< glyph radius (m): GlyphOptions::scale of the voxel edge
+  int segments = 8;     ///< around each cone, cylinder and band
   std::vector<std::pair<std::string, std::vector<std::array<std::uint8_t, 3>>>> colourings;
 };
 
-/// capability_glyphs of the map once per colouring (8 segments around each glyph).
+/// capability_glyph_instances of the map, its glyph radius and the three colourings.
 ViewerCapability viewer_capability(const CapabilityMap& map);
 
 struct ViewerContent {

@@ -20,7 +20,7 @@ namespace {
 
 static_assert(std::endian::native == std::endian::little,
               "the page decodes typed arrays in the browser's (little-endian) byte order");
-static_assert(sizeof(std::array<std::uint8_t, 3>) == 3, "face colours are sent as packed RGB");
+static_assert(sizeof(std::array<std::uint8_t, 3>) == 3, "colours are sent as packed RGB");
 
 std::string float32_base64(const std::vector<float>& values) {
   return base64_encode(values.data(), values.size() * sizeof(float));
@@ -72,15 +72,44 @@ nlohmann::json grasp_json(const ViewerGrasp& grasp) {
                                            : nlohmann::json(vertices_base64(grasp.arm_points))}};
 }
 
+/// Per glyph, as typed arrays: its kind (ShapeKind, uint8), centre and axis (float32 x 3),
+/// opening angle (float32) and, per colouring, its RGB (uint8 x 3); the page instances a unit
+/// shape per kind from them.
 nlohmann::json capability_json(const ViewerCapability& capability) {
+  const std::size_t count = capability.glyphs.size();
+  if (count == 0) throw InputError("the capability map has no glyph to show");
+  if (!(capability.radius > 0.0) || !std::isfinite(capability.radius))
+    throw InputError("the glyph radius must be finite and positive");
+  std::vector<std::uint8_t> kinds;
+  std::vector<float> centres, axes, angles;
+  kinds.reserve(count);
+  centres.reserve(3 * count);
+  axes.reserve(3 * count);
+  angles.reserve(count);
+  for (const GlyphInstance& glyph : capability.glyphs) {
+    if (glyph.kind == ShapeKind::empty) throw InputError("a glyph of an empty voxel");
+    kinds.push_back(static_cast<std::uint8_t>(glyph.kind));
+    for (int k = 0; k < 3; ++k) {
+      centres.push_back(static_cast<float>(glyph.centre[k]));
+      axes.push_back(static_cast<float>(glyph.axis[k]));
+    }
+    angles.push_back(static_cast<float>(glyph.angle));
+  }
   nlohmann::json colourings = nlohmann::json::array();
   for (const auto& [name, colours] : capability.colourings) {
-    if (colours.size() != capability.glyphs.num_faces())
-      throw InputError("the glyph colouring " + name + " has not one colour per face");
+    if (colours.size() != count)
+      throw InputError("the glyph colouring " + name + " has not one colour per glyph");
     colourings.push_back(
         {{"name", name}, {"colours", base64_encode(colours.data(), 3 * colours.size())}});
   }
-  return {{"mesh", mesh_json(capability.glyphs)}, {"colourings", colourings}};
+  return {{"count", count},
+          {"radius", capability.radius},
+          {"segments", capability.segments},
+          {"kinds", base64_encode(kinds.data(), kinds.size())},
+          {"centres", float32_base64(centres)},
+          {"axes", float32_base64(axes)},
+          {"angles", float32_base64(angles)},
+          {"colourings", colourings}};
 }
 
 /// Column-major 4 x 4, as three.js's Matrix4.fromArray reads it.

@@ -181,6 +181,96 @@ try {
   const colourings = await reach.$$eval('#glyph-colouring option', (o) => o.map((x) => x.textContent));
   check(colourings.join() === 'shape,sfe,index', `glyph colourings: ${colourings.join()}`);
   check(await reach.evaluate(() => window.graspmapViewer.armShown()), 'the selected grasp shows the arm');
+  // The glyphs: one instance per voxel with a shape (as `capmap info` counts them), each placed
+  // and coloured as the page's data block says, read back from the instanced meshes' buffers.
+  const armInfo = JSON.parse(run(['capmap', 'info', file('arm.h5')]));
+  const reachHtml = fs.readFileSync(file('reach.html'), 'utf8');
+  const reachBlock = reachHtml.slice(reachHtml.indexOf(opening) + opening.length);
+  const capability = JSON.parse(reachBlock.slice(0, reachBlock.indexOf('</script>'))).capability;
+  const kinds = Buffer.from(capability.kinds, 'base64');
+  const centres = float32(capability.centres);
+  const axes = float32(capability.axes);
+  const angles = float32(capability.angles);
+  const colourSet = (name) => Buffer.from(capability.colourings.find((c) => c.name === name).colours, 'base64');
+  const glyphMeshes = await reach.evaluate(() => window.graspmapViewer.glyphs.meshes());
+  const kindNames = ['empty', 'sphere', 'cone', 'cylinder', 'band'];
+  const instances = (name) => (glyphMeshes.find((m) => m.kind === name) || {instances: 0}).instances;
+  check(capability.count === armInfo.nonempty_voxels && kinds.length === capability.count,
+        `the page has ${capability.count} glyphs, the map ${armInfo.nonempty_voxels} non-empty voxels`);
+  check(kindNames.slice(1).every((name) => instances(name) === armInfo.shapes[name]) &&
+        glyphMeshes.every((m) => m.instances > 0),
+        `one instanced mesh per shape, instances per shape as capmap info counts them: ${JSON.stringify(glyphMeshes)} (capmap info: ${JSON.stringify(armInfo.shapes)})`);
+  const shapeRgb = {sphere: [40, 170, 60], cone: [220, 120, 30], cylinder: [40, 110, 220], band: [170, 50, 190]};
+  // The first glyph of each shape: its instance colour, and its vertices where capmap export
+  // puts them (within the glyph radius of the voxel centre; rim points at the opening angle).
+  const firstOf = kindNames.slice(1).map((name) => kinds.indexOf(kindNames.indexOf(name))).filter((g) => g >= 0);
+  const glyphAt = (g) => reach.evaluate((g) => window.graspmapViewer.glyphs.glyph(g), g);
+  const placed = async (colouring) => {
+    const rgb = colourSet(colouring);
+    const wrong = [];
+    for (const g of firstOf) {
+      const glyph = await glyphAt(g);
+      const name = kindNames[kinds[g]];
+      const want = Array.from(rgb.subarray(3 * g, 3 * g + 3));
+      if (glyph.kind !== name || glyph.colour.join() !== want.join() ||
+          (colouring === 'shape' && want.join() !== shapeRgb[name].join()))
+        wrong.push(`glyph ${g} (${name}): ${glyph.kind} coloured ${glyph.colour} (data ${want})`);
+      const r = capability.radius;
+      const a = angles[g];
+      const axis = [axes[3 * g], axes[3 * g + 1], axes[3 * g + 2]];
+      for (const p of glyph.points) {
+        const d = p.map((x, k) => x - centres[3 * g + k]);
+        const length = Math.hypot(...d);
+        if (length < 1e-6 * r && (name === 'cone' || name === 'cylinder')) continue;  // apex
+        const along = d.reduce((t, x, k) => t + x * axis[k], 0);
+        const across = Math.hypot(d[1] * axis[2] - d[2] * axis[1], d[2] * axis[0] - d[0] * axis[2],
+                                  d[0] * axis[1] - d[1] * axis[0]);
+        const polar = Math.atan2(across, along);
+        const expected = name === 'cone' ? [Math.PI - a] : name === 'cylinder' ? [a, Math.PI - a]
+                         : name === 'band' ? [Math.PI / 2 - a, Math.PI / 2 + a] : [polar];
+        if (Math.abs(length - r) > 1e-5 * r || !expected.some((e) => Math.abs(polar - e) < 1e-4)) {
+          wrong.push(`glyph ${g} (${name}): a vertex at ${length.toFixed(5)} m, ${polar.toFixed(4)} rad from the axis`);
+          break;
+        }
+      }
+    }
+    return wrong;
+  };
+  let wrong = await placed('shape');
+  check(firstOf.length > 0 && wrong.length === 0,
+        `glyphs ${firstOf.join(', ')} (one per shape) placed and coloured by shape as the data block says` + (wrong.length ? ': ' + wrong.join('; ') : ''));
+  // Every glyph drawn or not as the slice says: drawn exactly when its lowest vertex is at or
+  // below the plane (the page draws the first `count` instances of each mesh).
+  const sliceAgrees = () => reach.evaluate(() => {
+    const view = window.graspmapViewer.glyphs;
+    const axis = Number(document.getElementById('slice-axis').value);
+    let drawn = 0;
+    let disagree = 0;
+    for (let g = 0; g < view.count; ++g) {
+      const glyph = view.glyph(g);
+      const low = Math.min(...glyph.points.map((p) => p[axis]));
+      if (glyph.drawn) ++drawn;
+      if (glyph.drawn !== (low <= view.at() + 1e-9)) ++disagree;
+    }
+    const counted = view.meshes().reduce((t, m) => t + m.drawn, 0);
+    return {drawn, disagree, counted, count: view.count};
+  });
+  const setSlice = (tab, value) => tab.$eval('#slice', (e, v) => { e.value = v; e.dispatchEvent(new Event('input')); }, value);
+  const startValue = await reach.$eval('#slice', (e) => e.value);
+  const starting = await sliceAgrees();
+  check(starting.disagree === 0 && starting.counted === starting.drawn && starting.drawn > 0 && starting.drawn < starting.count,
+        `the starting slice draws ${starting.drawn} of ${starting.count} glyphs, each exactly when it reaches down to the plane (${starting.disagree} disagree)`);
+  await reach.select('#slice-axis', '0');
+  await setSlice(reach, '400');
+  const acrossX = await sliceAgrees();
+  check(acrossX.disagree === 0 && acrossX.drawn > 0 && acrossX.drawn < acrossX.count,
+        `the slice across x at 0.4 draws ${acrossX.drawn} of ${acrossX.count} glyphs (${acrossX.disagree} disagree)`);
+  await setSlice(reach, '0');
+  const bottom = await sliceAgrees();
+  check(bottom.disagree === 0 && bottom.drawn < acrossX.drawn,
+        `the slice at the lowest x draws ${bottom.drawn} glyphs (${bottom.disagree} disagree)`);
+  await reach.select('#slice-axis', '2');
+  await setSlice(reach, startValue);
   const pixelsOf = (tab) => tab.evaluate(() => {
     const source = document.querySelector('#view canvas');
     const canvas = document.createElement('canvas');
@@ -190,13 +280,20 @@ try {
     context.drawImage(source, 0, 0);
     return Array.from(context.getImageData(0, 0, canvas.width, canvas.height).data);
   });
+  const byShape = await pixelsOf(reach);
   await reach.select('#glyph-colouring', '2');
+  wrong = await placed('index');
+  check(wrong.length === 0 && await reach.evaluate(() => window.graspmapViewer.glyphs.colouring()) === 'index',
+        'the index colouring recolours the instances as the data block says' + (wrong.length ? ': ' + wrong.join('; ') : ''));
   if (shots) await reach.screenshot({path: path.join(shots, 'viewer-reach.png')});
   const whole = await pixelsOf(reach);
+  check(changed(byShape, whole) > 0.01, `colouring by index instead of shape changes ${(100 * changed(byShape, whole)).toFixed(1)}% of the pixels`);
   check(notBackground(whole) > 0.05, `workspace not blank: ${(100 * notBackground(whole)).toFixed(1)}%`);
-  await reach.$eval('#slice', (e) => { e.value = '1000'; e.dispatchEvent(new Event('input')); });
+  await setSlice(reach, '1000');
   const sliced = await pixelsOf(reach);
   check(changed(whole, sliced) > 0.01, `moving the slice plane to the top changes ${(100 * changed(whole, sliced)).toFixed(1)}% of the pixels`);
+  const top = await sliceAgrees();
+  check(top.drawn === top.count && top.counted === top.count, `the slice at the top draws all ${top.count} glyphs (${top.drawn})`);
   check(errors.length === 0, 'no console error on the workspace page' + (errors.length ? ': ' + errors.join(' | ') : ''));
 
   // The plot pages (bench --plot, capmap export --plot): small runs on the map above.

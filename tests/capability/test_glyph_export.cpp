@@ -47,6 +47,32 @@ TEST(GlyphExport, OneGlyphPerNonEmptyVoxel) {
   }
 }
 
+TEST(GlyphExport, InstancesAreTheGlyphsWithoutTheirMesh) {
+  const CapabilityMap map = hand_made_map();
+  const std::vector<GlyphInstance> glyphs = capability_glyph_instances(map);
+  ASSERT_EQ(glyphs.size(), 5u);  // voxel 4 is empty
+  EXPECT_EQ(glyphs[3].voxel, 3u);
+  EXPECT_EQ(glyphs[3].kind, ShapeKind::sphere);
+  EXPECT_EQ(glyphs[4].voxel, 5u);
+  EXPECT_EQ(glyphs[4].kind, ShapeKind::cone);
+  EXPECT_EQ(glyphs[4].angle, 2.0);
+  EXPECT_TRUE(glyphs[4].axis.isApprox(-Eigen::Vector3d::UnitZ()));
+  EXPECT_TRUE(glyphs[4].centre.isApprox(map.grid().center(5)));
+  // The colours of the mesh's faces, glyph by glyph.
+  for (const GlyphColouring colouring :
+       {GlyphColouring::shape, GlyphColouring::sfe, GlyphColouring::index}) {
+    GlyphOptions options;
+    options.cubes = true;  // 12 faces per glyph
+    options.colouring = colouring;
+    FaceAttributes attributes;
+    capability_glyphs(map, options, attributes);
+    for (std::size_t g = 0; g < glyphs.size(); ++g)
+      EXPECT_EQ(glyph_colour(map, glyphs[g].voxel, colouring), attributes.colors[12 * g]);
+  }
+  EXPECT_EQ(glyph_colour(map, 0, GlyphColouring::shape),
+            (std::array<std::uint8_t, 3>{220, 120, 30}));
+}
+
 TEST(GlyphExport, ColoursFollowTheChosenQuantity) {
   const CapabilityMap map = hand_made_map();
   FaceAttributes attributes;

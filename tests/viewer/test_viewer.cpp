@@ -178,7 +178,9 @@ TEST(ViewerData, PlacesTheObjectAndCarriesTheGlyphColourings) {
   content.object_in_base = Eigen::Translation3d(0.5, -0.25, 0.125) *
                            Eigen::AngleAxisd(0.5 * std::numbers::pi, Eigen::Vector3d::UnitZ());
   ViewerCapability capability;
-  capability.glyphs = test::grid_mesh(1);  // two faces
+  capability.glyphs = {{4, ShapeKind::cone, {0.25, 0.5, 0.75}, {0, 0, 1}, 0.5},
+                       {7, ShapeKind::band, {-0.25, 0.0, 1.0}, {0, 1, 0}, 0.25}};
+  capability.radius = 0.045;
   capability.colourings.push_back({"index", {{255, 0, 1}, {2, 3, 250}}});
   content.capability = capability;
   const nlohmann::json data = viewer_data(content);
@@ -193,9 +195,24 @@ TEST(ViewerData, PlacesTheObjectAndCarriesTheGlyphColourings) {
   EXPECT_EQ(data["capability"]["colourings"][0]["name"], "index");
   EXPECT_EQ(decode_array<unsigned char>(data["capability"]["colourings"][0]["colours"]),
             (std::vector<unsigned char>{255, 0, 1, 2, 3, 250}));
-  EXPECT_EQ(data["capability"]["mesh"]["num_faces"], 2);
+  // Per glyph: its kind, centre, axis and opening angle as typed arrays.
+  const nlohmann::json& glyphs = data["capability"];
+  EXPECT_EQ(glyphs["count"], 2);
+  EXPECT_EQ(glyphs["radius"], 0.045);
+  EXPECT_EQ(glyphs["segments"], 8);
+  EXPECT_EQ(decode_array<unsigned char>(glyphs["kinds"]), (std::vector<unsigned char>{2, 4}));
+  EXPECT_EQ(decode_array<float>(glyphs["centres"]),
+            (std::vector<float>{0.25f, 0.5f, 0.75f, -0.25f, 0.0f, 1.0f}));
+  EXPECT_EQ(decode_array<float>(glyphs["axes"]), (std::vector<float>{0, 0, 1, 0, 1, 0}));
+  EXPECT_EQ(decode_array<float>(glyphs["angles"]), (std::vector<float>{0.5f, 0.25f}));
   content.capability->colourings[0].second.pop_back();
-  EXPECT_THROW(viewer_data(content), InputError);  // not one colour per glyph face
+  EXPECT_THROW(viewer_data(content), InputError);  // not one colour per glyph
+  content.capability->colourings.clear();
+  content.capability->radius = 0.0;
+  EXPECT_THROW(viewer_data(content), InputError);
+  content.capability->radius = 0.045;
+  content.capability->glyphs[1].kind = ShapeKind::empty;
+  EXPECT_THROW(viewer_data(content), InputError);
 }
 
 TEST(ViewerGrasps, TheArmPostureIsItsForwardKinematics) {

@@ -1,7 +1,12 @@
 #pragma once
 
+#include <array>
+#include <cstdint>
 #include <filesystem>
 #include <string>
+#include <vector>
+
+#include <Eigen/Core>
 
 #include "graspmap/capability/capability_map.hpp"
 #include "graspmap/mesh/mesh_io.hpp"
@@ -30,5 +35,22 @@ struct GlyphOptions {
 /// Face colours and the per-face scalars "shape", "sfe" and "index" go to `attributes`.
 TriangleMesh capability_glyphs(const CapabilityMap& map, const GlyphOptions& options,
                                FaceAttributes& attributes);
+
+/// A glyph of capability_glyphs without its mesh: a non-empty voxel's shape at its centre (what
+/// the viewer page draws as an instance of a unit shape).
+struct GlyphInstance {
+  std::size_t voxel = 0;
+  ShapeKind kind = ShapeKind::empty;
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  ///< the shape's axis (unit)
+  double angle = 0.0;                               ///< its opening angle, radians
+};
+
+/// The glyphs capability_glyphs draws, in its order (the map's non-empty voxels by index).
+std::vector<GlyphInstance> capability_glyph_instances(const CapabilityMap& map);
+
+/// The colour capability_glyphs gives the faces of voxel `voxel`'s glyph.
+std::array<std::uint8_t, 3> glyph_colour(const CapabilityMap& map, std::size_t voxel,
+                                         GlyphColouring colouring);
 
 }  // namespace graspmap
