@@ -78,7 +78,8 @@ ViewerCapability viewer_capability(const CapabilityMap& map) {
   if (capability.glyphs.empty())
     throw InputError("the capability map has no reachable voxel to show");
   capability.radius = GlyphOptions{}.scale * map.grid().edge();
-  // 8 segments, not capmap export's 12 (docs/BENCHMARKS.md, "viewer page").
+  // 8 segments, not capmap export's 12: a third fewer triangles to draw (docs/BENCHMARKS.md,
+  // "viewer page": in software WebGL drawing the glyphs is most of the load time).
   capability.segments = 8;
   const std::pair<const char*, GlyphColouring> colourings[] = {{"shape", GlyphColouring::shape},
                                                                {"sfe", GlyphColouring::sfe},
