@@ -4,7 +4,9 @@
 // flag is seen (includes opening the tab); `script_start`, ms from the navigation's start until
 // the viewer's script starts (HTML and three.js parsed); `parsed`, its JSON block parsed;
 // `built`, the meshes built and coloured (frames drawn on the way included); `ready`, the last
-// frame drawn. Uses the
+// frame's render() returned (its draws queued: the browser may still be drawing them); `drawn`,
+// a one-pixel read of the canvas done after the ready flag was seen (every draw finished; an
+// upper bound of the time to the first picture, by the flag's polling). Uses the
 // browser test's puppeteer-core (tests/browser/node_modules) and /usr/bin/chromium with
 // SwiftShader (software WebGL: a laptop's GPU draws faster).
 import fs from 'node:fs';
@@ -30,10 +32,16 @@ try {
     await tab.goto('file://' + path.resolve(page));
     await tab.waitForFunction(() => window.graspmapViewer && window.graspmapViewer.ready,
                               {timeout: 60000});
-    const inPage = await tab.evaluate(() => window.graspmapViewer.timings);
+    const inPage = await tab.evaluate(() => {
+      // render() returns when the draws are queued: a one-pixel read waits until they are done.
+      const gl = document.querySelector('#view canvas').getContext('webgl');
+      gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, new Uint8Array(4));
+      return {...window.graspmapViewer.timings, drawn: performance.now()};
+    });
     const ms = (x) => Math.round(x);
     times.push({wall: Date.now() - start, script_start: ms(inPage.script_start),
-                parsed: ms(inPage.parsed), built: ms(inPage.built), ready: ms(inPage.ready)});
+                parsed: ms(inPage.parsed), built: ms(inPage.built), ready: ms(inPage.ready),
+                drawn: ms(inPage.drawn)});
     await tab.close();
   }
 } finally {
