@@ -1,5 +1,6 @@
 #include "mesh_prescan.hpp"
 
+#include <cctype>
 #include <charconv>
 #include <cstdint>
 #include <cstdlib>
@@ -740,6 +741,15 @@ void check_obj(const std::string& path, std::string_view bytes) {
         if (!real_number(w[k]))
           fail("a coordinate" + where() + " is not a number: '" + printable(std::string(w[k]), 40) +
                "'");
+        // The importer counts a vertex's values by their first character (a digit or a sign,
+        // or nan/inf) and drops the whole vertex, with no error, when the count is not 3, 4 or
+        // 6: '.5' made a vertex vanish and every later index name the next one (fuzzing).
+        const char first = w[k].front();
+        if (!(std::isdigit(static_cast<unsigned char>(first)) || first == '-' || first == '+' ||
+              std::strchr("nNiI", first) != nullptr))  // nan and inf: refused as not finite
+          fail("a coordinate" + where() + " '" + printable(std::string(w[k]), 40) +
+               "' starts with '" + printable(std::string(1, first)) +
+               "': the importer reads a number only from a digit or a sign (write 0.5, not .5)");
       }
     } else if (w[0] == "mtllib" && w.size() > 1) {
       // The importer opens the rest of the line (spaces included) beside the file and reads it as

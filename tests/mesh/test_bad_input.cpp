@@ -178,6 +178,12 @@ TEST(BadMeshInput, AbsurdCoordinatesAndMaterialLibrariesAreRefused) {
       "a line (line 1) holds a control character (byte 13");
   add("nul.obj", std::string("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\0\n", 33),
       "a line (line 4) holds a control character (byte 0");
+  // Found by fuzzing (regressions/mesh_obj): Assimp counts a vertex's values by their first
+  // character and dropped "v 0.27 .12 0.44" without an error, so every later index named the
+  // next vertex (here the face's 3 was out of range, and the importer leaked).
+  add("leading_point.obj",
+      "v 0.2751470 .125287 0.446676\nv 0.3 0.05 0.6\nv 0.05 -0.6 0.3\nf 3 2 1\n",
+      "a coordinate (line 1) '.125287' starts with '.'");
   add("form_feed.off", "OFF\n3 1 0\n0 0 0\n1 0\f 0\n0 1 0\n3 0 1 2\n",
       "line 4 holds a control character (byte 12");
   add("data_after_end_header.ply", "ply\nformat ascii 1.0\ncomment x\nend_header 1 0 0\n",
