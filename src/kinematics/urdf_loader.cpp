@@ -4,6 +4,7 @@
 #include "graspmap/kinematics/kinematic_model.hpp"
 
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <limits>
 #include <mutex>
@@ -329,6 +330,26 @@ void check_name(const char* name, const char* what, const std::string& source) {
   }
 }
 
+/// urdfdom 3.0 passes some messages holding attribute values to printf as the format (fuzzing:
+/// `<box size="0.03 0.095%0n104"/>` made it write through a null pointer): no attribute value
+/// may hold a '%'.
+void check_no_percent_sign(const TiXmlElement& root, const std::string& source) {
+  std::vector<const TiXmlElement*> pending{&root};  // the depth is bounded by check_xml_depth
+  while (!pending.empty()) {
+    const TiXmlElement* element = pending.back();
+    pending.pop_back();
+    for (const TiXmlAttribute* a = element->FirstAttribute(); a != nullptr; a = a->Next())
+      if (std::strchr(a->Value(), '%') != nullptr)
+        throw FileError(source, "<" + std::string(element->Value()) + "> (line " +
+                                    std::to_string(element->Row()) + "): attribute '" + a->Name() +
+                                    "' holds a '%', which the URDF parser would read as a "
+                                    "printf format (no URDF value needs one)");
+    for (const TiXmlElement* child = element->FirstChildElement(); child != nullptr;
+         child = child->NextSiblingElement())
+      pending.push_back(child);
+  }
+}
+
 /// Checks the XML and the link tree before urdfdom sees them: clearer messages (line numbers,
 /// the names involved), and urdfdom 3.0 leaks its half-built model on a tree with a loop.
 void check_xml_tree(const std::string& xml, const std::string& source) {
@@ -350,6 +371,7 @@ void check_xml_tree(const std::string& xml, const std::string& source) {
   if (robot == nullptr || std::string(robot->Value()) != "robot") {
     throw FileError(source, "not a URDF: the root element is not <robot>");
   }
+  check_no_percent_sign(*robot, source);
   if (const char* name = robot->Attribute("name")) check_name(name, "robot", source);
   std::set<std::string> links;
   for (const TiXmlElement* link = robot->FirstChildElement("link"); link != nullptr;

@@ -85,6 +85,21 @@ TEST(UrdfErrors, TextThatIsNotUtf8IsRefused) {
   EXPECT_NO_THROW(KinematicModel::load(dir / "utf8.urdf"));
 }
 
+// Found by fuzzing (regressions/urdf): urdfdom printed a message holding the box's size as a
+// printf format, and "%0n" made it write through a null pointer (SEGV).
+TEST(UrdfErrors, APercentSignInAnAttributeIsRefusedBeforeUrdfdomReadsIt) {
+  const fs::path dir = test::temp_dir("urdf_percent");
+  write(dir / "percent.urdf",
+        "<robot name=\"r\">\n  <link name=\"palm\">\n    <collision><geometry>"
+        "<box size=\"0.030 0.095%0n104\"/></geometry></collision>\n  </link>\n</robot>\n");
+  const std::string message = load_error(dir / "percent.urdf");
+  EXPECT_NE(message.find("<box> (line 3): attribute 'size' holds a '%'"), std::string::npos)
+      << message;
+  // In a comment it is harmless.
+  write(dir / "comment.urdf", "<robot name=\"r\"><!-- 100 % --><link name=\"a\"/></robot>");
+  EXPECT_NO_THROW(KinematicModel::load(dir / "comment.urdf"));
+}
+
 std::string with_geometry(const std::string& geometry) {
   std::string text = kTwoLinks;
   text.replace(text.find("MESH"), 4, geometry);
