@@ -97,6 +97,11 @@ HandAwareGenerationStage::HandAwareGenerationStage(
                      std::to_string(mesh_->num_faces()) + ")");
   options_.validate();
   cos_cone_ = std::cos(std::atan(evaluator.options().friction.mu));
+  // The nearest node lies within spacing * sqrt(3) / 2 of a point, the trilinear field within a
+  // fraction of the spacing of the true distance near the surface.
+  const double wide = std::max(options_.touch_tolerance, options_.fallback_touch_tolerance);
+  screens_ = {options_.touch_tolerance + 0.87 * field_->spacing(), wide + 0.87 * field_->spacing(),
+              options_.touch_tolerance + 0.5 * field_->spacing(), wide + 0.5 * field_->spacing()};
   const HandModel& hand = configurator_->hand();
   const std::size_t size = configurator_->library_size();
   double largest_radius = 0.0;
@@ -280,12 +285,12 @@ void HandAwareGenerationStage::collect_near_samples(std::size_t finger,
   const std::uint32_t stamp = work.near_stamp;
   work.near_valid = true;
   const double radius = configurator_->hand().fingers()[finger].tip.radius;
-  // A sample passes the node screen when |node_distance - radius| <= node_screen. The clamped
-  // field is 1-Lipschitz and a node lies within spacing * sqrt(3) / 2 of its point, so node
+  // A sample passes the node screen when |node_distance - radius| <= screens_.wide_node. The
+  // clamped field is 1-Lipschitz and a node lies within spacing * sqrt(3) / 2 of its point, so node
   // distances of points within r of a ball's centre differ from the centre's by at most
   // r + sqrt(3) * spacing: a ball further than that from passing holds no sample that passes.
   // (The micrometre covers the field's float storage.)
-  const double margin = node_screen(screen_tolerance()) + std::sqrt(3.0) * field_->spacing() + 1e-6;
+  const double margin = screens_.wide_node + std::sqrt(3.0) * field_->spacing() + 1e-6;
   const BallTree& tree = trees_[finger];
   tree.visit(
       [&](const Eigen::Vector3d& center, double ball) {
@@ -323,23 +328,21 @@ void HandAwareGenerationStage::screen_sample(std::size_t finger, const Eigen::Is
   // spacing * sqrt(3) / 2 of the true distance), then the trilinear field and its gradient
   // (off by a fraction of the spacing near the surface). Each at the widest tolerance; a
   // sample within the tight one joins `touching`, one within the fallback's only `loose`.
-  const double spacing = field_->spacing();
-  const double tight_node_screen = node_screen(options_.touch_tolerance);
   const Eigen::Vector3d center = palm * centers_[finger][k];
   if (!reach_box_.contains(center)) return;
   const double coarse = field_->node_distance(center);
   const double node_off = std::abs(coarse - radius);
-  if (coarse >= field_->band() || node_off > node_screen(screen_tolerance())) return;
+  if (coarse >= field_->band() || node_off > screens_.wide_node) return;
   // A sample only the fallback could take waits, unscreened, until the tight search failed:
   // screening it at once cost 35-60 % more time where the fallback is never needed.
-  if (defer && node_off > tight_node_screen) {
+  if (defer && node_off > screens_.tight_node) {
     work.deferred.push_back(static_cast<std::uint32_t>(k));
     return;
   }
   Eigen::Vector3d gradient;
   const double distance = field_->distance(center, gradient);
   const double field_off = std::abs(distance - radius);
-  if (field_off > screen_tolerance() + 0.5 * spacing) return;
+  if (field_off > screens_.wide_field) return;
   // The field's gradient points away from the surface, along the outward normal there: the
   // pad must push against it, within the cone (with slack for the gradient's error).
   const double length = gradient.norm();
@@ -350,8 +353,7 @@ void HandAwareGenerationStage::screen_sample(std::size_t finger, const Eigen::Is
   // after the draw, keeps every try on a sample the hand can take (the ring finger, chosen
   // last, found none in its tries on the sphere).
   if (apart_ && !apart(finger, finger_spheres(finger, k, palm, work.spheres), work.chosen)) return;
-  const bool tight =
-      node_off <= tight_node_screen && field_off <= options_.touch_tolerance + 0.5 * spacing;
+  const bool tight = node_off <= screens_.tight_node && field_off <= screens_.tight_field;
   (tight ? work.touching : work.loose)
       .emplace_back(cell_key(center - (distance / length) * gradient, patch_size_),
                     static_cast<std::uint32_t>(k));

@@ -2,7 +2,6 @@
 
 // Hand-aware contact generation: contact sets the hand can nearly take by construction.
 
-#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -108,13 +107,6 @@ class HandAwareGenerationStage final : public PlannerStage {
   /// With none within touch_tolerance in the whole search, one within the fallback tolerance.
   bool touch(std::size_t finger, const Eigen::Isometry3d& palm, Contact& contact,
              std::size_t& sample, StageScratch* scratch, Rng& rng) const;
-  /// The widest touch tolerance the screens pass (m): the fallback's when there is one.
-  double screen_tolerance() const {
-    return std::max(options_.touch_tolerance, options_.fallback_touch_tolerance);
-  }
-  /// The node screen's tolerance on |node distance - tip radius| (m) for a touch `tolerance`:
-  /// plus the nearest node's offset (spacing * sqrt(3) / 2).
-  double node_screen(double tolerance) const { return tolerance + 0.87 * field_->spacing(); }
   /// Marks in the scratch the library samples of `finger` that the ball tree cannot rule out
   /// with the palm at `palm` (their node distance may pass the screen); screen_samples then
   /// screens only those until the next finger.
@@ -144,6 +136,12 @@ class HandAwareGenerationStage final : public PlannerStage {
   std::shared_ptr<const HandConfigurator> configurator_;
   HandAwareOptions options_;
   double cos_cone_ = 1.0;
+  /// The screens' tolerances on |distance - tip radius| (m), fixed by the options and the field:
+  /// at the nearest grid node and in the trilinear field, for the touch tolerance (tight) and
+  /// the widest one the screens pass (the fallback's when there is one).
+  struct Screens {
+    double tight_node = 0.0, wide_node = 0.0, tight_field = 0.0, wide_field = 0.0;
+  } screens_;
   /// The object's bounds grown by the largest fingertip radius and the tolerance: a sphere
   /// centre outside cannot touch.
   Eigen::AlignedBox3d reach_box_;
