@@ -164,6 +164,8 @@ PlannerSetup planner_setup(Options& options, ContactSampling sampling, bool self
       "finger_samples", static_cast<long long>(hand_aware.finger_samples), 1, 1000000));
   hand_aware.anchor_fraction =
       options.real("anchor_fraction", hand_aware.anchor_fraction, 1e-3, 1.0);
+  hand_aware.anchor_pilot_trials = static_cast<std::size_t>(options.integer(
+      "anchor_pilot", static_cast<long long>(hand_aware.anchor_pilot_trials), 0, 1000));
   setup.metric = parse_quality_metric(options.text("metric", "ows"));
   setup.backend = parse_backend(options.text("backend", "fast"));
   setup.gws = parse_gws(options.text("gws", "l1"));

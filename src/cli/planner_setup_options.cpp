@@ -39,6 +39,12 @@ void PlannerSetupOptions::add_to(CLI::App& command, ContactSampling sampling) {
       ->check(CLI::Range(1, 1000000))
       ->capture_default_str();
   command
+      .add_option("--anchor-pilot", setup.hand_aware.anchor_pilot_trials,
+                  "hand sampler: trial placements per anchor posture on the object before "
+                  "planning; postures that give proposals are drawn more often (0: uniform)")
+      ->check(CLI::Range(0, 1000))
+      ->capture_default_str();
+  command
       .add_option("--anchor-fraction", setup.hand_aware.anchor_fraction,
                   "hand sampler: anchor postures are this best-opposed fraction of the library "
                   "postures that are grasps in themselves (1 = all)")

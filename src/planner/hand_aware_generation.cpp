@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "graspmap/core/error.hpp"
+#include "graspmap/core/random.hpp"
 #include "graspmap/hand/clearance_proxies.hpp"
 
 namespace graspmap {
@@ -15,6 +16,10 @@ enum Counter : std::size_t { kPalmInObject, kNoContact };
 /// The screen accepts pads up to this factor below the cone's cosine: the field's gradient is
 /// only near the exact normal (cos 26.6 deg = 0.894 becomes 0.805, about 36 deg).
 constexpr double kConeSlack = 0.9;
+/// The anchor pilot's streams, and the weight of an anchor that never gave a proposal in it
+/// (against 1 for one that always did).
+constexpr std::uint64_t kPilotSeed = 0x9E3779B97F4A7C15ull;
+constexpr double kPilotFloor = 0.05;
 /// Below this many anchors from grasp postures, anchors come from every posture and finger.
 constexpr std::size_t kMinAnchorPostures = 16;
 /// Integer coordinates of the grid cell of edge `size` holding p, packed in 64 bits (21 bits per
@@ -47,6 +52,7 @@ struct TouchScratch final : StageScratch {
   std::vector<std::size_t> samples;      ///< the sample chosen per finger
   std::vector<Eigen::Vector3d> proxies;  ///< the palm's proxy centres in the object frame
   std::vector<Eigen::Vector3d> spheres;  ///< a finger sample's spheres in the object frame
+  Eigen::Isometry3d palm = Eigen::Isometry3d::Identity();  ///< the last placement's palm pose
   /// Per finger chosen so far: its spheres (link proxies, then the fingertip) in the object
   /// frame; empty for fingers not chosen yet.
   std::vector<std::vector<Eigen::Vector3d>> chosen;
@@ -70,6 +76,8 @@ void HandAwareOptions::validate() const {
     throw InputError("hand-aware sampler: clearance_slack must be in [0, 0.05] m");
   if (!std::isfinite(anchor_fraction) || anchor_fraction <= 0.0 || anchor_fraction > 1.0)
     throw InputError("hand-aware sampler: anchor_fraction must be in (0, 1]");
+  if (anchor_pilot_trials > 1000)
+    throw InputError("hand-aware sampler: anchor_pilot_trials must be in [0, 1000]");
   if (max_finger_samples < 1 || max_finger_samples > 10'000'000)
     throw InputError("hand-aware sampler: max_finger_samples must be in [1, 10000000]");
   if (!std::isfinite(finger_gap) || finger_gap < 0.0 || finger_gap > 0.05)
@@ -222,6 +230,62 @@ HandAwareGenerationStage::HandAwareGenerationStage(
                                          finger_sphere_radii_[f][i] + finger_sphere_radii_[g][j]);
   const Eigen::Vector3d grow = Eigen::Vector3d::Constant(largest_radius + options_.touch_tolerance);
   reach_box_ = Eigen::AlignedBox3d(mesh_->bounds().min() - grow, mesh_->bounds().max() + grow);
+  weigh_anchors_by_pilot();
+}
+
+Eigen::Isometry3d HandAwareGenerationStage::anchor_palm(std::size_t sample, std::size_t anchor,
+                                                        const Eigen::Vector3d& point,
+                                                        const Eigen::Vector3d& normal,
+                                                        double roll) const {
+  // Palm rotation: the anchor's pad onto the inward normal, then the roll about the normal.
+  const Eigen::Matrix3d rotation =
+      Eigen::AngleAxisd(roll, normal).toRotationMatrix() *
+      Eigen::Quaterniond::FromTwoVectors(pads_[anchor][sample], -normal).toRotationMatrix();
+  Eigen::Isometry3d palm = Eigen::Isometry3d::Identity();
+  palm.linear() = rotation;
+  palm.translation() = point + configurator_->hand().fingers()[anchor].tip.radius * normal -
+                       rotation * centers_[anchor][sample];
+  return palm;
+}
+
+void HandAwareGenerationStage::palm_proxy_centers(const Eigen::Isometry3d& palm,
+                                                  std::vector<Eigen::Vector3d>& centers) const {
+  centers.resize(palm_proxies_.size());
+  for (std::size_t j = 0; j < palm_proxies_.size(); ++j) centers[j] = palm * palm_proxies_[j];
+}
+
+bool HandAwareGenerationStage::passes_node_screen(const Eigen::Vector3d& center, double radius,
+                                                  double& node_off) const {
+  if (!reach_box_.contains(center)) return false;
+  const double coarse = field_->node_distance(center);
+  node_off = std::abs(coarse - radius);
+  return coarse < field_->band() && node_off <= screens_.wide_node;
+}
+
+void HandAwareGenerationStage::weigh_anchors_by_pilot() {
+  // Each anchor posture is placed at a few anchor points drawn as process() draws them (from
+  // fixed streams, so the weights depend on the object and the options only, never on the
+  // thread count): its weight is the share of trials that gave a whole proposal, plus a floor
+  // that keeps every posture in the draw. A posture sized for a pen rarely fits a ball, and
+  // drawing it uniformly spent most attempts on it (docs/BENCHMARKS.md: 8 trials took the
+  // attempts per grasp down 2.0-11x on the mug, martini, banana and sphere).
+  const std::size_t trials = options_.anchor_pilot_trials;
+  if (trials == 0) return;
+  std::vector<double> weights(anchors_.size());
+  std::vector<Contact> contacts;
+  const std::unique_ptr<StageScratch> scratch = make_scratch();
+  for (std::size_t i = 0; i < anchors_.size(); ++i) {
+    std::size_t placed = 0;
+    for (std::size_t t = 0; t < trials; ++t) {
+      Rng rng = Rng::stream(kPilotSeed, i * trials + t);
+      const std::size_t face = sampler_->sample(rng);
+      const Eigen::Vector3d point = mesh_->sample_point(face, rng);
+      const double roll = 2.0 * std::numbers::pi * rng.uniform();
+      if (place(face, point, i, roll, contacts, scratch.get(), rng) == Placement::kPlaced) ++placed;
+    }
+    weights[i] = kPilotFloor + static_cast<double>(placed) / static_cast<double>(trials);
+  }
+  anchor_table_ = AliasTable(weights);
 }
 
 std::vector<std::string> HandAwareGenerationStage::counters() const {
@@ -329,10 +393,8 @@ void HandAwareGenerationStage::screen_sample(std::size_t finger, const Eigen::Is
   // (off by a fraction of the spacing near the surface). Each at the widest tolerance; a
   // sample within the tight one joins `touching`, one within the fallback's only `loose`.
   const Eigen::Vector3d center = palm * centers_[finger][k];
-  if (!reach_box_.contains(center)) return;
-  const double coarse = field_->node_distance(center);
-  const double node_off = std::abs(coarse - radius);
-  if (coarse >= field_->band() || node_off > screens_.wide_node) return;
+  double node_off = 0.0;
+  if (!passes_node_screen(center, radius, node_off)) return;
   // A sample only the fallback could take waits, unscreened, until the tight search failed:
   // screening it at once cost 35-60 % more time where the fallback is never needed.
   if (defer && node_off > screens_.tight_node) {
@@ -410,6 +472,11 @@ bool HandAwareGenerationStage::draw_touching(std::size_t finger, const Eigen::Is
     if ((center - nearest.point).dot(normal) <= 0.0) continue;
     const Eigen::Vector3d push = palm.linear() * pads[k];
     if (-push.dot(normal) < cos_cone_) continue;
+    // The contact is the surface point nearest to the descended point, which near a rim or an
+    // edge need not be the nearest to the centre: the sphere must not cut into another part of
+    // the surface deeper than the tolerance (one full query per sample taken, not per sample
+    // tried).
+    if (locator_->closest(center).distance < radius - tolerance) continue;
     const std::vector<Eigen::Vector3d>& spheres = finger_spheres(finger, k, palm, work.spheres);
     if (!clear(std::span(spheres).first(spheres.size() - 1), finger_proxy_radii_[finger])) continue;
     if (apart_) work.chosen[finger] = spheres;
@@ -451,55 +518,54 @@ bool HandAwareGenerationStage::apart(
   return true;
 }
 
+HandAwareGenerationStage::Placement HandAwareGenerationStage::place(
+    std::size_t face, const Eigen::Vector3d& point, std::size_t anchor_index, double roll,
+    std::vector<Contact>& contacts, StageScratch* scratch, Rng& rng) const {
+  const std::size_t fingers = configurator_->hand().num_fingers();
+  auto& work = *static_cast<TouchScratch*>(scratch);
+  contacts.resize(fingers);
+  work.samples.resize(fingers);
+  const Eigen::Vector3d& normal = mesh_->normal(face);
+  const auto [anchor_sample, anchor] = anchors_[anchor_index];
+  const Eigen::Isometry3d palm = anchor_palm(anchor_sample, anchor, point, normal, roll);
+  palm_proxy_centers(palm, work.proxies);
+  if (!clear(work.proxies, palm_proxy_radii_)) return Placement::kPalmInObject;
+  work.chosen.assign(fingers, {});
+  if (apart_) finger_spheres(anchor, anchor_sample, palm, work.chosen[anchor]);
+  for (std::size_t f = 0; f < fingers; ++f) {
+    if (f == anchor) {
+      contacts[f] = {point, normal, face};
+      work.samples[f] = anchor_sample;
+      continue;
+    }
+    if (!touch(f, palm, contacts[f], work.samples[f], scratch, rng)) return Placement::kNoContact;
+  }
+  work.palm = palm;
+  return Placement::kPlaced;
+}
+
 bool HandAwareGenerationStage::process(GraspCandidate& candidate, StageScratch* scratch,
                                        Rng& rng) const {
   const HandModel& hand = configurator_->hand();
   const std::size_t fingers = hand.num_fingers();
-  candidate.contacts.resize(fingers);
-  auto& samples = static_cast<TouchScratch*>(scratch)->samples;
-  samples.resize(fingers);
-
   // The anchor: a face from the sampler and a point on it; the finger pushes along -normal.
   const std::size_t face = sampler_->sample(rng);
   const Eigen::Vector3d point = mesh_->sample_point(face, rng);
-  const Eigen::Vector3d normal = mesh_->normal(face);
-  const auto [anchor_sample, anchor] = anchors_[rng.below(anchors_.size())];
+  const std::size_t anchor =
+      anchor_table_.empty() ? rng.below(anchors_.size()) : anchor_table_.sample(rng);
   const double roll = 2.0 * std::numbers::pi * rng.uniform();
-
-  // Palm rotation: the anchor's pad onto the inward normal, then the roll about the normal.
-  const Eigen::Matrix3d rotation =
-      Eigen::AngleAxisd(roll, normal).toRotationMatrix() *
-      Eigen::Quaterniond::FromTwoVectors(pads_[anchor][anchor_sample], -normal).toRotationMatrix();
-  Eigen::Isometry3d palm = Eigen::Isometry3d::Identity();
-  palm.linear() = rotation;
-  palm.translation() = point + hand.fingers()[anchor].tip.radius * normal -
-                       rotation * centers_[anchor][anchor_sample];
-
-  auto& proxies = static_cast<TouchScratch*>(scratch)->proxies;
-  proxies.resize(palm_proxies_.size());
-  for (std::size_t j = 0; j < palm_proxies_.size(); ++j) proxies[j] = palm * palm_proxies_[j];
-  auto reject = [&](Counter counter) {
-    ++candidate.stage_counters[counter];
+  const Placement placement = place(face, point, anchor, roll, candidate.contacts, scratch, rng);
+  if (placement != Placement::kPlaced) {
+    ++candidate.stage_counters[placement == Placement::kPalmInObject ? kPalmInObject : kNoContact];
     candidate.contacts.clear();
     return false;
-  };
-  if (!clear(proxies, palm_proxy_radii_)) return reject(kPalmInObject);
-  auto& chosen = static_cast<TouchScratch*>(scratch)->chosen;
-  chosen.assign(fingers, {});
-  if (apart_) finger_spheres(anchor, anchor_sample, palm, chosen[anchor]);
-  for (std::size_t f = 0; f < fingers; ++f) {
-    if (f == anchor) {
-      candidate.contacts[f] = {point, normal, face};
-      samples[f] = anchor_sample;
-      continue;
-    }
-    if (!touch(f, palm, candidate.contacts[f], samples[f], scratch, rng)) return reject(kNoContact);
   }
+  const auto& work = *static_cast<TouchScratch*>(scratch);
   HandStart start;
-  start.palm_in_object = palm;
+  start.palm_in_object = work.palm;
   start.joints.resize(static_cast<std::size_t>(hand.total_finger_dof()));
   for (std::size_t f = 0; f < fingers; ++f) {
-    const std::span<const double> joints = configurator_->library_posture(samples[f]).joints;
+    const std::span<const double> joints = configurator_->library_posture(work.samples[f]).joints;
     const auto dof = static_cast<std::size_t>(hand.fingers()[f].chain.dof());
     std::copy_n(joints.begin() + static_cast<std::ptrdiff_t>(joint_offsets_[f]), dof,
                 start.joints.begin() + static_cast<std::ptrdiff_t>(joint_offsets_[f]));

@@ -224,13 +224,13 @@ TEST(SamplerTuning, TrialsAreWhatThePlannerGivesAndTheBestIsTheBestFeasible) {
                                      result.start_held_out_attempts_per_grasp());
 }
 
-/// Runs that cannot complete (100 attempts for 8 grasps, where the map needs 150-360) make no set
+/// Runs that cannot complete (40 attempts for 8 grasps, fewer than any set needs) make no set
 /// feasible: the start stays the best, although other sets found their few grasps in fewer attempts
 /// each, and nothing is stored. The search floor is capped at all of the planner without the map's
 /// clusters however large the margin.
 TEST(SamplerTuning, NoFeasibleSetKeepsTheStart) {
   SamplerTuningOptions options = small_search(1);
-  options.max_attempts = 100;
+  options.max_attempts = 40;
   options.min_cluster_ratio = 1.0;
   options.cluster_margin = 0.5;
   GraspMapSamplerOptions start;

@@ -445,8 +445,54 @@ TEST(HandAware, RejectsBadOptions) {
     EXPECT_THROW(PlanningContext::create(mesh, HandModel::load_default(), setup), InputError)
         << fraction;
   }
+  setup.hand_aware.anchor_fraction = 0.5;
+  setup.hand_aware.anchor_pilot_trials = 1001;
+  EXPECT_THROW(PlanningContext::create(mesh, HandModel::load_default(), setup), InputError);
+  setup.hand_aware.anchor_pilot_trials = 0;
+  EXPECT_NO_THROW(PlanningContext::create(mesh, HandModel::load_default(), setup));
   EXPECT_THROW(parse_contact_sampling("blind"), InputError);
   EXPECT_EQ(parse_contact_sampling(to_string(ContactSampling::Hand)), ContactSampling::Hand);
+}
+
+/// Proposals (attempts the generator passes on) of `attempts` attempts of stream `seed`.
+std::size_t proposals(const HandAwareGenerationStage& stage, std::uint64_t seed,
+                      std::uint64_t attempts) {
+  const auto scratch = stage.make_scratch();
+  GraspCandidate candidate;
+  std::size_t kept = 0;
+  for (std::uint64_t attempt = 0; attempt < attempts; ++attempt) {
+    Rng rng = Rng::stream(seed, attempt);
+    candidate.reset();
+    if (stage.process(candidate, scratch.get(), rng)) ++kept;
+  }
+  return kept;
+}
+
+// The anchor pilot weighs the anchor postures by their trial placements on this object: on the
+// 8 cm ball, large for the hand, most grasp postures (sized for smaller objects) never give a
+// proposal there, and weighting them down raises the proposals per attempt several-fold
+// (`graspmap plan --object sphere --count 20 --seed 1`: 0.2 % of the attempts without it, 2.2 %
+// with 8 trials). The weights come from fixed streams, so two stages built alike propose alike.
+TEST(HandAware, TheAnchorPilotRaisesTheProposalRateOnTheBall) {
+  const auto mesh = builtin("sphere");
+  const PlanningContext context =
+      PlanningContext::create(mesh, HandModel::load_default(), hand_setup());
+  const auto sampler = std::make_shared<const UniformFaceSampler>(*mesh);
+  HandAwareOptions uniform;
+  uniform.anchor_pilot_trials = 0;
+  const HandAwareOptions piloted;
+  ASSERT_GT(piloted.anchor_pilot_trials, 0u);
+  auto stage = [&](const HandAwareOptions& options) {
+    return HandAwareGenerationStage(context.mesh, context.locator, context.distance_field, sampler,
+                                    context.configurator, *context.evaluator, options);
+  };
+  const std::uint64_t attempts = test::scaled_count(2000, 4);
+  const std::size_t without = proposals(stage(uniform), 23, attempts);
+  const std::size_t with = proposals(stage(piloted), 23, attempts);
+  EXPECT_GT(with, 2 * without + 5) << with << " proposals with the pilot, " << without
+                                   << " without, in " << attempts << " attempts";
+  EXPECT_EQ(proposals(stage(piloted), 29, attempts / 4),
+            proposals(stage(piloted), 29, attempts / 4));
 }
 
 }  // namespace

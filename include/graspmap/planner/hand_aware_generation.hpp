@@ -7,6 +7,7 @@
 #include <span>
 #include <vector>
 
+#include "graspmap/core/alias_table.hpp"
 #include "graspmap/core/ball_tree.hpp"
 #include "graspmap/hand/hand_configurator.hpp"
 #include "graspmap/mesh/distance_field.hpp"
@@ -54,6 +55,10 @@ struct HandAwareOptions {
   /// same samples pass as without it (false: every sample of every window tested, the
   /// reference the tests compare with).
   bool library_tree = true;
+  /// Anchor postures weighed by a pilot on the object, at construction: each anchor placed at
+  /// this many anchor points, drawn with a weight of 0.05 plus the share of them that gave a
+  /// whole proposal (0: all drawn uniformly, as before the pilot).
+  std::size_t anchor_pilot_trials = 8;
   /// Throws InputError for values out of range.
   void validate() const;
 };
@@ -64,7 +69,8 @@ struct HandAwareOptions {
 ///    distribution) and a uniform point on it;
 ///  - a library posture that is a grasp in itself (its pads, pushing where they are, in force
 ///    closure; of those the HandAwareOptions::anchor_fraction best by their pads' own epsilon)
-///    and an anchor finger, both uniform, and the palm pose that puts the anchor
+///    and an anchor finger, drawn by the anchor pilot's weights (uniform without it), and the
+///    palm pose that puts the anchor
 ///    fingertip's sphere on the anchor contact with its pad pushing along the inward normal,
 ///    rolled uniformly about the normal;
 ///  - for every other finger, with the palm there: among its library samples
@@ -122,6 +128,28 @@ class HandAwareGenerationStage final : public PlannerStage {
   /// deferred samples unscreened.
   void screen_sample(std::size_t finger, const Eigen::Isometry3d& palm, std::size_t k, bool defer,
                      StageScratch& scratch) const;
+  enum class Placement { kPlaced, kPalmInObject, kNoContact };
+  /// The proposal of anchor `anchor_index` at `point` on `face`, rolled by `roll`: the palm
+  /// pose, then every other finger's contact (writes `contacts`, and the samples and palm pose
+  /// to the scratch).
+  Placement place(std::size_t face, const Eigen::Vector3d& point, std::size_t anchor_index,
+                  double roll, std::vector<Contact>& contacts, StageScratch* scratch,
+                  Rng& rng) const;
+  /// The palm pose that puts `anchor`'s fingertip of library `sample` on `point` pushing along
+  /// -normal, rolled by `roll` about the normal.
+  Eigen::Isometry3d anchor_palm(std::size_t sample, std::size_t anchor,
+                                const Eigen::Vector3d& point, const Eigen::Vector3d& normal,
+                                double roll) const;
+  /// The palm's clearance proxy centres with the palm at `palm` (object frame).
+  void palm_proxy_centers(const Eigen::Isometry3d& palm,
+                          std::vector<Eigen::Vector3d>& centers) const;
+  /// The first, cheapest screen of a library sample whose fingertip centre is `center` (object
+  /// frame): inside the reach box and its nearest grid node within the widest screen
+  /// tolerance of touching; writes that node's |distance - radius|.
+  bool passes_node_screen(const Eigen::Vector3d& center, double radius, double& node_off) const;
+  /// With HandAwareOptions::anchor_pilot_trials, weighs the anchors by how often their trial
+  /// placements on the object gave a proposal (anchor_table_).
+  void weigh_anchors_by_pilot();
   /// Sorts the scratch's touching samples by patch and marks where each patch starts.
   static void group_by_patch(StageScratch& scratch);
   /// Draws screened samples (a patch, then a sample in it) until one touches within
@@ -157,6 +185,8 @@ class HandAwareGenerationStage final : public PlannerStage {
   /// (library posture, anchor finger) pairs anchors are drawn from: every finger of the
   /// postures that are grasps in themselves.
   std::vector<std::pair<std::uint32_t, std::uint32_t>> anchors_;
+  /// The anchors' draw weighted by the pilot; empty: uniform.
+  AliasTable anchor_table_;
   /// The clearance proxies rigid with the palm (palm frame) and their radii.
   std::vector<Eigen::Vector3d> palm_proxies_;
   std::vector<double> palm_proxy_radii_;
