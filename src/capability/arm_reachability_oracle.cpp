@@ -9,6 +9,7 @@
 
 #include "graspmap/core/error.hpp"
 #include "graspmap/core/fnv1a.hpp"
+#include "graspmap/kinematics/panda_ik_solver.hpp"
 
 namespace graspmap {
 
@@ -105,6 +106,42 @@ class WarmNumericSession final : public ReachabilitySession {
   std::vector<std::pair<std::size_t, double>> best_;
 };
 
+/// One voxel's Panda queries: each frame's q7 sweep starts at the q7 that solved the session's
+/// nearest solved frame (a neighbouring sphere point or roll), turned by the roll between the
+/// two. The sweep tries the same samples in another order, so every answer is the solver's
+/// reachable(); only a reachable frame's cost changes (it stops at its first solution).
+class PandaWarmSession final : public ReachabilitySession {
+ public:
+  explicit PandaWarmSession(const PandaIkSolver& solver) : solver_(solver) { solved_.reserve(256); }
+
+  bool reachable(const Eigen::Isometry3d& tip_in_base) override {
+    double hint = std::numeric_limits<double>::quiet_NaN();
+    double best = std::numeric_limits<double>::infinity();
+    const Solved* nearest = nullptr;
+    for (const Solved& s : solved_) {
+      // The approach directions decide (positions differ by at most a voxel).
+      const double score = -s.frame.linear().col(2).dot(tip_in_base.linear().col(2));
+      if (score < best) {
+        best = score;
+        nearest = &s;
+      }
+    }
+    if (nearest != nullptr) hint = solver_.q7_hint(nearest->frame, nearest->q7, tip_in_base);
+    double q7 = 0.0;
+    const bool yes = solver_.reachable_near(tip_in_base, hint, &q7);
+    if (yes) solved_.push_back({tip_in_base, q7});
+    return yes;
+  }
+
+ private:
+  struct Solved {
+    Eigen::Isometry3d frame;
+    double q7;
+  };
+  const PandaIkSolver& solver_;
+  std::vector<Solved> solved_;
+};
+
 }  // namespace
 
 std::string ArmReachabilityOracle::choice_for_map_solver(const std::string& name) {
@@ -161,7 +198,11 @@ bool ArmReachabilityOracle::reachable(const Eigen::Isometry3d& tip_in_base) cons
 }
 
 std::unique_ptr<ReachabilitySession> ArmReachabilityOracle::session() const {
-  if (!table_) return ReachabilityOracle::session();
+  if (!table_) {
+    if (solver_ == arm_.panda_solver())
+      return std::make_unique<PandaWarmSession>(*arm_.panda_solver());
+    return ReachabilityOracle::session();
+  }
   return std::make_unique<WarmNumericSession>(arm_.numeric_solver(), *table_, warm_);
 }
 

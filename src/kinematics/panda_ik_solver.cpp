@@ -191,13 +191,56 @@ PandaIkSolver::PandaIkSolver(const KinematicChain& chain, IkTolerance tolerance)
                      chain_.tip_link() + " is not a Panda-type arm: " + why_not);
   }
   geometry_ = *geometry;
+  // The closed form's constants, computed by the same expressions it used per call.
+  const PandaGeometry& g = geometry_;
+  Constants& k = constants_;
+  k.home_inverse = g.home.inverse();
+  const Eigen::Vector3d& w4 = g.w[3];
+  const Eigen::Vector3d u = perpendicular(g.wrist - g.p[3], w4);
+  const Eigen::Vector3d v = perpendicular(g.shoulder - g.p[3], w4);
+  k.h = (g.wrist - g.p[3]).dot(w4) - (g.shoulder - g.p[3]).dot(w4);
+  k.uv_squared = u.squaredNorm() + v.squaredNorm();
+  k.uv_twice = 2.0 * u.norm() * v.norm();
+  k.phi0 = angle_about(w4, u, v);
+  k.e6 = perpendicular(g.w[4], g.w[5]).normalized();
+  k.e3 = perpendicular(g.w[0], g.w[2]).norm() > 1e-6 ? perpendicular(g.w[0], g.w[2]).normalized()
+                                                     : perpendicular(g.w[1], g.w[2]).normalized();
+  k.b12 = g.w[0].dot(g.w[1]);
+  k.w1xw2 = g.w[0].cross(g.w[1]);
+  k.w5_dot_w6 = g.w[4].dot(g.w[5]);
+  k.w6_across_w5 = perpendicular(g.w[5], g.w[4]);
+  k.w3_across_w2 = perpendicular(g.w[2], g.w[1]);
+  // Axis 7 and a direction across it, in the tip frame (for q7_hint).
+  roll_axis_ = geometry_.home.linear().transpose() * geometry_.w[6];
+  roll_reference_ = perpendicular(Eigen::Vector3d::UnitX(), roll_axis_).norm() > 0.5
+                        ? perpendicular(Eigen::Vector3d::UnitX(), roll_axis_).normalized()
+                        : perpendicular(Eigen::Vector3d::UnitY(), roll_axis_).normalized();
 }
 
 PandaSolutions PandaIkSolver::solutions_at(const Eigen::Isometry3d& tip_in_base, double q7) const {
+  return solutions_below(tip_in_base, q7, std::numeric_limits<double>::infinity());
+}
+
+double PandaIkSolver::joint_violation(int joint, double x) const {
+  const auto i = static_cast<std::size_t>(joint);
+  const double lo = geometry_.lower[i], hi = geometry_.upper[i];
+  if (!std::isfinite(lo) || !std::isfinite(hi)) return -std::numeric_limits<double>::infinity();
+  // The nearest turn of the angle to the range's middle decides.
+  const double mid = 0.5 * (lo + hi);
+  const double turned = mid + wrap_angle(x - mid);
+  return std::max(lo - turned, turned - hi);
+}
+
+PandaSolutions PandaIkSolver::solutions_below(const Eigen::Isometry3d& tip_in_base, double q7,
+                                              double prune_above) const {
   const PandaGeometry& g = geometry_;
   PandaSolutions out;
+  // A branch is dropped as soon as one of its joints is further than prune_above outside its
+  // limits: the computation of the solutions kept is unchanged, so they are bit for bit the same.
+  const auto pruned = [&](int joint, double x) { return joint_violation(joint, x) > prune_above; };
+  const Constants& k = constants_;
   // Joints 1-6 must produce T6 = T home^-1 e^{-xi7 q7}.
-  const Eigen::Isometry3d t6 = tip_in_base * g.home.inverse() * screw_motion(g.w[6], g.p[6], -q7);
+  const Eigen::Isometry3d t6 = tip_in_base * k.home_inverse * screw_motion(g.w[6], g.p[6], -q7);
   const Eigen::Matrix3d& q_rot = t6.linear();
   const Eigen::Vector3d target = t6 * g.wrist - g.shoulder;
   const Eigen::Vector3d& w1 = g.w[0];
@@ -207,27 +250,23 @@ PandaSolutions PandaIkSolver::solutions_at(const Eigen::Isometry3d& tip_in_base,
   const Eigen::Vector3d& w5 = g.w[4];
   const Eigen::Vector3d& w6 = g.w[5];
   // (1) The elbow: |e^{xi4 q4} W - S| = |target|, about axis 4 (Paden-Kahan 3).
-  const Eigen::Vector3d u = perpendicular(g.wrist - g.p[3], w4);
-  const Eigen::Vector3d v = perpendicular(g.shoulder - g.p[3], w4);
-  const double h = (g.wrist - g.p[3]).dot(w4) - (g.shoulder - g.p[3]).dot(w4);
+  const double h = k.h;
   const double planar = target.squaredNorm() - h * h;
   if (planar < 0.0) return out;
-  const double cos_bend =
-      (u.squaredNorm() + v.squaredNorm() - planar) / (2.0 * u.norm() * v.norm());
+  const double cos_bend = (k.uv_squared - planar) / k.uv_twice;
   if (cos_bend < -1.0 || cos_bend > 1.0) return out;
-  const double phi0 = angle_about(w4, u, v);
+  const double phi0 = k.phi0;
   const double bend = std::acos(cos_bend);
   const double d = target.norm();
   if (d < 1e-12) return out;
   const Eigen::Vector3d n = target / d;
-  const Eigen::Vector3d e6 = perpendicular(w5, w6).normalized();
-  const Eigen::Vector3d e3 = perpendicular(w1, w3).norm() > 1e-6
-                                 ? perpendicular(w1, w3).normalized()
-                                 : perpendicular(w2, w3).normalized();
-  const double b12 = w1.dot(w2);
-  const Eigen::Vector3d w1xw2 = w1.cross(w2);
+  const Eigen::Vector3d& e6 = k.e6;
+  const Eigen::Vector3d& e3 = k.e3;
+  const double b12 = k.b12;
+  const Eigen::Vector3d& w1xw2 = k.w1xw2;
   for (int i4 = 0; i4 < 2; ++i4) {
     const double q4 = wrap_angle(phi0 - (i4 == 0 ? bend : -bend));
+    if (pruned(3, q4)) continue;
     const Eigen::Matrix3d r4 = Eigen::AngleAxisd(q4, w4).toRotationMatrix();
     const Eigen::Vector3d moved = g.p[3] + r4 * (g.wrist - g.p[3]) - g.shoulder;
     // (2) R_s = Rot(n, phi) R_0 with R_0 the shortest turn of `moved` onto `target`.
@@ -237,15 +276,17 @@ PandaSolutions PandaIkSolver::solutions_at(const Eigen::Isometry3d& tip_in_base,
     const Eigen::Vector3d x_par = x.dot(n) * n;
     std::array<double, 2> phis;
     const int n_phi = detail::sinusoid_zeros(n.cross(x).dot(y), (x - x_par).dot(y),
-                                             x_par.dot(y) - w5.dot(w6), phis);
+                                             x_par.dot(y) - k.w5_dot_w6, phis);
     for (int ip = 0; ip < n_phi; ++ip) {
       const Eigen::Matrix3d rs =
           Eigen::AngleAxisd(phis[static_cast<std::size_t>(ip)], n).toRotationMatrix() * r0;
       const Eigen::Matrix3d r56 = r4.transpose() * rs.transpose() * q_rot;
       // (3) R56 = Rot(w5, q5) Rot(w6, q6).
-      const double q5 = angle_about(w5, perpendicular(w6, w5), perpendicular(r56 * w6, w5));
+      const double q5 = angle_about(w5, k.w6_across_w5, perpendicular(r56 * w6, w5));
+      if (pruned(4, q5)) continue;
       const Eigen::Matrix3d r6 = Eigen::AngleAxisd(-q5, w5).toRotationMatrix() * r56;
       const double q6 = angle_about(w6, e6, perpendicular(r6 * e6, w6));
+      if (pruned(5, q6)) continue;
       // (4) Rot(w1, q1) Rot(w2, q2) w3 = R_s w3 (Paden-Kahan 2): c = Rot(w2, q2) w3 has
       // c . w2 = w3 . w2, c . w1 = t . w1 and |c| = 1.
       const Eigen::Vector3d t = rs * w3;
@@ -260,11 +301,14 @@ PandaSolutions PandaIkSolver::solutions_at(const Eigen::Isometry3d& tip_in_base,
       for (int is = 0; is < 2; ++is) {
         const double gamma = (is == 0 ? 1.0 : -1.0) * std::sqrt(gamma2);
         const Eigen::Vector3d c = alpha * w1 + beta * w2 + gamma * w1xw2;
-        const double q2 = angle_about(w2, perpendicular(w3, w2), perpendicular(c, w2));
+        const double q2 = angle_about(w2, k.w3_across_w2, perpendicular(c, w2));
+        if (pruned(1, q2)) continue;
         const double q1 = angle_about(w1, perpendicular(c, w1), perpendicular(t, w1));
+        if (pruned(0, q1)) continue;
         const Eigen::Matrix3d r3 = Eigen::AngleAxisd(-q2, w2).toRotationMatrix() *
                                    Eigen::AngleAxisd(-q1, w1).toRotationMatrix() * rs;
         const double q3 = angle_about(w3, e3, perpendicular(r3 * e3, w3));
+        if (pruned(2, q3)) continue;
         out.q[static_cast<std::size_t>(out.count)] = {q1, q2, q3, q4, q5, q6, q7};
         out.configuration[static_cast<std::size_t>(out.count)] = i4 | (ip << 1) | (is << 2);
         ++out.count;
@@ -278,15 +322,10 @@ double PandaIkSolver::least_violation(const PandaSolutions& solutions) const {
   double best = kNoSolution;
   for (int k = 0; k < solutions.count; ++k) {
     double worst = -std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0; i < 7; ++i) {
-      const double lo = geometry_.lower[i], hi = geometry_.upper[i];
-      if (!std::isfinite(lo) || !std::isfinite(hi)) continue;
-      // The nearest turn of the angle to the range's middle decides.
-      const double x = solutions.q[static_cast<std::size_t>(k)][i];
-      const double mid = 0.5 * (lo + hi);
-      const double turned = mid + wrap_angle(x - mid);
-      worst = std::max(worst, std::max(lo - turned, turned - hi));
-    }
+    for (int i = 0; i < 7; ++i)
+      worst = std::max(
+          worst, joint_violation(
+                     i, solutions.q[static_cast<std::size_t>(k)][static_cast<std::size_t>(i)]));
     best = std::min(best, worst);
   }
   return best;
@@ -341,10 +380,21 @@ template <class Visit>
 bool PandaIkSolver::for_each_verified(const Eigen::Isometry3d& tip_in_base, double q7,
                                       const JointVector* preferred, const Visit& visit,
                                       SweepNearest* nearest, int sample) const {
-  const PandaSolutions solutions = solutions_at(tip_in_base, q7);
+  // Only solutions within the limits are visited, and the sweep's nearest sample matters only
+  // below kRefineBelow and below the nearest so far: a branch further outside the limits than
+  // that cannot change either (the 1e-9 keeps the borderline ones for within_turns to decide).
+  double prune_above = 1e-9;
+  if (nearest != nullptr)
+    prune_above = std::max(prune_above, std::min(nearest->violation, kRefineBelow));
+  const PandaSolutions solutions = solutions_below(tip_in_base, q7, prune_above);
   if (nearest != nullptr) {
+    // Ties go to the lower sample, as in a sweep in order: they are common (the violation is
+    // often symmetric about a q7, equal to the last bit at two samples), and the refinement
+    // searches next to the sample chosen, so a warm start's order must not choose another.
     const double violation = least_violation(solutions);
-    if (violation < nearest->violation) *nearest = {sample, violation};
+    if (violation < nearest->violation ||
+        (violation == nearest->violation && sample < nearest->sample))
+      *nearest = {sample, violation};
   }
   JointVector q(7);
   for (int k = 0; k < solutions.count; ++k) {
@@ -374,13 +424,52 @@ detail::Q7Sweep PandaIkSolver::sweep(const Eigen::Isometry3d& tip_in_base) const
 }
 
 bool PandaIkSolver::reachable(const Eigen::Isometry3d& tip_in_base, IkScratch&) const {
+  return reachable_near(tip_in_base, std::numeric_limits<double>::quiet_NaN(), nullptr);
+}
+
+bool PandaIkSolver::reachable_near(const Eigen::Isometry3d& tip_in_base, double q7_hint,
+                                   double* solved_q7) const {
   const detail::Q7Sweep q7s = sweep(tip_in_base);
-  const auto stop = [](const JointVector&) { return true; };
+  double found = 0.0;
+  const auto stop = [&](const JointVector& q) {
+    found = q[6];
+    return true;
+  };
   SweepNearest nearest;
-  for (int j = 0; j < q7s.count(); ++j) {
-    if (for_each_verified(tip_in_base, q7s.value(j), nullptr, stop, &nearest, j)) return true;
+  const int count = q7s.count();
+  // The sweep from the sample nearest the hint outwards (j0, j0 - 1, j0 + 1, ...): the same
+  // samples as in order, so the same answer; the nearest sample for the refinement is the least
+  // violation's, the lowest of equal ones, whatever the order.
+  int j0 = 0;
+  if (std::isfinite(q7_hint) && count > 1) {
+    double best = std::numeric_limits<double>::infinity();
+    for (int j = 0; j < count; ++j) {
+      const double distance = std::abs(wrap_angle(q7s.value(j) - q7_hint));
+      if (distance < best) {
+        best = distance;
+        j0 = j;
+      }
+    }
   }
-  return refine(tip_in_base, q7s, nearest, nullptr, stop);
+  bool solved = false;
+  for (int step = 0; step < 2 * count && !solved; ++step) {
+    const int j = j0 + (step % 2 == 0 ? step / 2 : -(step + 1) / 2);
+    if (j < 0 || j >= count) continue;
+    solved = for_each_verified(tip_in_base, q7s.value(j), nullptr, stop, &nearest, j);
+  }
+  if (!solved) solved = refine(tip_in_base, q7s, nearest, nullptr, stop);
+  if (solved && solved_q7 != nullptr) *solved_q7 = found;
+  return solved;
+}
+
+double PandaIkSolver::q7_hint(const Eigen::Isometry3d& solved_tip, double solved_q7,
+                              const Eigen::Isometry3d& tip_in_base) const {
+  // Turning the tip about axis 7 turns q7 by the same angle (axis 7 is the tip's z when the tip
+  // lies on it, as the Panda's flange does): the roll between the two frames about the new z.
+  const Eigen::Vector3d z = tip_in_base.linear() * roll_axis_;
+  const double roll = angle_about(z, perpendicular(solved_tip.linear() * roll_reference_, z),
+                                  perpendicular(tip_in_base.linear() * roll_reference_, z));
+  return wrap_angle(solved_q7 + roll);
 }
 
 std::optional<JointVector> PandaIkSolver::solve(const Eigen::Isometry3d& tip_in_base, IkScratch&,

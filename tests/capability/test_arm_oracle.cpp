@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
 #include <filesystem>
 #include <optional>
@@ -67,6 +68,47 @@ TEST(ArmReachabilityOracle, CoarseMapOfTheDefaultArmAgreesWithIk) {
   const MapEvaluation evaluation = evaluate_map(map, default_arm(), test::scaled_count(20000), 3);
   EXPECT_GT(evaluation.cube.agreement(), 0.9);
   EXPECT_GT(evaluation.cube.ik_reachable, evaluation.cube.samples / 20);
+}
+
+/// The oracle's answers one frame at a time (the default session), counting the queries.
+class IndependentPanda final : public ReachabilityOracle {
+ public:
+  explicit IndependentPanda(const ArmReachabilityOracle& arm) : arm_(arm) {}
+  bool reachable(const Eigen::Isometry3d& tip) const override { return arm_.reachable(tip); }
+  ReachSphere reach() const override { return arm_.reach(); }
+  OracleDescription description() const override { return arm_.description(); }
+
+ private:
+  const ArmReachabilityOracle& arm_;
+};
+
+// The Panda's session starts each frame's q7 sweep at the q7 that solved a neighbouring point or
+// roll (the build's warm start): the voxels' bits and IK calls are those of independent
+// queries, on voxels from the shoulder to the rim of the reach at the real resolution.
+TEST(ArmReachabilityOracle, PandaWarmSessionAnswersAsIndependentQueries) {
+  GRASPMAP_REQUIRE_SHARED(urdf, "arms/example-robot-data/robots/panda_description/urdf/panda.urdf");
+  const ArmReachabilityOracle oracle(ArmModel::load(urdf, "panda_link0", "panda_link8"),
+                                     urdf.string());
+  const IndependentPanda independent(oracle);
+  MapSettings settings;  // 5 cm, 200 points, 8 rolls
+  const MapHeader header = MapHeader::for_oracle(oracle, settings);
+  const VoxelSampler sampler(header);
+  std::vector<std::uint64_t> warm(4), cold(4);
+  const int voxels = test::kSanitized ? 2 : 8;
+  std::size_t reachable = 0;
+  for (int i = 0; i < voxels; ++i) {
+    // Along a diagonal from the shoulder outwards, past the reach's rim.
+    const double t = (i + 0.5) / voxels;
+    const Eigen::Vector3d centre =
+        header.reach.center + 1.05 * t * header.reach.radius * Eigen::Vector3d(0.6, 0.48, -0.64);
+    if (sampler.outside_reach(centre)) continue;
+    EXPECT_EQ(sampler.sample(oracle, centre, warm), sampler.sample(independent, centre, cold))
+        << "voxel " << i;
+    EXPECT_EQ(warm, cold) << "voxel " << i;
+    for (const std::uint64_t word : warm)
+      reachable += static_cast<std::size_t>(std::popcount(word));
+  }
+  EXPECT_GT(reachable, 0u);
 }
 
 // A 10 cm map of each shipped arm: the default iiwa (SRS), the UR5 (UR-type) and the Panda (q7

@@ -19,6 +19,15 @@ ArmModel panda(const std::filesystem::path& urdf) {
   return ArmModel::load(urdf, "panda_link0", "panda_link8");
 }
 
+/// Random joints with joint `joint` (0-based) on its lower (even trial) or upper limit: frames
+/// at the border of the reachable set, where the sweep's feasible q7 intervals are narrow.
+Eigen::Isometry3d frame_with_a_joint_on_its_limit(const KinematicChain& chain, Rng& rng,
+                                                  std::size_t trial, int joint) {
+  JointVector q = test::random_joints(chain, rng);
+  q[joint] = trial % 2 == 0 ? chain.lower()[joint] : chain.upper()[joint];
+  return chain.forward(q);
+}
+
 TEST(PandaIk, GeometryOfTheShippedPanda) {
   GRASPMAP_REQUIRE_SHARED(urdf, kPanda);
   const ArmModel arm = panda(urdf);
@@ -105,10 +114,8 @@ TEST(PandaIk, FramesWithAJointOnItsLimitAreFound) {
   const std::size_t count = test::scaled_count(3000);
   std::size_t found = 0;
   for (std::size_t trial = 0; trial < count; ++trial) {
-    JointVector q = test::random_joints(chain, rng);
-    const int joint = std::array<int, 3>{1, 3, 6}[trial % 3];
-    q[joint] = trial % 2 == 0 ? chain.lower()[joint] : chain.upper()[joint];
-    const Eigen::Isometry3d target = chain.forward(q);
+    const Eigen::Isometry3d target =
+        frame_with_a_joint_on_its_limit(chain, rng, trial, std::array<int, 3>{1, 3, 6}[trial % 3]);
     const bool yes = solver.reachable(target, scratch);
     found += yes;
     if (yes && trial % 5 == 0) {
@@ -119,6 +126,128 @@ TEST(PandaIk, FramesWithAJointOnItsLimitAreFound) {
   }
   EXPECT_GE(static_cast<double>(found), 0.995 * static_cast<double>(count))
       << found << " of " << count;
+}
+
+// solutions_below (the sweep's pruned closed form) returns exactly the solutions of
+// solutions_at whose joints are all within the bound of their limits, bit for bit, on frames of
+// the reach ball and on frames with a joint on its limit, at q7 over the whole range.
+TEST(PandaIk, PrunedSolutionsAreTheFullSolutionsWithinTheBound) {
+  GRASPMAP_REQUIRE_SHARED(urdf, kPanda);
+  const ArmModel arm = panda(urdf);
+  const PandaIkSolver& solver = *arm.panda_solver();
+  const KinematicChain& chain = arm.chain();
+  const auto violation = [&](int i, double x) {
+    const double lo = chain.lower()[i], hi = chain.upper()[i], mid = 0.5 * (lo + hi);
+    const double turned = mid + std::remainder(x - mid, 2 * std::numbers::pi);
+    return std::max(lo - turned, turned - hi);
+  };
+  Rng rng(47);
+  const std::size_t count = test::scaled_count(4000);
+  std::size_t kept = 0, dropped = 0;
+  for (std::size_t trial = 0; trial < count; ++trial) {
+    Eigen::Isometry3d target;
+    if (trial % 2 == 0) {
+      target = test::random_frame_in_ball(arm.reach_center(), arm.reach_radius(), rng);
+    } else {
+      target = frame_with_a_joint_on_its_limit(chain, rng, trial / 2,
+                                               std::array<int, 3>{1, 3, 5}[(trial / 2) % 3]);
+    }
+    const double q7 = rng.uniform(chain.lower()[6], chain.upper()[6]);
+    const PandaSolutions all = solver.solutions_at(target, q7);
+    for (const double bound : {1e-9, 0.05, 0.25}) {
+      const PandaSolutions some = solver.solutions_below(target, q7, bound);
+      int expected = 0;
+      for (int k = 0; k < all.count; ++k) {
+        const auto& q = all.q[static_cast<std::size_t>(k)];
+        bool within = true;
+        for (int i = 0; i < 6; ++i)
+          within = within && !(violation(i, q[static_cast<std::size_t>(i)]) > bound);
+        if (!within) {
+          ++dropped;
+          continue;
+        }
+        ++kept;
+        ASSERT_LT(expected, some.count) << "trial " << trial << " bound " << bound;
+        const auto e = static_cast<std::size_t>(expected);
+        EXPECT_EQ(some.configuration[e], all.configuration[static_cast<std::size_t>(k)]);
+        for (std::size_t i = 0; i < 7; ++i)
+          ASSERT_EQ(some.q[e][i], q[i]) << "trial " << trial << " joint " << i;
+        ++expected;
+      }
+      EXPECT_EQ(some.count, expected) << "trial " << trial << " bound " << bound;
+    }
+  }
+  // Both kinds occur (the Panda's joint 4 keeps one elbow sign of two, joint 6 a 217-degree range).
+  EXPECT_GT(kept, count / 4);
+  EXPECT_GT(dropped, count);
+}
+
+// The sweep started at a hint (the warm start of map building) tries the same q7 samples in
+// another order: the same answer as reachable() on every frame, whatever the hint, and the q7 it
+// reports carries a solution within the limits.
+TEST(PandaIk, SweepFromAHintGivesTheSameAnswer) {
+  GRASPMAP_REQUIRE_SHARED(urdf, kPanda);
+  const ArmModel arm = panda(urdf);
+  const PandaIkSolver& solver = *arm.panda_solver();
+  const KinematicChain& chain = arm.chain();
+  IkScratch scratch;
+  Rng rng(53);
+  const std::size_t count = test::scaled_count(3000);
+  std::size_t reachable = 0;
+  for (std::size_t trial = 0; trial < count; ++trial) {
+    Eigen::Isometry3d target =
+        test::random_frame_in_ball(arm.reach_center(), arm.reach_radius(), rng);
+    if (trial % 3 == 0) {  // near the border
+      target = frame_with_a_joint_on_its_limit(chain, rng, trial / 3,
+                                               std::array<int, 3>{1, 3, 6}[(trial / 3) % 3]);
+    }
+    const bool expected = solver.reachable(target, scratch);
+    reachable += expected;
+    for (int h = 0; h < 3; ++h) {
+      const double hint = rng.uniform(-std::numbers::pi, std::numbers::pi);
+      double q7 = 100.0;
+      ASSERT_EQ(solver.reachable_near(target, hint, &q7), expected) << trial << " hint " << hint;
+      if (!expected) continue;
+      ASSERT_GE(q7, chain.lower()[6]);
+      ASSERT_LE(q7, chain.upper()[6]);
+      const PandaSolutions at = solver.solutions_below(target, q7, 1e-9);
+      EXPECT_GT(at.count, 0) << trial;
+    }
+  }
+  EXPECT_GT(reachable, count / 4);
+  EXPECT_LT(reachable, count);
+  // A frame of the 5 cm map (voxel 40225, point 136, roll 0) whose sweep finds nothing and whose
+  // least violation (0.009093, joint 5 / joint 2) is the same to the last bit at two samples,
+  // q7 = 0.6235 and 1.0702: the refinement next to the first finds the feasible q7 = 0.6024, next
+  // to the second nothing. A hint near the second must still refine next to the first.
+  Eigen::Isometry3d tied = Eigen::Isometry3d::Identity();
+  tied.matrix().topRows<3>() << 0, 0.47389703483112688, 0.88058026345033757, 0.52798549341374157,
+      0.77020950369539198, 0.56162613970110387, -0.3022472491549496, -0.19244381877112621,
+      -0.63779096921898948, 0.67823128767604202, -0.3650000000000001, -0.25787500000000008;
+  ASSERT_TRUE(solver.reachable(tied, scratch));
+  for (const double hint : {0.5, 0.9, 1.1, 1.5, -2.0}) {
+    double q7 = 100.0;
+    EXPECT_TRUE(solver.reachable_near(tied, hint, &q7)) << "hint " << hint;
+    EXPECT_NEAR(q7, 0.6024, 1e-3) << "hint " << hint;
+  }
+}
+
+// The hint for a frame rolled about the flange's z-axis is the solved q7 turned by the roll:
+// exactly the q7 of the same configuration for the rolled frame.
+TEST(PandaIk, HintFollowsTheRollAboutTheFlangeAxis) {
+  GRASPMAP_REQUIRE_SHARED(urdf, kPanda);
+  const ArmModel arm = panda(urdf);
+  const PandaIkSolver& solver = *arm.panda_solver();
+  const KinematicChain& chain = arm.chain();
+  Rng rng(59);
+  for (int trial = 0; trial < 200; ++trial) {
+    JointVector q = test::random_joints(chain, rng);
+    const Eigen::Isometry3d solved = chain.forward(q);
+    const double q7 = q[6];
+    q[6] = rng.uniform(chain.lower()[6], chain.upper()[6]);
+    const double hint = solver.q7_hint(solved, q7, chain.forward(q));
+    EXPECT_NEAR(std::remainder(hint - q[6], 2 * std::numbers::pi), 0.0, 1e-9) << trial;
+  }
 }
 
 TEST(PandaIk, SeedReturnsTheSeedForItsOwnFrame) {

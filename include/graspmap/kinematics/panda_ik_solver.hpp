@@ -90,14 +90,35 @@ class PandaIkSolver final : public IkSolver {
                                    const JointVector* seed = nullptr) const override;
   /// Stops at the first verified solution within the limits along the sweep.
   bool reachable(const Eigen::Isometry3d& tip_in_base, IkScratch& scratch) const override;
+  /// reachable() with the sweep started at its sample nearest `q7_hint` and going outwards (NaN:
+  /// in order). The same samples are tried, so the answer is reachable()'s (a warm start: a frame
+  /// solved near the hint stops early). When reachable, *solved_q7 (if given) is the q7 of the
+  /// solution found.
+  bool reachable_near(const Eigen::Isometry3d& tip_in_base, double q7_hint,
+                      double* solved_q7) const;
+  /// A q7 to start reachable_near at for `tip_in_base`, from a frame solved with q7 = solved_q7:
+  /// that q7 turned by the roll between the frames about axis 7.
+  double q7_hint(const Eigen::Isometry3d& solved_tip, double solved_q7,
+                 const Eigen::Isometry3d& tip_in_base) const;
 
   /// The closed-form solutions for a fixed q7 (limits of q1-q6 not applied).
   PandaSolutions solutions_at(const Eigen::Isometry3d& tip_in_base, double q7) const;
+  /// solutions_at without the solutions that leave a joint's limits by more than prune_above
+  /// (rad, signed violation of the turn nearest the range's middle), in the same order and bit for
+  /// bit the same; a branch is dropped as soon as one of its joints is out, before its other
+  /// joints are computed. The sweep needs no more: solutions out of the limits are never used,
+  /// and their violation only when it is below the refinement's bound and the least so far.
+  PandaSolutions solutions_below(const Eigen::Isometry3d& tip_in_base, double q7,
+                                 double prune_above) const;
 
  private:
   /// The q7 values to solve at for this frame.
   detail::Q7Sweep sweep(const Eigen::Isometry3d& tip_in_base) const;
   static constexpr double kNoSolution = 10.0;
+  /// Joint `joint`'s signed violation of its limits at angle x (the turn nearest the middle of
+  /// the range; -inf for a continuous joint).
+  double joint_violation(int joint, double x) const;
+
   /// The least, over the closed-form solutions at q7, of the largest signed limit violation of
   /// their joints (<= 0: within the limits; kNoSolution without solutions).
   double limit_violation(const Eigen::Isometry3d& tip_in_base, double q7) const;
@@ -126,6 +147,15 @@ class PandaIkSolver final : public IkSolver {
   KinematicChain chain_;
   PandaGeometry geometry_;
   IkTolerance tolerance_;
+  /// What the closed form needs of the geometry alone (solutions_at's names).
+  struct Constants {
+    Eigen::Isometry3d home_inverse = Eigen::Isometry3d::Identity();
+    double h = 0, uv_squared = 0, uv_twice = 0, phi0 = 0, b12 = 0, w5_dot_w6 = 0;
+    Eigen::Vector3d e6, e3, w1xw2, w6_across_w5, w3_across_w2;
+  };
+  Constants constants_;
+  Eigen::Vector3d roll_axis_ = Eigen::Vector3d::UnitZ();       ///< axis 7 in the tip frame
+  Eigen::Vector3d roll_reference_ = Eigen::Vector3d::UnitX();  ///< across it
 };
 
 }  // namespace graspmap
