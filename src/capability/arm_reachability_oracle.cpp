@@ -197,6 +197,17 @@ bool ArmReachabilityOracle::reachable(const Eigen::Isometry3d& tip_in_base) cons
       .has_value();
 }
 
+bool ArmReachabilityOracle::reachable_on_second_look(const Eigen::Isometry3d& tip_in_base) const {
+  if (solver_->exact()) return false;
+  const IkSolver* other = solver_ == &arm_.numeric_solver()
+                              ? arm_.analytic_solver()
+                              : static_cast<const IkSolver*>(&arm_.numeric_solver());
+  if (other == nullptr) return false;
+  thread_local IkScratch scratch;
+  scratch.reseed(frame_stream(tip_in_base));
+  return other->reachable(tip_in_base, scratch);
+}
+
 std::unique_ptr<ReachabilitySession> ArmReachabilityOracle::session() const {
   if (!table_) {
     if (solver_ == arm_.panda_solver())

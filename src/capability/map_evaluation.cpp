@@ -26,6 +26,7 @@ void AgreementCounts::merge(const AgreementCounts& other) {
   false_positives += other.false_positives;
   false_negatives += other.false_negatives;
   ik_reachable += other.ik_reachable;
+  second_look += other.second_look;
 }
 
 Eigen::Matrix3d random_rotation(Rng& rng) {
@@ -78,10 +79,18 @@ MapEvaluation evaluate_map(const CapabilityMap& map, const ReachabilityOracle& o
     for (std::uint64_t s = chunk * kChunk; s < end; ++s) {
       const Eigen::Isometry3d tip = draw(rng);
       const bool map_says = map.reachable(tip);
-      const bool ik_says = oracle.reachable(tip);
+      // A frame the map calls reachable and the oracle does not gets the oracle's second look:
+      // a non-exact oracle's misses there would count as the map's false positives.
+      const bool first = oracle.reachable(tip);
+      const bool second = !first && map_says && oracle.reachable_on_second_look(tip);
+      const bool ik_says = first || second;
+      const bool inside = (tip.translation() - reach.center).norm() <= reach.radius;
       result.cube.add(map_says, ik_says);
-      if ((tip.translation() - reach.center).norm() <= reach.radius)
+      result.cube.second_look += second;
+      if (inside) {
         result.reach_sphere.add(map_says, ik_says);
+        result.reach_sphere.second_look += second;
+      }
     }
   });
   MapEvaluation total;
@@ -136,6 +145,8 @@ ErrorBreakdown evaluate_error_sources(const CapabilityMap& map,
       std::array<bool, 6> says{};
       says[0] = oracle.reachable(tip);
       says[1] = any_roll(p, z);
+      // As in evaluate_map: where the map says reachable, the oracle's second look.
+      if (!says[0] && map.reachable(tip)) says[0] = oracle.reachable_on_second_look(tip);
       says[2] = voxel >= 0 &&
                 any_roll(map.grid().center(static_cast<std::size_t>(voxel)) - half_edge * z, z);
       says[3] = voxel >= 0 &&

@@ -18,6 +18,10 @@ class IndependentQueries final : public ReachabilitySession {
 
 }  // namespace
 
+bool ReachabilityOracle::reachable_on_second_look(const Eigen::Isometry3d&) const {
+  return false;
+}
+
 std::unique_ptr<ReachabilitySession> ReachabilityOracle::session() const {
   return std::make_unique<IndependentQueries>(*this);
 }

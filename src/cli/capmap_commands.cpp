@@ -88,7 +88,8 @@ nlohmann::json counts_json(const AgreementCounts& counts) {
           {"agreement", counts.agreement()},
           {"false_positives", counts.false_positive_rate()},
           {"false_negatives", counts.false_negative_rate()},
-          {"ik_reachable", counts.fraction(counts.ik_reachable)}};
+          {"ik_reachable", counts.fraction(counts.ik_reachable)},
+          {"second_look", counts.fraction(counts.second_look)}};
 }
 
 nlohmann::json bits_json(const SphereBitCounts& counts) {

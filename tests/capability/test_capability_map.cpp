@@ -386,6 +386,42 @@ TEST_F(CapabilityMapTest, EvaluationCountsAreConsistentAndDeterministic) {
               0.287, 0.02);
 }
 
+// An oracle that misses every other reachable frame on its first look and finds it on the
+// second: the evaluation asks the second look where the map says reachable, so the map's false
+// positives are the true oracle's, and the oracle's misses show only as the second-look count.
+TEST_F(CapabilityMapTest, EvaluationAsksTheSecondLookWhereTheMapSaysReachable) {
+  class Forgetful final : public ReachabilityOracle {
+   public:
+    explicit Forgetful(const ReachabilityOracle& truth) : truth_(truth) {}
+    bool reachable(const Eigen::Isometry3d& tip) const override {
+      return truth_.reachable(tip) &&
+             tip.translation().x() * 1e4 - std::floor(tip.translation().x() * 1e4) < 0.5;
+    }
+    bool reachable_on_second_look(const Eigen::Isometry3d& tip) const override {
+      return truth_.reachable(tip);
+    }
+    ReachSphere reach() const override { return truth_.reach(); }
+    OracleDescription description() const override { return truth_.description(); }
+
+   private:
+    const ReachabilityOracle& truth_;
+  };
+  const auto truth = test::tilted_cone_oracle();
+  const Forgetful forgetful(truth);
+  const std::uint64_t samples = test::scaled_count(20000);
+  const MapEvaluation exact = evaluate_map(*map_, truth, samples, 5, 2);
+  const MapEvaluation second = evaluate_map(*map_, forgetful, samples, 5, 2);
+  EXPECT_EQ(exact.cube.second_look, 0u);
+  EXPECT_EQ(second.cube.false_positives, exact.cube.false_positives);
+  EXPECT_EQ(second.reach_sphere.false_positives, exact.reach_sphere.false_positives);
+  // Where the map says no, the first look's misses stay (the second look is not asked there).
+  EXPECT_LE(second.cube.false_negatives, exact.cube.false_negatives);
+  EXPECT_GT(second.cube.second_look, exact.cube.samples / 50);
+  EXPECT_GT(second.reach_sphere.second_look, 0u);
+  // The default second look finds nothing.
+  EXPECT_FALSE(truth.reachable_on_second_look(Eigen::Isometry3d::Identity()));
+}
+
 TEST(RandomRotation, UniformOverSO3) {
   // For uniform rotations the z-axis is uniform on the sphere: E[z_z] = 0, E[z_z^2] = 1/3.
   Rng rng(1);

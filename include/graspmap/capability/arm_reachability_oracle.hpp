@@ -57,6 +57,10 @@ class ArmReachabilityOracle final : public ReachabilityOracle {
 
   /// Warm numeric: the FK table's nearest samples, then the cold solver's 1 + 30 starts.
   bool reachable(const Eigen::Isometry3d& tip_in_base) const override;
+  /// The other solver, when the one deciding is not exact: numeric IK (1 + 30 starts from the
+  /// frame's own stream) behind the Panda's q7 sweep, the analytic solver behind numeric IK.
+  /// False for an exact solver or when there is no other.
+  bool reachable_on_second_look(const Eigen::Isometry3d& tip_in_base) const override;
   std::unique_ptr<ReachabilitySession> session() const override;
   ReachSphere reach() const override;
   OracleDescription description() const override;

@@ -17,6 +17,9 @@ struct AgreementCounts {
   std::uint64_t false_positives = 0;  ///< map says reachable, IK says no
   std::uint64_t false_negatives = 0;  ///< map says unreachable, IK says yes
   std::uint64_t ik_reachable = 0;
+  /// Frames the map calls reachable that the oracle found reachable only on its second look
+  /// (evaluate_map; without it they would be false positives).
+  std::uint64_t second_look = 0;
   double agreement() const { return fraction(agree); }
   double false_positive_rate() const { return fraction(false_positives); }
   double false_negative_rate() const { return fraction(false_negatives); }

@@ -41,6 +41,10 @@ class ReachabilityOracle {
  public:
   virtual ~ReachabilityOracle() = default;
   virtual bool reachable(const Eigen::Isometry3d& tip_in_base) const = 0;
+  /// For a frame reachable() called unreachable: whether a slower search finds it reachable after
+  /// all (a solver that is not exact can miss frames; evaluations ask it where the map disagrees,
+  /// so the oracle's own misses are not counted as the map's false positives). Default: false.
+  virtual bool reachable_on_second_look(const Eigen::Isometry3d& tip_in_base) const;
   /// A ball containing every reachable tip position (used to skip voxels without IK).
   virtual ReachSphere reach() const = 0;
   virtual OracleDescription description() const = 0;
