@@ -111,4 +111,35 @@ void FaceBvh::nearest(const Eigen::Vector3d& p, SurfacePoint& best) const {
   }
 }
 
+bool FaceBvh::visit_overlapping(const Eigen::Vector3d& low, const Eigen::Vector3d& high,
+                                bool (*visit)(void* context, std::uint32_t face),
+                                void* context) const {
+  if (nodes_.empty()) return false;
+  const auto apart = [&](const Eigen::Vector3d& box_low, const Eigen::Vector3d& box_high) {
+    return (box_low.array() > high.array()).any() || (box_high.array() < low.array()).any();
+  };
+  std::uint32_t stack[64];
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const std::uint32_t index = stack[--top];
+    const Node& node = nodes_[index];
+    if (apart(node.low, node.high)) continue;
+    if (node.count > 0) {
+      for (std::uint32_t k = node.first; k < node.first + node.count; ++k) {
+        const std::uint32_t f = order_[k];
+        const Eigen::Vector3d& a = mesh_->corner(f, 0);
+        const Eigen::Vector3d& b = mesh_->corner(f, 1);
+        const Eigen::Vector3d& c = mesh_->corner(f, 2);
+        if (!apart(a.cwiseMin(b).cwiseMin(c), a.cwiseMax(b).cwiseMax(c)) && visit(context, f))
+          return true;
+      }
+      continue;
+    }
+    stack[top++] = node.first;  // right child
+    stack[top++] = index + 1;   // left child
+  }
+  return false;
+}
+
 }  // namespace graspmap::detail

@@ -1,7 +1,8 @@
 #pragma once
 
 // Internal to the mesh module: a bounding-volume hierarchy over a mesh's faces for distance
-// queries bounded by a radius (the distance field's nodes).
+// queries bounded by a radius (the distance field's nodes) and for the faces near a box (the
+// hand-object collision's candidates, through SurfaceLocator::faces_overlapping).
 
 #include <cstdint>
 #include <vector>
@@ -28,6 +29,12 @@ class FaceBvh {
   /// (infinity for none; a face at exactly the bound is taken when its index is lower than
   /// `best.face`).
   void nearest(const Eigen::Vector3d& p, SurfacePoint& best) const;
+  /// Calls visit(context, f) for every face f whose bounding box (of its three corners) meets
+  /// the closed box [low, high], each once, in the hierarchy's order, until a call returns true;
+  /// returns whether one did. Exact: a face is left out only when its box and the query's are
+  /// apart along an axis.
+  bool visit_overlapping(const Eigen::Vector3d& low, const Eigen::Vector3d& high,
+                         bool (*visit)(void* context, std::uint32_t face), void* context) const;
 
  private:
   static constexpr std::uint32_t kLeafFaces = 8;

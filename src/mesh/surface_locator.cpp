@@ -162,6 +162,19 @@ std::optional<SurfacePoint> SurfaceLocator::search(const Eigen::Vector3d& p, dou
   return best;
 }
 
+void SurfaceLocator::faces_overlapping(const Eigen::AlignedBox3d& box,
+                                       std::vector<std::uint32_t>& faces) const {
+  find_face_overlapping(box, [&](std::uint32_t face) {
+    faces.push_back(face);
+    return false;
+  });
+}
+
+bool SurfaceLocator::visit_overlapping(const Eigen::AlignedBox3d& box,
+                                       bool (*visit)(void*, std::uint32_t), void* context) const {
+  return hierarchy_->visit_overlapping(box.min(), box.max(), visit, context);
+}
+
 SurfacePoint SurfaceLocator::closest(const Eigen::Vector3d& p) const {
   return *search(p, std::numeric_limits<double>::infinity());
 }

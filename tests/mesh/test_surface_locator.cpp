@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -123,6 +124,58 @@ TEST(ClosestPoint, FineMeshQueriesOffTheSurfaceAgreeWithBruteForce) {
   const double nearest = brute_force_nearest(mesh, far).distance;
   EXPECT_EQ(locator.closest(far).distance, nearest);
   EXPECT_FALSE(locator.closest_within(far, 0.5 * nearest).has_value());
+}
+
+// The faces near a box (the hand-object collision's candidates): exactly those whose corners'
+// bounding box meets it, each once, against a scan of every face; boxes from a fraction of a
+// millimetre (a few faces) to wider than the mug (every face), and boxes touching a face's
+// bounding box at one coordinate only (closed boxes).
+TEST(FacesOverlapping, AreExactlyTheFacesWhoseBoxesMeetTheQuery) {
+  const TriangleMesh mesh = make_builtin_object("mug", 96);
+  const SurfaceLocator locator(mesh);
+  Rng rng(29);
+  std::vector<std::uint32_t> found;
+  std::size_t nonempty = 0;
+  for (int i = 0; i < 300; ++i) {
+    const std::size_t face = rng.below(mesh.num_faces());
+    Eigen::AlignedBox3d box;
+    if (i % 10 == 9) {
+      // A box that starts exactly where this face's box ends along one axis.
+      Eigen::AlignedBox3d face_box;
+      for (int c = 0; c < 3; ++c) face_box.extend(mesh.corner(face, c));
+      const int axis = i % 3;
+      Eigen::Vector3d low = face_box.min();
+      low[axis] = face_box.max()[axis];
+      box = Eigen::AlignedBox3d(low, low + Eigen::Vector3d::Constant(0.001));
+    } else {
+      const double half = std::pow(10.0, rng.uniform(-4.0, -0.5));
+      const Eigen::Vector3d centre =
+          mesh.sample_point(face, rng) + rng.uniform(-0.01, 0.01) * mesh.normal(face);
+      box = Eigen::AlignedBox3d(centre - Eigen::Vector3d(half, 0.5 * half, 2.0 * half),
+                                centre + Eigen::Vector3d(half, 0.5 * half, 2.0 * half));
+    }
+    std::vector<std::uint32_t> expected;
+    for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
+      Eigen::AlignedBox3d face_box;
+      for (int c = 0; c < 3; ++c) face_box.extend(mesh.corner(f, c));
+      if (face_box.intersects(box)) expected.push_back(static_cast<std::uint32_t>(f));
+    }
+    found.assign(1, 7u);  // appends: what was there stays
+    locator.faces_overlapping(box, found);
+    ASSERT_EQ(found.front(), 7u);
+    found.erase(found.begin());
+    std::sort(found.begin(), found.end());
+    ASSERT_EQ(found, expected) << "query " << i;
+    if (!expected.empty()) ++nonempty;
+  }
+  EXPECT_GT(nonempty, 150u);  // 216 of 300 with this seed
+  found.clear();
+  locator.faces_overlapping(mesh.bounds(), found);
+  EXPECT_EQ(found.size(), mesh.num_faces());
+  found.clear();
+  const Eigen::Vector3d far = mesh.bounds().max() + Eigen::Vector3d::Constant(0.01);
+  locator.faces_overlapping(Eigen::AlignedBox3d(far, far + Eigen::Vector3d::Constant(1.0)), found);
+  EXPECT_TRUE(found.empty());
 }
 
 TEST(ClosestPoint, PointOnSurfaceFindsItsFace) {

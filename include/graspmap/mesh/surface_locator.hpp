@@ -3,9 +3,11 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <type_traits>
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "graspmap/mesh/triangle_mesh.hpp"
 
@@ -34,12 +36,28 @@ class SurfaceLocator {
   SurfacePoint closest(const Eigen::Vector3d& p) const;
   /// The nearest surface point if it is within `radius` of p, else nothing (cheaper).
   std::optional<SurfacePoint> closest_within(const Eigen::Vector3d& p, double radius) const;
+  /// Appends to `faces` the index of every face whose bounding box meets `box` (closed), each
+  /// once, from the locator's face hierarchy: the faces a shape inside `box` can touch.
+  void faces_overlapping(const Eigen::AlignedBox3d& box, std::vector<std::uint32_t>& faces) const;
+  /// Calls visit(face) for the same faces, in the same order, until it returns true; returns
+  /// whether it did (a search that stops at the first face meeting a test).
+  template <typename Visit>
+  bool find_face_overlapping(const Eigen::AlignedBox3d& box, Visit&& visit) const {
+    return visit_overlapping(
+        box,
+        [](void* context, std::uint32_t face) {
+          return static_cast<bool>((*static_cast<std::remove_reference_t<Visit>*>(context))(face));
+        },
+        &visit);
+  }
 
   const TriangleMesh& mesh() const { return *mesh_; }
 
  private:
   friend class SignedDistanceField;  // builds its nodes' distances in hierarchy_
   std::optional<SurfacePoint> search(const Eigen::Vector3d& p, double radius) const;
+  bool visit_overlapping(const Eigen::AlignedBox3d& box, bool (*visit)(void*, std::uint32_t),
+                         void* context) const;
   std::int64_t cell_index(std::int64_t x, std::int64_t y, std::int64_t z) const {
     return (z * dims_[1] + y) * dims_[0] + x;
   }
