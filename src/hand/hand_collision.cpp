@@ -1,31 +1,29 @@
 #include "graspmap/hand/hand_collision.hpp"
 
+#include <array>
+#include <cmath>
+#include <limits>
 #include <map>
+#include <optional>
+#include <tuple>
 #include <utility>
 
-#include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>
 #include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/detail/gjk_solver_libccd.h>
+#include <fcl/narrowphase/detail/traversal/collision/intersect.h>
 
+#include "collision_shapes.hpp"
 #include "graspmap/core/error.hpp"
 #include "graspmap/mesh/mesh_io.hpp"
+#include "graspmap/mesh/surface_locator.hpp"
 #include "link_geometry.hpp"
 
 namespace graspmap {
 
-namespace {
-
-/// Intersection points inspected per fingertip shape: first this many, and when FCL reports as
-/// many, again with kMaxTipContactsFine (a fingertip pressed onto a fine scan meets a thousand
-/// triangles of a 600k-triangle mug, so the first cap alone made every such touch a
-/// collision). Reaching the second cap counts as a collision, so the patch rule never excuses
-/// points it did not see.
-constexpr std::size_t kMaxTipContacts = 256;
-constexpr std::size_t kMaxTipContactsFine = 65536;
-
-using Bvh = fcl::BVHModel<fcl::OBBRSSd>;
+namespace hand_detail {
 
 std::shared_ptr<Bvh> make_bvh(const TriangleMesh& mesh, const Eigen::Vector3d& scale) {
   auto bvh = std::make_shared<Bvh>();
@@ -42,60 +40,62 @@ std::shared_ptr<Bvh> make_bvh(const TriangleMesh& mesh, const Eigen::Vector3d& s
   return bvh;
 }
 
-/// Radius of a ball around the shape frame's origin that holds the whole shape.
-double bounding_radius(const LinkShape& shape, const TriangleMesh* mesh) {
+namespace {
+
+/// A box in the shape's frame that holds the whole shape, as (centre, half extents), and the
+/// radius of a ball around the frame's origin that holds it.
+void bounds(const LinkShape& shape, const TriangleMesh* mesh, CollisionShape& out) {
   switch (shape.kind) {
     case LinkShape::Kind::Box:
-      return 0.5 * shape.box_size.norm();
-    case LinkShape::Kind::Cylinder:
-      return std::hypot(shape.radius, 0.5 * shape.length);
+      out.local_half = 0.5 * shape.box_size;
+      out.bounding_radius = out.local_half.norm();
+      return;
+    case LinkShape::Kind::Cylinder:  // FCL's cylinder: axis z, centred on the origin
+      out.local_half = Eigen::Vector3d(shape.radius, shape.radius, 0.5 * shape.length);
+      out.bounding_radius = std::hypot(shape.radius, 0.5 * shape.length);
+      return;
     case LinkShape::Kind::Sphere:
-      return shape.radius;
+      out.local_half = Eigen::Vector3d::Constant(shape.radius);
+      out.bounding_radius = shape.radius;
+      return;
     case LinkShape::Kind::Mesh: {
+      Eigen::AlignedBox3d box;
       double r = 0.0;
-      for (const auto& v : mesh->vertices())
+      for (const auto& v : mesh->vertices()) {
+        box.extend(v.cwiseProduct(shape.mesh_scale));
         r = std::max(r, v.cwiseProduct(shape.mesh_scale).norm());
-      return r;
+      }
+      out.local_center = box.center();
+      out.local_half = 0.5 * box.sizes();
+      out.bounding_radius = r;
+      return;
     }
   }
-  return 0.0;
 }
 
-/// One FCL shape of a hand link.
-struct CollisionShape {
-  std::size_t link = 0;
-  Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  ///< shape in link frame
-  std::shared_ptr<fcl::CollisionGeometryd> geometry;
-  double bounding_radius = 0.0;
-  int finger = -1;  ///< the finger whose tip link carries this shape, or -1
-};
+}  // namespace
 
-/// Every link's geometry (the descriptor's source) as FCL shapes, meshes loaded once.
 std::vector<CollisionShape> collision_shapes(const HandModel& hand) {
   std::vector<int> tip_finger(hand.model().links().size(), -1);
   for (std::size_t f = 0; f < hand.num_fingers(); ++f)
     tip_finger[hand.model().link_index(hand.fingers()[f].chain.tip_link())] = static_cast<int>(f);
   std::vector<CollisionShape> shapes;
-  std::map<std::pair<std::string, std::array<double, 3>>, std::pair<std::shared_ptr<Bvh>, double>>
-      meshes;
+  std::map<std::pair<std::string, std::array<double, 3>>, CollisionShape> meshes;
   for (std::size_t link = 0; link < hand.model().links().size(); ++link) {
-    for (const LinkShape& s : hand_detail::link_shapes(hand, link)) {
+    for (const LinkShape& s : link_shapes(hand, link)) {
       CollisionShape shape;
-      shape.link = link;
-      shape.origin = s.origin;
-      shape.finger = tip_finger[link];
       switch (s.kind) {
         case LinkShape::Kind::Box:
           shape.geometry = std::make_shared<fcl::Boxd>(s.box_size);
-          shape.bounding_radius = bounding_radius(s, nullptr);
+          bounds(s, nullptr, shape);
           break;
         case LinkShape::Kind::Cylinder:
           shape.geometry = std::make_shared<fcl::Cylinderd>(s.radius, s.length);
-          shape.bounding_radius = bounding_radius(s, nullptr);
+          bounds(s, nullptr, shape);
           break;
         case LinkShape::Kind::Sphere:
           shape.geometry = std::make_shared<fcl::Sphered>(s.radius);
-          shape.bounding_radius = s.radius;
+          bounds(s, nullptr, shape);
           break;
         case LinkShape::Kind::Mesh: {
           // Links share meshes (the Allegro's fingers): load each file and scale once.
@@ -105,27 +105,113 @@ std::vector<CollisionShape> collision_shapes(const HandModel& hand) {
           auto found = meshes.find(key);
           if (found == meshes.end()) {
             const LoadedMesh loaded = load_mesh(s.mesh_file);
-            found = meshes
-                        .emplace(key, std::make_pair(make_bvh(loaded.mesh, s.mesh_scale),
-                                                     bounding_radius(s, &loaded.mesh)))
-                        .first;
+            CollisionShape loaded_shape;
+            loaded_shape.geometry = make_bvh(loaded.mesh, s.mesh_scale);
+            bounds(s, &loaded.mesh, loaded_shape);
+            found = meshes.emplace(key, std::move(loaded_shape)).first;
           }
-          shape.geometry = found->second.first;
-          shape.bounding_radius = found->second.second;
+          shape = found->second;
           break;
         }
       }
+      shape.link = link;
+      shape.kind = s.kind;
+      shape.origin = s.origin;
+      shape.finger = tip_finger[link];
       shapes.push_back(std::move(shape));
     }
   }
   return shapes;
 }
 
+}  // namespace hand_detail
+
+using hand_detail::Bvh;
+using hand_detail::CollisionShape;
+
+namespace {
+
+/// Margin added to a shape's world box before the faces near it are gathered: FCL's
+/// narrowphases decide touching within rounding (libccd treats squared distances below machine
+/// epsilon, about 1.5e-8 m, as zero), so a face a hair outside the exact box may still be
+/// reported intersecting; a micrometre-scale margin keeps every such face among the candidates
+/// at the cost of a few more faces tested.
+constexpr double kBoxMargin = 1e-5;
+
+/// The fingertip patch a tip-link shape may touch: the ball of `radius` around `center`.
+struct Patch {
+  Eigen::Vector3d center;
+  double radius = 0.0;
+  bool excuses(const Eigen::Vector3d& point) const { return (point - center).norm() <= radius; }
+};
+
+/// Whether primitive `shape` at `pose` meets object triangle (a, b, c) (outside `patch`, if
+/// any): the very call FCL's mesh-shape traversal makes at a leaf (the object's frame the
+/// identity; without contact data when only a yes or no is asked, the contact point otherwise).
+template <typename Shape>
+bool primitive_meets(const Shape& shape, const Eigen::Isometry3d& pose, const Eigen::Vector3d& a,
+                     const Eigen::Vector3d& b, const Eigen::Vector3d& c, const Patch* patch,
+                     const fcl::detail::GJKSolver_libccd<double>& solver) {
+  const Eigen::Isometry3d identity = Eigen::Isometry3d::Identity();
+  if (!patch)
+    return solver.shapeTriangleIntersect(shape, pose, a, b, c, identity, nullptr, nullptr, nullptr);
+  fcl::Vector3d point, normal;
+  double depth = 0.0;
+  return solver.shapeTriangleIntersect(shape, pose, a, b, c, identity, &point, &depth, &normal) &&
+         !patch->excuses(point);
+}
+
+/// Whether hand-link mesh `link` meets object triangle (a, b, c) (outside `patch`, if any): the
+/// link's FCL hierarchy searched for the triangles near the object triangle's box (in the link's
+/// frame), and for each the triangle-pair test FCL's mesh-mesh traversal makes at a leaf, with
+/// the same relative transform (R, T: the object's frame in the link's) and, for a tip link,
+/// every contact point it reports (FCL records them at pose * point).
+bool mesh_meets(const Bvh& link, const Eigen::Isometry3d& pose, const Eigen::Matrix3d& R,
+                const Eigen::Vector3d& T, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                const Eigen::Vector3d& c, const Patch* patch, std::vector<int>& stack) {
+  const Eigen::Vector3d la = R * a + T, lb = R * b + T, lc = R * c + T;
+  const Eigen::Vector3d low = la.cwiseMin(lb).cwiseMin(lc).array() - kBoxMargin;
+  const Eigen::Vector3d high = la.cwiseMax(lb).cwiseMax(lc).array() + kBoxMargin;
+  fcl::OBBd query;
+  query.axis.setIdentity();
+  query.To = 0.5 * (low + high);
+  query.extent = 0.5 * (high - low);
+  stack.clear();
+  stack.push_back(0);
+  while (!stack.empty()) {
+    const int index = stack.back();
+    stack.pop_back();
+    const fcl::BVNode<fcl::OBBRSSd>& node = link.getBV(index);
+    if (!node.bv.obb.overlap(query)) continue;
+    if (!node.isLeaf()) {
+      stack.push_back(node.rightChild());
+      stack.push_back(node.leftChild());
+      continue;
+    }
+    const fcl::Triangle& t = link.tri_indices[node.primitiveId()];
+    const fcl::Vector3d &p1 = link.vertices[t[0]], &p2 = link.vertices[t[1]],
+                        &p3 = link.vertices[t[2]];
+    if (!patch) {
+      if (fcl::detail::Intersect<double>::intersect_Triangle(p1, p2, p3, a, b, c, R, T))
+        return true;
+      continue;
+    }
+    fcl::Vector3d points[2], normal;
+    unsigned int count = 0;
+    double depth = 0.0;
+    if (fcl::detail::Intersect<double>::intersect_Triangle(p1, p2, p3, a, b, c, R, T, points,
+                                                           &count, &depth, &normal))
+      for (unsigned int k = 0; k < count; ++k)
+        if (!patch->excuses(pose * points[k])) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 struct HandObjectCollision::Impl {
-  std::shared_ptr<Bvh> object;
-  Eigen::AlignedBox3d object_bounds;
+  std::shared_ptr<const TriangleMesh> owned_mesh;  ///< when built from a mesh, the copy it keeps
+  std::shared_ptr<const SurfaceLocator> locator;
   std::vector<CollisionShape> shapes;
   CollisionOptions options;
 };
@@ -133,7 +219,8 @@ struct HandObjectCollision::Impl {
 struct CollisionScratch::Data {
   Eigen::VectorXd positions;
   std::vector<Eigen::Isometry3d> link_frames;
-  fcl::CollisionResultd result;
+  fcl::CollisionResultd result;  ///< the finger-finger check's
+  std::vector<int> stack;        ///< a hand-link mesh hierarchy's nodes to visit
 };
 
 CollisionScratch::CollisionScratch() : data_(std::make_unique<Data>()) {}
@@ -143,17 +230,33 @@ CollisionScratch& CollisionScratch::operator=(CollisionScratch&&) noexcept = def
 
 HandObjectCollision::HandObjectCollision(std::shared_ptr<const HandModel> hand,
                                          const TriangleMesh& object, CollisionOptions options)
+    : HandObjectCollision(std::move(hand), nullptr, options, &object) {}
+
+HandObjectCollision::HandObjectCollision(std::shared_ptr<const HandModel> hand,
+                                         std::shared_ptr<const SurfaceLocator> locator,
+                                         CollisionOptions options)
+    : HandObjectCollision(std::move(hand), std::move(locator), options, nullptr) {}
+
+HandObjectCollision::HandObjectCollision(std::shared_ptr<const HandModel> hand,
+                                         std::shared_ptr<const SurfaceLocator> locator,
+                                         CollisionOptions options, const TriangleMesh* object)
     : hand_(std::move(hand)) {
   if (!hand_) throw InputError("hand collision: no hand model");
-  if (object.num_faces() == 0) throw InputError("hand collision: the object mesh is empty");
+  if (!locator && !object) throw InputError("hand collision: no object surface locator");
+  if ((object ? *object : locator->mesh()).num_faces() == 0)
+    throw InputError("hand collision: the object mesh is empty");
   if (!(options.patch_radius_factor >= 0.0))
     throw InputError("hand collision: patch_radius_factor must be >= 0");
   auto impl = std::make_unique<Impl>();
   impl->options = options;
-  impl->object = make_bvh(object, Eigen::Vector3d::Ones());
-  impl->object_bounds = object.bounds();
-
-  impl->shapes = collision_shapes(*hand_);
+  if (object) {
+    // The caller's mesh may be a temporary: the model keeps its own copy for the locator.
+    impl->owned_mesh = std::make_shared<const TriangleMesh>(*object);
+    impl->locator = std::make_shared<const SurfaceLocator>(*impl->owned_mesh);
+  } else {
+    impl->locator = std::move(locator);
+  }
+  impl->shapes = hand_detail::collision_shapes(*hand_);
   impl_ = std::move(impl);
 }
 
@@ -174,36 +277,61 @@ bool HandObjectCollision::in_collision(const HandConfiguration& configuration,
   configuration.model_positions(*hand_, s.positions);
   hand_->model().link_frames(s.positions, s.link_frames);
   const Eigen::Isometry3d palm_in_root_inverse = s.link_frames[hand_->palm_link()].inverse();
+  const TriangleMesh& mesh = impl_->locator->mesh();
 
-  const fcl::CollisionRequestd any_contact(1, false);
-  const fcl::CollisionRequestd tip_contacts(kMaxTipContacts, true);
-  const fcl::CollisionRequestd fine_tip_contacts(kMaxTipContactsFine, true);
+  // The solver fcl::collide would make for a default request (libccd, its GJK tolerance).
+  fcl::detail::GJKSolver_libccd<double> solver;
+  solver.collision_tolerance = fcl::CollisionRequestd().gjk_tolerance;
+  const Eigen::Isometry3d identity = Eigen::Isometry3d::Identity();
   for (const CollisionShape& shape : impl_->shapes) {
     const Eigen::Isometry3d pose = configuration.palm_in_object * palm_in_root_inverse *
                                    s.link_frames[shape.link] * shape.origin;
-    // Cheap reject: the shape's bounding ball misses the object's bounding box.
-    if (impl_->object_bounds.exteriorDistance(pose.translation()) > shape.bounding_radius) continue;
-    s.result.clear();
-    if (shape.finger < 0) {
-      fcl::collide(shape.geometry.get(), pose, impl_->object.get(), Eigen::Isometry3d::Identity(),
-                   any_contact, s.result);
-      if (s.result.isCollision()) return true;
-      continue;
+    // The faces that can meet the shape: those near its own box in its pose (plus the margin);
+    // a non-tip shape stops at the first one it meets.
+    const OrientedBox box{pose * shape.local_center, pose.linear(),
+                          shape.local_half + Eigen::Vector3d::Constant(kBoxMargin)};
+    std::optional<Patch> patch;
+    if (shape.finger >= 0) {
+      const auto f = static_cast<std::size_t>(shape.finger);
+      patch = Patch{configuration.fingertip_points[f],
+                    impl_->options.patch_radius_factor * hand_->fingers()[f].tip.radius};
     }
-    fcl::collide(shape.geometry.get(), pose, impl_->object.get(), Eigen::Isometry3d::Identity(),
-                 tip_contacts, s.result);
-    if (!s.result.isCollision()) continue;
-    if (s.result.numContacts() >= kMaxTipContacts) {
-      s.result.clear();
-      fcl::collide(shape.geometry.get(), pose, impl_->object.get(), Eigen::Isometry3d::Identity(),
-                   fine_tip_contacts, s.result);
-      if (s.result.numContacts() >= kMaxTipContactsFine) return true;
+    const Patch* tip = patch ? &*patch : nullptr;
+    const auto corners = [&](std::uint32_t f) {
+      return std::tie(mesh.corner(f, 0), mesh.corner(f, 1), mesh.corner(f, 2));
+    };
+    const auto primitive = [&](const auto& geometry) {
+      return impl_->locator->find_face_overlapping(box, [&](std::uint32_t f) {
+        const auto [a, b, c] = corners(f);
+        return primitive_meets(geometry, pose, a, b, c, tip, solver);
+      });
+    };
+    bool meets = false;
+    switch (shape.kind) {
+      case LinkShape::Kind::Box:
+        meets = primitive(static_cast<const fcl::Boxd&>(*shape.geometry));
+        break;
+      case LinkShape::Kind::Cylinder:
+        meets = primitive(static_cast<const fcl::Cylinderd&>(*shape.geometry));
+        break;
+      case LinkShape::Kind::Sphere:
+        meets = primitive(static_cast<const fcl::Sphered&>(*shape.geometry));
+        break;
+      case LinkShape::Kind::Mesh: {
+        const auto& link = static_cast<const Bvh&>(*shape.geometry);
+        // FCL's relative transform of the object's frame in the link's (fcl::collide's).
+        Eigen::Matrix3d R;
+        Eigen::Vector3d T;
+        fcl::relativeTransform(pose.linear(), pose.translation(), identity.linear(),
+                               identity.translation(), R, T);
+        meets = impl_->locator->find_face_overlapping(box, [&](std::uint32_t f) {
+          const auto [a, b, c] = corners(f);
+          return mesh_meets(link, pose, R, T, a, b, c, tip, s.stack);
+        });
+        break;
+      }
     }
-    const auto f = static_cast<std::size_t>(shape.finger);
-    const Eigen::Vector3d& patch_center = configuration.fingertip_points[f];
-    const double patch_radius = impl_->options.patch_radius_factor * hand_->fingers()[f].tip.radius;
-    for (std::size_t c = 0; c < s.result.numContacts(); ++c)
-      if ((s.result.getContact(c).pos - patch_center).norm() > patch_radius) return true;
+    if (meets) return true;
   }
   return false;
 }
@@ -229,7 +357,7 @@ HandSelfCollision::HandSelfCollision(std::shared_ptr<const HandModel> hand)
     for (std::size_t i = 1; i < path.size(); ++i)
       owner[hand_->model().link_index(path[i])] = static_cast<int>(f);
   }
-  for (CollisionShape& shape : collision_shapes(*hand_)) {
+  for (CollisionShape& shape : hand_detail::collision_shapes(*hand_)) {
     shape.finger = owner[shape.link];
     if (shape.finger >= 0) impl->shapes.push_back(std::move(shape));
   }

@@ -112,11 +112,29 @@ void FaceBvh::nearest(const Eigen::Vector3d& p, SurfacePoint& best) const {
 }
 
 bool FaceBvh::visit_overlapping(const Eigen::Vector3d& low, const Eigen::Vector3d& high,
+                                const OrientedBox* oriented,
                                 bool (*visit)(void* context, std::uint32_t face),
                                 void* context) const {
   if (nodes_.empty()) return false;
   const auto apart = [&](const Eigen::Vector3d& box_low, const Eigen::Vector3d& box_high) {
     return (box_low.array() > high.array()).any() || (box_high.array() < low.array()).any();
+  };
+  // Along the oriented box's own axes: a node's box projected onto them, a face's corners
+  // taken into its frame (far tighter than the world box for a slanted box).
+  const auto apart_oriented = [&](const Eigen::Vector3d& box_low, const Eigen::Vector3d& box_high) {
+    const Eigen::Vector3d offset =
+        oriented->axes.transpose() * (0.5 * (box_low + box_high) - oriented->center);
+    const Eigen::Vector3d reach =
+        oriented->half + oriented->axes.transpose().cwiseAbs() * (0.5 * (box_high - box_low));
+    return (offset.cwiseAbs().array() > reach.array()).any();
+  };
+  const auto face_apart_oriented = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                       const Eigen::Vector3d& c) {
+    const Eigen::Vector3d la = oriented->axes.transpose() * (a - oriented->center);
+    const Eigen::Vector3d lb = oriented->axes.transpose() * (b - oriented->center);
+    const Eigen::Vector3d lc = oriented->axes.transpose() * (c - oriented->center);
+    return (la.cwiseMin(lb).cwiseMin(lc).array() > oriented->half.array()).any() ||
+           (la.cwiseMax(lb).cwiseMax(lc).array() < -oriented->half.array()).any();
   };
   std::uint32_t stack[64];
   int top = 0;
@@ -124,15 +142,16 @@ bool FaceBvh::visit_overlapping(const Eigen::Vector3d& low, const Eigen::Vector3
   while (top > 0) {
     const std::uint32_t index = stack[--top];
     const Node& node = nodes_[index];
-    if (apart(node.low, node.high)) continue;
+    if (apart(node.low, node.high) || (oriented && apart_oriented(node.low, node.high))) continue;
     if (node.count > 0) {
       for (std::uint32_t k = node.first; k < node.first + node.count; ++k) {
         const std::uint32_t f = order_[k];
         const Eigen::Vector3d& a = mesh_->corner(f, 0);
         const Eigen::Vector3d& b = mesh_->corner(f, 1);
         const Eigen::Vector3d& c = mesh_->corner(f, 2);
-        if (!apart(a.cwiseMin(b).cwiseMin(c), a.cwiseMax(b).cwiseMax(c)) && visit(context, f))
-          return true;
+        if (apart(a.cwiseMin(b).cwiseMin(c), a.cwiseMax(b).cwiseMax(c))) continue;
+        if (oriented && face_apart_oriented(a, b, c)) continue;
+        if (visit(context, f)) return true;
       }
       continue;
     }

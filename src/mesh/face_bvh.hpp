@@ -11,6 +11,10 @@
 
 #include "graspmap/mesh/triangle_mesh.hpp"
 
+namespace graspmap {
+struct OrientedBox;
+}
+
 namespace graspmap::detail {
 
 /// Axis-aligned boxes over the faces, split at the median centroid along the longest axis down to
@@ -30,10 +34,13 @@ class FaceBvh {
   /// `best.face`).
   void nearest(const Eigen::Vector3d& p, SurfacePoint& best) const;
   /// Calls visit(context, f) for every face f whose bounding box (of its three corners) meets
-  /// the closed box [low, high], each once, in the hierarchy's order, until a call returns true;
-  /// returns whether one did. Exact: a face is left out only when its box and the query's are
-  /// apart along an axis.
+  /// the closed box [low, high] and, if `oriented` is given, whose corners are not all beyond
+  /// one face of that box (tested along its axes; nodes likewise by their boxes' projections),
+  /// each once, in the hierarchy's order, until a call returns true; returns whether one did.
+  /// Exact for [low, high]; `oriented` adds tests along three more axes, within rounding (the
+  /// caller's box should carry a margin).
   bool visit_overlapping(const Eigen::Vector3d& low, const Eigen::Vector3d& high,
+                         const OrientedBox* oriented,
                          bool (*visit)(void* context, std::uint32_t face), void* context) const;
 
  private:

@@ -170,9 +170,9 @@ void SurfaceLocator::faces_overlapping(const Eigen::AlignedBox3d& box,
   });
 }
 
-bool SurfaceLocator::visit_overlapping(const Eigen::AlignedBox3d& box,
+bool SurfaceLocator::visit_overlapping(const Eigen::AlignedBox3d& box, const OrientedBox* oriented,
                                        bool (*visit)(void*, std::uint32_t), void* context) const {
-  return hierarchy_->visit_overlapping(box.min(), box.max(), visit, context);
+  return hierarchy_->visit_overlapping(box.min(), box.max(), oriented, visit, context);
 }
 
 SurfacePoint SurfaceLocator::closest(const Eigen::Vector3d& p) const {

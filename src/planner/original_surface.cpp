@@ -21,8 +21,8 @@ OriginalSurface OriginalSurface::create(std::shared_ptr<const TriangleMesh> mesh
   step.emplace("original: surface locator");
   original.locator = std::make_shared<const SurfaceLocator>(*mesh);
   if (setup.collision_check) {
-    step.emplace("original: collision BVH (FCL)");
-    original.collision = std::make_shared<const HandObjectCollision>(hand, *mesh);
+    step.emplace("original: collision shapes");
+    original.collision = std::make_shared<const HandObjectCollision>(hand, original.locator);
   }
   return original;
 }

@@ -78,8 +78,8 @@ PlanningContext PlanningContext::create(std::shared_ptr<const TriangleMesh> mesh
   step.emplace("finger-pair tables");
   context.finger_pairs = std::make_shared<const FingerPairFilter>(*hand, pairs);
   if (setup.collision_check) {
-    step.emplace("collision BVH (FCL)");
-    context.collision = std::make_shared<const HandObjectCollision>(hand, *mesh);
+    step.emplace("collision shapes");
+    context.collision = std::make_shared<const HandObjectCollision>(hand, context.locator);
   }
   if (setup.collision_check && setup.self_collision_check) {
     step.emplace("self-collision shapes");

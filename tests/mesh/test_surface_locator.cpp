@@ -5,6 +5,8 @@
 #include <limits>
 #include <numbers>
 
+#include <Eigen/Geometry>
+
 #include "graspmap/mesh/builtin_objects.hpp"
 #include "graspmap/mesh/surface_locator.hpp"
 #include "mesh_fixtures.hpp"
@@ -176,6 +178,62 @@ TEST(FacesOverlapping, AreExactlyTheFacesWhoseBoxesMeetTheQuery) {
   const Eigen::Vector3d far = mesh.bounds().max() + Eigen::Vector3d::Constant(0.01);
   locator.faces_overlapping(Eigen::AlignedBox3d(far, far + Eigen::Vector3d::Constant(1.0)), found);
   EXPECT_TRUE(found.empty());
+}
+
+// An oriented box: the faces whose boxes meet its world box and whose corners are not all beyond
+// one of its faces (a scan of every face with the same six axes), and every face that has a
+// point inside the box among them; a search that stops at its first accepted face.
+TEST(FacesOverlapping, AnOrientedBoxKeepsTheFacesAlongItsOwnAxesToo) {
+  const TriangleMesh mesh = make_builtin_object("mug", 96);
+  const SurfaceLocator locator(mesh);
+  Rng rng(31);
+  std::size_t kept = 0, world_box = 0;
+  for (int i = 0; i < 200; ++i) {
+    OrientedBox box;
+    box.axes = Eigen::Quaterniond(rng.normal(), rng.normal(), rng.normal(), rng.normal())
+                   .normalized()
+                   .toRotationMatrix();
+    box.half = Eigen::Vector3d(rng.uniform(0.001, 0.03), rng.uniform(0.001, 0.01), 0.002);
+    const std::size_t face = rng.below(mesh.num_faces());
+    box.center = mesh.sample_point(face, rng) + rng.uniform(-0.005, 0.005) * mesh.normal(face);
+    const Eigen::Vector3d reach = box.axes.cwiseAbs() * box.half;
+    const Eigen::AlignedBox3d world(box.center - reach, box.center + reach);
+    std::vector<std::uint32_t> expected, inside;
+    for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
+      Eigen::AlignedBox3d face_box, local;
+      for (int c = 0; c < 3; ++c) {
+        face_box.extend(mesh.corner(f, c));
+        local.extend(box.axes.transpose() * (mesh.corner(f, c) - box.center));
+      }
+      if (!face_box.intersects(world)) continue;
+      world_box += 1;
+      if (local.intersects(Eigen::AlignedBox3d(-box.half, box.half)))
+        expected.push_back(static_cast<std::uint32_t>(f));
+      // A face with a corner or its centroid inside the box must be kept.
+      for (const Eigen::Vector3d& p :
+           {mesh.corner(f, 0), mesh.corner(f, 1), mesh.corner(f, 2), mesh.face_centroid(f)})
+        if (((box.axes.transpose() * (p - box.center)).cwiseAbs() - box.half).maxCoeff() < 0) {
+          inside.push_back(static_cast<std::uint32_t>(f));
+          break;
+        }
+    }
+    std::vector<std::uint32_t> found;
+    EXPECT_FALSE(locator.find_face_overlapping(box, [&](std::uint32_t f) {
+      found.push_back(f);
+      return false;
+    }));
+    std::sort(found.begin(), found.end());
+    ASSERT_EQ(found, expected) << "query " << i;
+    EXPECT_TRUE(std::includes(found.begin(), found.end(), inside.begin(), inside.end()));
+    kept += found.size();
+    if (found.empty()) continue;
+    // Stopping at the first face accepted: one call, and true.
+    int calls = 0;
+    EXPECT_TRUE(locator.find_face_overlapping(box, [&](std::uint32_t) { return ++calls > 0; }));
+    EXPECT_EQ(calls, 1);
+  }
+  EXPECT_GT(kept, 200u);
+  EXPECT_LT(kept, world_box);  // the box's own axes leave faces out
 }
 
 TEST(ClosestPoint, PointOnSurfaceFindsItsFace) {

@@ -327,15 +327,15 @@ TEST(PlanCli, StatsCountTheAttemptsRunAfterTheLastGrasp) {
   EXPECT_GT(json.at("setup_cpu_seconds").get<double>(), 0.0);
   const double peak = json.at("peak_rss_mb").get<double>();
   double steps = 0.0;
-  bool field = false, bvh = false;
+  bool field = false, collision = false;
   for (const auto& step : json.at("setup_steps")) {
     steps += step.at("seconds").get<double>();
     EXPECT_LE(step.at("peak_rss_mb").get<double>(), peak + 1e-9);
     field |= step.at("step") == "distance field";
-    bvh |= step.at("step") == "collision BVH (FCL)";
+    collision |= step.at("step") == "collision shapes";
   }
   EXPECT_LE(steps, setup);
-  EXPECT_TRUE(field && bvh) << json.at("setup_steps").dump();
+  EXPECT_TRUE(field && collision) << json.at("setup_steps").dump();
 }
 
 TEST(Planner, RejectsBadOptions) {

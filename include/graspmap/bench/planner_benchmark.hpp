@@ -21,7 +21,8 @@ struct PlannerBenchmarkOptions : BenchmarkOptions {
 struct PlannerBenchmarkRow {
   std::string object;
   int threads = 1;
-  double setup_seconds = 0.0;  ///< OWS, locator, posture library, collision BVH (once per object)
+  double setup_seconds =
+      0.0;  ///< OWS, locator, posture library, collision shapes (once per object)
   PlanResult result;
   double paper_ms = 0.0;  ///< the paper's Table 1 original-planner time (0 if none)
   double paper_quality = 0.0;

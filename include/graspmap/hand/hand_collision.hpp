@@ -8,7 +8,10 @@
 
 namespace graspmap {
 
-/// Per-thread working memory of HandObjectCollision (link frames, FCL request/result buffers).
+class SurfaceLocator;
+
+/// Per-thread working memory of HandObjectCollision and HandSelfCollision (link frames, a
+/// hand-link mesh hierarchy's nodes to visit, FCL's result buffer).
 class CollisionScratch {
  public:
   CollisionScratch();
@@ -29,21 +32,34 @@ struct CollisionOptions {
   double patch_radius_factor = 1.0;
 };
 
-/// Hand-object collision with FCL: the object as an OBBRSS bounding-volume hierarchy built once,
-/// every hand link's geometry (the descriptor picks URDF collision or visual geometry) as FCL
-/// primitives or OBBRSS meshes. Immutable and shared between threads.
+/// Hand-object collision: every hand link's geometry (the descriptor picks URDF collision or
+/// visual geometry) as FCL primitives or OBBRSS meshes, tested against the object faces near
+/// each shape only. Those faces come from the object's face hierarchy (SurfaceLocator's, shared
+/// with the planner: no hierarchy of FCL's is built for the object) as the faces whose bounding
+/// boxes meet the shape's world box; each is then tested with FCL's own narrowphase, the call
+/// FCL's mesh-shape traversal makes at a leaf (a hand-link mesh: its hierarchy searched for the
+/// triangles near the face, then FCL's triangle-pair test as in its mesh-mesh traversal), so the
+/// answers are FCL's against the whole object (tests/hand/test_collision_reference.cpp).
+/// Immutable and shared between threads.
 ///
 /// Fingertip exclusion rule: a shape of a finger's tip link may touch the object only inside
 /// that finger's contact patch, the ball of radius patch_radius_factor * fingertip radius around
 /// the configuration's fingertip point; the contact sphere itself is part of the tip link. An
-/// intersection of a tip-link shape is a collision as soon as one intersection point FCL reports
-/// (up to 65,536 per shape; reaching that cap also counts as a collision) lies outside the patch.
-/// Shapes of every other link (palm, proximal and middle links) are a collision whenever they
-/// intersect the object.
+/// intersection of a tip-link shape is a collision as soon as one of its intersection points
+/// (one per intersecting face; for a mesh shape, every point FCL's triangle-pair tests report)
+/// lies outside the patch. Every point is looked at: there is no cap on their number (FCL's
+/// whole-object query needed one, 256 and then 65,536 points, reaching it counted as a
+/// collision). Shapes of every other link (palm, proximal and middle links) are a collision
+/// whenever they intersect the object: the first intersecting face ends the test.
 class HandObjectCollision {
  public:
+  /// The object from a mesh (copied: the model builds its own locator of the copy).
   HandObjectCollision(std::shared_ptr<const HandModel> hand, const TriangleMesh& object,
                       CollisionOptions options = {});
+  /// The object as the locator's mesh, whose face hierarchy the model shares; the locator's
+  /// mesh must outlive the model.
+  HandObjectCollision(std::shared_ptr<const HandModel> hand,
+                      std::shared_ptr<const SurfaceLocator> locator, CollisionOptions options = {});
   ~HandObjectCollision();
   HandObjectCollision(HandObjectCollision&&) noexcept;
   HandObjectCollision& operator=(HandObjectCollision&&) noexcept;
@@ -58,6 +74,10 @@ class HandObjectCollision {
   struct Impl;
 
  private:
+  HandObjectCollision(std::shared_ptr<const HandModel> hand,
+                      std::shared_ptr<const SurfaceLocator> locator, CollisionOptions options,
+                      const TriangleMesh* object);
+
   std::shared_ptr<const HandModel> hand_;
   std::unique_ptr<const Impl> impl_;
 };

@@ -17,6 +17,14 @@ namespace detail {
 class FaceBvh;
 }
 
+/// A box at any orientation: its centre, its axes (the columns of an orthonormal matrix) and its
+/// half extents along them.
+struct OrientedBox {
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d half = Eigen::Vector3d::Zero();
+};
+
 /// The point of triangle (a, b, c) nearest to p (exact; Ericson, Real-Time Collision
 /// Detection 5.1.5).
 Eigen::Vector3d closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
@@ -43,12 +51,16 @@ class SurfaceLocator {
   /// whether it did (a search that stops at the first face meeting a test).
   template <typename Visit>
   bool find_face_overlapping(const Eigen::AlignedBox3d& box, Visit&& visit) const {
-    return visit_overlapping(
-        box,
-        [](void* context, std::uint32_t face) {
-          return static_cast<bool>((*static_cast<std::remove_reference_t<Visit>*>(context))(face));
-        },
-        &visit);
+    return visit_overlapping(box, nullptr, thunk<Visit>, &visit);
+  }
+  /// The same for an oriented box: the faces whose bounding boxes meet its world box and whose
+  /// corners are not all beyond one of its faces (within rounding: give it a margin). The faces
+  /// a shape inside `box` can touch, far fewer than its world box's for a slanted box.
+  template <typename Visit>
+  bool find_face_overlapping(const OrientedBox& box, Visit&& visit) const {
+    const Eigen::Vector3d reach = box.axes.cwiseAbs() * box.half;
+    return visit_overlapping(Eigen::AlignedBox3d(box.center - reach, box.center + reach), &box,
+                             thunk<Visit>, &visit);
   }
 
   const TriangleMesh& mesh() const { return *mesh_; }
@@ -56,8 +68,12 @@ class SurfaceLocator {
  private:
   friend class SignedDistanceField;  // builds its nodes' distances in hierarchy_
   std::optional<SurfacePoint> search(const Eigen::Vector3d& p, double radius) const;
-  bool visit_overlapping(const Eigen::AlignedBox3d& box, bool (*visit)(void*, std::uint32_t),
-                         void* context) const;
+  bool visit_overlapping(const Eigen::AlignedBox3d& box, const OrientedBox* oriented,
+                         bool (*visit)(void*, std::uint32_t), void* context) const;
+  template <typename Visit>
+  static bool thunk(void* context, std::uint32_t face) {
+    return static_cast<bool>((*static_cast<std::remove_reference_t<Visit>*>(context))(face));
+  }
   std::int64_t cell_index(std::int64_t x, std::int64_t y, std::int64_t z) const {
     return (z * dims_[1] + y) * dims_[0] + x;
   }

@@ -91,8 +91,8 @@ struct PlanningContext {
   /// sampler (null when neither is used).
   std::shared_ptr<const SignedDistanceField> distance_field;
 
-  /// Builds the OWS, the surface locator, the posture library, the collision BVH and the
-  /// object's distance field.
+  /// Builds the OWS, the surface locator, the posture library, the collision model (hand shapes on
+  /// the locator's faces) and the object's distance field.
   static PlanningContext create(std::shared_ptr<const TriangleMesh> mesh,
                                 std::shared_ptr<const HandModel> hand, const PlannerSetup& setup);
 };

@@ -1,0 +1,38 @@
+#pragma once
+
+// Internal to the hand module: the hand links' geometry as FCL shapes, shared by the hand-object
+// and the finger-finger collision checks (and by the hand tests' FCL reference).
+
+#include <memory>
+#include <vector>
+
+#include <fcl/geometry/bvh/BVH_model.h>
+#include <Eigen/Geometry>
+
+#include "graspmap/hand/hand_model.hpp"
+#include "graspmap/mesh/triangle_mesh.hpp"
+
+namespace graspmap::hand_detail {
+
+using Bvh = fcl::BVHModel<fcl::OBBRSSd>;
+
+/// FCL's OBBRSS hierarchy of `mesh`, its vertices scaled by `scale`.
+std::shared_ptr<Bvh> make_bvh(const TriangleMesh& mesh, const Eigen::Vector3d& scale);
+
+/// One FCL shape of a hand link.
+struct CollisionShape {
+  std::size_t link = 0;
+  LinkShape::Kind kind = LinkShape::Kind::Box;
+  Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  ///< shape in link frame
+  std::shared_ptr<fcl::CollisionGeometryd> geometry;
+  double bounding_radius = 0.0;
+  /// A box in the shape's frame holding the whole shape (centre and half extents).
+  Eigen::Vector3d local_center = Eigen::Vector3d::Zero();
+  Eigen::Vector3d local_half = Eigen::Vector3d::Zero();
+  int finger = -1;  ///< the finger whose tip link carries this shape, or -1
+};
+
+/// Every link's geometry (the descriptor's source) as FCL shapes, meshes loaded once.
+std::vector<CollisionShape> collision_shapes(const HandModel& hand);
+
+}  // namespace graspmap::hand_detail
