@@ -138,6 +138,9 @@ namespace {
 /// at the cost of a few more faces tested.
 constexpr double kBoxMargin = 1e-5;
 
+/// How far inside a fingertip patch a face must lie for its test to be skipped (sphere shapes).
+constexpr double kPatchMargin = 1e-9;
+
 /// The fingertip patch a tip-link shape may touch: the ball of `radius` around `center`.
 struct Patch {
   Eigen::Vector3d center;
@@ -300,23 +303,33 @@ bool HandObjectCollision::in_collision(const HandConfiguration& configuration,
     const auto corners = [&](std::uint32_t f) {
       return std::tie(mesh.corner(f, 0), mesh.corner(f, 1), mesh.corner(f, 2));
     };
-    const auto primitive = [&](const auto& geometry) {
-      return impl_->locator->find_face_overlapping(box, [&](std::uint32_t f) {
+    const auto primitive = [&](const auto& geometry, const Ball* skip) {
+      const auto test = [&](std::uint32_t f) {
         const auto [a, b, c] = corners(f);
         return primitive_meets(geometry, pose, a, b, c, tip, solver);
-      });
+      };
+      return skip ? impl_->locator->find_face_overlapping(box, *skip, test)
+                  : impl_->locator->find_face_overlapping(box, test);
     };
     bool meets = false;
     switch (shape.kind) {
       case LinkShape::Kind::Box:
-        meets = primitive(static_cast<const fcl::Boxd&>(*shape.geometry));
+        meets = primitive(static_cast<const fcl::Boxd&>(*shape.geometry), nullptr);
         break;
       case LinkShape::Kind::Cylinder:
-        meets = primitive(static_cast<const fcl::Cylinderd&>(*shape.geometry));
+        meets = primitive(static_cast<const fcl::Cylinderd&>(*shape.geometry), nullptr);
         break;
-      case LinkShape::Kind::Sphere:
-        meets = primitive(static_cast<const fcl::Sphered&>(*shape.geometry));
+      case LinkShape::Kind::Sphere: {
+        // FCL's sphere-triangle contact point lies on the face (the centre's projection onto
+        // it, or its nearest edge point): a face with every corner inside the patch cannot give
+        // a point outside it, so those faces, most of a pad pressed onto a fine mesh, need no
+        // test. The margin covers the rounding of the point and of the distances.
+        const Ball inside_patch{tip ? tip->center : Eigen::Vector3d::Zero(),
+                                tip ? tip->radius - kPatchMargin : 0.0};
+        meets = primitive(static_cast<const fcl::Sphered&>(*shape.geometry),
+                          inside_patch.radius > 0.0 ? &inside_patch : nullptr);
         break;
+      }
       case LinkShape::Kind::Mesh: {
         const auto& link = static_cast<const Bvh&>(*shape.geometry);
         // FCL's relative transform of the object's frame in the link's (fcl::collide's).

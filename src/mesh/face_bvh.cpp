@@ -112,7 +112,7 @@ void FaceBvh::nearest(const Eigen::Vector3d& p, SurfacePoint& best) const {
 }
 
 bool FaceBvh::visit_overlapping(const Eigen::Vector3d& low, const Eigen::Vector3d& high,
-                                const OrientedBox* oriented,
+                                const OrientedBox* oriented, const Ball* skip,
                                 bool (*visit)(void* context, std::uint32_t face),
                                 void* context) const {
   if (nodes_.empty()) return false;
@@ -136,6 +136,18 @@ bool FaceBvh::visit_overlapping(const Eigen::Vector3d& low, const Eigen::Vector3
     return (la.cwiseMin(lb).cwiseMin(lc).array() > oriented->half.array()).any() ||
            (la.cwiseMax(lb).cwiseMax(lc).array() < -oriented->half.array()).any();
   };
+  const double skip_squared = skip ? skip->radius * skip->radius : 0.0;
+  const auto inside_skip = [&](const Eigen::Vector3d& p) {
+    return (p - skip->center).squaredNorm() <= skip_squared;
+  };
+  // A box lies inside the ball when its corner farthest from the centre does.
+  const auto box_inside_skip = [&](const Eigen::Vector3d& box_low,
+                                   const Eigen::Vector3d& box_high) {
+    return (box_low - skip->center)
+               .cwiseAbs()
+               .cwiseMax((box_high - skip->center).cwiseAbs())
+               .squaredNorm() <= skip_squared;
+  };
   std::uint32_t stack[64];
   int top = 0;
   stack[top++] = 0;
@@ -143,6 +155,7 @@ bool FaceBvh::visit_overlapping(const Eigen::Vector3d& low, const Eigen::Vector3
     const std::uint32_t index = stack[--top];
     const Node& node = nodes_[index];
     if (apart(node.low, node.high) || (oriented && apart_oriented(node.low, node.high))) continue;
+    if (skip && box_inside_skip(node.low, node.high)) continue;
     if (node.count > 0) {
       for (std::uint32_t k = node.first; k < node.first + node.count; ++k) {
         const std::uint32_t f = order_[k];
@@ -151,6 +164,7 @@ bool FaceBvh::visit_overlapping(const Eigen::Vector3d& low, const Eigen::Vector3
         const Eigen::Vector3d& c = mesh_->corner(f, 2);
         if (apart(a.cwiseMin(b).cwiseMin(c), a.cwiseMax(b).cwiseMax(c))) continue;
         if (oriented && face_apart_oriented(a, b, c)) continue;
+        if (skip && inside_skip(a) && inside_skip(b) && inside_skip(c)) continue;
         if (visit(context, f)) return true;
       }
       continue;

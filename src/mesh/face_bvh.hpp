@@ -13,7 +13,8 @@
 
 namespace graspmap {
 struct OrientedBox;
-}
+struct Ball;
+}  // namespace graspmap
 
 namespace graspmap::detail {
 
@@ -38,9 +39,10 @@ class FaceBvh {
   /// one face of that box (tested along its axes; nodes likewise by their boxes' projections),
   /// each once, in the hierarchy's order, until a call returns true; returns whether one did.
   /// Exact for [low, high]; `oriented` adds tests along three more axes, within rounding (the
-  /// caller's box should carry a margin).
+  /// caller's box should carry a margin). With `skip`, faces with every corner inside that ball
+  /// are left out, and nodes whose boxes lie inside it are not descended.
   bool visit_overlapping(const Eigen::Vector3d& low, const Eigen::Vector3d& high,
-                         const OrientedBox* oriented,
+                         const OrientedBox* oriented, const Ball* skip,
                          bool (*visit)(void* context, std::uint32_t face), void* context) const;
 
  private:

@@ -171,8 +171,9 @@ void SurfaceLocator::faces_overlapping(const Eigen::AlignedBox3d& box,
 }
 
 bool SurfaceLocator::visit_overlapping(const Eigen::AlignedBox3d& box, const OrientedBox* oriented,
-                                       bool (*visit)(void*, std::uint32_t), void* context) const {
-  return hierarchy_->visit_overlapping(box.min(), box.max(), oriented, visit, context);
+                                       const Ball* skip, bool (*visit)(void*, std::uint32_t),
+                                       void* context) const {
+  return hierarchy_->visit_overlapping(box.min(), box.max(), oriented, skip, visit, context);
 }
 
 SurfacePoint SurfaceLocator::closest(const Eigen::Vector3d& p) const {

@@ -182,12 +182,13 @@ TEST(FacesOverlapping, AreExactlyTheFacesWhoseBoxesMeetTheQuery) {
 
 // An oriented box: the faces whose boxes meet its world box and whose corners are not all beyond
 // one of its faces (a scan of every face with the same six axes), and every face that has a
-// point inside the box among them; a search that stops at its first accepted face.
+// point inside the box among them; the same less the faces wholly inside a ball; a search that
+// stops at its first accepted face.
 TEST(FacesOverlapping, AnOrientedBoxKeepsTheFacesAlongItsOwnAxesToo) {
   const TriangleMesh mesh = make_builtin_object("mug", 96);
   const SurfaceLocator locator(mesh);
   Rng rng(31);
-  std::size_t kept = 0, world_box = 0;
+  std::size_t kept = 0, world_box = 0, skipped = 0;
   for (int i = 0; i < 200; ++i) {
     OrientedBox box;
     box.axes = Eigen::Quaterniond(rng.normal(), rng.normal(), rng.normal(), rng.normal())
@@ -227,6 +228,23 @@ TEST(FacesOverlapping, AnOrientedBoxKeepsTheFacesAlongItsOwnAxesToo) {
     EXPECT_TRUE(std::includes(found.begin(), found.end(), inside.begin(), inside.end()));
     kept += found.size();
     if (found.empty()) continue;
+    // Leaving out the faces wholly inside a ball around the box's centre: exactly those.
+    const Ball ball{box.center, 0.8 * box.half.maxCoeff()};
+    std::vector<std::uint32_t> outside;
+    for (const std::uint32_t f : expected) {
+      bool all_inside = true;
+      for (int c = 0; c < 3; ++c)
+        all_inside &= (mesh.corner(f, c) - ball.center).squaredNorm() <= ball.radius * ball.radius;
+      if (!all_inside) outside.push_back(f);
+    }
+    skipped += expected.size() - outside.size();
+    found.clear();
+    locator.find_face_overlapping(box, ball, [&](std::uint32_t f) {
+      found.push_back(f);
+      return false;
+    });
+    std::sort(found.begin(), found.end());
+    ASSERT_EQ(found, outside) << "query " << i;
     // Stopping at the first face accepted: one call, and true.
     int calls = 0;
     EXPECT_TRUE(locator.find_face_overlapping(box, [&](std::uint32_t) { return ++calls > 0; }));
@@ -234,6 +252,7 @@ TEST(FacesOverlapping, AnOrientedBoxKeepsTheFacesAlongItsOwnAxesToo) {
   }
   EXPECT_GT(kept, 200u);
   EXPECT_LT(kept, world_box);  // the box's own axes leave faces out
+  EXPECT_GT(skipped, 100u);    // and the balls hold faces
 }
 
 TEST(ClosestPoint, PointOnSurfaceFindsItsFace) {

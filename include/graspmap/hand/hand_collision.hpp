@@ -49,8 +49,10 @@ struct CollisionOptions {
 /// (one per intersecting face; for a mesh shape, every point FCL's triangle-pair tests report)
 /// lies outside the patch. Every point is looked at: there is no cap on their number (FCL's
 /// whole-object query needed one, 256 and then 65,536 points, reaching it counted as a
-/// collision). Shapes of every other link (palm, proximal and middle links) are a collision
-/// whenever they intersect the object: the first intersecting face ends the test.
+/// collision); only a sphere's faces lying wholly inside the patch are not tested, as FCL's
+/// sphere-triangle point lies on its face and so inside the patch too. Shapes of every other link
+/// (palm, proximal and middle links) are a collision whenever they intersect the object: the first
+/// intersecting face ends the test.
 class HandObjectCollision {
  public:
   /// The object from a mesh (copied: the model builds its own locator of the copy).

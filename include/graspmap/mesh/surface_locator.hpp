@@ -25,6 +25,12 @@ struct OrientedBox {
   Eigen::Vector3d half = Eigen::Vector3d::Zero();
 };
 
+/// A ball: its centre and radius.
+struct Ball {
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  double radius = 0.0;
+};
+
 /// The point of triangle (a, b, c) nearest to p (exact; Ericson, Real-Time Collision
 /// Detection 5.1.5).
 Eigen::Vector3d closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
@@ -51,7 +57,7 @@ class SurfaceLocator {
   /// whether it did (a search that stops at the first face meeting a test).
   template <typename Visit>
   bool find_face_overlapping(const Eigen::AlignedBox3d& box, Visit&& visit) const {
-    return visit_overlapping(box, nullptr, thunk<Visit>, &visit);
+    return visit_overlapping(box, nullptr, nullptr, thunk<Visit>, context_of(visit));
   }
   /// The same for an oriented box: the faces whose bounding boxes meet its world box and whose
   /// corners are not all beyond one of its faces (within rounding: give it a margin). The faces
@@ -60,7 +66,16 @@ class SurfaceLocator {
   bool find_face_overlapping(const OrientedBox& box, Visit&& visit) const {
     const Eigen::Vector3d reach = box.axes.cwiseAbs() * box.half;
     return visit_overlapping(Eigen::AlignedBox3d(box.center - reach, box.center + reach), &box,
-                             thunk<Visit>, &visit);
+                             nullptr, thunk<Visit>, context_of(visit));
+  }
+  /// The same, leaving out the faces that lie wholly inside `skip` (every corner within its
+  /// radius; whole nodes of such faces are not descended): a fingertip's contact patch, where no
+  /// face can give an intersection point outside the patch.
+  template <typename Visit>
+  bool find_face_overlapping(const OrientedBox& box, const Ball& skip, Visit&& visit) const {
+    const Eigen::Vector3d reach = box.axes.cwiseAbs() * box.half;
+    return visit_overlapping(Eigen::AlignedBox3d(box.center - reach, box.center + reach), &box,
+                             &skip, thunk<Visit>, context_of(visit));
   }
 
   const TriangleMesh& mesh() const { return *mesh_; }
@@ -69,7 +84,13 @@ class SurfaceLocator {
   friend class SignedDistanceField;  // builds its nodes' distances in hierarchy_
   std::optional<SurfacePoint> search(const Eigen::Vector3d& p, double radius) const;
   bool visit_overlapping(const Eigen::AlignedBox3d& box, const OrientedBox* oriented,
-                         bool (*visit)(void*, std::uint32_t), void* context) const;
+                         const Ball* skip, bool (*visit)(void*, std::uint32_t),
+                         void* context) const;
+  /// The callable as the type-erased context (a const one too: thunk restores its type).
+  template <typename Visit>
+  static void* context_of(Visit& visit) {
+    return const_cast<void*>(static_cast<const void*>(std::addressof(visit)));
+  }
   template <typename Visit>
   static bool thunk(void* context, std::uint32_t face) {
     return static_cast<bool>((*static_cast<std::remove_reference_t<Visit>*>(context))(face));
