@@ -193,11 +193,12 @@ void expect_same_answers(const std::shared_ptr<const HandModel>& hand,
       << tally.collisions << " of " << tally.compared;
   // And the fingertip patch rule is at work: touches it excuses.
   EXPECT_GT(tally.excused, tally.compared / 20);
+  const auto checks = static_cast<double>(tally.compared);
   std::printf(
       "[ compared ] %zu configurations, %zu collisions, %zu differ, %zu excused fingertip touches "
       "(%zu faces; %.1f us per check, FCL on the whole object %.1f us)\n",
       tally.compared, tally.collisions, tally.differ, tally.excused, mesh->num_faces(),
-      1e6 * tally.seconds / tally.compared, 1e6 * tally.reference_seconds / tally.compared);
+      1e6 * tally.seconds / checks, 1e6 * tally.reference_seconds / checks);
 }
 
 std::shared_ptr<const TriangleMesh> builtin(const std::string& name, int resolution = 0) {
