@@ -1,7 +1,8 @@
 #pragma once
 
 // Internal to the mesh module: a bounding-volume hierarchy over a mesh's faces for distance
-// queries bounded by a radius (the distance field's nodes).
+// queries bounded by a radius (the distance field's nodes) and for the faces near a box (the
+// hand-object collision's candidates, through SurfaceLocator::faces_overlapping).
 
 #include <cstdint>
 #include <vector>
@@ -9,6 +10,11 @@
 #include <Eigen/Core>
 
 #include "graspmap/mesh/triangle_mesh.hpp"
+
+namespace graspmap {
+struct OrientedBox;
+struct Ball;
+}  // namespace graspmap
 
 namespace graspmap::detail {
 
@@ -28,6 +34,16 @@ class FaceBvh {
   /// (infinity for none; a face at exactly the bound is taken when its index is lower than
   /// `best.face`).
   void nearest(const Eigen::Vector3d& p, SurfacePoint& best) const;
+  /// Calls visit(context, f) for every face f whose bounding box (of its three corners) meets
+  /// the closed box [low, high] and, if `oriented` is given, whose corners are not all beyond
+  /// one face of that box (tested along its axes; nodes likewise by their boxes' projections),
+  /// each once, in the hierarchy's order, until a call returns true; returns whether one did.
+  /// Exact for [low, high]; `oriented` adds tests along three more axes, within rounding (the
+  /// caller's box should carry a margin). With `skip`, faces with every corner inside that ball
+  /// are left out, and nodes whose boxes lie inside it are not descended.
+  bool visit_overlapping(const Eigen::Vector3d& low, const Eigen::Vector3d& high,
+                         const OrientedBox* oriented, const Ball* skip,
+                         bool (*visit)(void* context, std::uint32_t face), void* context) const;
 
  private:
   static constexpr std::uint32_t kLeafFaces = 8;

@@ -1,8 +1,11 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
+
+#include <Eigen/Geometry>
 
 #include "graspmap/mesh/builtin_objects.hpp"
 #include "graspmap/mesh/surface_locator.hpp"
@@ -123,6 +126,133 @@ TEST(ClosestPoint, FineMeshQueriesOffTheSurfaceAgreeWithBruteForce) {
   const double nearest = brute_force_nearest(mesh, far).distance;
   EXPECT_EQ(locator.closest(far).distance, nearest);
   EXPECT_FALSE(locator.closest_within(far, 0.5 * nearest).has_value());
+}
+
+// The faces near a box (the hand-object collision's candidates): exactly those whose corners'
+// bounding box meets it, each once, against a scan of every face; boxes from a fraction of a
+// millimetre (a few faces) to wider than the mug (every face), and boxes touching a face's
+// bounding box at one coordinate only (closed boxes).
+TEST(FacesOverlapping, AreExactlyTheFacesWhoseBoxesMeetTheQuery) {
+  const TriangleMesh mesh = make_builtin_object("mug", 96);
+  const SurfaceLocator locator(mesh);
+  Rng rng(29);
+  std::vector<std::uint32_t> found;
+  std::size_t nonempty = 0;
+  for (int i = 0; i < 300; ++i) {
+    const std::size_t face = rng.below(mesh.num_faces());
+    Eigen::AlignedBox3d box;
+    if (i % 10 == 9) {
+      // A box that starts exactly where this face's box ends along one axis.
+      Eigen::AlignedBox3d face_box;
+      for (int c = 0; c < 3; ++c) face_box.extend(mesh.corner(face, c));
+      const int axis = i % 3;
+      Eigen::Vector3d low = face_box.min();
+      low[axis] = face_box.max()[axis];
+      box = Eigen::AlignedBox3d(low, low + Eigen::Vector3d::Constant(0.001));
+    } else {
+      const double half = std::pow(10.0, rng.uniform(-4.0, -0.5));
+      const Eigen::Vector3d centre =
+          mesh.sample_point(face, rng) + rng.uniform(-0.01, 0.01) * mesh.normal(face);
+      box = Eigen::AlignedBox3d(centre - Eigen::Vector3d(half, 0.5 * half, 2.0 * half),
+                                centre + Eigen::Vector3d(half, 0.5 * half, 2.0 * half));
+    }
+    std::vector<std::uint32_t> expected;
+    for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
+      Eigen::AlignedBox3d face_box;
+      for (int c = 0; c < 3; ++c) face_box.extend(mesh.corner(f, c));
+      if (face_box.intersects(box)) expected.push_back(static_cast<std::uint32_t>(f));
+    }
+    found.assign(1, 7u);  // appends: what was there stays
+    locator.faces_overlapping(box, found);
+    ASSERT_EQ(found.front(), 7u);
+    found.erase(found.begin());
+    std::sort(found.begin(), found.end());
+    ASSERT_EQ(found, expected) << "query " << i;
+    if (!expected.empty()) ++nonempty;
+  }
+  EXPECT_GT(nonempty, 150u);  // 216 of 300 with this seed
+  found.clear();
+  locator.faces_overlapping(mesh.bounds(), found);
+  EXPECT_EQ(found.size(), mesh.num_faces());
+  found.clear();
+  const Eigen::Vector3d far = mesh.bounds().max() + Eigen::Vector3d::Constant(0.01);
+  locator.faces_overlapping(Eigen::AlignedBox3d(far, far + Eigen::Vector3d::Constant(1.0)), found);
+  EXPECT_TRUE(found.empty());
+}
+
+// An oriented box: the faces whose boxes meet its world box and whose corners are not all beyond
+// one of its faces (a scan of every face with the same six axes), and every face that has a
+// point inside the box among them; the same less the faces wholly inside a ball; a search that
+// stops at its first accepted face.
+TEST(FacesOverlapping, AnOrientedBoxKeepsTheFacesAlongItsOwnAxesToo) {
+  const TriangleMesh mesh = make_builtin_object("mug", 96);
+  const SurfaceLocator locator(mesh);
+  Rng rng(31);
+  std::size_t kept = 0, world_box = 0, skipped = 0;
+  for (int i = 0; i < 200; ++i) {
+    OrientedBox box;
+    box.axes = Eigen::Quaterniond(rng.normal(), rng.normal(), rng.normal(), rng.normal())
+                   .normalized()
+                   .toRotationMatrix();
+    box.half = Eigen::Vector3d(rng.uniform(0.001, 0.03), rng.uniform(0.001, 0.01), 0.002);
+    const std::size_t face = rng.below(mesh.num_faces());
+    box.center = mesh.sample_point(face, rng) + rng.uniform(-0.005, 0.005) * mesh.normal(face);
+    const Eigen::Vector3d reach = box.axes.cwiseAbs() * box.half;
+    const Eigen::AlignedBox3d world(box.center - reach, box.center + reach);
+    std::vector<std::uint32_t> expected, inside;
+    for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
+      Eigen::AlignedBox3d face_box, local;
+      for (int c = 0; c < 3; ++c) {
+        face_box.extend(mesh.corner(f, c));
+        local.extend(box.axes.transpose() * (mesh.corner(f, c) - box.center));
+      }
+      if (!face_box.intersects(world)) continue;
+      world_box += 1;
+      if (local.intersects(Eigen::AlignedBox3d(-box.half, box.half)))
+        expected.push_back(static_cast<std::uint32_t>(f));
+      // A face with a corner or its centroid inside the box must be kept.
+      for (const Eigen::Vector3d& p :
+           {mesh.corner(f, 0), mesh.corner(f, 1), mesh.corner(f, 2), mesh.face_centroid(f)})
+        if (((box.axes.transpose() * (p - box.center)).cwiseAbs() - box.half).maxCoeff() < 0) {
+          inside.push_back(static_cast<std::uint32_t>(f));
+          break;
+        }
+    }
+    std::vector<std::uint32_t> found;
+    EXPECT_FALSE(locator.find_face_overlapping(box, [&](std::uint32_t f) {
+      found.push_back(f);
+      return false;
+    }));
+    std::sort(found.begin(), found.end());
+    ASSERT_EQ(found, expected) << "query " << i;
+    EXPECT_TRUE(std::includes(found.begin(), found.end(), inside.begin(), inside.end()));
+    kept += found.size();
+    if (found.empty()) continue;
+    // Leaving out the faces wholly inside a ball around the box's centre: exactly those.
+    const Ball ball{box.center, 0.8 * box.half.maxCoeff()};
+    std::vector<std::uint32_t> outside;
+    for (const std::uint32_t f : expected) {
+      bool all_inside = true;
+      for (int c = 0; c < 3; ++c)
+        all_inside &= (mesh.corner(f, c) - ball.center).squaredNorm() <= ball.radius * ball.radius;
+      if (!all_inside) outside.push_back(f);
+    }
+    skipped += expected.size() - outside.size();
+    found.clear();
+    locator.find_face_overlapping(box, ball, [&](std::uint32_t f) {
+      found.push_back(f);
+      return false;
+    });
+    std::sort(found.begin(), found.end());
+    ASSERT_EQ(found, outside) << "query " << i;
+    // Stopping at the first face accepted: one call, and true.
+    int calls = 0;
+    EXPECT_TRUE(locator.find_face_overlapping(box, [&](std::uint32_t) { return ++calls > 0; }));
+    EXPECT_EQ(calls, 1);
+  }
+  EXPECT_GT(kept, 200u);
+  EXPECT_LT(kept, world_box);  // the box's own axes leave faces out
+  EXPECT_GT(skipped, 100u);    // and the balls hold faces
 }
 
 TEST(ClosestPoint, PointOnSurfaceFindsItsFace) {

@@ -3,9 +3,11 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <type_traits>
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "graspmap/mesh/triangle_mesh.hpp"
 
@@ -14,6 +16,20 @@ namespace graspmap {
 namespace detail {
 class FaceBvh;
 }
+
+/// A box at any orientation: its centre, its axes (the columns of an orthonormal matrix) and its
+/// half extents along them.
+struct OrientedBox {
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d half = Eigen::Vector3d::Zero();
+};
+
+/// A ball: its centre and radius.
+struct Ball {
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  double radius = 0.0;
+};
 
 /// The point of triangle (a, b, c) nearest to p (exact; Ericson, Real-Time Collision
 /// Detection 5.1.5).
@@ -34,12 +50,51 @@ class SurfaceLocator {
   SurfacePoint closest(const Eigen::Vector3d& p) const;
   /// The nearest surface point if it is within `radius` of p, else nothing (cheaper).
   std::optional<SurfacePoint> closest_within(const Eigen::Vector3d& p, double radius) const;
+  /// Appends to `faces` the index of every face whose bounding box meets `box` (closed), each
+  /// once, from the locator's face hierarchy: the faces a shape inside `box` can touch.
+  void faces_overlapping(const Eigen::AlignedBox3d& box, std::vector<std::uint32_t>& faces) const;
+  /// Calls visit(face) for the same faces, in the same order, until it returns true; returns
+  /// whether it did (a search that stops at the first face meeting a test).
+  template <typename Visit>
+  bool find_face_overlapping(const Eigen::AlignedBox3d& box, Visit&& visit) const {
+    return visit_overlapping(box, nullptr, nullptr, thunk<Visit>, context_of(visit));
+  }
+  /// The same for an oriented box: the faces whose bounding boxes meet its world box and whose
+  /// corners are not all beyond one of its faces (within rounding: give it a margin). The faces
+  /// a shape inside `box` can touch, far fewer than its world box's for a slanted box.
+  template <typename Visit>
+  bool find_face_overlapping(const OrientedBox& box, Visit&& visit) const {
+    const Eigen::Vector3d reach = box.axes.cwiseAbs() * box.half;
+    return visit_overlapping(Eigen::AlignedBox3d(box.center - reach, box.center + reach), &box,
+                             nullptr, thunk<Visit>, context_of(visit));
+  }
+  /// The same, leaving out the faces that lie wholly inside `skip` (every corner within its
+  /// radius; whole nodes of such faces are not descended): a fingertip's contact patch, where no
+  /// face can give an intersection point outside the patch.
+  template <typename Visit>
+  bool find_face_overlapping(const OrientedBox& box, const Ball& skip, Visit&& visit) const {
+    const Eigen::Vector3d reach = box.axes.cwiseAbs() * box.half;
+    return visit_overlapping(Eigen::AlignedBox3d(box.center - reach, box.center + reach), &box,
+                             &skip, thunk<Visit>, context_of(visit));
+  }
 
   const TriangleMesh& mesh() const { return *mesh_; }
 
  private:
   friend class SignedDistanceField;  // builds its nodes' distances in hierarchy_
   std::optional<SurfacePoint> search(const Eigen::Vector3d& p, double radius) const;
+  bool visit_overlapping(const Eigen::AlignedBox3d& box, const OrientedBox* oriented,
+                         const Ball* skip, bool (*visit)(void*, std::uint32_t),
+                         void* context) const;
+  /// The callable as the type-erased context (a const one too: thunk restores its type).
+  template <typename Visit>
+  static void* context_of(Visit& visit) {
+    return const_cast<void*>(static_cast<const void*>(std::addressof(visit)));
+  }
+  template <typename Visit>
+  static bool thunk(void* context, std::uint32_t face) {
+    return static_cast<bool>((*static_cast<std::remove_reference_t<Visit>*>(context))(face));
+  }
   std::int64_t cell_index(std::int64_t x, std::int64_t y, std::int64_t z) const {
     return (z * dims_[1] + y) * dims_[0] + x;
   }
