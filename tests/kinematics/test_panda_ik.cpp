@@ -280,7 +280,9 @@ TEST(PandaIk, AgreesWithTheNumericSolver) {
     analytic_yes += a;
     numeric_yes += n.has_value();
     numeric_only += n.has_value() && !a;
-    if (n) EXPECT_TRUE(test::solves(arm.chain(), *n, target, arm.numeric_solver().tolerance()));
+    if (n) {
+      EXPECT_TRUE(test::solves(arm.chain(), *n, target, arm.numeric_solver().tolerance()));
+    }
   }
   EXPECT_GT(analytic_yes, count / 20);
   EXPECT_LT(analytic_yes, count);

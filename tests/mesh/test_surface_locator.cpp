@@ -119,7 +119,9 @@ TEST(ClosestPoint, FineMeshQueriesOffTheSurfaceAgreeWithBruteForce) {
     EXPECT_EQ(found.point, best.point);
     const auto within = locator.closest_within(p, 0.004);
     EXPECT_EQ(within.has_value(), best.distance <= 0.004);
-    if (within) EXPECT_EQ(within->face, best.face);
+    if (within) {
+      EXPECT_EQ(within->face, best.face);
+    }
   }
   // Outside the grid, where the grid used to scan every face.
   const Eigen::Vector3d far = mesh.bounds().max() + Eigen::Vector3d(0.05, 0.02, 0.01);

@@ -239,9 +239,12 @@ TEST_P(ProposalGaps, ProposalsAreContactsTheStartNearlyTakes) {
   }
   EXPECT_GT(accepted, attempts / 100);
   // The fallback is used, and only when there is one.
-  if (options.fallback_touch_tolerance == 0.0) EXPECT_EQ(beyond_touch_tolerance, 0u);
-  if (options.fallback_touch_tolerance > 0.0 && !test::kSanitized)
+  if (options.fallback_touch_tolerance == 0.0) {
+    EXPECT_EQ(beyond_touch_tolerance, 0u);
+  }
+  if (options.fallback_touch_tolerance > 0.0 && !test::kSanitized) {
     EXPECT_GT(beyond_touch_tolerance, 0u);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(HandAware, ProposalGaps,
