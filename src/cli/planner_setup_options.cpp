@@ -45,6 +45,12 @@ void PlannerSetupOptions::add_to(CLI::App& command, ContactSampling sampling) {
       ->check(CLI::Range(0, 1000))
       ->capture_default_str();
   command
+      .add_option("--anchor-pilot-quality", setup.hand_aware.anchor_pilot_quality,
+                  "hand sampler: the pilot also favours postures whose trial proposals grasp "
+                  "well, by (their mean quality / the mean) to this power (0: proposals only)")
+      ->check(finite_range(0.0, 8.0))
+      ->capture_default_str();
+  command
       .add_option("--anchor-fraction", setup.hand_aware.anchor_fraction,
                   "hand sampler: anchor postures are this best-opposed fraction of the library "
                   "postures that are grasps in themselves (1 = all)")

@@ -78,6 +78,9 @@ void HandAwareOptions::validate() const {
     throw InputError("hand-aware sampler: anchor_fraction must be in (0, 1]");
   if (anchor_pilot_trials > 1000)
     throw InputError("hand-aware sampler: anchor_pilot_trials must be in [0, 1000]");
+  if (!std::isfinite(anchor_pilot_quality) || anchor_pilot_quality < 0.0 ||
+      anchor_pilot_quality > 8.0)
+    throw InputError("hand-aware sampler: anchor_pilot_quality must be in [0, 8]");
   if (max_finger_samples < 1 || max_finger_samples > 10'000'000)
     throw InputError("hand-aware sampler: max_finger_samples must be in [1, 10000000]");
   if (!std::isfinite(finger_gap) || finger_gap < 0.0 || finger_gap > 0.05)
@@ -230,7 +233,7 @@ HandAwareGenerationStage::HandAwareGenerationStage(
                                          finger_sphere_radii_[f][i] + finger_sphere_radii_[g][j]);
   const Eigen::Vector3d grow = Eigen::Vector3d::Constant(largest_radius + options_.touch_tolerance);
   reach_box_ = Eigen::AlignedBox3d(mesh_->bounds().min() - grow, mesh_->bounds().max() + grow);
-  weigh_anchors_by_pilot();
+  weigh_anchors_by_pilot(evaluator);
 }
 
 Eigen::Isometry3d HandAwareGenerationStage::anchor_palm(std::size_t sample, std::size_t anchor,
@@ -262,7 +265,7 @@ bool HandAwareGenerationStage::passes_node_screen(const Eigen::Vector3d& center,
   return coarse < field_->band() && node_off <= screens_.wide_node;
 }
 
-void HandAwareGenerationStage::weigh_anchors_by_pilot() {
+void HandAwareGenerationStage::weigh_anchors_by_pilot(const QualityEvaluator& evaluator) {
   // Each anchor posture is placed at a few anchor points drawn as process() draws them (from
   // fixed streams, so the weights depend on the object and the options only, never on the
   // thread count): its weight is the share of trials that gave a whole proposal, plus a floor
@@ -271,9 +274,17 @@ void HandAwareGenerationStage::weigh_anchors_by_pilot() {
   // attempts per grasp down 2.0-11x on the mug, martini, banana and sphere).
   const std::size_t trials = options_.anchor_pilot_trials;
   if (trials == 0) return;
-  std::vector<double> weights(anchors_.size());
+  std::vector<double> shares(anchors_.size());
+  // The quality of the trials' proposals (their contacts as proposed, 0 when not in force
+  // closure), per anchor and in all: postures that fit an object need not grasp it well, and
+  // drawing by the share alone left the mug's grasps at 0.88 of the uniform planner's quality.
+  std::vector<double> quality_sums(anchors_.size(), 0.0);
+  double all_quality = 0.0;
+  std::size_t all_placed = 0;
+  const bool by_quality = options_.anchor_pilot_quality > 0.0;
   std::vector<Contact> contacts;
   const std::unique_ptr<StageScratch> scratch = make_scratch();
+  QualityWorkspace workspace;
   for (std::size_t i = 0; i < anchors_.size(); ++i) {
     std::size_t placed = 0;
     for (std::size_t t = 0; t < trials; ++t) {
@@ -281,9 +292,29 @@ void HandAwareGenerationStage::weigh_anchors_by_pilot() {
       const std::size_t face = sampler_->sample(rng);
       const Eigen::Vector3d point = mesh_->sample_point(face, rng);
       const double roll = 2.0 * std::numbers::pi * rng.uniform();
-      if (place(face, point, i, roll, contacts, scratch.get(), rng) == Placement::kPlaced) ++placed;
+      if (place(face, point, i, roll, contacts, scratch.get(), rng) != Placement::kPlaced) continue;
+      ++placed;
+      if (!by_quality) continue;
+      const QualityResult result = evaluator.evaluate(contacts, workspace);
+      const double quality = !result.force_closure    ? 0.0
+                             : std::isnan(result.ows) ? result.epsilon
+                                                      : result.ows;
+      quality_sums[i] += quality;
+      all_quality += quality;
     }
-    weights[i] = kPilotFloor + static_cast<double>(placed) / static_cast<double>(trials);
+    shares[i] = static_cast<double>(placed) / static_cast<double>(trials);
+    all_placed += placed;
+  }
+  // weight = floor + share * (the anchor's mean proposal quality / the mean over all)^exponent.
+  const double mean_quality = all_placed > 0 ? all_quality / static_cast<double>(all_placed) : 0.0;
+  std::vector<double> weights(anchors_.size());
+  for (std::size_t i = 0; i < anchors_.size(); ++i) {
+    double weight = shares[i];
+    if (by_quality && mean_quality > 0.0 && shares[i] > 0.0) {
+      const double anchor_mean = quality_sums[i] / (shares[i] * static_cast<double>(trials));
+      weight *= std::pow(anchor_mean / mean_quality, options_.anchor_pilot_quality);
+    }
+    weights[i] = kPilotFloor + weight;
   }
   anchor_table_ = AliasTable(weights);
 }

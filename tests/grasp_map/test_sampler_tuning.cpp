@@ -19,24 +19,41 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// The mug with the hand-aware sampler, as `plan` and `map tune` plan by default.
+/// The mug with the hand-aware sampler; with `finger_check`, the finger-finger check too, as
+/// `plan` and `map tune` plan by default (the library's PlannerSetup leaves it off).
+PlanningContext make_mug_context(bool finger_check) {
+  PlannerSetup setup;
+  setup.sampling = ContactSampling::Hand;
+  setup.self_collision_check = finger_check;
+  return PlanningContext::create(std::make_shared<const TriangleMesh>(make_builtin_object("mug")),
+                                 HandModel::load_default(), setup);
+}
+
+/// The grasp map the tuning tests start from: 60 grasps of seed 5.
+GraspMap make_mug_map(const PlanningContext& context) {
+  GraspMapBuildOptions options;
+  options.grasps = 60;
+  options.seed = 5;
+  return build_grasp_map(context, options);
+}
+
 const PlanningContext& mug_context() {
-  static const PlanningContext context = [] {
-    PlannerSetup setup;
-    setup.sampling = ContactSampling::Hand;
-    return PlanningContext::create(std::make_shared<const TriangleMesh>(make_builtin_object("mug")),
-                                   HandModel::load_default(), setup);
-  }();
+  static const PlanningContext context = make_mug_context(false);
   return context;
 }
 
 const GraspMap& mug_map() {
-  static const GraspMap map = [] {
-    GraspMapBuildOptions options;
-    options.grasps = 60;
-    options.seed = 5;
-    return build_grasp_map(mug_context(), options);
-  }();
+  static const GraspMap map = make_mug_map(mug_context());
+  return map;
+}
+
+const PlanningContext& product_mug_context() {
+  static const PlanningContext context = make_mug_context(true);
+  return context;
+}
+
+const GraspMap& product_mug_map() {
+  static const GraspMap map = make_mug_map(product_mug_context());
   return map;
 }
 
@@ -271,7 +288,11 @@ TEST(SamplerTuning, SameSearchForAnyThreadCount) {
 /// The test: tuning beats the hand-set defaults on the mug on held-apart seeds without
 /// breaking the diversity floor (a fixed-seed run; the figures at scale are in BENCHMARKS). The
 /// same counts under the sanitizers (3 training seeds: three times the runs of the one-seed
-/// search, which took about a minute there): a smaller search is another search.
+/// search, which took about a minute there): a smaller search is another search. The mug is
+/// planned as `map tune` plans it (finger-finger check on). Without that check, since the anchor
+/// pilot weighs postures by their proposals' quality, the defaults take 11.4 attempts per grasp
+/// on the held-apart seeds and this small search's best 12.1, which the tuner rightly does not
+/// store (`map tune ... --no-self-collision`, docs/BENCHMARKS.md "Session 17").
 TEST(SamplerTuning, BeatsTheDefaultsOnTheMugOnHeldApartSeeds) {
   SamplerTuningOptions options;
   options.evaluations = 24;
@@ -281,7 +302,8 @@ TEST(SamplerTuning, BeatsTheDefaultsOnTheMugOnHeldApartSeeds) {
   options.cluster_margin = 0.05;
   options.held_out_runs = 2;
   options.seed = 1;
-  const SamplerTuningResult result = tune_grasp_map_sampler(mug_context(), mug_map(), {}, options);
+  const SamplerTuningResult result =
+      tune_grasp_map_sampler(product_mug_context(), product_mug_map(), {}, options);
   for (const auto& run : result.held_out) {
     EXPECT_TRUE(run.best.complete);
     EXPECT_GE(run.best.palm_pose_clusters, run.min_clusters);

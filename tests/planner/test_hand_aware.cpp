@@ -457,6 +457,14 @@ TEST(HandAware, RejectsBadOptions) {
   EXPECT_EQ(parse_contact_sampling(to_string(ContactSampling::Hand)), ContactSampling::Hand);
 }
 
+/// The hand-aware stage of `context` with `options` and the uniform face sampler `sampler`.
+HandAwareGenerationStage hand_aware_stage(const PlanningContext& context,
+                                          const std::shared_ptr<const FaceSampler>& sampler,
+                                          const HandAwareOptions& options) {
+  return HandAwareGenerationStage(context.mesh, context.locator, context.distance_field, sampler,
+                                  context.configurator, *context.evaluator, options);
+}
+
 /// Proposals (attempts the generator passes on) of `attempts` attempts of stream `seed`.
 std::size_t proposals(const HandAwareGenerationStage& stage, std::uint64_t seed,
                       std::uint64_t attempts) {
@@ -486,8 +494,7 @@ TEST(HandAware, TheAnchorPilotRaisesTheProposalRateOnTheBall) {
   const HandAwareOptions piloted;
   ASSERT_GT(piloted.anchor_pilot_trials, 0u);
   auto stage = [&](const HandAwareOptions& options) {
-    return HandAwareGenerationStage(context.mesh, context.locator, context.distance_field, sampler,
-                                    context.configurator, *context.evaluator, options);
+    return hand_aware_stage(context, sampler, options);
   };
   const std::uint64_t attempts = test::scaled_count(2000, 4);
   const std::size_t without = proposals(stage(uniform), 23, attempts);
@@ -496,6 +503,59 @@ TEST(HandAware, TheAnchorPilotRaisesTheProposalRateOnTheBall) {
                                    << " without, in " << attempts << " attempts";
   EXPECT_EQ(proposals(stage(piloted), 29, attempts / 4),
             proposals(stage(piloted), 29, attempts / 4));
+}
+
+/// Mean quality (the context's OWS measure, 0 when not force closure) of the proposals of
+/// `attempts` attempts of stream `seed`, and how many there were.
+std::pair<double, std::size_t> proposal_quality(const HandAwareGenerationStage& stage,
+                                                const QualityEvaluator& evaluator,
+                                                std::uint64_t seed, std::uint64_t attempts) {
+  const auto scratch = stage.make_scratch();
+  QualityWorkspace workspace;
+  GraspCandidate candidate;
+  double sum = 0.0;
+  std::size_t kept = 0;
+  for (std::uint64_t attempt = 0; attempt < attempts; ++attempt) {
+    Rng rng = Rng::stream(seed, attempt);
+    candidate.reset();
+    if (!stage.process(candidate, scratch.get(), rng)) continue;
+    const QualityResult result = evaluator.evaluate(candidate.contacts, workspace);
+    sum += result.force_closure ? result.ows : 0.0;
+    ++kept;
+  }
+  return {kept > 0 ? sum / static_cast<double>(kept) : 0.0, kept};
+}
+
+// The pilot's quality weighting favours the anchors whose trial proposals grasp well: on the
+// mug the proposals' mean quality rises (plan --count 100, seeds 1-3: the grasps' mean quality
+// 0.0329 -> 0.0392, docs/BENCHMARKS.md "Session 17"), on streams other than the pilot's own.
+TEST(HandAware, ThePilotsQualityWeightingRaisesTheProposalsQualityOnTheMug) {
+  const auto mesh = builtin("mug");
+  const PlanningContext context =
+      PlanningContext::create(mesh, HandModel::load_default(), hand_setup());
+  const auto sampler = std::make_shared<const UniformFaceSampler>(*mesh);
+  HandAwareOptions share_only;
+  share_only.anchor_pilot_quality = 0.0;
+  const HandAwareOptions by_quality;
+  ASSERT_GT(by_quality.anchor_pilot_quality, 0.0);
+  auto stage = [&](const HandAwareOptions& options) {
+    return hand_aware_stage(context, sampler, options);
+  };
+  const std::uint64_t attempts = test::scaled_count(3000, 4);
+  const auto [without, without_count] =
+      proposal_quality(stage(share_only), *context.evaluator, 31, attempts);
+  const auto [with, with_count] =
+      proposal_quality(stage(by_quality), *context.evaluator, 31, attempts);
+  ASSERT_GT(without_count, 50u);
+  ASSERT_GT(with_count, 50u);
+  EXPECT_GT(with, 1.2 * without) << with << " (" << with_count << " proposals) against " << without
+                                 << " (" << without_count << ") in " << attempts << " attempts";
+  // Out of range: negative, above 8, NaN.
+  for (const double exponent : {-1.0, 8.5, std::nan("")}) {
+    HandAwareOptions bad;
+    bad.anchor_pilot_quality = exponent;
+    EXPECT_THROW(stage(bad), InputError) << exponent;
+  }
 }
 
 }  // namespace

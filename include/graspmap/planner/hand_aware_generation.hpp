@@ -59,6 +59,13 @@ struct HandAwareOptions {
   /// this many anchor points, drawn with a weight of 0.05 plus the share of them that gave a
   /// whole proposal (0: all drawn uniformly, as before the pilot).
   std::size_t anchor_pilot_trials = 8;
+  /// How strongly the pilot favours anchors whose trial proposals grasp well: an anchor's
+  /// share of whole proposals is multiplied by (its proposals' mean quality / the mean over all
+  /// anchors) to this power. Quality: the OWS measure when the evaluator computes it, else
+  /// epsilon, of the contacts as proposed (0 if not force closure). 0: the share alone (as
+  /// before). With 2, the mug's mean quality rose from 0.88 to about 1.0 of the uniform
+  /// planner's, with the same diversity (docs/BENCHMARKS.md, "Session 17").
+  double anchor_pilot_quality = 2.0;
   /// Throws InputError for values out of range.
   void validate() const;
 };
@@ -148,8 +155,9 @@ class HandAwareGenerationStage final : public PlannerStage {
   /// tolerance of touching; writes that node's |distance - radius|.
   bool passes_node_screen(const Eigen::Vector3d& center, double radius, double& node_off) const;
   /// With HandAwareOptions::anchor_pilot_trials, weighs the anchors by how often their trial
-  /// placements on the object gave a proposal (anchor_table_).
-  void weigh_anchors_by_pilot();
+  /// placements on the object gave a proposal and how well those proposals grasp (by
+  /// `evaluator`) (anchor_table_).
+  void weigh_anchors_by_pilot(const QualityEvaluator& evaluator);
   /// Sorts the scratch's touching samples by patch and marks where each patch starts.
   static void group_by_patch(StageScratch& scratch);
   /// Draws screened samples (a patch, then a sample in it) until one touches within
