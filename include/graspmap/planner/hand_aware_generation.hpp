@@ -63,9 +63,11 @@ struct HandAwareOptions {
   /// share of whole proposals is multiplied by (its proposals' mean quality / the mean over all
   /// anchors) to this power. Quality: the OWS measure when the evaluator computes it, else
   /// epsilon, of the contacts as proposed (0 if not force closure). 0: the share alone (as
-  /// before). With 2, the mug's mean quality rose from 0.88 to about 1.0 of the uniform
-  /// planner's, with the same diversity (docs/BENCHMARKS.md, "Session 17").
-  double anchor_pilot_quality = 2.0;
+  /// before). With 1 (the weight is then the mean quality per trial) the mug's and the real
+  /// banana scan's mean quality rose from 0.88 and 0.92 to 0.92-0.95 of the uniform planner's and
+  /// the martini's attempts per grasp halved, at the same diversity; 2 favours quality more
+  /// (mug 1.04) at more attempts (docs/BENCHMARKS.md, "Session 17").
+  double anchor_pilot_quality = 1.0;
   /// Throws InputError for values out of range.
   void validate() const;
 };
