@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <limits>
 #include <numeric>
+#include <utility>
 
 #include "graspmap/mesh/surface_locator.hpp"
 
@@ -17,13 +18,14 @@ double box_distance_squared(const Eigen::Vector3d& p, const Eigen::Vector3d& low
 
 }  // namespace
 
-FaceBvh::FaceBvh(const TriangleMesh& mesh) : mesh_(&mesh) {
+FaceBvh::FaceBvh(const TriangleMesh& mesh, std::uint32_t leaf_faces)
+    : mesh_(&mesh), leaf_faces_(std::max<std::uint32_t>(leaf_faces, 1)) {
   const std::size_t n = mesh.num_faces();
   order_.resize(n);
   std::iota(order_.begin(), order_.end(), 0u);
   std::vector<Eigen::Vector3d> centroids(n);
   for (std::size_t f = 0; f < n; ++f) centroids[f] = mesh.face_centroid(f);
-  nodes_.reserve(2 * (n / kLeafFaces + 1));
+  nodes_.reserve(2 * (n / leaf_faces_ + 1));
   if (n > 0) build(0, static_cast<std::uint32_t>(n), centroids);
 }
 
@@ -45,7 +47,7 @@ std::uint32_t FaceBvh::build(std::uint32_t first, std::uint32_t last,
   }
   nodes_[index].low = low;
   nodes_[index].high = high;
-  if (last - first <= kLeafFaces) {
+  if (last - first <= leaf_faces_) {
     nodes_[index].first = first;
     nodes_[index].count = last - first;
     return index;
@@ -171,6 +173,88 @@ bool FaceBvh::visit_overlapping(const Eigen::Vector3d& low, const Eigen::Vector3
     }
     stack[top++] = node.first;  // right child
     stack[top++] = index + 1;   // left child
+  }
+  return false;
+}
+
+bool FaceBvh::visit_pairs(const FaceBvh& other, const Eigen::Matrix3d& R, const Eigen::Vector3d& T,
+                          double margin, const Ball* skip,
+                          bool (*visit)(void* context, std::uint32_t face,
+                                        std::uint32_t other_face),
+                          void* context) const {
+  if (nodes_.empty() || other.nodes_.empty()) return false;
+  const Eigen::Matrix3d abs_R = R.cwiseAbs();
+  // Two boxes, each in its own frame, are apart when one of the six face axes separates them
+  // (other's three axes first, then this mesh's): the box-box axis test without the nine edge
+  // axes, which would cost more than the few extra pairs they remove.
+  const auto apart = [&](const Node& a, const Node& b) {
+    const Eigen::Vector3d half_a = 0.5 * (a.high - a.low), half_b = 0.5 * (b.high - b.low);
+    const Eigen::Vector3d d = R * (0.5 * (a.low + a.high)) + T - 0.5 * (b.low + b.high);
+    if ((d.cwiseAbs() - half_b - abs_R * half_a).maxCoeff() > margin) return true;
+    return ((R.transpose() * d).cwiseAbs() - half_a - abs_R.transpose() * half_b).maxCoeff() >
+           margin;
+  };
+  const Eigen::Vector3d skip_center = skip ? skip->center : Eigen::Vector3d::Zero();
+  const Eigen::Vector3d skip_center_other = R * skip_center + T;
+  const double skip_squared = skip ? skip->radius * skip->radius : 0.0;
+  const auto inside_skip = [&](const Eigen::Vector3d& p, const Eigen::Vector3d& center) {
+    return (p - center).squaredNorm() <= skip_squared;
+  };
+  // A box lies inside the ball when its corner farthest from the centre does (a rotation keeps
+  // distances, so other's boxes are tested against the centre taken into other's frame).
+  const auto box_inside_skip = [&](const Node& node, const Eigen::Vector3d& center) {
+    return (node.low - center).cwiseAbs().cwiseMax((node.high - center).cwiseAbs()).squaredNorm() <=
+           skip_squared;
+  };
+  const auto diagonal = [](const Node& node) { return (node.high - node.low).squaredNorm(); };
+  // Depth-first over pairs: each split replaces one pair by two, so the stack never holds more
+  // than the two depths together (each at most 33 for 2^32 faces) plus one.
+  std::pair<std::uint32_t, std::uint32_t> stack[128];
+  int top = 0;
+  stack[top++] = {0, 0};
+  while (top > 0) {
+    const auto [ia, ib] = stack[--top];
+    const Node& a = nodes_[ia];
+    const Node& b = other.nodes_[ib];
+    if (apart(a, b)) continue;
+    if (skip && box_inside_skip(a, skip_center) && box_inside_skip(b, skip_center_other)) continue;
+    const bool a_leaf = a.count > 0, b_leaf = b.count > 0;
+    if (!a_leaf && (b_leaf || diagonal(a) >= diagonal(b))) {
+      stack[top++] = {a.first, ib};  // right child
+      stack[top++] = {ia + 1, ib};   // left child
+      continue;
+    }
+    if (!b_leaf) {
+      stack[top++] = {ia, b.first};
+      stack[top++] = {ia, ib + 1};
+      continue;
+    }
+    for (std::uint32_t k = a.first; k < a.first + a.count; ++k) {
+      const std::uint32_t f = order_[k];
+      const Eigen::Vector3d& fa = mesh_->corner(f, 0);
+      const Eigen::Vector3d& fb = mesh_->corner(f, 1);
+      const Eigen::Vector3d& fc = mesh_->corner(f, 2);
+      // The face's box in other's frame, grown by the margin.
+      const Eigen::Vector3d qa = R * fa + T, qb = R * fb + T, qc = R * fc + T;
+      const Eigen::Vector3d low = qa.cwiseMin(qb).cwiseMin(qc).array() - margin;
+      const Eigen::Vector3d high = qa.cwiseMax(qb).cwiseMax(qc).array() + margin;
+      if ((low.array() > b.high.array()).any() || (high.array() < b.low.array()).any()) continue;
+      const bool face_inside = skip && inside_skip(fa, skip_center) &&
+                               inside_skip(fb, skip_center) && inside_skip(fc, skip_center);
+      for (std::uint32_t m = b.first; m < b.first + b.count; ++m) {
+        const std::uint32_t g = other.order_[m];
+        const Eigen::Vector3d& ga = other.mesh_->corner(g, 0);
+        const Eigen::Vector3d& gb = other.mesh_->corner(g, 1);
+        const Eigen::Vector3d& gc = other.mesh_->corner(g, 2);
+        if ((ga.cwiseMin(gb).cwiseMin(gc).array() > high.array()).any() ||
+            (ga.cwiseMax(gb).cwiseMax(gc).array() < low.array()).any())
+          continue;
+        if (face_inside && inside_skip(ga, skip_center_other) &&
+            inside_skip(gb, skip_center_other) && inside_skip(gc, skip_center_other))
+          continue;
+        if (visit(context, f, g)) return true;
+      }
+    }
   }
   return false;
 }

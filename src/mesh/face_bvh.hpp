@@ -1,13 +1,16 @@
 #pragma once
 
 // Internal to the mesh module: a bounding-volume hierarchy over a mesh's faces for distance
-// queries bounded by a radius (the distance field's nodes) and for the faces near a box (the
-// hand-object collision's candidates, through SurfaceLocator::faces_overlapping).
+// queries bounded by a radius (the distance field's nodes), for the faces near a box (the
+// hand-object collision's candidates, through SurfaceLocator::faces_overlapping) and for the
+// pairs of faces of two meshes near each other (a hand link's mesh against the object, through
+// SurfaceLocator::find_face_pair).
 
 #include <cstdint>
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "graspmap/mesh/triangle_mesh.hpp"
 
@@ -19,11 +22,12 @@ struct Ball;
 namespace graspmap::detail {
 
 /// Axis-aligned boxes over the faces, split at the median centroid along the longest axis down to
-/// leaves of a few faces. Built in O(n log n); 2 x faces / kLeafFaces nodes of 56 bytes.
+/// leaves of a few faces. Built in O(n log n); 2 x faces / leaf_faces nodes of 56 bytes.
 /// Immutable; the mesh must outlive it.
 class FaceBvh {
  public:
-  explicit FaceBvh(const TriangleMesh& mesh);
+  static constexpr std::uint32_t kLeafFaces = 8;
+  explicit FaceBvh(const TriangleMesh& mesh, std::uint32_t leaf_faces = kLeafFaces);
 
   /// The smallest distance from p to a face, if below `radius`; else `radius`. Exactly the
   /// minimum of closest_point_on_triangle distances (branch and bound prunes only boxes at or
@@ -44,9 +48,21 @@ class FaceBvh {
   bool visit_overlapping(const Eigen::Vector3d& low, const Eigen::Vector3d& high,
                          const OrientedBox* oriented, const Ball* skip,
                          bool (*visit)(void* context, std::uint32_t face), void* context) const;
+  /// Calls visit(context, f, g) for pairs of a face f of this mesh and a face g of `other`'s, a
+  /// point x of this mesh's frame being R x + T in other's, until a call returns true; returns
+  /// whether one did. Both hierarchies are descended at once (the larger node of a pair split
+  /// first), a pair of nodes dropped when one of the six axes of their two boxes separates them
+  /// by more than `margin`, and a pair of faces when their boxes in other's frame are further
+  /// apart than `margin` along one of its axes: every pair of faces within `margin` of each
+  /// other (within rounding) is visited, once. With `skip` (in this mesh's frame), pairs whose
+  /// two faces have every corner inside that ball are left out, and pairs of nodes whose boxes
+  /// both lie inside it are not descended.
+  bool visit_pairs(const FaceBvh& other, const Eigen::Matrix3d& R, const Eigen::Vector3d& T,
+                   double margin, const Ball* skip,
+                   bool (*visit)(void* context, std::uint32_t face, std::uint32_t other_face),
+                   void* context) const;
 
  private:
-  static constexpr std::uint32_t kLeafFaces = 8;
   struct Node {
     Eigen::Vector3d low, high;
     std::uint32_t first = 0;  ///< leaf: first face in order_; inner: the right child (left = +1)
@@ -56,6 +72,7 @@ class FaceBvh {
                       const std::vector<Eigen::Vector3d>& centroids);
 
   const TriangleMesh* mesh_;
+  std::uint32_t leaf_faces_ = kLeafFaces;
   std::vector<std::uint32_t> order_;
   std::vector<Node> nodes_;
 };

@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "face_bvh.hpp"
+#include "graspmap/core/error.hpp"
 
 namespace graspmap {
 
@@ -175,6 +177,21 @@ bool SurfaceLocator::visit_overlapping(const Eigen::AlignedBox3d& box, const Ori
                                        void* context) const {
   return hierarchy_->visit_overlapping(box.min(), box.max(), oriented, skip, visit, context);
 }
+
+bool SurfaceLocator::visit_pairs(const FaceHierarchy& other, const Eigen::Matrix3d& R,
+                                 const Eigen::Vector3d& T, double margin, const Ball* skip,
+                                 bool (*visit)(void*, std::uint32_t, std::uint32_t),
+                                 void* context) const {
+  return hierarchy_->visit_pairs(*other.hierarchy_, R, T, margin, skip, visit, context);
+}
+
+FaceHierarchy::FaceHierarchy(std::shared_ptr<const TriangleMesh> mesh, std::uint32_t leaf_faces)
+    : mesh_(std::move(mesh)) {
+  if (!mesh_) throw InputError("face hierarchy: no mesh");
+  hierarchy_ = std::make_shared<const detail::FaceBvh>(*mesh_, leaf_faces);
+}
+
+FaceHierarchy::~FaceHierarchy() = default;
 
 SurfacePoint SurfaceLocator::closest(const Eigen::Vector3d& p) const {
   return *search(p, std::numeric_limits<double>::infinity());

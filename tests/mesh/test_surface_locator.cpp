@@ -1,9 +1,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numbers>
+#include <set>
+#include <utility>
 
 #include <Eigen/Geometry>
 
@@ -255,6 +259,147 @@ TEST(FacesOverlapping, AnOrientedBoxKeepsTheFacesAlongItsOwnAxesToo) {
   EXPECT_GT(kept, 200u);
   EXPECT_LT(kept, world_box);  // the box's own axes leave faces out
   EXPECT_GT(skipped, 100u);    // and the balls hold faces
+}
+
+/// `count` triangles of separate corners, each within 0.15 of a centre drawn in the unit cube.
+TriangleMesh triangle_soup(std::size_t count, Rng& rng) {
+  std::vector<Eigen::Vector3d> vertices;
+  std::vector<Face> faces;
+  for (std::size_t i = 0; i < count; ++i) {
+    const Eigen::Vector3d centre(rng.uniform(0, 1), rng.uniform(0, 1), rng.uniform(0, 1));
+    const auto first = static_cast<std::uint32_t>(vertices.size());
+    for (int c = 0; c < 3; ++c)
+      vertices.push_back(centre + Eigen::Vector3d(rng.uniform(-0.15, 0.15),
+                                                  rng.uniform(-0.15, 0.15),
+                                                  rng.uniform(-0.15, 0.15)));
+    faces.push_back({first, first + 1, first + 2});
+  }
+  return TriangleMesh(std::move(vertices), std::move(faces));
+}
+
+/// Whether segment (p, q) crosses triangle (a, b, c): its ends strictly on either side of the
+/// triangle's plane and its crossing point within `tolerance` of the triangle.
+bool segment_crosses(const Eigen::Vector3d& p, const Eigen::Vector3d& q, const Eigen::Vector3d& a,
+                     const Eigen::Vector3d& b, const Eigen::Vector3d& c, double tolerance) {
+  const Eigen::Vector3d n = (b - a).cross(c - a);
+  const double sp = n.dot(p - a), sq = n.dot(q - a);
+  if (!((sp < 0 && sq > 0) || (sp > 0 && sq < 0))) return false;
+  const Eigen::Vector3d x = p + (sp / (sp - sq)) * (q - p);
+  return (closest_point_on_triangle(x, a, b, c) - x).norm() <= tolerance;
+}
+
+/// Pairs that must be found within `margin`: a corner of one triangle within half the margin of
+/// the other, or an edge of one through the other (an intersection), found by a scan of every
+/// pair; a subset of the pairs within the margin.
+bool near_by_scan(const std::array<Eigen::Vector3d, 3>& t, const std::array<Eigen::Vector3d, 3>& u,
+                  double margin) {
+  for (int k = 0; k < 3; ++k) {
+    if ((closest_point_on_triangle(t[k], u[0], u[1], u[2]) - t[k]).norm() <= 0.5 * margin)
+      return true;
+    if ((closest_point_on_triangle(u[k], t[0], t[1], t[2]) - u[k]).norm() <= 0.5 * margin)
+      return true;
+    if (segment_crosses(t[k], t[(k + 1) % 3], u[0], u[1], u[2], 0.5 * margin)) return true;
+    if (segment_crosses(u[k], u[(k + 1) % 3], t[0], t[1], t[2], 0.5 * margin)) return true;
+  }
+  return false;
+}
+
+// Two triangle soups, the second placed by a random rigid motion: the pairs the descent of both
+// hierarchies finds hold every pair a scan finds touching or within the margin, none whose boxes
+// in the second soup's frame are further apart than the margin, and none twice; with a ball to
+// skip, exactly the same pairs less those with all six corners inside it; stopping at the first
+// pair accepted.
+TEST(FacePairs, DescentOfBothHierarchiesFindsThePairsAScanFinds) {
+  Rng rng(47);
+  std::size_t found_pairs = 0, must_pairs = 0, skipped = 0, box_pairs = 0, all_pairs = 0;
+  for (int trial = 0; trial < 12; ++trial) {
+    const TriangleMesh mesh = triangle_soup(200 + rng.below(200), rng);
+    const SurfaceLocator locator(mesh);
+    const auto other_mesh =
+        std::make_shared<const TriangleMesh>(triangle_soup(80 + rng.below(160), rng));
+    const FaceHierarchy other(other_mesh, static_cast<std::uint32_t>(1 + trial % 8));
+    const Eigen::Matrix3d R =
+        Eigen::Quaterniond(rng.normal(), rng.normal(), rng.normal(), rng.normal())
+            .normalized()
+            .toRotationMatrix();
+    // Other's cube near this one's in this frame: x in this frame is R x + T in other's.
+    const Eigen::Vector3d shift(rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3),
+                                rng.uniform(-0.3, 0.3));
+    const Eigen::Vector3d T =
+        -R * (Eigen::Vector3d::Constant(0.5) + shift) + Eigen::Vector3d::Constant(0.5);
+    const double margin = trial % 2 == 0 ? 1e-3 : 1e-2;
+    std::set<std::pair<std::uint32_t, std::uint32_t>> must, may;
+    for (std::uint32_t f = 0; f < mesh.num_faces(); ++f) {
+      const std::array<Eigen::Vector3d, 3> t{R * mesh.corner(f, 0) + T, R * mesh.corner(f, 1) + T,
+                                             R * mesh.corner(f, 2) + T};
+      Eigen::AlignedBox3d t_box;
+      for (const auto& p : t) t_box.extend(p);
+      t_box.min().array() -= margin;
+      t_box.max().array() += margin;
+      for (std::uint32_t g = 0; g < other_mesh->num_faces(); ++g) {
+        const std::array<Eigen::Vector3d, 3> u{other_mesh->corner(g, 0), other_mesh->corner(g, 1),
+                                               other_mesh->corner(g, 2)};
+        Eigen::AlignedBox3d u_box;
+        for (const auto& p : u) u_box.extend(p);
+        if (t_box.intersects(u_box)) may.insert({f, g});
+        if (near_by_scan(t, u, margin)) must.insert({f, g});
+      }
+    }
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> found;
+    EXPECT_FALSE(
+        locator.find_face_pair(other, R, T, margin, nullptr, [&](std::uint32_t f, std::uint32_t g) {
+          found.emplace_back(f, g);
+          return false;
+        }));
+    const std::set<std::pair<std::uint32_t, std::uint32_t>> found_set(found.begin(), found.end());
+    EXPECT_EQ(found_set.size(), found.size()) << "a pair visited twice, trial " << trial;
+    EXPECT_TRUE(std::includes(found_set.begin(), found_set.end(), must.begin(), must.end()))
+        << "trial " << trial;
+    EXPECT_TRUE(std::includes(may.begin(), may.end(), found_set.begin(), found_set.end()))
+        << "trial " << trial;
+    found_pairs += found_set.size();
+    must_pairs += must.size();
+    box_pairs += may.size();
+    all_pairs += mesh.num_faces() * other_mesh->num_faces();
+
+    // A ball around a random point of this soup's cube: the same pairs less those inside it.
+    const Ball ball{
+        Eigen::Vector3d(rng.uniform(0.2, 0.8), rng.uniform(0.2, 0.8), rng.uniform(0.2, 0.8)),
+        rng.uniform(0.1, 0.4)};
+    const Eigen::Vector3d centre_other = R * ball.center + T;
+    const auto inside = [&](const Eigen::Vector3d& p, const Eigen::Vector3d& centre) {
+      return (p - centre).squaredNorm() <= ball.radius * ball.radius;
+    };
+    std::set<std::pair<std::uint32_t, std::uint32_t>> outside;
+    for (const auto& [f, g] : found_set) {
+      bool all_inside = true;
+      for (int c = 0; c < 3; ++c)
+        all_inside &= inside(mesh.corner(f, c), ball.center) &&
+                      inside(other_mesh->corner(g, c), centre_other);
+      if (!all_inside) outside.insert({f, g});
+    }
+    skipped += found_set.size() - outside.size();
+    std::set<std::pair<std::uint32_t, std::uint32_t>> found_outside;
+    locator.find_face_pair(other, R, T, margin, &ball, [&](std::uint32_t f, std::uint32_t g) {
+      EXPECT_TRUE(found_outside.insert({f, g}).second);
+      return false;
+    });
+    EXPECT_EQ(found_outside, outside) << "trial " << trial;
+
+    if (found.empty()) continue;
+    int calls = 0;
+    EXPECT_TRUE(locator.find_face_pair(other, R, T, margin, nullptr,
+                                       [&](std::uint32_t, std::uint32_t) { return ++calls > 0; }));
+    EXPECT_EQ(calls, 1);
+  }
+  // The soups meet, the descent leaves most pairs out, and the balls hold pairs.
+  EXPECT_GT(must_pairs, 500u);
+  EXPECT_LT(found_pairs, all_pairs / 10);
+  EXPECT_GT(skipped, 100u);
+  std::printf(
+      "[ pairs    ] %zu must, %zu found, %zu with boxes within the margin, %zu in all, %zu "
+      "skipped\n",
+      must_pairs, found_pairs, box_pairs, all_pairs, skipped);
 }
 
 TEST(ClosestPoint, PointOnSurfaceFindsItsFace) {

@@ -31,6 +31,23 @@ struct Ball {
   double radius = 0.0;
 };
 
+/// A mesh's face hierarchy on its own (the kind SurfaceLocator builds, without its grid): the
+/// second mesh of SurfaceLocator::find_face_pair, such as a hand link's mesh in the link's frame.
+/// Keeps its mesh; immutable and thread-safe.
+class FaceHierarchy {
+ public:
+  /// `leaf_faces`: faces per leaf of the hierarchy (fewer for a small mesh met by many pairs).
+  explicit FaceHierarchy(std::shared_ptr<const TriangleMesh> mesh, std::uint32_t leaf_faces = 8);
+  ~FaceHierarchy();
+
+  const TriangleMesh& mesh() const { return *mesh_; }
+
+ private:
+  friend class SurfaceLocator;
+  std::shared_ptr<const TriangleMesh> mesh_;
+  std::shared_ptr<const detail::FaceBvh> hierarchy_;
+};
+
 /// The point of triangle (a, b, c) nearest to p (exact; Ericson, Real-Time Collision
 /// Detection 5.1.5).
 Eigen::Vector3d closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
@@ -78,6 +95,22 @@ class SurfaceLocator {
                              &skip, thunk<Visit>, context_of(visit));
   }
 
+  /// Calls visit(face, other_face) for pairs of a face of this mesh and a face of `other`'s, a
+  /// point x of this mesh's frame being R x + T in other's, until it returns true; returns
+  /// whether it did. Every pair of faces that come within `margin` of each other (within
+  /// rounding: give it one) is visited, each once; pairs further apart may be too, but not those
+  /// whose boxes in other's frame are further apart than `margin`. Both hierarchies are descended
+  /// at once, so the cost follows the pairs near each other, not the faces near the other mesh.
+  /// With `skip` (in this mesh's frame), the pairs whose two faces both lie wholly inside that
+  /// ball (every corner within its radius) are left out: a fingertip's patch, where a pair whose
+  /// intersection points are corners of its faces can give none outside.
+  template <typename Visit>
+  bool find_face_pair(const FaceHierarchy& other, const Eigen::Matrix3d& R,
+                      const Eigen::Vector3d& T, double margin, const Ball* skip,
+                      Visit&& visit) const {
+    return visit_pairs(other, R, T, margin, skip, pair_thunk<Visit>, context_of(visit));
+  }
+
   const TriangleMesh& mesh() const { return *mesh_; }
 
  private:
@@ -94,6 +127,14 @@ class SurfaceLocator {
   template <typename Visit>
   static bool thunk(void* context, std::uint32_t face) {
     return static_cast<bool>((*static_cast<std::remove_reference_t<Visit>*>(context))(face));
+  }
+  bool visit_pairs(const FaceHierarchy& other, const Eigen::Matrix3d& R, const Eigen::Vector3d& T,
+                   double margin, const Ball* skip,
+                   bool (*visit)(void*, std::uint32_t, std::uint32_t), void* context) const;
+  template <typename Visit>
+  static bool pair_thunk(void* context, std::uint32_t face, std::uint32_t other_face) {
+    return static_cast<bool>(
+        (*static_cast<std::remove_reference_t<Visit>*>(context))(face, other_face));
   }
   std::int64_t cell_index(std::int64_t x, std::int64_t y, std::int64_t z) const {
     return (z * dims_[1] + y) * dims_[0] + x;
