@@ -10,6 +10,7 @@
 #include <Eigen/Geometry>
 
 #include "graspmap/hand/hand_model.hpp"
+#include "graspmap/mesh/surface_locator.hpp"
 #include "graspmap/mesh/triangle_mesh.hpp"
 
 namespace graspmap::hand_detail {
@@ -25,6 +26,10 @@ struct CollisionShape {
   LinkShape::Kind kind = LinkShape::Kind::Box;
   Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  ///< shape in link frame
   std::shared_ptr<fcl::CollisionGeometryd> geometry;
+  /// A mesh shape's triangles (scaled, in the shape's frame, FCL's vertices and triangles in
+  /// FCL's order) in a face hierarchy, for the descent of both hierarchies at once against the
+  /// object's (HandObjectCollision); null for primitives.
+  std::shared_ptr<const FaceHierarchy> faces;
   double bounding_radius = 0.0;
   /// A box in the shape's frame holding the whole shape (centre and half extents).
   Eigen::Vector3d local_center = Eigen::Vector3d::Zero();

@@ -25,6 +25,26 @@ namespace graspmap {
 
 namespace hand_detail {
 
+namespace {
+
+/// Faces per leaf of a link mesh's hierarchy: a link has a few thousand triangles, each met by
+/// many object faces near a fingertip, so small leaves (fewer triangle boxes tested per pair of
+/// leaves) pay for their extra nodes.
+constexpr std::uint32_t kLinkLeafFaces = 4;
+
+/// The hierarchy of `mesh` scaled by `scale`: the same vertices (the same products) and faces as
+/// make_bvh gives FCL, so a pair's triangle test sees what FCL's traversal would.
+std::shared_ptr<const FaceHierarchy> make_faces(const TriangleMesh& mesh,
+                                                const Eigen::Vector3d& scale) {
+  std::vector<Eigen::Vector3d> points;
+  points.reserve(mesh.num_vertices());
+  for (const auto& v : mesh.vertices()) points.emplace_back(v.cwiseProduct(scale));
+  return std::make_shared<const FaceHierarchy>(
+      std::make_shared<const TriangleMesh>(std::move(points), mesh.faces()), kLinkLeafFaces);
+}
+
+}  // namespace
+
 std::shared_ptr<Bvh> make_bvh(const TriangleMesh& mesh, const Eigen::Vector3d& scale) {
   auto bvh = std::make_shared<Bvh>();
   std::vector<fcl::Vector3d> points;
@@ -107,6 +127,7 @@ std::vector<CollisionShape> collision_shapes(const HandModel& hand) {
             const LoadedMesh loaded = load_mesh(s.mesh_file);
             CollisionShape loaded_shape;
             loaded_shape.geometry = make_bvh(loaded.mesh, s.mesh_scale);
+            loaded_shape.faces = make_faces(loaded.mesh, s.mesh_scale);
             bounds(s, &loaded.mesh, loaded_shape);
             found = meshes.emplace(key, std::move(loaded_shape)).first;
           }
@@ -164,49 +185,23 @@ bool primitive_meets(const Shape& shape, const Eigen::Isometry3d& pose, const Ei
          !patch->excuses(point);
 }
 
-/// Whether hand-link mesh `link` meets object triangle (a, b, c) (outside `patch`, if any): the
-/// link's FCL hierarchy searched for the triangles near the object triangle's box (in the link's
-/// frame), and for each the triangle-pair test FCL's mesh-mesh traversal makes at a leaf, with
-/// the same relative transform (R, T: the object's frame in the link's) and, for a tip link,
-/// every contact point it reports (FCL records them at pose * point).
-bool mesh_meets(const Bvh& link, const Eigen::Isometry3d& pose, const Eigen::Matrix3d& R,
-                const Eigen::Vector3d& T, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                const Eigen::Vector3d& c, const Patch* patch, std::vector<int>& stack) {
-  const Eigen::Vector3d la = R * a + T, lb = R * b + T, lc = R * c + T;
-  const Eigen::Vector3d low = la.cwiseMin(lb).cwiseMin(lc).array() - kBoxMargin;
-  const Eigen::Vector3d high = la.cwiseMax(lb).cwiseMax(lc).array() + kBoxMargin;
-  fcl::OBBd query;
-  query.axis.setIdentity();
-  query.To = 0.5 * (low + high);
-  query.extent = 0.5 * (high - low);
-  stack.clear();
-  stack.push_back(0);
-  while (!stack.empty()) {
-    const int index = stack.back();
-    stack.pop_back();
-    const fcl::BVNode<fcl::OBBRSSd>& node = link.getBV(index);
-    if (!node.bv.obb.overlap(query)) continue;
-    if (!node.isLeaf()) {
-      stack.push_back(node.rightChild());
-      stack.push_back(node.leftChild());
-      continue;
-    }
-    const fcl::Triangle& t = link.tri_indices[node.primitiveId()];
-    const fcl::Vector3d &p1 = link.vertices[t[0]], &p2 = link.vertices[t[1]],
-                        &p3 = link.vertices[t[2]];
-    if (!patch) {
-      if (fcl::detail::Intersect<double>::intersect_Triangle(p1, p2, p3, a, b, c, R, T))
-        return true;
-      continue;
-    }
-    fcl::Vector3d points[2], normal;
-    unsigned int count = 0;
-    double depth = 0.0;
-    if (fcl::detail::Intersect<double>::intersect_Triangle(p1, p2, p3, a, b, c, R, T, points,
-                                                           &count, &depth, &normal))
-      for (unsigned int k = 0; k < count; ++k)
-        if (!patch->excuses(pose * points[k])) return true;
-  }
+/// Whether hand-link triangle (p1, p2, p3) (in the link's frame) meets object triangle (a, b, c)
+/// outside `patch`, if any: the test FCL's mesh-mesh traversal makes at a leaf, with the same
+/// relative transform (R, T: the object's frame in the link's) and, for a tip link, every contact
+/// point it reports (FCL records them at pose * point).
+bool triangles_meet(const Eigen::Vector3d& p1, const Eigen::Vector3d& p2, const Eigen::Vector3d& p3,
+                    const Eigen::Isometry3d& pose, const Eigen::Matrix3d& R,
+                    const Eigen::Vector3d& T, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                    const Eigen::Vector3d& c, const Patch* patch) {
+  if (!patch) return fcl::detail::Intersect<double>::intersect_Triangle(p1, p2, p3, a, b, c, R, T);
+  fcl::Vector3d points[2], normal;
+  unsigned int count = 0;
+  double depth = 0.0;
+  if (!fcl::detail::Intersect<double>::intersect_Triangle(p1, p2, p3, a, b, c, R, T, points, &count,
+                                                          &depth, &normal))
+    return false;
+  for (unsigned int k = 0; k < count; ++k)
+    if (!patch->excuses(pose * points[k])) return true;
   return false;
 }
 
@@ -223,7 +218,6 @@ struct CollisionScratch::Data {
   Eigen::VectorXd positions;
   std::vector<Eigen::Isometry3d> link_frames;
   fcl::CollisionResultd result;  ///< the finger-finger check's
-  std::vector<int> stack;        ///< a hand-link mesh hierarchy's nodes to visit
 };
 
 CollisionScratch::CollisionScratch() : data_(std::make_unique<Data>()) {}
@@ -331,16 +325,20 @@ bool HandObjectCollision::in_collision(const HandConfiguration& configuration,
         break;
       }
       case LinkShape::Kind::Mesh: {
-        const auto& link = static_cast<const Bvh&>(*shape.geometry);
+        const TriangleMesh& link = shape.faces->mesh();
         // FCL's relative transform of the object's frame in the link's (fcl::collide's).
         Eigen::Matrix3d R;
         Eigen::Vector3d T;
         fcl::relativeTransform(pose.linear(), pose.translation(), identity.linear(),
                                identity.translation(), R, T);
-        meets = impl_->locator->find_face_overlapping(box, [&](std::uint32_t f) {
-          const auto [a, b, c] = corners(f);
-          return mesh_meets(link, pose, R, T, a, b, c, tip, s.stack);
-        });
+        // Both hierarchies descended at once: the pairs of an object face and a link triangle
+        // whose boxes come within the margin, each then given FCL's triangle-pair test.
+        meets = impl_->locator->find_face_pair(
+            *shape.faces, R, T, kBoxMargin, nullptr, [&](std::uint32_t f, std::uint32_t g) {
+              const auto [a, b, c] = corners(f);
+              return triangles_meet(link.corner(g, 0), link.corner(g, 1), link.corner(g, 2), pose,
+                                    R, T, a, b, c, tip);
+            });
         break;
       }
     }
