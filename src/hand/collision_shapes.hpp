@@ -37,7 +37,8 @@ struct CollisionShape {
   int finger = -1;  ///< the finger whose tip link carries this shape, or -1
 };
 
-/// Every link's geometry (the descriptor's source) as FCL shapes, meshes loaded once.
-std::vector<CollisionShape> collision_shapes(const HandModel& hand);
+/// Every link's geometry (the descriptor's source) as FCL shapes, meshes loaded once; with
+/// `face_hierarchies`, each mesh shape's `faces` too (only the hand-object check descends them).
+std::vector<CollisionShape> collision_shapes(const HandModel& hand, bool face_hierarchies = false);
 
 }  // namespace graspmap::hand_detail

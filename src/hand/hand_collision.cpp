@@ -95,7 +95,7 @@ void bounds(const LinkShape& shape, const TriangleMesh* mesh, CollisionShape& ou
 
 }  // namespace
 
-std::vector<CollisionShape> collision_shapes(const HandModel& hand) {
+std::vector<CollisionShape> collision_shapes(const HandModel& hand, bool face_hierarchies) {
   std::vector<int> tip_finger(hand.model().links().size(), -1);
   for (std::size_t f = 0; f < hand.num_fingers(); ++f)
     tip_finger[hand.model().link_index(hand.fingers()[f].chain.tip_link())] = static_cast<int>(f);
@@ -127,7 +127,7 @@ std::vector<CollisionShape> collision_shapes(const HandModel& hand) {
             const LoadedMesh loaded = load_mesh(s.mesh_file);
             CollisionShape loaded_shape;
             loaded_shape.geometry = make_bvh(loaded.mesh, s.mesh_scale);
-            loaded_shape.faces = make_faces(loaded.mesh, s.mesh_scale);
+            if (face_hierarchies) loaded_shape.faces = make_faces(loaded.mesh, s.mesh_scale);
             bounds(s, &loaded.mesh, loaded_shape);
             found = meshes.emplace(key, std::move(loaded_shape)).first;
           }
@@ -253,7 +253,7 @@ HandObjectCollision::HandObjectCollision(std::shared_ptr<const HandModel> hand,
   } else {
     impl->locator = std::move(locator);
   }
-  impl->shapes = hand_detail::collision_shapes(*hand_);
+  impl->shapes = hand_detail::collision_shapes(*hand_, true);
   impl_ = std::move(impl);
 }
 
@@ -331,10 +331,17 @@ bool HandObjectCollision::in_collision(const HandConfiguration& configuration,
         Eigen::Vector3d T;
         fcl::relativeTransform(pose.linear(), pose.translation(), identity.linear(),
                                identity.translation(), R, T);
+        // FCL's triangle-pair contact points are corners of the pair's triangles (the deepest
+        // corners of one below the other's plane): a pair of faces with every corner inside the
+        // patch cannot give a point outside it, so those pairs, most of a pad pressed onto a
+        // fine mesh, need no test. The margin covers the rounding of the transforms.
+        const Ball inside_patch{tip ? tip->center : Eigen::Vector3d::Zero(),
+                                tip ? tip->radius - kPatchMargin : 0.0};
         // Both hierarchies descended at once: the pairs of an object face and a link triangle
         // whose boxes come within the margin, each then given FCL's triangle-pair test.
         meets = impl_->locator->find_face_pair(
-            *shape.faces, R, T, kBoxMargin, nullptr, [&](std::uint32_t f, std::uint32_t g) {
+            *shape.faces, R, T, kBoxMargin, inside_patch.radius > 0.0 ? &inside_patch : nullptr,
+            [&](std::uint32_t f, std::uint32_t g) {
               const auto [a, b, c] = corners(f);
               return triangles_meet(link.corner(g, 0), link.corner(g, 1), link.corner(g, 2), pose,
                                     R, T, a, b, c, tip);

@@ -33,14 +33,15 @@ struct CollisionOptions {
 };
 
 /// Hand-object collision: every hand link's geometry (the descriptor picks URDF collision or
-/// visual geometry) as FCL primitives or OBBRSS meshes, tested against the object faces near
-/// each shape only. Those faces come from the object's face hierarchy (SurfaceLocator's, shared
-/// with the planner: no hierarchy of FCL's is built for the object) as the faces whose bounding
-/// boxes meet the shape's world box; each is then tested with FCL's own narrowphase, the call
-/// FCL's mesh-shape traversal makes at a leaf (a hand-link mesh: its hierarchy searched for the
-/// triangles near the face, then FCL's triangle-pair test as in its mesh-mesh traversal), so the
-/// answers are FCL's against the whole object (tests/hand/test_collision_reference.cpp).
-/// Immutable and shared between threads.
+/// visual geometry) as FCL primitives or triangle meshes, tested against the object faces near
+/// each shape only, found in the object's face hierarchy (SurfaceLocator's, shared with the
+/// planner: no hierarchy of FCL's is built for the object). A primitive takes the faces whose
+/// bounding boxes meet its own box in its pose, each tested with the call FCL's mesh-shape
+/// traversal makes at a leaf. A hand-link mesh has a face hierarchy of its own (in the link's
+/// frame), descended together with the object's (SurfaceLocator::find_face_pair), and each pair
+/// of an object face and a link triangle left gets the triangle-pair test FCL's mesh-mesh
+/// traversal makes at a leaf. So the answers are FCL's against the whole object
+/// (tests/hand/test_collision_reference.cpp). Immutable and shared between threads.
 ///
 /// Fingertip exclusion rule: a shape of a finger's tip link may touch the object only inside
 /// that finger's contact patch, the ball of radius patch_radius_factor * fingertip radius around
@@ -50,7 +51,9 @@ struct CollisionOptions {
 /// lies outside the patch. Every point is looked at: there is no cap on their number (FCL's
 /// whole-object query needed one, 256 and then 65,536 points, reaching it counted as a
 /// collision); only a sphere's faces lying wholly inside the patch are not tested, as FCL's
-/// sphere-triangle point lies on its face and so inside the patch too. Shapes of every other link
+/// sphere-triangle point lies on its face and so inside the patch too, and for a mesh the pairs
+/// of a face and a link triangle both wholly inside the patch, as FCL's triangle-pair points are
+/// corners of the pair's triangles. Shapes of every other link
 /// (palm, proximal and middle links) are a collision whenever they intersect the object: the first
 /// intersecting face ends the test.
 class HandObjectCollision {
