@@ -10,8 +10,8 @@ namespace graspmap {
 
 class SurfaceLocator;
 
-/// Per-thread working memory of HandObjectCollision and HandSelfCollision (link frames, a
-/// hand-link mesh hierarchy's nodes to visit, FCL's result buffer).
+/// Per-thread working memory of HandObjectCollision and HandSelfCollision (joint positions, link
+/// frames, FCL's result buffer).
 class CollisionScratch {
  public:
   CollisionScratch();
