@@ -810,6 +810,11 @@ void check_data_uris(const std::string& path, std::string_view json) {
   }
 }
 
+/// glTF's accessor component types: signed and unsigned byte and short, unsigned int, float.
+bool is_component_type(std::uint64_t type) {
+  return (type >= 5120 && type <= 5123) || type == 5125 || type == 5126;
+}
+
 /// The accessor `reference` names: an index into the "accessors" array (glTF 2) or a key of the
 /// "accessors" object (glTF 1); null when there is none.
 const nlohmann::json* find_accessor(const nlohmann::json& document,
@@ -868,13 +873,28 @@ void check_gltf_json(const std::string& path, std::string_view json) {
         return accessor;
       };
       const nlohmann::json* position = nullptr;
-      if (const nlohmann::json* attributes = member(primitive, "attributes"))
-        position = member(*attributes, "POSITION");
+      const nlohmann::json* attributes = member(primitive, "attributes");
+      if (attributes != nullptr) position = member(*attributes, "POSITION");
       if (position == nullptr) fail(where + " has no POSITION attribute (its vertices)");
+      // Every attribute's accessor exists and has a component type, as the format requires:
+      // without one Assimp skipped the accessor's size check and read a line loop's vertices
+      // through a null pointer (fuzzing: a GLB whose POSITION accessor lacked componentType).
+      if (attributes->is_object())
+        for (const auto& [name, reference] : attributes->items()) {
+          const nlohmann::json* component = member(*accessor_of(reference, name), "componentType");
+          if (component == nullptr || !component->is_number_unsigned() ||
+              !is_component_type(component->get<std::uint64_t>()))
+            fail(where + ": its " + printable(name, 40) + " accessor's componentType is " +
+                 text(component) + ", not one of glTF's (5120-5123, 5125, 5126)");
+        }
       const nlohmann::json* vertices = accessor_of(*position, "POSITION");
       if (const nlohmann::json* type = member(*vertices, "type");
           type == nullptr || *type != "VEC3")
         fail(where + ": its POSITION accessor's type is " + text(type) + ", not \"VEC3\"");
+      if (const nlohmann::json* component = member(*vertices, "componentType");
+          component == nullptr || *component != 5126)
+        fail(where + ": its POSITION accessor's componentType is " + text(component) +
+             ", not 5126 (float), as the format requires");
       const nlohmann::json* counted = vertices;
       if (const nlohmann::json* indices = member(primitive, "indices")) {
         counted = accessor_of(*indices, "indices");

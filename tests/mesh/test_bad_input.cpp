@@ -254,6 +254,17 @@ TEST(BadMeshInput, GltfPrimitivesTheImporterMishandlesAreRefused) {
       R"(its POSITION accessor's type is "SCALAR", not "VEC3")");
   add("vector_indices.gltf", edited(square, R"("mode":4)", R"("mode":2,"indices":0)"),
       R"(its indices accessor's type is "VEC3", not "SCALAR")");
+  // Found by fuzzing (tests/fuzz/regressions/mesh_glb, crash-64429e4...): a line loop with
+  // indices whose POSITION accessor had no componentType: Assimp skipped the accessor's size
+  // check and read the vertices through a null pointer (a SEGV, in Release too).
+  add("no_component_type.gltf",
+      edited(edited(square, R"("componentType":5126,)", ""), R"("mode":4)", R"("mode":2)"),
+      "its POSITION accessor's componentType is none, not one of glTF's");
+  add("byte_positions.gltf", edited(square, R"("componentType":5126)", R"("componentType":5121)"),
+      "its POSITION accessor's componentType is 5121, not 5126 (float)");
+  add("odd_component_type.gltf",
+      edited(square, R"("componentType":5126)", R"("componentType":5124)"),
+      "its POSITION accessor's componentType is 5124, not one of glTF's");
   auto u32 = [](std::uint32_t value) { return std::string(reinterpret_cast<char*>(&value), 4); };
   const std::string json = square_gltf(5, "1");
   const std::string padded = json + std::string((4 - json.size() % 4) % 4, '\0');
