@@ -18,6 +18,7 @@
 #include "graspmap/core/text.hpp"
 #include "graspmap/mesh/builtin_objects.hpp"
 #include "mesh_prescan.hpp"
+#include "mesh_readers.hpp"
 
 namespace graspmap {
 
@@ -70,6 +71,68 @@ void collect(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent
 
 }  // namespace
 
+namespace detail {
+
+RawMesh read_with_assimp(const std::string& name) {
+  Assimp::Importer importer;
+  // Lines and points are dropped by the importer; we clean the triangles ourselves so that every
+  // repair can be reported.
+  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
+                              aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+  const aiScene* scene = importer.ReadFile(
+      name, aiProcess_Triangulate | aiProcess_SortByPType | aiProcess_ValidateDataStructure);
+  if (scene == nullptr) {
+    // Assimp's messages can quote the file's bytes (a binary STL header as a mesh name).
+    std::string why = printable(importer.GetErrorString());
+    if (why.empty()) why = "unreadable or malformed mesh file";
+    if (why.find("bad_alloc") != std::string::npos)
+      why = "out of memory: the file declares more data than it holds (corrupt?)";
+    throw FileError(name, "cannot read mesh: " + why);
+  }
+  if ((scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0 || scene->mRootNode == nullptr)
+    throw FileError(name, "the file holds no complete mesh");
+  RawMesh raw;
+  collect(*scene, *scene->mRootNode, aiMatrix4x4(), raw.vertices, raw.faces,
+          raw.skipped_primitives);
+  return raw;
+}
+
+}  // namespace detail
+
+namespace {
+
+/// The file's mesh as its reader gives it: OBJ by our own reader, the rest through Assimp after
+/// the pre-scan of what Assimp misreads.
+detail::RawMesh read_mesh_file(const std::string& name, const std::string& ext) {
+  if (ext == ".obj") {
+    const SetupStep step("read (OBJ)");
+    return detail::read_obj(name);
+  }
+  {
+    const SetupStep step("pre-scan");
+    detail::prescan_mesh_file(name, ext);
+  }
+  const SetupStep step("read (Assimp)");
+  return detail::read_with_assimp(name);
+}
+
+/// Scales to metres and refuses coordinates no object has.
+void scale_vertices(std::vector<Eigen::Vector3d>& vertices, double scale, const std::string& name) {
+  for (auto& v : vertices) {
+    if (!v.allFinite()) throw FileError(name, "a vertex has a NaN or infinite coordinate");
+    v *= scale;
+    if (!v.allFinite()) throw FileError(name, "a vertex overflows after scaling to metres");
+    if (v.cwiseAbs().maxCoeff() > kMaxCoordinateMetres) {
+      std::ostringstream why;
+      why << "a vertex lies " << v.cwiseAbs().maxCoeff() << " m from the origin, beyond the "
+          << kMaxCoordinateMetres << " m any object can span (wrong units?)";
+      throw FileError(name, why.str());
+    }
+  }
+}
+
+}  // namespace
+
 LoadedMesh load_mesh(const fs::path& path, const LoadOptions& options) {
   const std::string name = path.string();
   std::error_code ec;
@@ -88,62 +151,24 @@ LoadedMesh load_mesh(const fs::path& path, const LoadOptions& options) {
     throw FileError(
         name, "unsupported mesh format '" + ext + "' (use .obj, .stl, .ply, .off, .gltf or .glb)");
 
-  {
-    const SetupStep step("pre-scan");
-    detail::prescan_mesh_file(name, ext);
-  }
-
-  std::optional<SetupStep> read_step(std::in_place, "read (Assimp)");
-  Assimp::Importer importer;
-  // Lines and points are dropped by the importer; we clean the triangles ourselves so that every
-  // repair can be reported.
-  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
-                              aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  const aiScene* scene = importer.ReadFile(
-      name, aiProcess_Triangulate | aiProcess_SortByPType | aiProcess_ValidateDataStructure);
-  if (scene == nullptr) {
-    // Assimp's messages can quote the file's bytes (a binary STL header as a mesh name).
-    std::string why = printable(importer.GetErrorString());
-    if (why.empty()) why = "unreadable or malformed mesh file";
-    if (why.find("bad_alloc") != std::string::npos)
-      why = "out of memory: the file declares more data than it holds (corrupt?)";
-    throw FileError(name, "cannot read mesh: " + why);
-  }
-  if ((scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0 || scene->mRootNode == nullptr)
-    throw FileError(name, "the file holds no complete mesh");
-
-  std::vector<Eigen::Vector3d> vertices;
-  std::vector<Face> faces;
-  std::size_t skipped = 0;
-  collect(*scene, *scene->mRootNode, aiMatrix4x4(), vertices, faces, skipped);
-  if (faces.empty()) throw FileError(name, "the mesh is empty (no triangles)");
-  for (auto& v : vertices) {
-    if (!v.allFinite()) throw FileError(name, "a vertex has a NaN or infinite coordinate");
-    v *= options.scale;
-    if (!v.allFinite()) throw FileError(name, "a vertex overflows after scaling to metres");
-    if (v.cwiseAbs().maxCoeff() > kMaxCoordinateMetres) {
-      std::ostringstream why;
-      why << "a vertex lies " << v.cwiseAbs().maxCoeff() << " m from the origin, beyond the "
-          << kMaxCoordinateMetres << " m any object can span (wrong units?)";
-      throw FileError(name, why.str());
-    }
-  }
-
-  importer.FreeScene();
-  read_step.reset();
+  detail::RawMesh raw = read_mesh_file(name, ext);
+  if (raw.faces.empty()) throw FileError(name, "the mesh is empty (no triangles)");
+  scale_vertices(raw.vertices, options.scale, name);
 
   LoadedMesh loaded;
   loaded.source = name;
   try {
     std::optional<SetupStep> step(std::in_place, "raw mesh properties");
-    const TriangleMesh raw(std::move(vertices), std::move(faces));
+    const TriangleMesh mesh(std::move(raw.vertices), std::move(raw.faces));
     step.emplace("cleaning");
-    loaded.mesh = clean_mesh(raw, loaded.repairs, options.clean);
+    loaded.mesh = clean_mesh(mesh, loaded.repairs, options.clean);
   } catch (const FileError&) {
     throw;
   } catch (const InputError& e) {
     throw FileError(name, e.what());
   }
+  // The OBJ reader leaves out the vertices no face names; cleaning would have dropped them.
+  loaded.repairs.unreferenced_vertices += raw.unreferenced_vertices;
   return loaded;
 }
 

@@ -57,14 +57,6 @@ std::vector<std::string_view> words(std::string_view line) {
   }
 }
 
-/// The first word of a line ("" for a blank one), without splitting the rest.
-std::string_view first_word(std::string_view line) {
-  const std::size_t begin = line.find_first_not_of(" \t\r\f\v");
-  if (begin == std::string_view::npos) return {};
-  const std::size_t end = std::min(line.find_first_of(" \t\r\f\v", begin), line.size());
-  return line.substr(begin, end - begin);
-}
-
 /// The first control character of a line (a byte below 0x20 other than a tab), or -1. Assimp's
 /// text readers disagree with `words` about form feeds, vertical tabs and lone carriage returns
 /// (some end a line there, some read them inside a number), so text lines hold none of them.
@@ -90,9 +82,8 @@ bool real_number(std::string_view word) {
   return !text.empty() && end == text.c_str() + text.size();
 }
 
-/// The longest coordinate token read: Assimp's OBJ parser copies a token into a 4 KiB buffer and
-/// reads the rest of a longer one as further numbers (a 10-million-digit coordinate became many
-/// wrong finite values), and its fast_atof overflows past 19 integer digits.
+/// The longest number token read: Assimp's parsers copy a token into a fixed buffer and read the
+/// rest of a longer one as further numbers, and its fast_atof overflows past 19 integer digits.
 constexpr std::size_t kMaxNumberLength = 64;
 constexpr std::size_t kMaxIntegerDigits = 15;
 
@@ -678,102 +669,6 @@ void check_stl(const std::string& path, std::string_view bytes) {
   check_ascii_stl(path, bytes);
 }
 
-// ---- OBJ ----
-
-void check_obj(const std::string& path, std::string_view bytes) {
-  const auto fail = [&](const std::string& problem) { throw FileError(path, problem); };
-  const std::filesystem::path folder = std::filesystem::path(path).parent_path();
-  std::string_view line;
-  // Positive vertex indices may name vertices defined further on (the importer resolves them
-  // after reading the whole file): count them all first.
-  long long vertices = 0;
-  for (LineReader count(bytes, 0); count.next(line);)
-    if (first_word(line) == "v") ++vertices;
-  long long vertices_so_far = 0;
-  LineReader lines(bytes, 0);
-  // The first vertex line with a colour (x y z r g b) and the first without, by line number.
-  std::size_t coloured = 0, plain = 0;
-  while (lines.next(line)) {
-    // Built only for a message: the check reads every line of scans with millions of them.
-    const auto where = [&] { return " (line " + std::to_string(lines.number()) + ")"; };
-    if (const int c = control_character(line); c >= 0)
-      fail("a line" + where() + " holds a control character (byte " + std::to_string(c) +
-           "; lines end in \\n or \\r\\n, spaces or tabs separate words)");
-    const std::vector<std::string_view> w = words(line);
-    if (w.empty()) continue;
-    if (w[0] == "f" || w[0] == "l" || w[0] == "p") {
-      // Every vertex index in range: a face of a second object or group naming a vertex that
-      // does not exist made the importer throw and leak the meshes it had built (a clean error
-      // in Release, a leak under ASan). A negative index counts back from the last vertex read.
-      for (std::size_t k = 1; k < w.size(); ++k) {
-        const std::string_view token = w[k].substr(0, w[k].find('/'));
-        long long index = 0;
-        if (!whole_number(token, index))
-          fail("a face" + where() + " names '" + printable(std::string(w[k]), 40) +
-               "', which is not a vertex index");
-        if (index == 0 || index > vertices || (index < 0 && -index > vertices_so_far))
-          fail("a face" + where() + " names vertex " + std::to_string(index) + ", but " +
-               (index < 0 ? std::to_string(vertices_so_far) + " vertices precede it"
-                          : "the file has " + std::to_string(vertices) + " vertices") +
-               " (indices count from 1)");
-      }
-    }
-    if (w[0] == "v") {
-      // x y z, x y z w, or x y z r g b: the importer throws on other counts, and with colours
-      // on some vertices only it indexed its colour list past its end and leaked.
-      const std::size_t values = w.size() - 1;
-      if (values != 3 && values != 4 && values != 6)
-        fail("a vertex" + where() + " has " + std::to_string(values) +
-             " values; a vertex has 3 (x y z), 4 (x y z w) or 6 (x y z r g b)");
-      ++vertices_so_far;
-      std::size_t& first = values == 6 ? coloured : plain;
-      if (first == 0) first = lines.number();
-      if (coloured != 0 && plain != 0)
-        fail("vertex colours on some vertices only (line " + std::to_string(coloured) +
-             " has x y z r g b, line " + std::to_string(plain) +
-             " has no colour): every vertex has a colour or none");
-    }
-    if (w[0] == "v" || w[0] == "vn" || w[0] == "vt" || w[0] == "vp") {
-      for (std::size_t k = 1; k < w.size(); ++k) {
-        if (w[k].size() > kMaxNumberLength || integer_digits(w[k]) > kMaxIntegerDigits)
-          fail("a coordinate" + where() + " has " + std::to_string(w[k].size()) +
-               " characters, more digits than the importer reads right");
-        if (!real_number(w[k]))
-          fail("a coordinate" + where() + " is not a number: '" + printable(std::string(w[k]), 40) +
-               "'");
-        // The importer counts a vertex's values by their first character (a digit or a sign,
-        // or nan/inf) and drops the whole vertex, with no error, when the count is not 3, 4 or
-        // 6: '.5' made a vertex vanish and every later index name the next one (fuzzing).
-        const char first = w[k].front();
-        if (!(std::isdigit(static_cast<unsigned char>(first)) || first == '-' || first == '+' ||
-              std::strchr("nNiI", first) != nullptr))  // nan and inf: refused as not finite
-          fail("a coordinate" + where() + " '" + printable(std::string(w[k]), 40) +
-               "' starts with '" + printable(std::string(1, first)) +
-               "': the importer reads a number only from a digit or a sign (write 0.5, not .5)");
-      }
-    } else if (w[0] == "mtllib" && w.size() > 1) {
-      // The importer opens the rest of the line (spaces included) beside the file and reads it as
-      // a material library; a folder there is opened too, fails deep inside the importer and
-      // leaks, and a FIFO blocks forever. A missing library is only a warning.
-      const std::string_view name =
-          line.substr(static_cast<std::size_t>(w[1].data() - line.data()));
-      const std::filesystem::path library =
-          folder.empty() ? std::filesystem::path(name) : folder / std::filesystem::path(name);
-      std::error_code ec;
-      const auto status = std::filesystem::status(library, ec);
-      // A name ending in a separator or a dot component is a folder whether or not it exists:
-      // the importer opened the folder around it (fuzzing: 'mtllib mis/' leaked like a folder).
-      const std::string_view last =
-          name.substr(std::min(name.size(), name.find_last_of("/\\") + 1));
-      const bool folder_name = last.empty() || last == "." || last == "..";
-      if (folder_name ||
-          (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)))
-        fail("mtllib" + where() + " names '" + printable(std::string(name), 200) +
-             "', which is not a regular file (a material library must be one)");
-    }
-  }
-}
-
 // ---- glTF ----
 
 /// Every base64 data URI holds only base64 characters: Assimp 5.2 leaked its decode buffer on
@@ -959,9 +854,7 @@ void check_glb(const std::string& path, std::string_view bytes) {
 }  // namespace
 
 void prescan_mesh_file(const std::string& path, const std::string& ext) {
-  if (ext != ".ply" && ext != ".off" && ext != ".stl" && ext != ".obj" && ext != ".gltf" &&
-      ext != ".glb")
-    return;
+  if (ext != ".ply" && ext != ".off" && ext != ".stl" && ext != ".gltf" && ext != ".glb") return;
   const std::string bytes = read_file(path);
   if (ext == ".gltf" && bytes.substr(0, 4) == "glTF")
     check_glb(path, bytes);  // a binary glTF under the text format's extension
@@ -970,8 +863,6 @@ void prescan_mesh_file(const std::string& path, const std::string& ext) {
     check_gltf_json(path, bytes);
   } else if (ext == ".glb")
     check_glb(path, bytes);
-  else if (ext == ".obj")
-    check_obj(path, bytes);
   else if (ext == ".ply")
     PlyCheck(path, bytes).run();
   else if (ext == ".off")

@@ -1,10 +1,10 @@
 #pragma once
 
-// Internal to the mesh module: a structural check of PLY, OFF, STL, OBJ and glTF files before
-// Assimp reads them. Assimp 5.2 trusts what a file declares: it loops forever on a PLY header
+// Internal to the mesh module: a structural check of PLY, OFF, STL and glTF files before
+// Assimp reads them (OBJ files have their own reader, obj_reader.cpp, which checks as it reads).
+// Assimp 5.2 trusts what a file declares: it loops forever on a PLY header
 // without end_header, allocates whatever a binary PLY list count says (gigabytes for a 30-byte
-// file), splits an OBJ coordinate of more than 4 KiB into several wrong numbers, leaks when an OBJ
-// mtllib names a folder, allocates what a GLB chunk length says, leaks on a non-base64 data URI,
+// file), allocates what a GLB chunk length says, leaks on a non-base64 data URI,
 // clamps out-of-range OFF indices to the last vertex, reads missing ASCII PLY values as zeros
 // and drops an STL facet's fourth vertex, all without an error. The check walks the file as the
 // format lays it out and throws FileError at the first thing that cannot be right.

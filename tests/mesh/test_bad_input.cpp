@@ -83,20 +83,6 @@ TEST(BadMeshInput, AbsurdCoordinatesAndMaterialLibrariesAreRefused) {
       "0 0 0\n1 0 0\n0 -3e7 0\n3 0 1 2\n",
       "beyond the 1e+06 m");
   add("far.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 0 5e9\n3 0 1 2\n", "beyond the 1e+06 m");
-  // A folder as the material library: a clean error in Release, a leak inside Assimp under ASan.
-  std::filesystem::create_directories(dir / "materials");
-  add("mtllib_folder.obj", "mtllib materials\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n",
-      "mtllib (line 1) names 'materials', which is not a regular file");
-  // Found by fuzzing (regressions/mesh_obj): a name ending in '/' made the importer open the
-  // folder around it, missing or not, and leak the same way.
-  add("mtllib_slash.obj", "mtllib mis/\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n",
-      "mtllib (line 1) names 'mis/', which is not a regular file");
-  add("mtllib_dots.obj", "mtllib mis/..\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n",
-      "names 'mis/..', which is not a regular file");
-  // A FIFO: the importer blocked forever reading it.
-  ASSERT_EQ(::mkfifo((dir / "pipe.mtl").c_str(), 0600) == 0 || errno == EEXIST, true);
-  add("mtllib_fifo.obj", "mtllib pipe.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n",
-      "names 'pipe.mtl', which is not a regular file");
   // Found by fuzzing (tests/fuzz/regressions/mesh_glb, mesh_gltf): Assimp allocated the 4 GB a
   // GLB chunk declared, and leaked on a data URI byte that is not base64.
   auto u32 = [](std::uint32_t value) { return std::string(reinterpret_cast<char*>(&value), 4); };
@@ -178,12 +164,6 @@ TEST(BadMeshInput, AbsurdCoordinatesAndMaterialLibrariesAreRefused) {
       "a line (line 1) holds a control character (byte 13");
   add("nul.obj", std::string("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\0\n", 33),
       "a line (line 4) holds a control character (byte 0");
-  // Found by fuzzing (regressions/mesh_obj): Assimp counts a vertex's values by their first
-  // character and dropped "v 0.27 .12 0.44" without an error, so every later index named the
-  // next vertex (here the face's 3 was out of range, and the importer leaked).
-  add("leading_point.obj",
-      "v 0.2751470 .125287 0.446676\nv 0.3 0.05 0.6\nv 0.05 -0.6 0.3\nf 3 2 1\n",
-      "a coordinate (line 1) '.125287' starts with '.'");
   add("form_feed.off", "OFF\n3 1 0\n0 0 0\n1 0\f 0\n0 1 0\n3 0 1 2\n",
       "line 4 holds a control character (byte 12");
   add("data_after_end_header.ply", "ply\nformat ascii 1.0\ncomment x\nend_header 1 0 0\n",
@@ -200,6 +180,19 @@ TEST(BadMeshInput, AbsurdCoordinatesAndMaterialLibrariesAreRefused) {
   EXPECT_EQ(load_mesh((dir / "forward.obj").string()).mesh.num_faces(), 2u);
   test::write_bytes(dir / "homogeneous.obj", "v 0 0 0\nv 2 0 0 2\nv 0 1 0 1\nf 1 2 3\n");
   EXPECT_EQ(load_mesh((dir / "homogeneous.obj").string()).mesh.bounds().max().x(), 1.0);
+  // What Assimp's OBJ importer needed refused, the OBJ reader reads (test_obj_reader.cpp): a
+  // material library that is a folder or a FIFO (it is never opened), and a coordinate '.125287'
+  // (Assimp dropped the whole vertex; fuzzing, regressions/mesh_obj).
+  std::filesystem::create_directories(dir / "materials");
+  ASSERT_EQ(::mkfifo((dir / "pipe.mtl").c_str(), 0600) == 0 || errno == EEXIST, true);
+  for (const char* library : {"materials", "mis/", "mis/..", "pipe.mtl"}) {
+    test::write_bytes(dir / "library.obj",
+                      std::string("mtllib ") + library + "\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    EXPECT_EQ(load_mesh((dir / "library.obj").string()).mesh.num_faces(), 1u) << library;
+  }
+  test::write_bytes(dir / "leading_point.obj",
+                    "v 0.2751470 .125287 0.446676\nv 0.3 0.05 0.6\nv 0.05 -0.6 0.3\nf 3 2 1\n");
+  EXPECT_EQ(load_mesh((dir / "leading_point.obj").string()).mesh.num_vertices(), 3u);
 }
 
 /// A glTF of one primitive of `mode` over the square's 4 vertices, its POSITION accessor
