@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "graspmap/core/error.hpp"
+#include "mesh_readers.hpp"
 
 namespace graspmap {
 
@@ -138,13 +139,20 @@ std::vector<bool> duplicate_faces(const std::vector<Face>& faces) {
   return duplicate;
 }
 
-}  // namespace
+/// A mesh's arrays, without the properties TriangleMesh derives from them: cleaning needs only
+/// the bounding box.
+struct MeshArrays {
+  const std::vector<Eigen::Vector3d>& vertices;
+  const std::vector<Face>& faces;
+  const std::vector<std::uint16_t>& parts;
+  const std::vector<std::string>& part_names;
+  Eigen::AlignedBox3d bounds;
+};
 
-TriangleMesh clean_mesh(const TriangleMesh& mesh, RepairReport& report,
-                        const CleanOptions& options) {
+TriangleMesh clean(const MeshArrays& mesh, RepairReport& report, const CleanOptions& options) {
   report = RepairReport{};
-  const auto& vertices = mesh.vertices();
-  const double diagonal = mesh.bounds().diagonal().norm();
+  const auto& vertices = mesh.vertices;
+  const double diagonal = mesh.bounds.diagonal().norm();
   const std::vector<std::uint32_t> representative =
       merge_map(vertices, options.merge_tolerance * diagonal);
   for (std::uint32_t i = 0; i < representative.size(); ++i)
@@ -154,10 +162,10 @@ TriangleMesh clean_mesh(const TriangleMesh& mesh, RepairReport& report,
   // First the faces that are not degenerate, then those of them that repeat an earlier one.
   std::vector<Face> faces;
   std::vector<std::uint32_t> source;  // the input face of each kept face
-  faces.reserve(mesh.num_faces());
-  source.reserve(mesh.num_faces());
-  for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
-    Face face = mesh.face(f);
+  faces.reserve(mesh.faces.size());
+  source.reserve(mesh.faces.size());
+  for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
+    Face face = mesh.faces[f];
     for (auto& index : face) index = representative[index];
     const bool repeated = face[0] == face[1] || face[1] == face[2] || face[0] == face[2];
     const double area =
@@ -179,7 +187,7 @@ TriangleMesh clean_mesh(const TriangleMesh& mesh, RepairReport& report,
       continue;
     }
     faces[kept_faces++] = faces[k];
-    if (!mesh.face_parts().empty()) parts.push_back(mesh.face_part(source[k]));
+    if (!mesh.parts.empty()) parts.push_back(mesh.parts[source[k]]);
   }
   faces.resize(kept_faces);
   faces.shrink_to_fit();
@@ -201,7 +209,27 @@ TriangleMesh clean_mesh(const TriangleMesh& mesh, RepairReport& report,
   }
   for (Face& face : faces)
     for (auto& index : face) index = new_index[index];
-  return TriangleMesh(std::move(kept), std::move(faces), std::move(parts), mesh.part_names());
+  return TriangleMesh(std::move(kept), std::move(faces), std::move(parts), mesh.part_names);
+}
+
+}  // namespace
+
+TriangleMesh clean_mesh(const TriangleMesh& mesh, RepairReport& report,
+                        const CleanOptions& options) {
+  return clean({mesh.vertices(), mesh.faces(), mesh.face_parts(), mesh.part_names(), mesh.bounds()},
+               report, options);
+}
+
+TriangleMesh detail::clean_mesh_arrays(std::vector<Eigen::Vector3d> vertices,
+                                       std::vector<Face> faces, RepairReport& report,
+                                       const CleanOptions& options) {
+  check_mesh_arrays(vertices, faces);
+  Eigen::AlignedBox3d bounds;
+  bounds.setEmpty();
+  for (const auto& v : vertices) bounds.extend(v);  // as TriangleMesh computes it
+  const std::vector<std::uint16_t> no_parts;
+  const std::vector<std::string> no_names;
+  return clean({vertices, faces, no_parts, no_names, bounds}, report, options);
 }
 
 }  // namespace graspmap

@@ -158,10 +158,9 @@ LoadedMesh load_mesh(const fs::path& path, const LoadOptions& options) {
   LoadedMesh loaded;
   loaded.source = name;
   try {
-    std::optional<SetupStep> step(std::in_place, "raw mesh properties");
-    const TriangleMesh mesh(std::move(raw.vertices), std::move(raw.faces));
-    step.emplace("cleaning");
-    loaded.mesh = clean_mesh(mesh, loaded.repairs, options.clean);
+    const SetupStep step("cleaning");
+    loaded.mesh = detail::clean_mesh_arrays(std::move(raw.vertices), std::move(raw.faces),
+                                            loaded.repairs, options.clean);
   } catch (const FileError&) {
     throw;
   } catch (const InputError& e) {

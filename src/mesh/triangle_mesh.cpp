@@ -10,8 +10,23 @@
 
 #include "graspmap/core/error.hpp"
 #include "graspmap/core/fnv1a.hpp"
+#include "mesh_readers.hpp"
 
 namespace graspmap {
+
+void detail::check_mesh_arrays(const std::vector<Eigen::Vector3d>& vertices,
+                               const std::vector<Face>& faces) {
+  if (vertices.empty() || faces.empty()) throw InputError("the mesh is empty (no triangles)");
+  for (std::size_t i = 0; i < vertices.size(); ++i)
+    if (!vertices[i].allFinite())
+      throw InputError("vertex " + std::to_string(i) + " has a NaN or infinite coordinate");
+  const auto n = static_cast<std::uint32_t>(vertices.size());
+  for (std::size_t f = 0; f < faces.size(); ++f)
+    for (std::uint32_t index : faces[f])
+      if (index >= n)
+        throw InputError("face " + std::to_string(f) + " refers to vertex " +
+                         std::to_string(index) + " but the mesh has only " + std::to_string(n));
+}
 
 TriangleMesh::TriangleMesh(std::vector<Eigen::Vector3d> vertices, std::vector<Face> faces,
                            std::vector<std::uint16_t> face_parts,
@@ -20,16 +35,7 @@ TriangleMesh::TriangleMesh(std::vector<Eigen::Vector3d> vertices, std::vector<Fa
       faces_(std::move(faces)),
       face_parts_(std::move(face_parts)),
       part_names_(std::move(part_names)) {
-  if (vertices_.empty() || faces_.empty()) throw InputError("the mesh is empty (no triangles)");
-  for (std::size_t i = 0; i < vertices_.size(); ++i)
-    if (!vertices_[i].allFinite())
-      throw InputError("vertex " + std::to_string(i) + " has a NaN or infinite coordinate");
-  const auto n = static_cast<std::uint32_t>(vertices_.size());
-  for (std::size_t f = 0; f < faces_.size(); ++f)
-    for (std::uint32_t index : faces_[f])
-      if (index >= n)
-        throw InputError("face " + std::to_string(f) + " refers to vertex " +
-                         std::to_string(index) + " but the mesh has only " + std::to_string(n));
+  detail::check_mesh_arrays(vertices_, faces_);
   if (!face_parts_.empty()) {
     if (face_parts_.size() != faces_.size())
       throw InputError("part labels: " + std::to_string(face_parts_.size()) + " labels for " +

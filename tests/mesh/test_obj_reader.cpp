@@ -41,6 +41,8 @@ void expect_same_as_assimp(const fs::path& path) {
   EXPECT_EQ(different_vertices, 0u);
   EXPECT_EQ(different_faces, 0u);
   EXPECT_EQ(after.content_hash(), before.content_hash());
+  // load_mesh cleans the reader's arrays without building the raw mesh first: the same mesh.
+  EXPECT_EQ(load_mesh(path).mesh.content_hash(), before.content_hash());
 }
 
 fs::path write_obj(const std::string& name, const std::string& text) {
