@@ -11,9 +11,10 @@
 //   by the cleaning keep that order), unused ones are left out and counted;
 // - triangles keep their corners, quads are split as aiProcess_Triangulate splits them (a fan
 //   from the first concave corner, found in float), groups of faces come in Assimp's mesh order.
-// Polygons of five or more corners are ear-clipped here: for convex ones this gives the fan
-// from the last corner that Assimp's earcut gives on the polygons tried, but Assimp's earcut
-// can cut other ears on concave or non-planar ones (docs/ARCHITECTURE.md, mesh).
+// Polygons of five or more corners are ear-clipped here as Assimp's earcut clipped them on
+// every polygon tried (331 of 5 to 100 corners: convex, concave, non-planar, with collinear and
+// repeated corners; for convex ones the fan from the last corner); earcut's later passes for
+// polygons that are not simple are not reproduced (docs/ARCHITECTURE.md, mesh).
 
 #include <algorithm>
 #include <array>
@@ -28,6 +29,7 @@
 #include <numeric>
 #include <string>
 #include <string_view>
+#include <tuple>
 #include <unordered_map>
 #include <vector>
 
@@ -365,7 +367,7 @@ int quad_start(const std::array<Float3, 4>& p) {
 /// Ear clipping of a polygon projected onto the plane of its largest normal component (Newell's
 /// normal), starting at corner 0 and going on from each ear's next corner; for a convex polygon
 /// that is the fan from the last corner. A polygon with no ear left (not simple) is finished as a
-/// fan. Writes corners.size() - 2 triangles to `out`.
+/// fan, where earcut would try its repair passes. Writes corners.size() - 2 triangles to `out`.
 void clip_ears(const std::vector<std::uint32_t>& corners,
                const std::vector<Eigen::Vector3d>& points, Face* out) {
   const std::size_t n = corners.size();
@@ -387,24 +389,29 @@ void clip_ears(const std::vector<std::uint32_t>& corners,
   };
   std::vector<std::size_t> prev(n), next(n);
   for (std::size_t i = 0; i < n; ++i) prev[i] = (i + n - 1) % n, next[i] = (i + 1) % n;
+  // As Assimp's earcut decides (all of 331 test polygons give its triangles): a corner is an ear
+  // when it does not turn clockwise (a straight corner is one: its empty triangle is dropped by
+  // the cleaning) and no other corner lies strictly inside its triangle. A corner on the
+  // triangle's edge does not stop it, which can fold the surface (a corner of an L on the
+  // diagonal of the ear cut first: a clockwise triangle then covers the overlap).
   const auto is_ear = [&](std::size_t e) {
     const std::size_t a = prev[e], c = next[e];
-    if (!(cross(a, e, c) > 0.0)) return false;
+    if (!(cross(a, e, c) >= 0.0)) return false;
     for (std::size_t p = next[c]; p != a; p = next[p]) {
       if (q[p] == q[a] || q[p] == q[e] || q[p] == q[c]) continue;
-      if (cross(a, e, p) >= 0.0 && cross(e, c, p) >= 0.0 && cross(c, a, p) >= 0.0) return false;
+      if (cross(a, e, p) > 0.0 && cross(e, c, p) > 0.0 && cross(c, a, p) > 0.0) return false;
     }
     return true;
   };
   std::size_t ear = 0, left = n, misses = 0;
   bool stuck = false;  // a full round found no ear: the rest is cut as a fan
-  std::uint32_t last_first = UINT32_MAX;
+  std::size_t last_first = n;
   const auto emit = [&](std::size_t a, std::size_t b, std::size_t c) {
-    Face face{corners[a], corners[b], corners[c]};
-    // Assimp's n-gon encoding: a triangle starting where the one before started is rotated.
-    if (face[0] == last_first) face = {face[2], face[0], face[1]};
-    last_first = face[0];
-    *out++ = face;
+    // Assimp's n-gon encoding: a triangle starting at the corner the one before started at is
+    // rotated (Assimp compares its per-corner vertex copies, so corners, not vertex numbers).
+    if (a == last_first) std::tie(a, b, c) = std::make_tuple(c, a, b);
+    last_first = a;
+    *out++ = {corners[a], corners[b], corners[c]};
   };
   while (left > 3) {
     if (!stuck && !is_ear(ear)) {
@@ -419,7 +426,11 @@ void clip_ears(const std::vector<std::uint32_t>& corners,
     --left;
     misses = 0;
   }
-  emit(prev[ear], ear, next[ear]);
+  // The last three corners in their order from the first of them, as earcut gives them.
+  std::size_t first = ear;
+  if (next[ear] < first) first = next[ear];
+  if (prev[ear] < first) first = prev[ear];
+  emit(first, next[first], next[next[first]]);
 }
 
 class ObjReader {

@@ -120,23 +120,41 @@ TEST(ObjReader, ForwardReferencesAndUnusedVerticesAreCounted) {
 }
 
 TEST(ObjReader, ConvexPolygonsAreFannedFromTheirLastCornerAsAssimpDid) {
-  // A planar convex pentagon and heptagon, which Assimp's earcut fans from the last corner.
+  // Planar convex polygons of 5 to 12 corners, which Assimp's earcut fans from the last corner.
   std::string text;
-  for (const int n : {5, 7}) {
+  for (const int n : {5, 6, 7, 8, 12}) {
     for (int i = 0; i < n; ++i) {
       const double a = 2.0 * M_PI * i / n;
       text += "v " + std::to_string(std::cos(a)) + " " + std::to_string(std::sin(a)) + " 0\n";
     }
   }
-  text += "f 1 2 3 4 5\nf 6 7 8 9 10 11 12\n";
+  text += "f 1 2 3 4 5\nf 6 7 8 9 10 11\nf 12 13 14 15 16 17 18\nf 19 20 21 22 23 24 25 26\n";
+  text += "f 27 28 29 30 31 32 33 34 35 36 37 38\n";
   const fs::path path = write_obj("polygons.obj", text);
   expect_same_as_assimp(path);
   const detail::RawMesh raw = detail::read_obj(path.string());
-  EXPECT_EQ(raw.faces.size(), 3u + 5u);
+  EXPECT_EQ(raw.faces.size(), 3u + 4u + 5u + 6u + 10u);
 }
 
-TEST(ObjReader, AConcavePolygonIsCutIntoTrianglesCoveringIt) {
-  // An L of six corners (area 3); Assimp's earcut may choose other diagonals (not compared).
+TEST(ObjReader, ConcaveAndNonPlanarPolygonsAreCutAsAssimpCutThem) {
+  // An L, a comb (corners on the diagonals earcut tries), collinear and repeated corners, an
+  // arrow, and a bent, jagged ring of 9 corners.
+  std::string text =
+      "v 0 0 0\nv 2 0 0\nv 2 1 0\nv 1 1 0\nv 1 2 0\nv 0 2 0\nf 1 2 3 4 5 6\n"
+      "v 0 0 1\nv 5 0 1\nv 5 3 1\nv 4 3 1\nv 4 1 1\nv 3 1 1\nv 3 3 1\nv 2 3 1\nv 2 1 1\n"
+      "v 1 1 1\nv 1 3 1\nv 0 3 1\nf 7 8 9 10 11 12 13 14 15 16 17 18\n"
+      "v 0 0 2\nv 1 0 2\nv 2 0 2\nv 3 0 2\nv 3 1 2\nv 1.5 2 2\nv 0 1 2\nf 19 20 21 22 23 24 25\n"
+      "v 0 0 3\nv 2 0 3\nv 2 0 3\nv 2 2 3\nv 0 2 3\nf 26 27 28 29 30\n"
+      "v 0 0 4\nv 4 2 4\nv 0 4 4\nv 1 2 4\nv 0.5 1 4\nf 31 32 33 34 35\n";
+  for (int i = 0; i < 9; ++i) {
+    const double a = 2.0 * M_PI * i / 9, r = i % 2 == 0 ? 1.0 : 0.55;
+    text += "v " + std::to_string(r * std::cos(a)) + " " + std::to_string(0.3 * std::cos(a) + 5) +
+            " " + std::to_string(r * std::sin(a)) + "\n";
+  }
+  text += "f -1 -2 -3 -4 -5 -6 -7 -8 -9\n";
+  expect_same_as_assimp(write_obj("concave_polygons.obj", text));
+  // The L is cut as Assimp cut it: the first ear (6, 1, 2) has corner 4 on its edge, so the
+  // triangles overlap outside the L and a clockwise one cancels the overlap (area still 3).
   const detail::RawMesh raw =
       detail::read_obj(write_obj("l_shape.obj",
                                  "v 0 0 0\nv 2 0 0\nv 2 1 0\nv 1 1 0\nv 1 2 0\nv 0 2 0\n"
@@ -144,13 +162,16 @@ TEST(ObjReader, AConcavePolygonIsCutIntoTrianglesCoveringIt) {
                            .string());
   ASSERT_EQ(raw.faces.size(), 4u);
   double area = 0.0;
+  int clockwise = 0;
   for (const Face& f : raw.faces) {
-    const Eigen::Vector3d n =
-        (raw.vertices[f[1]] - raw.vertices[f[0]]).cross(raw.vertices[f[2]] - raw.vertices[f[0]]);
-    EXPECT_GT(n.z(), 0.0) << "every triangle keeps the polygon's orientation";
-    area += 0.5 * n.z();
+    const double z = (raw.vertices[f[1]] - raw.vertices[f[0]])
+                         .cross(raw.vertices[f[2]] - raw.vertices[f[0]])
+                         .z();
+    area += 0.5 * z;
+    clockwise += z < 0.0;
   }
   EXPECT_DOUBLE_EQ(area, 3.0);
+  EXPECT_EQ(clockwise, 1);
 }
 
 TEST(ObjReader, NumbersAssimpDroppedAreReadNow) {
