@@ -556,7 +556,7 @@ class ObjReader {
       fail("a face" + where() + " names '" + printable(std::string(word), 40) +
            "', which is not a vertex index");
     const auto so_far = static_cast<long long>(positions_.size());
-    if (index == 0 || (index < 0 && -index > so_far))
+    if (index == 0 || (index < 0 && index < -so_far))  // not -index: LLONG_MIN
       fail("a face" + where() + " names vertex " + std::to_string(index) + ", but " +
            (index < 0 ? std::to_string(so_far) + " vertices precede it"
                       : "the file has " + std::to_string(so_far) + " vertices") +

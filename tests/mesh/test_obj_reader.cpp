@@ -222,6 +222,8 @@ TEST(ObjReader, BrokenFilesGetTheirLineInTheError) {
       {"huge_index.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 99999999999\n",
        "a face (line 4) names vertex 99999999999, but the file has 3 vertices"},
       {"back.obj", "v 0 0 0\nf -1 -2 -3\n", "a face (line 2) names vertex -2, but 1 vertices"},
+      {"most_negative.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 -9223372036854775808\n",
+       "names vertex -9223372036854775808, but 3 vertices precede it"},
       {"texture_word.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1/a 2 3\n",
        "a face (line 4) names '1/a', which is not a vertex index"},
       {"slashes.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1/1/1/1 2 3\n",
