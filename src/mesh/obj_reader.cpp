@@ -1,7 +1,8 @@
 // The OBJ reader: one buffered pass over the file, vertices and triangles straight into the
 // arrays TriangleMesh takes. It replaced Assimp for OBJ (issue 23): Assimp copied every face
 // corner into a vertex of its own (3.9 million of them for a 1.3M-triangle sphere, then merged
-// again by the cleaning), peaked at 416 MB there, and leaked on malformed files.
+// again by the cleaning), its read step held the set-up's peak (416 MB in session 16), and it
+// leaked on malformed files.
 //
 // The meshes are the ones Assimp 5.2 gave after cleaning, bit for bit, so results and grasp
 // maps (tied to the mesh's content hash) stay valid:
