@@ -1,4 +1,4 @@
-// graspmap map build | tune | info | export | merge
+// graspmap map build | tune | info | export | merge | upgrade
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -481,6 +481,28 @@ void add_tune_command(CLI::App& map_command) {
   tune->callback([args] { run_tune(*args); });
 }
 
+struct UpgradeArgs {
+  std::string map;
+  std::string out;
+};
+
+void add_upgrade_command(CLI::App& map_command) {
+  auto args = std::make_shared<UpgradeArgs>();
+  CLI::App* upgrade = map_command.add_subcommand(
+      "upgrade",
+      "rewrite a grasp map of an older format (1-4, which other commands refuse) in the current "
+      "one; the map stays the same. Only for a file you trust: HDF5 reads the old format's "
+      "strings unchecked");
+  upgrade->add_option("map", args->map, "grasp map file (HDF5) of any format version")->required();
+  upgrade->add_option("out", args->out, "upgraded grasp map file (may be MAP itself)")->required();
+  upgrade->callback([args] {
+    const int from = upgrade_grasp_map(args->map, args->out);
+    note("graspmap: wrote " + args->out + " (format version " + std::to_string(from) + " -> " +
+         std::to_string(kGraspMapFormatVersion) + ")");
+    print_json(map_info(load_grasp_map(args->out)));
+  });
+}
+
 }  // namespace
 
 void register_map_commands(CLI::App& app) {
@@ -489,6 +511,7 @@ void register_map_commands(CLI::App& app) {
 
   add_build_command(*map);
   add_tune_command(*map);
+  add_upgrade_command(*map);
 
   auto info_args = std::make_shared<InfoArgs>();
   CLI::App* info = map->add_subcommand(

@@ -100,6 +100,10 @@ GraspMap cached_grasp_map(const PlanningContext& context, const GraspMapBuildOpt
   outcome.file = grasp_map_cache_path(context, options, cache_dir, label);
   if (std::filesystem::exists(outcome.file, ec)) {
     try {
+      // The cache folder holds maps graspmap wrote itself: one of an older build (a legacy
+      // format) is upgraded in place rather than rebuilt, which can take hours.
+      if (grasp_map_file_version(outcome.file) < kFirstFixedTextGraspMapVersion)
+        outcome.upgraded_from = upgrade_grasp_map(outcome.file, outcome.file);
       GraspMap map = load_grasp_map(outcome.file);
       outcome.rebuild_reason = mismatch(map, context, options);
       if (outcome.rebuild_reason.empty()) return map;

@@ -21,11 +21,30 @@ constexpr const char* kFormatName = "graspmap grasp map";
 constexpr int kFirstReadableVersion = 1;
 constexpr hdf5::SealedFormat kSeal{kFormatName, "grasp map", kGraspMapFormatVersion,
                                    kFirstReadableVersion, nullptr};
-bool readable_version(int version) {
-  return version >= kFirstReadableVersion && version <= kGraspMapFormatVersion;
-}
 std::string readable_versions() {
   return std::to_string(kFirstReadableVersion) + " to " + std::to_string(kGraspMapFormatVersion);
+}
+
+/// How a version stores its strings: versions before 5 in HDF5's global heap, whose lengths
+/// HDF5 trusts (a file crafted behind a valid seal crashed H5Aread in H5HG_read).
+constexpr hdf5::Text text_of(int version) {
+  return version >= kFirstFixedTextGraspMapVersion ? hdf5::Text::fixed : hdf5::Text::variable;
+}
+
+/// Which versions a load reads (the seal tells the version before HDF5 parses anything).
+enum class Versions {
+  fixed_text,  ///< only those with fixed-length strings: any file, trusted or not
+  all,         ///< also the legacy ones with variable-length strings: a file the user trusts
+};
+
+void check_loadable(const std::filesystem::path& path, int version, Versions versions) {
+  if (versions == Versions::all || text_of(version) == hdf5::Text::fixed) return;
+  throw FileError(path.string(),
+                  "grasp map format version " + std::to_string(version) +
+                      " stores its strings variable-length, which HDF5 reads unchecked (a "
+                      "crafted file can crash it), so it is not read directly; if you trust the "
+                      "file, upgrade it once (nothing of the map changes): graspmap map upgrade " +
+                      path.string() + " NEW.h5");
 }
 
 /// The map's data as the file lays it out.
@@ -76,18 +95,19 @@ StoredMap stored_from(const GraspMap& map) {
 void write_map(const StoredMap& stored, const std::vector<double>& mean_quality,
                const std::filesystem::path& path, const std::filesystem::path& temp) {
   constexpr auto kChecksummed = hdf5::Storage::checksummed;
+  constexpr auto kText = text_of(kGraspMapFormatVersion);
   hdf5::Writer out(path, temp, hdf5::kSealBytes);
-  out.string_attribute("format", kFormatName);
+  out.string_attribute("format", kFormatName, kText);
   out.attribute<std::int32_t>("format_version", kGraspMapFormatVersion);
   out.attribute<std::uint64_t>("mesh_hash", stored.mesh_hash);
   out.attribute<std::uint64_t>("num_faces", stored.num_faces);
-  out.string_attribute("hand_name", stored.parameters.hand_name);
+  out.string_attribute("hand_name", stored.parameters.hand_name, kText);
   out.attribute<std::uint64_t>("hand_fingerprint", stored.parameters.hand_fingerprint);
   out.attribute<double>("mu", stored.parameters.mu);
   out.attribute<std::int32_t>("friction_edges", stored.parameters.friction_edges);
-  out.string_attribute("metric", stored.parameters.metric);
-  out.string_attribute("gws", stored.parameters.gws);
-  out.string_attribute("ows", stored.parameters.ows);
+  out.string_attribute("metric", stored.parameters.metric, kText);
+  out.string_attribute("gws", stored.parameters.gws, kText);
+  out.string_attribute("ows", stored.parameters.ows, kText);
   out.attribute<std::uint64_t>("grasps", stored.grasps);
   out.attribute<std::uint64_t>("candidates", stored.candidates);
   out.attribute<std::uint64_t>("attempts", stored.attempts);
@@ -104,7 +124,7 @@ void write_map(const StoredMap& stored, const std::vector<double>& mean_quality,
     out.attribute<double>("sampler_theta_mean_quality", tuned->theta_mean_quality);
     out.string_attribute(
         "sampler_frequency_feature",
-        tuned->frequency_feature == FrequencyFeature::PerUnitArea ? "per-area" : "absolute");
+        tuned->frequency_feature == FrequencyFeature::PerUnitArea ? "per-area" : "absolute", kText);
     out.attribute<double>("sampler_floor", tuned->floor);
     out.attribute<double>("sampler_min_perplexity", tuned->min_perplexity);
     out.attribute<std::int32_t>("sampler_smoothing_rings", tuned->smoothing_rings);
@@ -124,26 +144,29 @@ void write_map(const StoredMap& stored, const std::vector<double>& mean_quality,
   out.close();
 }
 
-StoredMap read_map(const hdf5::Reader& in) {
+/// Reads the map of a file whose seal says `version` (checked by hdf5::check_seal). A string
+/// attribute stored otherwise than the version's way is refused unread.
+StoredMap read_map(const hdf5::Reader& in, int version) {
+  const hdf5::Text text = text_of(version);
   if (!in.has_attribute("format"))
     in.fail("not a graspmap grasp map (no format attribute; truncated or corrupted file?)");
-  const std::string format = in.string_attribute("format");
+  const std::string format = in.string_attribute("format", text);
   if (format != kFormatName) in.fail("not a graspmap grasp map (format '" + format + "')");
-  const std::int32_t version = in.attribute<std::int32_t>("format_version");
-  if (!readable_version(version))
-    in.fail("grasp map format version " + std::to_string(version) + ", this graspmap reads " +
-            readable_versions());
+  const std::int32_t stored_version = in.attribute<std::int32_t>("format_version");
+  if (stored_version != version)
+    in.fail("grasp map format version " + std::to_string(stored_version) + " behind a seal of " +
+            std::to_string(version) + " (this graspmap reads " + readable_versions() + ")");
   StoredMap stored;
   stored.mesh_hash = in.attribute<std::uint64_t>("mesh_hash");
   stored.num_faces = in.attribute<std::uint64_t>("num_faces");
-  stored.parameters.hand_name = in.string_attribute("hand_name");
+  stored.parameters.hand_name = in.string_attribute("hand_name", text);
   stored.parameters.hand_fingerprint = in.attribute<std::uint64_t>("hand_fingerprint");
   stored.parameters.mu = in.attribute<double>("mu");
   stored.parameters.friction_edges = in.attribute<std::int32_t>("friction_edges");
-  stored.parameters.metric = in.string_attribute("metric");
+  stored.parameters.metric = in.string_attribute("metric", text);
   if (version >= 2) {
-    stored.parameters.gws = in.string_attribute("gws");
-    stored.parameters.ows = in.string_attribute("ows");
+    stored.parameters.gws = in.string_attribute("gws", text);
+    stored.parameters.ows = in.string_attribute("ows", text);
   }
   stored.grasps = in.attribute<std::uint64_t>("grasps");
   stored.candidates = in.attribute<std::uint64_t>("candidates");
@@ -155,7 +178,7 @@ StoredMap read_map(const hdf5::Reader& in) {
     tuned.theta_max_quality = in.attribute<double>("sampler_theta_max_quality");
     tuned.theta_frequency = in.attribute<double>("sampler_theta_frequency");
     tuned.theta_mean_quality = in.attribute<double>("sampler_theta_mean_quality");
-    const std::string feature = in.string_attribute("sampler_frequency_feature");
+    const std::string feature = in.string_attribute("sampler_frequency_feature", text);
     if (feature != "absolute" && feature != "per-area")
       in.fail("unknown sampler_frequency_feature '" + feature + "' (absolute or per-area)");
     tuned.frequency_feature =
@@ -252,11 +275,36 @@ void save_grasp_map(const GraspMap& map, const std::filesystem::path& path) {
   });
 }
 
-GraspMap load_grasp_map(const std::filesystem::path& path) {
-  hdf5::check_seal(kSeal, path);
+namespace {
+
+/// The map of `path`, whose format version goes to `read_version` when given.
+GraspMap load(const std::filesystem::path& path, Versions versions, int* read_version = nullptr) {
+  const int version = hdf5::check_seal(kSeal, path);
+  if (read_version) *read_version = version;
+  check_loadable(path, version, versions);
   const auto held = hdf5::lock();
   const hdf5::Reader in(path, "grasp map");
-  return map_from(read_map(in), in);
+  return map_from(read_map(in, version), in);
+}
+
+}  // namespace
+
+GraspMap load_grasp_map(const std::filesystem::path& path) {
+  return load(path, Versions::fixed_text);
+}
+
+GraspMap load_trusted_grasp_map(const std::filesystem::path& path) {
+  return load(path, Versions::all);
+}
+
+int grasp_map_file_version(const std::filesystem::path& path) {
+  return hdf5::check_seal(kSeal, path);
+}
+
+int upgrade_grasp_map(const std::filesystem::path& from, const std::filesystem::path& to) {
+  int version = 0;
+  save_grasp_map(load(from, Versions::all, &version), to);
+  return version;
 }
 
 GraspMap load_grasp_map(const std::filesystem::path& path, const TriangleMesh& mesh) {

@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "grasp_map_file_edits.hpp"
 #include "graspmap/core/atomic_file.hpp"
 #include "graspmap/grasp_map/grasp_map_file.hpp"
 #include "graspmap/mesh/builtin_objects.hpp"
@@ -63,6 +64,33 @@ TEST(GraspMapCli, ErrorsAreReportedNotCrashes) {
   const test::CommandResult broken = test::run_cli({"map", "info", (dir / "broken.h5").string()});
   EXPECT_EQ(broken.exit_code, 1);
   EXPECT_NE(broken.err.find("truncated"), std::string::npos) << broken.err;
+}
+
+// A legacy map (format 4) is refused by every reader with the one-line upgrade, which makes it
+// readable again, unchanged (in place here).
+TEST(GraspMapCli, LegacyMapsAreRefusedNamingTheUpgradeThatReadsThem) {
+  const fs::path dir = test::temp_dir("map-cli");
+  save_mesh(test::grid_mesh(3), dir / "grid.ply");
+  const GraspMap map = test::random_map(load_mesh(dir / "grid.ply").mesh, 20, 2);
+  const std::string legacy = (dir / "legacy.h5").string();
+  save_grasp_map(map, legacy);
+  test::make_legacy(legacy, 4);
+  const test::CommandResult refused = test::run_cli({"map", "info", legacy});
+  EXPECT_EQ(refused.exit_code, 1);
+  EXPECT_NE(refused.err.find("graspmap map upgrade " + legacy + " NEW.h5"), std::string::npos)
+      << refused.err;
+  const test::CommandResult upgraded = test::run_cli({"map", "upgrade", legacy, legacy});
+  ASSERT_EQ(upgraded.exit_code, 0) << upgraded.err;
+  EXPECT_NE(upgraded.err.find("format version 4 -> 5"), std::string::npos) << upgraded.err;
+  EXPECT_EQ(nlohmann::json::parse(upgraded.out)["format_version"], 5);
+  EXPECT_TRUE(load_grasp_map(legacy) == map);
+  const test::CommandResult info = test::run_cli({"map", "info", legacy});
+  EXPECT_EQ(info.exit_code, 0) << info.err;
+  // A missing input is an error, and nothing is written.
+  const test::CommandResult missing =
+      test::run_cli({"map", "upgrade", (dir / "none.h5").string(), (dir / "out.h5").string()});
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_FALSE(fs::exists(dir / "out.h5"));
 }
 
 namespace tuning {

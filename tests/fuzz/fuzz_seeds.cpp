@@ -174,6 +174,7 @@ void cli_seeds(const fs::path& out) {
       "ows",
       "map\nbuild\n--object\nmug\n--grasps\n10\n--out\nm.h5",
       "map\nexport\nm.h5\n--object\nmug\n--attribute\nprobability\n--out\nm.ply",
+      "map\nupgrade\nold.h5\nm.h5",
       "capmap\nbuild\n--voxel\n0.1\n--out\nc.h5",
       "capmap\ninfo\nc.h5",
       "arm\ninfo",

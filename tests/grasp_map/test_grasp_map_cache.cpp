@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include "grasp_map_file_edits.hpp"
 #include "graspmap/core/atomic_file.hpp"
 #include "graspmap/core/error.hpp"
 #include "graspmap/grasp_map/grasp_map_file.hpp"
@@ -62,9 +63,9 @@ TEST_F(GraspMapCacheTest, KeyHoldsWhatTheMapDependsOnButNotTheThreads) {
   EXPECT_NE(grasp_map_cache_path(changed, base, dir, "sphere 16"), path);
 }
 
-// One sequence, so the few planner runs it needs are shared: build, reuse, rebuild after damage
-// (a flipped byte; truncation takes the same path, see the file tests) and after a stale file
-// (another seed's map under this key).
+// One sequence, so the few planner runs it needs are shared: build, reuse, upgrade of a legacy
+// file in place, rebuild after damage (a flipped byte; truncation takes the same path, see the
+// file tests) and after a stale file (another seed's map under this key).
 TEST_F(GraspMapCacheTest, BuildsOnceThenReusesAndRebuildsDamagedOrStaleFiles) {
   const std::filesystem::path dir = test::temp_dir("graspmap_cache") / "maps";
   const GraspMapBuildOptions build = options(21);
@@ -83,6 +84,14 @@ TEST_F(GraspMapCacheTest, BuildsOnceThenReusesAndRebuildsDamagedOrStaleFiles) {
   EXPECT_FALSE(info.built);
   EXPECT_EQ(info.build_seconds, 0.0);
   EXPECT_TRUE(reused == first);
+  EXPECT_EQ(info.upgraded_from, 0);
+
+  // A map an older graspmap cached (format 4, variable-length strings) is upgraded, not rebuilt.
+  test::make_legacy(info.file, 4);
+  EXPECT_TRUE(cached_grasp_map(*context_, build, dir, "sphere", &info) == first);
+  EXPECT_FALSE(info.built);
+  EXPECT_EQ(info.upgraded_from, 4);
+  EXPECT_EQ(grasp_map_file_version(info.file), kGraspMapFormatVersion);
 
   const std::string bytes = read_file(info.file);
   std::string damaged = bytes;

@@ -4,6 +4,7 @@
 
 #include <hdf5.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <limits>
@@ -11,6 +12,7 @@
 #include <string_view>
 #include <thread>
 
+#include "grasp_map_file_edits.hpp"
 #include "graspmap/core/atomic_file.hpp"
 #include "graspmap/core/error.hpp"
 #include "graspmap/core/fnv1a.hpp"
@@ -216,15 +218,8 @@ TEST_F(GraspMapFileTest, RefusesFilesThatAreNotGraspMaps) {
 // The seal detects damage, not intent: a file edited and resealed (as anyone can) must still be
 // checked for values the planner cannot use.
 
-/// Rewrites the 512-byte seal for the file's current bytes.
 void reseal(const fs::path& path, int version = kGraspMapFormatVersion) {
-  std::string bytes = read_file(path);
-  std::string seal = "graspmap grasp map\nformat_version " + std::to_string(version) + "\nbytes " +
-                     std::to_string(bytes.size()) + "\nfnv1a64 " +
-                     hex16(fnv1a(std::string_view(bytes).substr(512))) + "\n";
-  seal.resize(512, '\0');
-  bytes.replace(0, 512, seal);
-  test::write_bytes(path, bytes);
+  test::reseal_grasp_map(path, version);
 }
 
 /// Replaces a root attribute with a scalar of `type` holding `value`, then reseals.
@@ -242,12 +237,15 @@ void replace_attribute(const fs::path& path, const char* name, hid_t type, const
   reseal(path);
 }
 
-void replace_string_attribute(const fs::path& path, const char* name, const std::string& value) {
-  const hid_t type = H5Tcopy(H5T_C_S1);
-  H5Tset_size(type, H5T_VARIABLE);
-  const char* data = value.c_str();
-  replace_attribute(path, name, type, &data);
-  H5Tclose(type);
+/// Replaces a root string attribute, stored as the current format does (fixed-length) unless
+/// `variable`, then reseals.
+void replace_string_attribute(const fs::path& path, const char* name, const std::string& value,
+                              bool variable = false) {
+  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(file, 0);
+  test::write_string_attribute(file, name, value, variable);
+  H5Fclose(file);
+  reseal(path);
 }
 
 TEST_F(GraspMapFileTest, ResealedHugeFaceCountIsRefusedBeforeAllocating) {
@@ -282,37 +280,164 @@ TEST_F(GraspMapFileTest, ResealedParametersThePlannerCannotHaveAreRefused) {
   expect_refused(hand, "attribute hand_name is not valid UTF-8 text (byte 1)");
 }
 
-// Format version 1 (written before the quality conventions existed) has no gws and ows
-// attributes; its qualities are all L1 / friction-cone ones, so it loads with those values.
-TEST_F(GraspMapFileTest, VersionOneFilesLoadAsL1AndCone) {
-  const fs::path path = saved("version1.h5");
-  {
-    const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
-    ASSERT_GE(file, 0);
-    ASSERT_GE(H5Adelete(file, "gws"), 0);
-    ASSERT_GE(H5Adelete(file, "ows"), 0);
-    const hid_t attribute = H5Aopen(file, "format_version", H5P_DEFAULT);
-    ASSERT_GE(attribute, 0);
-    const std::int32_t one = 1;
-    ASSERT_GE(H5Awrite(attribute, H5T_NATIVE_INT32, &one), 0);
+// ---- format version 5 and the legacy versions 1-4 ----
+
+// Version 5 stores every string attribute fixed-length, in the attribute itself: nothing of the
+// file goes through HDF5's global heap, whose lengths HDF5 trusts.
+TEST_F(GraspMapFileTest, VersionFiveStoresEveryStringFixedLength) {
+  static_assert(kGraspMapFormatVersion == 5 && kFirstFixedTextGraspMapVersion == 5);
+  GraspMapSamplerOptions tuned;
+  tuned.frequency_feature = FrequencyFeature::PerUnitArea;
+  map_.set_tuned_sampler(tuned);  // adds sampler_frequency_feature
+  const fs::path path = saved("fixed.h5");
+  EXPECT_EQ(read_file(path).rfind("graspmap grasp map\nformat_version 5\n", 0), 0u);
+  EXPECT_EQ(grasp_map_file_version(path), 5);
+  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(file, 0);
+  std::vector<std::string> names = test::string_attribute_names(file);
+  for (const std::string& name : names) {
+    const hid_t attribute = H5Aopen(file, name.c_str(), H5P_DEFAULT);
+    const hid_t type = H5Aget_type(attribute);
+    EXPECT_EQ(H5Tis_variable_str(type), 0) << name;
+    EXPECT_EQ(H5Tget_cset(type), H5T_CSET_UTF8) << name;
+    H5Tclose(type);
     H5Aclose(attribute);
-    H5Fclose(file);
   }
-  reseal(path, 1);
+  EXPECT_EQ(test::fixed_string_attribute(file, "hand_name"), map_.parameters().hand_name);
+  EXPECT_EQ(test::fixed_string_attribute(file, "sampler_frequency_feature"), "per-area");
+  H5Fclose(file);
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, (std::vector<std::string>{"format", "gws", "hand_name", "metric", "ows",
+                                             "sampler_frequency_feature"}));
+  const GraspMap loaded = load_grasp_map(path, mesh_);
+  EXPECT_TRUE(loaded == map_);
+  EXPECT_EQ(loaded.tuned_sampler(), map_.tuned_sampler());
+}
+
+// A version 5 file holding a variable-length string (made with the C API, resealed) is refused
+// before HDF5 reads the string: H5Aread would follow it into the global heap.
+TEST_F(GraspMapFileTest, AVariableLengthStringInAVersionFiveFileIsRefusedUnread) {
+  for (const char* name : {"format", "hand_name", "metric", "gws", "ows"}) {
+    const fs::path path = saved(std::string("vlen_") + name + ".h5");
+    const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    ASSERT_GE(file, 0);
+    const std::string value = test::fixed_string_attribute(file, name);
+    H5Fclose(file);
+    replace_string_attribute(path, name, value, true);
+    expect_refused(path, std::string("attribute ") + name + " is not a fixed-length string");
+    // The trusted path reads a version 5 file as strictly as the default one.
+    EXPECT_THROW(load_trusted_grasp_map(path), FileError);
+  }
+}
+
+// The version is the seal's: an attribute claiming another is refused (not read the other way).
+TEST_F(GraspMapFileTest, AFormatVersionAttributeDifferentFromTheSealIsRefused) {
+  const fs::path path = saved("mixed.h5");
+  const std::int32_t four = 4;
+  replace_attribute(path, "format_version", H5T_NATIVE_INT32, &four);
+  expect_refused(path, "grasp map format version 4 behind a seal of 5");
+}
+
+// A legacy file (its strings variable-length, as versions 1-4 wrote them) is refused from its
+// seal alone, naming the upgrade: HDF5 parses nothing of it.
+TEST_F(GraspMapFileTest, LegacyFilesAreRefusedBeforeHdf5ParsesThemNamingTheUpgrade) {
+  for (const int version : {1, 2, 3, 4}) {
+    const fs::path path = saved("legacy" + std::to_string(version) + ".h5");
+    test::make_legacy(path, version);
+    EXPECT_EQ(grasp_map_file_version(path), version);
+    expect_refused(path, "grasp map format version " + std::to_string(version) +
+                             " stores its strings variable-length");
+    expect_refused(path, "graspmap map upgrade " + path.string() + " NEW.h5");
+  }
+  // Proof that HDF5 is not reached: a legacy seal over bytes that are not HDF5 at all gets the
+  // same message, not "not an HDF5 file".
+  const fs::path garbage = test::temp_dir("grasp-maps") / "legacy-garbage.h5";
+  test::write_bytes(garbage, std::string(512, '\0') + std::string(4096, '\x5a'));
+  reseal(garbage, 4);
+  expect_refused(garbage, "graspmap map upgrade");
+}
+
+/// Expects `a` and `b` to be the same map, field by field (operator== too), so a failure names
+/// the statistic that differs.
+void expect_same_map(const GraspMap& a, const GraspMap& b) {
+  EXPECT_EQ(a.num_faces(), b.num_faces());
+  EXPECT_EQ(a.mesh_hash(), b.mesh_hash());
+  EXPECT_EQ(a.parameters(), b.parameters());
+  EXPECT_EQ(a.grasps(), b.grasps());
+  EXPECT_EQ(a.candidates(), b.candidates());
+  EXPECT_EQ(a.attempts(), b.attempts());
+  EXPECT_EQ(a.runs(), b.runs());
+  EXPECT_EQ(a.frequency(), b.frequency());
+  EXPECT_EQ(a.face_candidates(), b.face_candidates());
+  EXPECT_EQ(a.min_quality(), b.min_quality());
+  EXPECT_EQ(a.max_quality(), b.max_quality());
+  EXPECT_EQ(a.quality_sum_fixed(), b.quality_sum_fixed());
+  EXPECT_EQ(a.mean_quality(), b.mean_quality());
+  EXPECT_EQ(a.tuned_sampler(), b.tuned_sampler());
+  EXPECT_EQ(a.simplified_from(), b.simplified_from());
+  EXPECT_TRUE(a == b);
+}
+
+// The upgrade reads a legacy file the user trusts and writes version 5: the same map, every
+// per-face statistic exactly, then loadable by the default path.
+TEST_F(GraspMapFileTest, UpgradeOfAVersionFourFileGivesTheSameMap) {
+  GraspMapSamplerOptions tuned;
+  tuned.theta_frequency = 3.5;
+  tuned.frequency_feature = FrequencyFeature::PerUnitArea;
+  map_.set_tuned_sampler(tuned);
+  const TriangleMesh original = test::grid_mesh(8);
+  map_.set_simplified_from(SimplifiedFrom{original.content_hash(), original.num_faces()});
+  const fs::path dir = test::temp_dir("upgrade");
+  const fs::path old = dir / "old4.h5", upgraded = dir / "new5.h5", direct = dir / "direct5.h5";
+  save_grasp_map(map_, old);
+  save_grasp_map(map_, direct);
+  test::make_legacy(old, 4);
+  expect_same_map(load_trusted_grasp_map(old), map_);
+  EXPECT_EQ(upgrade_grasp_map(old, upgraded), 4);
+  EXPECT_EQ(grasp_map_file_version(upgraded), 5);
+  expect_same_map(load_grasp_map(upgraded, mesh_), map_);
+  // The same bytes as the map saved by this version: nothing of the old layout is left.
+  EXPECT_EQ(read_file(upgraded), read_file(direct));
+  // In place: a crash would leave the old file or the new one (atomic write).
+  EXPECT_EQ(upgrade_grasp_map(old, old), 4);
+  expect_same_map(load_grasp_map(old), map_);
+  // A version 5 file upgrades to itself.
+  EXPECT_EQ(upgrade_grasp_map(old, old), 5);
+  EXPECT_EQ(read_file(old), read_file(upgraded));
+}
+
+// Format version 1 (written before the quality conventions existed) has no gws and ows
+// attributes; its qualities are all L1 / friction-cone ones, so it upgrades with those values.
+TEST_F(GraspMapFileTest, VersionOneFilesUpgradeAsL1AndCone) {
+  const fs::path path = saved("version1.h5");
+  test::make_legacy(path, 1);
+  EXPECT_EQ(upgrade_grasp_map(path, path), 1);
   const GraspMap loaded = load_grasp_map(path);
   EXPECT_EQ(loaded.parameters().gws, "l1");
   EXPECT_EQ(loaded.parameters().ows, "cone");
-  EXPECT_TRUE(loaded == map_);
+  expect_same_map(loaded, map_);
   // A version 2 file without them is damaged, not old.
   const fs::path missing = saved("missing_gws.h5");
+  test::make_legacy(missing, 2);
   {
     const hid_t file = H5Fopen(missing.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
     ASSERT_GE(file, 0);
     ASSERT_GE(H5Adelete(file, "gws"), 0);
     H5Fclose(file);
   }
-  reseal(missing);
-  expect_refused(missing, "gws");
+  reseal(missing, 2);
+  EXPECT_THROW(upgrade_grasp_map(missing, missing), FileError);
+  // A legacy file is read its own way: a fixed-length string in it is refused too.
+  const fs::path fixed = saved("fixed_in_4.h5");
+  reseal(fixed, 4);
+  try {
+    upgrade_grasp_map(fixed, fixed);
+    ADD_FAILURE() << "upgraded a version 5 file sealed as 4";
+  } catch (const FileError& e) {
+    EXPECT_NE(std::string(e.what()).find("attribute format is not a variable-length string"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST_F(GraspMapFileTest, QualityConventionsRoundTrip) {

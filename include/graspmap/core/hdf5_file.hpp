@@ -70,8 +70,7 @@ class Writer {
 
   void group(const std::string& name);
   /// A scalar UTF-8 string attribute of the root group.
-  void string_attribute(const std::string& name, const std::string& value,
-                        Text text = Text::variable);
+  void string_attribute(const std::string& name, const std::string& value, Text text);
   /// A scalar numeric attribute (double, float, int32, uint8, uint16, int64, uint64).
   template <class T>
   void attribute(const std::string& name, T value);
@@ -108,7 +107,9 @@ class Reader {
 
   bool has_attribute(const std::string& name) const;
   /// A scalar UTF-8 string attribute stored as `text` (the other storage is refused unread).
-  std::string string_attribute(const std::string& name, Text text = Text::variable) const;
+  /// Text::variable makes HDF5 read the global heap, trusting its lengths: only for files the
+  /// user trusts (a legacy grasp map being upgraded), never for a file from elsewhere.
+  std::string string_attribute(const std::string& name, Text text) const;
   /// A scalar attribute whose type class (integer or floating point) is T's.
   template <class T>
   T attribute(const std::string& name) const;

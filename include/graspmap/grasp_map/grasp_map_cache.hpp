@@ -24,6 +24,9 @@ struct GraspMapCacheInfo {
   /// when the file was reused or did not exist.
   std::string rebuild_reason;
   double build_seconds = 0.0;  ///< wall time of the build (0 when reused)
+  /// The legacy format version (1-4) of a cache file upgraded in place to the current one; 0
+  /// when none was.
+  int upgraded_from = 0;
 };
 
 /// The text the cache is keyed by: the mesh (content hash, faces), the map parameters (hand and
@@ -46,7 +49,9 @@ std::filesystem::path grasp_map_cache_path(const PlanningContext& context,
 /// progress callback is called while building): loaded from grasp_map_cache_path when that file
 /// holds exactly this map (same mesh and parameters, one run with this seed, at most the asked
 /// grasps), else built with build_grasp_map and written there atomically (a damaged, truncated
-/// or stale file is rebuilt and replaced). Creates `cache_dir`; FileError when it cannot.
+/// or stale file is rebuilt and replaced; one of a legacy format, written by an older graspmap
+/// into this folder, is trusted and upgraded in place, upgrade_grasp_map). Creates `cache_dir`;
+/// FileError when it cannot.
 GraspMap cached_grasp_map(const PlanningContext& context, const GraspMapBuildOptions& options,
                           const std::filesystem::path& cache_dir, const std::string& label = "map",
                           GraspMapCacheInfo* info = nullptr);
