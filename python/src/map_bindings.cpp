@@ -152,7 +152,12 @@ KeyboardInterrupt; ``progress(grasps_found, attempts)`` is called on the calling
                         : PyGraspMap{load_grasp_map(path), nullptr};
           },
           py::arg("path"), py::arg("mesh") = nullptr,
-          "Reads a map file; with mesh, checks that the map was built for it.")
+          "Reads a map file; with mesh, checks that the map was built for it. A map of an older "
+          "format (1-4) is refused: GraspMap.upgrade it once.")
+      .def_static("upgrade", &upgrade_grasp_map, py::arg("old"), py::arg("new"),
+                  "Rewrites a map file you trust of any format version (1-4 included, whose "
+                  "strings HDF5 reads unchecked) in the current one, atomically (new may be "
+                  "old), and returns the version it had. The map is unchanged.")
       .def(
           "save",
           [](const PyGraspMap& self, const std::filesystem::path& path) {

@@ -52,6 +52,10 @@ def test_grasp_map_files_and_the_cli(banana, banana_map, tmp_path):
         graspmap.GraspMap.load(path).probabilities()
     with pytest.raises(OSError, match="built for a mesh of"):
         graspmap.GraspMap.load(path, mesh=graspmap.builtin_object("mug"))
+    # The upgrade of a current file (older ones: tests/grasp_map) keeps the map and its version.
+    assert graspmap.GraspMap.upgrade(path, tmp_path / "upgraded.h5") == 5
+    upgraded = graspmap.GraspMap.load(tmp_path / "upgraded.h5", mesh=banana)
+    np.testing.assert_array_equal(upgraded.frequency, banana_map.frequency)
     # The CLI's map build gives the same map for the same seed and options.
     cli_map = tmp_path / "cli.h5"
     run_cli("map", "build", "--object", "banana", "--grasps", 6, "--seed", 3, "--threads", 2,
