@@ -134,24 +134,17 @@ void Writer::group(const std::string& name) {
   if (!group.valid()) fail("cannot create group " + name);
 }
 
-void Writer::string_attribute(const std::string& name, const std::string& value, Text text) {
+void Writer::string_attribute(const std::string& name, const std::string& value) {
   Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
   std::string fixed = value;  // a fixed-length string of at least one byte, null-padded
-  if (text == Text::fixed) {
-    fixed.resize(std::max<std::size_t>(value.size(), 1), '\0');
-    H5Tset_size(type.get(), fixed.size());
-    H5Tset_strpad(type.get(), H5T_STR_NULLPAD);
-  } else {
-    H5Tset_size(type.get(), H5T_VARIABLE);
-  }
+  fixed.resize(std::max<std::size_t>(value.size(), 1), '\0');
+  H5Tset_size(type.get(), fixed.size());
+  H5Tset_strpad(type.get(), H5T_STR_NULLPAD);
   H5Tset_cset(type.get(), H5T_CSET_UTF8);
   Handle space(H5Screate(H5S_SCALAR), H5Sclose);
   Handle attribute(
       H5Acreate2(file_, name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
-  const char* data = value.c_str();
-  const void* buffer = text == Text::fixed ? static_cast<const void*>(fixed.data())
-                                           : static_cast<const void*>(&data);
-  if (!attribute.valid() || H5Awrite(attribute.get(), type.get(), buffer) < 0)
+  if (!attribute.valid() || H5Awrite(attribute.get(), type.get(), fixed.data()) < 0)
     fail("cannot write attribute " + name);
 }
 

@@ -95,19 +95,18 @@ StoredMap stored_from(const GraspMap& map) {
 void write_map(const StoredMap& stored, const std::vector<double>& mean_quality,
                const std::filesystem::path& path, const std::filesystem::path& temp) {
   constexpr auto kChecksummed = hdf5::Storage::checksummed;
-  constexpr auto kText = text_of(kGraspMapFormatVersion);
   hdf5::Writer out(path, temp, hdf5::kSealBytes);
-  out.string_attribute("format", kFormatName, kText);
+  out.string_attribute("format", kFormatName);
   out.attribute<std::int32_t>("format_version", kGraspMapFormatVersion);
   out.attribute<std::uint64_t>("mesh_hash", stored.mesh_hash);
   out.attribute<std::uint64_t>("num_faces", stored.num_faces);
-  out.string_attribute("hand_name", stored.parameters.hand_name, kText);
+  out.string_attribute("hand_name", stored.parameters.hand_name);
   out.attribute<std::uint64_t>("hand_fingerprint", stored.parameters.hand_fingerprint);
   out.attribute<double>("mu", stored.parameters.mu);
   out.attribute<std::int32_t>("friction_edges", stored.parameters.friction_edges);
-  out.string_attribute("metric", stored.parameters.metric, kText);
-  out.string_attribute("gws", stored.parameters.gws, kText);
-  out.string_attribute("ows", stored.parameters.ows, kText);
+  out.string_attribute("metric", stored.parameters.metric);
+  out.string_attribute("gws", stored.parameters.gws);
+  out.string_attribute("ows", stored.parameters.ows);
   out.attribute<std::uint64_t>("grasps", stored.grasps);
   out.attribute<std::uint64_t>("candidates", stored.candidates);
   out.attribute<std::uint64_t>("attempts", stored.attempts);
@@ -124,7 +123,7 @@ void write_map(const StoredMap& stored, const std::vector<double>& mean_quality,
     out.attribute<double>("sampler_theta_mean_quality", tuned->theta_mean_quality);
     out.string_attribute(
         "sampler_frequency_feature",
-        tuned->frequency_feature == FrequencyFeature::PerUnitArea ? "per-area" : "absolute", kText);
+        tuned->frequency_feature == FrequencyFeature::PerUnitArea ? "per-area" : "absolute");
     out.attribute<double>("sampler_floor", tuned->floor);
     out.attribute<double>("sampler_min_perplexity", tuned->min_perplexity);
     out.attribute<std::int32_t>("sampler_smoothing_rings", tuned->smoothing_rings);

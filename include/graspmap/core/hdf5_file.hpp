@@ -46,7 +46,7 @@ int check_seal(const SealedFormat& format, const std::filesystem::path& path);
 
 /// How a string attribute is stored.
 enum class Text {
-  variable,  ///< variable-length, in HDF5's global heap (h5py reads str)
+  variable,  ///< variable-length, in HDF5's global heap (h5py reads str): legacy grasp maps only
   fixed,     ///< fixed-length, null-padded, in the attribute itself (h5py reads bytes): no global
              ///< heap, whose lengths HDF5 trusts (a damaged one crashes H5Aread in H5HG_read)
 };
@@ -69,8 +69,9 @@ class Writer {
   Writer& operator=(const Writer&) = delete;
 
   void group(const std::string& name);
-  /// A scalar UTF-8 string attribute of the root group.
-  void string_attribute(const std::string& name, const std::string& value, Text text);
+  /// A scalar UTF-8 string attribute of the root group, always Text::fixed: no file is written
+  /// with strings in the global heap any more (Reader reads them only from legacy files).
+  void string_attribute(const std::string& name, const std::string& value);
   /// A scalar numeric attribute (double, float, int32, uint8, uint16, int64, uint64).
   template <class T>
   void attribute(const std::string& name, T value);
