@@ -160,6 +160,8 @@ PlannerSetup planner_setup(Options& options, ContactSampling sampling, bool self
       options.real("touch_tolerance", hand_aware.touch_tolerance, 1e-4, 0.05);
   hand_aware.fallback_touch_tolerance =
       options.real("fallback_touch_tolerance", hand_aware.fallback_touch_tolerance, 0.0, 0.05);
+  hand_aware.fallback_min_share =
+      options.real("fallback_min_share", hand_aware.fallback_min_share, 0.0, 1.0);
   hand_aware.finger_samples = static_cast<std::size_t>(options.integer(
       "finger_samples", static_cast<long long>(hand_aware.finger_samples), 1, 1000000));
   hand_aware.anchor_fraction =

@@ -34,6 +34,12 @@ void PlannerSetupOptions::add_to(CLI::App& command, ContactSampling sampling) {
       ->check(finite_range(0.0, 0.05))
       ->capture_default_str();
   command
+      .add_option("--fallback-min-share", setup.hand_aware.fallback_min_share,
+                  "hand sampler: the fallback tolerance is dropped when fewer than this share of "
+                  "the anchor pilot's proposals needed it (0: always kept)")
+      ->check(finite_range(0.0, 1.0))
+      ->capture_default_str();
+  command
       .add_option("--finger-samples", setup.hand_aware.finger_samples,
                   "hand sampler: library samples searched per finger and proposal")
       ->check(CLI::Range(1, 1000000))

@@ -20,6 +20,8 @@ constexpr double kConeSlack = 0.9;
 /// (against 1 for one that always did).
 constexpr std::uint64_t kPilotSeed = 0x9E3779B97F4A7C15ull;
 constexpr double kPilotFloor = 0.05;
+/// Fewer pilot proposals than this say too little about the fallback's share to drop it.
+constexpr std::size_t kMinPilotProposals = 20;
 /// Below this many anchors from grasp postures, anchors come from every posture and finger.
 constexpr std::size_t kMinAnchorPostures = 16;
 /// Integer coordinates of the grid cell of edge `size` holding p, packed in 64 bits (21 bits per
@@ -38,6 +40,7 @@ struct TouchScratch final : StageScratch {
   /// patch below it.
   std::vector<std::pair<std::uint64_t, std::uint32_t>> touching;
   std::vector<std::uint32_t> patch_starts;  ///< where each patch's samples start in `touching`
+  bool used_fallback = false;  ///< a finger of the last placement took the fallback tolerance
   /// Samples of the finger's search so far within the fallback tolerance only, keyed as
   /// `touching`: drawn from when no sample touches within the tight tolerance.
   std::vector<std::pair<std::uint64_t, std::uint32_t>> loose;
@@ -83,6 +86,8 @@ void HandAwareOptions::validate() const {
     throw InputError("hand-aware sampler: anchor_pilot_quality must be in [0, 8]");
   if (max_finger_samples < 1 || max_finger_samples > 10'000'000)
     throw InputError("hand-aware sampler: max_finger_samples must be in [1, 10000000]");
+  if (!std::isfinite(fallback_min_share) || fallback_min_share < 0.0 || fallback_min_share > 1.0)
+    throw InputError("hand-aware sampler: fallback_min_share must be in [0, 1]");
   if (!std::isfinite(finger_gap) || finger_gap < 0.0 || finger_gap > 0.05)
     throw InputError("hand-aware sampler: finger_gap must be in [0, 0.05] m");
 }
@@ -107,12 +112,9 @@ HandAwareGenerationStage::HandAwareGenerationStage(
                      std::to_string(sampler_->num_faces()) + " faces, the mesh has " +
                      std::to_string(mesh_->num_faces()) + ")");
   options_.validate();
+  fallback_tolerance_ = options_.fallback_touch_tolerance;
   cos_cone_ = std::cos(std::atan(evaluator.options().friction.mu));
-  // The nearest node lies within spacing * sqrt(3) / 2 of a point, the trilinear field within a
-  // fraction of the spacing of the true distance near the surface.
-  const double wide = std::max(options_.touch_tolerance, options_.fallback_touch_tolerance);
-  screens_ = {options_.touch_tolerance + 0.87 * field_->spacing(), wide + 0.87 * field_->spacing(),
-              options_.touch_tolerance + 0.5 * field_->spacing(), wide + 0.5 * field_->spacing()};
+  set_screens();
   const HandModel& hand = configurator_->hand();
   const std::size_t size = configurator_->library_size();
   double largest_radius = 0.0;
@@ -236,6 +238,14 @@ HandAwareGenerationStage::HandAwareGenerationStage(
   weigh_anchors_by_pilot(evaluator);
 }
 
+void HandAwareGenerationStage::set_screens() {
+  // The nearest node lies within spacing * sqrt(3) / 2 of a point, the trilinear field within a
+  // fraction of the spacing of the true distance near the surface.
+  const double wide = std::max(options_.touch_tolerance, fallback_tolerance_);
+  screens_ = {options_.touch_tolerance + 0.87 * field_->spacing(), wide + 0.87 * field_->spacing(),
+              options_.touch_tolerance + 0.5 * field_->spacing(), wide + 0.5 * field_->spacing()};
+}
+
 Eigen::Isometry3d HandAwareGenerationStage::anchor_palm(std::size_t sample, std::size_t anchor,
                                                         const Eigen::Vector3d& point,
                                                         const Eigen::Vector3d& normal,
@@ -282,6 +292,7 @@ void HandAwareGenerationStage::weigh_anchors_by_pilot(const QualityEvaluator& ev
   double all_quality = 0.0;
   std::size_t all_placed = 0;
   const bool by_quality = options_.anchor_pilot_quality > 0.0;
+  std::size_t by_fallback = 0;  ///< trial proposals a finger of which needed the fallback
   std::vector<Contact> contacts;
   const std::unique_ptr<StageScratch> scratch = make_scratch();
   QualityWorkspace workspace;
@@ -294,6 +305,7 @@ void HandAwareGenerationStage::weigh_anchors_by_pilot(const QualityEvaluator& ev
       const double roll = 2.0 * std::numbers::pi * rng.uniform();
       if (place(face, point, i, roll, contacts, scratch.get(), rng) != Placement::kPlaced) continue;
       ++placed;
+      if (static_cast<const TouchScratch&>(*scratch).used_fallback) ++by_fallback;
       if (!by_quality) continue;
       const QualityResult result = evaluator.evaluate(contacts, workspace);
       const double quality = !result.force_closure    ? 0.0
@@ -317,6 +329,19 @@ void HandAwareGenerationStage::weigh_anchors_by_pilot(const QualityEvaluator& ev
     weights[i] = kPilotFloor + weight;
   }
   anchor_table_ = AliasTable(weights);
+  // The fallback search screens again every sample the tight one deferred, for each finger
+  // that found none: on the mug and the martini it cost 30-40 % of the planning time for the
+  // 14-17 % of the pilot's proposals that needed it, and the same attempts per grasp without it;
+  // on the 8 cm ball two thirds of them needed it, and without it 7x the attempts per grasp
+  // (docs/BENCHMARKS.md, "Session 18"). Kept where the pilot found at least this share of its
+  // proposals through it, or too few proposals to tell.
+  if (options_.fallback_min_share > 0.0 && fallback_tolerance_ > 0.0 &&
+      all_placed >= kMinPilotProposals &&
+      static_cast<double>(by_fallback) <
+          options_.fallback_min_share * static_cast<double>(all_placed)) {
+    fallback_tolerance_ = 0.0;
+    set_screens();
+  }
 }
 
 std::vector<std::string> HandAwareGenerationStage::counters() const {
@@ -363,8 +388,10 @@ bool HandAwareGenerationStage::touch(std::size_t finger, const Eigen::Isometry3d
   if (work.loose.empty()) return false;
   work.touching.swap(work.loose);
   group_by_patch(work);
-  return draw_touching(finger, palm, options_.fallback_touch_tolerance, contact, sample, scratch,
-                       rng);
+  if (!draw_touching(finger, palm, fallback_tolerance_, contact, sample, scratch, rng))
+    return false;
+  work.used_fallback = true;
+  return true;
 }
 
 void HandAwareGenerationStage::collect_near_samples(std::size_t finger,
@@ -562,6 +589,7 @@ HandAwareGenerationStage::Placement HandAwareGenerationStage::place(
   palm_proxy_centers(palm, work.proxies);
   if (!clear(work.proxies, palm_proxy_radii_)) return Placement::kPalmInObject;
   work.chosen.assign(fingers, {});
+  work.used_fallback = false;
   if (apart_) finger_spheres(anchor, anchor_sample, palm, work.chosen[anchor]);
   for (std::size_t f = 0; f < fingers; ++f) {
     if (f == anchor) {

@@ -167,21 +167,30 @@ SurfacePoint nearest_by_scan(const TriangleMesh& mesh, const Eigen::Vector3d& p)
 // anchor finger's sphere sits exactly on its contact with the pad along the inward normal; every
 // other finger's sphere nearly touches its contact from outside, no surface is much nearer to
 // it, and the pad pushes within the friction cone.
-// With the fallback (default) a finger's gap is within the fallback tolerance, without it
-// within the touch tolerance.
-class ProposalGaps : public ::testing::TestWithParam<double> {};
+// With the fallback a finger's gap is within the fallback tolerance, without it within the touch
+// tolerance. Parameters: the fallback tolerance and HandAwareOptions::fallback_min_share. On the
+// mug the default share drops the fallback after the pilot (14 % of its proposals needed it,
+// docs/BENCHMARKS.md "Session 18"); a share of 0 keeps it.
+struct GapCase {
+  double fallback;
+  double min_share;
+};
+class ProposalGaps : public ::testing::TestWithParam<GapCase> {};
 
 TEST_P(ProposalGaps, ProposalsAreContactsTheStartNearlyTakes) {
   const auto mesh = builtin("mug");
   const auto hand = HandModel::load_default();
   const PlanningContext context = PlanningContext::create(mesh, hand, hand_setup());
   HandAwareOptions options;
-  options.fallback_touch_tolerance = GetParam();
+  options.fallback_touch_tolerance = GetParam().fallback;
+  options.fallback_min_share = GetParam().min_share;
   const HandAwareGenerationStage stage(context.mesh, context.locator, context.distance_field,
                                        std::make_shared<const UniformFaceSampler>(*mesh),
                                        context.configurator, *context.evaluator, options);
+  const bool dropped = options.fallback_touch_tolerance > 0.0 && options.fallback_min_share > 0.0;
+  EXPECT_EQ(stage.fallback_touch_tolerance(), dropped ? 0.0 : options.fallback_touch_tolerance);
   const auto scratch = stage.make_scratch();
-  const double tolerance = std::max(options.touch_tolerance, options.fallback_touch_tolerance);
+  const double tolerance = std::max(options.touch_tolerance, stage.fallback_touch_tolerance());
   std::size_t beyond_touch_tolerance = 0;
   const double cos_cone = std::cos(std::atan(0.5));
   GraspCandidate candidate;
@@ -238,17 +247,21 @@ TEST_P(ProposalGaps, ProposalsAreContactsTheStartNearlyTakes) {
     EXPECT_GE(anchors, 1u);
   }
   EXPECT_GT(accepted, attempts / 100);
-  // The fallback is used, and only when there is one.
-  if (options.fallback_touch_tolerance == 0.0) {
+  // The fallback is used, and only when there is one in effect.
+  if (stage.fallback_touch_tolerance() == 0.0) {
     EXPECT_EQ(beyond_touch_tolerance, 0u);
   }
-  if (options.fallback_touch_tolerance > 0.0 && !test::kSanitized) {
+  if (stage.fallback_touch_tolerance() > 0.0 && !test::kSanitized) {
     EXPECT_GT(beyond_touch_tolerance, 0u);
   }
 }
 
 INSTANTIATE_TEST_SUITE_P(HandAware, ProposalGaps,
-                         ::testing::Values(0.0, HandAwareOptions{}.fallback_touch_tolerance));
+                         ::testing::Values(GapCase{0.0, HandAwareOptions{}.fallback_min_share},
+                                           GapCase{HandAwareOptions{}.fallback_touch_tolerance,
+                                                   0.0},
+                                           GapCase{HandAwareOptions{}.fallback_touch_tolerance,
+                                                   HandAwareOptions{}.fallback_min_share}));
 
 // The ball tree over the library rules out only samples the per-sample screen rejects: with it
 // and without it (every sample of every window tested) the stage proposes the same contacts,
@@ -555,6 +568,45 @@ TEST(HandAware, ThePilotsQualityWeightingRaisesTheProposalsQualityOnTheMug) {
     HandAwareOptions bad;
     bad.anchor_pilot_quality = exponent;
     EXPECT_THROW(stage(bad), InputError) << exponent;
+  }
+}
+
+// The pilot drops the fallback tolerance when fewer than fallback_min_share of its proposals
+// needed it: on the mug 33 of 274 did (0.12, the pilot's fixed streams), so a share of 0.2 drops
+// it and 0.1 keeps it. It stays when the pilot is off, when the share is 0, and where the pilot
+// gave too few proposals to tell (the 8 cm ball with the fingers kept apart: 6). A share outside
+// [0, 1] is refused.
+TEST(HandAware, ThePilotKeepsTheFallbackWhereItsProposalsNeedIt) {
+  const auto mug = builtin("mug");
+  const PlanningContext context =
+      PlanningContext::create(mug, HandModel::load_default(), hand_setup());
+  const auto sampler = std::make_shared<const UniformFaceSampler>(*mug);
+  const HandAwareOptions defaults;
+  ASSERT_GT(defaults.fallback_touch_tolerance, 0.0);
+  auto fallback_with = [&](const PlanningContext& on, const std::shared_ptr<const FaceSampler>& s,
+                           double share, std::size_t trials) {
+    HandAwareOptions options;
+    options.fallback_min_share = share;
+    options.anchor_pilot_trials = trials;
+    return hand_aware_stage(on, s, options).fallback_touch_tolerance();
+  };
+  const std::size_t trials = defaults.anchor_pilot_trials;
+  EXPECT_EQ(fallback_with(context, sampler, 0.2, trials), 0.0);
+  EXPECT_EQ(fallback_with(context, sampler, 0.1, trials), defaults.fallback_touch_tolerance);
+  EXPECT_EQ(fallback_with(context, sampler, 0.0, trials), defaults.fallback_touch_tolerance);
+  EXPECT_EQ(fallback_with(context, sampler, 0.2, 0), defaults.fallback_touch_tolerance);
+  const auto ball = builtin("sphere");
+  PlannerSetup apart = hand_setup();
+  apart.self_collision_check = true;
+  const PlanningContext ball_context =
+      PlanningContext::create(ball, HandModel::load_default(), apart);
+  EXPECT_EQ(fallback_with(ball_context, std::make_shared<const UniformFaceSampler>(*ball),
+                          defaults.fallback_min_share, trials),
+            defaults.fallback_touch_tolerance);
+  for (const double share : {-0.1, 1.5, std::nan("")}) {
+    HandAwareOptions bad;
+    bad.fallback_min_share = share;
+    EXPECT_THROW(hand_aware_stage(context, sampler, bad), InputError) << share;
   }
 }
 

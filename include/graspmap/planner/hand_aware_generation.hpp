@@ -68,6 +68,10 @@ struct HandAwareOptions {
   /// the martini's attempts per grasp halved, at the same diversity; 2 favours quality more
   /// (mug 1.04) at more attempts (docs/BENCHMARKS.md, "Session 17").
   double anchor_pilot_quality = 1.0;
+  /// The fallback tolerance is dropped (as if 0) after the anchor pilot when fewer than this
+  /// share of the pilot's proposals (of at least 20) needed it: its search then costs more time
+  /// than its proposals give grasps. 0: always kept (as before); needs the pilot.
+  double fallback_min_share = 1.0 / 3.0;
   /// Throws InputError for values out of range.
   void validate() const;
 };
@@ -115,6 +119,9 @@ class HandAwareGenerationStage final : public PlannerStage {
   bool process(GraspCandidate& candidate, StageScratch* scratch, Rng& rng) const override;
 
   const HandAwareOptions& options() const { return options_; }
+  /// The fallback tolerance in effect: the options' unless the pilot dropped it
+  /// (HandAwareOptions::fallback_min_share).
+  double fallback_touch_tolerance() const { return fallback_tolerance_; }
 
  private:
   /// Library sample of `finger` (an index into the configurator's library) whose sphere the
@@ -173,10 +180,13 @@ class HandAwareGenerationStage final : public PlannerStage {
   std::shared_ptr<const FaceSampler> sampler_;
   std::shared_ptr<const HandConfigurator> configurator_;
   HandAwareOptions options_;
+  double fallback_tolerance_ = 0.0;  ///< see fallback_touch_tolerance()
   double cos_cone_ = 1.0;
   /// The screens' tolerances on |distance - tip radius| (m), fixed by the options and the field:
   /// at the nearest grid node and in the trilinear field, for the touch tolerance (tight) and
   /// the widest one the screens pass (the fallback's when there is one).
+  /// Sets screens_ from the touch and fallback tolerances.
+  void set_screens();
   struct Screens {
     double tight_node = 0.0, wide_node = 0.0, tight_field = 0.0, wide_field = 0.0;
   } screens_;
