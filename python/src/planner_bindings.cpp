@@ -162,6 +162,8 @@ PlannerSetup planner_setup(Options& options, ContactSampling sampling, bool self
       options.real("fallback_touch_tolerance", hand_aware.fallback_touch_tolerance, 0.0, 0.05);
   hand_aware.fallback_min_share =
       options.real("fallback_min_share", hand_aware.fallback_min_share, 0.0, 1.0);
+  hand_aware.search_budget_gain =
+      options.real("search_budget_gain", hand_aware.search_budget_gain, 0.0, 10.0);
   hand_aware.finger_samples = static_cast<std::size_t>(options.integer(
       "finger_samples", static_cast<long long>(hand_aware.finger_samples), 1, 1000000));
   hand_aware.anchor_fraction =

@@ -40,6 +40,13 @@ void PlannerSetupOptions::add_to(CLI::App& command, ContactSampling sampling) {
       ->check(finite_range(0.0, 1.0))
       ->capture_default_str();
   command
+      .add_option("--search-budget-gain", setup.hand_aware.search_budget_gain,
+                  "hand sampler: after the anchor pilot a finger's search is cut to the library "
+                  "windows giving the most proposals per screened window when that beats the "
+                  "whole search by this factor (0: never cut)")
+      ->check(finite_range(0.0, 10.0))
+      ->capture_default_str();
+  command
       .add_option("--finger-samples", setup.hand_aware.finger_samples,
                   "hand sampler: library samples searched per finger and proposal")
       ->check(CLI::Range(1, 1000000))

@@ -69,8 +69,8 @@ std::string grasp_map_cache_key(const PlanningContext& context,
         << ' ' << s.hand_aware.contact_tries << ' ' << s.hand_aware.clearance_slack << ' '
         << s.hand_aware.anchor_fraction << ' ' << s.hand_aware.max_finger_samples << ' '
         << s.hand_aware.finger_gap << ' ' << s.hand_aware.fallback_touch_tolerance << ' '
-        << s.hand_aware.fallback_min_share << ' ' << s.hand_aware.anchor_pilot_trials << ' '
-        << s.hand_aware.anchor_pilot_quality << '\n';
+        << s.hand_aware.fallback_min_share << ' ' << s.hand_aware.search_budget_gain << ' '
+        << s.hand_aware.anchor_pilot_trials << ' ' << s.hand_aware.anchor_pilot_quality << '\n';
   return key.str();
 }
 

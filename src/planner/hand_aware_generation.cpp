@@ -35,12 +35,16 @@ std::uint64_t cell_key(const Eigen::Vector3d& p, double size) {
   return key;
 }
 
+using hand_aware_detail::FingerSearch;
+
 struct TouchScratch final : StageScratch {
   /// Library samples that pass the distance-field screen, each with the key of the surface
   /// patch below it.
   std::vector<std::pair<std::uint64_t, std::uint32_t>> touching;
   std::vector<std::uint32_t> patch_starts;  ///< where each patch's samples start in `touching`
   bool used_fallback = false;  ///< a finger of the last placement took the fallback tolerance
+  /// The tight searches of the last placement's fingers, in the order they ran.
+  std::vector<FingerSearch> searches;
   /// Samples of the finger's search so far within the fallback tolerance only, keyed as
   /// `touching`: drawn from when no sample touches within the tight tolerance.
   std::vector<std::pair<std::uint64_t, std::uint32_t>> loose;
@@ -88,6 +92,9 @@ void HandAwareOptions::validate() const {
     throw InputError("hand-aware sampler: max_finger_samples must be in [1, 10000000]");
   if (!std::isfinite(fallback_min_share) || fallback_min_share < 0.0 || fallback_min_share > 1.0)
     throw InputError("hand-aware sampler: fallback_min_share must be in [0, 1]");
+  if (!std::isfinite(search_budget_gain) ||
+      (search_budget_gain != 0.0 && (search_budget_gain < 1.0 || search_budget_gain > 10.0)))
+    throw InputError("hand-aware sampler: search_budget_gain must be 0 (off) or in [1, 10]");
   if (!std::isfinite(finger_gap) || finger_gap < 0.0 || finger_gap > 0.05)
     throw InputError("hand-aware sampler: finger_gap must be in [0, 0.05] m");
 }
@@ -113,6 +120,7 @@ HandAwareGenerationStage::HandAwareGenerationStage(
                      std::to_string(mesh_->num_faces()) + ")");
   options_.validate();
   fallback_tolerance_ = options_.fallback_touch_tolerance;
+  search_budget_ = options_.max_finger_samples;
   cos_cone_ = std::cos(std::atan(evaluator.options().friction.mu));
   set_screens();
   const HandModel& hand = configurator_->hand();
@@ -295,7 +303,9 @@ void HandAwareGenerationStage::weigh_anchors_by_pilot(const QualityEvaluator& ev
   std::size_t by_fallback = 0;  ///< trial proposals a finger of which needed the fallback
   std::vector<Contact> contacts;
   const std::unique_ptr<StageScratch> scratch = make_scratch();
+  const auto& work = static_cast<const TouchScratch&>(*scratch);
   QualityWorkspace workspace;
+  std::vector<PilotTrial> records(anchors_.size() * trials);
   for (std::size_t i = 0; i < anchors_.size(); ++i) {
     std::size_t placed = 0;
     for (std::size_t t = 0; t < trials; ++t) {
@@ -303,9 +313,14 @@ void HandAwareGenerationStage::weigh_anchors_by_pilot(const QualityEvaluator& ev
       const std::size_t face = sampler_->sample(rng);
       const Eigen::Vector3d point = mesh_->sample_point(face, rng);
       const double roll = 2.0 * std::numbers::pi * rng.uniform();
-      if (place(face, point, i, roll, contacts, scratch.get(), rng) != Placement::kPlaced) continue;
+      const Placement placement = place(face, point, i, roll, contacts, scratch.get(), rng);
+      PilotTrial& record = records[i * trials + t];
+      record.anchor = static_cast<std::uint32_t>(i);
+      record.placed = placement == Placement::kPlaced;
+      record.searches = work.searches;
+      if (!record.placed) continue;
       ++placed;
-      if (static_cast<const TouchScratch&>(*scratch).used_fallback) ++by_fallback;
+      if (work.used_fallback) ++by_fallback;
       if (!by_quality) continue;
       const QualityResult result = evaluator.evaluate(contacts, workspace);
       const double quality = !result.force_closure    ? 0.0
@@ -342,6 +357,53 @@ void HandAwareGenerationStage::weigh_anchors_by_pilot(const QualityEvaluator& ev
     fallback_tolerance_ = 0.0;
     set_screens();
   }
+  if (options_.search_budget_gain > 0.0 && all_placed >= kMinPilotProposals)
+    choose_search_budget(records, weights);
+}
+
+void HandAwareGenerationStage::choose_search_budget(const std::vector<PilotTrial>& trials,
+                                                    const std::vector<double>& anchor_weights) {
+  // A finger's search that has found nothing in its first windows rarely finds a sample in the
+  // later ones on some objects (the martini: 8 % of its finds came after the fourth window,
+  // while the failing searches, most of its attempts, screened all eight) and often on others
+  // (the ball). Replayed on the pilot's trials, each weighted as its anchor is drawn: a search
+  // cut to b windows keeps the finds made within b windows, and its proposal fails at the
+  // first finger that found later or nothing. The budget with the most proposals per screened
+  // window is taken when it beats the whole search by search_budget_gain.
+  const std::size_t window = std::min(options_.finger_samples, centers_.front().size());
+  const std::size_t full =
+      (std::min(search_budget_, centers_.front().size()) + window - 1) / window;
+  auto rate = [&](std::size_t budget) {
+    double proposals = 0.0, windows = 0.0;
+    for (const PilotTrial& trial : trials) {
+      const double weight = anchor_weights[trial.anchor];
+      bool placed = trial.placed;
+      double cost = 0.0;
+      for (const FingerSearch& search : trial.searches) {
+        if (budget < full && (!search.found || search.windows > budget)) {
+          cost += static_cast<double>(budget);
+          placed = false;
+          break;
+        }
+        cost += static_cast<double>(search.windows);
+      }
+      if (placed) proposals += weight;
+      windows += weight * cost;
+    }
+    return windows > 0.0 ? proposals / windows : 0.0;
+  };
+  const double whole = rate(full);
+  std::size_t best = full;
+  double best_rate = whole;
+  for (std::size_t budget = 1; budget < full; ++budget) {
+    const double r = rate(budget);
+    if (r > best_rate) {
+      best = budget;
+      best_rate = r;
+    }
+  }
+  if (best < full && best_rate >= options_.search_budget_gain * whole)
+    search_budget_ = best * window;
 }
 
 std::vector<std::string> HandAwareGenerationStage::counters() const {
@@ -368,22 +430,27 @@ bool HandAwareGenerationStage::touch(std::size_t finger, const Eigen::Isometry3d
   // after the palm and the fingers before it were placed.
   const std::size_t size = centers_[finger].size();
   const std::size_t window = std::min(options_.finger_samples, size);
-  const std::size_t budget = std::min(std::max(options_.max_finger_samples, window), size);
+  const std::size_t budget = std::min(std::max(search_budget_, window), size);
   const std::size_t first = rng.below(size);
   auto& work = *static_cast<TouchScratch*>(scratch);
   work.near_valid = false;
   work.loose.clear();
   work.deferred.clear();
+  std::uint32_t windows = 0;
   for (std::size_t scanned = 0; scanned < budget; scanned += window) {
+    ++windows;
     const std::size_t count = std::min(window, budget - scanned);
     // The first window is screened sample by sample (most fingers touch there); a finger that
     // scans on first lets the ball tree rule out the library's far samples.
     if (scanned > 0 && options_.library_tree && !work.near_valid)
       collect_near_samples(finger, palm, scratch);
     screen_samples(finger, palm, (first + scanned) % size, count, scratch);
-    if (draw_touching(finger, palm, options_.touch_tolerance, contact, sample, scratch, rng))
+    if (draw_touching(finger, palm, options_.touch_tolerance, contact, sample, scratch, rng)) {
+      work.searches.push_back({windows, true});
       return true;
+    }
   }
+  work.searches.push_back({windows, false});
   for (const std::uint32_t k : work.deferred) screen_sample(finger, palm, k, false, work);
   if (work.loose.empty()) return false;
   work.touching.swap(work.loose);
@@ -590,6 +657,7 @@ HandAwareGenerationStage::Placement HandAwareGenerationStage::place(
   if (!clear(work.proxies, palm_proxy_radii_)) return Placement::kPalmInObject;
   work.chosen.assign(fingers, {});
   work.used_fallback = false;
+  work.searches.clear();
   if (apart_) finger_spheres(anchor, anchor_sample, palm, work.chosen[anchor]);
   for (std::size_t f = 0; f < fingers; ++f) {
     if (f == anchor) {

@@ -72,9 +72,25 @@ struct HandAwareOptions {
   /// share of the pilot's proposals (of at least 20) needed it: its search then costs more time
   /// than its proposals give grasps. 0: always kept (as before); needs the pilot.
   double fallback_min_share = 1.0 / 3.0;
+  /// After the anchor pilot a finger's search is cut to the number of library windows that gives
+  /// the most proposals per screened window, replayed on the pilot's trials, when that beats
+  /// the whole max_finger_samples search by this factor (0: never cut). With 1.1 the mug, the
+  /// martini and both bananas were cut to 1-2 windows: 1.15-1.65x less planning time and 0-15 %
+  /// more mean quality (the late finds grasp worse), but 1.2-2x the attempts per grasp; the ball
+  /// keeps its whole search (docs/BENCHMARKS.md, "Session 18").
+  double search_budget_gain = 1.1;
   /// Throws InputError for values out of range.
   void validate() const;
 };
+
+namespace hand_aware_detail {
+/// One finger's search within the touch tolerance: the library windows it screened, and whether
+/// it found a sample there.
+struct FingerSearch {
+  std::uint32_t windows = 0;
+  bool found = false;
+};
+}  // namespace hand_aware_detail
 
 /// 1'. Contact generation aware of the hand ("reachable contact regions" for a sampled palm
 /// pose). One proposal per attempt:
@@ -122,6 +138,9 @@ class HandAwareGenerationStage final : public PlannerStage {
   /// The fallback tolerance in effect: the options' unless the pilot dropped it
   /// (HandAwareOptions::fallback_min_share).
   double fallback_touch_tolerance() const { return fallback_tolerance_; }
+  /// Library samples a finger's search screens at most: the options' max_finger_samples unless
+  /// the pilot cut it (HandAwareOptions::search_budget_gain).
+  std::size_t max_finger_samples() const { return search_budget_; }
 
  private:
   /// Library sample of `finger` (an index into the configurator's library) whose sphere the
@@ -181,10 +200,21 @@ class HandAwareGenerationStage final : public PlannerStage {
   std::shared_ptr<const HandConfigurator> configurator_;
   HandAwareOptions options_;
   double fallback_tolerance_ = 0.0;  ///< see fallback_touch_tolerance()
+  std::size_t search_budget_ = 0;    ///< see max_finger_samples()
   double cos_cone_ = 1.0;
   /// The screens' tolerances on |distance - tip radius| (m), fixed by the options and the field:
   /// at the nearest grid node and in the trilinear field, for the touch tolerance (tight) and
   /// the widest one the screens pass (the fallback's when there is one).
+  /// A trial placement of the anchor pilot: its anchor, whether it gave a whole proposal, and
+  /// its fingers' searches.
+  struct PilotTrial {
+    std::uint32_t anchor = 0;
+    bool placed = false;
+    std::vector<hand_aware_detail::FingerSearch> searches;
+  };
+  /// Sets search_budget_ from the pilot's trials (HandAwareOptions::search_budget_gain).
+  void choose_search_budget(const std::vector<PilotTrial>& trials,
+                            const std::vector<double>& anchor_weights);
   /// Sets screens_ from the touch and fallback tolerances.
   void set_screens();
   struct Screens {
