@@ -20,6 +20,8 @@ constexpr double kConeSlack = 0.9;
 /// (against 1 for one that always did).
 constexpr std::uint64_t kPilotSeed = 0x9E3779B97F4A7C15ull;
 constexpr double kPilotFloor = 0.05;
+/// Fewer pilot proposals than this say too little about the fallback's share to drop it.
+constexpr std::size_t kMinPilotProposals = 20;
 /// Below this many anchors from grasp postures, anchors come from every posture and finger.
 constexpr std::size_t kMinAnchorPostures = 16;
 /// Integer coordinates of the grid cell of edge `size` holding p, packed in 64 bits (21 bits per
@@ -33,11 +35,16 @@ std::uint64_t cell_key(const Eigen::Vector3d& p, double size) {
   return key;
 }
 
+using hand_aware_detail::FingerSearch;
+
 struct TouchScratch final : StageScratch {
   /// Library samples that pass the distance-field screen, each with the key of the surface
   /// patch below it.
   std::vector<std::pair<std::uint64_t, std::uint32_t>> touching;
   std::vector<std::uint32_t> patch_starts;  ///< where each patch's samples start in `touching`
+  bool used_fallback = false;  ///< a finger of the last placement took the fallback tolerance
+  /// The tight searches of the last placement's fingers, in the order they ran.
+  std::vector<FingerSearch> searches;
   /// Samples of the finger's search so far within the fallback tolerance only, keyed as
   /// `touching`: drawn from when no sample touches within the tight tolerance.
   std::vector<std::pair<std::uint64_t, std::uint32_t>> loose;
@@ -83,6 +90,11 @@ void HandAwareOptions::validate() const {
     throw InputError("hand-aware sampler: anchor_pilot_quality must be in [0, 8]");
   if (max_finger_samples < 1 || max_finger_samples > 10'000'000)
     throw InputError("hand-aware sampler: max_finger_samples must be in [1, 10000000]");
+  if (!std::isfinite(fallback_min_share) || fallback_min_share < 0.0 || fallback_min_share > 1.0)
+    throw InputError("hand-aware sampler: fallback_min_share must be in [0, 1]");
+  if (!std::isfinite(search_budget_gain) ||
+      (search_budget_gain != 0.0 && (search_budget_gain < 1.0 || search_budget_gain > 10.0)))
+    throw InputError("hand-aware sampler: search_budget_gain must be 0 (off) or in [1, 10]");
   if (!std::isfinite(finger_gap) || finger_gap < 0.0 || finger_gap > 0.05)
     throw InputError("hand-aware sampler: finger_gap must be in [0, 0.05] m");
 }
@@ -107,12 +119,10 @@ HandAwareGenerationStage::HandAwareGenerationStage(
                      std::to_string(sampler_->num_faces()) + " faces, the mesh has " +
                      std::to_string(mesh_->num_faces()) + ")");
   options_.validate();
+  fallback_tolerance_ = options_.fallback_touch_tolerance;
+  search_budget_ = options_.max_finger_samples;
   cos_cone_ = std::cos(std::atan(evaluator.options().friction.mu));
-  // The nearest node lies within spacing * sqrt(3) / 2 of a point, the trilinear field within a
-  // fraction of the spacing of the true distance near the surface.
-  const double wide = std::max(options_.touch_tolerance, options_.fallback_touch_tolerance);
-  screens_ = {options_.touch_tolerance + 0.87 * field_->spacing(), wide + 0.87 * field_->spacing(),
-              options_.touch_tolerance + 0.5 * field_->spacing(), wide + 0.5 * field_->spacing()};
+  set_screens();
   const HandModel& hand = configurator_->hand();
   const std::size_t size = configurator_->library_size();
   double largest_radius = 0.0;
@@ -236,6 +246,14 @@ HandAwareGenerationStage::HandAwareGenerationStage(
   weigh_anchors_by_pilot(evaluator);
 }
 
+void HandAwareGenerationStage::set_screens() {
+  // The nearest node lies within spacing * sqrt(3) / 2 of a point, the trilinear field within a
+  // fraction of the spacing of the true distance near the surface.
+  const double wide = std::max(options_.touch_tolerance, fallback_tolerance_);
+  screens_ = {options_.touch_tolerance + 0.87 * field_->spacing(), wide + 0.87 * field_->spacing(),
+              options_.touch_tolerance + 0.5 * field_->spacing(), wide + 0.5 * field_->spacing()};
+}
+
 Eigen::Isometry3d HandAwareGenerationStage::anchor_palm(std::size_t sample, std::size_t anchor,
                                                         const Eigen::Vector3d& point,
                                                         const Eigen::Vector3d& normal,
@@ -282,9 +300,12 @@ void HandAwareGenerationStage::weigh_anchors_by_pilot(const QualityEvaluator& ev
   double all_quality = 0.0;
   std::size_t all_placed = 0;
   const bool by_quality = options_.anchor_pilot_quality > 0.0;
+  std::size_t by_fallback = 0;  ///< trial proposals a finger of which needed the fallback
   std::vector<Contact> contacts;
   const std::unique_ptr<StageScratch> scratch = make_scratch();
+  const auto& work = static_cast<const TouchScratch&>(*scratch);
   QualityWorkspace workspace;
+  std::vector<PilotTrial> records(anchors_.size() * trials);
   for (std::size_t i = 0; i < anchors_.size(); ++i) {
     std::size_t placed = 0;
     for (std::size_t t = 0; t < trials; ++t) {
@@ -292,8 +313,14 @@ void HandAwareGenerationStage::weigh_anchors_by_pilot(const QualityEvaluator& ev
       const std::size_t face = sampler_->sample(rng);
       const Eigen::Vector3d point = mesh_->sample_point(face, rng);
       const double roll = 2.0 * std::numbers::pi * rng.uniform();
-      if (place(face, point, i, roll, contacts, scratch.get(), rng) != Placement::kPlaced) continue;
+      const Placement placement = place(face, point, i, roll, contacts, scratch.get(), rng);
+      PilotTrial& record = records[i * trials + t];
+      record.anchor = static_cast<std::uint32_t>(i);
+      record.placed = placement == Placement::kPlaced;
+      record.searches = work.searches;
+      if (!record.placed) continue;
       ++placed;
+      if (work.used_fallback) ++by_fallback;
       if (!by_quality) continue;
       const QualityResult result = evaluator.evaluate(contacts, workspace);
       const double quality = !result.force_closure    ? 0.0
@@ -317,6 +344,66 @@ void HandAwareGenerationStage::weigh_anchors_by_pilot(const QualityEvaluator& ev
     weights[i] = kPilotFloor + weight;
   }
   anchor_table_ = AliasTable(weights);
+  // The fallback search screens again every sample the tight one deferred, for each finger
+  // that found none: on the mug and the martini it cost 30-40 % of the planning time for the
+  // 14-17 % of the pilot's proposals that needed it, and the same attempts per grasp without it;
+  // on the 8 cm ball two thirds of them needed it, and without it 7x the attempts per grasp
+  // (docs/BENCHMARKS.md, "Session 18"). Kept where the pilot found at least this share of its
+  // proposals through it, or too few proposals to tell.
+  if (options_.fallback_min_share > 0.0 && fallback_tolerance_ > 0.0 &&
+      all_placed >= kMinPilotProposals &&
+      static_cast<double>(by_fallback) <
+          options_.fallback_min_share * static_cast<double>(all_placed)) {
+    fallback_tolerance_ = 0.0;
+    set_screens();
+  }
+  if (options_.search_budget_gain > 0.0 && all_placed >= kMinPilotProposals)
+    choose_search_budget(records, weights);
+}
+
+void HandAwareGenerationStage::choose_search_budget(const std::vector<PilotTrial>& trials,
+                                                    const std::vector<double>& anchor_weights) {
+  // A finger's search that has found nothing in its first windows rarely finds a sample in the
+  // later ones on some objects (the martini: 8 % of its finds came after the fourth window,
+  // while the failing searches, most of its attempts, screened all eight) and often on others
+  // (the ball). Replayed on the pilot's trials, each weighted as its anchor is drawn: a search
+  // cut to b windows keeps the finds made within b windows, and its proposal fails at the
+  // first finger that found later or nothing. The budget with the most proposals per screened
+  // window is taken when it beats the whole search by search_budget_gain.
+  const std::size_t window = std::min(options_.finger_samples, centers_.front().size());
+  const std::size_t full =
+      (std::min(search_budget_, centers_.front().size()) + window - 1) / window;
+  auto rate = [&](std::size_t budget) {
+    double proposals = 0.0, windows = 0.0;
+    for (const PilotTrial& trial : trials) {
+      const double weight = anchor_weights[trial.anchor];
+      bool placed = trial.placed;
+      double cost = 0.0;
+      for (const FingerSearch& search : trial.searches) {
+        if (budget < full && (!search.found || search.windows > budget)) {
+          cost += static_cast<double>(budget);
+          placed = false;
+          break;
+        }
+        cost += static_cast<double>(search.windows);
+      }
+      if (placed) proposals += weight;
+      windows += weight * cost;
+    }
+    return windows > 0.0 ? proposals / windows : 0.0;
+  };
+  const double whole = rate(full);
+  std::size_t best = full;
+  double best_rate = whole;
+  for (std::size_t budget = 1; budget < full; ++budget) {
+    const double r = rate(budget);
+    if (r > best_rate) {
+      best = budget;
+      best_rate = r;
+    }
+  }
+  if (best < full && best_rate >= options_.search_budget_gain * whole)
+    search_budget_ = best * window;
 }
 
 std::vector<std::string> HandAwareGenerationStage::counters() const {
@@ -343,28 +430,35 @@ bool HandAwareGenerationStage::touch(std::size_t finger, const Eigen::Isometry3d
   // after the palm and the fingers before it were placed.
   const std::size_t size = centers_[finger].size();
   const std::size_t window = std::min(options_.finger_samples, size);
-  const std::size_t budget = std::min(std::max(options_.max_finger_samples, window), size);
+  const std::size_t budget = std::min(std::max(search_budget_, window), size);
   const std::size_t first = rng.below(size);
   auto& work = *static_cast<TouchScratch*>(scratch);
   work.near_valid = false;
   work.loose.clear();
   work.deferred.clear();
+  std::uint32_t windows = 0;
   for (std::size_t scanned = 0; scanned < budget; scanned += window) {
+    ++windows;
     const std::size_t count = std::min(window, budget - scanned);
     // The first window is screened sample by sample (most fingers touch there); a finger that
     // scans on first lets the ball tree rule out the library's far samples.
     if (scanned > 0 && options_.library_tree && !work.near_valid)
       collect_near_samples(finger, palm, scratch);
     screen_samples(finger, palm, (first + scanned) % size, count, scratch);
-    if (draw_touching(finger, palm, options_.touch_tolerance, contact, sample, scratch, rng))
+    if (draw_touching(finger, palm, options_.touch_tolerance, contact, sample, scratch, rng)) {
+      work.searches.push_back({windows, true});
       return true;
+    }
   }
+  work.searches.push_back({windows, false});
   for (const std::uint32_t k : work.deferred) screen_sample(finger, palm, k, false, work);
   if (work.loose.empty()) return false;
   work.touching.swap(work.loose);
   group_by_patch(work);
-  return draw_touching(finger, palm, options_.fallback_touch_tolerance, contact, sample, scratch,
-                       rng);
+  if (!draw_touching(finger, palm, fallback_tolerance_, contact, sample, scratch, rng))
+    return false;
+  work.used_fallback = true;
+  return true;
 }
 
 void HandAwareGenerationStage::collect_near_samples(std::size_t finger,
@@ -562,6 +656,8 @@ HandAwareGenerationStage::Placement HandAwareGenerationStage::place(
   palm_proxy_centers(palm, work.proxies);
   if (!clear(work.proxies, palm_proxy_radii_)) return Placement::kPalmInObject;
   work.chosen.assign(fingers, {});
+  work.used_fallback = false;
+  work.searches.clear();
   if (apart_) finger_spheres(anchor, anchor_sample, palm, work.chosen[anchor]);
   for (std::size_t f = 0; f < fingers; ++f) {
     if (f == anchor) {
