@@ -69,6 +69,7 @@ std::string grasp_map_cache_key(const PlanningContext& context,
         << ' ' << s.hand_aware.contact_tries << ' ' << s.hand_aware.clearance_slack << ' '
         << s.hand_aware.anchor_fraction << ' ' << s.hand_aware.max_finger_samples << ' '
         << s.hand_aware.finger_gap << ' ' << s.hand_aware.fallback_touch_tolerance << ' '
+        << s.hand_aware.fallback_min_share << ' ' << s.hand_aware.search_budget_gain << ' '
         << s.hand_aware.anchor_pilot_trials << ' ' << s.hand_aware.anchor_pilot_quality << '\n';
   return key.str();
 }
@@ -100,6 +101,10 @@ GraspMap cached_grasp_map(const PlanningContext& context, const GraspMapBuildOpt
   outcome.file = grasp_map_cache_path(context, options, cache_dir, label);
   if (std::filesystem::exists(outcome.file, ec)) {
     try {
+      // The cache folder holds maps graspmap wrote itself: one of an older build (a legacy
+      // format) is upgraded in place rather than rebuilt, which can take hours.
+      if (grasp_map_file_version(outcome.file) < kFirstFixedTextGraspMapVersion)
+        outcome.upgraded_from = upgrade_grasp_map(outcome.file, outcome.file);
       GraspMap map = load_grasp_map(outcome.file);
       outcome.rebuild_reason = mismatch(map, context, options);
       if (outcome.rebuild_reason.empty()) return map;
