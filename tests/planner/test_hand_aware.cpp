@@ -610,19 +610,20 @@ TEST(HandAware, ThePilotKeepsTheFallbackWhereItsProposalsNeedIt) {
   }
 }
 
-// The pilot cuts a finger's search where its replay gives more proposals per screened window
-// with fewer windows: on the banana the finds come early (1 window of 512 samples replays at
-// twice the whole search's rate), on the 8 cm ball with the fingers kept apart the pilot gives
-// too few proposals to tell and the search stays whole, as it does with the gain 0 or without
-// the pilot. The cut stage's grasps pass the independent re-verification. Gains other than 0 or
-// in [1, 10] are refused.
+// With a gain (off by default) the pilot cuts a finger's search where its replay gives more
+// proposals per screened window with fewer windows: on the banana the finds come early (1 window
+// of 512 samples replays at twice the whole search's rate), on the 8 cm ball with the fingers
+// kept apart the pilot gives too few proposals to tell and the search stays whole, as it does
+// with the gain 0 (the default) or without the pilot. The cut stage's grasps pass the
+// independent re-verification. Gains other than 0 or in [1, 10] are refused.
 TEST(HandAware, ThePilotCutsTheSearchWhereItsLateFindsAreRare) {
   const auto banana = builtin("banana");
   const auto hand = HandModel::load_default();
   const PlanningContext context = PlanningContext::create(banana, hand, hand_setup());
   const auto sampler = std::make_shared<const UniformFaceSampler>(*banana);
   const HandAwareOptions defaults;
-  ASSERT_GT(defaults.search_budget_gain, 0.0);
+  EXPECT_EQ(defaults.search_budget_gain, 0.0);
+  const double cut_gain = 1.1;
   auto budget_with = [&](const PlanningContext& on, const std::shared_ptr<const FaceSampler>& s,
                          double gain, std::size_t trials) {
     HandAwareOptions options;
@@ -631,28 +632,30 @@ TEST(HandAware, ThePilotCutsTheSearchWhereItsLateFindsAreRare) {
     return hand_aware_stage(on, s, options).max_finger_samples();
   };
   const std::size_t trials = defaults.anchor_pilot_trials;
-  const std::size_t cut = budget_with(context, sampler, defaults.search_budget_gain, trials);
+  const std::size_t cut = budget_with(context, sampler, cut_gain, trials);
   EXPECT_LT(cut, defaults.max_finger_samples);
   EXPECT_GE(cut, defaults.finger_samples);
   EXPECT_EQ(cut % defaults.finger_samples, 0u);
   EXPECT_EQ(budget_with(context, sampler, 0.0, trials), defaults.max_finger_samples);
-  EXPECT_EQ(budget_with(context, sampler, defaults.search_budget_gain, 0),
-            defaults.max_finger_samples);
+  EXPECT_EQ(budget_with(context, sampler, cut_gain, 0), defaults.max_finger_samples);
   // A gain no budget reaches keeps the whole search.
   EXPECT_EQ(budget_with(context, sampler, 10.0, trials), defaults.max_finger_samples);
   const auto ball = builtin("sphere");
   PlannerSetup apart = hand_setup();
   apart.self_collision_check = true;
   const PlanningContext ball_context = PlanningContext::create(ball, hand, apart);
-  EXPECT_EQ(budget_with(ball_context, std::make_shared<const UniformFaceSampler>(*ball),
-                        defaults.search_budget_gain, trials),
+  EXPECT_EQ(budget_with(ball_context, std::make_shared<const UniformFaceSampler>(*ball), cut_gain,
+                        trials),
             defaults.max_finger_samples);
-  // The planner with the cut search (the default) returns grasps that pass the re-verification.
-  const PlanResult result = plan(context, 10, 3, 2);
+  // The planner with the cut search returns grasps that pass the re-verification.
+  PlannerSetup cut_setup = hand_setup();
+  cut_setup.hand_aware.search_budget_gain = cut_gain;
+  const PlanningContext cut_context = PlanningContext::create(banana, hand, cut_setup);
+  const PlanResult result = plan(cut_context, 10, 3, 2);
   ASSERT_EQ(result.grasps.size(), 10u);
-  const QualityEvaluator reference = test::reference_evaluator(context);
+  const QualityEvaluator reference = test::reference_evaluator(cut_context);
   for (const Grasp& grasp : result.grasps)
-    test::verify_grasp(grasp, *banana, *hand, reference, *context.locator, {});
+    test::verify_grasp(grasp, *banana, *hand, reference, *cut_context.locator, {});
   for (const double gain : {-1.0, 0.5, 10.5, std::nan("")}) {
     HandAwareOptions bad;
     bad.search_budget_gain = gain;

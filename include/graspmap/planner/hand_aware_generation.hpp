@@ -74,11 +74,13 @@ struct HandAwareOptions {
   double fallback_min_share = 1.0 / 3.0;
   /// After the anchor pilot a finger's search is cut to the number of library windows that gives
   /// the most proposals per screened window, replayed on the pilot's trials, when that beats
-  /// the whole max_finger_samples search by this factor (0: never cut). With 1.1 the mug, the
-  /// martini and both bananas were cut to 1-2 windows: 1.15-1.65x less planning time and 0-15 %
-  /// more mean quality (the late finds grasp worse), but 1.2-2x the attempts per grasp; the ball
-  /// keeps its whole search (docs/BENCHMARKS.md, "Session 18").
-  double search_budget_gain = 1.1;
+  /// the whole max_finger_samples search by this factor (0: never cut, the default). With 1.1
+  /// the default hand's searches on the mug, the martini and both bananas were cut to 1-2
+  /// windows: 1.15-1.65x less planning time and 0-15 % more mean quality, for 1.2-2x the
+  /// attempts per grasp; but the Allegro hand's attempts rose 1.7-4x, and on the martini it
+  /// found 27 of 30 grasps in 600,000 attempts against 30 in 44,613 uncut: the replay counts
+  /// screened windows, not the attempts' other costs (docs/BENCHMARKS.md, "Session 18").
+  double search_budget_gain = 0.0;
   /// Throws InputError for values out of range.
   void validate() const;
 };
