@@ -61,6 +61,11 @@ void run_view(const ViewArgs& args) {
   if (arm_scene) {
     content.object_in_base = arm_scene->scene.object_in_base;
     arm = &arm_scene->scene.arm->chain();
+    if (!args.grasps.empty()) {
+      content.arm = viewer_arm(*arm);
+      for (const std::string& warning : content.arm->warnings)
+        note("graspmap: warning: " + warning);
+    }
     if (arm_scene->capability) content.capability = viewer_capability(*arm_scene->capability);
   }
   if (!args.grasps.empty()) {

@@ -113,6 +113,25 @@ Tessellation sphere(double radius) {
   return t;
 }
 
+/// The shape in its own frame (LinkShape::origin not applied).
+Tessellation tessellate(const LinkShape& s) {
+  switch (s.kind) {
+    case LinkShape::Kind::Box:
+      return box(s.box_size);
+    case LinkShape::Kind::Cylinder:
+      return cylinder(s.radius, s.length);
+    case LinkShape::Kind::Sphere:
+      return sphere(s.radius);
+    case LinkShape::Kind::Mesh:
+      break;
+  }
+  Tessellation t;
+  const LoadedMesh loaded = load_mesh(s.mesh_file);
+  for (const auto& v : loaded.mesh.vertices()) t.vertices.push_back(v.cwiseProduct(s.mesh_scale));
+  t.faces = loaded.mesh.faces();
+  return t;
+}
+
 void add_hand(MeshCollector& out, const HandModel& hand, const HandConfiguration& configuration,
               const std::string& prefix, int group) {
   Eigen::VectorXd positions;
@@ -126,32 +145,23 @@ void add_hand(MeshCollector& out, const HandModel& hand, const HandConfiguration
     const std::uint16_t part = out.new_part(prefix + hand.model().links()[link].name, group);
     const Eigen::Isometry3d link_pose = configuration.palm_in_object * palm_inverse * frames[link];
     for (const LinkShape& s : shapes) {
-      const Eigen::Isometry3d pose = link_pose * s.origin;
-      Tessellation t;
-      switch (s.kind) {
-        case LinkShape::Kind::Box:
-          t = box(s.box_size);
-          break;
-        case LinkShape::Kind::Cylinder:
-          t = cylinder(s.radius, s.length);
-          break;
-        case LinkShape::Kind::Sphere:
-          t = sphere(s.radius);
-          break;
-        case LinkShape::Kind::Mesh: {
-          const LoadedMesh loaded = load_mesh(s.mesh_file);
-          for (const auto& v : loaded.mesh.vertices())
-            t.vertices.push_back(v.cwiseProduct(s.mesh_scale));
-          t.faces = loaded.mesh.faces();
-          break;
-        }
-      }
-      out.add(t.vertices, t.faces, pose, part);
+      const Tessellation t = tessellate(s);
+      out.add(t.vertices, t.faces, link_pose * s.origin, part);
     }
   }
 }
 
 }  // namespace
+
+TriangleMesh link_geometry_mesh(std::span<const LinkShape> shapes) {
+  MeshCollector out;
+  const std::uint16_t part = out.new_part("link", 0);
+  for (const LinkShape& s : shapes) {
+    const Tessellation t = tessellate(s);
+    out.add(t.vertices, t.faces, s.origin, part);
+  }
+  return out.build();
+}
 
 TriangleMesh hand_mesh(const HandModel& hand, const HandConfiguration& configuration) {
   MeshCollector out;

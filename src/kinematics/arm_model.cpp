@@ -13,6 +13,7 @@ ArmModel ArmModel::load(const std::filesystem::path& urdf_file, std::string_view
                         std::string_view tip_link) {
   UrdfOptions options;
   options.require_meshes = false;
+  options.resolve_meshes = true;
   auto model = std::make_shared<const KinematicModel>(KinematicModel::load(urdf_file, options));
   return ArmModel(KinematicChain(model, base_link, tip_link));
 }

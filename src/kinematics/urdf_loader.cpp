@@ -262,6 +262,13 @@ LinkShape convert_shape(const Element& element, const char* what, const std::str
       // a URDF whose meshes or packages are elsewhere (or nowhere) still loads.
       if (!options.require_meshes) {
         shape.mesh_file = mesh.filename;
+        if (options.resolve_meshes) {
+          try {
+            shape.mesh_file = resolver.resolve(mesh.filename, link);
+          } catch (const FileError&) {
+            // Left as written: nothing needs the file, and whoever draws it says it is missing.
+          }
+        }
         break;
       }
       shape.mesh_file = resolver.resolve(mesh.filename, link);

@@ -288,8 +288,25 @@
   let shown = null;
   let shownArm = null;
   let selected = -1;
-  // The arm in its IK configuration as a stick figure: a rod between consecutive link origins.
+  // The arm in its IK configuration: each link's geometry (meshed once, in the link's frame)
+  // placed at the grasp's frame of that link; an arm without geometry as a stick figure, a rod
+  // between consecutive link origins.
   const armMaterial = new THREE.MeshLambertMaterial({color: 0x6d7484});
+  const armLinks = data.arm_links.map((link) => ({name: link.name, pathIndex: link.path_index,
+                                                  geometry: faceGeometry(link.mesh)}));
+  function armModel(frames) {
+    const group = new THREE.Group();
+    for (const link of armLinks) {
+      const mesh = new THREE.Mesh(link.geometry, armMaterial);
+      const at = 16 * link.pathIndex;
+      if (at + 16 > frames.length) throw new Error('arm link frame out of range');
+      mesh.matrix.fromArray(frames.subarray(at, at + 16));
+      mesh.matrixAutoUpdate = false;
+      mesh.name = link.name;
+      group.add(mesh);
+    }
+    return group;
+  }
   function armFigure(points) {
     const group = new THREE.Group();
     const rod = 0.012;
@@ -339,7 +356,8 @@
       shown.add(cone);
     }
     objectFrame.add(shown);
-    shownArm = g.arm ? armFigure(float32(g.arm)) : null;
+    if (armLinks.length && g.arm_frames) shownArm = armModel(float32(g.arm_frames));
+    else shownArm = g.arm ? armFigure(float32(g.arm)) : null;
     if (shownArm) scene.add(shownArm);
     for (const [k, item] of Array.from(list.children).entries())
       item.classList.toggle('selected', k === index);
@@ -590,6 +608,11 @@
     select: select,
     selected: () => selected,
     armShown: () => shownArm !== null,
+    // The drawn arm's link meshes: name and world matrix (column-major), for the tests.
+    armLinks: () => (shownArm ? shownArm.children.filter((c) => c.name).map((c) => {
+      c.updateMatrixWorld(true);
+      return {name: c.name, matrix: c.matrixWorld.toArray()};
+    }) : []),
     showAttribute: showAttribute,
     attribute: () => (current >= 0 ? attributes[current].name : null),
     glyphs: glyphView,

@@ -35,8 +35,8 @@ HandConfiguration configuration_from_record(const GraspRecord& record, const Han
 
 namespace {
 
-/// The arm chain's link origins for the record's arm joints (base frame, base to tip).
-std::vector<Eigen::Vector3d> arm_points(const GraspRecord& record, const KinematicChain& arm) {
+/// The arm chain's link frames for the record's arm joints (base frame, base to tip).
+std::vector<Eigen::Isometry3d> arm_frames(const GraspRecord& record, const KinematicChain& arm) {
   const std::vector<std::string> names = arm.variable_names();
   JointVector q(arm.dof());
   for (int i = 0; i < arm.dof(); ++i) {
@@ -50,9 +50,18 @@ std::vector<Eigen::Vector3d> arm_points(const GraspRecord& record, const Kinemat
   }
   std::vector<Eigen::Isometry3d> frames;
   arm.forward_links(q, frames);
-  std::vector<Eigen::Vector3d> points;
-  for (const auto& frame : frames) points.push_back(frame.translation());
-  return points;
+  return frames;
+}
+
+/// The link's shapes meshed, or why not.
+std::optional<TriangleMesh> try_link_mesh(const std::vector<LinkShape>& shapes, std::string& why) {
+  if (shapes.empty()) return std::nullopt;
+  try {
+    return link_geometry_mesh(shapes);
+  } catch (const Error& e) {
+    why = e.what();
+    return std::nullopt;
+  }
 }
 
 }  // namespace
@@ -67,9 +76,49 @@ ViewerGrasp viewer_grasp(const GraspRecord& record, const HandModel& hand,
                     record.normals,
                     record.fingers,
                     hand_mesh(hand, configuration_from_record(record, hand)),
+                    {},
                     {}};
-  if (arm && record.arm_joints) grasp.arm_points = arm_points(record, *arm);
+  if (arm && record.arm_joints) {
+    grasp.arm_frames = arm_frames(record, *arm);
+    for (const auto& frame : grasp.arm_frames) grasp.arm_points.push_back(frame.translation());
+  }
   return grasp;
+}
+
+ViewerArm viewer_arm(const KinematicChain& arm) {
+  ViewerArm shown;
+  const KinematicModel& model = arm.model();
+  // A URDF without its visual meshes (a description package installed without them) would
+  // give one warning per link: those drawn from their collision geometry share one line.
+  std::vector<std::string> from_collision;
+  std::string first_problem;
+  for (std::size_t i = 0; i < arm.path_links().size(); ++i) {
+    const Link& link = model.links()[model.link_index(arm.path_links()[i])];
+    std::string visual_problem, collision_problem;
+    std::optional<TriangleMesh> mesh = try_link_mesh(link.visual, visual_problem);
+    if (!mesh) mesh = try_link_mesh(link.collision, collision_problem);
+    if (mesh && !visual_problem.empty()) {
+      from_collision.push_back(link.name);
+      if (first_problem.empty()) first_problem = visual_problem;
+    } else if (!mesh && !(visual_problem.empty() && collision_problem.empty())) {
+      shown.warnings.push_back(
+          "arm link " + link.name + " is not drawn: its geometry did not load (" +
+          (visual_problem.empty() ? collision_problem : visual_problem + "; " + collision_problem) +
+          ")");
+    }
+    if (mesh) shown.links.push_back({link.name, i, std::move(*mesh)});
+  }
+  if (!from_collision.empty()) {
+    std::string names;
+    for (const std::string& name : from_collision) names += (names.empty() ? "" : ", ") + name;
+    shown.warnings.insert(shown.warnings.begin(),
+                          "the visual geometry of arm link" +
+                              std::string(from_collision.size() > 1 ? "s " : " ") + names +
+                              " did not load (" + first_problem +
+                              (from_collision.size() > 1 ? ", and so on" : "") +
+                              "): drawn from the collision geometry");
+  }
+  return shown;
 }
 
 ViewerCapability viewer_capability(const CapabilityMap& map) {

@@ -40,10 +40,33 @@ struct ViewerGrasp {
   std::vector<Eigen::Vector3d> normals;  ///< outward unit normals at the contacts
   std::vector<std::string> fingers;
   TriangleMesh hand;  ///< every link with geometry in the grasp's configuration, object frame
-  /// With an arm: the origins of the arm chain's links in its IK configuration for the grasp,
-  /// base to tip, in the arm's base frame (drawn as a stick figure); empty without.
+  /// With an arm: the frames of the arm chain's links (KinematicChain::path_links, base to tip)
+  /// in its IK configuration for the grasp, in the arm's base frame; empty without. The page
+  /// poses ViewerArm's link meshes by them.
+  std::vector<Eigen::Isometry3d> arm_frames;
+  /// The origins of those frames, the stick figure drawn for an arm without link geometry.
   std::vector<Eigen::Vector3d> arm_points;
 };
+
+/// One link of an arm chain's path with geometry, meshed once in its own frame.
+struct ViewerArmLink {
+  std::string name;
+  std::size_t path_index = 0;  ///< into KinematicChain::path_links (and ViewerGrasp::arm_frames)
+  TriangleMesh mesh;
+};
+
+/// An arm as the page draws it for each grasp planned for it.
+struct ViewerArm {
+  std::vector<ViewerArmLink> links;
+  /// Links drawn from their collision geometry, or not at all, because their visual meshes
+  /// did not load: one line each, for the caller to show.
+  std::vector<std::string> warnings;
+};
+
+/// Each path link of `arm` with geometry: its URDF visual geometry, else (none, or a mesh that
+/// does not load: a package path left unresolved, a format the mesh reader refuses) its
+/// collision geometry, else none (a warning).
+ViewerArm viewer_arm(const KinematicChain& arm);
 
 /// The capability map as the page shows it: the glyphs of `capmap export` (arm base frame), one
 /// per non-empty voxel, which the page draws as instances of a unit shape per kind, and each
@@ -68,6 +91,8 @@ struct ViewerContent {
   std::string hand_name;
   nlohmann::json stats;  ///< plan --stats object (its "funnel" is charted), or null
   std::optional<ViewerCapability> capability;
+  /// The arm's link geometry, drawn in each grasp's arm_frames; none: the stick figure.
+  std::optional<ViewerArm> arm;
   /// Where the object (and its grasps) sit in the arm's base frame; none: the object frame is
   /// the scene's.
   std::optional<Eigen::Isometry3d> object_in_base;
@@ -79,8 +104,8 @@ struct ViewerContent {
 HandConfiguration configuration_from_record(const GraspRecord& record, const HandModel& hand);
 
 /// The record with its hand meshed in its configuration (hand_mesh, the scene export's path)
-/// and, with `arm` and a record planned for it ("arm_joints"), the arm's link origins by
-/// forward kinematics. InputError naming a joint the record lacks.
+/// and, with `arm` and a record planned for it ("arm_joints"), the arm's link frames and
+/// origins by forward kinematics. InputError naming a joint the record lacks.
 ViewerGrasp viewer_grasp(const GraspRecord& record, const HandModel& hand,
                          const KinematicChain* arm = nullptr);
 

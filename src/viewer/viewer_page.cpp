@@ -59,17 +59,30 @@ nlohmann::json attribute_json(const ViewerAttribute& attribute) {
       {"name", attribute.name}, {"values", float32_base64(values)}, {"min", low}, {"max", high}};
 }
 
+/// Column-major 4 x 4 per frame, as three.js's Matrix4.fromArray reads each 16 of them.
+std::string frames_base64(const std::vector<Eigen::Isometry3d>& frames) {
+  std::vector<float> flat;
+  flat.reserve(16 * frames.size());
+  for (const Eigen::Isometry3d& frame : frames)
+    for (int c = 0; c < 4; ++c)
+      for (int r = 0; r < 4; ++r) flat.push_back(static_cast<float>(frame.matrix()(r, c)));
+  return float32_base64(flat);
+}
+
 nlohmann::json grasp_json(const ViewerGrasp& grasp) {
-  return {{"attempt", grasp.attempt},
-          {"quality", grasp.quality},
-          {"robust_quality", grasp.robust_quality},
-          {"max_fingertip_error", grasp.max_fingertip_error},
-          {"fingers", grasp.fingers},
-          {"points", vertices_base64(grasp.points)},
-          {"normals", vertices_base64(grasp.normals)},
-          {"hand", mesh_json(grasp.hand)},
-          {"arm", grasp.arm_points.empty() ? nlohmann::json(nullptr)
-                                           : nlohmann::json(vertices_base64(grasp.arm_points))}};
+  return {
+      {"attempt", grasp.attempt},
+      {"quality", grasp.quality},
+      {"robust_quality", grasp.robust_quality},
+      {"max_fingertip_error", grasp.max_fingertip_error},
+      {"fingers", grasp.fingers},
+      {"points", vertices_base64(grasp.points)},
+      {"normals", vertices_base64(grasp.normals)},
+      {"hand", mesh_json(grasp.hand)},
+      {"arm", grasp.arm_points.empty() ? nlohmann::json(nullptr)
+                                       : nlohmann::json(vertices_base64(grasp.arm_points))},
+      {"arm_frames", grasp.arm_frames.empty() ? nlohmann::json(nullptr)
+                                              : nlohmann::json(frames_base64(grasp.arm_frames))}};
 }
 
 /// Per glyph, as typed arrays: its kind (ShapeKind, uint8), centre and axis (float32 x 3),
@@ -184,6 +197,12 @@ nlohmann::json viewer_data(const ViewerContent& content) {
   data["stats"] = content.stats;
   data["capability"] =
       content.capability ? capability_json(*content.capability) : nlohmann::json(nullptr);
+  nlohmann::json arm_links = nlohmann::json::array();
+  if (content.arm)
+    for (const ViewerArmLink& link : content.arm->links)
+      arm_links.push_back(
+          {{"name", link.name}, {"path_index", link.path_index}, {"mesh", mesh_json(link.mesh)}});
+  data["arm_links"] = arm_links;
   data["object_in_base"] =
       content.object_in_base ? matrix_json(*content.object_in_base) : nlohmann::json(nullptr);
   return data;

@@ -186,7 +186,20 @@ try {
   const armInfo = JSON.parse(run(['capmap', 'info', file('arm.h5')]));
   const reachHtml = fs.readFileSync(file('reach.html'), 'utf8');
   const reachBlock = reachHtml.slice(reachHtml.indexOf(opening) + opening.length);
-  const capability = JSON.parse(reachBlock.slice(0, reachBlock.indexOf('</script>'))).capability;
+  const reachData = JSON.parse(reachBlock.slice(0, reachBlock.indexOf('</script>')));
+  const capability = reachData.capability;
+  // The arm: each link's mesh of the data block, placed at the selected grasp's frame of it.
+  const drawnLinks = await reach.evaluate(() => window.graspmapViewer.armLinks());
+  const selectedFrames = float32(reachData.grasps[0].arm_frames);
+  const misplaced = drawnLinks.filter((link, i) => {
+    const at = 16 * reachData.arm_links[i].path_index;
+    return link.name !== reachData.arm_links[i].name ||
+           link.matrix.some((x, k) => Math.abs(x - selectedFrames[at + k]) > 1e-6);
+  });
+  check(reachData.arm_links.length === 8 && drawnLinks.length === reachData.arm_links.length &&
+        misplaced.length === 0,
+        `the arm's ${drawnLinks.length} link meshes (the data block: ${reachData.arm_links.length}) at the grasp's link frames` +
+        (misplaced.length ? `; misplaced: ${misplaced.map((l) => l.name).join(', ')}` : ''));
   const kinds = Buffer.from(capability.kinds, 'base64');
   const centres = float32(capability.centres);
   const axes = float32(capability.axes);
@@ -294,6 +307,13 @@ try {
   check(changed(whole, sliced) > 0.01, `moving the slice plane to the top changes ${(100 * changed(whole, sliced)).toFixed(1)}% of the pixels`);
   const top = await sliceAgrees();
   check(top.drawn === top.count && top.counted === top.count, `the slice at the top draws all ${top.count} glyphs (${top.drawn})`);
+  // With the slice below every glyph the object, the hand and the arm are what is left.
+  await setSlice(reach, '0');
+  const bare = await sliceAgrees();
+  const armScene = await pixelsOf(reach);
+  check(bare.drawn < starting.drawn && notBackground(armScene) > 0.002,
+        `the slice at the bottom draws ${bare.drawn} glyphs (the bottom layer), and with the arm, hand and object they fill ${(100 * notBackground(armScene)).toFixed(1)}% of the view`);
+  if (shots) await reach.screenshot({path: path.join(shots, 'viewer-reach-arm.png')});
   check(errors.length === 0, 'no console error on the workspace page' + (errors.length ? ': ' + errors.join(' | ') : ''));
 
   // The plot pages (bench --plot, capmap export --plot): small runs on the map above.

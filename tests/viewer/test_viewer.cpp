@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <fstream>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -232,9 +233,88 @@ TEST(ViewerGrasps, TheArmPostureIsItsForwardKinematics) {
   ASSERT_EQ(shown.arm_points.size(), chain.path_links().size());
   EXPECT_LT(shown.arm_points.front().norm(), 1e-12);  // the base link at the base frame
   EXPECT_TRUE(shown.arm_points.back().isApprox(chain.forward(q).translation(), 1e-12));
+  ASSERT_EQ(shown.arm_frames.size(), chain.path_links().size());
+  EXPECT_TRUE(shown.arm_frames.back().isApprox(chain.forward(q), 1e-12));
+  for (std::size_t i = 0; i < shown.arm_frames.size(); ++i)
+    EXPECT_TRUE(shown.arm_frames[i].translation().isApprox(shown.arm_points[i], 1e-15));
   EXPECT_TRUE(viewer_grasp(record, *hand).arm_points.empty());  // no arm given
+  EXPECT_TRUE(viewer_grasp(record, *hand).arm_frames.empty());
   record.arm_joints->pop_back();
   EXPECT_THROW(viewer_grasp(record, *hand, &chain), InputError);
+}
+
+TEST(ViewerArm, EveryPathLinkWithGeometryIsMeshedInItsOwnFrame) {
+  // The shipped iiwa: a cylinder per link from base_link to link_7, none on the flange.
+  const ArmModel arm = ArmModel::default_arm();
+  const KinematicChain& chain = arm.chain();
+  const ViewerArm shown = viewer_arm(chain);
+  EXPECT_TRUE(shown.warnings.empty());
+  ASSERT_EQ(shown.links.size(), 8u);
+  for (const ViewerArmLink& link : shown.links) {
+    ASSERT_LT(link.path_index, chain.path_links().size());
+    EXPECT_EQ(link.name, chain.path_links()[link.path_index]);
+    const Link& urdf = arm.model().links()[arm.model().link_index(link.name)];
+    // The shipped URDF has collision geometry only: drawn from it, with no warning.
+    ASSERT_TRUE(urdf.visual.empty());
+    ASSERT_EQ(urdf.collision.size(), 1u);
+    const LinkShape& cylinder = urdf.collision[0];
+    ASSERT_EQ(cylinder.kind, LinkShape::Kind::Cylinder);
+    // Every vertex on the cylinder's surface (its axis: the shape origin's z), in the link frame.
+    EXPECT_EQ(link.mesh.num_faces(), 64u);
+    for (const Eigen::Vector3d& v : link.mesh.vertices()) {
+      const Eigen::Vector3d local = cylinder.origin.inverse() * v;
+      EXPECT_LE(std::abs(local.z()), 0.5 * cylinder.length + 1e-12);
+      const double radial = local.head<2>().norm();
+      EXPECT_TRUE(std::abs(radial - cylinder.radius) < 1e-12 || radial < 1e-12) << radial;
+    }
+  }
+  EXPECT_EQ(shown.links.back().name, "link_7");
+  // In the page, once per arm; each grasp carries the frames.
+  ViewerContent content;
+  content.arm = shown;
+  const nlohmann::json data = viewer_data(content);
+  ASSERT_EQ(data["arm_links"].size(), 8u);
+  EXPECT_EQ(data["arm_links"][7]["path_index"], shown.links[7].path_index);
+  EXPECT_EQ(data["arm_links"][7]["mesh"]["num_faces"], 64);
+}
+
+TEST(ViewerArm, LinksWhoseVisualMeshesAreMissingAreDrawnFromTheirCollisionGeometry) {
+  const std::filesystem::path dir = test::temp_dir("viewer_arm");
+  {
+    std::ofstream mesh(dir / "link_b.stl");
+    mesh << "solid t\n facet normal 0 0 1\n  outer loop\n   vertex 0 0 0\n   vertex 0.1 0 0\n"
+            "   vertex 0 0.1 0\n  endloop\n endfacet\nendsolid t\n";
+  }
+  const std::string urdf = R"(<robot name="r">
+  <link name="a"><visual><geometry><mesh filename="missing_a.stl"/></geometry></visual>
+    <collision><geometry><box size="0.1 0.2 0.3"/></geometry></collision></link>
+  <link name="b"><visual><geometry><mesh filename="link_b.stl"/></geometry></visual></link>
+  <link name="c"><visual><geometry><mesh filename="missing_c.stl"/></geometry></visual></link>
+  <link name="d"/>
+  <joint name="j1" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+  <joint name="j2" type="revolute"><parent link="b"/><child link="c"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+  <joint name="j3" type="fixed"><parent link="c"/><child link="d"/></joint>
+</robot>)";
+  UrdfOptions options;
+  options.require_meshes = false;
+  options.resolve_meshes = true;
+  const auto model = std::make_shared<const KinematicModel>(
+      KinematicModel::from_urdf_string(urdf, "r.urdf", dir, options));
+  const ViewerArm shown = viewer_arm(KinematicChain(model, "a", "d"));
+  ASSERT_EQ(shown.links.size(), 2u);
+  EXPECT_EQ(shown.links[0].name, "a");  // its box
+  EXPECT_EQ(shown.links[0].mesh.num_faces(), 12u);
+  EXPECT_EQ(shown.links[1].name, "b");  // its own visual mesh
+  EXPECT_EQ(shown.links[1].mesh.num_faces(), 1u);
+  ASSERT_EQ(shown.warnings.size(), 2u);
+  EXPECT_NE(shown.warnings[0].find("arm link a did not load"), std::string::npos)
+      << shown.warnings[0];
+  EXPECT_NE(shown.warnings[0].find("drawn from the collision geometry"), std::string::npos);
+  EXPECT_NE(shown.warnings[1].find("arm link c is not drawn"), std::string::npos)
+      << shown.warnings[1];
+  EXPECT_NE(shown.warnings[1].find("missing_c.stl"), std::string::npos);
 }
 
 TEST(ViewerGrasps, ARecordPosesTheHandAsItsConfigurationDoes) {

@@ -9,6 +9,11 @@
 
 namespace graspmap {
 
+/// Triangle mesh of one link's geometry (`shapes`: URDF collision or visual primitives and
+/// meshes) in the link's frame, each shape at its origin; boxes, cylinders and spheres
+/// tessellated as in hand_mesh. FileError/InputError from load_mesh for a mesh that does not load.
+TriangleMesh link_geometry_mesh(std::span<const LinkShape> shapes);
+
 /// Triangle mesh of the hand in one configuration, object frame: every link's geometry (the
 /// descriptor's collision or visual source; boxes, cylinders and spheres tessellated), one part
 /// per link that has geometry, named after the link.

@@ -64,6 +64,10 @@ struct UrdfOptions {
   /// all and LinkShape::mesh_file keeps the URI as written, so a URDF whose meshes or packages
   /// are missing still loads.
   bool require_meshes = true;
+  /// With require_meshes off: mesh URIs are resolved all the same where they can be (the file
+  /// need not exist), and kept as written where they cannot (an unknown package). Arms load so:
+  /// reachability needs no mesh, and the viewer draws the meshes it finds.
+  bool resolve_meshes = false;
 };
 
 /// An immutable robot description from URDF (parsed with urdfdom): links, joints, their tree and
