@@ -317,7 +317,8 @@ void HandAwareGenerationStage::weigh_anchors_by_pilot(const QualityEvaluator& ev
       PilotTrial& record = records[i * trials + t];
       record.anchor = static_cast<std::uint32_t>(i);
       record.placed = placement == Placement::kPlaced;
-      record.searches = work.searches;
+      // Only the search-budget replay reads the searches (about 2,000 small copies otherwise).
+      if (options_.search_budget_gain > 0.0) record.searches = work.searches;
       if (!record.placed) continue;
       ++placed;
       if (work.used_fallback) ++by_fallback;

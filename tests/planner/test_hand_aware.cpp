@@ -478,6 +478,18 @@ HandAwareGenerationStage hand_aware_stage(const PlanningContext& context,
                                   context.configurator, *context.evaluator, options);
 }
 
+/// The stage with `trials` pilot trials per anchor and the default options but what `change`
+/// sets.
+template <typename Change>
+HandAwareGenerationStage piloted_stage(const PlanningContext& context,
+                                       const std::shared_ptr<const FaceSampler>& sampler,
+                                       std::size_t trials, Change change) {
+  HandAwareOptions options;
+  options.anchor_pilot_trials = trials;
+  change(options);
+  return hand_aware_stage(context, sampler, options);
+}
+
 /// Proposals (attempts the generator passes on) of `attempts` attempts of stream `seed`.
 std::size_t proposals(const HandAwareGenerationStage& stage, std::uint64_t seed,
                       std::uint64_t attempts) {
@@ -585,10 +597,8 @@ TEST(HandAware, ThePilotKeepsTheFallbackWhereItsProposalsNeedIt) {
   ASSERT_GT(defaults.fallback_touch_tolerance, 0.0);
   auto fallback_with = [&](const PlanningContext& on, const std::shared_ptr<const FaceSampler>& s,
                            double share, std::size_t trials) {
-    HandAwareOptions options;
-    options.fallback_min_share = share;
-    options.anchor_pilot_trials = trials;
-    return hand_aware_stage(on, s, options).fallback_touch_tolerance();
+    return piloted_stage(on, s, trials, [&](HandAwareOptions& o) { o.fallback_min_share = share; })
+        .fallback_touch_tolerance();
   };
   const std::size_t trials = defaults.anchor_pilot_trials;
   EXPECT_EQ(fallback_with(context, sampler, 0.2, trials), 0.0);
@@ -626,10 +636,8 @@ TEST(HandAware, ThePilotCutsTheSearchWhereItsLateFindsAreRare) {
   const double cut_gain = 1.1;
   auto budget_with = [&](const PlanningContext& on, const std::shared_ptr<const FaceSampler>& s,
                          double gain, std::size_t trials) {
-    HandAwareOptions options;
-    options.search_budget_gain = gain;
-    options.anchor_pilot_trials = trials;
-    return hand_aware_stage(on, s, options).max_finger_samples();
+    return piloted_stage(on, s, trials, [&](HandAwareOptions& o) { o.search_budget_gain = gain; })
+        .max_finger_samples();
   };
   const std::size_t trials = defaults.anchor_pilot_trials;
   const std::size_t cut = budget_with(context, sampler, cut_gain, trials);
