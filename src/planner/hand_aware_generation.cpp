@@ -441,10 +441,12 @@ bool HandAwareGenerationStage::touch(std::size_t finger, const Eigen::Isometry3d
   for (std::size_t scanned = 0; scanned < budget; scanned += window) {
     ++windows;
     const std::size_t count = std::min(window, budget - scanned);
-    // The first window is screened sample by sample (most fingers touch there); a finger that
-    // scans on first lets the ball tree rule out the library's far samples.
-    if (scanned > 0 && options_.library_tree && !work.near_valid)
-      collect_near_samples(finger, palm, scratch);
+    // The ball tree rules out the library's far samples for every window, the first too: a
+    // finger that finds nothing scans all of them (most of the martini's attempts), and a
+    // finger that touches in its first window pays one descent (the same samples pass either
+    // way; the generation took 5-6 % less time on the martini, the mug and the banana, 14 % on
+    // the ball: docs/BENCHMARKS.md, "Session 19").
+    if (options_.library_tree && !work.near_valid) collect_near_samples(finger, palm, scratch);
     screen_samples(finger, palm, (first + scanned) % size, count, scratch);
     if (draw_touching(finger, palm, options_.touch_tolerance, contact, sample, scratch, rng)) {
       work.searches.push_back({windows, true});

@@ -50,8 +50,8 @@ struct HandAwareOptions {
   /// Anchor postures: of the library postures that are grasps in themselves, this fraction with
   /// the largest epsilon of their own pads (at least 16 postures; 1 = all).
   double anchor_fraction = 0.5;
-  /// A finger that scans past its first window screens the library through a ball tree of its
-  /// fingertip centres: one test per ball rejects the samples far from touching at once. The
+  /// A finger's search screens the library through a ball tree of its fingertip centres: one
+  /// test per ball rejects the samples far from touching at once. The
   /// same samples pass as without it (false: every sample of every window tested, the
   /// reference the tests compare with).
   bool library_tree = true;
