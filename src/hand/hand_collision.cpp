@@ -1,10 +1,12 @@
 #include "graspmap/hand/hand_collision.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
 #include <map>
 #include <optional>
+#include <span>
 #include <tuple>
 #include <utility>
 
@@ -162,6 +164,23 @@ constexpr double kBoxMargin = 1e-5;
 /// How far inside a fingertip patch a face must lie for its test to be skipped (sphere shapes).
 constexpr double kPatchMargin = 1e-9;
 
+/// Balls along a cylinder's axis that together hold it (FCL's cylinder: axis z, centred on
+/// the origin), each grown by `margin`: spaced at most half the radius apart, each of radius
+/// hypot(radius, spacing / 2), so every point of the cylinder lies in the ball of the axis
+/// section it projects into. Returns how many of `balls` it filled.
+std::size_t cylinder_balls(const Eigen::Isometry3d& pose, double radius, double length,
+                           double margin, std::array<Ball, 16>& balls) {
+  const auto count = static_cast<std::size_t>(
+      std::clamp(std::ceil(2.0 * length / std::max(radius, 1e-12)), 1.0, 16.0));
+  const double spacing = length / static_cast<double>(count);
+  const double ball_radius = std::hypot(radius, 0.5 * spacing) + margin;
+  for (std::size_t k = 0; k < count; ++k) {
+    const double z = -0.5 * length + (static_cast<double>(k) + 0.5) * spacing;
+    balls[k] = Ball{pose * Eigen::Vector3d(0.0, 0.0, z), ball_radius};
+  }
+  return count;
+}
+
 /// The fingertip patch a tip-link shape may touch: the ball of `radius` around `center`.
 struct Patch {
   Eigen::Vector3d center;
@@ -297,22 +316,32 @@ bool HandObjectCollision::in_collision(const HandConfiguration& configuration,
     const auto corners = [&](std::uint32_t f) {
       return std::tie(mesh.corner(f, 0), mesh.corner(f, 1), mesh.corner(f, 2));
     };
-    const auto primitive = [&](const auto& geometry, const Ball* skip) {
+    const auto primitive = [&](const auto& geometry, std::span<const Ball> near, const Ball* skip) {
       const auto test = [&](std::uint32_t f) {
         const auto [a, b, c] = corners(f);
         return primitive_meets(geometry, pose, a, b, c, tip, solver);
       };
+      if (!near.empty()) return impl_->locator->find_face_overlapping(box, near, skip, test);
       return skip ? impl_->locator->find_face_overlapping(box, *skip, test)
                   : impl_->locator->find_face_overlapping(box, test);
     };
     bool meets = false;
     switch (shape.kind) {
       case LinkShape::Kind::Box:
-        meets = primitive(static_cast<const fcl::Boxd&>(*shape.geometry), nullptr);
+        meets = primitive(static_cast<const fcl::Boxd&>(*shape.geometry), {}, nullptr);
         break;
-      case LinkShape::Kind::Cylinder:
-        meets = primitive(static_cast<const fcl::Cylinderd&>(*shape.geometry), nullptr);
+      case LinkShape::Kind::Cylinder: {
+        // A face FCL's test can find meeting the cylinder comes within its rounding (the box's
+        // margin) of the cylinder, so within one of the balls that hold it: the faces of the
+        // box far from the cylinder (its corners reach into the object beside a pressed pad)
+        // are not visited.
+        const auto& cylinder = static_cast<const fcl::Cylinderd&>(*shape.geometry);
+        std::array<Ball, 16> balls;
+        const std::size_t count =
+            cylinder_balls(pose, cylinder.radius, cylinder.lz, kBoxMargin, balls);
+        meets = primitive(cylinder, std::span<const Ball>(balls.data(), count), nullptr);
         break;
+      }
       case LinkShape::Kind::Sphere: {
         // FCL's sphere-triangle contact point lies on the face (the centre's projection onto
         // it, or its nearest edge point): a face with every corner inside the patch cannot give
@@ -320,7 +349,13 @@ bool HandObjectCollision::in_collision(const HandConfiguration& configuration,
         // test. The margin covers the rounding of the point and of the distances.
         const Ball inside_patch{tip ? tip->center : Eigen::Vector3d::Zero(),
                                 tip ? tip->radius - kPatchMargin : 0.0};
-        meets = primitive(static_cast<const fcl::Sphered&>(*shape.geometry),
+        // The same point lies within the radius (plus machine epsilon) of the sphere's centre:
+        // a face whose box is further than the radius and the margin cannot meet the sphere, so
+        // the search follows the sphere itself, not its box (whose corners reach into the
+        // object for a pad pressed onto it, over thousands of faces on a fine mesh).
+        const auto& sphere = static_cast<const fcl::Sphered&>(*shape.geometry);
+        const Ball near{pose.translation(), sphere.radius + kBoxMargin};
+        meets = primitive(sphere, std::span<const Ball>(&near, 1),
                           inside_patch.radius > 0.0 ? &inside_patch : nullptr);
         break;
       }

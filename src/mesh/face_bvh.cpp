@@ -113,8 +113,35 @@ void FaceBvh::nearest(const Eigen::Vector3d& p, SurfacePoint& best) const {
   }
 }
 
+bool FaceBvh::any_below(const Eigen::Vector3d& p, double radius) const {
+  if (nodes_.empty() || !(radius > 0.0)) return false;
+  // The margin as in nearest: rounding must not drop a box that holds a face below the radius.
+  const double bound_squared = radius * radius * (1.0 + 1e-9);
+  std::uint32_t stack[64];
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const std::uint32_t index = stack[--top];
+    const Node& node = nodes_[index];
+    if (box_distance_squared(p, node.low, node.high) > bound_squared) continue;
+    if (node.count > 0) {
+      for (std::uint32_t k = node.first; k < node.first + node.count; ++k) {
+        const std::uint32_t f = order_[k];
+        const Eigen::Vector3d q = closest_point_on_triangle(
+            p, mesh_->corner(f, 0), mesh_->corner(f, 1), mesh_->corner(f, 2));
+        if ((q - p).norm() < radius) return true;
+      }
+      continue;
+    }
+    stack[top++] = node.first;  // right child
+    stack[top++] = index + 1;   // left child
+  }
+  return false;
+}
+
 bool FaceBvh::visit_overlapping(const Eigen::Vector3d& low, const Eigen::Vector3d& high,
-                                const OrientedBox* oriented, const Ball* skip,
+                                const OrientedBox* oriented, const Ball* near,
+                                std::size_t near_count, const Ball* skip,
                                 bool (*visit)(void* context, std::uint32_t face),
                                 void* context) const {
   if (nodes_.empty()) return false;
@@ -138,6 +165,15 @@ bool FaceBvh::visit_overlapping(const Eigen::Vector3d& low, const Eigen::Vector3
     return (la.cwiseMin(lb).cwiseMin(lc).array() > oriented->half.array()).any() ||
            (la.cwiseMax(lb).cwiseMax(lc).array() < -oriented->half.array()).any();
   };
+  // A box beyond `near`: the distance from each ball's centre to the box exceeds its radius.
+  if (!near) near_count = 0;
+  const auto beyond_near = [&](const Eigen::Vector3d& box_low, const Eigen::Vector3d& box_high) {
+    for (std::size_t k = 0; k < near_count; ++k)
+      if (box_distance_squared(near[k].center, box_low, box_high) <=
+          near[k].radius * near[k].radius)
+        return false;
+    return true;
+  };
   const double skip_squared = skip ? skip->radius * skip->radius : 0.0;
   const auto inside_skip = [&](const Eigen::Vector3d& p) {
     return (p - skip->center).squaredNorm() <= skip_squared;
@@ -157,6 +193,7 @@ bool FaceBvh::visit_overlapping(const Eigen::Vector3d& low, const Eigen::Vector3
     const std::uint32_t index = stack[--top];
     const Node& node = nodes_[index];
     if (apart(node.low, node.high) || (oriented && apart_oriented(node.low, node.high))) continue;
+    if (near_count > 0 && beyond_near(node.low, node.high)) continue;
     if (skip && box_inside_skip(node.low, node.high)) continue;
     if (node.count > 0) {
       for (std::uint32_t k = node.first; k < node.first + node.count; ++k) {
@@ -164,7 +201,10 @@ bool FaceBvh::visit_overlapping(const Eigen::Vector3d& low, const Eigen::Vector3
         const Eigen::Vector3d& a = mesh_->corner(f, 0);
         const Eigen::Vector3d& b = mesh_->corner(f, 1);
         const Eigen::Vector3d& c = mesh_->corner(f, 2);
-        if (apart(a.cwiseMin(b).cwiseMin(c), a.cwiseMax(b).cwiseMax(c))) continue;
+        const Eigen::Vector3d face_low = a.cwiseMin(b).cwiseMin(c);
+        const Eigen::Vector3d face_high = a.cwiseMax(b).cwiseMax(c);
+        if (apart(face_low, face_high)) continue;
+        if (near_count > 0 && beyond_near(face_low, face_high)) continue;
         if (oriented && face_apart_oriented(a, b, c)) continue;
         if (skip && inside_skip(a) && inside_skip(b) && inside_skip(c)) continue;
         if (visit(context, f)) return true;

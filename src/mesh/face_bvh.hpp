@@ -38,16 +38,25 @@ class FaceBvh {
   /// (infinity for none; a face at exactly the bound is taken when its index is lower than
   /// `best.face`).
   void nearest(const Eigen::Vector3d& p, SurfacePoint& best) const;
+  /// Whether some face is nearer to p than `radius` (closest_point_on_triangle's distance,
+  /// strictly below): the same as distance_below(p, radius) < radius, but the search stops at
+  /// the first such face, and prunes every box beyond `radius` (not only beyond the best face).
+  bool any_below(const Eigen::Vector3d& p, double radius) const;
   /// Calls visit(context, f) for every face f whose bounding box (of its three corners) meets
   /// the closed box [low, high] and, if `oriented` is given, whose corners are not all beyond
   /// one face of that box (tested along its axes; nodes likewise by their boxes' projections),
   /// each once, in the hierarchy's order, until a call returns true; returns whether one did.
   /// Exact for [low, high]; `oriented` adds tests along three more axes, within rounding (the
-  /// caller's box should carry a margin). With `skip`, faces with every corner inside that ball
-  /// are left out, and nodes whose boxes lie inside it are not descended.
+  /// caller's box should carry a margin). With `near` (`near_count` balls), faces whose boxes
+  /// are further than every ball's radius from its centre are left out too, and nodes whose
+  /// boxes are are not descended (the exact distance from a centre to a box, not a box around
+  /// the ball). With `skip`, faces
+  /// with every corner inside that ball are left out, and nodes whose boxes lie inside it are
+  /// not descended.
   bool visit_overlapping(const Eigen::Vector3d& low, const Eigen::Vector3d& high,
-                         const OrientedBox* oriented, const Ball* skip,
-                         bool (*visit)(void* context, std::uint32_t face), void* context) const;
+                         const OrientedBox* oriented, const Ball* near, std::size_t near_count,
+                         const Ball* skip, bool (*visit)(void* context, std::uint32_t face),
+                         void* context) const;
   /// Calls visit(context, f, g) for pairs of a face f of this mesh and a face g of `other`'s, a
   /// point x of this mesh's frame being R x + T in other's, until a call returns true; returns
   /// whether one did. Both hierarchies are descended at once (the larger node of a pair split

@@ -164,6 +164,10 @@ std::optional<SurfacePoint> SurfaceLocator::search(const Eigen::Vector3d& p, dou
   return best;
 }
 
+bool SurfaceLocator::any_face_within(const Eigen::Vector3d& p, double radius) const {
+  return hierarchy_->any_below(p, radius);
+}
+
 void SurfaceLocator::faces_overlapping(const Eigen::AlignedBox3d& box,
                                        std::vector<std::uint32_t>& faces) const {
   find_face_overlapping(box, [&](std::uint32_t face) {
@@ -173,9 +177,10 @@ void SurfaceLocator::faces_overlapping(const Eigen::AlignedBox3d& box,
 }
 
 bool SurfaceLocator::visit_overlapping(const Eigen::AlignedBox3d& box, const OrientedBox* oriented,
-                                       const Ball* skip, bool (*visit)(void*, std::uint32_t),
-                                       void* context) const {
-  return hierarchy_->visit_overlapping(box.min(), box.max(), oriented, skip, visit, context);
+                                       std::span<const Ball> near, const Ball* skip,
+                                       bool (*visit)(void*, std::uint32_t), void* context) const {
+  return hierarchy_->visit_overlapping(box.min(), box.max(), oriented, near.data(), near.size(),
+                                       skip, visit, context);
 }
 
 bool SurfaceLocator::visit_pairs(const FaceHierarchy& other, const Eigen::Matrix3d& R,

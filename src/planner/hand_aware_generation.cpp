@@ -600,8 +600,8 @@ bool HandAwareGenerationStage::draw_touching(std::size_t finger, const Eigen::Is
     // The contact is the surface point nearest to the descended point, which near a rim or an
     // edge need not be the nearest to the centre: the sphere must not cut into another part of
     // the surface deeper than the tolerance (one full query per sample taken, not per sample
-    // tried).
-    if (locator_->closest(center).distance < radius - tolerance) continue;
+    // tried; a yes-or-no question, much cheaper than the nearest face from that far).
+    if (locator_->any_face_within(center, radius - tolerance)) continue;
     const std::vector<Eigen::Vector3d>& spheres = finger_spheres(finger, k, palm, work.spheres);
     if (!clear(std::span(spheres).first(spheres.size() - 1), finger_proxy_radii_[finger])) continue;
     if (apart_) work.chosen[finger] = spheres;

@@ -7,6 +7,7 @@
 #include <limits>
 #include <numbers>
 #include <set>
+#include <span>
 #include <utility>
 
 #include <Eigen/Geometry>
@@ -309,6 +310,124 @@ bool near_by_scan(const std::array<Eigen::Vector3d, 3>& t, const std::array<Eige
 // in the second soup's frame are further apart than the margin, and none twice; with a ball to
 // skip, exactly the same pairs less those with all six corners inside it; stopping at the first
 // pair accepted.
+// An oriented box and balls (a fingertip sphere pressed onto the surface, its box reaching
+// into the object; a cylinder held by balls along its axis): exactly the faces of the box's
+// scan whose boxes come within a ball's radius of its centre, less those wholly inside the
+// skip ball. The balls prune whole subtrees of the box (far fewer faces than the box's), a face
+// straddling the skip ball is still visited, and a face whose box only just reaches a ball is
+// kept.
+TEST(FacesOverlapping, BallsInsideTheBoxKeepOnlyTheFacesNearThem) {
+  const TriangleMesh mesh = make_builtin_object("sphere", 256);
+  const SurfaceLocator locator(mesh);
+  Rng rng(47);
+  const auto box_distance = [](const Eigen::Vector3d& p, const Eigen::AlignedBox3d& box) {
+    return (box.min() - p).cwiseMax(p - box.max()).cwiseMax(0.0).norm();
+  };
+  std::size_t in_box = 0, near_total = 0, straddling = 0, pruned_inside = 0;
+  for (int i = 0; i < 200; ++i) {
+    const std::size_t face = rng.below(mesh.num_faces());
+    const Eigen::Vector3d contact = mesh.sample_point(face, rng);
+    const double radius = rng.uniform(0.004, 0.012);
+    const double depth = rng.uniform(0.0, 0.002);
+    // A sphere pressed `depth` into the surface at `contact`, its box turned at random.
+    const Eigen::Vector3d center = contact + (radius - depth) * mesh.normal(face);
+    OrientedBox box;
+    box.axes = Eigen::Quaterniond(rng.normal(), rng.normal(), rng.normal(), rng.normal())
+                   .normalized()
+                   .toRotationMatrix();
+    box.center = center;
+    box.half = Eigen::Vector3d::Constant(radius);
+    std::vector<Ball> balls{{center, radius}};
+    if (i % 2 == 1) {  // two balls, the second along one of the box's axes
+      balls[0].radius = 0.6 * radius;
+      balls.push_back({center + 0.4 * radius * box.axes.col(i % 3), 0.6 * radius});
+    }
+    // The patch: the ball of the radius around the contact, or a smaller one that the
+    // sphere's faces cross.
+    const Ball skip{contact, i % 4 < 2 ? radius : rng.uniform(0.05, 0.5) * radius};
+    const Eigen::Vector3d reach = box.axes.cwiseAbs() * box.half;
+    const Eigen::AlignedBox3d world(box.center - reach, box.center + reach);
+    std::vector<std::uint32_t> expected, expected_skipped;
+    for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
+      Eigen::AlignedBox3d face_box, local;
+      for (int c = 0; c < 3; ++c) {
+        face_box.extend(mesh.corner(f, c));
+        local.extend(box.axes.transpose() * (mesh.corner(f, c) - box.center));
+      }
+      if (!face_box.intersects(world) ||
+          !local.intersects(Eigen::AlignedBox3d(-box.half, box.half)))
+        continue;
+      ++in_box;
+      bool near = false;
+      for (const Ball& ball : balls) near |= box_distance(ball.center, face_box) <= ball.radius;
+      if (!near) continue;
+      expected.push_back(static_cast<std::uint32_t>(f));
+      int corners_inside = 0;
+      for (int c = 0; c < 3; ++c)
+        corners_inside +=
+            (mesh.corner(f, c) - skip.center).squaredNorm() <= skip.radius * skip.radius;
+      if (corners_inside < 3) expected_skipped.push_back(static_cast<std::uint32_t>(f));
+      if (corners_inside > 0 && corners_inside < 3) ++straddling;
+    }
+    std::vector<std::uint32_t> found;
+    EXPECT_FALSE(locator.find_face_overlapping(box, std::span<const Ball>(balls), nullptr,
+                                               [&](std::uint32_t f) {
+                                                 found.push_back(f);
+                                                 return false;
+                                               }));
+    std::sort(found.begin(), found.end());
+    ASSERT_EQ(found, expected) << "query " << i;
+    near_total += found.size();
+    found.clear();
+    locator.find_face_overlapping(box, std::span<const Ball>(balls), &skip, [&](std::uint32_t f) {
+      found.push_back(f);
+      return false;
+    });
+    std::sort(found.begin(), found.end());
+    ASSERT_EQ(found, expected_skipped) << "query " << i;
+    pruned_inside += expected.size() - expected_skipped.size();
+  }
+  std::printf(
+      "[ balls    ] %zu faces in the boxes, %zu near the balls, %zu straddling, %zu "
+      "skipped\n",
+      in_box, near_total, straddling, pruned_inside);
+  EXPECT_LT(4 * near_total, in_box);  // the balls leave most of the box's faces out
+  EXPECT_GT(near_total, 200u);
+  EXPECT_GT(straddling, 20u);      // faces across the skip ball's boundary are visited
+  EXPECT_GT(pruned_inside, 200u);  // and those wholly inside it are not
+  // A ball outside the box: nothing, and a box far from every ball: nothing.
+  OrientedBox box;
+  box.center = mesh.bounds().max();
+  box.half = Eigen::Vector3d::Constant(0.01);
+  const Ball far{mesh.bounds().max() + Eigen::Vector3d::Constant(0.1), 0.01};
+  EXPECT_FALSE(locator.find_face_overlapping(box, std::span<const Ball>(&far, 1), nullptr,
+                                             [](std::uint32_t) { return true; }));
+}
+
+// any_face_within is exactly closest(p).distance < radius, for points near and far from the
+// surface and radii on both sides of the nearest distance, and exactly at it.
+TEST(ClosestPoint, AnyFaceWithinAnswersAsTheNearestDistanceDoes) {
+  const TriangleMesh mesh = make_builtin_object("mug", 64);
+  const SurfaceLocator locator(mesh);
+  Rng rng(53);
+  int yes = 0, no = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const std::size_t face = rng.below(mesh.num_faces());
+    const Eigen::Vector3d p = mesh.sample_point(face, rng) +
+                              rng.uniform(-0.02, 0.02) * mesh.normal(face) +
+                              0.005 * Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal());
+    const double nearest = locator.closest(p).distance;
+    for (const double radius : {nearest, nearest * (1.0 + 1e-12), nearest * (1.0 - 1e-12),
+                                nearest * rng.uniform(0.0, 2.0), 0.0, -1.0}) {
+      const bool expected = nearest < radius;
+      ASSERT_EQ(locator.any_face_within(p, radius), expected) << i << " " << radius;
+      (expected ? yes : no) += 1;
+    }
+  }
+  EXPECT_GT(yes, 2000);
+  EXPECT_GT(no, 2000);
+}
+
 TEST(FacePairs, DescentOfBothHierarchiesFindsThePairsAScanFinds) {
   Rng rng(47);
   std::size_t found_pairs = 0, must_pairs = 0, skipped = 0, box_pairs = 0, all_pairs = 0;

@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <span>
 #include <type_traits>
 #include <vector>
 
@@ -67,6 +68,12 @@ class SurfaceLocator {
   SurfacePoint closest(const Eigen::Vector3d& p) const;
   /// The nearest surface point if it is within `radius` of p, else nothing (cheaper).
   std::optional<SurfacePoint> closest_within(const Eigen::Vector3d& p, double radius) const;
+  /// Whether some face is nearer to p than `radius`: exactly `closest(p).distance < radius`
+  /// (the same point-triangle distances), answered in the face hierarchy, which prunes every
+  /// node beyond `radius` and stops at the first face below it. For a point well off the
+  /// surface, such as a fingertip sphere's centre, far cheaper than finding the nearest face,
+  /// which must look at every node nearer than it (on a fine mesh a growing number).
+  bool any_face_within(const Eigen::Vector3d& p, double radius) const;
   /// Appends to `faces` the index of every face whose bounding box meets `box` (closed), each
   /// once, from the locator's face hierarchy: the faces a shape inside `box` can touch.
   void faces_overlapping(const Eigen::AlignedBox3d& box, std::vector<std::uint32_t>& faces) const;
@@ -74,7 +81,7 @@ class SurfaceLocator {
   /// whether it did (a search that stops at the first face meeting a test).
   template <typename Visit>
   bool find_face_overlapping(const Eigen::AlignedBox3d& box, Visit&& visit) const {
-    return visit_overlapping(box, nullptr, nullptr, thunk<Visit>, context_of(visit));
+    return visit_overlapping(box, nullptr, {}, nullptr, thunk<Visit>, context_of(visit));
   }
   /// The same for an oriented box: the faces whose bounding boxes meet its world box and whose
   /// corners are not all beyond one of its faces (within rounding: give it a margin). The faces
@@ -82,7 +89,7 @@ class SurfaceLocator {
   template <typename Visit>
   bool find_face_overlapping(const OrientedBox& box, Visit&& visit) const {
     const Eigen::Vector3d reach = box.axes.cwiseAbs() * box.half;
-    return visit_overlapping(Eigen::AlignedBox3d(box.center - reach, box.center + reach), &box,
+    return visit_overlapping(Eigen::AlignedBox3d(box.center - reach, box.center + reach), &box, {},
                              nullptr, thunk<Visit>, context_of(visit));
   }
   /// The same, leaving out the faces that lie wholly inside `skip` (every corner within its
@@ -91,10 +98,33 @@ class SurfaceLocator {
   template <typename Visit>
   bool find_face_overlapping(const OrientedBox& box, const Ball& skip, Visit&& visit) const {
     const Eigen::Vector3d reach = box.axes.cwiseAbs() * box.half;
-    return visit_overlapping(Eigen::AlignedBox3d(box.center - reach, box.center + reach), &box,
+    return visit_overlapping(Eigen::AlignedBox3d(box.center - reach, box.center + reach), &box, {},
                              &skip, thunk<Visit>, context_of(visit));
   }
-
+  /// The same for a shape held by `box` and by the union of the balls `near` (a sphere: one
+  /// ball; a cylinder: balls along its axis): of those faces, the ones whose bounding boxes come
+  /// within a ball's radius of its centre (the exact distance to each box; hierarchy nodes
+  /// further from every ball are not descended), less those wholly inside `skip` if given. A
+  /// fingertip pressed onto a fine mesh has thousands of faces in its box but few near the
+  /// shape itself: the search then follows the faces it can touch, not its box.
+  template <typename Visit>
+  bool find_face_overlapping(const OrientedBox& box, std::span<const Ball> near, const Ball* skip,
+                             Visit&& visit) const {
+    const Eigen::Vector3d reach = box.axes.cwiseAbs() * box.half;
+    if (near.empty()) {
+      return visit_overlapping(Eigen::AlignedBox3d(box.center - reach, box.center + reach), &box,
+                               {}, skip, thunk<Visit>, context_of(visit));
+    }
+    Eigen::AlignedBox3d around;
+    for (const Ball& ball : near) {
+      const Eigen::Vector3d radius = Eigen::Vector3d::Constant(ball.radius);
+      around.extend(Eigen::AlignedBox3d(ball.center - radius, ball.center + radius));
+    }
+    const Eigen::AlignedBox3d world =
+        Eigen::AlignedBox3d(box.center - reach, box.center + reach).intersection(around);
+    if (world.isEmpty()) return false;
+    return visit_overlapping(world, &box, near, skip, thunk<Visit>, context_of(visit));
+  }
   /// Calls visit(face, other_face) for pairs of a face of this mesh and a face of `other`'s, a
   /// point x of this mesh's frame being R x + T in other's, until it returns true; returns
   /// whether it did. Every pair of faces that come within `margin` of each other (within
@@ -117,8 +147,8 @@ class SurfaceLocator {
   friend class SignedDistanceField;  // builds its nodes' distances in hierarchy_
   std::optional<SurfacePoint> search(const Eigen::Vector3d& p, double radius) const;
   bool visit_overlapping(const Eigen::AlignedBox3d& box, const OrientedBox* oriented,
-                         const Ball* skip, bool (*visit)(void*, std::uint32_t),
-                         void* context) const;
+                         std::span<const Ball> near, const Ball* skip,
+                         bool (*visit)(void*, std::uint32_t), void* context) const;
   /// The callable as the type-erased context (a const one too: thunk restores its type).
   template <typename Visit>
   static void* context_of(Visit& visit) {
