@@ -151,6 +151,20 @@ std::optional<SurfacePoint> SurfaceLocator::search(const Eigen::Vector3d& p, dou
             const bool on_shell = std::abs(x - home[0]) == ring || std::abs(y - home[1]) == ring ||
                                   std::abs(z - home[2]) == ring;
             if (!on_shell) continue;
+            // A face nearer than the best (or as near, for the tie rule) has its nearest point
+            // to p in a cell it is listed in (the point lies in the face's box): a cell further
+            // from p than the best face cannot hold one. The margins (relative as the
+            // hierarchy's, and a billionth of a cell) cover the rounding of the cells' bounds
+            // and of the faces' cell ranges.
+            if (ring > 0) {
+              const Eigen::Vector3d low =
+                  origin_ + cell_ * Eigen::Vector3d(static_cast<double>(x), static_cast<double>(y),
+                                                    static_cast<double>(z));
+              const Eigen::Vector3d gap =
+                  (low - p).cwiseMax(p - (low.array() + cell_).matrix()).cwiseMax(0.0);
+              const double bound = best.distance * (1.0 + 1e-9) + 1e-9 * cell_;
+              if (gap.squaredNorm() > bound * bound) continue;
+            }
             const auto i = static_cast<std::size_t>(cell_index(x, y, z));
             for (std::uint32_t k = cell_start_[i]; k < cell_start_[i + 1]; ++k)
               consider(cell_faces_[k]);
