@@ -36,8 +36,10 @@ struct CollisionOptions {
 /// visual geometry) as FCL primitives or triangle meshes, tested against the object faces near
 /// each shape only, found in the object's face hierarchy (SurfaceLocator's, shared with the
 /// planner: no hierarchy of FCL's is built for the object). A primitive takes the faces whose
-/// bounding boxes meet its own box in its pose, each tested with the call FCL's mesh-shape
-/// traversal makes at a leaf. A hand-link mesh has a face hierarchy of its own (in the link's
+/// bounding boxes meet its own box in its pose (a sphere: and come within its radius of its
+/// centre; a cylinder: within one of the balls along its axis that hold it; each with the box's
+/// 10 um margin), each tested with the call FCL's mesh-shape traversal makes at a leaf. A
+/// hand-link mesh has a face hierarchy of its own (in the link's
 /// frame), descended together with the object's (SurfaceLocator::find_face_pair), and each pair
 /// of an object face and a link triangle left gets the triangle-pair test FCL's mesh-mesh
 /// traversal makes at a leaf. So the answers are FCL's against the whole object
