@@ -3,6 +3,7 @@
 // Internal to the hand module: the hand links' geometry as FCL shapes, shared by the hand-object
 // and the finger-finger collision checks (and by the hand tests' FCL reference).
 
+#include <array>
 #include <memory>
 #include <vector>
 
@@ -36,6 +37,14 @@ struct CollisionShape {
   Eigen::Vector3d local_half = Eigen::Vector3d::Zero();
   int finger = -1;  ///< the finger whose tip link carries this shape, or -1
 };
+
+/// Balls along a cylinder's axis that together hold it (FCL's cylinder: axis z, centred on
+/// the origin; `pose` takes it into the world), each grown by `margin`: at most 16, spaced at
+/// most half the radius apart where 16 allow it, each of radius hypot(radius, spacing / 2), so
+/// every point of the cylinder lies in the ball of the axis section it projects into. Returns
+/// how many of `balls` it filled. The hand-object check's bound for a cylinder's faces.
+std::size_t cylinder_balls(const Eigen::Isometry3d& pose, double radius, double length,
+                           double margin, std::array<Ball, 16>& balls);
 
 /// Every link's geometry (the descriptor's source) as FCL shapes, meshes loaded once; with
 /// `face_hierarchies`, each mesh shape's `faces` too (only the hand-object check descends them).

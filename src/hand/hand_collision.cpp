@@ -62,6 +62,19 @@ std::shared_ptr<Bvh> make_bvh(const TriangleMesh& mesh, const Eigen::Vector3d& s
   return bvh;
 }
 
+std::size_t cylinder_balls(const Eigen::Isometry3d& pose, double radius, double length,
+                           double margin, std::array<Ball, 16>& balls) {
+  const auto count = static_cast<std::size_t>(
+      std::clamp(std::ceil(2.0 * length / std::max(radius, 1e-12)), 1.0, 16.0));
+  const double spacing = length / static_cast<double>(count);
+  const double ball_radius = std::hypot(radius, 0.5 * spacing) + margin;
+  for (std::size_t k = 0; k < count; ++k) {
+    const double z = -0.5 * length + (static_cast<double>(k) + 0.5) * spacing;
+    balls[k] = Ball{pose * Eigen::Vector3d(0.0, 0.0, z), ball_radius};
+  }
+  return count;
+}
+
 namespace {
 
 /// A box in the shape's frame that holds the whole shape, as (centre, half extents), and the
@@ -163,23 +176,6 @@ constexpr double kBoxMargin = 1e-5;
 
 /// How far inside a fingertip patch a face must lie for its test to be skipped (sphere shapes).
 constexpr double kPatchMargin = 1e-9;
-
-/// Balls along a cylinder's axis that together hold it (FCL's cylinder: axis z, centred on
-/// the origin), each grown by `margin`: spaced at most half the radius apart, each of radius
-/// hypot(radius, spacing / 2), so every point of the cylinder lies in the ball of the axis
-/// section it projects into. Returns how many of `balls` it filled.
-std::size_t cylinder_balls(const Eigen::Isometry3d& pose, double radius, double length,
-                           double margin, std::array<Ball, 16>& balls) {
-  const auto count = static_cast<std::size_t>(
-      std::clamp(std::ceil(2.0 * length / std::max(radius, 1e-12)), 1.0, 16.0));
-  const double spacing = length / static_cast<double>(count);
-  const double ball_radius = std::hypot(radius, 0.5 * spacing) + margin;
-  for (std::size_t k = 0; k < count; ++k) {
-    const double z = -0.5 * length + (static_cast<double>(k) + 0.5) * spacing;
-    balls[k] = Ball{pose * Eigen::Vector3d(0.0, 0.0, z), ball_radius};
-  }
-  return count;
-}
 
 /// The fingertip patch a tip-link shape may touch: the ball of `radius` around `center`.
 struct Patch {
@@ -338,7 +334,7 @@ bool HandObjectCollision::in_collision(const HandConfiguration& configuration,
         const auto& cylinder = static_cast<const fcl::Cylinderd&>(*shape.geometry);
         std::array<Ball, 16> balls;
         const std::size_t count =
-            cylinder_balls(pose, cylinder.radius, cylinder.lz, kBoxMargin, balls);
+            hand_detail::cylinder_balls(pose, cylinder.radius, cylinder.lz, kBoxMargin, balls);
         meets = primitive(cylinder, std::span<const Ball>(balls.data(), count), nullptr);
         break;
       }

@@ -11,6 +11,8 @@
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <numbers>
+#include <utility>
 
 #include <fcl/narrowphase/collision.h>
 
@@ -248,6 +250,51 @@ TEST(CollisionReference, AllegroMeshLinksMatchFclOnTheWholeObject) {
   expect_same_answers(hand, builtin("mug", 192), count, 7);
   GRASPMAP_REQUIRE_SHARED(scan, "objects/ycb_011_banana/textured.obj");
   expect_same_answers(hand, banana_in_cm(scan), count, 8);
+}
+
+}  // namespace
+}  // namespace graspmap
+
+namespace graspmap {
+namespace {
+
+// The balls the hand-object check bounds a cylinder's faces by hold the whole cylinder (points
+// on its side, its end discs and inside, for long, short and thin cylinders in any pose), and
+// reach at most 3 % of the radius beyond it (plus the margin): they leave out the faces of the
+// cylinder's box that the cylinder cannot meet.
+TEST(CollisionReference, CylinderBallsHoldTheCylinderAndLittleMore) {
+  Rng rng(61);
+  constexpr double kMargin = 1e-5;
+  for (const auto& [radius, length] : std::initializer_list<std::pair<double, double>>{
+           {0.008, 0.020}, {0.009, 0.055}, {0.01, 0.001}, {0.001, 0.2}, {0.02, 0.0}}) {
+    const Eigen::Isometry3d pose =
+        Eigen::Translation3d(rng.normal(), rng.normal(), rng.normal()) *
+        Eigen::Quaterniond(rng.normal(), rng.normal(), rng.normal(), rng.normal()).normalized();
+    std::array<Ball, 16> balls;
+    const std::size_t count = hand_detail::cylinder_balls(pose, radius, length, kMargin, balls);
+    ASSERT_GE(count, 1u);
+    ASSERT_LE(count, 16u);
+    for (int i = 0; i < 20000; ++i) {
+      // Points of the cylinder, half of them on its boundary (side or an end disc).
+      const double angle = rng.uniform(0.0, 2.0 * std::numbers::pi);
+      double r = radius * std::sqrt(rng.uniform());
+      double z = rng.uniform(-0.5, 0.5) * length;
+      if (i % 4 == 1) r = radius;
+      if (i % 4 == 2) z = (i % 8 < 4 ? -0.5 : 0.5) * length;
+      const Eigen::Vector3d p = pose * Eigen::Vector3d(r * std::cos(angle), r * std::sin(angle), z);
+      bool held = false;
+      for (std::size_t k = 0; k < count && !held; ++k)
+        held = (p - balls[k].center).norm() <= balls[k].radius - 0.5 * kMargin;
+      ASSERT_TRUE(held) << radius << " " << length << " point " << i;
+    }
+    for (std::size_t k = 0; k < count; ++k) {
+      const Eigen::Vector3d local = pose.inverse() * balls[k].center;
+      EXPECT_NEAR(local.head<2>().norm(), 0.0, 1e-12);
+      EXPECT_LE(std::abs(local.z()), 0.5 * length + 1e-12);
+      if (2.0 * length / radius <= 16.0)
+        EXPECT_LE(balls[k].radius, 1.031 * radius + kMargin) << radius << " " << length;
+    }
+  }
 }
 
 }  // namespace
