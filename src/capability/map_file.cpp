@@ -178,7 +178,7 @@ struct LoadedFile {
 LoadedFile read_map(const std::filesystem::path& path, bool allow_incomplete) {
   hdf5::check_seal(kSeal, path);
   const auto held = hdf5::lock();
-  const hdf5::Reader in(path, "capability map");
+  const hdf5::Reader in(path, "capability map", kText);
   LoadedFile loaded;
   const std::string format = in.string_attribute("format", kText);
   if (format != kFormatName) in.fail("not a graspmap capability map (format '" + format + "')");

@@ -16,5 +16,5 @@ target_compile_definitions(graspmap_core PRIVATE GRASPMAP_VERSION_STRING="${PROJ
 # The HDF5 layer of the file formats (capability and grasp maps): a library of its own, so only
 # the modules that write HDF5 files link HDF5. The C API stays private to it.
 find_package(HDF5 REQUIRED COMPONENTS C)
-graspmap_add_module(hdf5 SOURCES hdf5_file.cpp DEPENDS graspmap::core)
+graspmap_add_module(hdf5 SOURCES hdf5_file.cpp hdf5_structure_check.cpp DEPENDS graspmap::core)
 target_link_libraries(graspmap_hdf5 PRIVATE HDF5::HDF5)

@@ -52,9 +52,6 @@ H5T_class_t type_class() {
   return std::is_floating_point_v<T> ? H5T_FLOAT : H5T_INTEGER;
 }
 
-// Largest chunk of a checksummed dataset: 64 Ki values (512 KiB of doubles).
-constexpr hsize_t kMaxChunk = 65536;
-
 /// Owns one HDF5 identifier.
 class Handle {
  public:
@@ -79,11 +76,12 @@ hid_t create_file(const std::filesystem::path& temp, std::uint64_t user_block) {
   return H5Fcreate(temp.c_str(), H5F_ACC_TRUNC, properties.get(), H5P_DEFAULT);
 }
 
-hid_t open_file(const std::filesystem::path& path, const std::string& what) {
+hid_t open_file(const std::filesystem::path& path, const std::string& what, Text strings) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw FileError(path.string(), "no such file");
   if (std::filesystem::is_directory(path, ec))
     throw FileError(path.string(), "is a directory, not a " + what);
+  check_structure(path, strings);
   if (H5Fis_hdf5(path.c_str()) <= 0)
     throw FileError(path.string(), "not an HDF5 file (or its header is damaged)");
   const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
@@ -191,7 +189,7 @@ void Writer::dataset(const std::string& name, const std::vector<T>& values,
     hsize_t row = 1;
     for (std::size_t i = 1; i < shape.size(); ++i) row *= shape[i];
     std::vector<hsize_t> chunk = shape;
-    chunk[0] = std::min(shape[0], std::max<hsize_t>(1, kMaxChunk / row));
+    chunk[0] = std::min(shape[0], std::max<hsize_t>(1, kMaxChunkValues / row));
     if (H5Pset_chunk(properties.get(), static_cast<int>(chunk.size()), chunk.data()) < 0 ||
         H5Pset_fletcher32(properties.get()) < 0)
       fail("cannot set up dataset " + name);
@@ -212,8 +210,8 @@ void Writer::close() {
 
 // ---- Reader ----
 
-Reader::Reader(const std::filesystem::path& path, const std::string& what)
-    : path_(path.string()), file_(open_file(path, what)) {}
+Reader::Reader(const std::filesystem::path& path, const std::string& what, Text strings)
+    : path_(path.string()), file_(open_file(path, what, strings)) {}
 
 Reader::~Reader() {
   H5Fclose(file_);

@@ -282,7 +282,7 @@ GraspMap load(const std::filesystem::path& path, Versions versions, int* read_ve
   if (read_version) *read_version = version;
   check_loadable(path, version, versions);
   const auto held = hdf5::lock();
-  const hdf5::Reader in(path, "grasp map");
+  const hdf5::Reader in(path, "grasp map", text_of(version));
   return map_from(read_map(in, version), in);
 }
 

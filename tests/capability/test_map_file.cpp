@@ -309,7 +309,8 @@ TEST_F(MapFileTest, OtherFormatVersionsAndInconsistentParametersAreRefused) {
 }
 
 // Version 2 stores its strings fixed-length, in the attribute: a variable-length one (read
-// through HDF5's global heap, whose damaged lengths crashed H5Aread) is refused unread.
+// through HDF5's global heap, whose damaged lengths crashed H5Aread) is refused unread: by the
+// structure check, before HDF5 opens the file.
 TEST_F(MapFileTest, VariableLengthStringsAreRefusedUnread) {
   const fs::path path = saved("vlen.h5");
   const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
@@ -326,7 +327,7 @@ TEST_F(MapFileTest, VariableLengthStringsAreRefusedUnread) {
   H5Tclose(type);
   H5Fclose(file);
   reseal(path);
-  expect_refused(path, "attribute content is not a fixed-length string");
+  expect_refused(path, "the datatype of attribute content of / is variable-length");
 }
 
 TEST_F(MapFileTest, HugeDeclaredGridIsRefusedBeforeAllocating) {

@@ -10,6 +10,10 @@
 #include <vector>
 
 #include "fuzz_targets.hpp"
+#include "graspmap/capability/map_file.hpp"
+#include "graspmap/core/error.hpp"
+#include "graspmap/core/hdf5_file.hpp"
+#include "graspmap/grasp_map/grasp_map_file.hpp"
 #include "test_support.hpp"
 
 // Whole allocation stacks under ASan, so that the suppression of an HDF5-internal leak
@@ -58,6 +62,46 @@ TEST(FuzzRegressions, EveryInputIsReadOrRefused) {
     }
   }
   EXPECT_GT(replayed, 0u) << "no regression inputs under " << regressions_dir();
+}
+
+// The five inputs that crashed HDF5 1.10.8 in its own header decoding behind a valid seal (a
+// layout message relabelled version 1, attribute messages overrunning their message or chunk, a
+// continuation chunk of 12 GB) are refused by graspmap's structure check before HDF5 opens them.
+TEST(FuzzRegressions, TheHdf5HeaderInputsAreRefusedByTheStructureCheck) {
+  struct Case {
+    const char* target;
+    const char* input;
+  };
+  const Case cases[] = {
+      {"grasp_map_sealed", "crash-7a130d5cdcae0117c7b41fe6d5e2acb5bcfea6b9"},
+      {"grasp_map_sealed", "crash-53559b08eda0831211c668ce745450652bba8ea9"},
+      {"grasp_map_sealed", "crash-2b287b3623de4ab4836f9db1bef54c053015448f"},
+      {"grasp_map_sealed", "oom-062984976427bc897592319aac5266246c88f1c8"},
+      {"capability_map_sealed", "crash-5252204a3b7a7d13760fdb5c0011b0592b6563b1"},
+  };
+  const hdf5::SealedFormat grasp_map{"graspmap grasp map", "grasp map", kGraspMapFormatVersion,
+                                     kGraspMapFormatVersion, nullptr};
+  const hdf5::SealedFormat capability_map{"graspmap capability map", "capability map",
+                                          kCapabilityFormatVersion, kCapabilityFormatVersion,
+                                          nullptr};
+  for (const Case& c : cases) {
+    const bool is_grasp_map = std::string(c.target) == "grasp_map_sealed";
+    const fs::path path = test::temp_dir("fuzz-hdf5") / (std::string(c.input) + ".h5");
+    const std::vector<std::uint8_t> input = bytes_of(regressions_dir() / c.target / c.input);
+    test::write_bytes(
+        path, std::string(hdf5::kSealBytes, '\0') + std::string(input.begin(), input.end()));
+    hdf5::write_seal(is_grasp_map ? grasp_map : capability_map, path, path);
+    try {
+      if (is_grasp_map)
+        load_grasp_map(path);
+      else
+        load_capability_map(path);
+      ADD_FAILURE() << c.input << " was read";
+    } catch (const FileError& e) {
+      EXPECT_EQ(e.problem().rfind("the file's HDF5 structure is damaged: ", 0), 0u)
+          << c.input << ": " << e.problem();
+    }
+  }
 }
 
 }  // namespace

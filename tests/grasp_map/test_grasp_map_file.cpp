@@ -315,7 +315,8 @@ TEST_F(GraspMapFileTest, VersionFiveStoresEveryStringFixedLength) {
 }
 
 // A version 5 file holding a variable-length string (made with the C API, resealed) is refused
-// before HDF5 reads the string: H5Aread would follow it into the global heap.
+// before HDF5 reads the string: H5Aread would follow it into the global heap. The structure
+// check refuses it before HDF5 opens the file (Reader::string_attribute would refuse it too).
 TEST_F(GraspMapFileTest, AVariableLengthStringInAVersionFiveFileIsRefusedUnread) {
   for (const char* name : {"format", "hand_name", "metric", "gws", "ows"}) {
     const fs::path path = saved(std::string("vlen_") + name + ".h5");
@@ -324,7 +325,9 @@ TEST_F(GraspMapFileTest, AVariableLengthStringInAVersionFiveFileIsRefusedUnread)
     const std::string value = test::fixed_string_attribute(file, name);
     H5Fclose(file);
     replace_string_attribute(path, name, value, true);
-    expect_refused(path, std::string("attribute ") + name + " is not a fixed-length string");
+    expect_refused(path, std::string("the file's HDF5 structure is damaged: the datatype of "
+                                     "attribute ") +
+                             name + " of / is variable-length");
     // The trusted path reads a version 5 file as strictly as the default one.
     EXPECT_THROW(load_trusted_grasp_map(path), FileError);
   }

@@ -57,6 +57,26 @@ enum class Storage {
   checksummed,  ///< chunked (at most 64 Ki values a chunk) with Fletcher-32: HDF5 detects damage
 };
 
+/// The largest chunk of a Storage::checksummed dataset, in values (512 KiB of doubles).
+inline constexpr std::uint64_t kMaxChunkValues = 65536;
+
+/// The strict pre-parser: FileError "the file's HDF5 structure is damaged: WHAT at byte N"
+/// unless the HDF5 part of the sealed file `path` (its superblock right after the seal) is built
+/// only of what Writer writes, every address and size inside the file: superblock version 0;
+/// version-1 object headers (reachable from the root group, with their continuation chunks),
+/// every message inside its chunk and the chunks tiled by them, the message count right, no
+/// two structures sharing a byte; symbol-table groups (B-tree, local heap and its free list,
+/// symbol-table nodes, names inside the heap); datasets of one dataspace (version 1), datatype
+/// (little-endian integers, IEEE floats, fixed-length strings), fill value (version 2) and
+/// layout message (version 3, contiguous of exactly the data's size, or chunked with
+/// Fletcher-32 in chunks of at most kMaxChunkValues values, non-zero and within the dataset,
+/// every chunk of the index inside the file); attribute messages (version 1) whose name,
+/// datatype, dataspace and value fit in the message. `strings` Text::variable also lets
+/// variable-length strings through (legacy grasp maps, read only when trusted); their global
+/// heap is not walked. HDF5 trusts all of this when it decodes a header (docs/RELIABILITY.md),
+/// so Reader calls this before H5Fopen. Reads the file itself; calls no HDF5 function.
+void check_structure(const std::filesystem::path& path, Text strings);
+
 /// Writes a new file (the temporary of write_file_atomically). Call under lock().
 class Writer {
  public:
@@ -99,9 +119,10 @@ class Writer {
 /// Reads a file, checking type classes and sizes. Call under lock().
 class Reader {
  public:
-  /// FileError for a missing file, a directory ("is a directory, not a `what`"), a file that is
-  /// not HDF5 or cannot be opened.
-  Reader(const std::filesystem::path& path, const std::string& what);
+  /// FileError for a missing file, a directory ("is a directory, not a `what`"), a sealed file
+  /// whose HDF5 structure is not what Writer writes (check_structure, strings stored as
+  /// `strings`), a file that is not HDF5 or cannot be opened.
+  Reader(const std::filesystem::path& path, const std::string& what, Text strings);
   ~Reader();
   Reader(const Reader&) = delete;
   Reader& operator=(const Reader&) = delete;
