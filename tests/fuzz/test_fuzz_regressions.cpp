@@ -66,18 +66,27 @@ TEST(FuzzRegressions, EveryInputIsReadOrRefused) {
 
 // The five inputs that crashed HDF5 1.10.8 in its own header decoding behind a valid seal (a
 // layout message relabelled version 1, attribute messages overrunning their message or chunk, a
-// continuation chunk of 12 GB) are refused by graspmap's structure check before HDF5 opens them.
+// continuation chunk of 12 GB) are refused by graspmap's structure check before HDF5 opens them:
+// at their superblock, whose end-of-file address the fuzzer's insertions had made wrong, and, in
+// the -eof-fixed copies (that address set to the file's size), at the damage HDF5 met.
 TEST(FuzzRegressions, TheHdf5HeaderInputsAreRefusedByTheStructureCheck) {
   struct Case {
     const char* target;
     const char* input;
+    const char* problem;  ///< the -eof-fixed copy's
   };
   const Case cases[] = {
-      {"grasp_map_sealed", "crash-7a130d5cdcae0117c7b41fe6d5e2acb5bcfea6b9"},
-      {"grasp_map_sealed", "crash-53559b08eda0831211c668ce745450652bba8ea9"},
-      {"grasp_map_sealed", "crash-2b287b3623de4ab4836f9db1bef54c053015448f"},
-      {"grasp_map_sealed", "oom-062984976427bc897592319aac5266246c88f1c8"},
-      {"capability_map_sealed", "crash-5252204a3b7a7d13760fdb5c0011b0592b6563b1"},
+      {"grasp_map_sealed", "crash-7a130d5cdcae0117c7b41fe6d5e2acb5bcfea6b9",
+       "the datatype of attribute grasps of / is not a little-endian integer"},
+      {"grasp_map_sealed", "crash-53559b08eda0831211c668ce745450652bba8ea9",
+       "the datatype of attribute quality_scale of / is not a little-endian IEEE float"},
+      {"grasp_map_sealed", "crash-2b287b3623de4ab4836f9db1bef54c053015448f",
+       "attribute quality_scale of /'s dataspace overruns its message"},
+      {"grasp_map_sealed", "oom-062984976427bc897592319aac5266246c88f1c8",
+       "a continuation chunk of / (12884901888 bytes at address 12682136550675317536) lies past "
+       "the end of the file"},
+      {"capability_map_sealed", "crash-5252204a3b7a7d13760fdb5c0011b0592b6563b1",
+       "attribute base_link of /'s datatype overruns its message"},
   };
   const hdf5::SealedFormat grasp_map{"graspmap grasp map", "grasp map", kGraspMapFormatVersion,
                                      kGraspMapFormatVersion, nullptr};
@@ -86,20 +95,24 @@ TEST(FuzzRegressions, TheHdf5HeaderInputsAreRefusedByTheStructureCheck) {
                                           nullptr};
   for (const Case& c : cases) {
     const bool is_grasp_map = std::string(c.target) == "grasp_map_sealed";
-    const fs::path path = test::temp_dir("fuzz-hdf5") / (std::string(c.input) + ".h5");
-    const std::vector<std::uint8_t> input = bytes_of(regressions_dir() / c.target / c.input);
-    test::write_bytes(
-        path, std::string(hdf5::kSealBytes, '\0') + std::string(input.begin(), input.end()));
-    hdf5::write_seal(is_grasp_map ? grasp_map : capability_map, path, path);
-    try {
-      if (is_grasp_map)
-        load_grasp_map(path);
-      else
-        load_capability_map(path);
-      ADD_FAILURE() << c.input << " was read";
-    } catch (const FileError& e) {
-      EXPECT_EQ(e.problem().rfind("the file's HDF5 structure is damaged: ", 0), 0u)
-          << c.input << ": " << e.problem();
+    for (const std::string suffix : {"", "-eof-fixed"}) {
+      const std::string name = c.input + suffix;
+      const fs::path path = test::temp_dir("fuzz-hdf5") / (name + ".h5");
+      const std::vector<std::uint8_t> input = bytes_of(regressions_dir() / c.target / name);
+      test::write_bytes(
+          path, std::string(hdf5::kSealBytes, '\0') + std::string(input.begin(), input.end()));
+      hdf5::write_seal(is_grasp_map ? grasp_map : capability_map, path, path);
+      const std::string expected = std::string("the file's HDF5 structure is damaged: ") +
+                                   (suffix.empty() ? "end-of-file address" : c.problem);
+      try {
+        if (is_grasp_map)
+          load_grasp_map(path);
+        else
+          load_capability_map(path);
+        ADD_FAILURE() << name << " was read";
+      } catch (const FileError& e) {
+        EXPECT_EQ(e.problem().rfind(expected, 0), 0u) << name << ": " << e.problem();
+      }
     }
   }
 }
