@@ -17,7 +17,8 @@ BallTree::BallTree(std::span<const Eigen::Vector3d> points, std::size_t leaf_siz
   if (points.empty()) return;
   order_.resize(points.size());
   std::iota(order_.begin(), order_.end(), 0u);
-  // Median splits halve the points: depth ~ log2(n / leaf_size), far below the visit stack.
+  // Median splits halve the points: depth ~ log2(n / leaf_size), far below
+  // kMaxTreeDepth (depth_first.hpp), the deepest tree visit descends.
   build(points, 0, static_cast<std::uint32_t>(points.size()), leaf_size);
 }
 

@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <limits>
 #include <numeric>
+#include <span>
 #include <utility>
 
+#include "graspmap/core/depth_first.hpp"
 #include "graspmap/mesh/surface_locator.hpp"
 
 namespace graspmap::detail {
@@ -75,68 +77,50 @@ double FaceBvh::distance_below(const Eigen::Vector3d& p, double radius) const {
 }
 
 void FaceBvh::nearest(const Eigen::Vector3d& p, SurfacePoint& best) const {
-  if (nodes_.empty()) return;
   double best_squared = best.distance * best.distance;
-  std::uint32_t stack[64];
-  int top = 0;
-  stack[top++] = 0;
-  while (top > 0) {
-    const Node& node = nodes_[stack[--top]];
-    // Rounding could make a box's computed distance exceed that of a face inside it by an ulp:
-    // the margin keeps every box that may hold a nearer face (or one as near, for the ties).
-    if (box_distance_squared(p, node.low, node.high) > best_squared * (1.0 + 1e-9)) continue;
-    if (node.count > 0) {
-      for (std::uint32_t k = node.first; k < node.first + node.count; ++k) {
-        const std::uint32_t f = order_[k];
-        const Eigen::Vector3d q = closest_point_on_triangle(
-            p, mesh_->corner(f, 0), mesh_->corner(f, 1), mesh_->corner(f, 2));
-        const double d = (q - p).norm();
-        if (d < best.distance || (d == best.distance && f < best.face)) {
-          best = {q, f, d};
-          best_squared = d * d;
+  const auto to_box = [&](const Node& node) {
+    return box_distance_squared(p, node.low, node.high);
+  };
+  visit_depth_first(
+      std::span(nodes_), is_leaf, right_child,
+      // Rounding could make a box's computed distance exceed that of a face inside it by an
+      // ulp: the margin keeps every box that may hold a nearer face (or one as near, for the
+      // ties).
+      [&](const Node& node) { return !(to_box(node) > best_squared * (1.0 + 1e-9)); },
+      [&](const Node& node) {
+        for (std::uint32_t k = node.first; k < node.first + node.count; ++k) {
+          const std::uint32_t f = order_[k];
+          const Eigen::Vector3d q = closest_point_on_triangle(
+              p, mesh_->corner(f, 0), mesh_->corner(f, 1), mesh_->corner(f, 2));
+          const double d = (q - p).norm();
+          if (d < best.distance || (d == best.distance && f < best.face)) {
+            best = {q, f, d};
+            best_squared = d * d;
+          }
         }
-      }
-      continue;
-    }
-    // The nearer child last on the stack, so it is searched first.
-    const std::uint32_t left = static_cast<std::uint32_t>(&node - nodes_.data()) + 1;
-    const std::uint32_t right = node.first;
-    const double to_left = box_distance_squared(p, nodes_[left].low, nodes_[left].high);
-    const double to_right = box_distance_squared(p, nodes_[right].low, nodes_[right].high);
-    if (to_left <= to_right) {
-      stack[top++] = right;
-      stack[top++] = left;
-    } else {
-      stack[top++] = left;
-      stack[top++] = right;
-    }
-  }
+      },
+      // The nearer child first (the left one when as near).
+      [&](const Node& left, const Node& right) { return to_box(left) <= to_box(right); });
 }
 
 bool FaceBvh::any_below(const Eigen::Vector3d& p, double radius) const {
-  if (nodes_.empty() || !(radius > 0.0)) return false;
+  if (!(radius > 0.0)) return false;
   // The margin as in nearest: rounding must not drop a box that holds a face below the radius.
   const double bound_squared = radius * radius * (1.0 + 1e-9);
-  std::uint32_t stack[64];
-  int top = 0;
-  stack[top++] = 0;
-  while (top > 0) {
-    const std::uint32_t index = stack[--top];
-    const Node& node = nodes_[index];
-    if (box_distance_squared(p, node.low, node.high) > bound_squared) continue;
-    if (node.count > 0) {
-      for (std::uint32_t k = node.first; k < node.first + node.count; ++k) {
-        const std::uint32_t f = order_[k];
-        const Eigen::Vector3d q = closest_point_on_triangle(
-            p, mesh_->corner(f, 0), mesh_->corner(f, 1), mesh_->corner(f, 2));
-        if ((q - p).norm() < radius) return true;
-      }
-      continue;
-    }
-    stack[top++] = node.first;  // right child
-    stack[top++] = index + 1;   // left child
-  }
-  return false;
+  return visit_depth_first(
+      std::span(nodes_), is_leaf, right_child,
+      [&](const Node& node) {
+        return !(box_distance_squared(p, node.low, node.high) > bound_squared);
+      },
+      [&](const Node& node) {
+        for (std::uint32_t k = node.first; k < node.first + node.count; ++k) {
+          const std::uint32_t f = order_[k];
+          const Eigen::Vector3d q = closest_point_on_triangle(
+              p, mesh_->corner(f, 0), mesh_->corner(f, 1), mesh_->corner(f, 2));
+          if ((q - p).norm() < radius) return true;
+        }
+        return false;
+      });
 }
 
 bool FaceBvh::visit_overlapping(const Eigen::Vector3d& low, const Eigen::Vector3d& high,
@@ -144,7 +128,6 @@ bool FaceBvh::visit_overlapping(const Eigen::Vector3d& low, const Eigen::Vector3
                                 std::size_t near_count, const Ball* skip,
                                 bool (*visit)(void* context, std::uint32_t face),
                                 void* context) const {
-  if (nodes_.empty()) return false;
   const auto apart = [&](const Eigen::Vector3d& box_low, const Eigen::Vector3d& box_high) {
     return (box_low.array() > high.array()).any() || (box_high.array() < low.array()).any();
   };
@@ -186,35 +169,30 @@ bool FaceBvh::visit_overlapping(const Eigen::Vector3d& low, const Eigen::Vector3
                .cwiseMax((box_high - skip->center).cwiseAbs())
                .squaredNorm() <= skip_squared;
   };
-  std::uint32_t stack[64];
-  int top = 0;
-  stack[top++] = 0;
-  while (top > 0) {
-    const std::uint32_t index = stack[--top];
-    const Node& node = nodes_[index];
-    if (apart(node.low, node.high) || (oriented && apart_oriented(node.low, node.high))) continue;
-    if (near_count > 0 && beyond_near(node.low, node.high)) continue;
-    if (skip && box_inside_skip(node.low, node.high)) continue;
-    if (node.count > 0) {
-      for (std::uint32_t k = node.first; k < node.first + node.count; ++k) {
-        const std::uint32_t f = order_[k];
-        const Eigen::Vector3d& a = mesh_->corner(f, 0);
-        const Eigen::Vector3d& b = mesh_->corner(f, 1);
-        const Eigen::Vector3d& c = mesh_->corner(f, 2);
-        const Eigen::Vector3d face_low = a.cwiseMin(b).cwiseMin(c);
-        const Eigen::Vector3d face_high = a.cwiseMax(b).cwiseMax(c);
-        if (apart(face_low, face_high)) continue;
-        if (near_count > 0 && beyond_near(face_low, face_high)) continue;
-        if (oriented && face_apart_oriented(a, b, c)) continue;
-        if (skip && inside_skip(a) && inside_skip(b) && inside_skip(c)) continue;
-        if (visit(context, f)) return true;
-      }
-      continue;
-    }
-    stack[top++] = node.first;  // right child
-    stack[top++] = index + 1;   // left child
-  }
-  return false;
+  return visit_depth_first(
+      std::span(nodes_), is_leaf, right_child,
+      [&](const Node& node) {
+        if (apart(node.low, node.high) || (oriented && apart_oriented(node.low, node.high)))
+          return false;
+        if (near_count > 0 && beyond_near(node.low, node.high)) return false;
+        return !(skip && box_inside_skip(node.low, node.high));
+      },
+      [&](const Node& node) {
+        for (std::uint32_t k = node.first; k < node.first + node.count; ++k) {
+          const std::uint32_t f = order_[k];
+          const Eigen::Vector3d& a = mesh_->corner(f, 0);
+          const Eigen::Vector3d& b = mesh_->corner(f, 1);
+          const Eigen::Vector3d& c = mesh_->corner(f, 2);
+          const Eigen::Vector3d face_low = a.cwiseMin(b).cwiseMin(c);
+          const Eigen::Vector3d face_high = a.cwiseMax(b).cwiseMax(c);
+          if (apart(face_low, face_high)) continue;
+          if (near_count > 0 && beyond_near(face_low, face_high)) continue;
+          if (oriented && face_apart_oriented(a, b, c)) continue;
+          if (skip && inside_skip(a) && inside_skip(b) && inside_skip(c)) continue;
+          if (visit(context, f)) return true;
+        }
+        return false;
+      });
 }
 
 bool FaceBvh::visit_pairs(const FaceBvh& other, const Eigen::Matrix3d& R, const Eigen::Vector3d& T,

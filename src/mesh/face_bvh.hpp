@@ -77,6 +77,9 @@ class FaceBvh {
     std::uint32_t first = 0;  ///< leaf: first face in order_; inner: the right child (left = +1)
     std::uint32_t count = 0;  ///< faces of a leaf; 0 for an inner node
   };
+  /// visit_depth_first's leaf test and second child (an inner node's right child).
+  static bool is_leaf(const Node& node) { return node.count > 0; }
+  static std::uint32_t right_child(const Node& node) { return node.first; }
   std::uint32_t build(std::uint32_t first, std::uint32_t last,
                       const std::vector<Eigen::Vector3d>& centroids);
 

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "graspmap/core/ball_tree.hpp"
+#include "graspmap/core/depth_first.hpp"
 #include "graspmap/core/error.hpp"
 #include "graspmap/core/random.hpp"
 
@@ -84,6 +85,77 @@ TEST(BallTree, DegenerateInputs) {
   EXPECT_EQ(tree.nodes()[0].radius, 0.0);
   EXPECT_EQ(tree.nodes()[0].end, 40u);
   EXPECT_THROW(BallTree(same, 0), InputError);
+}
+
+/// A node of the hand-built hierarchies below: its second child's index, 0 for a leaf.
+struct TestNode {
+  std::uint32_t second = 0;
+};
+bool is_test_leaf(const TestNode& node) {
+  return node.second == 0;
+}
+std::uint32_t second_of(const TestNode& node) {
+  return node.second;
+}
+
+std::vector<std::uint32_t> leaves_visited(const std::vector<TestNode>& nodes, auto keep,
+                                          auto first_first) {
+  std::vector<std::uint32_t> leaves;
+  visit_depth_first(
+      std::span<const TestNode>(nodes), is_test_leaf, second_of,
+      [&](const TestNode& node) { return keep(static_cast<std::uint32_t>(&node - nodes.data())); },
+      [&](const TestNode& node) {
+        leaves.push_back(static_cast<std::uint32_t>(&node - nodes.data()));
+      },
+      first_first);
+  return leaves;
+}
+
+TEST(VisitDepthFirst, PrunesOrdersAndStops) {
+  // 0 -> (1, 4), 1 -> (2, 3), 4 -> (5, 6); 2, 3, 5 and 6 are leaves.
+  const std::vector<TestNode> nodes{{4}, {3}, {}, {}, {6}, {}, {}};
+  const auto all = [](std::uint32_t) { return true; };
+  EXPECT_EQ(leaves_visited(nodes, all, StoredChildOrder{}),
+            (std::vector<std::uint32_t>{2, 3, 5, 6}));
+  EXPECT_EQ(leaves_visited(
+                nodes, [](std::uint32_t index) { return index != 1; }, StoredChildOrder{}),
+            (std::vector<std::uint32_t>{5, 6}));
+  EXPECT_EQ(leaves_visited(nodes, all, [](const TestNode&, const TestNode&) { return false; }),
+            (std::vector<std::uint32_t>{6, 5, 3, 2}));
+  // A leaf callback returning true ends the search, and the call says so.
+  std::vector<std::uint32_t> seen;
+  const auto stop_at = [&](std::uint32_t last) {
+    seen.clear();
+    return visit_depth_first(
+        std::span<const TestNode>(nodes), is_test_leaf, second_of,
+        [](const TestNode&) { return true; },
+        [&](const TestNode& node) {
+          seen.push_back(static_cast<std::uint32_t>(&node - nodes.data()));
+          return seen.back() == last;
+        });
+  };
+  EXPECT_TRUE(stop_at(3));
+  EXPECT_EQ(seen, (std::vector<std::uint32_t>{2, 3}));
+  EXPECT_FALSE(stop_at(1));  // an inner node: no leaf stops it
+  EXPECT_EQ(seen, (std::vector<std::uint32_t>{2, 3, 5, 6}));
+  EXPECT_FALSE(visit_depth_first(
+      std::span<const TestNode>(), is_test_leaf, second_of, [](const TestNode&) { return true; },
+      [](const TestNode&) { return true; }));
+}
+
+TEST(VisitDepthFirst, DescendsAHierarchyOfTheDeepestSupportedDepth) {
+  // Inner nodes 0..D-1 in a chain of first children down to the leaf D, each inner node's
+  // second child a leaf stored after its first child's subtree (inner k's at 2D - k): in the
+  // stored order every second child waits on the stack while the chain is descended, the
+  // fullest the stack can be (D + 1 indices).
+  constexpr auto depth = static_cast<std::uint32_t>(kMaxTreeDepth);
+  std::vector<TestNode> nodes(2 * depth + 1);
+  for (std::uint32_t k = 0; k < depth; ++k) nodes[k].second = 2 * depth - k;
+  std::vector<std::uint32_t> expected;
+  for (std::uint32_t index = depth; index <= 2 * depth; ++index) expected.push_back(index);
+  EXPECT_EQ(leaves_visited(
+                nodes, [](std::uint32_t) { return true; }, StoredChildOrder{}),
+            expected);
 }
 
 }  // namespace

@@ -6,6 +6,8 @@
 
 #include <Eigen/Core>
 
+#include "graspmap/core/depth_first.hpp"
+
 namespace graspmap {
 
 /// A static hierarchy of bounding balls over a point set: each node's ball holds every point
@@ -37,21 +39,11 @@ class BallTree {
   /// purpose: a point of a rejected ball is never visited.
   template <class Keep, class Leaf>
   void visit(Keep&& keep, Leaf&& leaf) const {
-    if (nodes_.empty()) return;
-    std::uint32_t stack[64];
-    int top = 0;
-    stack[top++] = 0;
-    while (top > 0) {
-      const std::uint32_t index = stack[--top];
-      const Node& node = nodes_[index];
-      if (!keep(node.center, node.radius)) continue;
-      if (node.second == 0) {
-        leaf(node.begin, node.end);
-        continue;
-      }
-      stack[top++] = node.second;
-      stack[top++] = index + 1;
-    }
+    visit_depth_first(
+        nodes(), [](const Node& node) { return node.second == 0; },
+        [](const Node& node) { return node.second; },
+        [&](const Node& node) { return keep(node.center, node.radius); },
+        [&](const Node& node) { leaf(node.begin, node.end); });
   }
 
  private:
