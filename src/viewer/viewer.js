@@ -307,15 +307,17 @@
     }
     return group;
   }
-  function armFigure(points) {
+  function armFigure(frames) {
     const group = new THREE.Group();
     const rod = 0.012;
     const joint = new THREE.SphereGeometry(1.6 * rod, 16, 12);
     let previous = null;
-    for (let i = 0; i < points.length; i += 3) {
-      const p = new THREE.Vector3(points[i], points[i + 1], points[i + 2]);
+    for (let at = 0; at + 16 <= frames.length; at += 16) {
+      // The frame's origin: the translation column of the column-major 4 x 4.
+      const p = new THREE.Vector3(frames[at + 12], frames[at + 13], frames[at + 14]);
       const ball = new THREE.Mesh(joint, armMaterial);
       ball.position.copy(p);
+      ball.userData.joint = true;
       group.add(ball);
       if (previous && previous.distanceTo(p) > 1e-6) {
         const length = previous.distanceTo(p);
@@ -356,8 +358,9 @@
       shown.add(cone);
     }
     objectFrame.add(shown);
-    if (armLinks.length && g.arm_frames) shownArm = armModel(float32(g.arm_frames));
-    else shownArm = g.arm ? armFigure(float32(g.arm)) : null;
+    if (!g.arm_frames) shownArm = null;
+    else if (armLinks.length) shownArm = armModel(float32(g.arm_frames));
+    else shownArm = armFigure(float32(g.arm_frames));
     if (shownArm) scene.add(shownArm);
     for (const [k, item] of Array.from(list.children).entries())
       item.classList.toggle('selected', k === index);
@@ -612,6 +615,11 @@
     armLinks: () => (shownArm ? shownArm.children.filter((c) => c.name).map((c) => {
       c.updateMatrixWorld(true);
       return {name: c.name, matrix: c.matrixWorld.toArray()};
+    }) : []),
+    // The stick figure's joints (the link origins it is drawn through), world coordinates.
+    armJoints: () => (shownArm ? shownArm.children.filter((c) => c.userData.joint).map((c) => {
+      c.updateMatrixWorld(true);
+      return new THREE.Vector3().setFromMatrixPosition(c.matrixWorld).toArray();
     }) : []),
     showAttribute: showAttribute,
     attribute: () => (current >= 0 ? attributes[current].name : null),

@@ -76,12 +76,8 @@ ViewerGrasp viewer_grasp(const GraspRecord& record, const HandModel& hand,
                     record.normals,
                     record.fingers,
                     hand_mesh(hand, configuration_from_record(record, hand)),
-                    {},
                     {}};
-  if (arm && record.arm_joints) {
-    grasp.arm_frames = arm_frames(record, *arm);
-    for (const auto& frame : grasp.arm_frames) grasp.arm_points.push_back(frame.translation());
-  }
+  if (arm && record.arm_joints) grasp.arm_frames = arm_frames(record, *arm);
   return grasp;
 }
 

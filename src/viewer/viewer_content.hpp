@@ -42,10 +42,9 @@ struct ViewerGrasp {
   TriangleMesh hand;  ///< every link with geometry in the grasp's configuration, object frame
   /// With an arm: the frames of the arm chain's links (KinematicChain::path_links, base to tip)
   /// in its IK configuration for the grasp, in the arm's base frame; empty without. The page
-  /// poses ViewerArm's link meshes by them.
+  /// poses ViewerArm's link meshes by them, or for an arm without link geometry draws a stick
+  /// figure through their origins.
   std::vector<Eigen::Isometry3d> arm_frames;
-  /// The origins of those frames, the stick figure drawn for an arm without link geometry.
-  std::vector<Eigen::Vector3d> arm_points;
 };
 
 /// One link of an arm chain's path with geometry, meshed once in its own frame.
@@ -91,7 +90,8 @@ struct ViewerContent {
   std::string hand_name;
   nlohmann::json stats;  ///< plan --stats object (its "funnel" is charted), or null
   std::optional<ViewerCapability> capability;
-  /// The arm's link geometry, drawn in each grasp's arm_frames; none: the stick figure.
+  /// The arm's link geometry, drawn in each grasp's arm_frames; none (or no link with
+  /// geometry): the stick figure through the frames' origins.
   std::optional<ViewerArm> arm;
   /// Where the object (and its grasps) sit in the arm's base frame; none: the object frame is
   /// the scene's.
@@ -104,8 +104,8 @@ struct ViewerContent {
 HandConfiguration configuration_from_record(const GraspRecord& record, const HandModel& hand);
 
 /// The record with its hand meshed in its configuration (hand_mesh, the scene export's path)
-/// and, with `arm` and a record planned for it ("arm_joints"), the arm's link frames and
-/// origins by forward kinematics. InputError naming a joint the record lacks.
+/// and, with `arm` and a record planned for it ("arm_joints"), the arm's link frames by forward
+/// kinematics. InputError naming a joint the record lacks.
 ViewerGrasp viewer_grasp(const GraspRecord& record, const HandModel& hand,
                          const KinematicChain* arm = nullptr);
 

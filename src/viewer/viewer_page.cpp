@@ -79,8 +79,6 @@ nlohmann::json grasp_json(const ViewerGrasp& grasp) {
       {"points", vertices_base64(grasp.points)},
       {"normals", vertices_base64(grasp.normals)},
       {"hand", mesh_json(grasp.hand)},
-      {"arm", grasp.arm_points.empty() ? nlohmann::json(nullptr)
-                                       : nlohmann::json(vertices_base64(grasp.arm_points))},
       {"arm_frames", grasp.arm_frames.empty() ? nlohmann::json(nullptr)
                                               : nlohmann::json(frames_base64(grasp.arm_frames))}};
 }

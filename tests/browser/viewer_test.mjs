@@ -57,10 +57,13 @@ const stats = JSON.parse(fs.readFileSync(file('stats.json'), 'utf8'));
 const fmt = (x) => (Math.abs(x) >= 1e4 || (x !== 0 && Math.abs(x) < 1e-3))
                        ? x.toExponential(3) : Number(x.toPrecision(4)).toString();
 // The page's own data block, decoded here (Node's base64, not the page's atob path).
-const html = fs.readFileSync(file('mug.html'), 'utf8');
-const opening = '<script type="application/json" id="graspmap-data">';
-const block = html.slice(html.indexOf(opening) + opening.length);
-const data = JSON.parse(block.slice(0, block.indexOf('</script>')));
+const dataOf = (name) => {
+  const html = fs.readFileSync(file(name), 'utf8');
+  const opening = '<script type="application/json" id="graspmap-data">';
+  const block = html.slice(html.indexOf(opening) + opening.length);
+  return JSON.parse(block.slice(0, block.indexOf('</script>')));
+};
+const data = dataOf('mug.html');
 const float32 = (b64) => {
   const bytes = Buffer.from(b64, 'base64');
   return new Float32Array(bytes.buffer.slice(bytes.byteOffset, bytes.byteOffset + bytes.length));
@@ -184,9 +187,7 @@ try {
   // The glyphs: one instance per voxel with a shape (as `capmap info` counts them), each placed
   // and coloured as the page's data block says, read back from the instanced meshes' buffers.
   const armInfo = JSON.parse(run(['capmap', 'info', file('arm.h5')]));
-  const reachHtml = fs.readFileSync(file('reach.html'), 'utf8');
-  const reachBlock = reachHtml.slice(reachHtml.indexOf(opening) + opening.length);
-  const reachData = JSON.parse(reachBlock.slice(0, reachBlock.indexOf('</script>')));
+  const reachData = dataOf('reach.html');
   const capability = reachData.capability;
   // The arm: each link's mesh of the data block, placed at the selected grasp's frame of it.
   const drawnLinks = await reach.evaluate(() => window.graspmapViewer.armLinks());
@@ -315,6 +316,32 @@ try {
         `the slice at the bottom draws ${bare.drawn} glyphs (the bottom layer), and with the arm, hand and object they fill ${(100 * notBackground(armScene)).toFixed(1)}% of the view`);
   if (shots) await reach.screenshot({path: path.join(shots, 'viewer-reach-arm.png')});
   check(errors.length === 0, 'no console error on the workspace page' + (errors.length ? ': ' + errors.join(' | ') : ''));
+
+  // An arm without link geometry (the shipped iiwa's URDF with its shapes taken out): the
+  // selected grasp's arm as a stick figure, a joint at each of its link frames' origins.
+  const bareArm = fs.readFileSync(new URL('../../data/arms/iiwa14.urdf', import.meta.url), 'utf8')
+                      .replace(/<(visual|collision)>[\s\S]*?<\/\1>/g, '');
+  fs.writeFileSync(file('bare_arm.urdf'), bareArm);
+  run(['view', '--object', 'mug', ...pose, '--arm', file('bare_arm.urdf'), '--base', 'base_link',
+       '--tip', 'flange', '--grasps', file('reach.jsonl'), '--out', file('stick.html')]);
+  const stick = await browser.newPage();
+  await stick.setViewport({width: 1000, height: 700});
+  const stickErrors = [];
+  stick.on('console', (m) => { if (m.type() === 'error') stickErrors.push(m.text()); });
+  stick.on('pageerror', (e) => stickErrors.push(String(e)));
+  await stick.goto('file://' + file('stick.html'), {waitUntil: 'load'});
+  await stick.waitForFunction(() => window.graspmapViewer && window.graspmapViewer.ready,
+                              {timeout: 20000});
+  const stickData = dataOf('stick.html');
+  const origins = float32(stickData.grasps[0].arm_frames);
+  const joints = await stick.evaluate(() => window.graspmapViewer.armJoints());
+  const stickMeshes = await stick.evaluate(() => window.graspmapViewer.armLinks());
+  const offOrigin = joints.filter((p, i) => p.some((x, k) => Math.abs(x - origins[16 * i + 12 + k]) > 1e-6));
+  check(stickData.arm_links.length === 0 && stickMeshes.length === 0 &&
+        await stick.evaluate(() => window.graspmapViewer.armShown()) &&
+        joints.length === origins.length / 16 && joints.length > 2 && offOrigin.length === 0,
+        `an arm without link geometry: a stick figure of ${joints.length} joints at the grasp's ${origins.length / 16} link origins, ${stickMeshes.length} link meshes`);
+  check(stickErrors.length === 0, 'no console error on the stick-figure page' + (stickErrors.length ? ': ' + stickErrors.join(' | ') : ''));
 
   // The plot pages (bench --plot, capmap export --plot): small runs on the map above.
   const small = ['--map-grasps', '5', '--grasps', '2', '--cache-dir', file('cache')];

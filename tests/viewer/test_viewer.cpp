@@ -230,15 +230,10 @@ TEST(ViewerGrasps, TheArmPostureIsItsForwardKinematics) {
   for (int i = chain.dof() - 1; i >= 0; --i)  // order must not matter: looked up by name
     record.arm_joints->emplace_back(names[static_cast<std::size_t>(i)], q[i]);
   const ViewerGrasp shown = viewer_grasp(record, *hand, &chain);
-  ASSERT_EQ(shown.arm_points.size(), chain.path_links().size());
-  EXPECT_LT(shown.arm_points.front().norm(), 1e-12);  // the base link at the base frame
-  EXPECT_TRUE(shown.arm_points.back().isApprox(chain.forward(q).translation(), 1e-12));
   ASSERT_EQ(shown.arm_frames.size(), chain.path_links().size());
+  EXPECT_TRUE(shown.arm_frames.front().isApprox(Eigen::Isometry3d::Identity(), 1e-12));  // base
   EXPECT_TRUE(shown.arm_frames.back().isApprox(chain.forward(q), 1e-12));
-  for (std::size_t i = 0; i < shown.arm_frames.size(); ++i)
-    EXPECT_TRUE(shown.arm_frames[i].translation().isApprox(shown.arm_points[i], 1e-15));
-  EXPECT_TRUE(viewer_grasp(record, *hand).arm_points.empty());  // no arm given
-  EXPECT_TRUE(viewer_grasp(record, *hand).arm_frames.empty());
+  EXPECT_TRUE(viewer_grasp(record, *hand).arm_frames.empty());  // no arm given
   record.arm_joints->pop_back();
   EXPECT_THROW(viewer_grasp(record, *hand, &chain), InputError);
 }
@@ -315,6 +310,55 @@ TEST(ViewerArm, LinksWhoseVisualMeshesAreMissingAreDrawnFromTheirCollisionGeomet
   EXPECT_NE(shown.warnings[1].find("arm link c is not drawn"), std::string::npos)
       << shown.warnings[1];
   EXPECT_NE(shown.warnings[1].find("missing_c.stl"), std::string::npos);
+}
+
+TEST(ViewerArm, AnArmWithoutLinkGeometryIsDrawnThroughItsFramesOrigins) {
+  // No link with geometry: the page has no link meshes and draws the grasp's arm as a stick
+  // figure through the origins of its link frames (viewer.js armFigure: each frame's
+  // translation column), the one array per grasp for both drawings.
+  const std::string urdf = R"(<robot name="r">
+  <link name="a"/><link name="b"/><link name="c"/>
+  <joint name="j1" type="revolute"><parent link="a"/><child link="b"/><origin xyz="0 0 0.3"/>
+    <axis xyz="0 1 0"/><limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
+  <joint name="j2" type="revolute"><parent link="b"/><child link="c"/><origin xyz="0.2 0 0.1"/>
+    <axis xyz="0 0 1"/><limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
+</robot>)";
+  const auto model = std::make_shared<const KinematicModel>(
+      KinematicModel::from_urdf_string(urdf, "r.urdf", std::filesystem::path(".")));
+  const KinematicChain chain(model, "a", "c");
+  ViewerContent content;
+  content.arm = viewer_arm(chain);
+  EXPECT_TRUE(content.arm->links.empty());
+  const auto hand = HandModel::load_default();
+  GraspRecord record;
+  record.palm_pose = {0, 0, 0, 0, 0, 0, 1};
+  record.joints = named_posture(*hand, "middle").named_joints(*hand);
+  record.arm_joints.emplace();
+  record.arm_joints->emplace_back("j1", 0.4);
+  record.arm_joints->emplace_back("j2", -0.3);
+  content.grasps.push_back(viewer_grasp(record, *hand, &chain));
+  record.arm_joints.reset();
+  content.grasps.push_back(viewer_grasp(record, *hand, &chain));  // not planned for an arm
+  content.grasps.back().attempt = 1;
+  const nlohmann::json data = viewer_data(content);
+  EXPECT_TRUE(data["arm_links"].empty());
+  const nlohmann::json& grasp = data["grasps"][0];
+  EXPECT_FALSE(grasp.contains("arm"));
+  JointVector q(2);
+  q << 0.4, -0.3;
+  std::vector<Eigen::Isometry3d> expected;
+  chain.forward_links(q, expected);
+  ASSERT_EQ(expected.size(), 3u);
+  const std::vector<float> frames = decode_array<float>(grasp["arm_frames"]);
+  ASSERT_EQ(frames.size(), 16 * expected.size());
+  for (std::size_t i = 0; i < expected.size(); ++i)
+    for (int r = 0; r < 3; ++r)
+      EXPECT_EQ(frames[16 * i + 12 + r], static_cast<float>(expected[i].translation()[r]))
+          << i << " " << r;
+  // Three distinct origins: a figure of two rods.
+  EXPECT_GT((expected[1].translation() - expected[0].translation()).norm(), 0.1);
+  EXPECT_GT((expected[2].translation() - expected[1].translation()).norm(), 0.1);
+  EXPECT_TRUE(data["grasps"][1]["arm_frames"].is_null());  // no arm drawn
 }
 
 TEST(ViewerGrasps, ARecordPosesTheHandAsItsConfigurationDoes) {
