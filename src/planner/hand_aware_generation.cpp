@@ -12,7 +12,7 @@
 namespace graspmap {
 
 namespace {
-enum Counter : std::size_t { kPalmInObject, kNoContact };
+enum Counter : std::size_t { kPalmInObject, kAnchorFingerInObject, kNoContact };
 /// The screen accepts pads up to this factor below the cone's cosine: the field's gradient is
 /// only near the exact normal (cos 26.6 deg = 0.894 becomes 0.805, about 36 deg).
 constexpr double kConeSlack = 0.9;
@@ -407,8 +407,21 @@ void HandAwareGenerationStage::choose_search_budget(const std::vector<PilotTrial
     search_budget_ = best * window;
 }
 
+std::size_t HandAwareGenerationStage::rejection_counter(Placement placement) {
+  switch (placement) {
+    case Placement::kPalmInObject:
+      return kPalmInObject;
+    case Placement::kAnchorFingerInObject:
+      return kAnchorFingerInObject;
+    case Placement::kNoContact:
+    case Placement::kPlaced:
+      break;
+  }
+  return kNoContact;
+}
+
 std::vector<std::string> HandAwareGenerationStage::counters() const {
-  return {"palm_in_object", "no_contact"};
+  return {"palm_in_object", "anchor_finger_in_object", "no_contact"};
 }
 
 bool HandAwareGenerationStage::clear(std::span<const Eigen::Vector3d> centers,
@@ -658,10 +671,18 @@ HandAwareGenerationStage::Placement HandAwareGenerationStage::place(
   const Eigen::Isometry3d palm = anchor_palm(anchor_sample, anchor, point, normal, roll);
   palm_proxy_centers(palm, work.proxies);
   if (!clear(work.proxies, palm_proxy_radii_)) return Placement::kPalmInObject;
+  // The anchor finger's links, as every other finger's in draw_touching: unchecked, they cut
+  // into the object in 49 of the Allegro's 89 robust candidates on the martini, which the
+  // configuration then lost (docs/BENCHMARKS.md, "Session 20").
+  const std::vector<Eigen::Vector3d>& anchor_spheres =
+      finger_spheres(anchor, anchor_sample, palm, work.spheres);
+  if (!clear(std::span(anchor_spheres).first(anchor_spheres.size() - 1),
+             finger_proxy_radii_[anchor]))
+    return Placement::kAnchorFingerInObject;
   work.chosen.assign(fingers, {});
   work.used_fallback = false;
   work.searches.clear();
-  if (apart_) finger_spheres(anchor, anchor_sample, palm, work.chosen[anchor]);
+  if (apart_) work.chosen[anchor] = anchor_spheres;
   for (std::size_t f = 0; f < fingers; ++f) {
     if (f == anchor) {
       contacts[f] = {point, normal, face};
@@ -686,7 +707,7 @@ bool HandAwareGenerationStage::process(GraspCandidate& candidate, StageScratch* 
   const double roll = 2.0 * std::numbers::pi * rng.uniform();
   const Placement placement = place(face, point, anchor, roll, candidate.contacts, scratch, rng);
   if (placement != Placement::kPlaced) {
-    ++candidate.stage_counters[placement == Placement::kPalmInObject ? kPalmInObject : kNoContact];
+    ++candidate.stage_counters[rejection_counter(placement)];
     candidate.contacts.clear();
     return false;
   }

@@ -15,6 +15,7 @@
 #include "grasp_json.hpp"
 #include "grasp_verifier.hpp"
 #include "graspmap/core/error.hpp"
+#include "graspmap/hand/clearance_proxies.hpp"
 #include "graspmap/mesh/builtin_objects.hpp"
 #include "graspmap/mesh/mesh_io.hpp"
 #include "graspmap/mesh/surface_locator.hpp"
@@ -202,8 +203,10 @@ TEST_P(ProposalGaps, ProposalsAreContactsTheStartNearlyTakes) {
     if (!stage.process(candidate, scratch.get(), rng)) {
       EXPECT_TRUE(candidate.contacts.empty());
       EXPECT_FALSE(candidate.hand_start.has_value());
-      // One reason: palm_in_object or no_contact.
-      EXPECT_EQ(candidate.stage_counters[0] + candidate.stage_counters[1], 1u);
+      // One reason: palm_in_object, anchor_finger_in_object or no_contact.
+      EXPECT_EQ(
+          candidate.stage_counters[0] + candidate.stage_counters[1] + candidate.stage_counters[2],
+          1u);
       continue;
     }
     ++accepted;
@@ -262,6 +265,56 @@ INSTANTIATE_TEST_SUITE_P(HandAware, ProposalGaps,
                                                    0.0},
                                            GapCase{HandAwareOptions{}.fallback_touch_tolerance,
                                                    HandAwareOptions{}.fallback_min_share}));
+
+// Every finger's links clear the object in every proposal, the anchor finger's too, by forward
+// kinematics of the proposal's start through each finger chain and the clearance proxies in their
+// link frames (not the stage's precomputed library frames), each proxy sphere cutting into the
+// object by no more than the clearance slack on the distance field. The Allegro on the martini:
+// before the anchor finger was checked, its links cut into the object in most proposals there.
+TEST(HandAware, EveryFingersLinksClearTheObjectInEveryProposal) {
+  const auto mesh = builtin("martini");
+  const auto hand = HandModel::load_named("allegro");
+  const PlanningContext context = PlanningContext::create(mesh, hand, hand_setup());
+  const HandAwareGenerationStage stage(context.mesh, context.locator, context.distance_field,
+                                       std::make_shared<const UniformFaceSampler>(*mesh),
+                                       context.configurator, *context.evaluator);
+  const double slack = stage.options().clearance_slack;
+  const std::vector<ClearanceProxy> proxies = clearance_proxies(*hand);
+  const auto scratch = stage.make_scratch();
+  GraspCandidate candidate;
+  std::size_t proposals = 0, anchor_rejections = 0, checked = 0;
+  std::vector<Eigen::Isometry3d> frames;
+  const std::uint64_t attempts = test::scaled_count(1500, 5);
+  for (std::uint64_t attempt = 0; attempt < attempts; ++attempt) {
+    Rng rng = Rng::stream(23, attempt);
+    candidate.reset();
+    if (!stage.process(candidate, scratch.get(), rng)) {
+      anchor_rejections += candidate.stage_counters[1];
+      continue;
+    }
+    ++proposals;
+    const HandStart& start = *candidate.hand_start;
+    std::size_t offset = 0;
+    for (std::size_t f = 0; f < hand->num_fingers(); ++f) {
+      const Finger& finger = hand->fingers()[f];
+      const JointVector q = Eigen::Map<const JointVector>(
+          start.joints.data() + offset, static_cast<Eigen::Index>(finger.chain.dof()));
+      offset += static_cast<std::size_t>(finger.chain.dof());
+      finger.chain.forward_links(q, frames);
+      for (const ClearanceProxy& proxy : proxies) {
+        if (proxy.finger != static_cast<int>(f)) continue;
+        const Eigen::Vector3d center =
+            start.palm_in_object * frames[proxy.path_link] * proxy.center;
+        EXPECT_GE(context.distance_field->distance(center), proxy.radius - slack - 1e-12)
+            << "attempt " << attempt << " finger " << f << " link " << proxy.path_link;
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(proposals, 0u);
+  EXPECT_GT(checked, proposals * hand->num_fingers());
+  EXPECT_GT(anchor_rejections, 0u) << "the martini's stem makes anchor fingers cut into it";
+}
 
 // The ball tree over the library rules out only samples the per-sample screen rejects: with it
 // and without it (every sample of every window tested) the stage proposes the same contacts,

@@ -113,8 +113,8 @@ struct FingerSearch {
 ///    the object; the contact is the surface
 ///    point below the sphere's centre (down the field's gradient, then the exact nearest
 ///    surface point there), within touch_tolerance of touching. The proposal is rejected when the
-///    palm itself cuts into the object ("palm_in_object") or a finger has no such sample
-///    ("no_contact").
+///    palm itself cuts into the object ("palm_in_object"), the anchor finger's links do
+///    ("anchor_finger_in_object"), or a finger has no such sample ("no_contact").
 /// The contacts are finger-ordered, and the palm pose with each finger's sample joints goes on
 /// in the candidate as the hand configuration's start (GraspCandidate::hand_start), so the
 /// configurator refines instead of searching. A rejected proposal leaves no contacts.
@@ -165,7 +165,9 @@ class HandAwareGenerationStage final : public PlannerStage {
   /// deferred samples unscreened.
   void screen_sample(std::size_t finger, const Eigen::Isometry3d& palm, std::size_t k, bool defer,
                      StageScratch& scratch) const;
-  enum class Placement { kPlaced, kPalmInObject, kNoContact };
+  enum class Placement { kPlaced, kPalmInObject, kAnchorFingerInObject, kNoContact };
+  /// The counter (an index into counters()) of a placement that gave no proposal.
+  static std::size_t rejection_counter(Placement placement);
   /// The proposal of anchor `anchor_index` at `point` on `face`, rolled by `roll`: the palm
   /// pose, then every other finger's contact (writes `contacts`, and the samples and palm pose
   /// to the scratch).
