@@ -5,6 +5,7 @@
 #include "graspmap/core/error.hpp"
 #include "graspmap/core/fnv1a.hpp"
 #include "graspmap/core/timing.hpp"
+#include "graspmap/core/work_group.hpp"
 #include "graspmap/grasp_map/grasp_map_file.hpp"
 
 namespace graspmap {
@@ -87,6 +88,12 @@ std::filesystem::path grasp_map_cache_path(const PlanningContext& context,
   return cache_dir / (name + "-" + hex16(fnv1a(grasp_map_cache_key(context, options))) + ".h5");
 }
 
+std::filesystem::path grasp_map_cache_checkpoint(const std::filesystem::path& file) {
+  std::filesystem::path checkpoint = file;
+  checkpoint += ".checkpoint";
+  return checkpoint;
+}
+
 GraspMap cached_grasp_map(const PlanningContext& context, const GraspMapBuildOptions& options,
                           const std::filesystem::path& cache_dir, const std::string& label,
                           GraspMapCacheInfo* info) {
@@ -113,11 +120,21 @@ GraspMap cached_grasp_map(const PlanningContext& context, const GraspMapBuildOpt
       outcome.rebuild_reason = e.what();
     }
   }
+  // Checkpointed under the full key, so a build of hours survives the process (bench table1
+  // with the paper's 20,000-grasp maps).
+  GraspMapBuildOptions build = options;
+  build.checkpoint = grasp_map_cache_checkpoint(outcome.file);
+  build.checkpoint_key = grasp_map_cache_key(context, options);
   const Stopwatch clock;
-  GraspMap map = build_grasp_map(context, options);
+  SingleProcess alone;
+  GraspMapBuildReport report;
+  GraspMap map = *build_grasp_map(context, build, alone, &report);
   outcome.build_seconds = clock.seconds();
   outcome.built = true;
+  outcome.resumed_attempts = report.resumed_attempts;
+  outcome.resumed_grasps = report.resumed_grasps;
   save_grasp_map(map, outcome.file);
+  std::filesystem::remove(build.checkpoint, ec);
   return map;
 }
 

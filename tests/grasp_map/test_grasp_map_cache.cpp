@@ -3,8 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
+
 #include "grasp_map_file_edits.hpp"
 #include "graspmap/core/atomic_file.hpp"
+#include "graspmap/core/cancelled.hpp"
 #include "graspmap/core/error.hpp"
 #include "graspmap/grasp_map/grasp_map_file.hpp"
 #include "graspmap/hand/hand_model.hpp"
@@ -112,6 +115,53 @@ TEST_F(GraspMapCacheTest, BuildsOnceThenReusesAndRebuildsDamagedOrStaleFiles) {
   // The cache folder must be a folder.
   test::write_bytes(dir.parent_path() / "file", "x");
   EXPECT_THROW(cached_grasp_map(*context_, build, dir.parent_path() / "file", "sphere"), FileError);
+}
+
+// A build of hours (the paper's 20,000-grasp maps) must survive its process: a stopped build
+// leaves its checkpoint beside the cache file, the next call resumes it and stores the same map
+// as an uninterrupted build, then removes the checkpoint. A checkpoint of another key (here
+// another seed's, renamed) is not resumed.
+TEST_F(GraspMapCacheTest, AStoppedBuildResumesFromItsCheckpointToTheSameMap) {
+  const std::filesystem::path dir = test::temp_dir("graspmap_cache_resume") / "maps";
+  GraspMapBuildOptions build = options(31);
+  build.grasps = 12;
+  const GraspMap uninterrupted = build_grasp_map(*context_, build);
+
+  GraspMapBuildOptions first = build;
+  first.checkpoint_seconds = 0.0;  // after every round
+  std::atomic<bool> stop{false};
+  first.on_progress = [&](std::size_t found, std::uint64_t) {
+    if (found >= 4) stop = true;
+  };
+  first.stop_requested = [&] { return stop.load(); };
+  const std::filesystem::path file = grasp_map_cache_path(*context_, build, dir, "sphere");
+  const std::filesystem::path checkpoint = grasp_map_cache_checkpoint(file);
+  EXPECT_EQ(checkpoint.string(), file.string() + ".checkpoint");
+  EXPECT_THROW(cached_grasp_map(*context_, first, dir, "sphere"), Cancelled);
+  EXPECT_FALSE(std::filesystem::exists(file));
+  ASSERT_TRUE(std::filesystem::exists(checkpoint));
+
+  GraspMapCacheInfo info;
+  EXPECT_TRUE(cached_grasp_map(*context_, build, dir, "sphere", &info) == uninterrupted);
+  EXPECT_TRUE(info.built);
+  EXPECT_GT(info.resumed_attempts, 0u);
+  EXPECT_GE(info.resumed_grasps, 4u);
+  EXPECT_FALSE(std::filesystem::exists(checkpoint));
+  EXPECT_TRUE(load_grasp_map(file, *context_->mesh) == uninterrupted);
+
+  // Another seed's checkpoint under this file's name: started afresh, still the right map.
+  GraspMapBuildOptions seed32 = first;
+  seed32.seed = 32;
+  stop = false;
+  EXPECT_THROW(cached_grasp_map(*context_, seed32, dir, "sphere"), Cancelled);
+  const std::filesystem::path other =
+      grasp_map_cache_checkpoint(grasp_map_cache_path(*context_, seed32, dir, "sphere"));
+  ASSERT_TRUE(std::filesystem::exists(other));
+  std::filesystem::remove(file);
+  std::filesystem::rename(other, checkpoint);
+  EXPECT_TRUE(cached_grasp_map(*context_, build, dir, "sphere", &info) == uninterrupted);
+  EXPECT_EQ(info.resumed_attempts, 0u);
+  EXPECT_FALSE(std::filesystem::exists(checkpoint));
 }
 
 }  // namespace

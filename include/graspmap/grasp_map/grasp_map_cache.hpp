@@ -27,7 +27,14 @@ struct GraspMapCacheInfo {
   /// The legacy format version (1-4) of a cache file upgraded in place to the current one; 0
   /// when none was.
   int upgraded_from = 0;
+  /// What the build took over from an interrupted earlier build's checkpoint (0 when it started
+  /// afresh or the map was reused).
+  std::uint64_t resumed_attempts = 0;
+  std::size_t resumed_grasps = 0;
 };
+
+/// The checkpoint of the build of cache file `file`: `file` with ".checkpoint" appended.
+std::filesystem::path grasp_map_cache_checkpoint(const std::filesystem::path& file);
 
 /// The text the cache is keyed by: the mesh (content hash, faces), the map parameters (hand and
 /// its fingerprint, friction, metric) and every other planner setting that changes which grasps
@@ -51,7 +58,11 @@ std::filesystem::path grasp_map_cache_path(const PlanningContext& context,
 /// grasps), else built with build_grasp_map and written there atomically (a damaged, truncated
 /// or stale file is rebuilt and replaced; one of a legacy format, written by an older graspmap
 /// into this folder, is trusted and upgraded in place, upgrade_grasp_map). Creates `cache_dir`;
-/// FileError when it cannot.
+/// FileError when it cannot. A build checkpoints its progress every options.checkpoint_seconds
+/// in grasp_map_cache_checkpoint(file) (options.checkpoint is not used), keyed by
+/// grasp_map_cache_key, and resumes from it: a build killed or stopped (options.stop_requested:
+/// Cancelled after a last checkpoint) continues where it was when called again, and gives the
+/// same map bit for bit as one uninterrupted build. The checkpoint goes once the map is stored.
 GraspMap cached_grasp_map(const PlanningContext& context, const GraspMapBuildOptions& options,
                           const std::filesystem::path& cache_dir, const std::string& label = "map",
                           GraspMapCacheInfo* info = nullptr);
