@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <sstream>
 
 #include "graspmap/core/error.hpp"
@@ -25,6 +26,7 @@ PlanResult run_planner(const PlanningContext& context, std::shared_ptr<const Fac
   plan.count = options.grasps;
   plan.seed = options.seed + seed_offset;
   plan.threads = options.threads;
+  plan.stop_requested = options.stop_requested;
   if (options.on_progress)
     plan.on_progress = [&](std::size_t found, std::uint64_t) {
       options.on_progress(task, found, options.grasps);
@@ -77,6 +79,7 @@ std::vector<Table1Row> run_table1_benchmark(const Table1Options& options) {
     build.grasps = options.map_grasps;
     build.seed = options.seed;
     build.threads = options.threads;
+    build.stop_requested = options.stop_requested;
     const std::string map_task = object + ": grasp map";
     if (options.on_progress)
       build.on_progress = [&](std::size_t found, std::uint64_t) {
@@ -91,8 +94,13 @@ std::vector<Table1Row> run_table1_benchmark(const Table1Options& options) {
     const GraspMap map = cached_grasp_map(context, build, options.cache_dir, label, &row.map_file);
     if (!row.map_file.rebuild_reason.empty())
       note(object + ": rebuilt the cached map: " + row.map_file.rebuild_reason);
-    char built[64];
+    char built[160];
     std::snprintf(built, sizeof built, ": built the map in %.1f s", row.map_file.build_seconds);
+    if (row.map_file.resumed_attempts > 0)
+      std::snprintf(built + std::strlen(built), sizeof built - std::strlen(built),
+                    " (resumed from its checkpoint at %zu grasps, %llu attempts)",
+                    row.map_file.resumed_grasps,
+                    static_cast<unsigned long long>(row.map_file.resumed_attempts));
     note(object + (row.map_file.built ? built : ": reused the cached map"));
     row.map_grasps = map.grasps();
     row.map_attempts = map.attempts();

@@ -5,6 +5,8 @@
 #include "bench_plots.hpp"
 #include "cli_common.hpp"
 #include "graspmap/bench/table1_benchmark.hpp"
+#include "graspmap/core/cancelled.hpp"
+#include "graspmap/core/error.hpp"
 #include "graspmap/core/progress.hpp"
 #include "graspmap_cli.hpp"
 
@@ -59,7 +61,19 @@ void run_table1(Table1Args& args) {
     progress.finish();
     note(line);
   };
-  const std::vector<Table1Row> rows = run_table1_benchmark(options);
+  options.stop_requested = stop_signalled;
+  std::vector<Table1Row> rows;
+  try {
+    // Ctrl-C or SIGTERM: a map build writes a last checkpoint (beside its cache file) and stops.
+    const StopOnSignal stop_on_signal;
+    rows = run_table1_benchmark(options);
+  } catch (const Cancelled&) {
+    progress.finish();
+    throw Error(
+        "bench table1 interrupted; a map build's progress is kept beside its cache file "
+        "in " +
+        args.cache_dir + ", rerun the same command to resume");
+  }
   progress.finish();
   std::cout << table1_markdown(rows, options) << std::flush;
   const nlohmann::json json = table1_json(rows, options);

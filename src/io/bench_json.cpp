@@ -107,6 +107,8 @@ nlohmann::json table1_json(const std::vector<Table1Row>& rows, const Table1Optio
                               {"built", row.map_file.built},
                               {"rebuild_reason", row.map_file.rebuild_reason},
                               {"build_seconds", row.map_file.build_seconds},
+                              {"resumed_attempts", row.map_file.resumed_attempts},
+                              {"resumed_grasps", row.map_file.resumed_grasps},
                               {"grasps", row.map_grasps},
                               {"attempts", row.map_attempts},
                               {"coverage", row.map_coverage}}},

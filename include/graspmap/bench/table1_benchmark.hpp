@@ -32,6 +32,9 @@ struct Table1Options : BenchmarkOptions {
   /// (task, done, total) while a map is built ("sphere: grasp map") or a planner runs
   /// ("sphere: original", "sphere: grasp map planner"); called from the planning thread.
   std::function<void(const std::string&, std::size_t, std::size_t)> on_progress;
+  /// True stops the run (Cancelled is thrown); a map build stopped so keeps its checkpoint
+  /// (cached_grasp_map), and the next run resumes it.
+  std::function<bool()> stop_requested;
 };
 
 struct Table1Row {
