@@ -7,6 +7,7 @@
 #include "graspmap/core/timing.hpp"
 #include "graspmap/core/work_group.hpp"
 #include "graspmap/grasp_map/grasp_map_file.hpp"
+#include "graspmap/planner/hand_aware_generation.hpp"
 
 namespace graspmap {
 
@@ -71,7 +72,8 @@ std::string grasp_map_cache_key(const PlanningContext& context,
         << s.hand_aware.anchor_fraction << ' ' << s.hand_aware.max_finger_samples << ' '
         << s.hand_aware.finger_gap << ' ' << s.hand_aware.fallback_touch_tolerance << ' '
         << s.hand_aware.fallback_min_share << ' ' << s.hand_aware.search_budget_gain << ' '
-        << s.hand_aware.anchor_pilot_trials << ' ' << s.hand_aware.anchor_pilot_quality << '\n';
+        << s.hand_aware.anchor_pilot_trials << ' ' << s.hand_aware.anchor_pilot_quality
+        << "\nhand_sampler_revision " << kHandSamplerRevision << '\n';
   return key.str();
 }
 

@@ -85,6 +85,12 @@ struct HandAwareOptions {
   void validate() const;
 };
 
+/// Revision of the hand-aware sampler's behaviour: raised whenever a change alters its proposals
+/// for the same options and seed, so that caches of its output (grasp maps built with it) are
+/// rebuilt. 1: up to 2026-12-24 (session 19). 2: the anchor finger's links checked against the
+/// object (anchor_finger_in_object).
+inline constexpr int kHandSamplerRevision = 2;
+
 namespace hand_aware_detail {
 /// One finger's search within the touch tolerance: the library windows it screened, and whether
 /// it found a sample there.
