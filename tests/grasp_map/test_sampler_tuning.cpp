@@ -241,32 +241,39 @@ TEST(SamplerTuning, TrialsAreWhatThePlannerGivesAndTheBestIsTheBestFeasible) {
                                      result.start_held_out_attempts_per_grasp());
 }
 
-/// Runs that cannot complete (40 attempts for 8 grasps, fewer than any set needs) make no set
-/// feasible: the start stays the best, although other sets found their few grasps in fewer attempts
-/// each, and nothing is stored. The search floor is capped at all of the planner without the map's
-/// clusters however large the margin.
+/// Runs that cannot complete (a few dozen attempts for 8 grasps, fewer than any set needs) make
+/// no set feasible: the start stays the best, although other sets found their few grasps in fewer
+/// attempts each, and nothing is stored. The search floor is capped at all of the planner without
+/// the map's clusters however large the margin. The first attempt limit (of a few, all too small
+/// for 8 grasps) at which some set beats the start is the case looked at: which limit reaches it
+/// depends on the sampler's draws, not on the rule tested.
 TEST(SamplerTuning, NoFeasibleSetKeepsTheStart) {
-  SamplerTuningOptions options = small_search(1);
-  options.max_attempts = 40;
-  options.min_cluster_ratio = 1.0;
-  options.cluster_margin = 0.5;
   GraspMapSamplerOptions start;
   start.theta_max_quality = 3.0;  // not the defaults, so that "the start" is told apart
-  const SamplerTuningResult result =
-      tune_grasp_map_sampler(mug_context(), mug_map(), start, options);
-  for (std::size_t k = 0; k < 2; ++k)
-    EXPECT_EQ(result.min_clusters_training[k], result.without_map_training[k].palm_pose_clusters);
-  ASSERT_EQ(result.candidates.size(), 6u);
-  bool a_set_beat_the_start = false;
-  for (const SamplerCandidate& candidate : result.candidates) {
-    EXPECT_FALSE(candidate.feasible);
-    a_set_beat_the_start = a_set_beat_the_start || candidate.attempts_per_grasp() <
-                                                       result.candidates[0].attempts_per_grasp();
+  for (const std::uint64_t max_attempts : {20u, 30u, 40u, 60u}) {
+    SCOPED_TRACE("max_attempts " + std::to_string(max_attempts));
+    SamplerTuningOptions options = small_search(1);
+    options.max_attempts = max_attempts;
+    options.min_cluster_ratio = 1.0;
+    options.cluster_margin = 0.5;
+    const SamplerTuningResult result =
+        tune_grasp_map_sampler(mug_context(), mug_map(), start, options);
+    for (std::size_t k = 0; k < 2; ++k)
+      EXPECT_EQ(result.min_clusters_training[k], result.without_map_training[k].palm_pose_clusters);
+    ASSERT_EQ(result.candidates.size(), 6u);
+    bool a_set_beat_the_start = false;
+    for (const SamplerCandidate& candidate : result.candidates) {
+      EXPECT_FALSE(candidate.feasible);
+      a_set_beat_the_start = a_set_beat_the_start || candidate.attempts_per_grasp() <
+                                                         result.candidates[0].attempts_per_grasp();
+    }
+    if (!a_set_beat_the_start) continue;
+    EXPECT_EQ(result.best, start);
+    EXPECT_FALSE(result.improved);
+    return;
   }
-  ASSERT_TRUE(a_set_beat_the_start) << "the case (an infeasible set with fewer attempts per "
-                                       "grasp than the start) is not reached: test is void";
-  EXPECT_EQ(result.best, start);
-  EXPECT_FALSE(result.improved);
+  FAIL() << "the case (an infeasible set with fewer attempts per grasp than the start) is not "
+            "reached at any of the limits: test is void";
 }
 
 TEST(SamplerTuning, SameSearchForAnyThreadCount) {
