@@ -36,6 +36,12 @@ SEED=1
 POLL=10                                # seconds between looks at the stop-file
 REPORT_EVERY=${T1_REPORT_EVERY:-300}   # seconds between progress lines
 
+# With the kernel's autogroups (Linux, sched_autogroup_enabled) nice only orders the processes of
+# one session: a job started with setsid is a group of its own and shares the CPU evenly with
+# every other session, nice 19 or not (a clean-clone CI run beside this job took 62 minutes
+# instead of about 43). The group's own nice value makes it take idle CPU only.
+if [ -w /proc/self/autogroup ]; then echo 19 >/proc/self/autogroup 2>/dev/null || true; fi
+
 mkdir -p "$DIR/cache" "$DIR/results" "$DIR/logs"
 LOG=$DIR/progress.log
 log() { printf '%s %s\n' "$(date -u +%Y-%m-%dT%H:%M:%SZ)" "$*" >>"$LOG"; }
