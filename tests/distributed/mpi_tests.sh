@@ -13,10 +13,11 @@ cd "$dir"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 mpirun=("$mpiexec" --oversubscribe)
 
-# The maps: a grasp map of 150 grasps on the mug (hand-aware sampling, about 3 CPU seconds) and
+# The maps: a grasp map of 150 grasps on the mug (hand-aware sampling, about 1 CPU second) and
 # a 10 cm capability map with the warm-started numeric IK on a coarse sphere (30 points, 2
 # rolls: about 15 CPU seconds, long enough to kill a rank in the middle).
-grasp_map=(map build --object mug --sampler hand --grasps 150 --seed 3)
+grasp_map_setup=(map build --object mug --sampler hand --seed 3)
+grasp_map=("${grasp_map_setup[@]}" --grasps 150)
 capmap=(capmap build --voxel 0.1 --points 30 --rolls 2 --solver numeric)
 
 fail() { echo "FAIL: $*" >&2; exit 1; }
@@ -34,14 +35,14 @@ kill_rank_after_checkpoint() {  # ranks, rank, checkpoint, out, command...
   "${mpirun[@]}" -n "$ranks" "$@" --out "$out" >killed.out 2>killed.err &
   local job=$!
   for _ in $(seq 600); do [ -e "$checkpoint" ] && break; sleep 0.1; done
-  [ -e "$checkpoint" ] || { kill "$job"; fail "no checkpoint within 60 s"; }
+  [ -e "$checkpoint" ] || { kill "$job" 2>/dev/null || true; fail "no checkpoint within 60 s"; }
   local victim=""
   for pid in $(pgrep -P "$job"); do
     if tr '\0' '\n' <"/proc/$pid/environ" 2>/dev/null | grep -qx "OMPI_COMM_WORLD_RANK=$rank"; then
       victim=$pid
     fi
   done
-  [ -n "$victim" ] || { kill "$job"; fail "rank $rank not found among mpirun's children"; }
+  [ -n "$victim" ] || { kill "$job" 2>/dev/null || true; fail "rank $rank not found among mpirun's children"; }
   kill -KILL "$victim"
   local status=0
   wait "$job" || status=$?
@@ -74,8 +75,12 @@ case $case in
     grep -q '"ranks":3' cm3.json || fail "cm3.json does not report 3 ranks"
     ;;
   grasp-map-resume)  # killed under 3 ranks, resumed under 2
-    kill_rank_after_checkpoint 3 1 gmk.h5.checkpoint gmk.h5 "$cli" "${grasp_map[@]}" \
-      --threads 1 --checkpoint-seconds 0.2
+    # The killed build asks for far more grasps than the map's 150 (--grasps is not part of
+    # the checkpoint's key), so it is still running when its checkpoint appears however fast
+    # the machine: the 150-grasp build alone can end before its first checkpoint. The rerun
+    # resumes it and keeps the first 150 grasps in attempt order, or plans the rest.
+    kill_rank_after_checkpoint 3 1 gmk.h5.checkpoint gmk.h5 "$cli" "${grasp_map_setup[@]}" \
+      --grasps 1000000 --threads 1 --checkpoint-seconds 0.2
     "${mpirun[@]}" -n 2 "$cli" "${grasp_map[@]}" --threads 1 --out gmk.h5 >gmk.json
     grep -q '"resumed"' gmk.json || fail "the rerun did not resume"
     same gmk.h5 grasp_map_ref.h5
