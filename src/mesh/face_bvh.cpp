@@ -4,9 +4,11 @@
 #include <limits>
 #include <numeric>
 #include <span>
+#include <string>
 #include <utility>
 
 #include "graspmap/core/depth_first.hpp"
+#include "graspmap/core/error.hpp"
 #include "graspmap/mesh/surface_locator.hpp"
 
 namespace graspmap::detail {
@@ -23,6 +25,12 @@ double box_distance_squared(const Eigen::Vector3d& p, const Eigen::Vector3d& low
 FaceBvh::FaceBvh(const TriangleMesh& mesh, std::uint32_t leaf_faces)
     : mesh_(&mesh), leaf_faces_(std::max<std::uint32_t>(leaf_faces, 1)) {
   const std::size_t n = mesh.num_faces();
+  // The hierarchy indexes faces and nodes (up to twice the faces) with 32 bits: half the
+  // memory of its hot loops, and 2^31 faces are some 100 GB of mesh.
+  constexpr std::size_t kMaxFaces = std::numeric_limits<std::uint32_t>::max() / 2;
+  if (n > kMaxFaces)
+    throw InputError("a mesh of " + std::to_string(n) + " faces is more than the " +
+                     std::to_string(kMaxFaces) + " a face hierarchy can index");
   order_.resize(n);
   std::iota(order_.begin(), order_.end(), 0u);
   std::vector<Eigen::Vector3d> centroids(n);
