@@ -20,16 +20,22 @@ enum class FrequencyFeature {
 /// The biased distribution of section 2.3 in the Boltzmann form of Zucker, Kuffner and Bagnell:
 /// p(face) = (1 - floor) * exp(theta . f(face)) / Z + floor / faces.
 ///
-/// Defaults by measurement (docs/BENCHMARKS.md, `bench_graspmap --theta-sweep mug`): 8 / 8 / 8
-/// with a 0.05 floor was the fastest setting whose mean quality was among the best; neither
-/// feature alone came close (the paper's point), and adding the mean quality helped most.
+/// Defaults by measurement (docs/BENCHMARKS.md): `bench_graspmap --theta-sweep mug` found 8 / 8 / 8
+/// with a 0.05 floor the fastest setting whose mean quality was among the best; neither feature
+/// alone came close (the paper's point), and adding the mean quality helped most. Measured again
+/// with the perplexity bound on, at the paper's 1,000 grasps per planner ("Sampler weights at the
+/// paper's scale"), the mean quality's weight doubled raised the quality and the palm-pose
+/// clusters of every map tried for 6-10 % more attempts with 300-grasp maps. When the bound
+/// tempers the distribution only the thetas' ratios matter, not their scale.
 struct GraspMapSamplerOptions {
   /// Weight of the face's maximum quality, normalised to [0, 1] by the largest over the mesh.
   double theta_max_quality = 8.0;
   /// Weight of the face's frequency, normalised to [0, 1] by the largest over the mesh.
   double theta_frequency = 8.0;
-  /// Weight of the face's mean quality (normalised the same way); 0 leaves it out.
-  double theta_mean_quality = 8.0;
+  /// Weight of the face's mean quality (normalised the same way); 0 leaves it out. The maximum
+  /// grows with the grasps a face took part in, the mean does not: the mean weighs quality
+  /// without favouring the faces the map saw most.
+  double theta_mean_quality = 16.0;
   FrequencyFeature frequency_feature = FrequencyFeature::Absolute;
   /// Probability mass spread uniformly over all faces so that no face has zero chance (the
   /// planner stays complete), in [0, 1].
