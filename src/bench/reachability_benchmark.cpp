@@ -42,7 +42,7 @@ std::shared_ptr<const FaceSampler> grasp_map_sampler(const ReachabilityBenchmark
     say(options, object + ": built its grasp map (" + std::to_string(options.map_grasps) +
                      " grasps of the original planner, " + std::to_string(info.build_seconds) +
                      " s) into " + info.file.string());
-  return std::make_shared<const GraspMapSampler>(map, *context.mesh);
+  return std::make_shared<const GraspMapSampler>(map, *context.mesh, options.sampler);
 }
 
 ReachabilityScene prepare_scene(const ReachabilityBenchmarkOptions& options,

@@ -10,6 +10,7 @@
 #include "graspmap/bench/reachability_benchmark.hpp"
 #include "graspmap/core/atomic_file.hpp"
 #include "graspmap/core/error.hpp"
+#include "graspmap_cli.hpp"
 
 namespace graspmap::cli {
 
@@ -26,6 +27,7 @@ struct ReachabilityBenchArgs {
   PlotOption plot;
   SweepOptions sweep;
   std::vector<std::string> object_grasps;  ///< NAME=N
+  SamplerArgs sampler;
 };
 
 // "NAME=N" with N >= 1, else nothing.
@@ -79,6 +81,7 @@ void add_common(CLI::App& command, ReachabilityBenchArgs& args, std::size_t defa
                   "original-planner grasps in each object's grasp map (built once, cached)")
       ->check(CLI::Range(1, 10000000))
       ->capture_default_str();
+  args.sampler.add_to(command);
   add_out_option(command, args.out, "write the results as JSON to this file");
   command.add_option("--markdown", args.markdown, "also write the Markdown tables to this file");
 }
@@ -95,6 +98,7 @@ void prepare(ReachabilityBenchArgs& args) {
   args.options.arm_label = args.arm.arm;
   args.options.cache_dir = args.cache_dir;
   args.options.capmap = args.capmap;
+  args.options.sampler = args.sampler.resolved();
   for (const std::string& text : args.object_grasps) {
     const auto entry = parse_object_grasps(text);  // checked by the option's validator
     args.options.object_grasps[entry->first] = entry->second;
@@ -107,7 +111,7 @@ void write_outputs(const ReachabilityBenchArgs& args, const std::string& markdow
                    PlotPage (*plot)(const nlohmann::json&)) {
   std::cout << markdown << std::flush;
   if (!args.markdown.empty()) write_text_atomically(args.markdown, markdown);
-  const nlohmann::json json = reachability_json(rows, scene);
+  const nlohmann::json json = reachability_json(rows, scene, args.options.sampler);
   if (!args.out.empty()) write_json(args.out, json);
   args.plot.write(plot(json));
 }

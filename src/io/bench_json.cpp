@@ -73,8 +73,18 @@ nlohmann::json sampler_benchmark_json(const std::vector<SamplerBenchmarkRow>& ro
   return json;
 }
 
+nlohmann::json sampler_options_json(const GraspMapSamplerOptions& s) {
+  return {{"theta_max_quality", s.theta_max_quality},
+          {"theta_frequency", s.theta_frequency},
+          {"theta_mean_quality", s.theta_mean_quality},
+          {"frequency_feature",
+           s.frequency_feature == FrequencyFeature::PerUnitArea ? "per-area" : "absolute"},
+          {"floor", s.floor},
+          {"min_perplexity", s.min_perplexity},
+          {"smoothing_rings", s.smoothing_rings}};
+}
+
 nlohmann::json table1_json(const std::vector<Table1Row>& rows, const Table1Options& options) {
-  const GraspMapSamplerOptions& s = options.sampler;
   nlohmann::json json = {
       {"options",
        {{"objects", options.objects},
@@ -89,15 +99,7 @@ nlohmann::json table1_json(const std::vector<Table1Row>& rows, const Table1Optio
         {"gws", to_string(options.setup.gws)},
         {"ows", to_string(options.setup.ows.forces)},
         {"cache_dir", options.cache_dir.string()},
-        {"sampler",
-         {{"theta_max_quality", s.theta_max_quality},
-          {"theta_frequency", s.theta_frequency},
-          {"theta_mean_quality", s.theta_mean_quality},
-          {"frequency_feature",
-           s.frequency_feature == FrequencyFeature::PerUnitArea ? "per-area" : "absolute"},
-          {"floor", s.floor},
-          {"min_perplexity", s.min_perplexity},
-          {"smoothing_rings", s.smoothing_rings}}}}},
+        {"sampler", sampler_options_json(options.sampler)}}},
       {"rows", nlohmann::json::array()}};
   for (const Table1Row& row : rows) {
     nlohmann::json entry = {{"object", row.object},
@@ -132,7 +134,8 @@ nlohmann::json table1_json(const std::vector<Table1Row>& rows, const Table1Optio
 }
 
 nlohmann::json reachability_json(const std::vector<ReachabilityRow>& rows,
-                                 const ReachabilityScene& scene) {
+                                 const ReachabilityScene& scene,
+                                 const GraspMapSamplerOptions& sampler) {
   nlohmann::json placements = nlohmann::json::array();
   for (const auto& row : rows) {
     nlohmann::json entry = {{"object", row.object},
@@ -161,6 +164,7 @@ nlohmann::json reachability_json(const std::vector<ReachabilityRow>& rows,
           {"hand_reach", scene.hand_radius},
           {"workspace_centre", {c.x(), c.y(), c.z()}},
           {"workspace_centre_mean_reachability", scene.centre.mean_index},
+          {"sampler", sampler_options_json(sampler)},
           {"placements", placements}};
 }
 

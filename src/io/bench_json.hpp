@@ -22,8 +22,12 @@ nlohmann::json diversity_comparison_json(const DiversityComparison& comparison);
 nlohmann::json configurability_json(const ConfigurabilityResult& result);
 nlohmann::json planner_benchmark_json(const std::vector<PlannerBenchmarkRow>& rows);
 nlohmann::json sampler_benchmark_json(const std::vector<SamplerBenchmarkRow>& rows);
+/// The grasp-map sampler's parameters, as the benches record them.
+nlohmann::json sampler_options_json(const GraspMapSamplerOptions& sampler);
 nlohmann::json table1_json(const std::vector<Table1Row>& rows, const Table1Options& options);
+/// Table 2 and the sweep: the scene, the improved planner's sampler and one entry per placement.
 nlohmann::json reachability_json(const std::vector<ReachabilityRow>& rows,
-                                 const ReachabilityScene& scene);
+                                 const ReachabilityScene& scene,
+                                 const GraspMapSamplerOptions& sampler);
 
 }  // namespace graspmap

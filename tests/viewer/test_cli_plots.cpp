@@ -10,6 +10,7 @@
 
 #include "graspmap/capability/map_file.hpp"
 #include "graspmap/core/atomic_file.hpp"
+#include "graspmap/grasp_map/grasp_map_sampler_options.hpp"
 #include "plot_page_reader.hpp"
 #include "test_support.hpp"
 
@@ -94,13 +95,20 @@ TEST(PlotCli, Table2AndSweepPagesHoldTheRunsNumbers) {
             json_number(centre["original"]["mean_quality"]));
   EXPECT_EQ(drawn(t2_values, "sphere/paper_improved/ms"), centre["paper"]["improved_ms"]);
   EXPECT_EQ(drawn(t2_values, "sphere/speedup"), json_number(centre["speedup"]));
+  // The improved planner's sampler is recorded: the defaults here, the options given below.
+  EXPECT_EQ(table["sampler"]["theta_mean_quality"], GraspMapSamplerOptions{}.theta_mean_quality);
+  EXPECT_EQ(table["sampler"]["min_perplexity"], GraspMapSamplerOptions{}.min_perplexity);
 
   const fs::path sw_json = work_dir() / "sweep.json", sw_page = work_dir() / "sweep.html";
   const test::CommandResult sweep = test::run_cli(
       small_run({"bench", "sweep", "--object", "sphere", "--positions", "2", "--orientations", "1",
-                 "--capmap", arm, "--out", sw_json.string(), "--plot", sw_page.string()}));
+                 "--theta-mean", "3", "--min-perplexity", "0.25", "--capmap", arm, "--out",
+                 sw_json.string(), "--plot", sw_page.string()}));
   ASSERT_EQ(sweep.exit_code, 0) << sweep.err;
-  const json placements = json::parse(read_file(sw_json))["placements"];
+  const json sweep_json = json::parse(read_file(sw_json));
+  EXPECT_EQ(sweep_json["sampler"]["theta_mean_quality"], 3.0);
+  EXPECT_EQ(sweep_json["sampler"]["min_perplexity"], 0.25);
+  const json placements = sweep_json["placements"];
   const std::string page = read_file(sw_page);
   const auto values = drawn_values(page);
   ASSERT_EQ(placements.size(), 2u);

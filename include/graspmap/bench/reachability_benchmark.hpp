@@ -17,6 +17,7 @@
 #include "graspmap/grasp_map/grasp_map_cache.hpp"
 #include "graspmap/planner/reachability_stages.hpp"
 #include "graspmap/planner/standard_planner.hpp"
+#include "graspmap/grasp_map/grasp_map_sampler_options.hpp"
 #include "graspmap/planner/workspace_placement.hpp"
 
 namespace graspmap {
@@ -46,6 +47,8 @@ struct ReachabilityBenchmarkOptions : BenchmarkOptions {
   MapSettings capmap_settings;  ///< of the cached map (5 cm, 200 points, 8 rolls)
   /// Grasps of the original planner folded into each object's grasp map (built once, cached).
   std::size_t map_grasps = 200;
+  /// The improved planner's grasp-map sampler (validated when the maps are loaded).
+  GraspMapSamplerOptions sampler;
   /// Called with a line of progress for a person.
   std::function<void(const std::string&)> on_progress;
 };
