@@ -85,22 +85,21 @@ nlohmann::json sampler_options_json(const GraspMapSamplerOptions& s) {
 }
 
 nlohmann::json table1_json(const std::vector<Table1Row>& rows, const Table1Options& options) {
-  nlohmann::json json = {
-      {"options",
-       {{"objects", options.objects},
-        {"hand", options.hand},
-        {"map_grasps", options.map_grasps},
-        {"grasps", options.grasps},
-        {"map_seed", options.seed},
-        {"planner_seed", options.seed + 1},
-        {"second_original_seed", options.seed + 2},
-        {"threads", options.threads},
-        {"metric", to_string(options.setup.metric)},
-        {"gws", to_string(options.setup.gws)},
-        {"ows", to_string(options.setup.ows.forces)},
-        {"cache_dir", options.cache_dir.string()},
-        {"sampler", sampler_options_json(options.sampler)}}},
-      {"rows", nlohmann::json::array()}};
+  nlohmann::json json = {{"options",
+                          {{"objects", options.objects},
+                           {"hand", options.hand},
+                           {"map_grasps", options.map_grasps},
+                           {"grasps", options.grasps},
+                           {"map_seed", options.seed},
+                           {"planner_seed", options.seed + 1},
+                           {"second_original_seed", options.seed + 2},
+                           {"threads", options.threads},
+                           {"metric", to_string(options.setup.metric)},
+                           {"gws", to_string(options.setup.gws)},
+                           {"ows", to_string(options.setup.ows.forces)},
+                           {"cache_dir", options.cache_dir.string()},
+                           {"sampler", sampler_options_json(options.sampler)}}},
+                         {"rows", nlohmann::json::array()}};
   for (const Table1Row& row : rows) {
     nlohmann::json entry = {{"object", row.object},
                             {"faces", row.faces},

@@ -15,9 +15,9 @@
 #include "graspmap/bench/paper_figures.hpp"
 #include "graspmap/capability/reachability_sphere_map.hpp"
 #include "graspmap/grasp_map/grasp_map_cache.hpp"
+#include "graspmap/grasp_map/grasp_map_sampler_options.hpp"
 #include "graspmap/planner/reachability_stages.hpp"
 #include "graspmap/planner/standard_planner.hpp"
-#include "graspmap/grasp_map/grasp_map_sampler_options.hpp"
 #include "graspmap/planner/workspace_placement.hpp"
 
 namespace graspmap {
