@@ -69,6 +69,12 @@ void PlannerSetupOptions::add_to(CLI::App& command, ContactSampling sampling) {
                   "postures that are grasps in themselves (1 = all)")
       ->check(finite_range(1e-3, 1.0))
       ->capture_default_str();
+  command
+      .add_option("--pad-cone-factor", setup.hand_aware.pad_cone_factor,
+                  "hand sampler: a finger's pad may push within the friction cone widened by "
+                  "this factor on mu (1 = the cone itself); force closure uses the true mu")
+      ->check(finite_range(1.0, 4.0))
+      ->capture_default_str();
   command.add_option("--metric", metric, "grasp quality: ows (object wrench space) or epsilon")
       ->check(CLI::IsMember({"ows", "epsilon"}))
       ->capture_default_str();

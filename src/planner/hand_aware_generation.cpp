@@ -97,6 +97,8 @@ void HandAwareOptions::validate() const {
     throw InputError("hand-aware sampler: search_budget_gain must be 0 (off) or in [1, 10]");
   if (!std::isfinite(finger_gap) || finger_gap < 0.0 || finger_gap > 0.05)
     throw InputError("hand-aware sampler: finger_gap must be in [0, 0.05] m");
+  if (!std::isfinite(pad_cone_factor) || pad_cone_factor < 1.0 || pad_cone_factor > 4.0)
+    throw InputError("hand-aware sampler: pad_cone_factor must be in [1, 4]");
 }
 
 HandAwareGenerationStage::HandAwareGenerationStage(
@@ -121,7 +123,7 @@ HandAwareGenerationStage::HandAwareGenerationStage(
   options_.validate();
   fallback_tolerance_ = options_.fallback_touch_tolerance;
   search_budget_ = options_.max_finger_samples;
-  cos_cone_ = std::cos(std::atan(evaluator.options().friction.mu));
+  cos_cone_ = std::cos(std::atan(evaluator.options().friction.mu * options_.pad_cone_factor));
   set_screens();
   const HandModel& hand = configurator_->hand();
   const std::size_t size = configurator_->library_size();

@@ -167,14 +167,17 @@ SurfacePoint nearest_by_scan(const TriangleMesh& mesh, const Eigen::Vector3d& p)
 // Every proposal, checked by forward kinematics of its start through the finger chains: the
 // anchor finger's sphere sits exactly on its contact with the pad along the inward normal; every
 // other finger's sphere nearly touches its contact from outside, no surface is much nearer to
-// it, and the pad pushes within the friction cone.
+// it, and the pad pushes within the friction cone widened by HandAwareOptions::pad_cone_factor
+// (some beyond mu's own cone when the factor widens it, none with a factor of 1).
 // With the fallback a finger's gap is within the fallback tolerance, without it within the touch
-// tolerance. Parameters: the fallback tolerance and HandAwareOptions::fallback_min_share. On the
+// tolerance. Parameters: the fallback tolerance, HandAwareOptions::fallback_min_share and the
+// cone factor. On the
 // mug the default share drops the fallback after the pilot (14 % of its proposals needed it,
 // docs/BENCHMARKS.md "Session 18"); a share of 0 keeps it.
 struct GapCase {
   double fallback;
   double min_share;
+  double cone_factor = HandAwareOptions{}.pad_cone_factor;
 };
 class ProposalGaps : public ::testing::TestWithParam<GapCase> {};
 
@@ -185,6 +188,7 @@ TEST_P(ProposalGaps, ProposalsAreContactsTheStartNearlyTakes) {
   HandAwareOptions options;
   options.fallback_touch_tolerance = GetParam().fallback;
   options.fallback_min_share = GetParam().min_share;
+  options.pad_cone_factor = GetParam().cone_factor;
   const HandAwareGenerationStage stage(context.mesh, context.locator, context.distance_field,
                                        std::make_shared<const UniformFaceSampler>(*mesh),
                                        context.configurator, *context.evaluator, options);
@@ -193,7 +197,9 @@ TEST_P(ProposalGaps, ProposalsAreContactsTheStartNearlyTakes) {
   const auto scratch = stage.make_scratch();
   const double tolerance = std::max(options.touch_tolerance, stage.fallback_touch_tolerance());
   std::size_t beyond_touch_tolerance = 0;
-  const double cos_cone = std::cos(std::atan(0.5));
+  std::size_t beyond_friction_cone = 0;  // pads outside mu's own cone (inside the widened one)
+  // The pads' cone: the friction cone (mu 0.5) widened by the sampler's factor.
+  const double cos_cone = std::cos(std::atan(0.5 * options.pad_cone_factor));
   GraspCandidate candidate;
   std::size_t accepted = 0;
   const std::uint64_t attempts = test::scaled_count(600, 6);
@@ -232,6 +238,7 @@ TEST_P(ProposalGaps, ProposalsAreContactsTheStartNearlyTakes) {
       const Contact& contact = candidate.contacts[f];
       EXPECT_LT((contact.normal - mesh->normal(contact.face)).norm(), 1e-12);
       EXPECT_GE(push.dot(-contact.normal), cos_cone - 1e-9);
+      if (push.dot(-contact.normal) < std::cos(std::atan(0.5)) - 1e-9) ++beyond_friction_cone;
       const double gap = (center - contact.point).norm() - finger.tip.radius;
       if (std::abs(gap) < 1e-9 && push.dot(-contact.normal) > 1.0 - 1e-9) {
         ++anchors;
@@ -257,6 +264,13 @@ TEST_P(ProposalGaps, ProposalsAreContactsTheStartNearlyTakes) {
   if (stage.fallback_touch_tolerance() > 0.0 && !test::kSanitized) {
     EXPECT_GT(beyond_touch_tolerance, 0u);
   }
+  // The widened cone is used, and only when the factor widens it.
+  if (options.pad_cone_factor == 1.0) {
+    EXPECT_EQ(beyond_friction_cone, 0u);
+  }
+  if (options.pad_cone_factor > 1.0 && !test::kSanitized) {
+    EXPECT_GT(beyond_friction_cone, 0u);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(HandAware, ProposalGaps,
@@ -264,7 +278,9 @@ INSTANTIATE_TEST_SUITE_P(HandAware, ProposalGaps,
                                            GapCase{HandAwareOptions{}.fallback_touch_tolerance,
                                                    0.0},
                                            GapCase{HandAwareOptions{}.fallback_touch_tolerance,
-                                                   HandAwareOptions{}.fallback_min_share}));
+                                                   HandAwareOptions{}.fallback_min_share},
+                                           GapCase{HandAwareOptions{}.fallback_touch_tolerance,
+                                                   HandAwareOptions{}.fallback_min_share, 1.0}));
 
 // Every finger's links clear the object in every proposal, the anchor finger's too, by forward
 // kinematics of the proposal's start through each finger chain and the clearance proxies in their
@@ -515,6 +531,14 @@ TEST(HandAware, RejectsBadOptions) {
         << fraction;
   }
   setup.hand_aware.anchor_fraction = 0.5;
+  for (const double factor : {0.99, 4.01, std::nan("")}) {
+    setup.hand_aware.pad_cone_factor = factor;
+    EXPECT_THROW(PlanningContext::create(mesh, HandModel::load_default(), setup), InputError)
+        << factor;
+  }
+  setup.hand_aware.pad_cone_factor = 1.0;
+  EXPECT_NO_THROW(PlanningContext::create(mesh, HandModel::load_default(), setup));
+  setup.hand_aware.pad_cone_factor = HandAwareOptions{}.pad_cone_factor;
   setup.hand_aware.anchor_pilot_trials = 1001;
   EXPECT_THROW(PlanningContext::create(mesh, HandModel::load_default(), setup), InputError);
   setup.hand_aware.anchor_pilot_trials = 0;

@@ -47,6 +47,15 @@ struct HandAwareOptions {
   /// the gap 187 of the sphere's 216 proposals failed that check after configuration (with it
   /// none of 30).
   double finger_gap = 0.003;
+  /// A finger's library sample is taken when its pad pushes within the friction cone of the
+  /// surface it touches, widened by this factor on mu (1 = the cone itself, at most 4). The
+  /// configurator still refines the proposal and force closure is decided with the true mu; a
+  /// cone a little wider lets through the wraps whose pads meet the surface at a slant. On the
+  /// ball 1.15 took 2.8-4.4x fewer attempts per grasp than 1 at 7-10 % more quality over three
+  /// seeds, level or a little better on the mug, martini, bananas and the Allegro; 1.5 raised
+  /// the ball's quality further but most of its proposals then failed the hand configuration
+  /// (docs/BENCHMARKS.md, issue 14 "Session 21").
+  double pad_cone_factor = 1.15;
   /// Anchor postures: of the library postures that are grasps in themselves, this fraction with
   /// the largest epsilon of their own pads (at least 16 postures; 1 = all).
   double anchor_fraction = 0.5;
@@ -88,8 +97,8 @@ struct HandAwareOptions {
 /// Revision of the hand-aware sampler's behaviour: raised whenever a change alters its proposals
 /// for the same options and seed, so that caches of its output (grasp maps built with it) are
 /// rebuilt. 1: up to 2026-12-24 (session 19). 2: the anchor finger's links checked against the
-/// object (anchor_finger_in_object).
-inline constexpr int kHandSamplerRevision = 2;
+/// object (anchor_finger_in_object). 3: the pads' cone widened (HandAwareOptions::pad_cone_factor).
+inline constexpr int kHandSamplerRevision = 3;
 
 namespace hand_aware_detail {
 /// One finger's search within the touch tolerance: the library windows it screened, and whether
