@@ -661,8 +661,9 @@ TEST(HandAware, ThePilotsQualityWeightingRaisesTheProposalsQualityOnTheMug) {
 }
 
 // The pilot drops the fallback tolerance when fewer than fallback_min_share of its proposals
-// needed it: on the mug 33 of 274 did (0.12, the pilot's fixed streams), so a share of 0.2 drops
-// it and 0.1 keeps it. It stays when the pilot is off, when the share is 0, and where the pilot
+// needed it: on the mug between 9 and 10 % of them did (the pilot's fixed streams; 12 % before
+// the pads' cone was widened), so a share of 0.2 drops it and 0.05 keeps it. It stays when the
+// pilot is off, when the share is 0, and where the pilot
 // gave too few proposals to tell (the 8 cm ball with the fingers kept apart: 6). A share outside
 // [0, 1] is refused.
 TEST(HandAware, ThePilotKeepsTheFallbackWhereItsProposalsNeedIt) {
@@ -679,7 +680,7 @@ TEST(HandAware, ThePilotKeepsTheFallbackWhereItsProposalsNeedIt) {
   };
   const std::size_t trials = defaults.anchor_pilot_trials;
   EXPECT_EQ(fallback_with(context, sampler, 0.2, trials), 0.0);
-  EXPECT_EQ(fallback_with(context, sampler, 0.1, trials), defaults.fallback_touch_tolerance);
+  EXPECT_EQ(fallback_with(context, sampler, 0.05, trials), defaults.fallback_touch_tolerance);
   EXPECT_EQ(fallback_with(context, sampler, 0.0, trials), defaults.fallback_touch_tolerance);
   EXPECT_EQ(fallback_with(context, sampler, 0.2, 0), defaults.fallback_touch_tolerance);
   const auto ball = builtin("sphere");
