@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <sstream>
+#include <string>
 
 #include "graspmap/core/error.hpp"
 #include "graspmap/core/setup_profile.hpp"
@@ -21,60 +22,46 @@ void PlannerSetupOptions::add_to(CLI::App& command, ContactSampling sampling) {
                   "planner)")
       ->check(CLI::IsMember({"hand", "uniform"}))
       ->capture_default_str();
-  command
-      .add_option("--touch-tolerance", setup.hand_aware.touch_tolerance,
-                  "hand sampler: a finger's library sample touches the surface when its "
-                  "fingertip is within this distance (m) of it")
-      ->check(finite_range(1e-4, 0.05))
-      ->capture_default_str();
-  command
-      .add_option("--fallback-touch-tolerance", setup.hand_aware.fallback_touch_tolerance,
-                  "hand sampler: a finger with no library sample within --touch-tolerance takes "
-                  "one within this distance (m) instead (0: none)")
-      ->check(finite_range(0.0, 0.05))
-      ->capture_default_str();
-  command
-      .add_option("--fallback-min-share", setup.hand_aware.fallback_min_share,
-                  "hand sampler: the fallback tolerance is dropped when fewer than this share of "
-                  "the anchor pilot's proposals needed it (0: always kept)")
-      ->check(finite_range(0.0, 1.0))
-      ->capture_default_str();
-  command
-      .add_option("--search-budget-gain", setup.hand_aware.search_budget_gain,
-                  "hand sampler: after the anchor pilot a finger's search is cut to the library "
-                  "windows giving the most proposals per screened window when that beats the "
-                  "whole search by this factor (0: never cut)")
-      ->check(finite_range(0.0, 10.0))
-      ->capture_default_str();
-  command
-      .add_option("--finger-samples", setup.hand_aware.finger_samples,
-                  "hand sampler: library samples searched per finger and proposal")
-      ->check(CLI::Range(1, 1000000))
-      ->capture_default_str();
-  command
-      .add_option("--anchor-pilot", setup.hand_aware.anchor_pilot_trials,
-                  "hand sampler: trial placements per anchor posture on the object before "
-                  "planning; postures that give proposals are drawn more often (0: uniform)")
-      ->check(CLI::Range(0, 1000))
-      ->capture_default_str();
-  command
-      .add_option("--anchor-pilot-quality", setup.hand_aware.anchor_pilot_quality,
-                  "hand sampler: the pilot also favours postures whose trial proposals grasp "
-                  "well, by (their mean quality / the mean) to this power (0: proposals only)")
-      ->check(finite_range(0.0, 8.0))
-      ->capture_default_str();
-  command
-      .add_option("--anchor-fraction", setup.hand_aware.anchor_fraction,
-                  "hand sampler: anchor postures are this best-opposed fraction of the library "
-                  "postures that are grasps in themselves (1 = all)")
-      ->check(finite_range(1e-3, 1.0))
-      ->capture_default_str();
-  command
-      .add_option("--pad-cone-factor", setup.hand_aware.pad_cone_factor,
-                  "hand sampler: a finger's pad may push within the friction cone widened by "
-                  "this factor on mu (1 = the cone itself); force closure uses the true mu")
-      ->check(finite_range(1.0, 4.0))
-      ->capture_default_str();
+  // The hand sampler's options: each a bounded value shown with its default.
+  const auto hand_sampler_option = [&command](const std::string& name, auto& value,
+                                              const std::string& help, const auto& check) {
+    command.add_option(name, value, "hand sampler: " + help)->check(check)->capture_default_str();
+  };
+  hand_sampler_option("--touch-tolerance", setup.hand_aware.touch_tolerance,
+                      "a finger's library sample touches the surface when its "
+                      "fingertip is within this distance (m) of it",
+                      finite_range(1e-4, 0.05));
+  hand_sampler_option("--fallback-touch-tolerance", setup.hand_aware.fallback_touch_tolerance,
+                      "a finger with no library sample within --touch-tolerance takes "
+                      "one within this distance (m) instead (0: none)",
+                      finite_range(0.0, 0.05));
+  hand_sampler_option("--fallback-min-share", setup.hand_aware.fallback_min_share,
+                      "the fallback tolerance is dropped when fewer than this share of "
+                      "the anchor pilot's proposals needed it (0: always kept)",
+                      finite_range(0.0, 1.0));
+  hand_sampler_option("--search-budget-gain", setup.hand_aware.search_budget_gain,
+                      "after the anchor pilot a finger's search is cut to the library "
+                      "windows giving the most proposals per screened window when that beats the "
+                      "whole search by this factor (0: never cut)",
+                      finite_range(0.0, 10.0));
+  hand_sampler_option("--finger-samples", setup.hand_aware.finger_samples,
+                      "library samples searched per finger and proposal", CLI::Range(1, 1000000));
+  hand_sampler_option("--anchor-pilot", setup.hand_aware.anchor_pilot_trials,
+                      "trial placements per anchor posture on the object before "
+                      "planning; postures that give proposals are drawn more often (0: uniform)",
+                      CLI::Range(0, 1000));
+  hand_sampler_option("--anchor-pilot-quality", setup.hand_aware.anchor_pilot_quality,
+                      "the pilot also favours postures whose trial proposals grasp "
+                      "well, by (their mean quality / the mean) to this power (0: proposals only)",
+                      finite_range(0.0, 8.0));
+  hand_sampler_option("--anchor-fraction", setup.hand_aware.anchor_fraction,
+                      "anchor postures are this best-opposed fraction of the library "
+                      "postures that are grasps in themselves (1 = all)",
+                      finite_range(1e-3, 1.0));
+  hand_sampler_option("--pad-cone-factor", setup.hand_aware.pad_cone_factor,
+                      "a finger's pad may push within the friction cone widened by "
+                      "this factor on mu (1 = the cone itself); force closure uses the true mu",
+                      finite_range(1.0, 4.0));
   command.add_option("--metric", metric, "grasp quality: ows (object wrench space) or epsilon")
       ->check(CLI::IsMember({"ows", "epsilon"}))
       ->capture_default_str();
