@@ -63,6 +63,8 @@ struct TouchScratch final : StageScratch {
   /// Per finger chosen so far: its spheres (link proxies, then the fingertip) in the object
   /// frame; empty for fingers not chosen yet.
   std::vector<std::vector<Eigen::Vector3d>> chosen;
+  /// Per finger chosen so far: the bounding sphere of its spheres (object-frame centre, radius).
+  std::vector<Eigen::Vector4d> chosen_bounds;
 };
 }  // namespace
 
@@ -236,13 +238,37 @@ HandAwareGenerationStage::HandAwareGenerationStage(
       at_zero[f].push_back(frames[proxy.path_link] * proxy.center);
     at_zero[f].push_back(frames.back() * finger.tip.center);
   }
-  touch_at_zero_.assign(hand.num_fingers(), std::vector<std::vector<bool>>(hand.num_fingers()));
+  // Per pair of spheres of two fingers, the squared distance under which they are too close;
+  // negative for pairs never rejected (no gap to keep, or overlapping with every joint at zero,
+  // part of the hand's build).
+  pair_limits_.assign(hand.num_fingers(), std::vector<std::vector<double>>(hand.num_fingers()));
   for (std::size_t f = 0; f < hand.num_fingers(); ++f)
     for (std::size_t g = 0; g < hand.num_fingers(); ++g)
       for (std::size_t i = 0; i < at_zero[f].size(); ++i)
-        for (std::size_t j = 0; j < at_zero[g].size(); ++j)
-          touch_at_zero_[f][g].push_back((at_zero[f][i] - at_zero[g][j]).norm() <
-                                         finger_sphere_radii_[f][i] + finger_sphere_radii_[g][j]);
+        for (std::size_t j = 0; j < at_zero[g].size(); ++j) {
+          const double limit = finger_sphere_radii_[f][i] + finger_sphere_radii_[g][j] +
+                               options_.finger_gap - options_.clearance_slack;
+          const bool at_zero_overlap = (at_zero[f][i] - at_zero[g][j]).norm() <
+                                       finger_sphere_radii_[f][i] + finger_sphere_radii_[g][j];
+          pair_limits_[f][g].push_back(limit > 0.0 && !at_zero_overlap ? limit * limit : -1.0);
+        }
+  // Each library sample's bounding sphere of its spheres (palm frame): two fingers whose
+  // bounding spheres are far apart need no pair test.
+  finger_bounds_.resize(hand.num_fingers());
+  std::vector<Eigen::Vector3d> spheres;
+  for (std::size_t f = 0; f < hand.num_fingers(); ++f) {
+    finger_bounds_[f].reserve(size);
+    for (std::size_t k = 0; k < size; ++k) {
+      finger_spheres(f, k, Eigen::Isometry3d::Identity(), spheres);
+      Eigen::Vector3d center = Eigen::Vector3d::Zero();
+      for (const Eigen::Vector3d& c : spheres) center += c;
+      center /= static_cast<double>(spheres.size());
+      double radius = 0.0;
+      for (std::size_t i = 0; i < spheres.size(); ++i)
+        radius = std::max(radius, (spheres[i] - center).norm() + finger_sphere_radii_[f][i]);
+      finger_bounds_[f].emplace_back(center.x(), center.y(), center.z(), radius);
+    }
+  }
   const Eigen::Vector3d grow = Eigen::Vector3d::Constant(largest_radius + options_.touch_tolerance);
   reach_box_ = Eigen::AlignedBox3d(mesh_->bounds().min() - grow, mesh_->bounds().max() + grow);
   weigh_anchors_by_pilot(evaluator);
@@ -557,7 +583,7 @@ void HandAwareGenerationStage::screen_sample(std::size_t finger, const Eigen::Is
   // Samples that cut into a finger chosen before are no candidates: dropping them here, not
   // after the draw, keeps every try on a sample the hand can take (the ring finger, chosen
   // last, found none in its tries on the sphere).
-  if (apart_ && !apart(finger, finger_spheres(finger, k, palm, work.spheres), work.chosen)) return;
+  if (apart_ && !apart(finger, k, palm, work)) return;
   const bool tight = node_off <= screens_.tight_node && field_off <= screens_.tight_field;
   (tight ? work.touching : work.loose)
       .emplace_back(cell_key(center - (distance / length) * gradient, patch_size_),
@@ -622,7 +648,7 @@ bool HandAwareGenerationStage::draw_touching(std::size_t finger, const Eigen::Is
     if (locator_->any_face_within(center, radius - tolerance)) continue;
     const std::vector<Eigen::Vector3d>& spheres = finger_spheres(finger, k, palm, work.spheres);
     if (!clear(std::span(spheres).first(spheres.size() - 1), finger_proxy_radii_[finger])) continue;
-    if (apart_) work.chosen[finger] = spheres;
+    if (apart_) choose(finger, k, palm, spheres, work);
     contact = {nearest.point, normal, nearest.face};
     sample = k;
     return true;
@@ -641,22 +667,50 @@ const std::vector<Eigen::Vector3d>& HandAwareGenerationStage::finger_spheres(
   return spheres;
 }
 
-bool HandAwareGenerationStage::apart(
-    std::size_t finger, std::span<const Eigen::Vector3d> spheres,
-    const std::vector<std::vector<Eigen::Vector3d>>& chosen) const {
+void HandAwareGenerationStage::choose(std::size_t finger, std::size_t sample,
+                                      const Eigen::Isometry3d& palm,
+                                      const std::vector<Eigen::Vector3d>& spheres,
+                                      StageScratch& scratch) const {
+  auto& work = static_cast<TouchScratch&>(scratch);
+  work.chosen[finger] = spheres;
+  const Eigen::Vector4d& bound = finger_bounds_[finger][sample];
+  work.chosen_bounds[finger] << palm * bound.head<3>(), bound[3];
+}
+
+bool HandAwareGenerationStage::apart(std::size_t finger, std::size_t sample,
+                                     const Eigen::Isometry3d& palm, StageScratch& scratch) const {
+  auto& work = static_cast<TouchScratch&>(scratch);
+  const Eigen::Vector4d& bound = finger_bounds_[finger][sample];
+  const Eigen::Vector3d center = palm * bound.head<3>();
+  // Two spheres of the fingers lie at least the bounds' centre distance minus both bounds'
+  // radii apart (the triangle inequality), so where that clears the widest pair limit every
+  // pair does (the micrometre's thousandth covers rounding): the same answer as testing every
+  // pair, which took a fifth of the martini's planning time (docs/BENCHMARKS.md, "Session 22").
+  const double gap = options_.finger_gap - options_.clearance_slack + 1e-9;
+  bool spheres_known = false;
   const std::vector<double>& radii = finger_sphere_radii_[finger];
-  for (std::size_t other = 0; other < chosen.size(); ++other) {
-    if (other == finger || chosen[other].empty()) continue;
-    const std::vector<double>& other_radii = finger_sphere_radii_[other];
-    for (std::size_t i = 0; i < spheres.size(); ++i)
-      for (std::size_t j = 0; j < chosen[other].size(); ++j) {
-        // Squared lengths: this runs for every sample the field's screen passes.
-        const double limit =
-            radii[i] + other_radii[j] + options_.finger_gap - options_.clearance_slack;
-        if (limit > 0.0 && (spheres[i] - chosen[other][j]).squaredNorm() < limit * limit &&
-            !touch_at_zero_[finger][other][i * other_radii.size() + j])
-          return false;
+  for (std::size_t other = 0; other < work.chosen.size(); ++other) {
+    if (other == finger || work.chosen[other].empty()) continue;
+    const Eigen::Vector4d& other_bound = work.chosen_bounds[other];
+    const double reach = bound[3] + other_bound[3] + gap;
+    if (reach <= 0.0 || (center - other_bound.head<3>()).squaredNorm() >= reach * reach) continue;
+    if (!spheres_known) {
+      finger_spheres(finger, sample, palm, work.spheres);
+      spheres_known = true;
+    }
+    const std::vector<Eigen::Vector3d>& others = work.chosen[other];
+    const std::vector<double>& limits = pair_limits_[finger][other];
+    for (std::size_t i = 0; i < radii.size(); ++i) {
+      // The same bound for each sphere against the other finger's whole bounding sphere.
+      const double sphere_reach = radii[i] + other_bound[3] + gap;
+      if (sphere_reach <= 0.0 ||
+          (work.spheres[i] - other_bound.head<3>()).squaredNorm() >= sphere_reach * sphere_reach)
+        continue;
+      for (std::size_t j = 0; j < others.size(); ++j) {
+        const double limit = limits[i * others.size() + j];
+        if (limit > 0.0 && (work.spheres[i] - others[j]).squaredNorm() < limit) return false;
       }
+    }
   }
   return true;
 }
@@ -682,9 +736,10 @@ HandAwareGenerationStage::Placement HandAwareGenerationStage::place(
              finger_proxy_radii_[anchor]))
     return Placement::kAnchorFingerInObject;
   work.chosen.assign(fingers, {});
+  work.chosen_bounds.resize(fingers);
   work.used_fallback = false;
   work.searches.clear();
-  if (apart_) work.chosen[anchor] = anchor_spheres;
+  if (apart_) choose(anchor, anchor_sample, palm, anchor_spheres, work);
   for (std::size_t f = 0; f < fingers; ++f) {
     if (f == anchor) {
       contacts[f] = {point, normal, face};

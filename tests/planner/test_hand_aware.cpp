@@ -398,6 +398,80 @@ TEST(HandAware, TheLibraryTreeChangesNoAllegroProposal) {
   expect_same_proposals_with_and_without_the_tree("mug", "allegro", true);
 }
 
+// With the fingers kept apart, every proposal's fingers clear each other as the stage's
+// options ask, checked here independently of the stage's bounding-sphere shortcut: every pair
+// of link proxies and fingertip spheres of two fingers, from forward kinematics of the
+// proposal's start, is at least their radii plus finger_gap - clearance_slack apart, unless
+// the pair overlaps already with every joint at zero (part of the hand's build).
+void expect_proposals_keep_fingers_apart(const std::string& object, const std::string& hand_name) {
+  SCOPED_TRACE(object + " " + hand_name);
+  const auto hand = HandModel::load_named(hand_name);
+  PlannerSetup setup = hand_setup();
+  setup.self_collision_check = true;
+  const PlanningContext context = PlanningContext::create(builtin(object), hand, setup);
+  const auto sampler = std::make_shared<const UniformFaceSampler>(*context.mesh);
+  const HandAwareGenerationStage stage(context.mesh, context.locator, context.distance_field,
+                                       sampler, context.configurator, *context.evaluator);
+  const double margin = stage.options().finger_gap - stage.options().clearance_slack;
+  const std::vector<ClearanceProxy> proxies = clearance_proxies(*hand);
+  // Each finger's spheres (its link proxies, then its fingertip) with radii, palm frame.
+  auto spheres = [&](const std::vector<double>& joints, bool at_zero) {
+    std::vector<std::vector<std::pair<Eigen::Vector3d, double>>> out(hand->num_fingers());
+    std::size_t offset = 0;
+    std::vector<Eigen::Isometry3d> frames;
+    for (std::size_t f = 0; f < hand->num_fingers(); ++f) {
+      const Finger& finger = hand->fingers()[f];
+      const int dof = finger.chain.dof();
+      JointVector q = Eigen::Map<const JointVector>(joints.data() + offset, dof);
+      if (at_zero) q = finger.chain.clamp_to_limits(finger.chain.zero());
+      offset += static_cast<std::size_t>(dof);
+      finger.chain.forward_links(q, frames);
+      for (const ClearanceProxy& proxy : proxies)
+        if (proxy.finger == static_cast<int>(f))
+          out[f].emplace_back(frames[proxy.path_link] * proxy.center, proxy.radius);
+      out[f].emplace_back(frames.back() * finger.tip.center, finger.tip.radius);
+    }
+    return out;
+  };
+  const auto zero =
+      spheres(std::vector<double>(static_cast<std::size_t>(hand->total_finger_dof())), true);
+  const auto scratch = stage.make_scratch();
+  GraspCandidate candidate;
+  std::size_t proposals = 0, pairs = 0;
+  const std::size_t wanted = test::scaled_count(30, 5);
+  for (std::uint64_t attempt = 0; attempt < 40'000 && proposals < wanted; ++attempt) {
+    Rng rng = Rng::stream(23, attempt);
+    candidate.reset();
+    if (!stage.process(candidate, scratch.get(), rng)) continue;
+    ++proposals;
+    const auto chosen = spheres(candidate.hand_start->joints, false);
+    for (std::size_t f = 0; f < chosen.size(); ++f)
+      for (std::size_t g = f + 1; g < chosen.size(); ++g)
+        for (std::size_t i = 0; i < chosen[f].size(); ++i)
+          for (std::size_t j = 0; j < chosen[g].size(); ++j) {
+            const double radii = chosen[f][i].second + chosen[g][j].second;
+            if ((zero[f][i].first - zero[g][j].first).norm() < radii) continue;
+            ++pairs;
+            EXPECT_GE((chosen[f][i].first - chosen[g][j].first).norm(), radii + margin - 1e-9)
+                << "attempt " << attempt << ", fingers " << f << " and " << g << ", spheres " << i
+                << " and " << j;
+          }
+  }
+  EXPECT_EQ(proposals, wanted);
+  EXPECT_GT(pairs, proposals) << "sphere pairs were checked";
+}
+
+TEST(HandAware, ProposalsKeepTheFingersApart) {
+  expect_proposals_keep_fingers_apart("martini", "default");
+  expect_proposals_keep_fingers_apart("mug", "default");
+}
+
+TEST(HandAware, AllegroProposalsKeepTheFingersApart) {
+  GRASPMAP_REQUIRE_SHARED(
+      urdf, "hands/allegro/allegro_hand_description/allegro_hand_description_right.urdf");
+  expect_proposals_keep_fingers_apart("mug", "allegro");
+}
+
 /// Coarse surface regions: 2 cm cells of the contact points.
 std::tuple<int, int, int> region(const Eigen::Vector3d& p) {
   const Eigen::Vector3d cell = (p / 0.02).array().floor();

@@ -267,19 +267,28 @@ class HandAwareGenerationStage final : public PlannerStage {
   bool apart_ = false;
   /// Per finger: its proxies' radii, then its fingertip's.
   std::vector<std::vector<double>> finger_sphere_radii_;
-  /// [f][g][i * spheres of g + j]: sphere i of finger f and sphere j of finger g overlap with
-  /// every joint at zero (never a reason to reject).
-  std::vector<std::vector<std::vector<bool>>> touch_at_zero_;
+  /// [f][g][i * spheres of g + j]: the squared distance under which sphere i of finger f and
+  /// sphere j of finger g are too close, or negative for a pair never rejected (no gap to keep,
+  /// or overlapping with every joint at zero: part of the hand's build).
+  std::vector<std::vector<std::vector<double>>> pair_limits_;
+  /// Per finger and library sample: the bounding sphere of its spheres (palm-frame centre,
+  /// radius).
+  std::vector<std::vector<Eigen::Vector4d>> finger_bounds_;
 
   /// The spheres of `finger`'s library `sample` (its link proxies, then its fingertip) with the
   /// palm at `palm`, written to and returned as `spheres`.
   const std::vector<Eigen::Vector3d>& finger_spheres(std::size_t finger, std::size_t sample,
                                                      const Eigen::Isometry3d& palm,
                                                      std::vector<Eigen::Vector3d>& spheres) const;
-  /// Whether `spheres` of `finger` (its link proxies and its fingertip, object frame) keep
-  /// clear of the spheres of the fingers already `chosen` (up to clearance_slack).
-  bool apart(std::size_t finger, std::span<const Eigen::Vector3d> spheres,
-             const std::vector<std::vector<Eigen::Vector3d>>& chosen) const;
+  /// Whether the spheres of `finger`'s library `sample` (its link proxies and its fingertip)
+  /// with the palm at `palm` keep clear of those of the fingers chosen so far in the scratch
+  /// (up to clearance_slack, with finger_gap). May overwrite the scratch's sphere buffer.
+  bool apart(std::size_t finger, std::size_t sample, const Eigen::Isometry3d& palm,
+             StageScratch& scratch) const;
+  /// Records in the scratch `finger`'s library `sample`, whose `spheres` (object frame) the
+  /// palm at `palm` gives, as chosen: later fingers keep apart from it.
+  void choose(std::size_t finger, std::size_t sample, const Eigen::Isometry3d& palm,
+              const std::vector<Eigen::Vector3d>& spheres, StageScratch& scratch) const;
   /// Whether sphere proxies at `centers` (already in the object frame) with `radii` are clear
   /// of the object up to clearance_slack.
   bool clear(std::span<const Eigen::Vector3d> centers, std::span<const double> radii) const;
