@@ -174,6 +174,7 @@ PlannerSetup planner_setup(Options& options, ContactSampling sampling, bool self
       options.real("anchor_pilot_quality", hand_aware.anchor_pilot_quality, 0.0, 8.0);
   hand_aware.pad_cone_factor =
       options.real("pad_cone_factor", hand_aware.pad_cone_factor, 1.0, 4.0);
+  hand_aware.pilot_finger_order = !options.flag("fixed_finger_order", false);
   setup.metric = parse_quality_metric(options.text("metric", "ows"));
   setup.backend = parse_backend(options.text("backend", "fast"));
   setup.gws = parse_gws(options.text("gws", "l1"));
@@ -320,7 +321,8 @@ descriptor path or a ``Hand``. Every option of ``graspmap plan`` is a keyword (d
 underscores), with the CLI's defaults:
 
 - contact sampling: ``sampler`` ("hand" or "uniform"), ``touch_tolerance``, ``finger_samples``,
-  ``anchor_pilot``, ``anchor_pilot_quality``, ``anchor_fraction``, ``pad_cone_factor``;
+  ``anchor_pilot``, ``anchor_pilot_quality``, ``anchor_fraction``, ``pad_cone_factor``,
+  ``fixed_finger_order``;
 - quality: ``metric`` ("ows" or "epsilon"), ``backend`` ("fast" or "qhull"), ``gws`` ("l1" or
   "linf"), ``ows`` ("cone" or "normal"), ``mu``, ``edges``, ``robust_radius``,
   ``robust_samples``;

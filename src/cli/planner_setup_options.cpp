@@ -62,6 +62,9 @@ void PlannerSetupOptions::add_to(CLI::App& command, ContactSampling sampling) {
                       "a finger's pad may push within the friction cone widened by "
                       "this factor on mu (1 = the cone itself); force closure uses the true mu",
                       finite_range(1.0, 4.0));
+  command.add_flag("--fixed-finger-order", fixed_finger_order,
+                   "hand sampler: the fingers search for contacts in the hand's order, not the "
+                   "anchor pilot's (the fingers that most often find none first)");
   command.add_option("--metric", metric, "grasp quality: ows (object wrench space) or epsilon")
       ->check(CLI::IsMember({"ows", "epsilon"}))
       ->capture_default_str();
@@ -139,6 +142,7 @@ PlannerSetup PlannerSetupOptions::to_planner_setup() const {
   resolved.gws = parse_gws(gws);
   resolved.ows.forces = parse_ows_forces(ows);
   resolved.collision_check = !no_collision;
+  resolved.hand_aware.pilot_finger_order = !fixed_finger_order;
   resolved.self_collision_check = self_collision;
   return resolved;
 }

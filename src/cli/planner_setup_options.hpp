@@ -44,6 +44,8 @@ struct PlannerSetupOptions {
   std::string gws = "l1";
   std::string ows = "cone";
   bool no_collision = false;
+  bool fixed_finger_order =
+      false;  ///< --fixed-finger-order: HandAwareOptions::pilot_finger_order off
   /// On for users (a grasp whose fingers intersect cannot be taken); the library's PlannerSetup
   /// keeps the paper's hand-object check only.
   bool self_collision = true;

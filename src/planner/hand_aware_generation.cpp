@@ -65,6 +65,7 @@ struct TouchScratch final : StageScratch {
   std::vector<std::vector<Eigen::Vector3d>> chosen;
   /// Per finger chosen so far: the bounding sphere of its spheres (object-frame centre, radius).
   std::vector<Eigen::Vector4d> chosen_bounds;
+  std::uint32_t failed_finger = 0;  ///< the finger that found no contact, after kNoContact
 };
 }  // namespace
 
@@ -271,6 +272,10 @@ HandAwareGenerationStage::HandAwareGenerationStage(
   }
   const Eigen::Vector3d grow = Eigen::Vector3d::Constant(largest_radius + options_.touch_tolerance);
   reach_box_ = Eigen::AlignedBox3d(mesh_->bounds().min() - grow, mesh_->bounds().max() + grow);
+  finger_orders_.resize(hand.num_fingers());
+  for (std::size_t a = 0; a < hand.num_fingers(); ++a)
+    for (std::size_t f = 0; f < hand.num_fingers(); ++f)
+      if (f != a) finger_orders_[a].push_back(static_cast<std::uint32_t>(f));
   weigh_anchors_by_pilot(evaluator);
 }
 
@@ -334,6 +339,9 @@ void HandAwareGenerationStage::weigh_anchors_by_pilot(const QualityEvaluator& ev
   const auto& work = static_cast<const TouchScratch&>(*scratch);
   QualityWorkspace workspace;
   std::vector<PilotTrial> records(anchors_.size() * trials);
+  const std::size_t fingers = configurator_->hand().num_fingers();
+  std::vector<std::vector<double>> reached(fingers, std::vector<double>(fingers, 0.0));
+  std::vector<std::vector<double>> failed = reached;
   for (std::size_t i = 0; i < anchors_.size(); ++i) {
     std::size_t placed = 0;
     for (std::size_t t = 0; t < trials; ++t) {
@@ -347,6 +355,16 @@ void HandAwareGenerationStage::weigh_anchors_by_pilot(const QualityEvaluator& ev
       record.placed = placement == Placement::kPlaced;
       // Only the search-budget replay reads the searches (about 2,000 small copies otherwise).
       if (options_.search_budget_gain > 0.0) record.searches = work.searches;
+      const std::size_t anchor_finger = anchors_[i].second;
+      if (placement == Placement::kPlaced || placement == Placement::kNoContact) {
+        for (const std::uint32_t f : finger_orders_[anchor_finger]) {
+          ++reached[anchor_finger][f];
+          if (placement == Placement::kNoContact && f == work.failed_finger) {
+            ++failed[anchor_finger][f];
+            break;
+          }
+        }
+      }
       if (!record.placed) continue;
       ++placed;
       if (work.used_fallback) ++by_fallback;
@@ -373,6 +391,7 @@ void HandAwareGenerationStage::weigh_anchors_by_pilot(const QualityEvaluator& ev
     weights[i] = kPilotFloor + weight;
   }
   anchor_table_ = AliasTable(weights);
+  if (options_.pilot_finger_order) order_fingers_by_pilot(reached, failed);
   // The fallback search screens again every sample the tight one deferred, for each finger
   // that found none: on the mug and the martini it cost 30-40 % of the planning time for the
   // 14-17 % of the pilot's proposals that needed it, and the same attempts per grasp without it;
@@ -388,6 +407,23 @@ void HandAwareGenerationStage::weigh_anchors_by_pilot(const QualityEvaluator& ev
   }
   if (options_.search_budget_gain > 0.0 && all_placed >= kMinPilotProposals)
     choose_search_budget(records, weights);
+}
+
+void HandAwareGenerationStage::order_fingers_by_pilot(
+    const std::vector<std::vector<double>>& reached,
+    const std::vector<std::vector<double>>& failed) {
+  // A proposal ends at the first finger that finds no contact, after the searches of the fingers
+  // before it, so the fingers most likely to fail go first. The shares are those of the pilot's
+  // own order (later fingers were reached only when the earlier found contacts): a heuristic.
+  // On the Allegro hand it took 1.3-1.7x fewer attempts per grasp on the martini and the
+  // bananas, the default hand's were level (docs/BENCHMARKS.md, "Session 22").
+  for (std::size_t a = 0; a < finger_orders_.size(); ++a) {
+    auto share = [&](std::uint32_t f) {
+      return reached[a][f] > 0.0 ? failed[a][f] / reached[a][f] : 0.0;
+    };
+    std::stable_sort(finger_orders_[a].begin(), finger_orders_[a].end(),
+                     [&](std::uint32_t x, std::uint32_t y) { return share(x) > share(y); });
+  }
 }
 
 void HandAwareGenerationStage::choose_search_budget(const std::vector<PilotTrial>& trials,
@@ -740,13 +776,13 @@ HandAwareGenerationStage::Placement HandAwareGenerationStage::place(
   work.used_fallback = false;
   work.searches.clear();
   if (apart_) choose(anchor, anchor_sample, palm, anchor_spheres, work);
-  for (std::size_t f = 0; f < fingers; ++f) {
-    if (f == anchor) {
-      contacts[f] = {point, normal, face};
-      work.samples[f] = anchor_sample;
-      continue;
+  contacts[anchor] = {point, normal, face};
+  work.samples[anchor] = anchor_sample;
+  for (const std::uint32_t f : finger_orders_[anchor]) {
+    if (!touch(f, palm, contacts[f], work.samples[f], scratch, rng)) {
+      work.failed_finger = f;
+      return Placement::kNoContact;
     }
-    if (!touch(f, palm, contacts[f], work.samples[f], scratch, rng)) return Placement::kNoContact;
   }
   work.palm = palm;
   return Placement::kPlaced;

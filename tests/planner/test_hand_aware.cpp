@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -898,6 +899,58 @@ TEST(GraspDiversity, GreedyPalmPoseClustersAndDistinctFacesByHand) {
   EXPECT_NEAR(
       rotation_angle_between(Eigen::Matrix3d::Identity(), grasps[2].hand.palm_in_object.linear()),
       40.0 * std::numbers::pi / 180.0, 1e-12);
+}
+
+// The fingers other than the anchor search in the pilot's order: a permutation of them, which
+// on the Allegro martini (whose fingers fail at very different rates there) differs from the
+// hand's order for some anchor finger; the hand's order without the pilot or with
+// pilot_finger_order off, in which the planner's grasps pass the re-verification too.
+TEST(HandAware, FingersSearchInThePilotsOrder) {
+  GRASPMAP_REQUIRE_SHARED(
+      urdf, "hands/allegro/allegro_hand_description/allegro_hand_description_right.urdf");
+  const auto hand = HandModel::load_named("allegro");
+  PlannerSetup setup = hand_setup();
+  setup.self_collision_check = true;
+  const PlanningContext context = PlanningContext::create(builtin("martini"), hand, setup);
+  const auto sampler = std::make_shared<const UniformFaceSampler>(*context.mesh);
+  auto stage_with = [&](bool pilot_order, std::size_t trials) {
+    HandAwareOptions options;
+    options.pilot_finger_order = pilot_order;
+    options.anchor_pilot_trials = trials;
+    return hand_aware_stage(context, sampler, options);
+  };
+  const std::size_t fingers = hand->num_fingers();
+  auto hand_order = [&](std::size_t anchor) {
+    std::vector<std::uint32_t> order;
+    for (std::size_t f = 0; f < fingers; ++f)
+      if (f != anchor) order.push_back(static_cast<std::uint32_t>(f));
+    return order;
+  };
+  const HandAwareGenerationStage ordered = stage_with(true, 8);
+  const HandAwareGenerationStage fixed = stage_with(false, 8);
+  const HandAwareGenerationStage no_pilot = stage_with(true, 0);
+  bool some_differ = false;
+  for (std::size_t anchor = 0; anchor < fingers; ++anchor) {
+    std::vector<std::uint32_t> sorted = ordered.finger_order(anchor);
+    std::sort(sorted.begin(), sorted.end());
+    EXPECT_EQ(sorted, hand_order(anchor)) << "a permutation of the other fingers";
+    some_differ = some_differ || ordered.finger_order(anchor) != hand_order(anchor);
+    EXPECT_EQ(fixed.finger_order(anchor), hand_order(anchor));
+    EXPECT_EQ(no_pilot.finger_order(anchor), hand_order(anchor));
+  }
+  EXPECT_TRUE(some_differ);
+  EXPECT_THROW((void)ordered.finger_order(fingers), std::out_of_range);
+  // The hand's order still plans re-verified grasps (every other test plans in the pilot's).
+  PlanningContext run = PlanningContext::create(builtin("mug"), hand, setup);
+  run.setup.hand_aware.pilot_finger_order = false;
+  const std::size_t count = test::scaled_count(4, 2);
+  const PlanResult result = plan(run, count, 3, 2);
+  ASSERT_EQ(result.grasps.size(), count);
+  test::VerificationOptions verification;
+  verification.check_fingers_apart = true;
+  const QualityEvaluator reference = test::reference_evaluator(run);
+  for (const Grasp& grasp : result.grasps)
+    test::verify_grasp(grasp, *run.mesh, *hand, reference, *run.locator, verification);
 }
 
 }  // namespace

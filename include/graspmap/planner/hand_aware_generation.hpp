@@ -90,6 +90,13 @@ struct HandAwareOptions {
   /// found 27 of 30 grasps in 600,000 attempts against 30 in 44,613 uncut: the replay counts
   /// screened windows, not the attempts' other costs (docs/BENCHMARKS.md, "Session 18").
   double search_budget_gain = 0.0;
+  /// After the anchor pilot, the fingers other than the anchor search for their contacts in
+  /// the order of how often each found none in the pilot, most often first, so that a proposal
+  /// that fails does so before the other fingers' searches (false: in the hand's finger order,
+  /// as before). Needs the pilot. The Allegro hand took 1.3-1.7x fewer attempts per grasp on the
+  /// martini and the bananas at the same quality and diversity, the default hand the same
+  /// (docs/BENCHMARKS.md, "Session 22").
+  bool pilot_finger_order = true;
   /// Throws InputError for values out of range.
   void validate() const;
 };
@@ -98,7 +105,8 @@ struct HandAwareOptions {
 /// for the same options and seed, so that caches of its output (grasp maps built with it) are
 /// rebuilt. 1: up to 2026-12-24 (session 19). 2: the anchor finger's links checked against the
 /// object (anchor_finger_in_object). 3: the pads' cone widened (HandAwareOptions::pad_cone_factor).
-inline constexpr int kHandSamplerRevision = 3;
+/// 4: the fingers search in the pilot's order (HandAwareOptions::pilot_finger_order).
+inline constexpr int kHandSamplerRevision = 4;
 
 namespace hand_aware_detail {
 /// One finger's search within the touch tolerance: the library windows it screened, and whether
@@ -158,6 +166,11 @@ class HandAwareGenerationStage final : public PlannerStage {
   /// Library samples a finger's search screens at most: the options' max_finger_samples unless
   /// the pilot cut it (HandAwareOptions::search_budget_gain).
   std::size_t max_finger_samples() const { return search_budget_; }
+  /// The order in which the fingers other than `anchor_finger` search for their contacts
+  /// (HandAwareOptions::pilot_finger_order).
+  const std::vector<std::uint32_t>& finger_order(std::size_t anchor_finger) const {
+    return finger_orders_.at(anchor_finger);
+  }
 
  private:
   /// Library sample of `finger` (an index into the configurator's library) whose sphere the
@@ -231,6 +244,10 @@ class HandAwareGenerationStage final : public PlannerStage {
     bool placed = false;
     std::vector<hand_aware_detail::FingerSearch> searches;
   };
+  /// Sorts each anchor finger's order of the other fingers by the share of the pilot's trials
+  /// that reached a finger and found no contact for it (`failed` / `reached`, [anchor][finger]).
+  void order_fingers_by_pilot(const std::vector<std::vector<double>>& reached,
+                              const std::vector<std::vector<double>>& failed);
   /// Sets search_budget_ from the pilot's trials (HandAwareOptions::search_budget_gain).
   void choose_search_budget(const std::vector<PilotTrial>& trials,
                             const std::vector<double>& anchor_weights);
@@ -254,6 +271,8 @@ class HandAwareGenerationStage final : public PlannerStage {
   /// (library posture, anchor finger) pairs anchors are drawn from: every finger of the
   /// postures that are grasps in themselves.
   std::vector<std::pair<std::uint32_t, std::uint32_t>> anchors_;
+  /// Per anchor finger: the order in which the other fingers search for their contacts.
+  std::vector<std::vector<std::uint32_t>> finger_orders_;
   /// The anchors' draw weighted by the pilot; empty: uniform.
   AliasTable anchor_table_;
   /// The clearance proxies rigid with the palm (palm frame) and their radii.
