@@ -62,6 +62,10 @@ void PlannerSetupOptions::add_to(CLI::App& command, ContactSampling sampling) {
                       "a finger's pad may push within the friction cone widened by "
                       "this factor on mu (1 = the cone itself); force closure uses the true mu",
                       finite_range(1.0, 4.0));
+  hand_sampler_option("--anchor-tilt", setup.hand_aware.anchor_tilt,
+                      "the anchor's pad pushes along the inward normal tilted uniformly within "
+                      "this fraction of the friction cone's half-angle (0: along the normal)",
+                      finite_range(0.0, 1.0));
   command.add_flag("--fixed-finger-order", fixed_finger_order,
                    "hand sampler: the fingers search for contacts in the hand's order, not the "
                    "anchor pilot's (the fingers that most often find none first)");

@@ -102,6 +102,8 @@ void HandAwareOptions::validate() const {
     throw InputError("hand-aware sampler: finger_gap must be in [0, 0.05] m");
   if (!std::isfinite(pad_cone_factor) || pad_cone_factor < 1.0 || pad_cone_factor > 4.0)
     throw InputError("hand-aware sampler: pad_cone_factor must be in [1, 4]");
+  if (!std::isfinite(anchor_tilt) || anchor_tilt < 0.0 || anchor_tilt > 1.0)
+    throw InputError("hand-aware sampler: anchor_tilt must be in [0, 1]");
 }
 
 HandAwareGenerationStage::HandAwareGenerationStage(
@@ -127,6 +129,7 @@ HandAwareGenerationStage::HandAwareGenerationStage(
   fallback_tolerance_ = options_.fallback_touch_tolerance;
   search_budget_ = options_.max_finger_samples;
   cos_cone_ = std::cos(std::atan(evaluator.options().friction.mu * options_.pad_cone_factor));
+  anchor_tilt_cos_ = std::cos(options_.anchor_tilt * std::atan(evaluator.options().friction.mu));
   set_screens();
   const HandModel& hand = configurator_->hand();
   const std::size_t size = configurator_->library_size();
@@ -290,11 +293,12 @@ void HandAwareGenerationStage::set_screens() {
 Eigen::Isometry3d HandAwareGenerationStage::anchor_palm(std::size_t sample, std::size_t anchor,
                                                         const Eigen::Vector3d& point,
                                                         const Eigen::Vector3d& normal,
+                                                        const Eigen::Vector3d& pad_normal,
                                                         double roll) const {
-  // Palm rotation: the anchor's pad onto the inward normal, then the roll about the normal.
+  // Palm rotation: the anchor's pad onto -pad_normal, then the roll about the normal.
   const Eigen::Matrix3d rotation =
       Eigen::AngleAxisd(roll, normal).toRotationMatrix() *
-      Eigen::Quaterniond::FromTwoVectors(pads_[anchor][sample], -normal).toRotationMatrix();
+      Eigen::Quaterniond::FromTwoVectors(pads_[anchor][sample], -pad_normal).toRotationMatrix();
   Eigen::Isometry3d palm = Eigen::Isometry3d::Identity();
   palm.linear() = rotation;
   palm.translation() = point + configurator_->hand().fingers()[anchor].tip.radius * normal -
@@ -760,7 +764,20 @@ HandAwareGenerationStage::Placement HandAwareGenerationStage::place(
   work.samples.resize(fingers);
   const Eigen::Vector3d& normal = mesh_->normal(face);
   const auto [anchor_sample, anchor] = anchors_[anchor_index];
-  const Eigen::Isometry3d palm = anchor_palm(anchor_sample, anchor, point, normal, roll);
+  // The anchor's pad pushes along a direction drawn uniformly over the cap about the inward
+  // normal (HandAwareOptions::anchor_tilt), its sphere resting on the contact.
+  Eigen::Vector3d pad_normal = normal;
+  if (anchor_tilt_cos_ < 1.0) {
+    const double cos_tilt = 1.0 - rng.uniform() * (1.0 - anchor_tilt_cos_);
+    const double sin_tilt = std::sqrt(std::max(0.0, 1.0 - cos_tilt * cos_tilt));
+    const double azimuth = 2.0 * std::numbers::pi * rng.uniform();
+    const Eigen::Vector3d u = normal.unitOrthogonal();
+    const Eigen::Vector3d v = normal.cross(u);
+    pad_normal = (cos_tilt * normal + sin_tilt * (std::cos(azimuth) * u + std::sin(azimuth) * v))
+                     .normalized();
+  }
+  const Eigen::Isometry3d palm =
+      anchor_palm(anchor_sample, anchor, point, normal, pad_normal, roll);
   palm_proxy_centers(palm, work.proxies);
   if (!clear(work.proxies, palm_proxy_radii_)) return Placement::kPalmInObject;
   // The anchor finger's links, as every other finger's in draw_touching: unchecked, they cut

@@ -166,7 +166,9 @@ SurfacePoint nearest_by_scan(const TriangleMesh& mesh, const Eigen::Vector3d& p)
 }
 
 // Every proposal, checked by forward kinematics of its start through the finger chains: the
-// anchor finger's sphere sits exactly on its contact with the pad along the inward normal; every
+// anchor finger's sphere sits exactly on its contact with the pad along the inward normal
+// tilted within HandAwareOptions::anchor_tilt of the friction cone (some tilted, exactly along
+// it with a tilt of 0); every
 // other finger's sphere nearly touches its contact from outside, no surface is much nearer to
 // it, and the pad pushes within the friction cone widened by HandAwareOptions::pad_cone_factor
 // (some beyond mu's own cone when the factor widens it, none with a factor of 1).
@@ -179,6 +181,7 @@ struct GapCase {
   double fallback;
   double min_share;
   double cone_factor = HandAwareOptions{}.pad_cone_factor;
+  double anchor_tilt = HandAwareOptions{}.anchor_tilt;
 };
 class ProposalGaps : public ::testing::TestWithParam<GapCase> {};
 
@@ -190,6 +193,7 @@ TEST_P(ProposalGaps, ProposalsAreContactsTheStartNearlyTakes) {
   options.fallback_touch_tolerance = GetParam().fallback;
   options.fallback_min_share = GetParam().min_share;
   options.pad_cone_factor = GetParam().cone_factor;
+  options.anchor_tilt = GetParam().anchor_tilt;
   const HandAwareGenerationStage stage(context.mesh, context.locator, context.distance_field,
                                        std::make_shared<const UniformFaceSampler>(*mesh),
                                        context.configurator, *context.evaluator, options);
@@ -199,6 +203,8 @@ TEST_P(ProposalGaps, ProposalsAreContactsTheStartNearlyTakes) {
   const double tolerance = std::max(options.touch_tolerance, stage.fallback_touch_tolerance());
   std::size_t beyond_touch_tolerance = 0;
   std::size_t beyond_friction_cone = 0;  // pads outside mu's own cone (inside the widened one)
+  std::size_t tilted_anchors = 0;        // anchor pads off the inward normal
+  const double cos_tilt = std::cos(options.anchor_tilt * std::atan(0.5));
   // The pads' cone: the friction cone (mu 0.5) widened by the sampler's factor.
   const double cos_cone = std::cos(std::atan(0.5 * options.pad_cone_factor));
   GraspCandidate candidate;
@@ -241,8 +247,9 @@ TEST_P(ProposalGaps, ProposalsAreContactsTheStartNearlyTakes) {
       EXPECT_GE(push.dot(-contact.normal), cos_cone - 1e-9);
       if (push.dot(-contact.normal) < std::cos(std::atan(0.5)) - 1e-9) ++beyond_friction_cone;
       const double gap = (center - contact.point).norm() - finger.tip.radius;
-      if (std::abs(gap) < 1e-9 && push.dot(-contact.normal) > 1.0 - 1e-9) {
+      if (std::abs(gap) < 1e-9 && push.dot(-contact.normal) >= cos_tilt - 1e-9) {
         ++anchors;
+        if (push.dot(-contact.normal) < 1.0 - 1e-9) ++tilted_anchors;
         EXPECT_LT(context.locator->closest(contact.point).distance, 1e-9);
         continue;
       }
@@ -265,6 +272,12 @@ TEST_P(ProposalGaps, ProposalsAreContactsTheStartNearlyTakes) {
   if (stage.fallback_touch_tolerance() > 0.0 && !test::kSanitized) {
     EXPECT_GT(beyond_touch_tolerance, 0u);
   }
+  // The anchors' pads are tilted, and only when the tilt asks for it.
+  if (options.anchor_tilt == 0.0) {
+    EXPECT_EQ(tilted_anchors, 0u);
+  } else {
+    EXPECT_GT(tilted_anchors, accepted / 2);
+  }
   // The widened cone is used, and only when the factor widens it.
   if (options.pad_cone_factor == 1.0) {
     EXPECT_EQ(beyond_friction_cone, 0u);
@@ -281,7 +294,9 @@ INSTANTIATE_TEST_SUITE_P(HandAware, ProposalGaps,
                                            GapCase{HandAwareOptions{}.fallback_touch_tolerance,
                                                    HandAwareOptions{}.fallback_min_share},
                                            GapCase{HandAwareOptions{}.fallback_touch_tolerance,
-                                                   HandAwareOptions{}.fallback_min_share, 1.0}));
+                                                   HandAwareOptions{}.fallback_min_share, 1.0},
+                                           GapCase{0.0, HandAwareOptions{}.fallback_min_share,
+                                                   HandAwareOptions{}.pad_cone_factor, 0.0}));
 
 // Every finger's links clear the object in every proposal, the anchor finger's too, by forward
 // kinematics of the proposal's start through each finger chain and the clearance proxies in their
@@ -614,6 +629,14 @@ TEST(HandAware, RejectsBadOptions) {
   setup.hand_aware.pad_cone_factor = 1.0;
   EXPECT_NO_THROW(PlanningContext::create(mesh, HandModel::load_default(), setup));
   setup.hand_aware.pad_cone_factor = HandAwareOptions{}.pad_cone_factor;
+  for (const double tilt : {-0.01, 1.01, std::nan("")}) {
+    setup.hand_aware.anchor_tilt = tilt;
+    EXPECT_THROW(PlanningContext::create(mesh, HandModel::load_default(), setup), InputError)
+        << tilt;
+  }
+  setup.hand_aware.anchor_tilt = 0.0;
+  EXPECT_NO_THROW(PlanningContext::create(mesh, HandModel::load_default(), setup));
+  setup.hand_aware.anchor_tilt = HandAwareOptions{}.anchor_tilt;
   setup.hand_aware.anchor_pilot_trials = 1001;
   EXPECT_THROW(PlanningContext::create(mesh, HandModel::load_default(), setup), InputError);
   setup.hand_aware.anchor_pilot_trials = 0;

@@ -97,6 +97,15 @@ struct HandAwareOptions {
   /// martini and the bananas at the same quality and diversity, the default hand the same
   /// (docs/BENCHMARKS.md, "Session 22").
   bool pilot_finger_order = true;
+  /// The anchor finger's pad pushes along a direction drawn uniformly over the cap of half-angle
+  /// anchor_tilt * atan(mu) about the inward normal, its sphere resting on the anchor contact
+  /// (0: along the normal, as before; at most 1, the friction cone). Wraps meet the surface at a
+  /// slant, and with the pad along the normal the sampler hardly proposed them: on the 4 cm ball
+  /// 0.5 raised the mean quality from 0.77 to 1.2 of the uniform planner's (at 4-8x the attempts
+  /// per grasp, still over 100x fewer than uniform's), on the martini it took 1.4x fewer
+  /// attempts per grasp, on the Allegro hand it raised the quality of every object tried
+  /// (docs/BENCHMARKS.md, "Session 22").
+  double anchor_tilt = 0.5;
   /// Throws InputError for values out of range.
   void validate() const;
 };
@@ -105,8 +114,9 @@ struct HandAwareOptions {
 /// for the same options and seed, so that caches of its output (grasp maps built with it) are
 /// rebuilt. 1: up to 2026-12-24 (session 19). 2: the anchor finger's links checked against the
 /// object (anchor_finger_in_object). 3: the pads' cone widened (HandAwareOptions::pad_cone_factor).
-/// 4: the fingers search in the pilot's order (HandAwareOptions::pilot_finger_order).
-inline constexpr int kHandSamplerRevision = 4;
+/// 4: the fingers search in the pilot's order (HandAwareOptions::pilot_finger_order). 5: the
+/// anchor's pad tilted within the cone (HandAwareOptions::anchor_tilt).
+inline constexpr int kHandSamplerRevision = 5;
 
 namespace hand_aware_detail {
 /// One finger's search within the touch tolerance: the library windows it screened, and whether
@@ -125,8 +135,9 @@ struct FingerSearch {
 ///    closure; of those the HandAwareOptions::anchor_fraction best by their pads' own epsilon)
 ///    and an anchor finger, drawn by the anchor pilot's weights (uniform without it), and the
 ///    palm pose that puts the anchor
-///    fingertip's sphere on the anchor contact with its pad pushing along the inward normal,
-///    rolled uniformly about the normal;
+///    fingertip's sphere on the anchor contact with its pad pushing along the inward normal
+///    tilted uniformly within HandAwareOptions::anchor_tilt of the friction cone, rolled
+///    uniformly about the normal;
 ///  - for every other finger, with the palm there: among its library samples
 ///    (HandAwareOptions::finger_samples of them) whose fingertip sphere nearly touches the
 ///    surface from outside (screened by the object's distance field) with the pad inside the
@@ -202,11 +213,12 @@ class HandAwareGenerationStage final : public PlannerStage {
   Placement place(std::size_t face, const Eigen::Vector3d& point, std::size_t anchor_index,
                   double roll, std::vector<Contact>& contacts, StageScratch* scratch,
                   Rng& rng) const;
-  /// The palm pose that puts `anchor`'s fingertip of library `sample` on `point` pushing along
-  /// -normal, rolled by `roll` about the normal.
+  /// The palm pose that puts `anchor`'s fingertip of library `sample` on `point` (its sphere
+  /// resting there on the surface of outward `normal`) with its pad pushing along -pad_normal,
+  /// rolled by `roll` about the normal.
   Eigen::Isometry3d anchor_palm(std::size_t sample, std::size_t anchor,
                                 const Eigen::Vector3d& point, const Eigen::Vector3d& normal,
-                                double roll) const;
+                                const Eigen::Vector3d& pad_normal, double roll) const;
   /// The palm's clearance proxy centres with the palm at `palm` (object frame).
   void palm_proxy_centers(const Eigen::Isometry3d& palm,
                           std::vector<Eigen::Vector3d>& centers) const;
@@ -234,6 +246,7 @@ class HandAwareGenerationStage final : public PlannerStage {
   double fallback_tolerance_ = 0.0;  ///< see fallback_touch_tolerance()
   std::size_t search_budget_ = 0;    ///< see max_finger_samples()
   double cos_cone_ = 1.0;
+  double anchor_tilt_cos_ = 1.0;  ///< cos(anchor_tilt * atan(mu)): the anchor pads' cap
   /// The screens' tolerances on |distance - tip radius| (m), fixed by the options and the field:
   /// at the nearest grid node and in the trilinear field, for the touch tolerance (tight) and
   /// the widest one the screens pass (the fallback's when there is one).
