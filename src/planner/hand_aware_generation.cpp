@@ -419,8 +419,8 @@ void HandAwareGenerationStage::order_fingers_by_pilot(
   // A proposal ends at the first finger that finds no contact, after the searches of the fingers
   // before it, so the fingers most likely to fail go first. The shares are those of the pilot's
   // own order (later fingers were reached only when the earlier found contacts): a heuristic.
-  // On the Allegro hand it took 1.3-1.7x fewer attempts per grasp on the martini and the
-  // bananas, the default hand's were level (docs/BENCHMARKS.md, "Session 22").
+  // On the Allegro hand it took 1.2-1.7x fewer attempts per grasp on the martini, the bananas
+  // and the mug, the default hand's were level (docs/BENCHMARKS.md, "Session 22").
   for (std::size_t a = 0; a < finger_orders_.size(); ++a) {
     auto share = [&](std::uint32_t f) {
       return reached[a][f] > 0.0 ? failed[a][f] / reached[a][f] : 0.0;
@@ -724,7 +724,7 @@ bool HandAwareGenerationStage::apart(std::size_t finger, std::size_t sample,
   const Eigen::Vector3d center = palm * bound.head<3>();
   // Two spheres of the fingers lie at least the bounds' centre distance minus both bounds'
   // radii apart (the triangle inequality), so where that clears the widest pair limit every
-  // pair does (the micrometre's thousandth covers rounding): the same answer as testing every
+  // pair does (the nanometre covers rounding): the same answer as testing every
   // pair, which took a fifth of the martini's planning time (docs/BENCHMARKS.md, "Session 22").
   const double gap = options_.finger_gap - options_.clearance_slack + 1e-9;
   bool spheres_known = false;

@@ -93,8 +93,8 @@ struct HandAwareOptions {
   /// After the anchor pilot, the fingers other than the anchor search for their contacts in
   /// the order of how often each found none in the pilot, most often first, so that a proposal
   /// that fails does so before the other fingers' searches (false: in the hand's finger order,
-  /// as before). Needs the pilot. The Allegro hand took 1.3-1.7x fewer attempts per grasp on the
-  /// martini and the bananas at the same quality and diversity, the default hand the same
+  /// as before). Needs the pilot. The Allegro hand took 1.2-1.7x fewer attempts per grasp on the
+  /// martini, the bananas and the mug at the same quality and diversity, the default hand the same
   /// (docs/BENCHMARKS.md, "Session 22").
   bool pilot_finger_order = true;
   /// The anchor finger's pad pushes along a direction drawn uniformly over the cap of half-angle
