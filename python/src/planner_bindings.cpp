@@ -175,6 +175,7 @@ PlannerSetup planner_setup(Options& options, ContactSampling sampling, bool self
   hand_aware.pad_cone_factor =
       options.real("pad_cone_factor", hand_aware.pad_cone_factor, 1.0, 4.0);
   hand_aware.pilot_finger_order = !options.flag("fixed_finger_order", false);
+  hand_aware.anchor_workspace_density = !options.flag("joint_space_anchors", false);
   hand_aware.anchor_tilt = options.real("anchor_tilt", hand_aware.anchor_tilt, 0.0, 1.0);
   setup.metric = parse_quality_metric(options.text("metric", "ows"));
   setup.backend = parse_backend(options.text("backend", "fast"));
@@ -323,7 +324,7 @@ underscores), with the CLI's defaults:
 
 - contact sampling: ``sampler`` ("hand" or "uniform"), ``touch_tolerance``, ``finger_samples``,
   ``anchor_pilot``, ``anchor_pilot_quality``, ``anchor_fraction``, ``pad_cone_factor``,
-  ``fixed_finger_order``, ``anchor_tilt``;
+  ``fixed_finger_order``, ``anchor_tilt``, ``joint_space_anchors``;
 - quality: ``metric`` ("ows" or "epsilon"), ``backend`` ("fast" or "qhull"), ``gws`` ("l1" or
   "linf"), ``ows`` ("cone" or "normal"), ``mu``, ``edges``, ``robust_radius``,
   ``robust_samples``;

@@ -69,6 +69,9 @@ void PlannerSetupOptions::add_to(CLI::App& command, ContactSampling sampling) {
   command.add_flag("--fixed-finger-order", fixed_finger_order,
                    "hand sampler: the fingers search for contacts in the hand's order, not the "
                    "anchor pilot's (the fingers that most often find none first)");
+  command.add_flag("--joint-space-anchors", joint_space_anchors,
+                   "hand sampler: anchors drawn per library posture, not uniformly over the "
+                   "anchor fingertip's workspace (which spares the curled fingers' pinches)");
   command.add_option("--metric", metric, "grasp quality: ows (object wrench space) or epsilon")
       ->check(CLI::IsMember({"ows", "epsilon"}))
       ->capture_default_str();
@@ -147,6 +150,7 @@ PlannerSetup PlannerSetupOptions::to_planner_setup() const {
   resolved.ows.forces = parse_ows_forces(ows);
   resolved.collision_check = !no_collision;
   resolved.hand_aware.pilot_finger_order = !fixed_finger_order;
+  resolved.hand_aware.anchor_workspace_density = !joint_space_anchors;
   resolved.self_collision_check = self_collision;
   return resolved;
 }

@@ -46,6 +46,8 @@ struct PlannerSetupOptions {
   bool no_collision = false;
   bool fixed_finger_order =
       false;  ///< --fixed-finger-order: HandAwareOptions::pilot_finger_order off
+  bool joint_space_anchors =
+      false;  ///< --joint-space-anchors: HandAwareOptions::anchor_workspace_density off
   /// On for users (a grasp whose fingers intersect cannot be taken); the library's PlannerSetup
   /// keeps the paper's hand-object check only.
   bool self_collision = true;

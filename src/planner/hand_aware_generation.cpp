@@ -279,7 +279,32 @@ HandAwareGenerationStage::HandAwareGenerationStage(
   for (std::size_t a = 0; a < hand.num_fingers(); ++a)
     for (std::size_t f = 0; f < hand.num_fingers(); ++f)
       if (f != a) finger_orders_[a].push_back(static_cast<std::uint32_t>(f));
+  if (options_.anchor_workspace_density) weigh_anchors_by_workspace_density();
   weigh_anchors_by_pilot(evaluator);
+  if (!anchor_weights_.empty()) anchor_table_ = AliasTable(anchor_weights_);
+}
+
+void HandAwareGenerationStage::weigh_anchors_by_workspace_density() {
+  // A k-nearest-neighbour density estimate: k samples lie within r_k of the fingertip, so the
+  // density there goes as 1 / r_k^3, and a weight of r_k^3 per anchor draws anchor fingertips
+  // uniformly over the finger's workspace (palm frame). The brute force over the library costs
+  // tens of milliseconds at construction.
+  anchor_weights_.assign(anchors_.size(), 1.0);
+  std::vector<double> squared;
+  for (std::size_t i = 0; i < anchors_.size(); ++i) {
+    const auto [sample, finger] = anchors_[i];
+    const std::vector<Eigen::Vector3d>& centers = centers_[finger];
+    const std::size_t k = std::min(kAnchorDensityNeighbours, centers.size() - 1);
+    squared.clear();
+    for (const Eigen::Vector3d& c : centers) squared.push_back((c - centers[sample]).squaredNorm());
+    // squared[0 .. k] holds the sample itself (distance 0) and its k nearest others.
+    std::nth_element(squared.begin(), squared.begin() + static_cast<std::ptrdiff_t>(k),
+                     squared.end());
+    // A floor keeps coincident library fingertips (a finger whose joints all sit at a limit)
+    // in the draw.
+    const double radius = std::max(std::sqrt(squared[k]), 1e-6);
+    anchor_weights_[i] *= radius * radius * radius;
+  }
 }
 
 void HandAwareGenerationStage::set_screens() {
@@ -394,7 +419,11 @@ void HandAwareGenerationStage::weigh_anchors_by_pilot(const QualityEvaluator& ev
     }
     weights[i] = kPilotFloor + weight;
   }
-  anchor_table_ = AliasTable(weights);
+  if (anchor_weights_.empty()) {
+    anchor_weights_ = std::move(weights);
+  } else {
+    for (std::size_t i = 0; i < anchors_.size(); ++i) anchor_weights_[i] *= weights[i];
+  }
   if (options_.pilot_finger_order) order_fingers_by_pilot(reached, failed);
   // The fallback search screens again every sample the tight one deferred, for each finger
   // that found none: on the mug and the martini it cost 30-40 % of the planning time for the
@@ -410,7 +439,7 @@ void HandAwareGenerationStage::weigh_anchors_by_pilot(const QualityEvaluator& ev
     set_screens();
   }
   if (options_.search_budget_gain > 0.0 && all_placed >= kMinPilotProposals)
-    choose_search_budget(records, weights);
+    choose_search_budget(records, anchor_weights_);
 }
 
 void HandAwareGenerationStage::order_fingers_by_pilot(
@@ -805,10 +834,23 @@ HandAwareGenerationStage::Placement HandAwareGenerationStage::place(
   return Placement::kPlaced;
 }
 
+HandStart HandAwareGenerationStage::proposal_start(const StageScratch& scratch) const {
+  const auto& work = static_cast<const TouchScratch&>(scratch);
+  const HandModel& hand = configurator_->hand();
+  HandStart start;
+  start.palm_in_object = work.palm;
+  start.joints.resize(static_cast<std::size_t>(hand.total_finger_dof()));
+  for (std::size_t f = 0; f < hand.num_fingers(); ++f) {
+    const std::span<const double> joints = configurator_->library_posture(work.samples[f]).joints;
+    const auto dof = static_cast<std::size_t>(hand.fingers()[f].chain.dof());
+    std::copy_n(joints.begin() + static_cast<std::ptrdiff_t>(joint_offsets_[f]), dof,
+                start.joints.begin() + static_cast<std::ptrdiff_t>(joint_offsets_[f]));
+  }
+  return start;
+}
+
 bool HandAwareGenerationStage::process(GraspCandidate& candidate, StageScratch* scratch,
                                        Rng& rng) const {
-  const HandModel& hand = configurator_->hand();
-  const std::size_t fingers = hand.num_fingers();
   // The anchor: a face from the sampler and a point on it; the finger pushes along -normal.
   const std::size_t face = sampler_->sample(rng);
   const Eigen::Vector3d point = mesh_->sample_point(face, rng);
@@ -821,17 +863,7 @@ bool HandAwareGenerationStage::process(GraspCandidate& candidate, StageScratch* 
     candidate.contacts.clear();
     return false;
   }
-  const auto& work = *static_cast<TouchScratch*>(scratch);
-  HandStart start;
-  start.palm_in_object = work.palm;
-  start.joints.resize(static_cast<std::size_t>(hand.total_finger_dof()));
-  for (std::size_t f = 0; f < fingers; ++f) {
-    const std::span<const double> joints = configurator_->library_posture(work.samples[f]).joints;
-    const auto dof = static_cast<std::size_t>(hand.fingers()[f].chain.dof());
-    std::copy_n(joints.begin() + static_cast<std::ptrdiff_t>(joint_offsets_[f]), dof,
-                start.joints.begin() + static_cast<std::ptrdiff_t>(joint_offsets_[f]));
-  }
-  candidate.hand_start = std::move(start);
+  candidate.hand_start = proposal_start(*scratch);
   return true;
 }
 

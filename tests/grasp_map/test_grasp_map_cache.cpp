@@ -64,6 +64,23 @@ TEST_F(GraspMapCacheTest, KeyHoldsWhatTheMapDependsOnButNotTheThreads) {
   changed = *context_;
   changed.mesh = std::make_shared<const TriangleMesh>(make_builtin_object("sphere", 24));
   EXPECT_NE(grasp_map_cache_path(changed, base, dir, "sphere 16"), path);
+  // With the hand-aware sampler every one of its options is in the key.
+  PlanningContext hand = *context_;
+  hand.setup.sampling = ContactSampling::Hand;
+  const std::filesystem::path hand_path = grasp_map_cache_path(hand, base, dir, "sphere 16");
+  EXPECT_NE(hand_path, path);
+  const std::vector<std::function<void(HandAwareOptions&)>> edits = {
+      [](HandAwareOptions& o) { o.anchor_tilt = 0.0; },
+      [](HandAwareOptions& o) { o.anchor_workspace_density = false; },
+      [](HandAwareOptions& o) { o.pilot_finger_order = false; },
+      [](HandAwareOptions& o) { o.pad_cone_factor = 1.0; },
+      [](HandAwareOptions& o) { o.anchor_pilot_quality = 1.0; },
+      [](HandAwareOptions& o) { o.touch_tolerance *= 2.0; }};
+  for (std::size_t i = 0; i < edits.size(); ++i) {
+    changed = hand;
+    edits[i](changed.setup.hand_aware);
+    EXPECT_NE(grasp_map_cache_path(changed, base, dir, "sphere 16"), hand_path) << "edit " << i;
+  }
 }
 
 // One sequence, so the few planner runs it needs are shared: build, reuse, upgrade of a legacy

@@ -976,6 +976,66 @@ TEST(HandAware, FingersSearchInThePilotsOrder) {
     test::verify_grasp(grasp, *run.mesh, *hand, reference, *run.locator, verification);
 }
 
+// Without the pilot, an anchor's draw weight is the cube of its fingertip's distance to the
+// kAnchorDensityNeighbours-th nearest other fingertip of its finger in the library (palm
+// frame): recomputed here by a full sort of the library's fingertips from the configurator.
+// The weights vary (the library crowds where a fingertip moves little per joint angle), and
+// with the option off and no pilot the draw is uniform (no weights).
+TEST(HandAware, AnchorsAreWeighedByTheirFingertipsWorkspaceDensity) {
+  const auto mesh = builtin("mug");
+  const PlanningContext context =
+      PlanningContext::create(mesh, HandModel::load_default(), hand_setup());
+  const auto sampler = std::make_shared<const UniformFaceSampler>(*mesh);
+  HandAwareOptions options;
+  options.anchor_pilot_trials = 0;
+  ASSERT_TRUE(options.anchor_workspace_density);
+  const HandAwareGenerationStage stage = hand_aware_stage(context, sampler, options);
+  const auto& anchors = stage.anchors();
+  const auto& weights = stage.anchor_weights();
+  ASSERT_EQ(weights.size(), anchors.size());
+  ASSERT_GT(anchors.size(), 100u);
+  const HandConfigurator& configurator = *context.configurator;
+  double lightest = std::numeric_limits<double>::infinity(), heaviest = 0.0;
+  for (std::size_t i = 0; i < anchors.size(); i += anchors.size() / 40) {
+    const auto [sample, finger] = anchors[i];
+    const Eigen::Vector3d own = configurator.library_posture(sample).centers[finger];
+    std::vector<double> distances;
+    for (std::size_t k = 0; k < configurator.library_size(); ++k)
+      distances.push_back((configurator.library_posture(k).centers[finger] - own).norm());
+    std::sort(distances.begin(), distances.end());
+    ASSERT_EQ(distances[0], 0.0);
+    const double radius = distances[kAnchorDensityNeighbours];
+    EXPECT_NEAR(weights[i], radius * radius * radius, 1e-9 * radius * radius * radius) << i;
+    lightest = std::min(lightest, weights[i]);
+    heaviest = std::max(heaviest, weights[i]);
+  }
+  EXPECT_GT(heaviest, 4.0 * lightest);
+  options.anchor_workspace_density = false;
+  EXPECT_TRUE(hand_aware_stage(context, sampler, options).anchor_weights().empty());
+}
+
+// Drawn by their workspace density, the anchors spare the curled fingers' pinches and more of
+// them give a whole proposal: on the martini 2.35x fewer attempts per grasp than per posture
+// (plan --count 300 --seed 5, docs/BENCHMARKS.md "Session 23"); on these streams, other than
+// the pilot's, 1.7x the proposals (1.6x in the sanitizers' quarter of the attempts).
+TEST(HandAware, WorkspaceDensityAnchorsRaiseTheProposalRateOnTheMartini) {
+  const auto mesh = builtin("martini");
+  const PlanningContext context =
+      PlanningContext::create(mesh, HandModel::load_default(), hand_setup());
+  const auto sampler = std::make_shared<const UniformFaceSampler>(*mesh);
+  HandAwareOptions per_posture;
+  per_posture.anchor_workspace_density = false;
+  const HandAwareOptions by_density;
+  const std::uint64_t attempts = test::scaled_count(3000, 4);
+  const std::size_t without =
+      proposals(hand_aware_stage(context, sampler, per_posture), 37, attempts);
+  const std::size_t with = proposals(hand_aware_stage(context, sampler, by_density), 37, attempts);
+  ASSERT_GT(without, 20u);
+  EXPECT_GT(static_cast<double>(with), 1.35 * static_cast<double>(without))
+      << with << " proposals by density, " << without << " per posture, in " << attempts
+      << " attempts";
+}
+
 }  // namespace
 // Worked by hand: the uniform run has clusters A (2 grasps), B and C; the planner hits A (with
 // a grasp 1.5 cm from A's first grasp) and C, the second uniform run only B: shares 2/3 and 1/3,

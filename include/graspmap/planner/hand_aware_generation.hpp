@@ -71,12 +71,24 @@ struct HandAwareOptions {
   /// How strongly the pilot favours anchors whose trial proposals grasp well: an anchor's
   /// share of whole proposals is multiplied by (its proposals' mean quality / the mean over all
   /// anchors) to this power. Quality: the OWS measure when the evaluator computes it, else
-  /// epsilon, of the contacts as proposed (0 if not force closure). 0: the share alone (as
-  /// before). With 1 (the weight is then the mean quality per trial) the mug's and the real
-  /// banana scan's mean quality rose from 0.88 and 0.92 to 0.92-0.95 of the uniform planner's and
-  /// the martini's attempts per grasp halved, at the same diversity; 2 favours quality more
-  /// (mug 1.04) at more attempts (docs/BENCHMARKS.md, "Session 17").
-  double anchor_pilot_quality = 1.0;
+  /// epsilon, of the contacts as proposed (0 if not force closure). 0: the share alone. With 1
+  /// (the weight is then the mean quality per trial) the mug's and the real banana scan's mean
+  /// quality rose from 0.88 and 0.92 to 0.92-0.95 of the uniform planner's (docs/BENCHMARKS.md,
+  /// "Session 17"). 3 (with anchor_workspace_density) against 1, 300 grasps, seeds 5-7: mean
+  /// quality +2 to +11 % on the mug, the martini and both bananas, up to +33 % on the Allegro
+  /// hand, palm-pose clusters 2-7 % fewer; on the ball level quality at 2.6x the time per grasp
+  /// (docs/BENCHMARKS.md, "Session 23").
+  double anchor_pilot_quality = 3.0;
+  /// Anchors weighed by how sparsely the library's fingertip positions of their finger lie
+  /// around theirs (the cube of the distance to the kAnchorDensityNeighbours-th nearest
+  /// fingertip of the same finger, palm frame), besides the pilot's weights. The library is
+  /// uniform in joint space, and a curled finger's fingertip moves little per joint angle, so
+  /// drawing anchors per posture crowded them on curled fingers and pinches; this makes the
+  /// anchor fingertips uniform over the finger's workspace instead. More of the attempts give
+  /// a proposal: the default hand took 1.4-1.7x fewer attempts per grasp on the mug, the martini
+  /// and both bananas with anchor_pilot_quality 1 (seeds 5-7, quality level), 1.2-2.4x with 3
+  /// (docs/BENCHMARKS.md, "Session 23"). false: per posture, as before.
+  bool anchor_workspace_density = true;
   /// The fallback tolerance is dropped (as if 0) after the anchor pilot when fewer than this
   /// share of the pilot's proposals (of at least 20) needed it: its search then costs more time
   /// than its proposals give grasps. 0: always kept (as before); needs the pilot.
@@ -115,8 +127,14 @@ struct HandAwareOptions {
 /// rebuilt. 1: up to 2026-12-24 (session 19). 2: the anchor finger's links checked against the
 /// object (anchor_finger_in_object). 3: the pads' cone widened (HandAwareOptions::pad_cone_factor).
 /// 4: the fingers search in the pilot's order (HandAwareOptions::pilot_finger_order). 5: the
-/// anchor's pad tilted within the cone (HandAwareOptions::anchor_tilt).
-inline constexpr int kHandSamplerRevision = 5;
+/// anchor's pad tilted within the cone (HandAwareOptions::anchor_tilt). 6: anchors weighed by
+/// their fingertips' workspace density (HandAwareOptions::anchor_workspace_density), the pilot's
+/// quality exponent 3.
+inline constexpr int kHandSamplerRevision = 6;
+/// HandAwareOptions::anchor_workspace_density estimates the density of a finger's library
+/// fingertips around one from its distance to this many-th nearest (a k-nearest-neighbour
+/// estimate: 16 and 64 gave the same attempts and quality on the mug, martini and bananas).
+inline constexpr std::size_t kAnchorDensityNeighbours = 16;
 
 namespace hand_aware_detail {
 /// One finger's search within the touch tolerance: the library windows it screened, and whether
@@ -182,6 +200,10 @@ class HandAwareGenerationStage final : public PlannerStage {
   const std::vector<std::uint32_t>& finger_order(std::size_t anchor_finger) const {
     return finger_orders_.at(anchor_finger);
   }
+  /// The (library posture, anchor finger) pairs anchors are drawn from, and each one's draw
+  /// weight (the pilot's times the workspace density's; empty when both are off: uniform).
+  const std::vector<std::pair<std::uint32_t, std::uint32_t>>& anchors() const { return anchors_; }
+  const std::vector<double>& anchor_weights() const { return anchor_weights_; }
 
  private:
   /// Library sample of `finger` (an index into the configurator's library) whose sphere the
@@ -230,6 +252,12 @@ class HandAwareGenerationStage final : public PlannerStage {
   /// placements on the object gave a proposal and how well those proposals grasp (by
   /// `evaluator`) (anchor_table_).
   void weigh_anchors_by_pilot(const QualityEvaluator& evaluator);
+  /// Multiplies anchor_weights_ (all 1 when empty) by each anchor fingertip's sparseness in its
+  /// finger's library (HandAwareOptions::anchor_workspace_density).
+  void weigh_anchors_by_workspace_density();
+  /// The hand configuration's start for the proposal the scratch holds: the palm pose and each
+  /// finger's library sample joints.
+  HandStart proposal_start(const StageScratch& scratch) const;
   /// Sorts the scratch's touching samples by patch and marks where each patch starts.
   static void group_by_patch(StageScratch& scratch);
   /// Draws screened samples (a patch, then a sample in it) until one touches within
@@ -286,7 +314,8 @@ class HandAwareGenerationStage final : public PlannerStage {
   std::vector<std::pair<std::uint32_t, std::uint32_t>> anchors_;
   /// Per anchor finger: the order in which the other fingers search for their contacts.
   std::vector<std::vector<std::uint32_t>> finger_orders_;
-  /// The anchors' draw weighted by the pilot; empty: uniform.
+  /// The anchors' draw weights (empty: uniform) and their alias table.
+  std::vector<double> anchor_weights_;
   AliasTable anchor_table_;
   /// The clearance proxies rigid with the palm (palm frame) and their radii.
   std::vector<Eigen::Vector3d> palm_proxies_;
