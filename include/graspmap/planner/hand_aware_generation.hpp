@@ -151,11 +151,10 @@ struct FingerSearch {
 ///    distribution) and a uniform point on it;
 ///  - a library posture that is a grasp in itself (its pads, pushing where they are, in force
 ///    closure; of those the HandAwareOptions::anchor_fraction best by their pads' own epsilon)
-///    and an anchor finger, drawn by the anchor pilot's weights (uniform without it), and the
-///    palm pose that puts the anchor
-///    fingertip's sphere on the anchor contact with its pad pushing along the inward normal
-///    tilted uniformly within HandAwareOptions::anchor_tilt of the friction cone, rolled
-///    uniformly about the normal;
+///    and an anchor finger, drawn by anchor_weights() (the workspace density's and the
+///    pilot's), and the palm pose that puts the anchor fingertip's sphere on the anchor contact
+///    with its pad pushing along the inward normal tilted uniformly within
+///    HandAwareOptions::anchor_tilt of the friction cone, rolled uniformly about the normal;
 ///  - for every other finger, with the palm there: among its library samples
 ///    (HandAwareOptions::finger_samples of them) whose fingertip sphere nearly touches the
 ///    surface from outside (screened by the object's distance field) with the pad inside the
@@ -250,10 +249,10 @@ class HandAwareGenerationStage final : public PlannerStage {
   bool passes_node_screen(const Eigen::Vector3d& center, double radius, double& node_off) const;
   /// With HandAwareOptions::anchor_pilot_trials, weighs the anchors by how often their trial
   /// placements on the object gave a proposal and how well those proposals grasp (by
-  /// `evaluator`) (anchor_table_).
+  /// `evaluator`): sets anchor_weights_, or multiplies them in when the density set them.
   void weigh_anchors_by_pilot(const QualityEvaluator& evaluator);
-  /// Multiplies anchor_weights_ (all 1 when empty) by each anchor fingertip's sparseness in its
-  /// finger's library (HandAwareOptions::anchor_workspace_density).
+  /// Sets anchor_weights_ to each anchor fingertip's sparseness in its finger's library
+  /// (HandAwareOptions::anchor_workspace_density); the pilot multiplies its weights in after.
   void weigh_anchors_by_workspace_density();
   /// The hand configuration's start for the proposal the scratch holds: the palm pose and each
   /// finger's library sample joints.
