@@ -734,10 +734,14 @@ TEST(HandAware, ThePilotsQualityWeightingRaisesTheProposalsQualityOnTheMug) {
   const PlanningContext context =
       PlanningContext::create(mesh, HandModel::load_default(), hand_setup());
   const auto sampler = std::make_shared<const UniformFaceSampler>(*mesh);
-  HandAwareOptions share_only;
-  share_only.anchor_pilot_quality = 0.0;
-  const HandAwareOptions by_quality;
+  // The pilot's weighting alone: with the workspace-density weights as well the gain on these
+  // streams is smaller (1.45x in 3,000 attempts, 1.14x in the sanitizers' 750) against 1.8-2.4x
+  // without them.
+  HandAwareOptions by_quality;
+  by_quality.anchor_workspace_density = false;
   ASSERT_GT(by_quality.anchor_pilot_quality, 0.0);
+  HandAwareOptions share_only = by_quality;
+  share_only.anchor_pilot_quality = 0.0;
   auto stage = [&](const HandAwareOptions& options) {
     return hand_aware_stage(context, sampler, options);
   };
