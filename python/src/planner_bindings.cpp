@@ -177,6 +177,8 @@ PlannerSetup planner_setup(Options& options, ContactSampling sampling, bool self
   hand_aware.pilot_finger_order = !options.flag("fixed_finger_order", false);
   hand_aware.anchor_workspace_density = !options.flag("joint_space_anchors", false);
   hand_aware.anchor_tilt = options.real("anchor_tilt", hand_aware.anchor_tilt, 0.0, 1.0);
+  hand_aware.roll_bins = static_cast<std::size_t>(
+      options.integer("roll_bins", static_cast<long long>(hand_aware.roll_bins), 0, 360));
   setup.metric = parse_quality_metric(options.text("metric", "ows"));
   setup.backend = parse_backend(options.text("backend", "fast"));
   setup.gws = parse_gws(options.text("gws", "l1"));
@@ -324,7 +326,7 @@ underscores), with the CLI's defaults:
 
 - contact sampling: ``sampler`` ("hand" or "uniform"), ``touch_tolerance``, ``finger_samples``,
   ``anchor_pilot``, ``anchor_pilot_quality``, ``anchor_fraction``, ``pad_cone_factor``,
-  ``fixed_finger_order``, ``anchor_tilt``, ``joint_space_anchors``;
+  ``fixed_finger_order``, ``anchor_tilt``, ``joint_space_anchors``, ``roll_bins``;
 - quality: ``metric`` ("ows" or "epsilon"), ``backend`` ("fast" or "qhull"), ``gws`` ("l1" or
   "linf"), ``ows`` ("cone" or "normal"), ``mu``, ``edges``, ``robust_radius``,
   ``robust_samples``;

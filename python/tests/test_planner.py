@@ -54,9 +54,9 @@ def test_same_grasps_for_any_thread_count(mug, mug_result):
       "--no-self-collision"]),
     # The hand sampler's switches and tuning: the same options reach the same stage.
     ({"joint_space_anchors": True, "fixed_finger_order": True, "anchor_tilt": 0.2,
-      "anchor_pilot_quality": 1.0},
+      "anchor_pilot_quality": 1.0, "roll_bins": 6},
      ["--joint-space-anchors", "--fixed-finger-order", "--anchor-tilt", 0.2,
-      "--anchor-pilot-quality", 1.0]),
+      "--anchor-pilot-quality", 1.0, "--roll-bins", 6]),
 ])
 def test_same_grasps_as_the_cli(mug, tmp_path, options, cli_options):
     cli_file = tmp_path / "cli.jsonl"
@@ -79,8 +79,9 @@ def test_same_grasps_as_the_cli(mug, tmp_path, options, cli_options):
 def test_hand_sampler_switches_change_the_grasps(mug, mug_result):
     # mug_result: the default options, 3 grasps, seed 4; each switch alone plans other grasps
     # from the same seed.
-    for switch in ("joint_space_anchors", "fixed_finger_order"):
-        other = graspmap.Planner(mug, **{switch: True}).plan(count=3, seed=4, threads=1)
+    for switch, value in (("joint_space_anchors", True), ("fixed_finger_order", True),
+                          ("roll_bins", 0)):
+        other = graspmap.Planner(mug, **{switch: value}).plan(count=3, seed=4, threads=1)
         assert len(other.grasps) == len(mug_result.grasps)
         assert any(not np.array_equal(a.points, b.points)
                    for a, b in zip(other.grasps, mug_result.grasps)), switch

@@ -66,6 +66,10 @@ void PlannerSetupOptions::add_to(CLI::App& command, ContactSampling sampling) {
                       "the anchor's pad pushes along the inward normal tilted uniformly within "
                       "this fraction of the friction cone's half-angle (0: along the normal)",
                       finite_range(0.0, 1.0));
+  hand_sampler_option("--roll-bins", setup.hand_aware.roll_bins,
+                      "the palm's roll about the anchor normal is drawn from this many bins "
+                      "about the object's long axis, weighed by the anchor pilot (0: uniform)",
+                      CLI::Range(0, 360));
   command.add_flag("--fixed-finger-order", fixed_finger_order,
                    "hand sampler: the fingers search for contacts in the hand's order, not the "
                    "anchor pilot's (the fingers that most often find none first)");

@@ -74,8 +74,8 @@ std::string grasp_map_cache_key(const PlanningContext& context,
         << s.hand_aware.fallback_min_share << ' ' << s.hand_aware.search_budget_gain << ' '
         << s.hand_aware.anchor_pilot_trials << ' ' << s.hand_aware.anchor_pilot_quality << ' '
         << s.hand_aware.pad_cone_factor << ' ' << s.hand_aware.pilot_finger_order << ' '
-        << s.hand_aware.anchor_tilt << ' ' << s.hand_aware.anchor_workspace_density
-        << "\nhand_sampler_revision " << kHandSamplerRevision << '\n';
+        << s.hand_aware.anchor_tilt << ' ' << s.hand_aware.anchor_workspace_density << ' '
+        << s.hand_aware.roll_bins << "\nhand_sampler_revision " << kHandSamplerRevision << '\n';
   return key.str();
 }
 

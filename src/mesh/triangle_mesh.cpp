@@ -146,7 +146,8 @@ TriangleMesh TriangleMesh::transformed(const Eigen::Isometry3d& transform) const
   return TriangleMesh(std::move(moved), faces_, face_parts_, part_names_);
 }
 
-Eigen::Vector3d principal_extents(const TriangleMesh& mesh) {
+Eigen::Matrix3d principal_axes(const TriangleMesh& mesh) {
+  if (!(mesh.total_area() > 0.0)) return Eigen::Matrix3d::Identity();
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (std::size_t f = 0; f < mesh.num_faces(); ++f) mean += mesh.area(f) * mesh.face_centroid(f);
   mean /= mesh.total_area();
@@ -156,10 +157,15 @@ Eigen::Vector3d principal_extents(const TriangleMesh& mesh) {
     covariance += mesh.area(f) * d * d.transpose();
   }
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(covariance);
+  // Eigenvalues ascend: reversed, the longest axis comes first.
+  return solver.eigenvectors().rowwise().reverse();
+}
+
+Eigen::Vector3d principal_extents(const TriangleMesh& mesh) {
+  const Eigen::Matrix3d axes = principal_axes(mesh);
   Eigen::Vector3d extents;
   for (int axis = 0; axis < 3; ++axis) {
-    // Eigenvalues ascend: axis 0 of the result is the largest.
-    const Eigen::Vector3d direction = solver.eigenvectors().col(2 - axis);
+    const Eigen::Vector3d direction = axes.col(axis);
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
     for (const auto& v : mesh.vertices()) {
       const double t = direction.dot(v);

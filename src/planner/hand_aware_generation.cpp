@@ -5,6 +5,8 @@
 #include <functional>
 #include <numbers>
 
+#include <Eigen/Eigenvalues>
+
 #include "graspmap/core/error.hpp"
 #include "graspmap/core/random.hpp"
 #include "graspmap/hand/clearance_proxies.hpp"
@@ -22,6 +24,13 @@ constexpr std::uint64_t kPilotSeed = 0x9E3779B97F4A7C15ull;
 constexpr double kPilotFloor = 0.05;
 /// Fewer pilot proposals than this say too little about the fallback's share to drop it.
 constexpr std::size_t kMinPilotProposals = 20;
+/// The object's long axis orients the roll where its projection on the tangent plane is at
+/// least this long (the sine of its angle to the normal); the second axis elsewhere.
+constexpr double kMinProjectedAxis = 0.3;
+/// The roll bins' quality exponent (HandAwareOptions::roll_bins): the anchors' 3 concentrated
+/// the martini's rolls on a few bins, 21 % fewer palm-pose clusters than a uniform roll, 1 lost
+/// 2-8 % of them (over four pilot streams, docs/BENCHMARKS.md "Session 24").
+constexpr double kRollPilotQuality = 1.0;
 /// Below this many anchors from grasp postures, anchors come from every posture and finger.
 constexpr std::size_t kMinAnchorPostures = 16;
 /// Integer coordinates of the grid cell of edge `size` holding p, packed in 64 bits (21 bits per
@@ -104,6 +113,7 @@ void HandAwareOptions::validate() const {
     throw InputError("hand-aware sampler: pad_cone_factor must be in [1, 4]");
   if (!std::isfinite(anchor_tilt) || anchor_tilt < 0.0 || anchor_tilt > 1.0)
     throw InputError("hand-aware sampler: anchor_tilt must be in [0, 1]");
+  if (roll_bins > 360) throw InputError("hand-aware sampler: roll_bins must be in [0, 360]");
 }
 
 HandAwareGenerationStage::HandAwareGenerationStage(
@@ -279,9 +289,54 @@ HandAwareGenerationStage::HandAwareGenerationStage(
   for (std::size_t a = 0; a < hand.num_fingers(); ++a)
     for (std::size_t f = 0; f < hand.num_fingers(); ++f)
       if (f != a) finger_orders_[a].push_back(static_cast<std::uint32_t>(f));
+  if (options_.roll_bins > 0) set_roll_frames();
   if (options_.anchor_workspace_density) weigh_anchors_by_workspace_density();
   weigh_anchors_by_pilot(evaluator);
   if (!anchor_weights_.empty()) anchor_table_ = AliasTable(anchor_weights_);
+  if (!roll_weights_.empty()) roll_table_ = AliasTable(roll_weights_);
+}
+
+void HandAwareGenerationStage::set_roll_frames() {
+  // A banana's first axis runs along it, a mug's and a martini's along their height.
+  object_axes_ = principal_axes(*mesh_);
+  // The finger row: the major axis of the fingers' mean fingertip positions over the library
+  // (the fingers but the thumb, all fingers when fewer than two are left).
+  const HandModel& hand = configurator_->hand();
+  std::vector<Eigen::Vector3d> tips;
+  for (int with_thumb = 0; with_thumb < 2 && tips.size() < 2; ++with_thumb) {
+    tips.clear();
+    for (std::size_t f = 0; f < hand.num_fingers(); ++f) {
+      if (with_thumb == 0 && hand.fingers()[f].thumb) continue;
+      Eigen::Vector3d tip = Eigen::Vector3d::Zero();
+      for (const Eigen::Vector3d& c : centers_[f]) tip += c;
+      tips.push_back(tip / static_cast<double>(centers_[f].size()));
+    }
+  }
+  if (tips.size() < 2) return;  // one finger: any palm axis serves
+  Eigen::Vector3d tips_mean = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& t : tips) tips_mean += t;
+  tips_mean /= static_cast<double>(tips.size());
+  Eigen::Matrix3d spread = Eigen::Matrix3d::Zero();
+  for (const Eigen::Vector3d& t : tips) spread += (t - tips_mean) * (t - tips_mean).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> row(spread);
+  finger_row_ = row.eigenvectors().col(2);
+}
+
+double HandAwareGenerationStage::reference_roll(std::size_t anchor_index,
+                                                const Eigen::Vector3d& normal,
+                                                const Eigen::Vector3d& pad_normal) const {
+  const auto [sample, anchor] = anchors_[anchor_index];
+  const Eigen::Vector3d row =
+      Eigen::Quaterniond::FromTwoVectors(pads_[anchor][sample], -pad_normal) * finger_row_;
+  const Eigen::Vector3d row_in_plane = row - row.dot(normal) * normal;
+  // The long axis in the tangent plane; near the ends of a long object, where it runs along
+  // the normal, the second axis.
+  Eigen::Vector3d axis = object_axes_.col(0) - object_axes_.col(0).dot(normal) * normal;
+  if (axis.squaredNorm() < kMinProjectedAxis * kMinProjectedAxis)
+    axis = object_axes_.col(1) - object_axes_.col(1).dot(normal) * normal;
+  // A finger row along the pad's push direction has no roll to line up: any origin serves.
+  if (row_in_plane.squaredNorm() < 1e-12 || axis.squaredNorm() < 1e-12) return 0.0;
+  return std::atan2(normal.dot(row_in_plane.cross(axis)), row_in_plane.dot(axis));
 }
 
 void HandAwareGenerationStage::weigh_anchors_by_workspace_density() {
@@ -354,7 +409,7 @@ void HandAwareGenerationStage::weigh_anchors_by_pilot(const QualityEvaluator& ev
   // attempts per grasp down 2.0-11x on the mug, martini, banana and sphere).
   const std::size_t trials = options_.anchor_pilot_trials;
   if (trials == 0) return;
-  std::vector<double> shares(anchors_.size());
+  std::vector<double> placed_counts(anchors_.size());  ///< whole proposals per anchor
   // The quality of the trials' proposals (their contacts as proposed, 0 when not in force
   // closure), per anchor and in all: postures that fit an object need not grasp it well, and
   // drawing by the share alone left the mug's grasps at 0.88 of the uniform planner's quality.
@@ -371,14 +426,22 @@ void HandAwareGenerationStage::weigh_anchors_by_pilot(const QualityEvaluator& ev
   const std::size_t fingers = configurator_->hand().num_fingers();
   std::vector<std::vector<double>> reached(fingers, std::vector<double>(fingers, 0.0));
   std::vector<std::vector<double>> failed = reached;
+  // Per roll bin (HandAwareOptions::roll_bins): the trials it had, their whole proposals and
+  // those proposals' summed quality. The trials' rolls are uniform, so every bin gets its share.
+  const std::size_t bins = options_.roll_bins;
+  std::vector<double> bin_trials(bins, 0.0), bin_placed(bins, 0.0), bin_quality(bins, 0.0);
   for (std::size_t i = 0; i < anchors_.size(); ++i) {
     std::size_t placed = 0;
     for (std::size_t t = 0; t < trials; ++t) {
       Rng rng = Rng::stream(kPilotSeed, i * trials + t);
       const std::size_t face = sampler_->sample(rng);
       const Eigen::Vector3d point = mesh_->sample_point(face, rng);
-      const double roll = 2.0 * std::numbers::pi * rng.uniform();
-      const Placement placement = place(face, point, i, roll, contacts, scratch.get(), rng);
+      const double turn = rng.uniform();
+      const Placement placement =
+          place(face, point, i, 2.0 * std::numbers::pi * turn, contacts, scratch.get(), rng);
+      const std::size_t bin =
+          std::min(bins - 1, static_cast<std::size_t>(turn * static_cast<double>(bins)));
+      if (bins > 0) ++bin_trials[bin];
       PilotTrial& record = records[i * trials + t];
       record.anchor = static_cast<std::uint32_t>(i);
       record.placed = placement == Placement::kPlaced;
@@ -396,6 +459,7 @@ void HandAwareGenerationStage::weigh_anchors_by_pilot(const QualityEvaluator& ev
       }
       if (!record.placed) continue;
       ++placed;
+      if (bins > 0) ++bin_placed[bin];
       if (work.used_fallback) ++by_fallback;
       if (!by_quality) continue;
       const QualityResult result = evaluator.evaluate(contacts, workspace);
@@ -404,20 +468,31 @@ void HandAwareGenerationStage::weigh_anchors_by_pilot(const QualityEvaluator& ev
                                                       : result.ows;
       quality_sums[i] += quality;
       all_quality += quality;
+      if (bins > 0) bin_quality[bin] += quality;
     }
-    shares[i] = static_cast<double>(placed) / static_cast<double>(trials);
+    placed_counts[i] = static_cast<double>(placed);
     all_placed += placed;
   }
-  // weight = floor + share * (the anchor's mean proposal quality / the mean over all)^exponent.
   const double mean_quality = all_placed > 0 ? all_quality / static_cast<double>(all_placed) : 0.0;
+  // weight = floor + share * (the anchor's mean proposal quality / the mean over all)^exponent,
+  // and the same for the roll bins.
+  auto pilot_weight = [&](double trials_had, double placed_had, double quality_sum,
+                          double exponent) {
+    if (!(trials_had > 0.0)) return kPilotFloor;
+    double weight = placed_had / trials_had;
+    if (by_quality && mean_quality > 0.0 && placed_had > 0.0)
+      weight *= std::pow(quality_sum / placed_had / mean_quality, exponent);
+    return kPilotFloor + weight;
+  };
   std::vector<double> weights(anchors_.size());
-  for (std::size_t i = 0; i < anchors_.size(); ++i) {
-    double weight = shares[i];
-    if (by_quality && mean_quality > 0.0 && shares[i] > 0.0) {
-      const double anchor_mean = quality_sums[i] / (shares[i] * static_cast<double>(trials));
-      weight *= std::pow(anchor_mean / mean_quality, options_.anchor_pilot_quality);
-    }
-    weights[i] = kPilotFloor + weight;
+  for (std::size_t i = 0; i < anchors_.size(); ++i)
+    weights[i] = pilot_weight(static_cast<double>(trials), placed_counts[i], quality_sums[i],
+                              options_.anchor_pilot_quality);
+  if (bins > 0 && all_placed > 0) {
+    roll_weights_.resize(bins);
+    for (std::size_t b = 0; b < bins; ++b)
+      roll_weights_[b] =
+          pilot_weight(bin_trials[b], bin_placed[b], bin_quality[b], kRollPilotQuality);
   }
   if (anchor_weights_.empty()) {
     anchor_weights_ = std::move(weights);
@@ -805,6 +880,7 @@ HandAwareGenerationStage::Placement HandAwareGenerationStage::place(
     pad_normal = (cos_tilt * normal + sin_tilt * (std::cos(azimuth) * u + std::sin(azimuth) * v))
                      .normalized();
   }
+  if (options_.roll_bins > 0) roll += reference_roll(anchor_index, normal, pad_normal);
   const Eigen::Isometry3d palm =
       anchor_palm(anchor_sample, anchor, point, normal, pad_normal, roll);
   palm_proxy_centers(palm, work.proxies);
@@ -856,7 +932,10 @@ bool HandAwareGenerationStage::process(GraspCandidate& candidate, StageScratch* 
   const Eigen::Vector3d point = mesh_->sample_point(face, rng);
   const std::size_t anchor =
       anchor_table_.empty() ? rng.below(anchors_.size()) : anchor_table_.sample(rng);
-  const double roll = 2.0 * std::numbers::pi * rng.uniform();
+  double roll = 2.0 * std::numbers::pi * rng.uniform();
+  if (!roll_table_.empty())
+    roll = 2.0 * std::numbers::pi * (static_cast<double>(roll_table_.sample(rng)) + rng.uniform()) /
+           static_cast<double>(roll_weights_.size());
   const Placement placement = place(face, point, anchor, roll, candidate.contacts, scratch, rng);
   if (placement != Placement::kPlaced) {
     ++candidate.stage_counters[rejection_counter(placement)];

@@ -72,6 +72,7 @@ TEST_F(GraspMapCacheTest, KeyHoldsWhatTheMapDependsOnButNotTheThreads) {
   const std::vector<std::function<void(HandAwareOptions&)>> edits = {
       [](HandAwareOptions& o) { o.anchor_tilt = 0.0; },
       [](HandAwareOptions& o) { o.anchor_workspace_density = false; },
+      [](HandAwareOptions& o) { o.roll_bins = 0; },
       [](HandAwareOptions& o) { o.pilot_finger_order = false; },
       [](HandAwareOptions& o) { o.pad_cone_factor = 1.0; },
       [](HandAwareOptions& o) { o.anchor_pilot_quality = 1.0; },

@@ -81,6 +81,41 @@ TEST(TriangleMesh, RigidTransformMovesCentreKeepsVolume) {
   EXPECT_THROW(cube.transformed(mirror), InputError);
 }
 
+// A box of 4 x 2 x 1, each side fanned from its centre into four triangles so that the face
+// centroids lie symmetric about the box's planes: the principal axes are its edges'
+// directions, longest first, and they turn with the mesh: axes of the rotated box are the
+// rotated axes, up to each one's sign.
+TEST(TriangleMesh, PrincipalAxesAreTheBoxEdgesLongestFirst) {
+  const Eigen::Vector3d size(0.4, 0.2, 0.1);
+  std::vector<Eigen::Vector3d> corners = test::unit_cube().vertices();
+  for (Eigen::Vector3d& v : corners) v = v.cwiseProduct(size);
+  // The unit cube's sides as outward counter-clockwise quads.
+  const std::vector<std::array<std::uint32_t, 4>> sides = {
+      {0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}};
+  std::vector<Face> faces;
+  for (const auto& side : sides) {
+    const auto centre = static_cast<std::uint32_t>(corners.size());
+    corners.push_back(0.25 *
+                      (corners[side[0]] + corners[side[1]] + corners[side[2]] + corners[side[3]]));
+    for (int i = 0; i < 4; ++i) faces.push_back({side[i], side[(i + 1) % 4], centre});
+  }
+  const TriangleMesh box(std::move(corners), std::move(faces));
+  ASSERT_TRUE(box.closed() && box.consistently_oriented());
+  EXPECT_NEAR(box.volume(), 0.008, 1e-15);
+  const Eigen::Matrix3d axes = principal_axes(box);
+  EXPECT_LT((axes.transpose() * axes - Eigen::Matrix3d::Identity()).norm(), 1e-12);
+  EXPECT_NEAR(std::abs(axes.col(0).x()), 1.0, 1e-12);
+  EXPECT_NEAR(std::abs(axes.col(1).y()), 1.0, 1e-12);
+  EXPECT_NEAR(std::abs(axes.col(2).z()), 1.0, 1e-12);
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.rotate(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()));
+  t.pretranslate(Eigen::Vector3d(5, -1, 2));
+  const Eigen::Matrix3d turned = principal_axes(box.transformed(t));
+  for (int axis = 0; axis < 3; ++axis)
+    EXPECT_NEAR(std::abs(turned.col(axis).dot(t.linear() * axes.col(axis))), 1.0, 1e-9) << axis;
+  EXPECT_LT((principal_extents(box) - size).norm(), 1e-12);
+}
+
 TEST(TriangleMesh, PointOnFaceIsUniform) {
   // The mean of uniform points on a triangle is its centroid; with 40000 samples the standard
   // error per coordinate is below 0.3 / sqrt(40000) = 1.5e-3.

@@ -6,11 +6,15 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <numbers>
 #include <set>
+#include <string>
 #include <tuple>
+#include <utility>
 
+#include <Eigen/Eigenvalues>
 #include <nlohmann/json.hpp>
 
 #include "grasp_json.hpp"
@@ -637,6 +641,11 @@ TEST(HandAware, RejectsBadOptions) {
   setup.hand_aware.anchor_tilt = 0.0;
   EXPECT_NO_THROW(PlanningContext::create(mesh, HandModel::load_default(), setup));
   setup.hand_aware.anchor_tilt = HandAwareOptions{}.anchor_tilt;
+  setup.hand_aware.roll_bins = 361;
+  EXPECT_THROW(PlanningContext::create(mesh, HandModel::load_default(), setup), InputError);
+  setup.hand_aware.roll_bins = 0;
+  EXPECT_NO_THROW(PlanningContext::create(mesh, HandModel::load_default(), setup));
+  setup.hand_aware.roll_bins = HandAwareOptions{}.roll_bins;
   setup.hand_aware.anchor_pilot_trials = 1001;
   EXPECT_THROW(PlanningContext::create(mesh, HandModel::load_default(), setup), InputError);
   setup.hand_aware.anchor_pilot_trials = 0;
@@ -677,6 +686,21 @@ std::size_t proposals(const HandAwareGenerationStage& stage, std::uint64_t seed,
     if (stage.process(candidate, scratch.get(), rng)) ++kept;
   }
   return kept;
+}
+
+/// Proposals on built-in `object` (default hand, uniform face sampler) in `attempts` attempts of
+/// stream `seed`: with the options `without` sets, then with the defaults.
+std::pair<std::size_t, std::size_t> proposals_without_and_with(
+    const std::string& object, const std::function<void(HandAwareOptions&)>& without,
+    std::uint64_t seed, std::uint64_t attempts) {
+  const auto mesh = builtin(object);
+  const PlanningContext context =
+      PlanningContext::create(mesh, HandModel::load_default(), hand_setup());
+  const auto sampler = std::make_shared<const UniformFaceSampler>(*mesh);
+  HandAwareOptions changed;
+  without(changed);
+  return {proposals(hand_aware_stage(context, sampler, changed), seed, attempts),
+          proposals(hand_aware_stage(context, sampler, {}), seed, attempts)};
 }
 
 // The anchor pilot weighs the anchor postures by their trial placements on this object: on the
@@ -1023,21 +1047,92 @@ TEST(HandAware, AnchorsAreWeighedByTheirFingertipsWorkspaceDensity) {
 // (plan --count 300 --seed 5, docs/BENCHMARKS.md "Session 23"); on these streams, other than
 // the pilot's, 1.7x the proposals (1.6x in the sanitizers' quarter of the attempts).
 TEST(HandAware, WorkspaceDensityAnchorsRaiseTheProposalRateOnTheMartini) {
-  const auto mesh = builtin("martini");
-  const PlanningContext context =
-      PlanningContext::create(mesh, HandModel::load_default(), hand_setup());
-  const auto sampler = std::make_shared<const UniformFaceSampler>(*mesh);
-  HandAwareOptions per_posture;
-  per_posture.anchor_workspace_density = false;
-  const HandAwareOptions by_density;
   const std::uint64_t attempts = test::scaled_count(3000, 4);
-  const std::size_t without =
-      proposals(hand_aware_stage(context, sampler, per_posture), 37, attempts);
-  const std::size_t with = proposals(hand_aware_stage(context, sampler, by_density), 37, attempts);
+  const auto [without, with] = proposals_without_and_with(
+      "martini", [](HandAwareOptions& o) { o.anchor_workspace_density = false; }, 37, attempts);
   ASSERT_GT(without, 20u);
   EXPECT_GT(static_cast<double>(with), 1.35 * static_cast<double>(without))
       << with << " proposals by density, " << without << " per posture, in " << attempts
       << " attempts";
+}
+
+// The roll's origin lines the hand's finger row up with the object's long axis in the anchor's
+// tangent plane: recomputed here from the configurator's library (the fingers' mean fingertips
+// but the thumb's, their major axis) and the mesh's principal axes, for anchors along the whole
+// banana, the turn that reference_roll() gives must bring the row onto the axis (up to its
+// sign). Then the pilot's bins: on the banana, long and thin, rolls with the row along it give
+// more and better proposals than rolls across it, where the fingers wrap the thin section.
+TEST(HandAware, TheRollBinsStartAtTheObjectsLongAxis) {
+  const auto mesh = builtin("banana");
+  const PlanningContext context =
+      PlanningContext::create(mesh, HandModel::load_default(), hand_setup());
+  const auto sampler = std::make_shared<const UniformFaceSampler>(*mesh);
+  const HandAwareOptions options;
+  ASSERT_EQ(options.roll_bins, 12u);
+  const HandAwareGenerationStage stage = hand_aware_stage(context, sampler, options);
+  const HandConfigurator& configurator = *context.configurator;
+  const HandModel& hand = configurator.hand();
+  std::vector<Eigen::Vector3d> tips;
+  for (std::size_t f = 0; f < hand.num_fingers(); ++f) {
+    if (hand.fingers()[f].thumb) continue;
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (std::size_t k = 0; k < configurator.library_size(); ++k)
+      sum += configurator.library_posture(k).centers[f];
+    tips.push_back(sum / static_cast<double>(configurator.library_size()));
+  }
+  ASSERT_GE(tips.size(), 2u);
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& t : tips) mean += t;
+  mean /= static_cast<double>(tips.size());
+  Eigen::Matrix3d spread = Eigen::Matrix3d::Zero();
+  for (const Eigen::Vector3d& t : tips) spread += (t - mean) * (t - mean).transpose();
+  const Eigen::Vector3d row =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(spread).eigenvectors().col(2);
+  const Eigen::Vector3d axis = principal_axes(*mesh).col(0);
+  // The banana's long axis: the mesh's extent along it is its length.
+  ASSERT_GT(principal_extents(*mesh)[0], 2.0 * principal_extents(*mesh)[1]);
+  Rng rng = Rng::stream(3, 0);
+  std::size_t checked = 0;
+  for (int i = 0; i < 200; ++i) {
+    const std::size_t face = sampler->sample(rng);
+    const Eigen::Vector3d& normal = mesh->normal(face);
+    if (std::abs(axis.dot(normal)) > 0.9) continue;  // the ends: the second axis serves there
+    const std::size_t anchor = rng.below(stage.anchors().size());
+    const auto [sample, finger] = stage.anchors()[anchor];
+    const Eigen::Vector3d pad = configurator.library_posture(sample).pads[finger];
+    const Eigen::Vector3d pad_normal = (normal + 0.2 * normal.unitOrthogonal()).normalized();
+    const double roll = stage.reference_roll(anchor, normal, pad_normal);
+    const Eigen::Vector3d turned = Eigen::AngleAxisd(roll, normal) *
+                                   (Eigen::Quaterniond::FromTwoVectors(pad, -pad_normal) * row);
+    const Eigen::Vector3d in_plane = (turned - turned.dot(normal) * normal).normalized();
+    const Eigen::Vector3d axis_in_plane = (axis - axis.dot(normal) * normal).normalized();
+    EXPECT_NEAR(in_plane.dot(axis_in_plane), 1.0, 1e-9) << i;
+    ++checked;
+  }
+  EXPECT_GT(checked, 150u);
+  // Bins of 30 degrees from the axis: 0 and 5-6 hold the row along the banana (either way),
+  // 2-3 and 8-9 across it.
+  const std::vector<double>& weights = stage.roll_weights();
+  ASSERT_EQ(weights.size(), 12u);
+  const double along = weights[0] + weights[5] + weights[6] + weights[11];
+  const double across = weights[2] + weights[3] + weights[8] + weights[9];
+  EXPECT_GT(along, 2.0 * across) << along << " along, " << across << " across";
+  HandAwareOptions uniform_roll;
+  uniform_roll.roll_bins = 0;
+  EXPECT_TRUE(hand_aware_stage(context, sampler, uniform_roll).roll_weights().empty());
+}
+
+// Drawn from the pilot's roll bins, more of the banana's attempts give a proposal: 1.7x fewer
+// attempts per grasp (300 grasps, seed 5, four pilot streams, docs/BENCHMARKS.md "Session 24");
+// on these streams 1.7x the proposals (1.8x in the sanitizers' quarter of the attempts).
+TEST(HandAware, RollBinsRaiseTheProposalRateOnTheBanana) {
+  const std::uint64_t attempts = test::scaled_count(2000, 4);
+  const auto [without, with] = proposals_without_and_with(
+      "banana", [](HandAwareOptions& o) { o.roll_bins = 0; }, 41, attempts);
+  ASSERT_GT(without, 20u);
+  EXPECT_GT(static_cast<double>(with), 1.3 * static_cast<double>(without))
+      << with << " proposals from the roll bins, " << without << " with a uniform roll, in "
+      << attempts << " attempts";
 }
 
 }  // namespace

@@ -108,6 +108,9 @@ class TriangleMesh {
   bool consistently_oriented_ = false;
 };
 
+/// The mesh's principal axes: the eigenvectors of the area-weighted covariance of its face
+/// centroids, as columns, longest first (Identity for a mesh without area).
+Eigen::Matrix3d principal_axes(const TriangleMesh& mesh);
 /// Extents of the mesh along its principal axes (the eigenvectors of the area-weighted covariance
 /// of the surface), largest first: extents[0] is the object's length whatever its orientation.
 Eigen::Vector3d principal_extents(const TriangleMesh& mesh);

@@ -118,6 +118,18 @@ struct HandAwareOptions {
   /// attempts per grasp, on the Allegro hand it raised the quality of every object tried
   /// (docs/BENCHMARKS.md, "Session 22").
   double anchor_tilt = 0.5;
+  /// The palm's roll about the anchor's normal is drawn relative to the object's long axis
+  /// (principal_axes(), projected onto the anchor's tangent plane; the second axis where the
+  /// first runs nearly along the normal) and the hand's finger row, from this many equal bins
+  /// weighed by the anchor pilot's trials (each bin's share of whole proposals times its
+  /// proposals' mean quality over the mean of all, to the power 1). A uniform roll mostly laid
+  /// the finger row across a long object, the fingers wrapping its thin cross-section in short
+  /// pinches. Over four pilot streams (300 grasps, seed 5) 12 bins took 1.3-1.7x fewer
+  /// attempts per grasp on the martini and both bananas, raised the mean quality 2-9 % on them
+  /// and the mug, and kept 92-98 % of the palm-pose clusters (docs/BENCHMARKS.md, "Session
+  /// 24"). 0: the roll uniform, revision 6's proposals (the same grasps for the same seed);
+  /// with no pilot, or no proposal in it, the bins are drawn uniformly. At most 360.
+  std::size_t roll_bins = 12;
   /// Throws InputError for values out of range.
   void validate() const;
 };
@@ -129,8 +141,9 @@ struct HandAwareOptions {
 /// 4: the fingers search in the pilot's order (HandAwareOptions::pilot_finger_order). 5: the
 /// anchor's pad tilted within the cone (HandAwareOptions::anchor_tilt). 6: anchors weighed by
 /// their fingertips' workspace density (HandAwareOptions::anchor_workspace_density), the pilot's
-/// quality exponent 3.
-inline constexpr int kHandSamplerRevision = 6;
+/// quality exponent 3. 7: the palm's roll drawn from bins about the object's long axis
+/// (HandAwareOptions::roll_bins).
+inline constexpr int kHandSamplerRevision = 7;
 /// HandAwareOptions::anchor_workspace_density estimates the density of a finger's library
 /// fingertips around one from its distance to this many-th nearest (a k-nearest-neighbour
 /// estimate: 16 and 64 gave the same attempts and quality on the mug, martini and bananas).
@@ -154,7 +167,8 @@ struct FingerSearch {
 ///    and an anchor finger, drawn by anchor_weights() (the workspace density's and the
 ///    pilot's), and the palm pose that puts the anchor fingertip's sphere on the anchor contact
 ///    with its pad pushing along the inward normal tilted uniformly within
-///    HandAwareOptions::anchor_tilt of the friction cone, rolled uniformly about the normal;
+///    HandAwareOptions::anchor_tilt of the friction cone, rolled about the normal by a turn
+///    drawn from the pilot's roll bins about the object's long axis (HandAwareOptions::roll_bins);
 ///  - for every other finger, with the palm there: among its library samples
 ///    (HandAwareOptions::finger_samples of them) whose fingertip sphere nearly touches the
 ///    surface from outside (screened by the object's distance field) with the pad inside the
@@ -203,6 +217,13 @@ class HandAwareGenerationStage final : public PlannerStage {
   /// weight (the pilot's times the workspace density's; empty when both are off: uniform).
   const std::vector<std::pair<std::uint32_t, std::uint32_t>>& anchors() const { return anchors_; }
   const std::vector<double>& anchor_weights() const { return anchor_weights_; }
+  /// The roll bins' draw weights (HandAwareOptions::roll_bins; empty: the roll uniform).
+  const std::vector<double>& roll_weights() const { return roll_weights_; }
+  /// The palm roll about `normal` that lines the hand's finger row (palm frame) up with the
+  /// object's long axis in the tangent plane, for anchor `anchor_index` pushing along
+  /// -pad_normal: the origin of the roll bins.
+  double reference_roll(std::size_t anchor_index, const Eigen::Vector3d& normal,
+                        const Eigen::Vector3d& pad_normal) const;
 
  private:
   /// Library sample of `finger` (an index into the configurator's library) whose sphere the
@@ -231,9 +252,13 @@ class HandAwareGenerationStage final : public PlannerStage {
   /// The proposal of anchor `anchor_index` at `point` on `face`, rolled by `roll`: the palm
   /// pose, then every other finger's contact (writes `contacts`, and the samples and palm pose
   /// to the scratch).
+  /// `roll` is about the normal from reference_roll() with roll bins, from the anchor posture's
+  /// shortest turn onto the normal without.
   Placement place(std::size_t face, const Eigen::Vector3d& point, std::size_t anchor_index,
                   double roll, std::vector<Contact>& contacts, StageScratch* scratch,
                   Rng& rng) const;
+  /// Sets object_axes_ and finger_row_.
+  void set_roll_frames();
   /// The palm pose that puts `anchor`'s fingertip of library `sample` on `point` (its sphere
   /// resting there on the surface of outward `normal`) with its pad pushing along -pad_normal,
   /// rolled by `roll` about the normal.
@@ -316,6 +341,14 @@ class HandAwareGenerationStage final : public PlannerStage {
   /// The anchors' draw weights (empty: uniform) and their alias table.
   std::vector<double> anchor_weights_;
   AliasTable anchor_table_;
+  /// The roll bins' weights (empty: uniform roll) and their alias table.
+  std::vector<double> roll_weights_;
+  AliasTable roll_table_;
+  /// The object's principal axes, longest first (object frame), and the hand's finger row:
+  /// the major axis of its fingers' mean library fingertip positions (palm frame), the thumb's
+  /// left out.
+  Eigen::Matrix3d object_axes_ = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d finger_row_ = Eigen::Vector3d::UnitX();
   /// The clearance proxies rigid with the palm (palm frame) and their radii.
   std::vector<Eigen::Vector3d> palm_proxies_;
   std::vector<double> palm_proxy_radii_;
