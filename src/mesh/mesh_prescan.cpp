@@ -207,6 +207,21 @@ class PlyCheck {
         long long count = 0;
         if (w.size() != 3 || !whole_number(w[2], count) || count < 0)
           fail("malformed PLY element line: " + printable(line));
+        // One vertex list and one face list: Assimp sizes the mesh's vertices by the first
+        // 'vertex' element and its faces by the first 'face' or 'tristrips' element, and wrote
+        // a second, longer one past the end of those arrays (a heap overflow, found by fuzzing).
+        const auto seen = [&](std::string_view a, std::string_view b) {
+          for (const PlyElement& e : elements_)
+            if (e.name == a || e.name == b) return true;
+          return false;
+        };
+        if (w[1] == "vertex" && seen("vertex", "vertex"))
+          fail("a second PLY 'vertex' element (line " + std::to_string(lines.number()) +
+               "): a mesh file holds one list of vertices");
+        if ((w[1] == "face" || w[1] == "tristrips") && seen("face", "tristrips"))
+          fail("a second PLY element of faces ('" + printable(w[1]) + "', line " +
+               std::to_string(lines.number()) +
+               "; 'face' and 'tristrips' both list faces): a mesh file holds one");
         elements_.push_back({std::string(w[1]), static_cast<std::uint64_t>(count), {}});
       } else if (w[0] == "property") {
         if (elements_.empty()) fail("a PLY property before any element: " + printable(line));

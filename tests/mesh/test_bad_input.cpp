@@ -132,6 +132,26 @@ TEST(BadMeshInput, AbsurdCoordinatesAndMaterialLibrariesAreRefused) {
       "property float y\nproperty float z\nelement face 1\nproperty list uchar int "
       "vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",
       "a second PLY format line");
+  // Found by fuzzing (tests/fuzz/regressions/mesh_ply): Assimp sized the mesh's vertices by the
+  // first 'vertex' element and wrote a second, longer one past them (a heap overflow); a second
+  // element of faces ('face' or 'tristrips') overflowed its faces the same way.
+  add("second_vertex_element.ply",
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nelement vertex 4\nproperty float x\nproperty float y\n"
+      "property float z\nend_header\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n1 0 1\n0 1 1\n1 1 1\n",
+      "a second PLY 'vertex' element (line 7)");
+  add("second_face_element.ply",
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+      "element face 2\nproperty list uchar int vertex_indices\nend_header\n"
+      "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 0 1 2\n3 0 2 1\n",
+      "a second PLY element of faces ('face', line 9");
+  add("strips_then_faces.ply",
+      "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+      "property float z\nelement tristrips 1\nproperty list int int vertex_indices\n"
+      "element face 3\nproperty list uchar int vertex_indices\nend_header\n"
+      "0 0 0\n1 0 0\n0 1 0\n1 1 0\n4 0 1 2 3\n3 0 1 2\n3 1 3 2\n3 0 1 3\n",
+      "a second PLY element of faces ('face', line 9");
   // Found by fuzzing (tests/fuzz/regressions/mesh_ply): Assimp leaked on a word among the values
   // (this one holds a control character, refused as such; a word without one is refused as not
   // a number).
@@ -193,6 +213,13 @@ TEST(BadMeshInput, AbsurdCoordinatesAndMaterialLibrariesAreRefused) {
   test::write_bytes(dir / "leading_point.obj",
                     "v 0.2751470 .125287 0.446676\nv 0.3 0.05 0.6\nv 0.05 -0.6 0.3\nf 3 2 1\n");
   EXPECT_EQ(load_mesh((dir / "leading_point.obj").string()).mesh.num_vertices(), 3u);
+  // One 'tristrips' element, without a 'face' element, is still a PLY's face list (Assimp 5.2
+  // keeps only a strip's last triangle; newer versions all of them).
+  test::write_bytes(dir / "strip.ply",
+                    "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+                    "property float z\nelement tristrips 1\nproperty list int int vertex_indices\n"
+                    "end_header\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n4 0 1 2 3\n");
+  EXPECT_GE(load_mesh((dir / "strip.ply").string()).mesh.num_faces(), 1u);
 }
 
 /// A glTF of one primitive of `mode` over the square's 4 vertices, its POSITION accessor
