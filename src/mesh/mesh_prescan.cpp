@@ -266,6 +266,46 @@ class PlyCheck {
         if (!p.list && (p.name == "x" || p.name == "y" || p.name == "z")) ++found;
       if (found < 3) fail("the PLY 'vertex' element has no x, y and z properties");
     }
+    // Assimp reads a face's texture coordinates through its vertex index list, a null pointer
+    // without one (SEGV in Release too).
+    for (const PlyElement& e : elements_) {
+      if (e.name != "face") continue;
+      bool indices = false;
+      bool texcoords = false;
+      for (const PlyProperty& p : e.properties) {
+        indices = indices || (p.list && vertex_index_list(p));
+        texcoords = texcoords || (p.list && p.name == "texcoord");
+      }
+      if (texcoords && !indices)
+        fail("the PLY 'face' element has a 'texcoord' list but no 'vertex_indices' list");
+    }
+  }
+
+  /// A face's list of vertex indices, by the names Assimp reads.
+  static bool vertex_index_list(const PlyProperty& p) {
+    return p.name == "vertex_indices" || p.name == "vertex_index";
+  }
+
+  /// The lengths of a face's vertex index and texture coordinate lists (Assimp reads the last of
+  /// each name).
+  struct FaceLists {
+    std::int64_t indices = 0;
+    std::int64_t texcoords = 0;
+    void note(const PlyProperty& p, std::int64_t length) {
+      if (vertex_index_list(p))
+        indices = length;
+      else if (p.name == "texcoord")
+        texcoords = length;
+    }
+  };
+
+  // Assimp takes a face's texture coordinates two by two for its vertices and read past the end
+  // of a shorter vertex index list.
+  void check_face_lists(const PlyElement& e, std::uint64_t index, const FaceLists& lists) const {
+    if (e.name == "face" && lists.texcoords > 2 * lists.indices)
+      fail(where(e, index) + " has " + std::to_string(lists.texcoords) +
+           " texture coordinates for " + std::to_string(lists.indices) +
+           " vertices (at most two for each)");
   }
 
   /// "'NAME' element I", built by appending (GCC 12 warns falsely on "literal" + string).
@@ -309,7 +349,8 @@ class PlyCheck {
         pos += static_cast<std::size_t>(e.count) * bytes;
         continue;
       }
-      for (std::uint64_t i = 0; i < e.count; ++i)
+      for (std::uint64_t i = 0; i < e.count; ++i) {
+        FaceLists lists;
         for (const PlyProperty& p : e.properties) {
           if (!p.list) {
             if (end - pos < p.size) truncated(e, i);
@@ -325,7 +366,10 @@ class PlyCheck {
             fail(where(e, i) + " declares a list of " + std::to_string(length) +
                  " values, more than the rest of the file holds (truncated or corrupt)");
           pos += static_cast<std::size_t>(length) * p.size;
+          lists.note(p, length);
         }
+        check_face_lists(e, i, lists);
+      }
     }
   }
 
@@ -348,6 +392,7 @@ class PlyCheck {
           w = words(line);
         } while (w.empty());
         std::size_t next = 0;
+        FaceLists lists;
         for (const PlyProperty& p : e.properties) {
           if (next >= w.size()) short_line(e, i, lines.number(), w.size());
           if (!p.list) {
@@ -366,7 +411,9 @@ class PlyCheck {
           for (std::size_t k = next; k < next + static_cast<std::size_t>(length); ++k)
             if (!real_number(w[k])) not_a_number(e, i, lines.number(), w[k]);
           next += static_cast<std::size_t>(length);
+          lists.note(p, length);
         }
+        check_face_lists(e, i, lists);
       }
   }
 

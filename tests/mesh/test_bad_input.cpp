@@ -152,6 +152,20 @@ TEST(BadMeshInput, AbsurdCoordinatesAndMaterialLibrariesAreRefused) {
       "element face 3\nproperty list uchar int vertex_indices\nend_header\n"
       "0 0 0\n1 0 0\n0 1 0\n1 1 0\n4 0 1 2 3\n3 0 1 2\n3 1 3 2\n3 0 1 3\n",
       "a second PLY element of faces ('face', line 9");
+  // Made by hand from Assimp's PLY reader: it reads a face's texture coordinates two by two for
+  // the vertices of its index list, through a null pointer without one (SEGV, in Release too)
+  // and past the end of a shorter one.
+  add("texcoords_without_indices.ply",
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 1\nproperty list uchar float texcoord\nend_header\n"
+      "0 0 0\n1 0 0\n0 1 0\n6 0 0 1 0 0 1\n",
+      "the PLY 'face' element has a 'texcoord' list but no 'vertex_indices' list");
+  add("texcoords_past_indices.ply",
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+      "property list uchar float texcoord\nend_header\n0 0 0\n1 0 0\n0 1 0\n"
+      "1 0 6 0 0 1 0 0 1\n",
+      "'face' element 0 has 6 texture coordinates for 1 vertices (at most two for each)");
   // Found by fuzzing (tests/fuzz/regressions/mesh_ply): Assimp leaked on a word among the values
   // (this one holds a control character, refused as such; a word without one is refused as not
   // a number).
@@ -213,6 +227,13 @@ TEST(BadMeshInput, AbsurdCoordinatesAndMaterialLibrariesAreRefused) {
   test::write_bytes(dir / "leading_point.obj",
                     "v 0.2751470 .125287 0.446676\nv 0.3 0.05 0.6\nv 0.05 -0.6 0.3\nf 3 2 1\n");
   EXPECT_EQ(load_mesh((dir / "leading_point.obj").string()).mesh.num_vertices(), 3u);
+  // Two texture coordinates for each of a face's vertices still load.
+  test::write_bytes(dir / "texcoords.ply",
+                    "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                    "property float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+                    "property list uchar float texcoord\nend_header\n0 0 0\n1 0 0\n0 1 0\n"
+                    "3 0 1 2 6 0 0 1 0 0 1\n");
+  EXPECT_EQ(load_mesh((dir / "texcoords.ply").string()).mesh.num_faces(), 1u);
   // One 'tristrips' element, without a 'face' element, is still a PLY's face list (Assimp 5.2
   // keeps only a strip's last triangle; newer versions all of them).
   test::write_bytes(dir / "strip.ply",
