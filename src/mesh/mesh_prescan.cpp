@@ -215,6 +215,12 @@ class PlyCheck {
             if (e.name == a || e.name == b) return true;
           return false;
         };
+        // Assimp 5.2 keeps one triangle of each strip (a 6-vertex strip of 4 triangles loads as
+        // 1): a silently wrong mesh, so strips are refused.
+        if (w[1] == "tristrips")
+          fail("PLY triangle strips ('tristrips' element, line " + std::to_string(lines.number()) +
+               ") are not supported: the mesh importer (Assimp 5.2) keeps one triangle of each "
+               "strip; save the mesh with a 'face' element");
         if (w[1] == "vertex" && seen("vertex", "vertex"))
           fail("a second PLY 'vertex' element (line " + std::to_string(lines.number()) +
                "): a mesh file holds one list of vertices");

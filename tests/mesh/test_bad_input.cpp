@@ -151,7 +151,13 @@ TEST(BadMeshInput, AbsurdCoordinatesAndMaterialLibrariesAreRefused) {
       "property float z\nelement tristrips 1\nproperty list int int vertex_indices\n"
       "element face 3\nproperty list uchar int vertex_indices\nend_header\n"
       "0 0 0\n1 0 0\n0 1 0\n1 1 0\n4 0 1 2 3\n3 0 1 2\n3 1 3 2\n3 0 1 3\n",
-      "a second PLY element of faces ('face', line 9");
+      "PLY triangle strips ('tristrips' element, line 7)");
+  // Assimp 5.2 keeps one triangle of each strip: a strip of 4 triangles loaded as 1, silently.
+  add("strip.ply",
+      "ply\nformat ascii 1.0\nelement vertex 6\nproperty float x\nproperty float y\n"
+      "property float z\nelement tristrips 1\nproperty list int int vertex_indices\n"
+      "end_header\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n0 2 0\n1 2 0\n6 0 1 2 3 4 5\n",
+      "are not supported: the mesh importer (Assimp 5.2) keeps one triangle of each strip");
   // Made by hand from Assimp's PLY reader: it reads a face's texture coordinates two by two for
   // the vertices of its index list, through a null pointer without one (SEGV, in Release too)
   // and past the end of a shorter one.
@@ -234,13 +240,6 @@ TEST(BadMeshInput, AbsurdCoordinatesAndMaterialLibrariesAreRefused) {
                     "property list uchar float texcoord\nend_header\n0 0 0\n1 0 0\n0 1 0\n"
                     "3 0 1 2 6 0 0 1 0 0 1\n");
   EXPECT_EQ(load_mesh((dir / "texcoords.ply").string()).mesh.num_faces(), 1u);
-  // One 'tristrips' element, without a 'face' element, is still a PLY's face list (Assimp 5.2
-  // keeps only a strip's last triangle; newer versions all of them).
-  test::write_bytes(dir / "strip.ply",
-                    "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
-                    "property float z\nelement tristrips 1\nproperty list int int vertex_indices\n"
-                    "end_header\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n4 0 1 2 3\n");
-  EXPECT_GE(load_mesh((dir / "strip.ply").string()).mesh.num_faces(), 1u);
 }
 
 /// A glTF of one primitive of `mode` over the square's 4 vertices, its POSITION accessor
