@@ -124,7 +124,7 @@ struct HandAwareOptions {
   /// weighed by the anchor pilot's trials (each bin's share of whole proposals times its
   /// proposals' mean quality over the mean of all, to the power 1). A uniform roll mostly laid
   /// the finger row across a long object, the fingers wrapping its thin cross-section in short
-  /// pinches. Over four pilot streams (300 grasps, seed 5) 12 bins took 1.3-1.7x fewer
+  /// pinches. Over four pilot streams (300 grasps, seed 5) 12 bins took 1.2-1.7x fewer
   /// attempts per grasp on the martini and both bananas, raised the mean quality 2-9 % on them
   /// and the mug, and kept 92-98 % of the palm-pose clusters (docs/BENCHMARKS.md, "Session
   /// 24"). 0: the roll uniform, revision 6's proposals (the same grasps for the same seed);
