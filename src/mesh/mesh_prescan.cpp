@@ -207,6 +207,11 @@ class PlyCheck {
         long long count = 0;
         if (w.size() != 3 || !whole_number(w[2], count) || count < 0)
           fail("malformed PLY element line: " + printable(line));
+        // Assimp reads the count of an element it does not know from the start of its name
+        // ('444444444444444face 1': 1.2 billion instances, a 29 GB allocation; found by fuzzing).
+        if (!std::isalpha(static_cast<unsigned char>(w[1][0])) && w[1][0] != '_')
+          fail("a PLY element name must start with a letter: '" + printable(w[1]) + "' (line " +
+               std::to_string(lines.number()) + ")");
         // One vertex list and one face list: Assimp sizes the mesh's vertices by the first
         // 'vertex' element and its faces by the first 'face' or 'tristrips' element, and wrote
         // a second, longer one past the end of those arrays (a heap overflow, found by fuzzing).

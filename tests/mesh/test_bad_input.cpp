@@ -135,6 +135,13 @@ TEST(BadMeshInput, AbsurdCoordinatesAndMaterialLibrariesAreRefused) {
   // Found by fuzzing (tests/fuzz/regressions/mesh_ply): Assimp sized the mesh's vertices by the
   // first 'vertex' element and wrote a second, longer one past them (a heap overflow); a second
   // element of faces ('face' or 'tristrips') overflowed its faces the same way.
+  // Found by fuzzing: Assimp read an unknown element's count from the digits its name starts
+  // with, 444444444444444 (truncated to 1.2 billion instances of 24 bytes).
+  add("element_name_digits.ply",
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nelement 444444444444444face 1\nproperty list uchar int "
+      "vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",
+      "a PLY element name must start with a letter: '444444444444444face' (line 7)");
   add("second_vertex_element.ply",
       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
       "property float z\nelement vertex 4\nproperty float x\nproperty float y\n"
