@@ -689,25 +689,30 @@ std::size_t proposals(const HandAwareGenerationStage& stage, std::uint64_t seed,
 }
 
 /// Proposals on built-in `object` (default hand, uniform face sampler) in `attempts` attempts of
-/// stream `seed`: with the options `without` sets, then with the defaults.
+/// stream `seed`: with the options `without` sets, then with the defaults; `both` changes both.
 std::pair<std::size_t, std::size_t> proposals_without_and_with(
     const std::string& object, const std::function<void(HandAwareOptions&)>& without,
-    std::uint64_t seed, std::uint64_t attempts) {
+    std::uint64_t seed, std::uint64_t attempts,
+    const std::function<void(HandAwareOptions&)>& both = [](HandAwareOptions&) {}) {
   const auto mesh = builtin(object);
   const PlanningContext context =
       PlanningContext::create(mesh, HandModel::load_default(), hand_setup());
   const auto sampler = std::make_shared<const UniformFaceSampler>(*mesh);
-  HandAwareOptions changed;
+  HandAwareOptions defaults;
+  both(defaults);
+  HandAwareOptions changed = defaults;
   without(changed);
   return {proposals(hand_aware_stage(context, sampler, changed), seed, attempts),
-          proposals(hand_aware_stage(context, sampler, {}), seed, attempts)};
+          proposals(hand_aware_stage(context, sampler, defaults), seed, attempts)};
 }
 
 // The anchor pilot weighs the anchor postures by their trial placements on this object: on the
 // 8 cm ball, large for the hand, most grasp postures (sized for smaller objects) never give a
 // proposal there, and weighting them down raises the proposals per attempt several-fold
 // (`graspmap plan --object sphere --count 20 --seed 1`: 0.2 % of the attempts without it, 2.2 %
-// with 8 trials). The weights come from fixed streams, so two stages built alike propose alike.
+// with 8 trials, before the workspace-density anchors). Since revision 7, on these streams,
+// 2.1-2.2x the proposals (1.9-2.2x in the sanitizers' quarter of the attempts, with or without
+// the roll bins). The weights come from fixed streams, so two stages built alike propose alike.
 TEST(HandAware, TheAnchorPilotRaisesTheProposalRateOnTheBall) {
   const auto mesh = builtin("sphere");
   const PlanningContext context =
@@ -723,8 +728,9 @@ TEST(HandAware, TheAnchorPilotRaisesTheProposalRateOnTheBall) {
   const std::uint64_t attempts = test::scaled_count(2000, 4);
   const std::size_t without = proposals(stage(uniform), 23, attempts);
   const std::size_t with = proposals(stage(piloted), 23, attempts);
-  EXPECT_GT(with, 2 * without + 5) << with << " proposals with the pilot, " << without
-                                   << " without, in " << attempts << " attempts";
+  EXPECT_GT(static_cast<double>(with), 1.6 * static_cast<double>(without))
+      << with << " proposals with the pilot, " << without << " without, in " << attempts
+      << " attempts";
   EXPECT_EQ(proposals(stage(piloted), 29, attempts / 4),
             proposals(stage(piloted), 29, attempts / 4));
 }
@@ -1045,11 +1051,14 @@ TEST(HandAware, AnchorsAreWeighedByTheirFingertipsWorkspaceDensity) {
 // Drawn by their workspace density, the anchors spare the curled fingers' pinches and more of
 // them give a whole proposal: on the martini 2.35x fewer attempts per grasp than per posture
 // (plan --count 300 --seed 5, docs/BENCHMARKS.md "Session 23"); on these streams, other than
-// the pilot's, 1.7x the proposals (1.6x in the sanitizers' quarter of the attempts).
+// the pilot's, with the roll uniform on both sides (the roll bins trade the martini's proposal
+// rate for quality, 1.44-1.54x with them), 1.7x the proposals (1.4-1.8x in the sanitizers'
+// quarter of the attempts).
 TEST(HandAware, WorkspaceDensityAnchorsRaiseTheProposalRateOnTheMartini) {
   const std::uint64_t attempts = test::scaled_count(3000, 4);
   const auto [without, with] = proposals_without_and_with(
-      "martini", [](HandAwareOptions& o) { o.anchor_workspace_density = false; }, 37, attempts);
+      "martini", [](HandAwareOptions& o) { o.anchor_workspace_density = false; }, 37, attempts,
+      [](HandAwareOptions& o) { o.roll_bins = 0; });
   ASSERT_GT(without, 20u);
   EXPECT_GT(static_cast<double>(with), 1.35 * static_cast<double>(without))
       << with << " proposals by density, " << without << " per posture, in " << attempts
