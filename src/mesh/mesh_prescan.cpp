@@ -1,5 +1,6 @@
 #include "mesh_prescan.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <cstdint>
@@ -212,26 +213,22 @@ class PlyCheck {
         if (!std::isalpha(static_cast<unsigned char>(w[1][0])) && w[1][0] != '_')
           fail("a PLY element name must start with a letter: '" + printable(w[1]) + "' (line " +
                std::to_string(lines.number()) + ")");
-        // One vertex list and one face list: Assimp sizes the mesh's vertices by the first
-        // 'vertex' element and its faces by the first 'face' or 'tristrips' element, and wrote
-        // a second, longer one past the end of those arrays (a heap overflow, found by fuzzing).
-        const auto seen = [&](std::string_view a, std::string_view b) {
-          for (const PlyElement& e : elements_)
-            if (e.name == a || e.name == b) return true;
-          return false;
-        };
         // Assimp 5.2 keeps one triangle of each strip (a 6-vertex strip of 4 triangles loads as
         // 1): a silently wrong mesh, so strips are refused.
         if (w[1] == "tristrips")
           fail("PLY triangle strips ('tristrips' element, line " + std::to_string(lines.number()) +
                ") are not supported: the mesh importer (Assimp 5.2) keeps one triangle of each "
                "strip; save the mesh with a 'face' element");
-        if (w[1] == "vertex" && seen("vertex", "vertex"))
+        // One vertex list and one face list: Assimp sizes the mesh's vertices by the first
+        // 'vertex' element and its faces by the first 'face' element, and wrote a second,
+        // longer one past the end of those arrays (a heap overflow, found by fuzzing).
+        const bool again = std::any_of(elements_.begin(), elements_.end(),
+                                       [&](const PlyElement& e) { return e.name == w[1]; });
+        if (again && w[1] == "vertex")
           fail("a second PLY 'vertex' element (line " + std::to_string(lines.number()) +
                "): a mesh file holds one list of vertices");
-        if ((w[1] == "face" || w[1] == "tristrips") && seen("face", "tristrips"))
-          fail("a second PLY element of faces ('" + printable(w[1]) + "', line " +
-               std::to_string(lines.number()) +
+        if (again && w[1] == "face")
+          fail("a second PLY element of faces ('face', line " + std::to_string(lines.number()) +
                "; 'face' and 'tristrips' both list faces): a mesh file holds one");
         elements_.push_back({std::string(w[1]), static_cast<std::uint64_t>(count), {}});
       } else if (w[0] == "property") {

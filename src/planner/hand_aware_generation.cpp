@@ -440,7 +440,9 @@ void HandAwareGenerationStage::weigh_anchors_by_pilot(const QualityEvaluator& ev
       const Placement placement =
           place(face, point, i, 2.0 * std::numbers::pi * turn, contacts, scratch.get(), rng);
       const std::size_t bin =
-          std::min(bins - 1, static_cast<std::size_t>(turn * static_cast<double>(bins)));
+          bins == 0
+              ? 0
+              : std::min(bins - 1, static_cast<std::size_t>(turn * static_cast<double>(bins)));
       if (bins > 0) ++bin_trials[bin];
       PilotTrial& record = records[i * trials + t];
       record.anchor = static_cast<std::uint32_t>(i);
