@@ -39,10 +39,15 @@ const ArmModel& arm() {
   return *chosen_arm();
 }
 
+/// Joints uniform within the limits; a continuous joint (infinite limits) over one turn.
 JointVector random_joints(Rng& rng) {
   const auto& chain = arm().chain();
   JointVector q(chain.dof());
-  for (int i = 0; i < chain.dof(); ++i) q[i] = rng.uniform(chain.lower()[i], chain.upper()[i]);
+  for (int i = 0; i < chain.dof(); ++i) {
+    const double lo = std::isfinite(chain.lower()[i]) ? chain.lower()[i] : -std::numbers::pi;
+    const double hi = std::isfinite(chain.upper()[i]) ? chain.upper()[i] : std::numbers::pi;
+    q[i] = rng.uniform(lo, hi);
+  }
   return q;
 }
 
