@@ -1,5 +1,8 @@
 #include "ik_math.hpp"
 
+#include <algorithm>
+#include <limits>
+
 namespace graspmap::detail {
 
 std::optional<JointScrews> revolute_screws(const KinematicChain& chain, std::string* why_not) {
@@ -23,6 +26,44 @@ std::optional<JointScrews> revolute_screws(const KinematicChain& chain, std::str
     screws.point[k] = t.translation();
   }
   return screws;
+}
+
+std::optional<JointVector> best_of_six_joint_candidates(
+    const KinematicChain& chain, const IkTolerance& tolerance, const Eigen::Isometry3d& target,
+    const std::array<std::array<double, 6>, 8>& candidates, int count, const JointVector* seed,
+    bool first_found) {
+  std::optional<JointVector> best;
+  double best_score = std::numeric_limits<double>::infinity();
+  JointVector q(6);
+  for (int k = 0; k < count; ++k) {
+    const auto& candidate = candidates[static_cast<std::size_t>(k)];
+    bool within = true;
+    for (int i = 0; i < 6 && within; ++i) {
+      const auto value = within_turns(candidate[static_cast<std::size_t>(i)], chain.lower()[i],
+                                      chain.upper()[i], seed != nullptr ? (*seed)[i] : 0.0);
+      within = value.has_value();
+      if (within) q[i] = *value;
+    }
+    if (!within || !chain.within_limits(q)) continue;
+    const FrameError error = frame_error(chain.forward(q), target);
+    if (error.position > tolerance.position || error.angle > tolerance.orientation) continue;
+    if (first_found) return q;
+    double score = 0.0;
+    if (seed != nullptr) {
+      score = (q - *seed).norm();
+    } else {
+      // Farthest from the limits: the largest smallest margin (continuous joints have none).
+      double margin = std::numeric_limits<double>::infinity();
+      for (int j = 0; j < 6; ++j)
+        margin = std::min({margin, q[j] - chain.lower()[j], chain.upper()[j] - q[j]});
+      score = -margin;
+    }
+    if (score < best_score) {
+      best_score = score;
+      best = q;
+    }
+  }
+  return best;
 }
 
 }  // namespace graspmap::detail

@@ -1,6 +1,7 @@
 #pragma once
-// Internal helpers shared by the analytic IK solvers (SRS, UR): angle wrapping, the roots of a
-// sinusoid, and the joint screws of a chain at q = 0 from which each solver derives its layout.
+// Internal helpers shared by the analytic IK solvers (SRS, UR, Panda): angle
+// wrapping, the roots of a sinusoid, and the joint screws of a chain at q = 0 from which each
+// solver derives its layout.
 
 #include <array>
 #include <cmath>
@@ -11,6 +12,7 @@
 
 #include <Eigen/Geometry>
 
+#include "graspmap/kinematics/ik_solver.hpp"
 #include "graspmap/kinematics/kinematic_chain.hpp"
 
 namespace graspmap::detail {
@@ -87,6 +89,18 @@ inline int sinusoid_zeros(double a, double b, double c, std::array<double, 2>& r
   return 2;
 }
 
+/// The q1 in [-pi, pi) that put the point x at the signed offset `offset` along joint 1's turn
+/// of the direction a: (x - p1) . a1(q1) = offset with a1(q1) = a_par + cos q1 a_perp + sin q1
+/// (w1 x a) for joint 1 about w1 through p1 (none or two roots). The first step of the UR
+/// closed form: the joints after joint 1 keep the wrist point's component along a1.
+inline int shoulder_angles(const Eigen::Vector3d& w1, const Eigen::Vector3d& p1,
+                           const Eigen::Vector3d& a, const Eigen::Vector3d& x, double offset,
+                           std::array<double, 2>& roots) {
+  const Eigen::Vector3d a_par = a.dot(w1) * w1;
+  const Eigen::Vector3d y = x - p1;
+  return sinusoid_zeros(y.dot(w1.cross(a)), y.dot(a - a_par), y.dot(a_par) - offset, roots);
+}
+
 /// The joints of a chain at q = 0 as screws in the base frame: unit axis directions and a point
 /// on each axis (the joint frame's origin). Both analytic solvers work from these, so they do
 /// not depend on how the URDF places its link frames.
@@ -119,5 +133,15 @@ inline std::optional<double> within_turns(double theta, double lo, double hi,
   }
   return best;
 }
+
+/// Of up to 8 closed-form candidates of a 6-joint arm (limits not applied), the answer of
+/// solve(): each joint's turn within its limits nearest `seed` (nearest 0 without one), verified
+/// by forward kinematics within `tolerance`; of those, the one nearest the seed, else the one
+/// farthest from its limits (the largest smallest margin). With `first_found`, the first
+/// candidate that passes (all reachable() needs). Nothing when none passes.
+std::optional<JointVector> best_of_six_joint_candidates(
+    const KinematicChain& chain, const IkTolerance& tolerance, const Eigen::Isometry3d& target,
+    const std::array<std::array<double, 6>, 8>& candidates, int count, const JointVector* seed,
+    bool first_found);
 
 }  // namespace graspmap::detail

@@ -1,9 +1,6 @@
 #include "graspmap/kinematics/ur_ik_solver.hpp"
 
-#include <algorithm>
 #include <cmath>
-#include <limits>
-#include <sstream>
 
 #include "graspmap/core/error.hpp"
 #include "ik_math.hpp"
@@ -104,10 +101,8 @@ UrSolutions UrIkSolver::all_solutions(const Eigen::Isometry3d& tip_in_base) cons
   const Eigen::Vector3d a_par = a.dot(w1) * w1;
   const Eigen::Vector3d a_perp = a - a_par;
   const Eigen::Vector3d a_cross = w1.cross(a);
-  const Eigen::Vector3d y = wrist - g.p[0];
   std::array<double, 2> q1s;
-  const int n1 =
-      detail::sinusoid_zeros(y.dot(a_cross), y.dot(a_perp), y.dot(a_par) - g.wrist_offset, q1s);
+  const int n1 = detail::shoulder_angles(w1, g.p[0], a, wrist, g.wrist_offset, q1s);
   // (2) a1 . z6 = a . e^{w5 q5} w6: joints 2-4 turn about a and joint 6 about its own axis.
   const Eigen::Vector3d w6_par = w6.dot(w5) * w5;
   const Eigen::Vector3d w6_perp = w6 - w6_par;
@@ -162,32 +157,11 @@ UrSolutions UrIkSolver::all_solutions(const Eigen::Isometry3d& tip_in_base) cons
   return out;
 }
 
-std::optional<JointVector> UrIkSolver::within_limits(const std::array<double, 6>& q,
-                                                     const JointVector* preferred) const {
-  JointVector out(6);
-  for (int i = 0; i < 6; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    const auto value = detail::within_turns(q[k], geometry_.lower[k], geometry_.upper[k],
-                                            preferred != nullptr ? (*preferred)[i] : 0.0);
-    if (!value) return std::nullopt;
-    out[i] = *value;
-  }
-  return out;
-}
-
-bool UrIkSolver::verified(const JointVector& q, const Eigen::Isometry3d& tip_in_base) const {
-  if (!chain_.within_limits(q)) return false;
-  const FrameError error = frame_error(chain_.forward(q), tip_in_base);
-  return error.position <= tolerance_.position && error.angle <= tolerance_.orientation;
-}
-
 bool UrIkSolver::reachable(const Eigen::Isometry3d& tip_in_base, IkScratch&) const {
   const UrSolutions solutions = all_solutions(tip_in_base);
-  for (int i = 0; i < solutions.count; ++i) {
-    const auto q = within_limits(solutions.q[static_cast<std::size_t>(i)], nullptr);
-    if (q && verified(*q, tip_in_base)) return true;
-  }
-  return false;
+  return detail::best_of_six_joint_candidates(chain_, tolerance_, tip_in_base, solutions.q,
+                                              solutions.count, nullptr, true)
+      .has_value();
 }
 
 std::optional<JointVector> UrIkSolver::solve(const Eigen::Isometry3d& tip_in_base, IkScratch&,
@@ -196,27 +170,8 @@ std::optional<JointVector> UrIkSolver::solve(const Eigen::Isometry3d& tip_in_bas
     throw InputError("IK seed of size " + std::to_string(seed->size()) + " for a 6-joint arm");
   }
   const UrSolutions solutions = all_solutions(tip_in_base);
-  std::optional<JointVector> best;
-  double best_score = std::numeric_limits<double>::infinity();
-  for (int i = 0; i < solutions.count; ++i) {
-    const auto q = within_limits(solutions.q[static_cast<std::size_t>(i)], seed);
-    if (!q || !verified(*q, tip_in_base)) continue;
-    double score = 0.0;
-    if (seed != nullptr) {
-      score = (*q - *seed).norm();
-    } else {
-      // Farthest from the limits: the largest smallest margin (continuous joints have none).
-      double margin = std::numeric_limits<double>::infinity();
-      for (int j = 0; j < 6; ++j)
-        margin = std::min({margin, (*q)[j] - chain_.lower()[j], chain_.upper()[j] - (*q)[j]});
-      score = -margin;
-    }
-    if (score < best_score) {
-      best_score = score;
-      best = q;
-    }
-  }
-  return best;
+  return detail::best_of_six_joint_candidates(chain_, tolerance_, tip_in_base, solutions.q,
+                                              solutions.count, seed, false);
 }
 
 }  // namespace graspmap

@@ -17,11 +17,6 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 constexpr const char* kUr5 = "arms/example-robot-data/robots/ur_description/urdf/ur5_robot.urdf";
 
-/// The angle modulo full turns, in [-pi, pi].
-double detail_wrap(double a) {
-  return std::remainder(a, 2.0 * kPi);
-}
-
 /// A UR10 written as a standard DH chain (every joint about its frame's z, frames turned by the DH
 /// twists; UR10 DH: d1 0.1273, a2 -0.612, a3 -0.5723, d4 0.163941, d5 0.1157, d6 0.0922), unlike
 /// the UR5 URDF's frames, with a turned and shifted mount, joint 3 about -z, asymmetric limits, a
@@ -56,44 +51,10 @@ std::shared_ptr<const KinematicModel> ur10_like_arm() {
   return std::make_shared<const KinematicModel>(KinematicModel::load(dir / "arm.urdf"));
 }
 
-/// The exact check on one arm: FK of joints uniform within the limits is reachable, solve()
-/// returns an FK-verified solution, every closed-form solution reproduces the target, one of
-/// them is the sampled configuration itself, and the tip lies in the reach ball.
+/// The shared 6-joint closed-form check (kinematics_fixtures.hpp) on a UR arm.
 void check_forward_kinematics_frames(const ArmModel& arm, std::size_t count, std::uint64_t seed) {
-  const UrIkSolver& solver = *arm.ur_solver();
-  const KinematicChain& chain = arm.chain();
-  IkScratch scratch;
-  Rng rng(seed);
-  std::size_t eight = 0;
-  for (std::size_t trial = 0; trial < count; ++trial) {
-    const JointVector q = test::random_joints(chain, rng);
-    const Eigen::Isometry3d target = chain.forward(q);
-    ASSERT_LE((target.translation() - arm.reach_center()).norm(), arm.reach_radius() + 1e-12);
-    ASSERT_TRUE(solver.reachable(target, scratch)) << "trial " << trial << " q " << q.transpose();
-    const auto solution = solver.solve(target, scratch);
-    ASSERT_TRUE(solution.has_value()) << "trial " << trial;
-    ASSERT_TRUE(test::solves(chain, *solution, target, solver.tolerance())) << "trial " << trial;
-    if (trial % 10 != 0) continue;  // the per-solution checks on a tenth of the frames
-    const UrSolutions all = solver.all_solutions(target);
-    // The sampled shoulder and wrist have both elbows (the same distance of axes 2 and 4, the
-    // law of cosines' two signs); the other branches only where their elbow reaches.
-    EXPECT_GE(all.count, 2) << "trial " << trial;
-    eight += all.count == 8;
-    bool found_q = false;
-    for (int k = 0; k < all.count; ++k) {
-      JointVector s(6);
-      for (int i = 0; i < 6; ++i)
-        s[i] = all.q[static_cast<std::size_t>(k)][static_cast<std::size_t>(i)];
-      const FrameError error = frame_error(chain.forward(s), target);
-      EXPECT_LT(error.position, 1e-9) << "trial " << trial << " solution " << k;
-      EXPECT_LT(error.angle, 1e-9) << "trial " << trial << " solution " << k;
-      bool same = true;
-      for (int i = 0; i < 6; ++i) same = same && std::abs(detail_wrap(s[i] - q[i])) < 1e-6;
-      found_q = found_q || same;
-    }
-    EXPECT_TRUE(found_q) << "trial " << trial << ": the sampled joints are not among the solutions";
-  }
-  EXPECT_GT(eight, count / 20);  // all 8 (two shoulders, wrists and elbows) on many frames
+  test::check_closed_form_on_fk_frames(*arm.ur_solver(), arm.reach_center(), arm.reach_radius(),
+                                       count, seed);
 }
 
 TEST(UrIk, GeometryOfTheShippedUr5) {
@@ -157,32 +118,9 @@ TEST(UrIk, AgreesWithTheNumericSolver) {
     } else {
       arm.emplace(KinematicChain(ur10_like_arm(), "world", "tool"));
     }
-    const IkSolver& analytic = *arm->ur_solver();
-    IkScratch scratch(Rng::stream(3, 0));
-    Rng rng(31);
-    const std::size_t count = test::scaled_count(600);
-    std::size_t analytic_yes = 0, numeric_yes = 0;
-    for (std::size_t trial = 0; trial < count; ++trial) {
-      const Eigen::Isometry3d target =
-          test::random_frame_in_ball(arm->reach_center(), arm->reach_radius(), rng);
-      const bool a = analytic.reachable(target, scratch);
-      const auto a_solution = analytic.solve(target, scratch);
-      EXPECT_EQ(a, a_solution.has_value()) << "trial " << trial;
-      if (a_solution) {
-        EXPECT_TRUE(test::solves(arm->chain(), *a_solution, target, analytic.tolerance()));
-      }
-      const auto n = arm->numeric_solver().solve(target, scratch);
-      analytic_yes += a;
-      numeric_yes += n.has_value();
-      if (n) {
-        EXPECT_TRUE(test::solves(arm->chain(), *n, target, arm->numeric_solver().tolerance()));
-        EXPECT_TRUE(a) << "numeric found a solution the analytic solver says does not exist, trial "
-                       << trial << (shipped ? " (UR5)" : " (UR10-like)");
-      }
-    }
-    EXPECT_GT(analytic_yes, count / 10);  // reachable frames in the sample...
-    EXPECT_LT(analytic_yes, count);       // ...and unreachable ones
-    EXPECT_GE(static_cast<double>(numeric_yes), 0.9 * static_cast<double>(analytic_yes));
+    test::check_exact_solver_against_numeric(
+        *arm->ur_solver(), arm->numeric_solver(), arm->reach_center(), arm->reach_radius(),
+        test::scaled_count(600), shipped ? "UR5" : "UR10-like");
   }
 }
 

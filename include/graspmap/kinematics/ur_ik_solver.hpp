@@ -88,11 +88,6 @@ class UrIkSolver final : public IkSolver {
   UrSolutions all_solutions(const Eigen::Isometry3d& tip_in_base) const;
 
  private:
-  /// Solution `s` moved into the limits (each joint's turn nearest `preferred`), or nothing.
-  std::optional<JointVector> within_limits(const std::array<double, 6>& q,
-                                           const JointVector* preferred) const;
-  bool verified(const JointVector& q, const Eigen::Isometry3d& tip_in_base) const;
-
   KinematicChain chain_;
   UrGeometry geometry_;
   IkTolerance tolerance_;
