@@ -60,6 +60,18 @@ void arm_info(const ArmOptions& choice) {
   } else {
     out["ur"] = nullptr;
   }
+  if (const SphericalWristIkSolver* wrist = arm.spherical_wrist_solver()) {
+    const SphericalWristGeometry& g = wrist->geometry();
+    out["spherical_wrist"] = {
+        {"parallel_axis", {g.a.x(), g.a.y(), g.a.z()}},
+        {"upper_arm", g.upper_arm},
+        {"forearm", g.forearm},
+        {"wrist_offset", g.wrist_offset},
+        {"wrist", {g.wrist.x(), g.wrist.y(), g.wrist.z()}},
+        {"wrist_in_tip", {g.wrist_in_tip.x(), g.wrist_in_tip.y(), g.wrist_in_tip.z()}}};
+  } else {
+    out["spherical_wrist"] = nullptr;
+  }
   if (const PandaIkSolver* panda = arm.panda_solver()) {
     const PandaGeometry& g = panda->geometry();
     out["panda"] = {{"shoulder", {g.shoulder.x(), g.shoulder.y(), g.shoulder.z()}},
@@ -163,7 +175,8 @@ void register_arm_commands(CLI::App& app) {
   ik->add_option("--pose", *ik_pose, "flange pose in the base frame: x y z qx qy qz qw")
       ->required()
       ->expected(7);
-  ik->add_option("--solver", *ik_solver, "auto (analytic when the arm is SRS), analytic, numeric");
+  ik->add_option("--solver", *ik_solver,
+                 "auto (analytic when the arm has a closed form), analytic, numeric");
   add_seed_option(*ik, *ik_seed, "seed of the numeric solver's random restarts");
   ik->callback([ik_choice, ik_pose, ik_solver, ik_seed] {
     arm_ik(*ik_choice, *ik_pose, *ik_solver, *ik_seed);

@@ -11,6 +11,7 @@ configure_file(default_arm_urdf.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_arm_u
 
 graspmap_add_module(kinematics
   SOURCES kinematic_model.cpp urdf_loader.cpp kinematic_chain.cpp ik_solver.cpp ik_math.cpp srs_ik_solver.cpp ur_ik_solver.cpp panda_ik_solver.cpp
+          spherical_wrist_ik_solver.cpp
           numeric_ik_solver.cpp fk_seed_table.cpp arm_model.cpp ${CMAKE_CURRENT_BINARY_DIR}/default_arm_urdf.cpp
   DEPENDS graspmap::core Eigen3::Eigen)
 # urdfdom and TinyXML stay private: no public header includes them.

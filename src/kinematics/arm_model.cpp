@@ -32,7 +32,7 @@ ArmModel ArmModel::default_arm() {
 ArmModel::ArmModel(const KinematicChain& chain)
     : chain_(std::make_shared<const KinematicChain>(chain)),
       numeric_(std::make_shared<const NumericIkSolver>(chain)) {
-  std::string not_srs, not_ur, not_panda;
+  std::string not_srs, not_ur, not_wrist, not_panda;
   if (SrsIkSolver::analyse(chain, &not_srs)) {
     srs_ = std::make_shared<const SrsIkSolver>(chain);
     const SrsGeometry& g = srs_->geometry();
@@ -42,6 +42,10 @@ ArmModel::ArmModel(const KinematicChain& chain)
     ur_ = std::make_shared<const UrIkSolver>(chain);
     reach_center_ = ur_->geometry().reach_center;
     reach_radius_ = ur_->geometry().reach_radius;
+  } else if (SphericalWristIkSolver::analyse(chain, &not_wrist)) {
+    wrist_ = std::make_shared<const SphericalWristIkSolver>(chain);
+    reach_center_ = wrist_->geometry().reach_center;
+    reach_radius_ = wrist_->geometry().reach_radius;
   } else if (PandaIkSolver::analyse(chain, &not_panda)) {
     panda_ = std::make_shared<const PandaIkSolver>(chain);
     const PandaGeometry& g = panda_->geometry();
@@ -57,8 +61,9 @@ ArmModel::ArmModel(const KinematicChain& chain)
                    (tip - tip.dot(w7) * w7).norm() + (wrist - wrist.dot(w7) * w7).norm());
     reach_radius_ = g.max_reach + tip_from_wrist;
   } else {
-    why_not_analytic_ =
-        "not SRS: " + not_srs + "; not UR-type: " + not_ur + "; not Panda-type: " + not_panda;
+    why_not_analytic_ = "not SRS: " + not_srs + "; not UR-type: " + not_ur +
+                        "; not a spherical-wrist 6-joint arm: " + not_wrist +
+                        "; not Panda-type: " + not_panda;
     reach_radius_ = chain.reach_bound();
   }
 }
@@ -66,6 +71,7 @@ ArmModel::ArmModel(const KinematicChain& chain)
 const IkSolver* ArmModel::analytic_solver() const {
   if (srs_) return srs_.get();
   if (ur_) return ur_.get();
+  if (wrist_) return wrist_.get();
   if (panda_) return panda_.get();
   return nullptr;
 }
@@ -83,6 +89,10 @@ std::string ArmModel::solver_reason() const {
   if (ur_) {
     return "6 revolute joints, axes 2-4 parallel and axes 5 and 6 meeting: closed form with up "
            "to 8 solutions (Hawkins 2013)";
+  }
+  if (wrist_) {
+    return "6 revolute joints, axes 2 and 3 parallel and axes 4-6 meeting in a spherical wrist: "
+           "closed form with up to 8 solutions (Pieper 1968)";
   }
   if (panda_) {
     return "7 revolute joints with a spherical shoulder (axes 1-3 meet), an elbow, axes 5 and 6 "

@@ -1,5 +1,5 @@
 #pragma once
-// Internal helpers shared by the analytic IK solvers (SRS, UR, Panda): angle
+// Internal helpers shared by the analytic IK solvers (SRS, UR, Panda, spherical wrist): angle
 // wrapping, the roots of a sinusoid, and the joint screws of a chain at q = 0 from which each
 // solver derives its layout.
 
@@ -91,8 +91,9 @@ inline int sinusoid_zeros(double a, double b, double c, std::array<double, 2>& r
 
 /// The q1 in [-pi, pi) that put the point x at the signed offset `offset` along joint 1's turn
 /// of the direction a: (x - p1) . a1(q1) = offset with a1(q1) = a_par + cos q1 a_perp + sin q1
-/// (w1 x a) for joint 1 about w1 through p1 (none or two roots). The first step of the UR
-/// closed form: the joints after joint 1 keep the wrist point's component along a1.
+/// (w1 x a) for joint 1 about w1 through p1 (none or two roots). The first step of the UR and
+/// spherical-wrist closed forms: the joints after joint 1 keep the wrist point's component along
+/// a1.
 inline int shoulder_angles(const Eigen::Vector3d& w1, const Eigen::Vector3d& p1,
                            const Eigen::Vector3d& a, const Eigen::Vector3d& x, double offset,
                            std::array<double, 2>& roots) {

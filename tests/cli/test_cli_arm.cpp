@@ -116,6 +116,44 @@ TEST(ArmCli, Ur5GetsTheUrSolver) {
   EXPECT_LT(solution["position_error"].get<double>(), 1e-6);
 }
 
+// A 6-joint arm with a spherical wrist (the IRB 120's geometry) gets the spherical-wrist solver:
+// arm info says so and why, arm ik solves its own FK pose exactly, capmap build uses it.
+TEST(ArmCli, SphericalWristArmGetsItsClosedForm) {
+  const std::string urdf = (test::project_dir() / "tests/data/arms/irb_like.urdf").string();
+  const std::vector<std::string> arm{"--arm", urdf, "--base", "base", "--tip", "flange"};
+  const auto with_arm = [&](std::vector<std::string> args) {
+    args.insert(args.end(), arm.begin(), arm.end());
+    return args;
+  };
+  const auto info = test::run_cli(with_arm({"arm", "info"}));
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  const auto json = nlohmann::json::parse(info.out);
+  EXPECT_EQ(json["solver"], "spherical-wrist-analytic");
+  EXPECT_NE(json["solver_reason"].get<std::string>().find("axes 4-6 meeting"), std::string::npos);
+  EXPECT_NEAR(json["spherical_wrist"]["upper_arm"].get<double>(), 0.27, 1e-12);
+  EXPECT_TRUE(json["ur"].is_null());
+  // q = (0.3, -0.4, 0.5, 1, 0.7, -2): FK, then IK of that pose.
+  const auto fk =
+      test::run_cli(with_arm({"arm", "fk", "--joints", "0.3", "-0.4", "0.5", "1", "0.7", "-2"}));
+  ASSERT_EQ(fk.exit_code, 0) << fk.err;
+  const auto pose = nlohmann::json::parse(fk.out);
+  std::vector<std::string> args{"arm", "ik", "--pose"};
+  for (const auto& v : pose["position"]) args.push_back(std::to_string(v.get<double>()));
+  for (const auto& v : pose["quaternion_xyzw"]) args.push_back(std::to_string(v.get<double>()));
+  const auto ik = test::run_cli(with_arm(args));
+  ASSERT_EQ(ik.exit_code, 0) << ik.err;
+  const auto solution = nlohmann::json::parse(ik.out);
+  EXPECT_EQ(solution["solver"], "spherical-wrist-analytic");
+  EXPECT_TRUE(solution["exact"].get<bool>());
+  EXPECT_TRUE(solution["reachable"].get<bool>());
+
+  const std::string map = (test::temp_dir("arm_cli_wrist") / "irb.h5").string();
+  const auto build = test::run_cli(with_arm(
+      {"capmap", "build", "--voxel", "0.2", "--points", "20", "--rolls", "2", "--out", map}));
+  ASSERT_EQ(build.exit_code, 0) << build.err;
+  EXPECT_EQ(nlohmann::json::parse(build.out)["arm"]["solver"], "spherical-wrist-analytic");
+}
+
 TEST(ArmCli, BadInputIsAClearError) {
   const auto dir = test::temp_dir("arm_cli");
   test::write_bytes(dir / "broken.urdf", "<robot name=\"r\">\n<link name=\"a\">\n");

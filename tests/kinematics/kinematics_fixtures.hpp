@@ -71,7 +71,7 @@ inline void expect_seed_returns_itself(const KinematicChain& chain, const IkSolv
   EXPECT_THROW(solver.solve(chain.forward(chain.zero()), scratch, &short_seed), InputError);
 }
 
-/// The exact check of a 6-joint closed form (UR) on one arm: FK of joints uniform
+/// The exact check of a 6-joint closed form (UR, spherical wrist) on one arm: FK of joints uniform
 /// within the limits is reachable, solve() returns an FK-verified solution, every closed-form
 /// solution reproduces the target, one of them is the sampled configuration itself, and the tip
 /// lies in the reach ball.

@@ -12,6 +12,7 @@
 #include "graspmap/kinematics/kinematic_model.hpp"
 #include "graspmap/kinematics/numeric_ik_solver.hpp"
 #include "graspmap/kinematics/panda_ik_solver.hpp"
+#include "graspmap/kinematics/spherical_wrist_ik_solver.hpp"
 #include "graspmap/kinematics/srs_ik_solver.hpp"
 #include "graspmap/kinematics/ur_ik_solver.hpp"
 
@@ -19,8 +20,9 @@ namespace graspmap {
 
 /// A robot arm for reachability: its chain from base to flange and its IK solvers. An analytic
 /// solver is chosen from the chain's geometry: SRS (7 joints, spherical shoulder and wrist), UR
-/// (6 joints, axes 2-4 parallel, axes 5 and 6 meeting) or Panda (7 joints, spherical shoulder,
-/// axes 5 and 6 meeting, joint 7 offset; q7 swept); the numeric one otherwise. Immutable and
+/// (6 joints, axes 2-4 parallel, axes 5 and 6 meeting), spherical wrist (6 joints, axes 2 and 3
+/// parallel, axes 4-6 meeting) or Panda (7 joints, spherical shoulder, axes 5 and 6 meeting,
+/// joint 7 offset; q7 swept); the numeric one otherwise. Immutable and
 /// cheap to copy (shared state); share one between threads, each with its own IkScratch.
 class ArmModel {
  public:
@@ -42,11 +44,13 @@ class ArmModel {
   /// The analytic solver if available, else the numeric one.
   const IkSolver& solver() const;
   const NumericIkSolver& numeric_solver() const { return *numeric_; }
-  /// The analytic solver (SRS, UR or Panda), or null; see analytic_unavailable_reason().
+  /// The analytic solver (SRS, UR, spherical wrist or Panda), or null; see
+  /// analytic_unavailable_reason().
   const IkSolver* analytic_solver() const;
-  /// The SRS, UR or Panda solver when that is the one the chain has, else null.
+  /// The SRS, UR, spherical-wrist or Panda solver when that is the one the chain has, else null.
   const SrsIkSolver* srs_solver() const { return srs_.get(); }
   const UrIkSolver* ur_solver() const { return ur_.get(); }
+  const SphericalWristIkSolver* spherical_wrist_solver() const { return wrist_.get(); }
   const PandaIkSolver* panda_solver() const { return panda_.get(); }
   /// Why no analytic solver applies: each layout's reason ("not SRS: ...; not UR-type: ...").
   const std::string& analytic_unavailable_reason() const { return why_not_analytic_; }
@@ -55,9 +59,10 @@ class ArmModel {
 
   /// A ball (in the base frame) containing every reachable tip position. For SRS arms: centred at
   /// the shoulder, radius upper arm + forearm + |wrist -> tip offset| (exact reach of the tip
-  /// origin when the offset is along the last axis); for UR arms UrGeometry's ball; for Panda
-  /// arms centred at the shoulder, radius max |W - S| + max |tip - W| over q7; otherwise
-  /// centred at the base origin with radius chain().reach_bound().
+  /// origin when the offset is along the last axis); for UR and spherical-wrist arms their
+  /// geometry's ball (UrGeometry, SphericalWristGeometry); for Panda arms centred at the shoulder,
+  /// radius max |W - S| + max |tip - W| over q7; otherwise centred at the base origin with radius
+  /// chain().reach_bound().
   const Eigen::Vector3d& reach_center() const { return reach_center_; }
   double reach_radius() const { return reach_radius_; }
 
@@ -65,6 +70,7 @@ class ArmModel {
   std::shared_ptr<const KinematicChain> chain_;
   std::shared_ptr<const SrsIkSolver> srs_;
   std::shared_ptr<const UrIkSolver> ur_;
+  std::shared_ptr<const SphericalWristIkSolver> wrist_;
   std::shared_ptr<const PandaIkSolver> panda_;
   std::shared_ptr<const NumericIkSolver> numeric_;
   std::string why_not_analytic_;
