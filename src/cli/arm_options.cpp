@@ -1,5 +1,6 @@
 #include "arm_options.hpp"
 
+#include "cli_common.hpp"
 #include "graspmap/core/error.hpp"
 
 namespace graspmap::cli {
@@ -21,7 +22,11 @@ ArmModel ArmOptions::load() const {
     return ArmModel::default_arm();
   }
   if (base.empty() || tip.empty()) throw InputError("a URDF arm needs --base LINK and --tip LINK");
-  return ArmModel::load(arm, base, tip);
+  ArmModel model = ArmModel::load(arm, base, tip);
+  // The mesh paths guessed for packages no package.xml names (a simulator's package://meshes/...):
+  // kinematics does not read them, but the viewer draws them and the user should know the guess.
+  for (const std::string& warning : model.model().warnings()) note("graspmap: warning: " + warning);
+  return model;
 }
 
 }  // namespace graspmap::cli

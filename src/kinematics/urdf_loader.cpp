@@ -126,16 +126,16 @@ std::optional<fs::path> find_package_folder(const fs::path& start, const std::st
   }
 }
 
-/// The first file F/package/rest for F the URDF's folder or one of its parents: where a mesh of
-/// `package://package/rest` is when no package.xml names the package, as in URDFs exported by
-/// simulators that write `package://meshes/...` beside a meshes/ folder.
-std::optional<fs::path> guess_package_file(const fs::path& start, const std::string& package,
-                                           const std::string& rest) {
+/// The folder F/package of the first file F/package/rest for F the URDF's folder or one of its
+/// parents: where a mesh of `package://package/rest` is when no package.xml names the package,
+/// as in URDFs exported by simulators that write `package://meshes/...` beside a meshes/ folder.
+std::optional<fs::path> guess_package_folder(const fs::path& start, const std::string& package,
+                                             const std::string& rest) {
   std::error_code ec;
   fs::path folder = fs::absolute(start, ec);
   while (true) {
-    const fs::path candidate = (folder / package / rest).lexically_normal();
-    if (fs::is_regular_file(candidate, ec)) return candidate;
+    if (fs::is_regular_file(folder / package / rest, ec))
+      return (folder / package).lexically_normal();
     if (!folder.has_parent_path() || folder.parent_path() == folder) return std::nullopt;
     folder = folder.parent_path();
   }
@@ -159,21 +159,22 @@ class MeshResolver {
       if (const auto folder = find_package_folder(base_dir_, package)) {
         return (*folder / rest.substr(slash + 1)).lexically_normal();
       }
-      const auto guess = guess_package_file(base_dir_, package, rest.substr(slash + 1));
-      if (!guess) {
+      const auto guessed = guess_package_folder(base_dir_, package, rest.substr(slash + 1));
+      if (!guessed) {
         throw FileError(source_, "link '" + link + "': cannot resolve '" + uri +
                                      "': no package.xml or manifest.xml of package '" + package +
                                      "' found in or above " + base_dir_.string() + ", and no " +
                                      rest + " in or above it");
       }
+      const fs::path guess = (*guessed / rest.substr(slash + 1)).lexically_normal();
       // One warning per package: a URDF has a mesh or two per link.
       if (guessed_packages_.insert(package).second) {
         warnings_.push_back("no package.xml names package '" + package + "': '" + uri +
-                            "' resolved to " + guess->string() +
+                            "' resolved to " + guess.string() +
                             " (package:// paths of that package taken relative to " +
-                            guess->parent_path().string() + ")");
+                            guessed->string() + ")");
       }
-      return *guess;
+      return guess;
     }
     if (uri.rfind(kFile, 0) == 0) return fs::path(uri.substr(kFile.size())).lexically_normal();
     const fs::path path(uri);

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <regex>
 
 #include <nlohmann/json.hpp>
@@ -87,6 +88,37 @@ TEST(ArmCli, KinematicsOnlyCommandsNeedNoMeshes) {
   ASSERT_EQ(query.exit_code, 0) << query.err;
   // No guessing happened, so nothing to warn about.
   EXPECT_EQ(build.err.find("warning"), std::string::npos) << build.err;
+}
+
+// The same URDF with its meshes beside it in meshes/ (the simulator's layout): the paths are
+// guessed there, and every command that loads the arm names the guess in one warning.
+TEST(ArmCli, PackageGuessIsNamedInAWarning) {
+  const auto dir = test::temp_dir("arm_cli_package_guess");
+  std::filesystem::create_directories(dir / "meshes");
+  test::write_bytes(dir / "meshes" / "link.stl", "solid link\nendsolid link\n");
+  test::write_bytes(dir / "arm.urdf",
+                    std::regex_replace(ArmModel::default_arm_urdf(), std::regex("<cylinder[^>]*/>"),
+                                       "<mesh filename=\"package://meshes/link.stl\"/>"));
+  const std::vector<std::string> arm{
+      "--arm", (dir / "arm.urdf").string(), "--base", "base_link", "--tip", "flange"};
+  const std::string guess = (dir / "meshes" / "link.stl").lexically_normal().string();
+  for (std::vector<std::string> args :
+       {std::vector<std::string>{"arm", "ik", "--pose", "0.526", "0", "0.78", "0", "0", "0", "1"},
+        std::vector<std::string>{"capmap", "build", "--voxel", "0.3", "--points", "20", "--rolls",
+                                 "1", "--out", (dir / "arm.h5").string()}}) {
+    args.insert(args.end(), arm.begin(), arm.end());
+    const auto result = test::run_cli(args);
+    ASSERT_EQ(result.exit_code, 0) << args[0] << ": " << result.err;
+    const auto at = result.err.find("graspmap: warning: no package.xml names package 'meshes'");
+    EXPECT_NE(at, std::string::npos) << args[0] << ": " << result.err;
+    EXPECT_NE(result.err.find(guess), std::string::npos) << args[0] << ": " << result.err;
+    EXPECT_NE(
+        result.err.find("taken relative to " + (dir / "meshes").lexically_normal().string() + ")"),
+        std::string::npos)
+        << result.err;
+    // One warning for the package, not one per link.
+    EXPECT_EQ(result.err.find("graspmap: warning:", at + 1), std::string::npos) << result.err;
+  }
 }
 
 // The UR5 gets the UR solver, and arm info says so and why; arm ik solves its own FK pose.
