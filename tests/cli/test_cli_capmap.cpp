@@ -138,9 +138,6 @@ TEST(CapmapCli, SolverChoiceAndBuildEstimate) {
   EXPECT_FALSE(fs::exists(dir / "x.h5"));
 }
 
-// The planner with the default hand on the Panda's flange (panda_link8) and the UR5's tool0, each
-// with a coarse capability map of its own built by the CLI: the grasps come out, and the arm's IK
-// check after the map (the arm_ik stage) confirms every one.
 // capmap compare: the warm numeric map of the iiwa against its analytic one, point by point;
 // --compare-solver with --estimate does the same on sampled voxels; maps of other grids and
 // --compare-solver without --estimate are errors.
@@ -199,6 +196,9 @@ TEST(CapmapCli, BenchArmOptionErrors) {
   EXPECT_TRUE(fs::is_empty(dir));  // nothing cached, nothing built
 }
 
+// The planner with the default hand on the Panda's flange (panda_link8) and the UR5's tool0, each
+// with a coarse capability map of its own built by the CLI: the grasps come out, and the arm's IK
+// check after the map (the arm_ik stage) gives every one its joints.
 TEST(CapmapCli, PlanOnThePandaAndTheUr5WithTheirMaps) {
   struct Arm {
     std::string urdf, base, tip;
