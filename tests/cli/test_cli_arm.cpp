@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <regex>
 
 #include <nlohmann/json.hpp>
@@ -89,6 +90,37 @@ TEST(ArmCli, KinematicsOnlyCommandsNeedNoMeshes) {
   EXPECT_EQ(build.err.find("warning"), std::string::npos) << build.err;
 }
 
+// The same URDF with its meshes beside it in meshes/ (the simulator's layout): the paths are
+// guessed there, and every command that loads the arm names the guess in one warning.
+TEST(ArmCli, PackageGuessIsNamedInAWarning) {
+  const auto dir = test::temp_dir("arm_cli_package_guess");
+  std::filesystem::create_directories(dir / "meshes");
+  test::write_bytes(dir / "meshes" / "link.stl", "solid link\nendsolid link\n");
+  test::write_bytes(dir / "arm.urdf",
+                    std::regex_replace(ArmModel::default_arm_urdf(), std::regex("<cylinder[^>]*/>"),
+                                       "<mesh filename=\"package://meshes/link.stl\"/>"));
+  const std::vector<std::string> arm{
+      "--arm", (dir / "arm.urdf").string(), "--base", "base_link", "--tip", "flange"};
+  const std::string guess = (dir / "meshes" / "link.stl").lexically_normal().string();
+  for (std::vector<std::string> args :
+       {std::vector<std::string>{"arm", "ik", "--pose", "0.526", "0", "0.78", "0", "0", "0", "1"},
+        std::vector<std::string>{"capmap", "build", "--voxel", "0.3", "--points", "20", "--rolls",
+                                 "1", "--out", (dir / "arm.h5").string()}}) {
+    args.insert(args.end(), arm.begin(), arm.end());
+    const auto result = test::run_cli(args);
+    ASSERT_EQ(result.exit_code, 0) << args[0] << ": " << result.err;
+    const auto at = result.err.find("graspmap: warning: no package.xml names package 'meshes'");
+    EXPECT_NE(at, std::string::npos) << args[0] << ": " << result.err;
+    EXPECT_NE(result.err.find(guess), std::string::npos) << args[0] << ": " << result.err;
+    EXPECT_NE(
+        result.err.find("taken relative to " + (dir / "meshes").lexically_normal().string() + ")"),
+        std::string::npos)
+        << result.err;
+    // One warning for the package, not one per link.
+    EXPECT_EQ(result.err.find("graspmap: warning:", at + 1), std::string::npos) << result.err;
+  }
+}
+
 // The UR5 gets the UR solver, and arm info says so and why; arm ik solves its own FK pose.
 TEST(ArmCli, Ur5GetsTheUrSolver) {
   GRASPMAP_REQUIRE_SHARED(urdf,
@@ -114,6 +146,44 @@ TEST(ArmCli, Ur5GetsTheUrSolver) {
   EXPECT_TRUE(solution["exact"].get<bool>());
   EXPECT_TRUE(solution["reachable"].get<bool>());
   EXPECT_LT(solution["position_error"].get<double>(), 1e-6);
+}
+
+// A 6-joint arm with a spherical wrist (the IRB 120's geometry) gets the spherical-wrist solver:
+// arm info says so and why, arm ik solves its own FK pose exactly, capmap build uses it.
+TEST(ArmCli, SphericalWristArmGetsItsClosedForm) {
+  const std::string urdf = (test::project_dir() / "tests/data/arms/irb_like.urdf").string();
+  const std::vector<std::string> arm{"--arm", urdf, "--base", "base", "--tip", "flange"};
+  const auto with_arm = [&](std::vector<std::string> args) {
+    args.insert(args.end(), arm.begin(), arm.end());
+    return args;
+  };
+  const auto info = test::run_cli(with_arm({"arm", "info"}));
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  const auto json = nlohmann::json::parse(info.out);
+  EXPECT_EQ(json["solver"], "spherical-wrist-analytic");
+  EXPECT_NE(json["solver_reason"].get<std::string>().find("axes 4-6 meeting"), std::string::npos);
+  EXPECT_NEAR(json["spherical_wrist"]["upper_arm"].get<double>(), 0.27, 1e-12);
+  EXPECT_TRUE(json["ur"].is_null());
+  // q = (0.3, -0.4, 0.5, 1, 0.7, -2): FK, then IK of that pose.
+  const auto fk =
+      test::run_cli(with_arm({"arm", "fk", "--joints", "0.3", "-0.4", "0.5", "1", "0.7", "-2"}));
+  ASSERT_EQ(fk.exit_code, 0) << fk.err;
+  const auto pose = nlohmann::json::parse(fk.out);
+  std::vector<std::string> args{"arm", "ik", "--pose"};
+  for (const auto& v : pose["position"]) args.push_back(std::to_string(v.get<double>()));
+  for (const auto& v : pose["quaternion_xyzw"]) args.push_back(std::to_string(v.get<double>()));
+  const auto ik = test::run_cli(with_arm(args));
+  ASSERT_EQ(ik.exit_code, 0) << ik.err;
+  const auto solution = nlohmann::json::parse(ik.out);
+  EXPECT_EQ(solution["solver"], "spherical-wrist-analytic");
+  EXPECT_TRUE(solution["exact"].get<bool>());
+  EXPECT_TRUE(solution["reachable"].get<bool>());
+
+  const std::string map = (test::temp_dir("arm_cli_wrist") / "irb.h5").string();
+  const auto build = test::run_cli(with_arm(
+      {"capmap", "build", "--voxel", "0.2", "--points", "20", "--rolls", "2", "--out", map}));
+  ASSERT_EQ(build.exit_code, 0) << build.err;
+  EXPECT_EQ(nlohmann::json::parse(build.out)["arm"]["solver"], "spherical-wrist-analytic");
 }
 
 TEST(ArmCli, BadInputIsAClearError) {
