@@ -206,7 +206,8 @@ KeyboardInterrupt; ``progress(grasps_found, attempts)`` is called on the calling
           },
           py::arg("mesh") = nullptr,
           "Per face: the grasp-map sampler's probability (keywords theta_quality, "
-          "theta_frequency, theta_mean, frequency_feature, floor, min_perplexity, smoothing).");
+          "theta_frequency, theta_mean, frequency_feature, floor, min_perplexity, smoothing, "
+          "min_support_perplexity).");
 
   py::class_<PyCapabilityMap>(m, "CapabilityMap", R"doc(
 The capability map of an arm (``graspmap capmap``): per workspace voxel, the directions from

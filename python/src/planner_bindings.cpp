@@ -212,7 +212,8 @@ GraspMapSamplerChoice grasp_map_sampler_choice(Options& options) {
                                     {"frequency_feature", Field::frequency_feature},
                                     {"floor", Field::floor},
                                     {"min_perplexity", Field::min_perplexity},
-                                    {"smoothing", Field::smoothing_rings}})
+                                    {"smoothing", Field::smoothing_rings},
+                                    {"min_support_perplexity", Field::min_support_perplexity}})
     if (options.has(name)) choice.set |= field;
   GraspMapSamplerOptions& s = choice.given;
   s.theta_max_quality = options.real("theta_quality", s.theta_max_quality, -1e9, 1e9);
@@ -227,6 +228,8 @@ GraspMapSamplerChoice grasp_map_sampler_choice(Options& options) {
   s.floor = options.real("floor", s.floor, 0.0, 1.0);
   s.min_perplexity = options.real("min_perplexity", s.min_perplexity, 0.0, 1.0);
   s.smoothing_rings = static_cast<int>(options.integer("smoothing", s.smoothing_rings, 0, 64));
+  s.min_support_perplexity =
+      options.real("min_support_perplexity", s.min_support_perplexity, 0.0, 1.0);
   s.validate();
   return choice;
 }
@@ -334,8 +337,8 @@ underscores), with the CLI's defaults:
   ``clearance_iterations``, ``collision`` (False = the CLI's --no-collision),
   ``self_collision``;
 - grasp map: ``map`` (a map file) with ``theta_quality``, ``theta_frequency``, ``theta_mean``,
-  ``frequency_feature``, ``floor``, ``min_perplexity``, ``smoothing`` (given ones override the
-  parameters ``map tune`` stored in the map); ``learn=True`` (``--learn``) updates the map with
+  ``frequency_feature``, ``floor``, ``min_perplexity``, ``smoothing``,
+  ``min_support_perplexity`` (given ones override the parameters ``map tune`` stored in the map); ``learn=True`` (``--learn``) updates the map with
   every candidate drawn and grasp accepted while each ``plan()`` call plans (between rounds: the
   same grasps for any thread count) and writes it back to ``map`` (a missing file starts empty;
   a seed the map already holds is refused: learn with another), also every ``checkpoint``

@@ -40,6 +40,17 @@ def test_grasp_map_statistics(banana, banana_map):
                                            theta_mean=0.0), p)
     with pytest.raises(ValueError, match="floor"):
         m.probabilities(floor=2.0)
+    # The support bound: without the floor the distribution is concentrated on a few faces, and
+    # tempered until its perplexity is that share of the faces with grasps.
+    def perplexity(q):
+        q = q[q > 0]
+        return np.exp(-(q * np.log(q)).sum())
+    paper = m.probabilities(floor=0.0, min_perplexity=0.0, min_support_perplexity=0.0)
+    assert perplexity(paper) < 0.5 * touched.sum()
+    bounded = m.probabilities(floor=0.0, min_perplexity=0.0, min_support_perplexity=1.0)
+    assert perplexity(bounded) == pytest.approx(touched.sum(), rel=1e-6)
+    with pytest.raises(ValueError, match="min_support_perplexity"):
+        m.probabilities(min_support_perplexity=1.5)
 
 
 def test_grasp_map_files_and_the_cli(banana, banana_map, tmp_path):

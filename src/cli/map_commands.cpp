@@ -59,6 +59,13 @@ void SamplerArgs::add_to(CLI::App& command) {
                       "grasp-map sampler: average the features over this many rings of faces")
           ->check(CLI::Range(0, 64))
           ->capture_default_str());
+  given_.push_back(
+      command
+          .add_option("--min-support-perplexity", options.min_support_perplexity,
+                      "grasp-map sampler: the perplexity also stays at least this fraction of the "
+                      "faces the map has grasps on (binds on large maps; 0 = off)")
+          ->check(finite_range(0.0, 1.0))
+          ->capture_default_str());
 }
 
 GraspMapSamplerOptions SamplerArgs::resolved(
@@ -83,7 +90,8 @@ nlohmann::json sampler_json(const GraspMapSamplerOptions& o) {
            o.frequency_feature == FrequencyFeature::PerUnitArea ? "per-area" : "absolute"},
           {"floor", o.floor},
           {"min_perplexity", o.min_perplexity},
-          {"smoothing", o.smoothing_rings}};
+          {"smoothing", o.smoothing_rings},
+          {"min_support_perplexity", o.min_support_perplexity}};
 }
 
 nlohmann::json map_info(const GraspMap& map) {

@@ -127,6 +127,8 @@ void write_map(const StoredMap& stored, const std::vector<double>& mean_quality,
     out.attribute<double>("sampler_floor", tuned->floor);
     out.attribute<double>("sampler_min_perplexity", tuned->min_perplexity);
     out.attribute<std::int32_t>("sampler_smoothing_rings", tuned->smoothing_rings);
+    // Optional (added within version 5): a tuned map without it was tuned with the bound off.
+    out.attribute<double>("sampler_min_support_perplexity", tuned->min_support_perplexity);
   }
   out.group("runs");
   out.dataset("runs/seed", stored.run_seeds, kChecksummed);
@@ -185,6 +187,9 @@ StoredMap read_map(const hdf5::Reader& in, int version) {
     tuned.floor = in.attribute<double>("sampler_floor");
     tuned.min_perplexity = in.attribute<double>("sampler_min_perplexity");
     tuned.smoothing_rings = in.attribute<std::int32_t>("sampler_smoothing_rings");
+    tuned.min_support_perplexity = in.has_attribute("sampler_min_support_perplexity")
+                                       ? in.attribute<double>("sampler_min_support_perplexity")
+                                       : 0.0;
     stored.tuned_sampler = tuned;
   }
   if (in.has_attribute("simplified_from_mesh_hash"))

@@ -49,6 +49,7 @@ GraspMapSamplerOptions GraspMapSamplerChoice::resolved(
     apply(floor, &GraspMapSamplerOptions::floor);
     apply(min_perplexity, &GraspMapSamplerOptions::min_perplexity);
     apply(smoothing_rings, &GraspMapSamplerOptions::smoothing_rings);
+    apply(min_support_perplexity, &GraspMapSamplerOptions::min_support_perplexity);
   }
   result.validate();
   return result;
@@ -64,6 +65,9 @@ void GraspMapSamplerOptions::validate() const {
   if (!(min_perplexity >= 0.0 && min_perplexity <= 1.0))
     throw InputError("the grasp-map sampler's perplexity bound must be in [0, 1], got " +
                      std::to_string(min_perplexity));
+  if (!(min_support_perplexity >= 0.0 && min_support_perplexity <= 1.0))
+    throw InputError("the grasp-map sampler's support perplexity bound must be in [0, 1], got " +
+                     std::to_string(min_support_perplexity));
   if (smoothing_rings < 0 || smoothing_rings > 64)
     throw InputError("smoothing rings must be in [0, 64], got " + std::to_string(smoothing_rings));
 }
@@ -161,7 +165,11 @@ std::vector<double> grasp_map_probabilities(const GraspMap& map, const TriangleM
                 options.theta_mean_quality * features.mean_quality[f];
   if (temperature) *temperature = 1.0;
   std::vector<double> p = tempered(logits, 1.0, options.floor);
-  const double wanted = options.min_perplexity * static_cast<double>(n);
+  const auto support =
+      static_cast<double>(std::count_if(map.frequency().begin(), map.frequency().end(),
+                                        [](std::uint64_t grasps) { return grasps > 0; }));
+  const double wanted = std::max(options.min_perplexity * static_cast<double>(n),
+                                 options.min_support_perplexity * support);
   if (perplexity(p) >= wanted) return p;
   // Bisection on log T in [0, 40]: at T = e^40 the logits (at most |theta|_1 apart) are equal
   // to well below double precision, so the distribution is uniform and meets any bound <= 1.

@@ -81,7 +81,8 @@ nlohmann::json sampler_options_json(const GraspMapSamplerOptions& s) {
            s.frequency_feature == FrequencyFeature::PerUnitArea ? "per-area" : "absolute"},
           {"floor", s.floor},
           {"min_perplexity", s.min_perplexity},
-          {"smoothing_rings", s.smoothing_rings}};
+          {"smoothing_rings", s.smoothing_rings},
+          {"min_support_perplexity", s.min_support_perplexity}};
 }
 
 nlohmann::json table1_json(const std::vector<Table1Row>& rows, const Table1Options& options) {

@@ -153,6 +153,7 @@ TEST(GraspMapCli, TunedParametersAreStoredShownAndUsedUnlessOverridden) {
   tuned.floor = 0.1;
   tuned.min_perplexity = 0.2;
   tuned.smoothing_rings = 1;
+  tuned.min_support_perplexity = 0.5;
   map.set_tuned_sampler(tuned);
   const std::string stored = (dir / "stored.h5").string();
   save_grasp_map(map, stored);
@@ -171,10 +172,10 @@ TEST(GraspMapCli, TunedParametersAreStoredShownAndUsedUnlessOverridden) {
     return tuning::grasp_keys(dir / out);
   };
   const auto with_stored = plan(stored, "stored.jsonl", {});
-  const auto as_options =
-      plan(plain, "options.jsonl",
-           {"--theta-quality", "12", "--theta-frequency", "2", "--theta-mean", "4", "--floor",
-            "0.1", "--min-perplexity", "0.2", "--smoothing", "1"});
+  const auto as_options = plan(
+      plain, "options.jsonl",
+      {"--theta-quality", "12", "--theta-frequency", "2", "--theta-mean", "4", "--floor", "0.1",
+       "--min-perplexity", "0.2", "--smoothing", "1", "--min-support-perplexity", "0.5"});
   const auto defaults = plan(plain, "defaults.jsonl", {});
   ASSERT_EQ(with_stored.size(), 4u);
   EXPECT_EQ(with_stored, as_options);
@@ -184,7 +185,7 @@ TEST(GraspMapCli, TunedParametersAreStoredShownAndUsedUnlessOverridden) {
   const auto overridden_as_options =
       plan(plain, "overridden_options.jsonl",
            {"--theta-quality", "8", "--theta-frequency", "2", "--theta-mean", "4", "--floor", "0.1",
-            "--min-perplexity", "0.2", "--smoothing", "1"});
+            "--min-perplexity", "0.2", "--smoothing", "1", "--min-support-perplexity", "0.5"});
   EXPECT_EQ(overridden, overridden_as_options);
 }
 

@@ -381,6 +381,29 @@ void expect_same_map(const GraspMap& a, const GraspMap& b) {
   EXPECT_TRUE(a == b);
 }
 
+// The support bound joined the tuned parameters within version 5: a tuned map written before
+// it has no sampler_min_support_perplexity, and its parameters were found with the bound off.
+TEST_F(GraspMapFileTest, TunedSupportBoundRoundTripsAndReadsAsOffWhenAbsent) {
+  GraspMapSamplerOptions tuned;
+  tuned.min_support_perplexity = 0.35;
+  tuned.theta_mean_quality = 5.0;
+  map_.set_tuned_sampler(tuned);
+  const fs::path path = saved("support.h5");
+  ASSERT_TRUE(load_grasp_map(path, mesh_).tuned_sampler().has_value());
+  EXPECT_EQ(load_grasp_map(path, mesh_).tuned_sampler(), map_.tuned_sampler());
+  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(file, 0);
+  ASSERT_GE(H5Adelete(file, "sampler_min_support_perplexity"), 0);
+  H5Fclose(file);
+  test::reseal_grasp_map(path);
+  const std::optional<GraspMapSamplerOptions> older = load_grasp_map(path, mesh_).tuned_sampler();
+  ASSERT_TRUE(older.has_value());
+  EXPECT_EQ(older->min_support_perplexity, 0.0);
+  GraspMapSamplerOptions expected = tuned;
+  expected.min_support_perplexity = 0.0;
+  EXPECT_EQ(*older, expected);
+}
+
 // The upgrade reads a legacy file the user trusts and writes version 5: the same map, every
 // per-face statistic exactly, then loadable by the default path.
 TEST_F(GraspMapFileTest, UpgradeOfAVersionFourFileGivesTheSameMap) {

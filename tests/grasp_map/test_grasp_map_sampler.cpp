@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numeric>
 #include <set>
+#include <tuple>
 
 #include "graspmap/core/error.hpp"
 #include "graspmap/grasp_map/grasp_map_file.hpp"
@@ -116,6 +117,57 @@ TEST(GraspMapSampler, PerplexityBoundTempersToTheSmallestTemperatureByHand) {
   EXPECT_THROW(options.validate(), InputError);
 }
 
+// A map with grasps on 6 of 8 faces, one of them dominant: face 0 in 5 grasps of quality 1
+// (frequency and max quality normalised 1: logit 8 + 8 = 16), faces 1-5 in one grasp of 0.1 each
+// (0.2 and 0.1: logit 2.4), faces 6 and 7 none (0); floor 0.1. The support bound asks for a
+// perplexity of min_support_perplexity x 6 faces, the face bound of min_perplexity x 8: the
+// larger one is met with equality, by the tempered form at the temperature reported.
+TEST(GraspMapSampler, SupportBoundTempersToAShareOfTheFacesWithGraspsByHand) {
+  const TriangleMesh mesh = grid_mesh(2);
+  GraspMap map(mesh, test_parameters());
+  for (int i = 0; i < 5; ++i) map.add_grasp(std::vector<std::size_t>{0}, 1.0);
+  for (std::size_t f = 1; f <= 5; ++f) map.add_grasp(std::vector<std::size_t>{f}, 0.1);
+  GraspMapSamplerOptions options;
+  options.theta_max_quality = 8.0;
+  options.theta_frequency = 8.0;
+  options.theta_mean_quality = 0.0;
+  options.floor = 0.1;
+  options.min_perplexity = 0.0;
+  options.min_support_perplexity = 0.0;
+  const auto at = [](double t) {
+    const double big = std::exp(16.0 / t), small = std::exp(2.4 / t);
+    const double z = big + 5 * small + 2;
+    std::vector<double> p(8, 0.9 / z + 0.0125);
+    p[0] = 0.9 * big / z + 0.0125;
+    for (std::size_t f = 1; f <= 5; ++f) p[f] = 0.9 * small / z + 0.0125;
+    return p;
+  };
+  double t = 0.0;
+  const std::vector<double> paper = grasp_map_probabilities(map, mesh, options, &t);
+  EXPECT_EQ(t, 1.0);
+  ASSERT_LT(perplexity(paper), 2.0);  // concentrated on face 0
+  for (const auto& [face_share, support_share, wanted] :
+       {std::tuple{0.0, 0.5, 3.0}, {0.0, 1.0, 6.0}, {0.5, 0.5, 4.0}, {0.25, 0.75, 4.5}}) {
+    options.min_perplexity = face_share;
+    options.min_support_perplexity = support_share;
+    const std::vector<double> p = grasp_map_probabilities(map, mesh, options, &t);
+    EXPECT_GT(t, 1.0);
+    EXPECT_NEAR(perplexity(p), wanted, 1e-9) << face_share << " " << support_share;
+    const std::vector<double> expected = at(t);
+    for (std::size_t f = 0; f < 8; ++f) EXPECT_NEAR(p[f], expected[f], 1e-12) << f;
+  }
+  // A map without grasps has no support: the bound is 0 and the distribution uniform.
+  options.min_perplexity = 0.0;
+  options.min_support_perplexity = 1.0;
+  const GraspMap empty(mesh, test_parameters());
+  for (double q : grasp_map_probabilities(empty, mesh, options, &t)) EXPECT_NEAR(q, 0.125, 1e-15);
+  EXPECT_EQ(t, 1.0);
+  options.min_support_perplexity = 1.01;
+  EXPECT_THROW(options.validate(), InputError);
+  options.min_support_perplexity = std::nan("");
+  EXPECT_THROW(options.validate(), InputError);
+}
+
 TEST(GraspMapSampler, FloorKeepsEveryFaceReachable) {
   const TriangleMesh mesh = grid_mesh(4);
   const GraspMap map = test::random_map(mesh, 40, 9);
@@ -176,6 +228,7 @@ TEST(GraspMapSampler, PerUnitAreaFavoursTheDenserFace) {
   GraspMapSamplerOptions options;
   options.theta_max_quality = 0.0;
   options.floor = 0.0;
+  options.min_support_perplexity = 0.0;  // both faces have grasps: it would temper the ratio
   const FaceFeatures absolute = face_features(map, mesh, options);
   EXPECT_EQ(absolute.frequency, (std::vector<double>{1.0, 1.0}));
   options.frequency_feature = FrequencyFeature::PerUnitArea;

@@ -31,7 +31,8 @@ inline constexpr int kFirstFixedTextGraspMapVersion = 5;
 /// `quality_scale` (2^32), and for a tuned map (GraspMap::tuned_sampler)
 /// `sampler_theta_max_quality`, `sampler_theta_frequency`, `sampler_theta_mean_quality`,
 /// `sampler_floor`, `sampler_min_perplexity` (float64), `sampler_frequency_feature` ("absolute" or
-/// "per-area") and `sampler_smoothing_rings` (int32); datasets `runs/seed`, `runs/attempts`,
+/// "per-area"), `sampler_smoothing_rings` (int32) and `sampler_min_support_perplexity` (float64;
+/// absent in maps tuned before it, read as 0); datasets `runs/seed`, `runs/attempts`,
 /// `runs/grasps` and `runs/learning` (uint64, one per run; learning 1 for a `plan --learn` run,
 /// else 0) and, one value per face, `faces/frequency`, `faces/candidates` (uint64),
 /// `faces/min_quality`, `faces/max_quality`, `faces/mean_quality` (float64) and

@@ -53,6 +53,15 @@ struct GraspMapSamplerOptions {
   /// to keep small maps' grasps about as diverse as the uniform planner's (docs/BENCHMARKS.md,
   /// "A sampler that cannot collapse").
   double min_perplexity = 0.4;
+  /// A second lower bound on the perplexity, as a fraction of the faces the map has grasps on
+  /// (its support), in [0, 1]; the distribution is tempered to meet the larger of the two. The
+  /// paper's 20,000-grasp maps have grasps on 70-100 % of the faces; with min_perplexity alone,
+  /// 1,000 grasps drawn from the mug's came from 1,253 faces (the uniform planner's: 2,240) and
+  /// made 0.72 of the uniform planner's palm-pose clusters at 0.97 of its quality, 21x faster;
+  /// with 0.9, 0.83 of the clusters at 1.03 of the quality, 10x faster. A small map's support
+  /// lies far below min_perplexity's share of the faces, so there this bound changes nothing
+  /// (docs/BENCHMARKS.md, "The support bound"). 0 = off.
+  double min_support_perplexity = 0.9;
 
   /// InputError on a non-finite theta, a floor outside [0, 1] or negative rings.
   void validate() const;
@@ -72,6 +81,7 @@ struct GraspMapSamplerChoice {
     floor = 1u << 4,
     min_perplexity = 1u << 5,
     smoothing_rings = 1u << 6,
+    min_support_perplexity = 1u << 7,
   };
   GraspMapSamplerOptions given;  ///< each field the user's value or the default
   unsigned set = 0;              ///< the Fields the user gave

@@ -98,12 +98,12 @@ struct SamplerTuningResult {
 };
 
 /// Cross-entropy search over the sampler's three thetas, floor, perplexity bound and smoothing
-/// rings (the frequency feature stays `start`'s), minimising attempts per grasp of the planner
-/// of `context` biased by `map`, pooled over the training seeds, subject to the diversity floor
-/// with its margin on each of them; every set is run on the same training seeds (common random
-/// numbers), and the start and the best are compared again on held-apart seeds with the floor
-/// itself. Deterministic for any thread count. InputError for bad options or a map of another
-/// mesh.
+/// rings (the frequency feature and the support bound stay `start`'s), minimising attempts per
+/// grasp of the planner of `context` biased by `map`, pooled over the training seeds, subject to
+/// the diversity floor with its margin on each of them; every set is run on the same training
+/// seeds (common random numbers), and the start and the best are compared again on held-apart
+/// seeds with the floor itself. Deterministic for any thread count. InputError for bad options or
+/// a map of another mesh.
 SamplerTuningResult tune_grasp_map_sampler(const PlanningContext& context, const GraspMap& map,
                                            const GraspMapSamplerOptions& start,
                                            const SamplerTuningOptions& options = {});
