@@ -1,5 +1,7 @@
 #include "graspmap/capability/arm_reachability_oracle.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -227,6 +229,21 @@ ReachSphere ArmReachabilityOracle::reach() const {
 OracleDescription ArmReachabilityOracle::description() const {
   return {label_, arm_.chain().base_link(), arm_.chain().tip_link(), arm_model_hash(arm_),
           std::string(table_ ? kWarmSolverName : solver_->name())};
+}
+
+double tip_roll_axis_offset(const KinematicChain& chain) {
+  if (chain.dof() == 0) return 0.0;
+  const int last = chain.dof() - 1;
+  const JointType type = chain.variable_type(last);
+  if (type != JointType::Revolute && type != JointType::Continuous) return 0.0;
+  // The axis turns with the links before it, rigidly with the tip: any configuration serves.
+  ChainJacobian jacobian;
+  Eigen::Isometry3d tip;
+  chain.jacobian(chain.clamp_to_limits(chain.zero()), jacobian, &tip);
+  const Eigen::Vector3d axis = jacobian.block<3, 1>(3, last);
+  if (!(axis.norm() > 0.0)) return 0.0;
+  const double alignment = std::abs(axis.normalized().dot(tip.linear().col(2)));
+  return std::acos(std::min(1.0, alignment));
 }
 
 std::string arm_model_hash(const ArmModel& arm) {

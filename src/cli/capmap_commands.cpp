@@ -2,6 +2,7 @@
 #include <atomic>
 #include <cmath>
 #include <csignal>
+#include <cstdio>
 #include <memory>
 #include <numbers>
 #include <optional>
@@ -50,6 +51,20 @@ struct ArmSolverOptions {
                                  ArmReachabilityOracle::choice_from_name(solver));
   }
 };
+
+/// A tip frame whose z axis is off the last joint's axis gives a poor map (the map rolls the tip
+/// about z): the user learns it before a build of minutes, with the fix.
+void warn_about_tip_frame(const KinematicChain& chain) {
+  const double offset = tip_roll_axis_offset(chain);
+  if (offset <= kTipRollAxisTolerance) return;
+  char degrees[32];
+  std::snprintf(degrees, sizeof degrees, "%.1f", offset * 180.0 / std::numbers::pi);
+  note("graspmap: warning: the z axis of the tip frame '" + chain.tip_link() + "' is " + degrees +
+       " degrees off the axis of the arm's last joint; the map rolls the tip about its z axis, so "
+       "it samples the arm's rolls poorly and answers less accurately (pick a tip link whose z "
+       "runs along the last joint, such as ROS-Industrial's tool0, or add a fixed frame that "
+       "does)");
+}
 
 nlohmann::json vector_json(const Eigen::Vector3d& v) {
   return {v.x(), v.y(), v.z()};
@@ -164,6 +179,7 @@ void register_build(CLI::App& capmap) {
     if (!args->compare_solver.empty() && args->estimate_voxels == 0)
       throw InputError("--compare-solver needs --estimate N");
     const ArmReachabilityOracle oracle = args->arm.oracle();
+    warn_about_tip_frame(oracle.arm().chain());
     if (args->estimate_voxels > 0) {
       std::optional<ArmReachabilityOracle> reference;
       if (!args->compare_solver.empty()) {

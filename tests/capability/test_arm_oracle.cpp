@@ -3,8 +3,10 @@
 #include <bit>
 #include <cmath>
 #include <filesystem>
+#include <numbers>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "graspmap/capability/arm_reachability_oracle.hpp"
@@ -114,6 +116,33 @@ TEST(ArmReachabilityOracle, PandaWarmSessionAnswersAsIndependentQueries) {
 // A 10 cm map of each shipped arm: the default iiwa (SRS), the UR5 (UR-type) and the Panda (q7
 // swept; example-robot-data's URDFs). Fewer points and rolls than the real maps keep it a few
 // seconds; agreement with the exact IK must still be high, inside the reach sphere as well.
+// The map rolls the tip about its z axis, which samples every roll only when the last joint
+// turns the tip about z. By hand: the shipped arms' tips (iiwa flange, UR5 tool0, Panda link8)
+// and the IRB-like flange lie along their last axis; the IRB-like l6 frame is not turned, its
+// axis 6 is x, so z is a right angle off; the PUMA-like tool is mounted on l6 (whose z is axis 6)
+// at rpy (0.3, 0.1, -0.2): its z is R e_z, whose z-component is cos 0.1 cos 0.3.
+TEST(ArmReachabilityOracle, TipRollAxisOffsetByHand) {
+  EXPECT_NEAR(tip_roll_axis_offset(ArmModel::default_arm().chain()), 0.0, 1e-7);
+  const std::filesystem::path data = test::project_dir() / "tests/data/arms";
+  EXPECT_NEAR(
+      tip_roll_axis_offset(ArmModel::load(data / "irb_like.urdf", "base", "flange").chain()), 0.0,
+      1e-7);
+  EXPECT_NEAR(tip_roll_axis_offset(ArmModel::load(data / "irb_like.urdf", "base", "l6").chain()),
+              std::numbers::pi / 2, 1e-9);
+  EXPECT_NEAR(
+      tip_roll_axis_offset(ArmModel::load(data / "puma_like.urdf", "world", "tool").chain()),
+      std::acos(std::cos(0.1) * std::cos(0.3)), 1e-9);
+  for (const auto& [urdf, base, tip] :
+       {std::tuple{"arms/example-robot-data/robots/ur_description/urdf/ur5_robot.urdf", "base_link",
+                   "tool0"},
+        {"arms/example-robot-data/robots/panda_description/urdf/panda.urdf", "panda_link0",
+         "panda_link8"}}) {
+    const std::filesystem::path file = test::require_shared_data(urdf);
+    if (file.empty()) continue;  // a developer machine without the shared data
+    EXPECT_NEAR(tip_roll_axis_offset(ArmModel::load(file, base, tip).chain()), 0.0, 1e-7) << tip;
+  }
+}
+
 TEST(ArmReachabilityOracle, TenCentimetreMapsOfTheShippedArms) {
   struct Arm {
     std::string label, urdf, base, tip, solver;

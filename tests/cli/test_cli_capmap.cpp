@@ -25,6 +25,25 @@ fs::path tiny_map(const fs::path& dir) {
   return path;
 }
 
+// A tip frame whose z axis is off the last joint's axis gets a warning before the build: the
+// IRB-like arm's l6 frame is a right angle off axis 6, its flange frame along it.
+TEST(CapmapCli, WarnsAboutATipFrameOffTheLastJointsAxis) {
+  const std::string urdf = (test::project_dir() / "tests/data/arms/irb_like.urdf").string();
+  const auto estimate = [&](const std::string& tip) {
+    return run_cli({"capmap", "build", "--arm", urdf, "--base", "base", "--tip", tip, "--voxel",
+                    "0.3", "--points", "20", "--rolls", "1", "--threads", "1", "--estimate", "1"});
+  };
+  const auto off = estimate("l6");
+  ASSERT_EQ(off.exit_code, 0) << off.err;
+  EXPECT_NE(off.err.find("warning: the z axis of the tip frame 'l6' is 90.0 degrees off the axis "
+                         "of the arm's last joint"),
+            std::string::npos)
+      << off.err;
+  const auto along = estimate("flange");
+  ASSERT_EQ(along.exit_code, 0) << along.err;
+  EXPECT_EQ(along.err.find("degrees off"), std::string::npos) << along.err;
+}
+
 TEST(CapmapCli, BuildInfoQueryEvalExport) {
   const fs::path dir = test::temp_dir("cli");
   const fs::path map = tiny_map(dir);

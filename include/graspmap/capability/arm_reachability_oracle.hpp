@@ -76,6 +76,16 @@ class ArmReachabilityOracle final : public ReachabilityOracle {
   std::shared_ptr<const FkSeedTable> table_;  ///< only for the warm-started numeric choice
 };
 
+/// The angle (radians, in [0, pi/2]) between the tip frame's z axis and the axis of the chain's
+/// last joint when that joint turns (0 for a prismatic last joint or none). A capability map
+/// rolls the tip about its z axis (MapSettings::rolls) and keeps one answer per direction, which
+/// samples every roll only when the last joint turns the tip about z: an ABB IRB-like arm with
+/// its flange frame not turned (90 degrees off) agreed with exact IK on 63 % of the frames inside
+/// the reach sphere, against 95 % with z along axis 6 (docs/BENCHMARKS.md, issue 21).
+double tip_roll_axis_offset(const KinematicChain& chain);
+/// `capmap build` warns about a tip frame further off its last joint's axis than this (rad).
+inline constexpr double kTipRollAxisTolerance = 0.05;
+
 /// The arm's model hash as stored in map files: its chain fingerprint in hexadecimal.
 std::string arm_model_hash(const ArmModel& arm);
 
