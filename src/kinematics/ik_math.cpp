@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <limits>
+#include <string>
+
+#include "graspmap/core/error.hpp"
 
 namespace graspmap::detail {
 
@@ -32,6 +35,8 @@ std::optional<JointVector> best_of_six_joint_candidates(
     const KinematicChain& chain, const IkTolerance& tolerance, const Eigen::Isometry3d& target,
     const std::array<std::array<double, 6>, 8>& candidates, int count, const JointVector* seed,
     bool first_found) {
+  if (seed != nullptr && seed->size() != 6)
+    throw InputError("IK seed of size " + std::to_string(seed->size()) + " for a 6-joint arm");
   std::optional<JointVector> best;
   double best_score = std::numeric_limits<double>::infinity();
   JointVector q(6);

@@ -139,7 +139,8 @@ inline std::optional<double> within_turns(double theta, double lo, double hi,
 /// solve(): each joint's turn within its limits nearest `seed` (nearest 0 without one), verified
 /// by forward kinematics within `tolerance`; of those, the one nearest the seed, else the one
 /// farthest from its limits (the largest smallest margin). With `first_found`, the first
-/// candidate that passes (all reachable() needs). Nothing when none passes.
+/// candidate that passes (all reachable() needs). Nothing when none passes. InputError for a
+/// seed that is not of 6 joints.
 std::optional<JointVector> best_of_six_joint_candidates(
     const KinematicChain& chain, const IkTolerance& tolerance, const Eigen::Isometry3d& target,
     const std::array<std::array<double, 6>, 8>& candidates, int count, const JointVector* seed,

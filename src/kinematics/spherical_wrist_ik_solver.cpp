@@ -179,9 +179,6 @@ bool SphericalWristIkSolver::reachable(const Eigen::Isometry3d& tip_in_base, IkS
 std::optional<JointVector> SphericalWristIkSolver::solve(const Eigen::Isometry3d& tip_in_base,
                                                          IkScratch&,
                                                          const JointVector* seed) const {
-  if (seed != nullptr && seed->size() != 6) {
-    throw InputError("IK seed of size " + std::to_string(seed->size()) + " for a 6-joint arm");
-  }
   const SphericalWristSolutions solutions = all_solutions(tip_in_base);
   return detail::best_of_six_joint_candidates(chain_, tolerance_, tip_in_base, solutions.q,
                                               solutions.count, seed, false);
