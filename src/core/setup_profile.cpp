@@ -92,7 +92,13 @@ void SetupProfile::record(SetupStepCost cost) {
   s.steps.push_back(std::move(cost));
 }
 
-SetupStep::SetupStep(std::string name) : name_(std::move(name)) {
+namespace {
+/// Steps running on this thread (nested ones included).
+thread_local int open_steps = 0;
+}  // namespace
+
+SetupStep::SetupStep(std::string name) : name_(std::move(name)), nested_(open_steps++ > 0) {
+  if (nested_) return;
   ProfileState& s = state();
   {
     std::lock_guard<std::mutex> lock(s.mutex);
@@ -109,6 +115,8 @@ SetupStep::SetupStep(std::string name) : name_(std::move(name)) {
 }
 
 SetupStep::~SetupStep() {
+  --open_steps;
+  if (nested_) return;
   SetupStepCost cost;
   cost.name = std::move(name_);
   cost.seconds = clock_.seconds();

@@ -61,6 +61,7 @@ PlanningContext PlanningContext::create(std::shared_ptr<const TriangleMesh> mesh
     // the object wherever it is (the Allegro's palm proxies are 2 cm, the default band 1.5 cm),
     // so the band grows to cover the largest proxy, its margin and one node spacing.
     DistanceFieldOptions field = setup.distance_field;
+    step.emplace("hand clearance proxies");  // reads the hand's link meshes
     double largest = 0.0;
     for (const ClearanceProxy& proxy : clearance_proxies(*hand))
       largest = std::max(largest, proxy.radius);

@@ -42,5 +42,32 @@ TEST(SetupProfile, EachStepHasItsOwnPeak) {
   EXPECT_TRUE(SetupProfile::steps().empty());
 }
 
+// A step inside another (the hand's link meshes read while the distance field is set up) is
+// part of it: only the enclosing step is listed, and its peak keeps the memory touched before
+// the inner step began (an inner step that reset the kernel's peak lost it).
+TEST(SetupProfile, NestedStepsArePartOfTheEnclosingStep) {
+  SetupProfile::set_note_threshold(-1.0);
+  SetupProfile::reset();
+  const double before = resident_mb();
+  constexpr std::size_t kBytes = 64u << 20;
+  {
+    const SetupStep outer("outer");
+    void* block = mmap(nullptr, kBytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    ASSERT_NE(block, MAP_FAILED);
+    std::memset(block, 1, kBytes);
+    ASSERT_EQ(munmap(block, kBytes), 0);
+    { const SetupStep inner("inner"); }
+    { const SetupStep again("inner"); }
+  }
+  { const SetupStep next("next"); }
+  const auto steps = SetupProfile::steps();
+  ASSERT_EQ(steps.size(), 2u);
+  EXPECT_EQ(steps[0].name, "outer");
+  EXPECT_EQ(steps[1].name, "next");
+  EXPECT_GE(steps[0].peak_rss_mb, before + 60.0);
+  EXPECT_LT(steps[1].peak_rss_mb, steps[0].peak_rss_mb - 30.0);
+  SetupProfile::reset();
+}
+
 }  // namespace
 }  // namespace graspmap

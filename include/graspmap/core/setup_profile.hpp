@@ -46,6 +46,11 @@ class SetupProfile {
 /// Times one set-up step from construction to destruction and records it in SetupProfile. The
 /// process's peak resident memory is reset at the start (Linux: /proc/self/clear_refs), so each
 /// step's peak is its own.
+///
+/// A step that starts while another runs on the same thread is part of that one: it is neither
+/// recorded on its own nor resets the peak the enclosing step measures. (The Allegro hand's 22
+/// link meshes are read inside four steps, which listed about 260 entries of "pre-scan", "read"
+/// and "cleaning" and cut the enclosing steps' peaks to what followed the last read.)
 class SetupStep {
  public:
   explicit SetupStep(std::string name);
@@ -57,6 +62,7 @@ class SetupStep {
   std::string name_;
   Stopwatch clock_;
   double cpu_start_ = 0.0;
+  bool nested_ = false;  ///< started inside another step of this thread: not recorded
 };
 
 }  // namespace graspmap
