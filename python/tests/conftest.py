@@ -49,18 +49,18 @@ def without_seconds(value):
 
 def assert_releases_the_gil(call):
     """Runs `call` on a thread, again and again for at least half a second, while this thread
-    keeps ticking every millisecond or so: with the GIL held by `call`, this thread could only
-    tick between two calls, not during one."""
-    span = {}
+    keeps ticking every millisecond or so, and counts the ticks made while a call ran: with the
+    GIL held by `call` this thread can tick only between two calls (and at a call's very start,
+    before the library takes over), never in the middle of one. A loaded machine slows the
+    ticking, so the bar is low (5 % of a free thread's rate), but a held GIL gives none at all."""
+    calls = []
 
     def run():
-        span["start"] = time.monotonic()
-        calls = 0
-        while calls == 0 or time.monotonic() - span["start"] < 0.5:
+        begin = time.monotonic()
+        while not calls or time.monotonic() - begin < 0.5:
+            start = time.monotonic()
             call()
-            calls += 1
-        span["end"] = time.monotonic()
-        span["calls"] = calls
+            calls.append((start, time.monotonic()))
 
     thread = threading.Thread(target=run)
     ticks = []
@@ -69,11 +69,12 @@ def assert_releases_the_gil(call):
         ticks.append(time.monotonic())
         time.sleep(0.001)
     thread.join()
-    length = span["end"] - span["start"]
-    inside = [t for t in ticks if span["start"] + 0.05 < t < span["end"] - 0.05]
-    # At least a quarter of the ticks a free thread makes, and many more than the calls' gaps.
-    assert len(inside) > max(0.25 * (length - 0.1) / 0.001, 4 * span["calls"]), (
-        len(inside), length, span["calls"])
+    margin = 0.005  # the switch interval: a tick just after a call began, before it entered C++
+    windows = [(start + margin, end - margin) for start, end in calls if end - start > 2 * margin]
+    inside = sum(1 for t in ticks if any(low < t < high for low, high in windows))
+    span = sum(high - low for low, high in windows)
+    assert span > 0.1, calls  # the calls must be long enough to tell
+    assert inside >= max(10, 0.05 * span / 0.001), (inside, span, len(calls))
 
 
 @pytest.fixture
