@@ -422,8 +422,8 @@ void run_tune(const TuneArgs& args) {
     save_grasp_map(map, out);
     note("graspmap: stored the tuned sampler parameters in " + out);
   } else {
-    note("graspmap: the best parameters did not beat the start on the held-apart seeds; " + out +
-         (args.out.empty() ? " left unchanged" : " not written"));
+    note("graspmap: the best parameters were not stored: " + result.why_not_improved() + "; " +
+         out + (args.out.empty() ? " left unchanged" : " not written"));
   }
   print_json({{"method", "cross-entropy"},
               {"start", sampler_json(result.start)},

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <memory>
 #include <numbers>
@@ -151,6 +152,24 @@ double SamplerTuningResult::start_held_out_attempts_per_grasp() const {
 
 double SamplerTuningResult::best_held_out_attempts_per_grasp() const {
   return pooled_attempts_per_grasp(held_out, [](const HeldOut& run) { return run.best; });
+}
+
+std::string SamplerTuningResult::why_not_improved() const {
+  if (improved) return {};
+  for (const HeldOut& run : held_out) {
+    if (!run.best.complete)
+      return "its run on held-apart seed " + std::to_string(run.best.seed) + " found only " +
+             std::to_string(run.best.grasps) + " grasps within the attempt limit";
+    if (run.best.palm_pose_clusters < run.min_clusters)
+      return "its grasps on held-apart seed " + std::to_string(run.best.seed) + " made " +
+             std::to_string(run.best.palm_pose_clusters) +
+             " palm-pose clusters, under the diversity floor of " +
+             std::to_string(run.min_clusters) + " (--min-cluster-ratio)";
+  }
+  char figures[128];
+  std::snprintf(figures, sizeof figures, "%.2f attempts per grasp against the start's %.2f",
+                best_held_out_attempts_per_grasp(), start_held_out_attempts_per_grasp());
+  return std::string("it needed ") + figures + " on the held-apart seeds";
 }
 
 SamplerTuningResult tune_grasp_map_sampler(const PlanningContext& context, const GraspMap& map,

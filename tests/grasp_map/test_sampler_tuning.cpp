@@ -276,6 +276,38 @@ TEST(SamplerTuning, NoFeasibleSetKeepsTheStart) {
             "reached at any of the limits: test is void";
 }
 
+// The reason `map tune` prints when it stores nothing follows `improved`'s three conditions, in
+// their order, on results built by hand.
+TEST(SamplerTuning, WhyTheBestWasNotStoredNamesTheConditionItFailed) {
+  auto trial = [](std::uint64_t seed, std::size_t grasps, std::uint64_t attempts,
+                  std::size_t clusters, bool complete) {
+    SamplerTrial t;
+    t.seed = seed;
+    t.grasps = grasps;
+    t.attempts = attempts;
+    t.palm_pose_clusters = clusters;
+    t.complete = complete;
+    return t;
+  };
+  SamplerTuningResult result;
+  result.held_out.push_back(
+      {trial(4, 50, 900, 45, true), trial(4, 50, 400, 44, true), trial(4, 50, 420, 40, true), 36});
+  result.held_out.push_back(
+      {trial(5, 50, 800, 48, true), trial(5, 50, 300, 47, true), trial(5, 50, 380, 41, true), 39});
+  // Both runs above their floors, 800 / 100 attempts per grasp against the start's 700 / 100.
+  EXPECT_EQ(result.why_not_improved(),
+            "it needed 8.00 attempts per grasp against the start's 7.00 on the held-apart seeds");
+  result.held_out[1].best.palm_pose_clusters = 38;
+  EXPECT_EQ(result.why_not_improved(),
+            "its grasps on held-apart seed 5 made 38 palm-pose clusters, under the diversity "
+            "floor of 39 (--min-cluster-ratio)");
+  result.held_out[0].best = trial(4, 12, 5000, 12, false);
+  EXPECT_EQ(result.why_not_improved(),
+            "its run on held-apart seed 4 found only 12 grasps within the attempt limit");
+  result.improved = true;
+  EXPECT_EQ(result.why_not_improved(), "");
+}
+
 TEST(SamplerTuning, SameSearchForAnyThreadCount) {
   const SamplerTuningResult one =
       tune_grasp_map_sampler(mug_context(), mug_map(), {}, small_search(1));

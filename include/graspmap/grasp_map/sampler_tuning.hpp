@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "graspmap/grasp_map/grasp_map.hpp"
@@ -95,6 +96,10 @@ struct SamplerTuningResult {
   /// The best set beat the start over the held-apart seeds (fewer attempts per grasp, every run
   /// complete and above its diversity floor): only then should it replace the start.
   bool improved = false;
+  /// Why the best set did not replace the start, in words, as `improved` decides it: a
+  /// held-apart run incomplete or under its diversity floor, else no fewer attempts per grasp.
+  /// Empty when it did.
+  std::string why_not_improved() const;
 };
 
 /// Cross-entropy search over the sampler's three thetas, floor, perplexity bound and smoothing
