@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <sstream>
 
 #include "graspmap/core/error.hpp"
@@ -15,7 +16,22 @@ ObjectSpec parse_object_spec(const std::string& spec) {
   const std::size_t colon = spec.rfind(':');
   if (colon == std::string::npos || colon == 0) return parsed;
   parsed.name_or_path = spec.substr(0, colon);
-  parsed.scale = unit_scale(spec.substr(colon + 1));
+  const std::string suffix = spec.substr(colon + 1);
+  // A number is the factor to metres, as --scale takes it (bunny.obj:0.07); anything else is a
+  // unit. The range is --scale's: NaN, 0, negatives and absurd factors are refused.
+  char* end = nullptr;
+  const double factor = std::strtod(suffix.c_str(), &end);
+  if (!suffix.empty() && end == suffix.c_str() + suffix.size()) {
+    if (!(factor >= 1e-9 && factor <= 1e9))
+      throw InputError("object '" + spec + "': the scale after the colon must be in [1e-9, 1e9]");
+    parsed.scale = factor;
+    return parsed;
+  }
+  try {
+    parsed.scale = unit_scale(suffix);
+  } catch (const InputError&) {
+    throw InputError("object '" + spec + "': after the colon give m, cm, mm or a scale factor");
+  }
   return parsed;
 }
 

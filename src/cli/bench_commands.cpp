@@ -59,8 +59,8 @@ void register_samplers_command(CLI::App& bench) {
       "the uniform (original) and the hand-aware contact sampler on the same objects: time and "
       "attempts per grasp, quality quartiles, diversity");
   args->add_object_options(*command,
-                           "objects: built-in names or mesh files, a file's units after a colon "
-                           "(scan.obj:cm, part.stl:mm)");
+                           "objects: built-in names or mesh files, a file's units or factor to "
+                           "metres after a colon (scan.obj:cm, part.stl:mm, bunny.obj:0.07)");
   command->add_option("--grasps", args->grasps, "grasps per object and sampler")
       ->check(CLI::Range(1, 1000000))
       ->capture_default_str();

@@ -15,12 +15,13 @@
 namespace graspmap {
 
 /// An object named on a benchmark's command line: a built-in name or a mesh file, with the
-/// file's units after a colon ("scan.obj:cm", "part.stl:mm"; metres without).
+/// file's units or its factor to metres after a colon ("scan.obj:cm", "part.stl:mm",
+/// "bunny.obj:0.07"; metres without).
 struct ObjectSpec {
   std::string name_or_path;
   double scale = 1.0;
 };
-/// InputError for a unit suffix that is not m, cm or mm.
+/// InputError for a suffix that is neither m, cm, mm nor a factor in [1e-9, 1e9].
 ObjectSpec parse_object_spec(const std::string& spec);
 LoadedMesh load_object_spec(const ObjectSpec& spec);
 
