@@ -129,7 +129,7 @@ TEST(CliObject, TwoCommandsWritingTheSameFileLeaveOneWholeFile) {
 TEST(CliObject, UnwritableOutputFoldersFailInOneLine) {
   const auto plain = test::temp_dir("notdir") / "plain.txt";
   test::write_bytes(plain, "x");
-  for (const std::string out :
+  for (const std::string& out :
        {std::string("/sys/graspmap-test-mug.ply"), (plain / "mug.ply").string()}) {
     const auto result = test::run_cli({"object", "make", "mug", "--out", out});
     EXPECT_EQ(result.exit_code, 1) << result.err;

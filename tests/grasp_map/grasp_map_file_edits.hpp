@@ -66,7 +66,9 @@ inline std::string fixed_string_attribute(hid_t file, const std::string& name) {
 /// HDF5's global heap, as format versions 1-4 stored every string) or fixed-length.
 inline void write_string_attribute(hid_t file, const std::string& name, const std::string& value,
                                    bool variable) {
-  if (H5Aexists(file, name.c_str()) > 0) ASSERT_GE(H5Adelete(file, name.c_str()), 0);
+  if (H5Aexists(file, name.c_str()) > 0) {
+    ASSERT_GE(H5Adelete(file, name.c_str()), 0);
+  }
   const hid_t type = H5Tcopy(H5T_C_S1);
   H5Tset_size(type, variable ? H5T_VARIABLE : std::max<std::size_t>(value.size(), 1));
   H5Tset_cset(type, H5T_CSET_UTF8);

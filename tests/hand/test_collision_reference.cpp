@@ -291,8 +291,9 @@ TEST(CollisionReference, CylinderBallsHoldTheCylinderAndLittleMore) {
       const Eigen::Vector3d local = pose.inverse() * balls[k].center;
       EXPECT_NEAR(local.head<2>().norm(), 0.0, 1e-12);
       EXPECT_LE(std::abs(local.z()), 0.5 * length + 1e-12);
-      if (2.0 * length / radius <= 16.0)
+      if (2.0 * length / radius <= 16.0) {
         EXPECT_LE(balls[k].radius, 1.031 * radius + kMargin) << radius << " " << length;
+      }
     }
   }
 }
