@@ -8,7 +8,14 @@
 
 namespace graspmap::detail {
 
-std::optional<JointScrews> revolute_screws(const KinematicChain& chain, std::string* why_not) {
+std::optional<JointScrews> revolute_screws(const KinematicChain& chain, int joints,
+                                           const std::string& arm, std::string* why_not) {
+  if (chain.dof() != joints) {
+    if (why_not != nullptr)
+      *why_not = "the chain has " + std::to_string(chain.dof()) + " joints, " + arm + " has " +
+                 std::to_string(joints);
+    return std::nullopt;
+  }
   const KinematicModel& model = chain.model();
   const std::vector<std::size_t> path =
       model.joint_path(model.link_index(chain.base_link()), model.link_index(chain.tip_link()));

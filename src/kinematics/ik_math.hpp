@@ -111,9 +111,11 @@ struct JointScrews {
   std::array<Eigen::Vector3d, kMaxChainDof> point;
 };
 
-/// The screws of a chain of revolute or continuous joints; nothing (reason in `why_not`) for a
-/// prismatic or mimic joint.
-std::optional<JointScrews> revolute_screws(const KinematicChain& chain, std::string* why_not);
+/// The screws of a chain of `joints` revolute or continuous joints, the closed forms' first test;
+/// nothing (reason in `why_not`) for another joint count ("the chain has 7 joints, `arm` has 6")
+/// or a prismatic or mimic joint.
+std::optional<JointScrews> revolute_screws(const KinematicChain& chain, int joints,
+                                           const std::string& arm, std::string* why_not);
 
 /// The representation theta + 2 pi k within [lo, hi] nearest `preferred` (theta in [-pi, pi));
 /// nothing when no turn of theta is within the limits. For joints whose range exceeds a turn

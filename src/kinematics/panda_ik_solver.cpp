@@ -118,11 +118,7 @@ std::optional<PandaGeometry> PandaIkSolver::analyse(const KinematicChain& chain,
     if (why_not != nullptr) *why_not = reason;
     return std::nullopt;
   };
-  if (chain.dof() != 7) {
-    return refuse("the chain has " + std::to_string(chain.dof()) +
-                  " joints, a Panda-type arm has 7");
-  }
-  const auto screws = detail::revolute_screws(chain, why_not);
+  const auto screws = detail::revolute_screws(chain, 7, "a Panda-type arm", why_not);
   if (!screws) return std::nullopt;
   PandaGeometry g;
   for (std::size_t i = 0; i < 7; ++i) {

@@ -29,11 +29,7 @@ std::optional<SphericalWristGeometry> SphericalWristIkSolver::analyse(const Kine
     if (why_not != nullptr) *why_not = reason;
     return std::nullopt;
   };
-  if (chain.dof() != 6) {
-    return refuse("the chain has " + std::to_string(chain.dof()) +
-                  " joints, a spherical-wrist arm has 6");
-  }
-  const auto screws = detail::revolute_screws(chain, why_not);
+  const auto screws = detail::revolute_screws(chain, 6, "a spherical-wrist arm", why_not);
   if (!screws) return std::nullopt;
   SphericalWristGeometry g;
   for (std::size_t i = 0; i < 6; ++i) {

@@ -308,10 +308,8 @@ std::optional<SrsGeometry> SrsIkSolver::analyse(const KinematicChain& chain, std
     if (why_not != nullptr) *why_not = reason;
     return std::nullopt;
   };
-  if (chain.dof() != 7)
-    return refuse("the chain has " + std::to_string(chain.dof()) + " joints, an SRS arm has 7");
   // Joint screws at q = 0: axis direction and a point on the axis, in the base frame.
-  const auto screws = detail::revolute_screws(chain, why_not);
+  const auto screws = detail::revolute_screws(chain, 7, "an SRS arm", why_not);
   if (!screws) return std::nullopt;
   const auto& w = screws->direction;
   const auto& p = screws->point;

@@ -22,10 +22,7 @@ std::optional<UrGeometry> UrIkSolver::analyse(const KinematicChain& chain, std::
     if (why_not != nullptr) *why_not = reason;
     return std::nullopt;
   };
-  if (chain.dof() != 6) {
-    return refuse("the chain has " + std::to_string(chain.dof()) + " joints, a UR-type arm has 6");
-  }
-  const auto screws = detail::revolute_screws(chain, why_not);
+  const auto screws = detail::revolute_screws(chain, 6, "a UR-type arm", why_not);
   if (!screws) return std::nullopt;
   UrGeometry g;
   for (std::size_t i = 0; i < 6; ++i) {
