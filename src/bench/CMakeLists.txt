@@ -5,5 +5,5 @@ endif()
 graspmap_add_module(bench
   SOURCES paper_figures.cpp planner_benchmark.cpp sampler_benchmark.cpp table1_benchmark.cpp
           configurability_benchmark.cpp
-          reachability_benchmark.cpp diversity_comparison.cpp
+          reachability_benchmark.cpp pooled_placements.cpp diversity_comparison.cpp
   DEPENDS graspmap::planner graspmap::grasp_map)

@@ -1,4 +1,5 @@
 // graspmap bench table2 | sweep: reachable grasps, original vs improved planner.
+#include <functional>
 #include <memory>
 #include <optional>
 #include <utility>
@@ -28,6 +29,7 @@ struct ReachabilityBenchArgs {
   SweepOptions sweep;
   std::vector<std::string> object_grasps;  ///< NAME=N
   SamplerArgs sampler;
+  int repeats = 1;  ///< runs with seeds seed, seed + 2, ..., pooled
 };
 
 // "NAME=N" with N >= 1, else nothing.
@@ -56,6 +58,12 @@ void add_common(CLI::App& command, ReachabilityBenchArgs& args, std::size_t defa
         return parse_object_grasps(text) ? std::string() : "expected NAME=N with N >= 1";
       });
   add_seed_option(command, args.options.seed);
+  command
+      .add_option("--repeats", args.repeats,
+                  "run N times, with seeds SEED, SEED + 2, ... (maps and planners of each run "
+                  "seeded as one run's), and pool each placement's grasps over the runs")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
   add_threads_option(command, args.options.threads, "worker threads (0 = all cores)");
   command
       .add_option("--max-attempts", args.options.max_attempts,
@@ -88,6 +96,9 @@ void add_common(CLI::App& command, ReachabilityBenchArgs& args, std::size_t defa
 
 // The output files are checked before the run, which can take hours.
 void check_targets(const ReachabilityBenchArgs& args) {
+  if (args.repeats > 1 && (!args.heatmap.empty() || !args.plot.path.empty()))
+    throw InputError("--heatmap and --plot draw one run; leave them out with --repeats " +
+                     std::to_string(args.repeats));
   for (const std::string& path : {args.out, args.markdown, args.heatmap})
     if (!path.empty() && path != "-") require_writable_target(path);
   args.plot.check_target();
@@ -116,6 +127,43 @@ void write_outputs(const ReachabilityBenchArgs& args, const std::string& markdow
   args.plot.write(plot(json));
 }
 
+/// `run(options)` once per seed of --repeats, then the runs' tables, the pooled table and one
+/// JSON document {"runs": [...], "pooled": [...]}. One run writes exactly what it always did.
+void run_repeated(ReachabilityBenchArgs& args,
+                  const std::function<std::vector<ReachabilityRow>(
+                      const ReachabilityBenchmarkOptions&, ReachabilityScene*)>& run,
+                  std::string (*markdown)(const std::vector<ReachabilityRow>&),
+                  PlotPage (*plot)(const nlohmann::json&)) {
+  if (args.repeats == 1) {
+    ReachabilityScene scene;
+    const auto rows = run(args.options, &scene);
+    if (!args.heatmap.empty()) write_text_atomically(args.heatmap, sweep_csv(rows));
+    write_outputs(args, markdown(rows), rows, scene, plot);
+    return;
+  }
+  std::vector<std::vector<ReachabilityRow>> runs;
+  nlohmann::json run_json = nlohmann::json::array();
+  std::string text;
+  ReachabilityBenchmarkOptions options = args.options;
+  for (int r = 0; r < args.repeats; ++r) {
+    options.seed = args.options.seed + 2 * static_cast<std::uint64_t>(r);
+    note("run " + std::to_string(r + 1) + " of " + std::to_string(args.repeats) + ", seed " +
+         std::to_string(options.seed));
+    ReachabilityScene scene;
+    runs.push_back(run(options, &scene));
+    nlohmann::json json = reachability_json(runs.back(), scene, options.sampler);
+    json["seed"] = options.seed;
+    run_json.push_back(std::move(json));
+    text += "Seed " + std::to_string(options.seed) + ":\n\n" + markdown(runs.back()) + "\n";
+  }
+  const std::vector<PooledPlacement> pooled = pool_placements(runs);
+  text += "Pooled over " + std::to_string(args.repeats) + " runs:\n\n" + pooled_markdown(pooled);
+  std::cout << text << std::flush;
+  if (!args.markdown.empty()) write_text_atomically(args.markdown, text);
+  if (!args.out.empty())
+    write_json(args.out, {{"runs", run_json}, {"pooled", pooled_placements_json(pooled)}});
+}
+
 }  // namespace
 
 void register_bench_reachability_commands(CLI::App& bench) {
@@ -132,9 +180,12 @@ void register_bench_reachability_commands(CLI::App& bench) {
   t2->callback([table2] {
     check_targets(*table2);
     prepare(*table2);
-    ReachabilityScene scene;
-    const auto rows = run_table2(table2->options, &scene);
-    write_outputs(*table2, table2_markdown(rows), rows, scene, table2_plot);
+    run_repeated(
+        *table2,
+        [](const ReachabilityBenchmarkOptions& options, ReachabilityScene* scene) {
+          return run_table2(options, scene);
+        },
+        table2_markdown, table2_plot);
   });
 
   auto sweep = std::make_shared<ReachabilityBenchArgs>();
@@ -162,10 +213,13 @@ void register_bench_reachability_commands(CLI::App& bench) {
   sw->callback([sweep] {
     check_targets(*sweep);
     prepare(*sweep);
-    ReachabilityScene scene;
-    const auto rows = run_sweep(sweep->options, sweep->sweep, &scene);
-    if (!sweep->heatmap.empty()) write_text_atomically(sweep->heatmap, sweep_csv(rows));
-    write_outputs(*sweep, sweep_markdown(rows), rows, scene, sweep_plot);
+    const SweepOptions placements = sweep->sweep;
+    run_repeated(
+        *sweep,
+        [placements](const ReachabilityBenchmarkOptions& options, ReachabilityScene* scene) {
+          return run_sweep(options, placements, scene);
+        },
+        sweep_markdown, sweep_plot);
   });
 }
 

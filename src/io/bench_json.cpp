@@ -133,6 +133,28 @@ nlohmann::json table1_json(const std::vector<Table1Row>& rows, const Table1Optio
   return json;
 }
 
+nlohmann::json pooled_placements_json(const std::vector<PooledPlacement>& pooled) {
+  nlohmann::json json = nlohmann::json::array();
+  for (const PooledPlacement& p : pooled)
+    json.push_back({{"object", p.object},
+                    {"position_index", p.position},
+                    {"yaw", p.yaw},
+                    {"distance_from_centre", p.distance_from_centre},
+                    {"runs", p.runs},
+                    {"original_grasps", p.original_grasps},
+                    {"improved_grasps", p.improved_grasps},
+                    {"original_mean_quality", p.original_mean_quality},
+                    {"improved_mean_quality", p.improved_mean_quality},
+                    {"quality_ratio", p.quality_ratio},
+                    {"quality_ratio_interval", {p.quality_ratio_low, p.quality_ratio_high}},
+                    {"min_run_quality_ratio", p.min_run_quality_ratio},
+                    {"attempt_ratio", p.attempt_ratio},
+                    {"speedup", p.speedup},
+                    {"min_run_speedup", p.min_run_speedup},
+                    {"cluster_ratio", p.cluster_ratio}});
+  return json;
+}
+
 nlohmann::json reachability_json(const std::vector<ReachabilityRow>& rows,
                                  const ReachabilityScene& scene,
                                  const GraspMapSamplerOptions& sampler) {

@@ -10,6 +10,7 @@
 #include "graspmap/bench/configurability_benchmark.hpp"
 #include "graspmap/bench/diversity_comparison.hpp"
 #include "graspmap/bench/planner_benchmark.hpp"
+#include "graspmap/bench/pooled_placements.hpp"
 #include "graspmap/bench/reachability_benchmark.hpp"
 #include "graspmap/bench/sampler_benchmark.hpp"
 #include "graspmap/bench/table1_benchmark.hpp"
@@ -26,6 +27,7 @@ nlohmann::json sampler_benchmark_json(const std::vector<SamplerBenchmarkRow>& ro
 nlohmann::json sampler_options_json(const GraspMapSamplerOptions& sampler);
 nlohmann::json table1_json(const std::vector<Table1Row>& rows, const Table1Options& options);
 /// Table 2 and the sweep: the scene, the improved planner's sampler and one entry per placement.
+nlohmann::json pooled_placements_json(const std::vector<PooledPlacement>& pooled);
 nlohmann::json reachability_json(const std::vector<ReachabilityRow>& rows,
                                  const ReachabilityScene& scene,
                                  const GraspMapSamplerOptions& sampler);

@@ -124,6 +124,40 @@ TEST(PlotCli, Table2AndSweepPagesHoldTheRunsNumbers) {
   expect_provenance(page, "bench sweep --object sphere --positions 2");
 }
 
+// --repeats 2: the runs of seeds 1 and 3 side by side, and each placement pooled over them; the
+// pooled ratio recomputed here from the runs' own numbers.
+TEST(PlotCli, Table2RepeatsPoolTheRunsGrasps) {
+  const std::string arm = capability_map();
+  const fs::path out = work_dir() / "t2-repeats.json";
+  const test::CommandResult r =
+      test::run_cli(small_run({"bench", "table2", "--objects", "sphere", "--capmap", arm,
+                               "--repeats", "2", "--out", out.string()}));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("Pooled over 2 runs"), std::string::npos) << r.out;
+  const json result = json::parse(read_file(out));
+  ASSERT_EQ(result["runs"].size(), 2u);
+  EXPECT_EQ(result["runs"][0]["seed"], 1);
+  EXPECT_EQ(result["runs"][1]["seed"], 3);
+  double original = 0.0, improved = 0.0, original_n = 0.0, improved_n = 0.0;
+  for (const json& run : result["runs"]) {
+    const json& p = run["placements"][0];
+    original += p["original"]["mean_quality"].get<double>() * p["original"]["grasps"].get<double>();
+    improved += p["improved"]["mean_quality"].get<double>() * p["improved"]["grasps"].get<double>();
+    original_n += p["original"]["grasps"].get<double>();
+    improved_n += p["improved"]["grasps"].get<double>();
+  }
+  const json& pooled = result["pooled"][0];
+  EXPECT_EQ(pooled["runs"], 2);
+  EXPECT_EQ(pooled["object"], "sphere");
+  EXPECT_EQ(pooled["original_grasps"].get<double>(), original_n);
+  EXPECT_NEAR(pooled["quality_ratio"].get<double>(),
+              (improved / improved_n) / (original / original_n), 1e-9);
+  EXPECT_LE(pooled["quality_ratio_interval"][0].get<double>(),
+            pooled["quality_ratio"].get<double>());
+  EXPECT_GE(pooled["quality_ratio_interval"][1].get<double>(),
+            pooled["quality_ratio"].get<double>());
+}
+
 TEST(PlotCli, CapmapExportPlotsAPlaneOfTheMapsIndex) {
   const std::string arm = capability_map();
   const fs::path page_file = work_dir() / "index.html";
@@ -163,6 +197,13 @@ TEST(PlotCli, BadOutputsAndOptionsFailBeforeAnyWork) {
   fails({"bench", "table2", "--objects", "sphere", "--cache-dir", cache, "--plot", missing},
         "does not exist");
   fails({"bench", "sweep", "--cache-dir", cache, "--plot", dir.string()}, "is a directory");
+  fails({"bench", "sweep", "--cache-dir", cache, "--repeats", "3", "--heatmap",
+         (dir / "h.csv").string()},
+        "leave them out with --repeats 3");
+  fails({"bench", "table2", "--cache-dir", cache, "--repeats", "2", "--plot",
+         (dir / "p.html").string()},
+        "--heatmap and --plot draw one run");
+  fails({"bench", "table2", "--cache-dir", cache, "--repeats", "0"}, "--repeats");
   EXPECT_FALSE(fs::exists(cache));
   const std::string arm = capability_map();
   const std::string page = (dir / "index.html").string();
