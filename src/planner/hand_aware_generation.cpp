@@ -1,6 +1,7 @@
 #include "graspmap/planner/hand_aware_generation.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <functional>
 #include <numbers>
@@ -60,10 +61,11 @@ struct TouchScratch final : StageScratch {
   /// Samples of the search whose node distance only the fallback tolerance passes: screened
   /// fully only if no sample touches within the tight tolerance.
   std::vector<std::uint32_t> deferred;
-  /// Per library sample: `near_stamp` when the ball tree kept it for the current palm pose
-  /// and finger (a stamp per collection instead of clearing a flag per sample).
-  std::vector<std::uint32_t> near;
-  std::uint32_t near_stamp = 0;
+  /// Per library sample, one bit: the ball tree kept it for the current palm pose and finger.
+  /// A window's screen visits only the set bits (a finger that finds no contact scans the whole
+  /// library, whose samples the tree mostly rules out).
+  std::vector<std::uint64_t> near;
+  std::size_t near_count = 0;            ///< samples the last collection kept
   bool near_valid = false;               ///< `near` holds the current finger's collection
   std::vector<std::size_t> samples;      ///< the sample chosen per finger
   std::vector<Eigen::Vector3d> proxies;  ///< the palm's proxy centres in the object frame
@@ -656,12 +658,8 @@ void HandAwareGenerationStage::collect_near_samples(std::size_t finger,
                                                     StageScratch* scratch) const {
   auto& work = *static_cast<TouchScratch*>(scratch);
   auto& near = work.near;
-  if (near.size() < centers_[finger].size()) near.resize(centers_[finger].size(), 0);
-  if (++work.near_stamp == 0) {  // wrapped: no sample may keep a stamp from 2^32 calls ago
-    std::fill(near.begin(), near.end(), 0);
-    work.near_stamp = 1;
-  }
-  const std::uint32_t stamp = work.near_stamp;
+  near.assign((centers_[finger].size() + 63) / 64, 0);
+  work.near_count = 0;
   work.near_valid = true;
   const double radius = configurator_->hand().fingers()[finger].tip.radius;
   // A sample passes the node screen when |node_distance - radius| <= screens_.wide_node. The
@@ -678,7 +676,11 @@ void HandAwareGenerationStage::collect_near_samples(std::size_t finger,
         return std::abs(field_->node_distance(c) - radius) <= margin + ball;
       },
       [&](std::uint32_t begin, std::uint32_t end) {
-        for (std::uint32_t i = begin; i < end; ++i) near[tree.order()[i]] = stamp;
+        work.near_count += end - begin;
+        for (std::uint32_t i = begin; i < end; ++i) {
+          const std::uint32_t k = tree.order()[i];
+          near[k / 64] |= std::uint64_t{1} << (k % 64);
+        }
       });
 }
 
@@ -690,10 +692,28 @@ void HandAwareGenerationStage::screen_samples(std::size_t finger, const Eigen::I
   const std::size_t size = centers_[finger].size();
   // With a collection (collect_near_samples) only the samples the ball tree kept: the same
   // samples pass as in a screen of the whole window, in the same order.
-  const std::uint32_t* near = work.near_valid ? work.near.data() : nullptr;
-  for (std::size_t i = 0; i < count; ++i) {
-    const std::size_t k = first + i < size ? first + i : first + i - size;
-    if (near == nullptr || near[k] == work.near_stamp) screen_sample(finger, palm, k, true, work);
+  if (!work.near_valid) {
+    for (std::size_t i = 0; i < count; ++i) {
+      const std::size_t k = first + i < size ? first + i : first + i - size;
+      screen_sample(finger, palm, k, true, work);
+    }
+  } else if (work.near_count > 0) {
+    // The window [first, first + count) wraps at most once: its two runs in ascending order,
+    // each the set bits of its words.
+    const std::uint64_t* near = work.near.data();
+    auto run = [&](std::size_t begin, std::size_t end) {
+      for (std::size_t word = begin / 64; word * 64 < end; ++word) {
+        std::uint64_t bits = near[word];
+        if (word * 64 < begin) bits &= ~std::uint64_t{0} << (begin % 64);
+        if (end < word * 64 + 64) bits &= (std::uint64_t{1} << (end % 64)) - 1;
+        for (; bits != 0; bits &= bits - 1)
+          screen_sample(finger, palm, word * 64 + static_cast<std::size_t>(std::countr_zero(bits)),
+                        true, work);
+      }
+    };
+    const std::size_t end = first + count;
+    run(first, std::min(end, size));
+    if (end > size) run(0, end - size);
   }
   group_by_patch(work);
 }

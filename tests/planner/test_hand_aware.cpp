@@ -416,6 +416,9 @@ TEST(HandAware, TheLibraryTreeChangesNoAllegroProposal) {
   GRASPMAP_REQUIRE_SHARED(
       urdf, "hands/allegro/allegro_hand_description/allegro_hand_description_right.urdf");
   expect_same_proposals_with_and_without_the_tree("mug", "allegro", true);
+  // The Allegro on the martini: most of its fingers find no contact and scan the whole library
+  // through the tree's bits, windows wrapping past the library's end (session 27).
+  expect_same_proposals_with_and_without_the_tree("martini", "allegro", true);
 }
 
 // With the fingers kept apart, every proposal's fingers clear each other as the stage's
