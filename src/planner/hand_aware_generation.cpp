@@ -394,8 +394,10 @@ void HandAwareGenerationStage::palm_proxy_centers(const Eigen::Isometry3d& palm,
   for (std::size_t j = 0; j < palm_proxies_.size(); ++j) centers[j] = palm * palm_proxies_[j];
 }
 
-bool HandAwareGenerationStage::passes_node_screen(const Eigen::Vector3d& center, double radius,
-                                                  double& node_off) const {
+// Inlined into screen_sample, its one caller per library sample (a call per sample was 8 % of
+// the Allegro's planning time on the martini, docs/BENCHMARKS.md "Session 27").
+[[gnu::always_inline]] inline bool HandAwareGenerationStage::passes_node_screen(
+    const Eigen::Vector3d& center, double radius, double& node_off) const {
   if (!reach_box_.contains(center)) return false;
   const double coarse = field_->node_distance(center);
   node_off = std::abs(coarse - radius);
