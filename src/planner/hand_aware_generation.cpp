@@ -874,10 +874,13 @@ bool HandAwareGenerationStage::apart(std::size_t finger, std::size_t sample,
       if (sphere_reach <= 0.0 ||
           (work.spheres[i] - other_bound.head<3>()).squaredNorm() >= sphere_reach * sphere_reach)
         continue;
-      for (std::size_t j = 0; j < others.size(); ++j) {
-        const double limit = limits[i * others.size() + j];
-        if (limit > 0.0 && (work.spheres[i] - others[j]).squaredNorm() < limit) return false;
-      }
+      // Pairs never rejected have a negative limit, below any squared distance: no branch per
+      // pair (the pairs' test, unpredictable, was most of this function's time).
+      const double* row = limits.data() + i * others.size();
+      bool close = false;
+      for (std::size_t j = 0; j < others.size(); ++j)
+        close |= (work.spheres[i] - others[j]).squaredNorm() < row[j];
+      if (close) return false;
     }
   }
   return true;
