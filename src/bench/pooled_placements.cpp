@@ -36,6 +36,16 @@ struct Sums {
     original_seconds += row.original.seconds;
     improved_seconds += row.improved.seconds;
   }
+  void add(const Sums& other) {
+    original_quality += other.original_quality;
+    improved_quality += other.improved_quality;
+    original_grasps += other.original_grasps;
+    improved_grasps += other.improved_grasps;
+    original_attempts += other.original_attempts;
+    improved_attempts += other.improved_attempts;
+    original_seconds += other.original_seconds;
+    improved_seconds += other.improved_seconds;
+  }
   bool defined() const { return original_grasps > 0.0 && improved_grasps > 0.0; }
   double quality_ratio() const {
     if (!defined() || original_quality <= 0.0) return 0.0;
@@ -82,12 +92,15 @@ std::vector<PooledPlacement> pool_placements(
     p.yaw = first.yaw;
     p.distance_from_centre = first.distance_from_centre;
     p.runs = runs.size();
+    // Each run's sums once: the resamples below add them up instead of rereading the grasps.
+    std::vector<Sums> per_run(runs.size());
     Sums all;
     double clusters = 0.0;
     p.min_run_quality_ratio = p.min_run_speedup = INFINITY;
-    for (const auto& run : runs) {
-      const ReachabilityRow& row = run[i];
-      all.add(row);
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+      const ReachabilityRow& row = runs[k][i];
+      per_run[k].add(row);
+      all.add(per_run[k]);
       clusters += row.diversity().cluster_ratio();
       p.min_run_quality_ratio = std::min(p.min_run_quality_ratio, row.quality_ratio());
       p.min_run_speedup = std::min(p.min_run_speedup, row.speedup());
@@ -109,7 +122,7 @@ std::vector<PooledPlacement> pool_placements(
       ratios.reserve(kResamples);
       for (int r = 0; r < kResamples; ++r) {
         Sums resample;
-        for (std::size_t k = 0; k < runs.size(); ++k) resample.add(runs[rng.below(runs.size())][i]);
+        for (std::size_t k = 0; k < runs.size(); ++k) resample.add(per_run[rng.below(runs.size())]);
         ratios.push_back(resample.quality_ratio());
       }
       std::sort(ratios.begin(), ratios.end());
